@@ -1,0 +1,44 @@
+# core/: pure estimation libraries (Eigen, std; OpenCV/OctoMap only where a core needs them).
+# Never LCM, files or logging: checked below for every target made by sextant_core_library().
+set(SEXTANT_CORE_TARGETS "" CACHE INTERNAL "")
+
+# sextant_core_library(<name> SOURCES ... [DEPS ...]) -> target sextant_<name>, alias sextant::<name>,
+# public headers under <name>/include (included as <sextant/<name>/...>).
+function(sextant_core_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  if(ARG_SOURCES)
+    add_library(sextant_${name} STATIC ${ARG_SOURCES})
+    target_include_directories(sextant_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(sextant_${name} PUBLIC Eigen3::Eigen ${ARG_DEPS})
+    sextant_target_warnings(sextant_${name})
+  else()
+    add_library(sextant_${name} INTERFACE)
+    target_include_directories(sextant_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(sextant_${name} INTERFACE Eigen3::Eigen ${ARG_DEPS})
+  endif()
+  add_library(sextant::${name} ALIAS sextant_${name})
+  set(SEXTANT_CORE_TARGETS "${SEXTANT_CORE_TARGETS};sextant_${name}" CACHE INTERNAL "")
+endfunction()
+
+file(GLOB core_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT core_dirs)
+foreach(dir IN LISTS core_dirs)
+  if(EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+
+# The layering rule: a core target must not see LCM.
+foreach(t IN LISTS SEXTANT_CORE_TARGETS)
+  if(t)
+    get_target_property(type ${t} TYPE)
+    if(type STREQUAL "INTERFACE_LIBRARY")
+      get_target_property(libs ${t} INTERFACE_LINK_LIBRARIES)
+    else()
+      get_target_property(libs ${t} LINK_LIBRARIES)
+    endif()
+    if(libs MATCHES "LCM|lcm")
+      message(FATAL_ERROR "core target ${t} links LCM (${libs}); core/ must stay middleware-free")
+    endif()
+  endif()
+endforeach()

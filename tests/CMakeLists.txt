@@ -1,0 +1,44 @@
+include(GoogleTest)
+
+# sextant_test(<name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
+# One GoogleTest executable; every TEST is registered with ctest. Tests get the data
+# directory through SEXTANT_SHARED_DATA_DIR and a scratch directory under the build tree.
+function(sextant_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${ARG_DEPS})
+  target_compile_definitions(${name} PRIVATE
+    SEXTANT_SHARED_DATA_DIR="${SEXTANT_SHARED_DATA_DIR}"
+    SEXTANT_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output/${name}"
+    SEXTANT_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  sextant_target_warnings(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+endfunction()
+
+# sextant_benchmark(<name> SOURCES ... DEPS ...): a Google Benchmark executable (not a test).
+function(sextant_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  if(NOT SEXTANT_BUILD_BENCHMARKS)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${ARG_DEPS})
+  target_compile_definitions(${name} PRIVATE SEXTANT_SHARED_DATA_DIR="${SEXTANT_SHARED_DATA_DIR}")
+  sextant_target_warnings(${name})
+endfunction()
+
+if(SEXTANT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT test_dirs)
+foreach(dir IN LISTS test_dirs)
+  if(EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+sextant_test(test_allocation_counter SOURCES test_allocation_counter.cpp DEPS sextant::allocation_counter)

@@ -1,0 +1,55 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sextant/allocation_counter/allocation_counter.hpp"
+
+namespace {
+
+TEST(AllocationCounter, CountsOperatorNew) {
+  sextant::AllocationScope scope;
+  auto p = std::make_unique<int>(3);
+  EXPECT_EQ(scope.count(), 1u);
+  auto v = std::make_unique<double[]>(100);
+  EXPECT_EQ(scope.count(), 2u);
+}
+
+TEST(AllocationCounter, CountsVectorGrowthButNotReuse) {
+  std::vector<int> v;
+  v.reserve(64);
+  sextant::AllocationScope scope;
+  for (int i = 0; i < 64; ++i) v.push_back(i);
+  v.clear();
+  for (int i = 0; i < 64; ++i) v.push_back(i);
+  EXPECT_EQ(scope.count(), 0u);
+  v.push_back(1);  // beyond capacity: must reallocate
+  EXPECT_GE(scope.count(), 1u);
+}
+
+TEST(AllocationCounter, CountsMallocWhenInterposed) {
+  if (!sextant::malloc_interposed()) GTEST_SKIP() << "sanitizer build: malloc belongs to the sanitizer";
+  sextant::AllocationScope scope;
+  void* volatile p = std::malloc(32);
+  std::free(p);
+  EXPECT_EQ(scope.count(), 1u);
+}
+
+TEST(AllocationCounter, IsPerThread) {
+  sextant::AllocationScope scope;
+  std::uint64_t other = 0;
+  std::thread t([&] {
+    sextant::AllocationScope inner;
+    std::vector<std::string> s(10, std::string(100, 'x'));
+    other = inner.count();
+  });
+  t.join();
+  EXPECT_GE(other, 11u);
+  // Starting a thread allocates its control block here, but not what the thread allocated.
+  EXPECT_LT(scope.count(), other);
+}
+
+}  // namespace
