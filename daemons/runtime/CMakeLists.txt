@@ -1,0 +1,15 @@
+# The shared daemon runtime: parameters, LCM loop, typed subscriptions/publishers, status,
+# lockstep replay. Every daemon links sextant::daemon_runtime.
+add_library(sextant_daemon_runtime STATIC
+  src/params.cpp
+  src/latency_window.cpp
+  src/channels.cpp
+  src/daemon_loop.cpp
+  src/status.cpp
+  src/lockstep_replay.cpp
+  src/wire_guard.cpp)
+target_include_directories(sextant_daemon_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sextant_daemon_runtime PUBLIC PkgConfig::LCM sextant::lcmtypes
+                      sextant::allocation_counter)
+sextant_target_warnings(sextant_daemon_runtime)
+add_library(sextant::daemon_runtime ALIAS sextant_daemon_runtime)

@@ -1,0 +1,102 @@
+#pragma once
+// One parameter table per daemon: {name, doc, default, min, max} entries bound to the fields of a
+// plain config struct. The same table drives the config file parser, the command-line
+// overrides, --help, --print-config and the "effective config" line printed at start.
+//
+// The default of an entry is the value its field holds when it is added, so the config
+// struct's in-class initialisers stay the one place where defaults are written.
+//
+// Sources, lowest precedence first: defaults < config file (--config FILE) < command line
+// (--key=value or --key value). Every value is checked (type, range, channel syntax) when it is
+// set, so an error always names where it came from:
+//   mapper.conf:12: unknown parameter 'resolutoin'
+//   mapper.conf:3: parameter 'resolution': value 'abc' is not a number
+//   command line: parameter 'resolution' = 5 is outside [0.01, 1]
+//
+// Config file syntax: one `key = value` per line; `#` starts a comment (outside double quotes);
+// blank lines ignored; a value may be double-quoted to keep spaces or '#'
+// (`frame = "laser front"`). Booleans: true/false, 1/0, yes/no, on/off. On the command line a
+// bare `--flag` sets a bool to true.
+//
+// The table stores raw pointers to the bound fields: the config struct must outlive the table
+// (declare it first). Not thread-safe; used once at start-up.
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sextant::runtime {
+
+enum class ParamType { kDouble, kInt, kInt64, kBool, kString, kChannel };
+
+// One entry of the table. Ranges are inclusive; for bool/string/channel they are unused.
+struct ParamEntry {
+  std::string name;
+  std::string doc;
+  ParamType type = ParamType::kDouble;
+  void* field = nullptr;     // points at a double / int / int64_t / bool / std::string
+  double min = 0.0;          // inclusive lower bound (kDouble)
+  double max = 0.0;          // inclusive upper bound (kDouble)
+  std::int64_t imin = 0;     // inclusive lower bound (kInt, kInt64)
+  std::int64_t imax = 0;     // inclusive upper bound (kInt, kInt64)
+  std::string default_text;  // the default, formatted as the config file would hold it
+};
+
+class ParamTable {
+ public:
+  // Numeric entries: the field's current value is the default and must lie in [min, max]
+  // (a table whose default is out of range is a programming error: std::invalid_argument).
+  // Adding a name twice is also std::invalid_argument.
+  ParamTable& add(std::string name, std::string doc, double* field, double min, double max);
+  ParamTable& add(std::string name, std::string doc, int* field, int min, int max);
+  ParamTable& add(std::string name, std::string doc, std::int64_t* field, std::int64_t min,
+                  std::int64_t max);
+  ParamTable& add(std::string name, std::string doc, bool* field);
+  // A free-form string (file path, URL, frame name). May be empty.
+  ParamTable& add(std::string name, std::string doc, std::string* field);
+  // An LCM channel name: non-empty; only letters, digits, '_', '-', '/', ':' (LCM subscribes
+  // by regex, and these characters match themselves, so live and lockstep agree).
+  ParamTable& add_channel(std::string name, std::string doc, std::string* field);
+
+  // Sets one parameter from its text form. `where` names the source for the error message
+  // ("file.conf:3" or "command line"). Returns "" on success, else the full error message.
+  [[nodiscard]] std::string set(std::string_view name, std::string_view value,
+                                std::string_view where);
+
+  // Parses a config file. Returns "" or the first error ("path:line: ..."; an unreadable file
+  // gives "path: cannot open config file").
+  [[nodiscard]] std::string load_file(const std::string& path);
+  // Parses config text as if it came from a file called `origin` (used by load_file and tests).
+  [[nodiscard]] std::string load_text(std::string_view text, std::string_view origin);
+
+  // --help body: one block per entry with name, type, doc, default and range.
+  [[nodiscard]] std::string help() const;
+  // The current values as a config file (`# doc` comment + `key = value` per entry) that
+  // load_file() reads back to the same values.
+  [[nodiscard]] std::string config_text() const;
+  // "key=value key=value ..." on one line (strings quoted when empty or containing spaces).
+  [[nodiscard]] std::string effective_line() const;
+
+  // Current value of an entry in config-file form; "" if the name is unknown.
+  [[nodiscard]] std::string value_text(std::string_view name) const;
+  [[nodiscard]] const ParamEntry* find(std::string_view name) const;
+  [[nodiscard]] const std::vector<ParamEntry>& entries() const { return entries_; }
+
+ private:
+  ParamTable& add_entry(ParamEntry entry);
+  std::vector<ParamEntry> entries_;
+};
+
+// Result of parsing a command line against a table.
+struct CommandLine {
+  bool help = false;          // --help / -h seen
+  bool print_config = false;  // --print-config seen
+  std::string config_file;    // --config FILE (or --config=FILE); "" if none
+  std::string error;          // "" on success, else the message (names file/line or "command line")
+};
+
+// Applies `--config FILE` first, then every `--key=value` / `--key value` override in order.
+// Stops at the first error. --help and --print-config are only recorded; the caller acts on them.
+[[nodiscard]] CommandLine parse_command_line(ParamTable& table, int argc, const char* const* argv);
+
+}  // namespace sextant::runtime

@@ -1,0 +1,107 @@
+#pragma once
+// Private state of sextant::runtime::Daemon, shared by the .cpp files of the runtime
+// (daemon_loop, channels, status, lockstep_replay). Not installed, not included by users.
+#include <lcm/lcm-cpp.hpp>
+#include <lcm/lcm.h>
+#include <signal.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sextant/runtime/daemon.hpp"
+#include "sextant/runtime/latency_window.hpp"
+
+namespace sextant::runtime {
+
+struct Daemon::Impl {
+  explicit Impl(Daemon& d) : daemon(d) {}
+
+  struct Input {
+    Impl* impl = nullptr;
+    std::string channel;
+    std::size_t counter = 0;  // index into Daemon::counters_
+    std::unique_ptr<detail::SubscriptionBase> sub;
+    lcm_subscription_t* lcm_sub = nullptr;
+    std::int64_t seen = 0;  // payloads dispatched (for the allocation warm-up)
+  };
+  struct Output {
+    std::string channel;
+    std::size_t counter = 0;
+    std::vector<std::uint8_t> buffer;  // reused encode buffer; grows to the largest message
+    lcm::LogEvent event{};             // reused lockstep event (channel set once: no allocation)
+  };
+  struct Timer {
+    std::int64_t period_us = 0;
+    std::int64_t next_due = 0;  // on the scheduling clock (steady µs live, log µs lockstep)
+    bool armed = false;         // next_due set relative to the loop start
+    std::function<void(std::int64_t)> fn;
+  };
+
+  // --- channels.cpp ---
+  // Decodes and handles one payload for one subscription; counts everything; never throws.
+  void dispatch(Input& in, const void* data, int size, std::int64_t recv_utime);
+  void subscribe_lcm(Input& in);
+  static void on_lcm_message(const lcm_recv_buf_t* rbuf, const char* channel, void* user);
+
+  // --- daemon_loop.cpp ---
+  [[nodiscard]] std::int64_t schedule_now() const;  // [us] clock the timers run on
+  void run_due_timers(std::int64_t now);
+  [[nodiscard]] int ms_until_next_timer(int limit_ms) const;
+  void set_error(const char* fmt, ...) __attribute__((format(printf, 2, 3)));
+
+  // --- lockstep_replay.cpp ---
+  [[nodiscard]] std::string open_replay();  // "" or an error naming the parameter and file
+  [[nodiscard]] bool replay_step();         // dispatches one event; false at the end
+  bool write_replay(Output& out, std::size_t size);
+  void close_replay();
+
+  Daemon& daemon;
+  bool configured = false;
+  bool loop_started = false;
+  bool shut_down = false;
+  bool transport_failed = false;
+  bool file_provider = false;  // lcm_url is file://: a handle error means end of log
+  std::string exit_message;    // printed by run() when the loop ended for a reason
+  bool handlers_installed = false;
+  struct sigaction old_sigint {};
+  struct sigaction old_sigterm {};
+  int consecutive_lcm_errors = 0;
+
+  lcm_t* lcm = nullptr;
+  std::vector<std::unique_ptr<Input>> inputs;  // stable addresses: LCM holds Input* as userdata
+  std::vector<Output> outputs;                 // index = Publisher channel index
+  std::vector<Timer> timers;
+  std::vector<std::function<void()>> shutdown_hooks;
+  std::function<void(std::string&)> detail_fn;
+  std::size_t status_output = 0;
+
+  LatencyWindow latency{1024};
+  std::string last_error;     // reserved at construction: report_error() never allocates
+  std::string handler_error;  // message of a handler exception, moved into last_error
+  std::uint64_t transport_allocations = 0;  // made inside lcm_publish / log writes (excluded)
+  sextant::daemon_status_t status;
+  std::int64_t start_wall_utime = 0;
+  std::int64_t start_steady_us = 0;
+
+  // Lockstep replay.
+  std::unique_ptr<lcm::LogFile> replay_in;
+  std::unique_ptr<lcm::LogFile> replay_out;
+  const lcm::LogEvent* pending = nullptr;  // next input event (owned by replay_in)
+  long pending_end = 0;                    // file offset just past `pending`
+  long good_end = 0;                       // file offset past the last complete event read
+  long input_size = 0;
+  bool replay_truncated = false;
+  std::int64_t log_now = 0;    // [us] timestamp of the event being processed
+  std::int64_t log_start = 0;  // [us] timestamp of the first event
+  std::int64_t out_events = 0;
+  lcm::LogEvent passthrough{};  // reused for replay_passthrough copies
+};
+
+// Wall-clock and steady-clock time in µs.
+[[nodiscard]] std::int64_t wall_utime() noexcept;
+[[nodiscard]] std::int64_t steady_us() noexcept;
+
+}  // namespace sextant::runtime

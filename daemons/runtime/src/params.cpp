@@ -1,0 +1,409 @@
+#include "sextant/runtime/params.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace sextant::runtime {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos) return {};
+  const auto last = s.find_last_not_of(" \t\r\n");
+  return s.substr(first, last - first + 1);
+}
+
+// Shortest text that reads back to the same double (std::to_chars round-trip guarantee).
+std::string format_double(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+template <class T>
+std::string format_int(T v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+// Strings are written quoted when a reader would otherwise lose something (spaces, '#', '"',
+// emptiness). Inside quotes, \" and \\ escape.
+bool needs_quotes(std::string_view s) {
+  return s.empty() || s.find_first_of(" \t#\"\\") != std::string_view::npos;
+}
+std::string quote(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  out += '"';
+  return out;
+}
+std::string format_string(std::string_view s) {
+  return needs_quotes(s) ? quote(s) : std::string(s);
+}
+
+const char* type_name(ParamType t) {
+  switch (t) {
+    case ParamType::kDouble: return "number";
+    case ParamType::kInt: return "integer";
+    case ParamType::kInt64: return "integer";
+    case ParamType::kBool: return "bool";
+    case ParamType::kString: return "string";
+    case ParamType::kChannel: return "channel";
+  }
+  return "?";
+}
+
+bool valid_channel(std::string_view s) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '/' || c == ':';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+std::optional<bool> parse_bool(std::string_view v) {
+  if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
+  if (v == "false" || v == "0" || v == "no" || v == "off") return false;
+  return std::nullopt;
+}
+
+std::string range_text(const ParamEntry& e) {
+  // Built with append(): GCC 12 raises a false -Wrestrict on chains of "literal" + string.
+  const bool real = e.type == ParamType::kDouble;
+  std::string out = "[";
+  out.append(real ? format_double(e.min) : format_int(e.imin));
+  out.append(", ");
+  out.append(real ? format_double(e.max) : format_int(e.imax));
+  out.append("]");
+  return out;
+}
+
+std::string prefix(std::string_view where) {
+  return where.empty() ? std::string() : std::string(where) + ": ";
+}
+
+}  // namespace
+
+ParamTable& ParamTable::add_entry(ParamEntry entry) {
+  if (find(entry.name) != nullptr)
+    throw std::invalid_argument("parameter '" + entry.name + "' added twice");
+  if (entry.name.empty() || entry.name.find_first_of(" \t=#\"") != std::string::npos)
+    throw std::invalid_argument("invalid parameter name '" + entry.name + "'");
+  entries_.push_back(std::move(entry));
+  ParamEntry& e = entries_.back();
+  e.default_text = value_text(e.name);
+  // The default must itself be a valid value: checking it here catches tables whose
+  // in-class default and declared range disagree. Strings are checked raw (default_text is
+  // their quoted form); numbers through their exact round-trip text.
+  std::string err;
+  if (e.type == ParamType::kChannel) {
+    if (!valid_channel(*static_cast<const std::string*>(e.field)))
+      err = "default: parameter '" + e.name + "': '" + e.default_text + "' is not a channel name";
+  } else if (e.type != ParamType::kString) {
+    err = set(e.name, e.default_text, "default");
+  }
+  if (!err.empty()) {
+    entries_.pop_back();
+    throw std::invalid_argument(err);
+  }
+  return *this;
+}
+
+namespace {
+ParamEntry make_entry(std::string name, std::string doc, ParamType type, void* field) {
+  ParamEntry e;
+  e.name = std::move(name);
+  e.doc = std::move(doc);
+  e.type = type;
+  e.field = field;
+  return e;
+}
+}  // namespace
+
+ParamTable& ParamTable::add(std::string name, std::string doc, double* field, double min,
+                            double max) {
+  ParamEntry e = make_entry(std::move(name), std::move(doc), ParamType::kDouble, field);
+  e.min = min;
+  e.max = max;
+  return add_entry(std::move(e));
+}
+ParamTable& ParamTable::add(std::string name, std::string doc, int* field, int min, int max) {
+  ParamEntry e = make_entry(std::move(name), std::move(doc), ParamType::kInt, field);
+  e.imin = min;
+  e.imax = max;
+  return add_entry(std::move(e));
+}
+ParamTable& ParamTable::add(std::string name, std::string doc, std::int64_t* field,
+                            std::int64_t min, std::int64_t max) {
+  ParamEntry e = make_entry(std::move(name), std::move(doc), ParamType::kInt64, field);
+  e.imin = min;
+  e.imax = max;
+  return add_entry(std::move(e));
+}
+ParamTable& ParamTable::add(std::string name, std::string doc, bool* field) {
+  return add_entry(make_entry(std::move(name), std::move(doc), ParamType::kBool, field));
+}
+ParamTable& ParamTable::add(std::string name, std::string doc, std::string* field) {
+  return add_entry(make_entry(std::move(name), std::move(doc), ParamType::kString, field));
+}
+ParamTable& ParamTable::add_channel(std::string name, std::string doc, std::string* field) {
+  return add_entry(make_entry(std::move(name), std::move(doc), ParamType::kChannel, field));
+}
+
+const ParamEntry* ParamTable::find(std::string_view name) const {
+  for (const ParamEntry& e : entries_)
+    if (e.name == name) return &e;
+  return nullptr;
+}
+
+std::string ParamTable::set(std::string_view name, std::string_view value, std::string_view where) {
+  const ParamEntry* e = find(name);
+  if (e == nullptr) return prefix(where) + "unknown parameter '" + std::string(name) + "'";
+  const std::string head = prefix(where) + "parameter '" + e->name + "'";
+  const std::string vtext(value);
+  // from_chars rejects a leading '+', which people do write ("+0.5").
+  const bool numeric =
+      e->type == ParamType::kDouble || e->type == ParamType::kInt || e->type == ParamType::kInt64;
+  if (numeric && value.size() > 1 && value.front() == '+' && value[1] != '-')
+    value.remove_prefix(1);
+  switch (e->type) {
+    case ParamType::kDouble: {
+      double v = 0.0;
+      const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
+      if (value.empty() || r.ec != std::errc() || r.ptr != value.data() + value.size())
+        return head + ": value '" + vtext + "' is not a number";
+      if (!std::isfinite(v)) return head + ": value '" + vtext + "' is not a finite number";
+      if (v < e->min || v > e->max) return head + " = " + vtext + " is outside " + range_text(*e);
+      *static_cast<double*>(e->field) = v;
+      return {};
+    }
+    case ParamType::kInt:
+    case ParamType::kInt64: {
+      std::int64_t v = 0;
+      const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
+      if (value.empty() || r.ec == std::errc::invalid_argument ||
+          r.ptr != value.data() + value.size())
+        return head + ": value '" + vtext + "' is not an integer";
+      if (r.ec == std::errc::result_out_of_range || v < e->imin || v > e->imax)
+        return head + " = " + vtext + " is outside " + range_text(*e);
+      if (e->type == ParamType::kInt)
+        *static_cast<int*>(e->field) = static_cast<int>(v);
+      else
+        *static_cast<std::int64_t*>(e->field) = v;
+      return {};
+    }
+    case ParamType::kBool: {
+      const auto b = parse_bool(value);
+      if (!b)
+        return head + ": value '" + vtext + "' is not a bool (true/false, 1/0, yes/no, on/off)";
+      *static_cast<bool*>(e->field) = *b;
+      return {};
+    }
+    case ParamType::kString:
+      *static_cast<std::string*>(e->field) = vtext;
+      return {};
+    case ParamType::kChannel:
+      if (!valid_channel(value))
+        return head + ": value '" + vtext +
+               "' is not a channel name (non-empty; letters, digits, '_', '-', '/', ':')";
+      *static_cast<std::string*>(e->field) = vtext;
+      return {};
+  }
+  return head + ": unsupported type";
+}
+
+std::string ParamTable::value_text(std::string_view name) const {
+  const ParamEntry* e = find(name);
+  if (e == nullptr) return {};
+  switch (e->type) {
+    case ParamType::kDouble: return format_double(*static_cast<const double*>(e->field));
+    case ParamType::kInt: return format_int(*static_cast<const int*>(e->field));
+    case ParamType::kInt64: return format_int(*static_cast<const std::int64_t*>(e->field));
+    case ParamType::kBool: return *static_cast<const bool*>(e->field) ? "true" : "false";
+    case ParamType::kString:
+    case ParamType::kChannel: return format_string(*static_cast<const std::string*>(e->field));
+  }
+  return {};
+}
+
+std::string ParamTable::load_text(std::string_view text, std::string_view origin) {
+  int line_no = 0;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const auto eol = text.find('\n', pos);
+    std::string_view line =
+        text.substr(pos, eol == std::string_view::npos ? std::string_view::npos : eol - pos);
+    pos = eol == std::string_view::npos ? text.size() + 1 : eol + 1;
+    ++line_no;
+    const std::string where = std::string(origin) + ":" + std::to_string(line_no);
+
+    // Cut the comment: the first '#' outside double quotes.
+    bool in_quotes = false;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (line[i] == '\\' && in_quotes) {
+        ++i;
+      } else if (line[i] == '"') {
+        in_quotes = !in_quotes;
+      } else if (line[i] == '#' && !in_quotes) {
+        line = line.substr(0, i);
+        break;
+      }
+    }
+    line = trim(line);
+    if (line.empty()) continue;
+    const auto eq = line.find('=');
+    if (eq == std::string_view::npos)
+      return where + ": expected 'key = value', got '" + std::string(line) + "'";
+    const std::string_view key = trim(line.substr(0, eq));
+    std::string_view raw = trim(line.substr(eq + 1));
+    if (key.empty()) return where + ": missing parameter name before '='";
+    std::string value;
+    if (!raw.empty() && raw.front() == '"') {
+      std::size_t i = 1;
+      bool closed = false;
+      for (; i < raw.size(); ++i) {
+        if (raw[i] == '\\' && i + 1 < raw.size()) {
+          value += raw[++i];
+        } else if (raw[i] == '"') {
+          closed = true;
+          break;
+        } else {
+          value += raw[i];
+        }
+      }
+      if (!closed)
+        return where + ": parameter '" + std::string(key) + "': unterminated quoted value";
+      if (!trim(raw.substr(i + 1)).empty())
+        return where + ": parameter '" + std::string(key) + "': text after the closing quote";
+    } else {
+      value = std::string(raw);
+    }
+    if (std::string err = set(key, value, where); !err.empty()) return err;
+  }
+  return {};
+}
+
+std::string ParamTable::load_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return path + ": cannot open config file";
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) return path + ": read error";
+  return load_text(ss.str(), path);
+}
+
+std::string ParamTable::help() const {
+  std::string out;
+  for (const ParamEntry& e : entries_) {
+    out += "  --" + e.name + "=<" + type_name(e.type) + ">\n      " + e.doc + "\n      default: " +
+           e.default_text;
+    if (e.type == ParamType::kDouble || e.type == ParamType::kInt || e.type == ParamType::kInt64)
+      out += ", range " + range_text(e);
+    out += "\n";
+  }
+  return out;
+}
+
+std::string ParamTable::config_text() const {
+  std::string out;
+  for (const ParamEntry& e : entries_) {
+    out += "# " + e.doc + " (" + type_name(e.type) + ", default " + e.default_text;
+    if (e.type == ParamType::kDouble || e.type == ParamType::kInt || e.type == ParamType::kInt64)
+      out += ", range " + range_text(e);
+    out += ")\n" + e.name + " = " + value_text(e.name) + "\n";
+  }
+  return out;
+}
+
+std::string ParamTable::effective_line() const {
+  std::string out;
+  for (const ParamEntry& e : entries_) {
+    if (!out.empty()) out += ' ';
+    out += e.name + "=" + value_text(e.name);
+  }
+  return out;
+}
+
+CommandLine parse_command_line(ParamTable& table, int argc, const char* const* argv) {
+  CommandLine cl;
+  const std::string where = "command line";
+  // Pass 1: --config, --help, --print-config (the file must be applied before overrides).
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--help" || a == "-h") {
+      cl.help = true;
+    } else if (a == "--print-config") {
+      cl.print_config = true;
+    } else if (a == "--config") {
+      if (i + 1 >= argc) {
+        cl.error = where + ": --config needs a file name";
+        return cl;
+      }
+      cl.config_file = argv[++i];
+    } else if (a.substr(0, 9) == "--config=") {
+      cl.config_file = std::string(a.substr(9));
+    }
+  }
+  if (cl.help) return cl;  // --help never fails because of other arguments
+  if (!cl.config_file.empty()) {
+    cl.error = table.load_file(cl.config_file);
+    if (!cl.error.empty()) return cl;
+  }
+  // Pass 2: overrides, in order (a later one wins).
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--print-config" || a == "--help" || a == "-h" || a.substr(0, 9) == "--config=")
+      continue;
+    if (a == "--config") {
+      ++i;
+      continue;
+    }
+    if (a.size() < 3 || a.substr(0, 2) != "--") {
+      cl.error =
+          where + ": unexpected argument '" + std::string(a) + "' (parameters are --key=value)";
+      return cl;
+    }
+    std::string_view key = a.substr(2);
+    std::string value;
+    if (const auto eq = key.find('='); eq != std::string_view::npos) {
+      value = std::string(key.substr(eq + 1));
+      key = key.substr(0, eq);
+    } else {
+      const ParamEntry* e = table.find(key);
+      if (e == nullptr) {
+        cl.error = where + ": unknown parameter '" + std::string(key) + "'";
+        return cl;
+      }
+      const bool next_is_value = i + 1 < argc && std::string_view(argv[i + 1]).substr(0, 2) != "--";
+      if (e->type == ParamType::kBool) {
+        // A bare --flag means true; "--flag false" also works.
+        if (next_is_value && parse_bool(argv[i + 1]).has_value())
+          value = argv[++i];
+        else
+          value = "true";
+      } else if (i + 1 < argc) {
+        value = argv[++i];
+      } else {
+        cl.error = where + ": parameter '" + std::string(key) + "' needs a value";
+        return cl;
+      }
+    }
+    cl.error = table.set(key, value, where);
+    if (!cl.error.empty()) return cl;
+  }
+  return cl;
+}
+
+}  // namespace sextant::runtime

@@ -1,0 +1,231 @@
+// ParamTable and command-line parsing: precedence, every error message names its source and
+// field, inclusive ranges, --help completeness, config-file round trip.
+#include <gtest/gtest.h>
+#include <sextant/runtime/daemon.hpp>
+#include <sextant/runtime/params.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace rt = sextant::runtime;
+
+namespace {
+
+struct Cfg {
+  double ratio = 0.5;
+  int beams = 180;
+  std::int64_t seed = 42;
+  bool verbose = false;
+  std::string frame = "laser";
+  std::string channel = "LASER_SCAN";
+};
+
+void bind(rt::ParamTable& t, Cfg& c) {
+  t.add("ratio", "a ratio", &c.ratio, 0.0, 1.0);
+  t.add("beams", "beam count", &c.beams, 1, 10000);
+  t.add("seed", "random seed", &c.seed, 0, INT64_MAX);
+  t.add("verbose", "print more", &c.verbose);
+  t.add("frame", "sensor frame", &c.frame);
+  t.add_channel("channel", "input channel", &c.channel);
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+  std::filesystem::create_directories(SEXTANT_TEST_OUTPUT_DIR);
+  const std::string path = std::string(SEXTANT_TEST_OUTPUT_DIR) + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+rt::CommandLine parse(rt::ParamTable& t, std::vector<std::string> args) {
+  args.insert(args.begin(), "prog");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  return rt::parse_command_line(t, static_cast<int>(argv.size()), argv.data());
+}
+
+}  // namespace
+
+TEST(RuntimeParams, DefaultsComeFromTheStruct) {
+  Cfg c;
+  rt::ParamTable t;
+  bind(t, c);
+  EXPECT_EQ(t.find("ratio")->default_text, "0.5");
+  EXPECT_EQ(t.find("beams")->default_text, "180");
+  EXPECT_EQ(t.find("verbose")->default_text, "false");
+  EXPECT_EQ(t.find("channel")->default_text, "LASER_SCAN");
+  EXPECT_EQ(t.effective_line(),
+            "ratio=0.5 beams=180 seed=42 verbose=false frame=laser channel=LASER_SCAN");
+}
+
+TEST(RuntimeParams, FileThenCommandLineInOrder) {
+  Cfg c;
+  rt::ParamTable t;
+  bind(t, c);
+  const std::string path = write_file("precedence.conf",
+                                      "# comment line\n"
+                                      "ratio = 0.25   # trailing comment\n"
+                                      "\n"
+                                      "beams=360\n"
+                                      "frame = \"laser # front\"\n"
+                                      "verbose = yes\n");
+  const auto cl = parse(t, {"--beams", "720", "--config", path, "--seed=7", "--beams=1440"});
+  ASSERT_EQ(cl.error, "");
+  EXPECT_EQ(cl.config_file, path);
+  EXPECT_DOUBLE_EQ(c.ratio, 0.25);  // from the file
+  EXPECT_EQ(c.beams, 1440);         // command line beats the file; the later override wins
+  EXPECT_EQ(c.seed, 7);
+  EXPECT_TRUE(c.verbose);
+  EXPECT_EQ(c.frame, "laser # front");  // '#' inside quotes is not a comment
+}
+
+TEST(RuntimeParams, BareBoolFlagAndSeparateValues) {
+  Cfg c;
+  rt::ParamTable t;
+  bind(t, c);
+  ASSERT_EQ(parse(t, {"--verbose", "--ratio", "+1", "--frame", "-x-"}).error, "");
+  EXPECT_TRUE(c.verbose);
+  EXPECT_DOUBLE_EQ(c.ratio, 1.0);
+  EXPECT_EQ(c.frame, "-x-");
+  ASSERT_EQ(parse(t, {"--verbose", "off"}).error, "");
+  EXPECT_FALSE(c.verbose);
+}
+
+TEST(RuntimeParams, FileErrorsNameFileLineAndField) {
+  struct Case {
+    std::string text;
+    std::string expected_suffix;  // after "<path>:"
+  };
+  const std::vector<Case> cases = {
+      {"ratio = 0.5\nratoi = 0.5\n", "2: unknown parameter 'ratoi'"},
+      {"\n\nratio = abc\n", "3: parameter 'ratio': value 'abc' is not a number"},
+      {"ratio = 5\n", "1: parameter 'ratio' = 5 is outside [0, 1]"},
+      {"beams = 1.5\n", "1: parameter 'beams': value '1.5' is not an integer"},
+      {"beams = 0\n", "1: parameter 'beams' = 0 is outside [1, 10000]"},
+      {"beams = 99999999999999999999\n", "1: parameter 'beams' = 99999999999999999999 is outside [1, 10000]"},
+      {"ratio = nan\n", "1: parameter 'ratio': value 'nan' is not a finite number"},
+      {"ratio =\n", "1: parameter 'ratio': value '' is not a number"},
+      {"verbose = maybe\n",
+       "1: parameter 'verbose': value 'maybe' is not a bool (true/false, 1/0, yes/no, on/off)"},
+      {"channel = A.B\n",
+       "1: parameter 'channel': value 'A.B' is not a channel name (non-empty; letters, digits, '_', "
+       "'-', '/', ':')"},
+      {"frame = \"open\n", "1: parameter 'frame': unterminated quoted value"},
+      {"just words\n", "1: expected 'key = value', got 'just words'"},
+      {" = 3\n", "1: missing parameter name before '='"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    Cfg c;
+    rt::ParamTable t;
+    bind(t, c);
+    const std::string path = write_file("err" + std::to_string(i) + ".conf", cases[i].text);
+    EXPECT_EQ(t.load_file(path), path + ":" + cases[i].expected_suffix) << cases[i].text;
+    // Through the command line too: the config file's error is reported unchanged.
+    EXPECT_EQ(parse(t, {"--config=" + path}).error, path + ":" + cases[i].expected_suffix);
+  }
+  Cfg c;
+  rt::ParamTable t;
+  bind(t, c);
+  EXPECT_EQ(t.load_file("/nonexistent/x.conf"), "/nonexistent/x.conf: cannot open config file");
+}
+
+TEST(RuntimeParams, CommandLineErrorsNameTheField) {
+  Cfg c;
+  rt::ParamTable t;
+  bind(t, c);
+  EXPECT_EQ(parse(t, {"--nope=1"}).error, "command line: unknown parameter 'nope'");
+  EXPECT_EQ(parse(t, {"--nope", "1"}).error, "command line: unknown parameter 'nope'");
+  EXPECT_EQ(parse(t, {"--ratio=2"}).error, "command line: parameter 'ratio' = 2 is outside [0, 1]");
+  EXPECT_EQ(parse(t, {"--ratio", "x"}).error,
+            "command line: parameter 'ratio': value 'x' is not a number");
+  EXPECT_EQ(parse(t, {"--beams"}).error, "command line: parameter 'beams' needs a value");
+  EXPECT_EQ(parse(t, {"stray"}).error,
+            "command line: unexpected argument 'stray' (parameters are --key=value)");
+  EXPECT_EQ(parse(t, {"--config"}).error, "command line: --config needs a file name");
+  // --help wins over errors so that a user can always read it.
+  EXPECT_TRUE(parse(t, {"--nope=1", "--help"}).help);
+}
+
+TEST(RuntimeParams, RangesAreInclusive) {
+  Cfg c;
+  rt::ParamTable t;
+  bind(t, c);
+  EXPECT_EQ(t.set("ratio", "0", "x"), "");
+  EXPECT_EQ(t.set("ratio", "1", "x"), "");
+  EXPECT_NE(t.set("ratio", "1.0000000000000002", "x"), "");  // nextafter(1, 2)
+  EXPECT_NE(t.set("ratio", "-4.9e-324", "x"), "");            // the negative denormal below 0
+  EXPECT_EQ(t.set("beams", "1", "x"), "");
+  EXPECT_EQ(t.set("beams", "10000", "x"), "");
+  EXPECT_EQ(t.set("beams", "10001", "x"), "x: parameter 'beams' = 10001 is outside [1, 10000]");
+  EXPECT_EQ(c.beams, 10000);  // a rejected value leaves the field unchanged
+  // 64-bit bounds are exact (not rounded through double).
+  EXPECT_EQ(t.set("seed", "9223372036854775807", "x"), "");
+  EXPECT_EQ(c.seed, INT64_MAX);
+  EXPECT_EQ(t.set("seed", "9223372036854775808", "x"),
+            "x: parameter 'seed' = 9223372036854775808 is outside [0, 9223372036854775807]");
+  EXPECT_EQ(t.set("seed", "-1", "x"), "x: parameter 'seed' = -1 is outside [0, 9223372036854775807]");
+}
+
+TEST(RuntimeParams, TableMisuseThrows) {
+  Cfg c;
+  rt::ParamTable t;
+  bind(t, c);
+  EXPECT_THROW(t.add("ratio", "again", &c.ratio, 0.0, 1.0), std::invalid_argument);
+  double out_of_range = 3.0;
+  EXPECT_THROW(t.add("bad_default", "x", &out_of_range, 0.0, 1.0), std::invalid_argument);
+  EXPECT_EQ(t.find("bad_default"), nullptr);
+  std::string bad_channel = "has space";
+  EXPECT_THROW(t.add_channel("ch", "x", &bad_channel), std::invalid_argument);
+}
+
+TEST(RuntimeParams, HelpListsEveryParameterIncludingBuiltIns) {
+  Cfg c;
+  rt::ParamTable t;
+  bind(t, c);
+  rt::Daemon daemon("helpdaemon", t);
+  const std::string help = t.help();
+  ASSERT_GE(t.entries().size(), 13u);
+  for (const rt::ParamEntry& e : t.entries()) {
+    EXPECT_NE(help.find("--" + e.name + "=<"), std::string::npos) << e.name;
+    EXPECT_NE(help.find(e.doc), std::string::npos) << e.name;
+    EXPECT_NE(help.find("default: " + e.default_text), std::string::npos) << e.name;
+  }
+  for (const char* builtin : {"lcm_url", "status_channel", "status_period", "replay_in",
+                              "replay_out", "replay_passthrough", "alloc_warmup", "queue_capacity"})
+    EXPECT_NE(t.find(builtin), nullptr) << builtin;
+  EXPECT_NE(help.find("range [0, 1]"), std::string::npos);
+  EXPECT_NE(help.find("range [0.01, 3600]"), std::string::npos);  // status_period
+}
+
+TEST(RuntimeParams, ConfigTextRoundTripsRandomValues) {
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const std::string alphabet = "ab #\"\\=x";
+  for (int trial = 0; trial < 200; ++trial) {
+    Cfg a;
+    rt::ParamTable ta;
+    bind(ta, a);
+    a.ratio = unit(rng);
+    a.beams = 1 + static_cast<int>(rng() % 10000);
+    a.seed = static_cast<std::int64_t>(rng() >> 1);
+    a.verbose = (rng() & 1) != 0;
+    a.frame.clear();
+    for (std::size_t k = rng() % 6; k > 0; --k) a.frame += alphabet[rng() % alphabet.size()];
+    Cfg b;
+    b.frame = "other";
+    rt::ParamTable tb;
+    bind(tb, b);
+    ASSERT_EQ(tb.load_text(ta.config_text(), "roundtrip"), "") << ta.config_text();
+    EXPECT_EQ(b.ratio, a.ratio);  // shortest round-trip formatting is exact
+    EXPECT_EQ(b.beams, a.beams);
+    EXPECT_EQ(b.seed, a.seed);
+    EXPECT_EQ(b.verbose, a.verbose);
+    EXPECT_EQ(b.frame, a.frame) << ta.config_text();
+    EXPECT_EQ(tb.effective_line(), ta.effective_line());
+  }
+}
