@@ -1,0 +1,308 @@
+// Converter output read back with lcm::LogFile equals the independently parsed input.
+#include <gtest/gtest.h>
+#include <lcm/lcm-cpp.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <sextant/image_t.hpp>
+#include <sextant/laser_scan_t.hpp>
+#include <sextant/odometry2d_t.hpp>
+#include <sextant/pose2d_t.hpp>
+
+#include "sextant/datasets/carmen_reader.hpp"
+#include "sextant/datasets/image_folder.hpp"
+#include "sextant/logplayer/player.hpp"
+
+namespace ds = sextant::datasets;
+namespace lp = sextant::logplayer;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string data(const std::string& rel) { return std::string(SEXTANT_SHARED_DATA_DIR) + "/" + rel; }
+std::string out_path(const std::string& name) {
+  fs::create_directories(SEXTANT_TEST_OUTPUT_DIR);
+  return std::string(SEXTANT_TEST_OUTPUT_DIR) + "/" + name;
+}
+
+struct LoggedEvent {
+  std::int64_t timestamp;
+  std::string channel;
+  std::vector<std::uint8_t> data;
+};
+
+std::vector<LoggedEvent> read_log(const std::string& path) {
+  std::vector<LoggedEvent> v;
+  lcm::LogFile log(path, "r");
+  EXPECT_TRUE(log.good()) << path;
+  for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) {
+    const auto* p = static_cast<const std::uint8_t*>(e->data);
+    v.push_back({e->timestamp, e->channel, std::vector<std::uint8_t>(p, p + e->datalen)});
+  }
+  return v;
+}
+
+int convert(const std::vector<std::string>& args, std::string* messages = nullptr) {
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  lp::PlayerOptions o;
+  std::string err = lp::parse_player_options(static_cast<int>(argv.size()), argv.data(), true, o);
+  EXPECT_EQ(err, "");
+  std::atomic<bool> stop{false};
+  std::ostringstream log;
+  int rc = lp::run_player(o, stop, log);
+  if (messages) *messages = log.str();
+  return rc;
+}
+
+template <typename Msg>
+Msg decode(const LoggedEvent& e) {
+  Msg m;
+  EXPECT_EQ(m.decode(e.data.data(), 0, static_cast<int>(e.data.size())), static_cast<int>(e.data.size()));
+  return m;
+}
+
+}  // namespace
+
+TEST(LogplayerConvert, IntelFirst60sEqualsParsedInput) {
+  const std::string in = data("radish/intel.clf.bz2");
+  if (!fs::exists(in)) GTEST_SKIP() << "missing " << in;
+  const std::string out = out_path("intel60.lcmlog");
+  ASSERT_EQ(convert({"--end", "60", in, out}), 0);
+  std::vector<LoggedEvent> events = read_log(out);
+
+  // Independent expectation: parse the log, keep records of the first 60 s, stable-sort by utime.
+  struct Expected {
+    std::int64_t utime;
+    ds::CarmenRecord rec;
+  };
+  std::vector<Expected> expected;
+  ds::CarmenReader reader(in);
+  ds::CarmenRecord rec;
+  std::int64_t first = INT64_MAX;
+  std::vector<Expected> all;
+  while (reader.next(rec)) {
+    if (rec.type == ds::RecordType::kParam) continue;
+    std::int64_t u = rec.type == ds::RecordType::kLaser ? rec.laser.stamp.utime : rec.odometry.stamp.utime;
+    all.push_back({u, rec});
+    if (all.size() > 4000) break;  // far past 60 s (about 15 messages/s)
+  }
+  ASSERT_TRUE(reader.error().empty());
+  std::stable_sort(all.begin(), all.end(), [](const Expected& a, const Expected& b) { return a.utime < b.utime; });
+  first = all.front().utime;
+  for (auto& e : all) {
+    if (e.utime - first <= 60'000'000) expected.push_back(e);
+  }
+
+  // Each FLASER gives a scan then its pose; ODOM gives one odometry message.
+  std::size_t k = 0, scans = 0, odoms = 0;
+  for (const auto& ex : expected) {
+    ASSERT_LT(k, events.size());
+    if (ex.rec.type == ds::RecordType::kLaser) {
+      const auto& s = ex.rec.laser;
+      ASSERT_EQ(events[k].channel, "LIDAR_FRONT");
+      EXPECT_EQ(events[k].timestamp, s.stamp.utime);
+      auto scan = decode<sextant::laser_scan_t>(events[k]);
+      EXPECT_EQ(scan.utime, s.stamp.utime);
+      EXPECT_EQ(scan.frame, "laser_front");
+      EXPECT_EQ(scan.nranges, 180);
+      EXPECT_EQ(scan.ranges, s.ranges);
+      EXPECT_FLOAT_EQ(scan.angle_min, static_cast<float>(-std::numbers::pi / 2));
+      EXPECT_FLOAT_EQ(scan.angle_increment, static_cast<float>(std::numbers::pi / 180));
+      EXPECT_FLOAT_EQ(scan.range_max, 81.8f);
+      EXPECT_EQ(scan.nintensities, 0);
+      ++k;
+      ASSERT_EQ(events[k].channel, "POSE_RECORDED");
+      auto pose = decode<sextant::pose2d_t>(events[k]);
+      EXPECT_EQ(pose.utime, s.stamp.utime);
+      EXPECT_EQ(pose.frame, "odom");
+      EXPECT_EQ(pose.child_frame, "laser_front");
+      EXPECT_EQ(pose.x, s.laser_pose.x);
+      EXPECT_EQ(pose.y, s.laser_pose.y);
+      EXPECT_EQ(pose.theta, s.laser_pose.theta);
+      ++scans;
+    } else {
+      const auto& o = ex.rec.odometry;
+      ASSERT_EQ(events[k].channel, "ODOMETRY");
+      auto odo = decode<sextant::odometry2d_t>(events[k]);
+      EXPECT_EQ(odo.utime, o.stamp.utime);
+      EXPECT_EQ(odo.x, o.pose.x);
+      EXPECT_EQ(odo.y, o.pose.y);
+      EXPECT_EQ(odo.theta, o.pose.theta);
+      EXPECT_EQ(odo.v, o.tv);
+      EXPECT_EQ(odo.omega, o.rv);
+      EXPECT_EQ(odo.frame, "odom");
+      EXPECT_EQ(odo.child_frame, "base_link");
+      ++odoms;
+    }
+    ++k;
+  }
+  EXPECT_EQ(k, events.size());
+  EXPECT_GT(scans, 100u);
+  EXPECT_GT(odoms, 100u);
+  // Time order: the converter sorts the interleaved CARMEN processes.
+  EXPECT_TRUE(std::is_sorted(events.begin(), events.end(),
+                             [](const LoggedEvent& a, const LoggedEvent& b) { return a.timestamp < b.timestamp; }));
+}
+
+TEST(LogplayerConvert, LcmLogInputRoundTripsAndSelectsChannels) {
+  const std::string in = data("radish/intel.clf.bz2");
+  if (!fs::exists(in)) GTEST_SKIP() << "missing " << in;
+  const std::string a = out_path("rt_a.lcmlog"), b = out_path("rt_b.lcmlog"), c = out_path("rt_c.lcmlog");
+  ASSERT_EQ(convert({"--end", "10", in, a}), 0);
+  ASSERT_EQ(convert({a, b}), 0);  // LCM log -> LCM log: identical events
+  auto ea = read_log(a), eb = read_log(b);
+  ASSERT_EQ(ea.size(), eb.size());
+  for (std::size_t i = 0; i < ea.size(); ++i) {
+    EXPECT_EQ(ea[i].timestamp, eb[i].timestamp);
+    EXPECT_EQ(ea[i].channel, eb[i].channel);
+    EXPECT_EQ(ea[i].data, eb[i].data);
+  }
+  ASSERT_EQ(convert({"--channels", "ODOMETRY,LIDAR_FRONT", "--rename", "LIDAR_FRONT=SCAN", "--start", "2", a, c}), 0);
+  auto ec = read_log(c);
+  std::size_t expect_odom = 0, expect_scan = 0;
+  for (const auto& e : ea) {
+    if (e.timestamp - ea.front().timestamp < 2'000'000) continue;
+    expect_odom += e.channel == "ODOMETRY";
+    expect_scan += e.channel == "LIDAR_FRONT";
+  }
+  std::map<std::string, std::size_t> got;
+  for (const auto& e : ec) ++got[e.channel];
+  EXPECT_EQ(got.size(), 2u);
+  EXPECT_EQ(got["ODOMETRY"], expect_odom);
+  EXPECT_EQ(got["SCAN"], expect_scan);
+  EXPECT_GT(expect_scan, 0u);
+}
+
+TEST(LogplayerConvert, ImageFolderPassesPngBytesThrough) {
+  const std::string dir = data("course/w2/testing");
+  if (!fs::exists(dir)) GTEST_SKIP() << "missing " << dir;
+  const std::string out = out_path("images.lcmlog"), raw = out_path("images_raw.lcmlog");
+  ASSERT_EQ(convert({dir, out}), 0);
+  ds::ImageFolder folder;
+  ASSERT_EQ(ds::read_image_folder(dir, folder), "");
+  auto ev = read_log(out);
+  ASSERT_EQ(ev.size(), folder.frames.size());
+  for (std::size_t i = 0; i < ev.size(); ++i) {
+    ASSERT_EQ(ev[i].channel, "CAMERA");
+    auto img = decode<sextant::image_t>(ev[i]);
+    std::ifstream f(folder.frames[i].path, std::ios::binary);
+    std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(f), {}};
+    EXPECT_EQ(img.data, bytes);
+    EXPECT_EQ(img.utime, folder.frames[i].utime);
+    EXPECT_EQ(img.encoding, sextant::image_t::ENCODING_PNG);
+    EXPECT_EQ(img.width, 160);
+    EXPECT_EQ(img.height, 120);
+  }
+  ASSERT_EQ(convert({"--image-raw", "--end", "0.05", dir, raw}), 0);
+  auto evr = read_log(raw);
+  ASSERT_FALSE(evr.empty());
+  auto img = decode<sextant::image_t>(evr[0]);
+  EXPECT_EQ(img.encoding, sextant::image_t::ENCODING_RGB8);
+  EXPECT_EQ(img.row_stride, 160 * 3);
+  EXPECT_EQ(img.size, 160 * 120 * 3);
+}
+
+TEST(LogplayerConvert, BadInputFailsNamingFileAndLineAndRemovesOutput) {
+  const std::string bad = out_path("bad.clf");
+  std::ofstream(bad) << "ODOM 1 2 3 4 5 6 10.0 h 0\nODOM 1 2 nan 4 5 6 11.0 h 0\n";
+  const std::string out = out_path("bad.lcmlog");
+  std::string msg;
+  EXPECT_EQ(convert({bad, out}, &msg), 1);
+  EXPECT_NE(msg.find(bad + ":2: field 4 (pose): non-finite value 'nan'"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(out));
+  // Lenient: the bad line is skipped and counted.
+  EXPECT_EQ(convert({"--lenient", bad, out}, &msg), 0);
+  EXPECT_EQ(read_log(out).size(), 1u);
+  EXPECT_NE(msg.find("skipped lines 1"), std::string::npos) << msg;
+  // A truncated LCM log.
+  const std::string good = out_path("good.lcmlog"), cut = out_path("cut.lcmlog");
+  std::ofstream(out_path("good.clf")) << "ODOM 1 2 3 4 5 6 10.0 h 0\nODOM 1 2 3 4 5 6 11.0 h 0\n";
+  ASSERT_EQ(convert({out_path("good.clf"), good}), 0);
+  std::ifstream g(good, std::ios::binary);
+  std::string bytes{std::istreambuf_iterator<char>(g), {}};
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 7);
+  EXPECT_EQ(convert({cut, out}, &msg), 1);
+  EXPECT_NE(msg.find(cut + ": truncated or corrupt event after event 1"), std::string::npos) << msg;
+  // Missing input.
+  EXPECT_EQ(convert({out_path("missing.clf"), out}, &msg), 1);
+  EXPECT_NE(msg.find("missing.clf: cannot open"), std::string::npos) << msg;
+}
+
+TEST(LogplayerConvert, ConversionIsByteIdenticalRunToRun) {
+  const std::string in = data("radish/intel.clf.bz2");
+  if (!fs::exists(in)) GTEST_SKIP() << "missing " << in;
+  const std::string a = out_path("det_a.lcmlog"), b = out_path("det_b.lcmlog");
+  ASSERT_EQ(convert({"--end", "15", in, a}), 0);
+  ASSERT_EQ(convert({"--end", "15", in, b}), 0);
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  std::string ba{std::istreambuf_iterator<char>(fa), {}}, bb{std::istreambuf_iterator<char>(fb), {}};
+  EXPECT_GT(ba.size(), 10000u);
+  EXPECT_TRUE(ba == bb);
+}
+
+// --loop replays again and again until stopped; the stop flag (set by SIGINT in the tool) ends it
+// with status 0. Publishes into LCM's in-process memq:// provider.
+TEST(LogplayerReplay, LoopRunsUntilStopped) {
+  const std::string clf = out_path("loop.clf");
+  std::ofstream(clf) << "ODOM 1 2 3 4 5 6 10.0 h 0\nODOM 1 2 3 4 5 6 10.001 h 0\n";
+  std::vector<const char*> argv = {"--speed", "0", "--loop", "--no-keyboard", "--lcm-url", "memq://", clf.c_str()};
+  lp::PlayerOptions o;
+  ASSERT_EQ(lp::parse_player_options(static_cast<int>(argv.size()), argv.data(), false, o), "");
+  std::atomic<bool> stop{false};
+  std::ostringstream log;
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    stop = true;
+  });
+  int rc = lp::run_player(o, stop, log);
+  stopper.join();
+  EXPECT_EQ(rc, 0);
+  const std::string s = log.str();
+  auto at = s.find("published ");
+  ASSERT_NE(at, std::string::npos) << s;
+  std::size_t n = std::stoul(s.substr(at + 10));
+  EXPECT_GT(n, 2u) << s;  // more than one pass over the two-message log
+}
+
+TEST(LogplayerConvert, ScanOdometryForLogsWithoutOdom) {
+  const std::string in = data("radish/mit-csail.clf.bz2");
+  if (!fs::exists(in)) GTEST_SKIP() << "missing " << in;
+  const std::string out = out_path("csail.lcmlog");
+  ASSERT_EQ(convert({"--scan-odometry", "--no-pose", in, out}), 0);
+  ds::CarmenLog log;
+  ASSERT_EQ(ds::read_carmen_log(in, log), "");
+  ASSERT_EQ(log.front_scans.size(), 1988u);  // MANIFEST: 1,988 FLASER, odometry only inside FLASER
+  ASSERT_TRUE(log.odometry.empty());
+  std::vector<sextant::odometry2d_t> odo;
+  std::size_t scans = 0;
+  for (const auto& e : read_log(out)) {
+    if (e.channel == "ODOMETRY") odo.push_back(decode<sextant::odometry2d_t>(e));
+    scans += e.channel == "LIDAR_FRONT";
+    EXPECT_NE(e.channel, "POSE_RECORDED");
+  }
+  ASSERT_EQ(odo.size(), 1988u);
+  EXPECT_EQ(scans, 1988u);
+  // Same multiset of (utime, robot pose): compare after sorting both by utime (stable).
+  auto scans_sorted = log.front_scans;
+  std::stable_sort(scans_sorted.begin(), scans_sorted.end(),
+                   [](const auto& a, const auto& b) { return a.stamp.utime < b.stamp.utime; });
+  for (std::size_t i = 0; i < odo.size(); ++i) {
+    EXPECT_EQ(odo[i].utime, scans_sorted[i].stamp.utime);
+    EXPECT_EQ(odo[i].x, scans_sorted[i].robot_pose.x);
+    EXPECT_EQ(odo[i].y, scans_sorted[i].robot_pose.y);
+    EXPECT_EQ(odo[i].theta, scans_sorted[i].robot_pose.theta);
+  }
+}

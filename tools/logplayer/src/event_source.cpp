@@ -1,0 +1,247 @@
+#include "sextant/logplayer/event_source.hpp"
+
+#include <lcm/lcm-cpp.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sextant/image_t.hpp>
+
+#include "sextant/datasets/carmen_reader.hpp"
+#include "sextant/datasets/image_folder.hpp"
+#include "sextant/logplayer/reorder_buffer.hpp"
+
+namespace sextant::logplayer {
+namespace ds = sextant::datasets;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::uint32_t kLcmLogMagic = 0xEDA1DA01;  // lcm eventlog: big-endian sync word
+
+std::int64_t window_us(const SourceOptions& o) {
+  return static_cast<std::int64_t>(std::llround(std::max(0.0, o.reorder_window_s) * 1e6));
+}
+
+// Shared pull loop: fill() pushes raw events into the buffer; next() releases them in order.
+class BufferedSource : public EventSource {
+ public:
+  explicit BufferedSource(std::int64_t window) : buffer_(window) {}
+  bool next(Event& ev) final {
+    for (;;) {
+      if (buffer_.pop(ev, done_)) return true;
+      if (done_) return false;
+      if (!fill()) done_ = true;
+    }
+  }
+  std::string error() const final { return error_; }
+  std::size_t out_of_order() const final { return buffer_.out_of_order(); }
+
+ protected:
+  // Pushes at least one event into buffer_, or returns false at the end / on error.
+  virtual bool fill() = 0;
+  ReorderBuffer buffer_;
+  std::string error_;
+  bool done_ = false;
+};
+
+class CarmenSource final : public BufferedSource {
+ public:
+  CarmenSource(const std::string& path, const SourceOptions& o)
+      : BufferedSource(window_us(o)), reader_(path, o.policy), conv_(o.carmen) {}
+  std::size_t skipped() const override { return reader_.stats().skipped_lines; }
+  bool fill() override {
+    while (reader_.next(rec_)) {
+      scratch_.clear();
+      convert_record(rec_, conv_, scratch_);
+      if (scratch_.empty()) continue;
+      for (auto& e : scratch_) buffer_.push(std::move(e));
+      return true;
+    }
+    error_ = reader_.error().to_string();
+    return false;
+  }
+
+ private:
+  ds::CarmenReader reader_;
+  CarmenConversion conv_;
+  ds::CarmenRecord rec_;
+  std::vector<Event> scratch_;
+};
+
+class LcmLogSource final : public BufferedSource {
+ public:
+  LcmLogSource(const std::string& path, const SourceOptions& o)
+      : BufferedSource(window_us(o)), path_(path), log_(path, "r") {
+    std::error_code ec;
+    size_ = fs::file_size(path, ec);
+  }
+  bool good() const { return log_.good(); }
+  std::size_t skipped() const override { return 0; }
+  bool fill() override {
+    const lcm::LogEvent* e = log_.readNextEvent();
+    // lcm's reader returns NULL both at the end and on a short event, and silently scans past
+    // bytes that are not a sync word: check that every event starts where the previous ended
+    // (header = sync 4 + eventnum 8 + timestamp 8 + channel length 4 + data length 4 bytes).
+    if (e == nullptr) {
+      if (end_offset_ < size_) {
+        error_ = path_ + ": truncated or corrupt event after event " + std::to_string(events_) + " (byte " +
+                 std::to_string(end_offset_) + " of " + std::to_string(size_) + ")";
+      }
+      return false;
+    }
+    const long pos = std::ftell(log_.getFilePtr());
+    const auto event_bytes = static_cast<std::uintmax_t>(28 + e->channel.size() + static_cast<std::size_t>(e->datalen));
+    if (pos < 0 || static_cast<std::uintmax_t>(pos) != end_offset_ + event_bytes) {
+      error_ = path_ + ": corrupt bytes before event " + std::to_string(events_ + 1) + " (at byte " +
+               std::to_string(end_offset_) + ")";
+      return false;
+    }
+    end_offset_ = static_cast<std::uintmax_t>(pos);
+    ++events_;
+    Event ev;
+    ev.utime = e->timestamp;
+    ev.channel = e->channel;
+    const auto* p = static_cast<const std::uint8_t*>(e->data);
+    ev.data.assign(p, p + e->datalen);
+    buffer_.push(std::move(ev));
+    return true;
+  }
+
+ private:
+  std::string path_;
+  lcm::LogFile log_;
+  std::uintmax_t size_ = 0;
+  std::size_t events_ = 0;
+  std::uintmax_t end_offset_ = 0;  // byte after the last good event
+};
+
+class ImageFolderSource final : public BufferedSource {
+ public:
+  ImageFolderSource(ds::ImageFolder folder, const SourceOptions& o)
+      : BufferedSource(window_us(o)), folder_(std::move(folder)), opt_(o) {}
+  std::size_t skipped() const override { return folder_.stats.skipped_lines + bad_images_; }
+  bool fill() override {
+    while (index_ < folder_.frames.size()) {
+      const ds::ImageFrame& f = folder_.frames[index_++];
+      std::string why;
+      Event ev;
+      if (encode_frame(f, ev, why)) {
+        buffer_.push(std::move(ev));
+        return true;
+      }
+      if (opt_.policy == ds::ReadPolicy::kStrict) {
+        error_ = f.path + ": " + why;
+        return false;
+      }
+      ++bad_images_;
+    }
+    return false;
+  }
+
+ private:
+  bool encode_frame(const ds::ImageFrame& f, Event& ev, std::string& why) {
+    std::ifstream in(f.path, std::ios::binary);
+    if (!in) {
+      why = "cannot open";
+      return false;
+    }
+    std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), {}};
+    sextant::image_t img;
+    img.utime = f.utime;
+    img.frame = opt_.camera_frame;
+    if (opt_.image_raw_rgb) {
+      cv::Mat bgr = cv::imdecode(bytes, cv::IMREAD_COLOR);
+      if (bgr.empty()) {
+        why = "not a decodable image";
+        return false;
+      }
+      cv::Mat rgb;
+      cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+      img.width = rgb.cols;
+      img.height = rgb.rows;
+      img.row_stride = rgb.cols * 3;
+      img.encoding = sextant::image_t::ENCODING_RGB8;
+      img.data.resize(static_cast<std::size_t>(img.row_stride) * static_cast<std::size_t>(img.height));
+      for (int r = 0; r < rgb.rows; ++r) {
+        std::copy(rgb.ptr<std::uint8_t>(r), rgb.ptr<std::uint8_t>(r) + img.row_stride,
+                  img.data.begin() + static_cast<std::ptrdiff_t>(r) * img.row_stride);
+      }
+    } else {
+      int w = 0, h = 0;
+      if (ds::png_size(bytes, w, h)) {
+        img.encoding = sextant::image_t::ENCODING_PNG;
+      } else if (bytes.size() > 3 && bytes[0] == 0xff && bytes[1] == 0xd8 && bytes[2] == 0xff) {
+        img.encoding = sextant::image_t::ENCODING_JPEG;  // size unknown without decoding: 0
+      } else {
+        why = "neither PNG nor JPEG";
+        return false;
+      }
+      img.width = w;
+      img.height = h;
+      img.row_stride = 0;
+      img.data = std::move(bytes);
+    }
+    img.size = static_cast<int32_t>(img.data.size());
+    encode_event(img, img.utime, opt_.carmen.channels.camera, ev);
+    return true;
+  }
+
+  ds::ImageFolder folder_;
+  SourceOptions opt_;
+  std::size_t index_ = 0;
+  std::size_t bad_images_ = 0;
+};
+
+}  // namespace
+
+InputKind detect_input(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) return InputKind::kImageFolder;
+  std::ifstream in(path, std::ios::binary);
+  unsigned char b[4] = {0, 0, 0, 0};
+  if (in.read(reinterpret_cast<char*>(b), 4)) {
+    std::uint32_t magic = (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) | b[3];
+    if (magic == kLcmLogMagic) return InputKind::kLcmLog;
+  }
+  return InputKind::kCarmen;
+}
+
+std::unique_ptr<EventSource> open_event_source(const std::string& path, const SourceOptions& options,
+                                               std::string& error) {
+  error.clear();
+  switch (detect_input(path)) {
+    case InputKind::kImageFolder: {
+      ds::ImageFolder folder;
+      error = ds::read_image_folder(path, folder, options.policy);
+      if (!error.empty()) return nullptr;
+      return std::make_unique<ImageFolderSource>(std::move(folder), options);
+    }
+    case InputKind::kLcmLog: {
+      auto src = std::make_unique<LcmLogSource>(path, options);
+      if (!src->good()) {
+        error = path + ": cannot open as an LCM log";
+        return nullptr;
+      }
+      return src;
+    }
+    case InputKind::kCarmen: {
+      // Open errors (missing file, empty file) surface on the first read; probe here so the
+      // caller gets them before any output is created.
+      ds::LineSource probe(path);
+      if (!probe.ok()) {
+        error = probe.error().to_string();
+        return nullptr;
+      }
+      return std::make_unique<CarmenSource>(path, options);
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace sextant::logplayer

@@ -1,0 +1,78 @@
+// sextant-lcmlog-diff A.lcmlog B.lcmlog: compares two LCM event logs message by message
+// (channel and payload bytes, in order; event timestamps are ignored since a recording has
+// receive times). Exit 0 when identical, 1 when they differ (first difference and per-channel
+// counts printed), 2 on a bad command line or unreadable file.
+#include <lcm/lcm-cpp.hpp>
+
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace {
+
+struct Msg {
+  std::string channel;
+  std::vector<unsigned char> data;
+};
+
+bool load(const std::string& path, const std::set<std::string>& ignore, std::vector<Msg>& out) {
+  lcm::LogFile log(path, "r");
+  if (!log.good()) {
+    std::cerr << "sextant-lcmlog-diff: " << path << ": cannot open as an LCM log\n";
+    return false;
+  }
+  for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) {
+    if (ignore.count(e->channel)) continue;
+    const auto* p = static_cast<const unsigned char*>(e->data);
+    out.push_back({e->channel, std::vector<unsigned char>(p, p + e->datalen)});
+  }
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> files;
+  std::set<std::string> ignore;
+  for (int i = 1; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << "usage: sextant-lcmlog-diff [--ignore CHANNEL]... A.lcmlog B.lcmlog\n"
+                   "  Compares channel and payload of every event, in order (timestamps ignored).\n"
+                   "  Exit 0 identical, 1 different, 2 usage or unreadable file.\n";
+      return 0;
+    }
+    if (a == "--ignore" && i + 1 < argc) {
+      ignore.insert(argv[++i]);
+    } else if (!a.empty() && a[0] == '-') {
+      std::cerr << "sextant-lcmlog-diff: unknown option '" << a << "'\n";
+      return 2;
+    } else {
+      files.push_back(a);
+    }
+  }
+  if (files.size() != 2) {
+    std::cerr << "sextant-lcmlog-diff: expected two LCM logs (see --help)\n";
+    return 2;
+  }
+  std::vector<Msg> a, b;
+  if (!load(files[0], ignore, a) || !load(files[1], ignore, b)) return 2;
+  std::map<std::string, std::pair<std::size_t, std::size_t>> counts;
+  for (const auto& m : a) ++counts[m.channel].first;
+  for (const auto& m : b) ++counts[m.channel].second;
+  std::size_t first_diff = std::min(a.size(), b.size());
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    if (a[i].channel != b[i].channel || a[i].data != b[i].data) {
+      first_diff = i;
+      break;
+    }
+  }
+  const bool same = a.size() == b.size() && first_diff == a.size();
+  std::cout << (same ? "identical" : "DIFFERENT") << ": " << a.size() << " vs " << b.size() << " messages\n";
+  for (const auto& [ch, n] : counts) std::cout << "  " << ch << ": " << n.first << " vs " << n.second << "\n";
+  if (!same) std::cout << "first difference at message " << first_diff << "\n";
+  return same ? 0 : 1;
+}
