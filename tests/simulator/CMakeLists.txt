@@ -1,0 +1,6 @@
+sextant_test(test_sim_models SOURCES test_sim_models.cpp
+  DEPS sextant::simulator sextant::grid_raycast sextant::allocation_counter)
+sextant_test(test_sim_log SOURCES test_sim_log.cpp DEPS sextant::simulator sextant::grid_raycast)
+# test_sim_log runs the real executable.
+add_dependencies(test_sim_log sextant-sim)
+target_compile_definitions(test_sim_log PRIVATE SEXTANT_SIM_EXE="$<TARGET_FILE:sextant-sim>")
