@@ -1,0 +1,172 @@
+#pragma once
+// Fixed-capacity 2D log-odds occupancy grid fed by planar range scans with known poses.
+//
+// World <-> cell convention (same as ROS map_server / sextant::occupancy_grid_t):
+//   cell (col, row) covers [origin_x + col*res, origin_x + (col+1)*res) x
+//                          [origin_y + row*res, origin_y + (row+1)*res);
+//   col = floor((x - origin_x) / res), row = floor((y - origin_y) / res)  (round towards -inf);
+//   the centre of cell (col, row) is origin + (index + 0.5) * res. Row 0 is the lowest y.
+// Storage: row-major, index = row * width + col (8 x 8 tiles were measured slower here: the
+// per-cell tiled index costs more than the cache lines it saves, see tests/bench/mapper).
+// One int16 per cell (2 bytes, so the explored part of a building at 5 cm stays in L2): bits 15..2 the clamped log-odds in units of
+// 1/kLogOddsScale (|l| <= 8.19), bit 1 "observed", bit 0 "updated by the current scan" (cleared
+// after each scan from a preallocated log of the visited cells).
+//
+// Beams are traced with config.traversal (Bresenham from the sensor cell, or the exact
+// 4-connected traversal OctoMap uses); cells along the beam are free, the end cell occupied.
+//
+// Update rule (Thrun, Burgard, Fox, Probabilistic Robotics, Table 9.1, eq. 9.7):
+//   l_t = clamp(l_{t-1} + logit(p_meas) - logit(prior), logit(clamp_min), logit(clamp_max)).
+// With config.update_once_per_scan (default), as in OctoMap's insertPointCloud, every cell is
+// updated at most once per scan and a cell that is an endpoint of any beam of the scan gets the
+// hit update only (occupied wins over free). Without it every visit updates (classic grid
+// mapping, faster; cells near the sensor then get several misses per scan).
+//
+// Ownership: the grid owns its cells; scans are read-only views valid for the call.
+// Threading: not thread-safe; one writer.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sextant/occupancy_grid/grid_config.hpp"
+
+namespace sextant::occupancy_grid {
+
+inline constexpr float kLogOddsScale = 1000.0f;  // log-odds unit = 1e-3 (14-bit: |l| <= 8.19)
+
+enum class CellState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
+
+// A planar pose [m, m, rad] of the robot (base) in the map frame.
+struct Pose2 {
+  double x = 0.0;
+  double y = 0.0;
+  double theta = 0.0;
+};
+
+// One planar scan in the sensor frame: beam i at angle angle_min + i * angle_increment [rad]
+// counter-clockwise from the sensor's +x. Semantics of laser_scan_t: a non-finite, negative or
+// below-range_min reading is invalid; a reading >= range_max is a max-range reading (no return).
+struct ScanView {
+  std::span<const float> ranges;  // [m]
+  float angle_min = 0.0f;         // [rad]
+  float angle_increment = 0.0f;   // [rad]
+  float range_min = 0.0f;         // [m]
+  float range_max = 0.0f;         // [m]; <= 0 means "no sensor limit"
+};
+
+// What one insert_scan() did.
+struct InsertStats {
+  bool rejected = false;            // whole scan skipped (bad pose, too many beams, bad angles)
+  std::uint32_t beams_hit = 0;      // beams with an endpoint marked occupied
+  std::uint32_t beams_max_range = 0;  // beams traced free up to max_range with no endpoint
+  std::uint32_t beams_invalid = 0;  // NaN / Inf / negative / below-min readings skipped
+  std::uint32_t beams_clipped = 0;  // beams that left the map (cells outside skipped)
+  std::uint32_t endpoints_outside = 0;  // of the hits, endpoints outside the map (not marked)
+  std::uint64_t cells_traversed = 0;    // cells visited along rays inside the map (incl. endpoints)
+  std::uint64_t cells_updated = 0;      // distinct cells updated (each at most once per scan)
+};
+
+// Totals since construction.
+struct GridTotals {
+  std::uint64_t scans = 0;
+  std::uint64_t scans_rejected = 0;
+  std::uint64_t beams_invalid = 0;
+  std::uint64_t beams_clipped = 0;
+  std::uint64_t endpoints_outside = 0;
+  std::uint64_t cells_traversed = 0;
+  std::uint64_t cells_updated = 0;
+};
+
+class OccupancyGrid {
+ public:
+  // Precondition: config.validate() == "" (throws std::invalid_argument otherwise, at
+  // construction only). Allocates width * height cells once.
+  explicit OccupancyGrid(const GridConfig& config);
+
+  // Integrates one scan taken at robot pose `robot`. Never allocates, never throws; bad data is
+  // skipped and counted in the result and in totals().
+  [[nodiscard]] InsertStats insert_scan(const Pose2& robot, const ScanView& scan) noexcept;
+
+  [[nodiscard]] const GridConfig& config() const noexcept { return config_; }
+  [[nodiscard]] int width() const noexcept { return config_.width; }
+  [[nodiscard]] int height() const noexcept { return config_.height; }
+  [[nodiscard]] const GridTotals& totals() const noexcept { return totals_; }
+
+  // World -> cell (floor convention above); false when outside the map.
+  [[nodiscard]] bool world_to_cell(double x, double y, int& col, int& row) const noexcept;
+  // Centre of cell (col, row) in the world frame [m].
+  [[nodiscard]] double cell_center_x(int col) const noexcept {
+    return config_.origin_x + (col + 0.5) * config_.resolution;
+  }
+  [[nodiscard]] double cell_center_y(int row) const noexcept {
+    return config_.origin_y + (row + 0.5) * config_.resolution;
+  }
+
+  // Cell accessors; (col, row) must be inside the map.
+  [[nodiscard]] bool observed(int col, int row) const noexcept {
+    return (cells_[index(col, row)] & kObservedBit) != 0;
+  }
+  // Log-odds (natural log) of the cell; logit(prior) for unobserved cells.
+  [[nodiscard]] float log_odds(int col, int row) const noexcept {
+    return static_cast<float>(raw_log_odds(col, row)) / kLogOddsScale;
+  }
+  [[nodiscard]] std::int16_t raw_log_odds(int col, int row) const noexcept {
+    return static_cast<std::int16_t>(cells_[index(col, row)] >> 2);
+  }
+  [[nodiscard]] CellState state(int col, int row) const noexcept;
+
+  // Writes width*height ROS-style values (row-major, row 0 = lowest y): -1 unknown, else
+  // round(100 * p). `out.size()` must be width*height; returns false (writes nothing) otherwise.
+  [[nodiscard]] bool export_occupancy(std::span<std::int8_t> out) const noexcept;
+
+  // Restores one cell (e.g. from a saved snapshot): observed with the given raw log-odds,
+  // clamped. Out-of-map cells are ignored.
+  void set_raw_log_odds(int col, int row, std::int16_t value) noexcept;
+  // Forgets everything (all cells unknown), keeps the memory.
+  void clear() noexcept;
+
+  // The quantised sensor model actually applied (units of 1/kLogOddsScale).
+  [[nodiscard]] std::int16_t hit_increment() const noexcept { return hit_inc_; }
+  [[nodiscard]] std::int16_t miss_increment() const noexcept { return miss_inc_; }
+  [[nodiscard]] std::int16_t clamp_min_raw() const noexcept { return lo_min_; }
+  [[nodiscard]] std::int16_t clamp_max_raw() const noexcept { return lo_max_; }
+
+ private:
+  [[nodiscard]] std::size_t index(int col, int row) const noexcept {
+    return static_cast<std::size_t>(row) * static_cast<std::size_t>(config_.width) +
+           static_cast<std::size_t>(col);
+  }
+  static constexpr std::int16_t kTouchedBit = 1;
+  static constexpr std::int16_t kObservedBit = 2;
+  void clear_touched() noexcept;
+  // Traces free cells from sensor cell (c0, r0) to (c1, r1), end cell excluded. Returns true
+  // if the ray left the map.
+  bool trace_free(int c0, int r0, int c1, int r1, InsertStats& stats) noexcept;
+  // Same with exact traversal of the segment (u0, v0) -> (u1, v1) in cell units.
+  bool trace_free_dda(double u0, double v0, double u1, double v1, int c0, int r0, int c1, int r1,
+                      InsertStats& stats) noexcept;
+  bool mark_hit(int col, int row, InsertStats& stats) noexcept;
+
+  GridConfig config_;
+  std::vector<std::int16_t> cells_;  // (log-odds << 2) | observed << 1 | touched
+  std::vector<std::int8_t> percent_lut_;  // export: raw log-odds - lo_min_ -> percent
+  std::vector<std::uint32_t> touched_;  // cells visited by the current scan
+  std::size_t n_touched_ = 0;
+  // Per-beam endpoint cells of the current scan (sized max_beams at construction).
+  std::vector<std::int32_t> end_col_;
+  std::vector<std::int32_t> end_row_;
+  std::vector<double> end_u_;  // end point in cell units (kExactDda only)
+  std::vector<double> end_v_;
+  std::vector<std::uint8_t> end_kind_;  // 0 skip, 1 hit, 2 max-range (free only)
+  std::int16_t prior_raw_ = 0;
+  std::int16_t hit_inc_ = 0;
+  std::int16_t miss_inc_ = 0;
+  std::int16_t lo_min_ = 0;
+  std::int16_t lo_max_ = 0;
+  std::int16_t occ_thres_raw_ = 0;
+  bool once_ = true;        // config.update_once_per_scan
+  std::int32_t flags_ = 3;  // low bits set by an update: observed | (once_ ? touched : 0)
+  GridTotals totals_;
+};
+
+}  // namespace sextant::occupancy_grid

@@ -1,0 +1,10 @@
+# mapper daemon: LCM <-> sextant::occupancy_grid, snapshots through sextant::map_io.
+add_library(sextant_mapper_daemon_lib STATIC src/pose_buffer.cpp src/grid_snapshot.cpp src/grid_tiles.cpp)
+target_include_directories(sextant_mapper_daemon_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sextant_mapper_daemon_lib PUBLIC sextant::occupancy_grid sextant::map_io sextant::lcmtypes ZLIB::ZLIB)
+sextant_target_warnings(sextant_mapper_daemon_lib)
+add_library(sextant::mapper_daemon_lib ALIAS sextant_mapper_daemon_lib)
+
+add_executable(mapper src/main.cpp)
+target_link_libraries(mapper PRIVATE sextant::mapper_daemon_lib sextant::daemon_runtime)
+sextant_target_warnings(mapper)

@@ -1,0 +1,64 @@
+#include "sextant/mapper/grid_snapshot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <sextant/map_io/png_render.hpp>
+#include <sextant/map_io/ros_map.hpp>
+
+namespace sextant::mapper {
+namespace {
+map_io::GridMap header(const occupancy_grid::OccupancyGrid& g) {
+  map_io::GridMap m;
+  m.resolution = g.config().resolution;
+  m.origin_x = g.config().origin_x;
+  m.origin_y = g.config().origin_y;
+  m.width = g.width();
+  m.height = g.height();
+  return m;
+}
+}  // namespace
+
+std::string save_grid_snapshot(const std::string& dir, const occupancy_grid::OccupancyGrid& grid,
+                               std::vector<std::int8_t>& scratch) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return dir + ": " + ec.message();
+  map_io::GridMap m = header(grid);
+  m.cells.swap(scratch);
+  m.cells.resize(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height));
+  std::string err;
+  if (!grid.export_occupancy(m.cells)) err = "export failed";
+  map_io::RosMapWriteOptions raw;
+  raw.mode = map_io::PixelMode::kRaw;
+  if (err.empty()) err = map_io::write_ros_map(std::filesystem::path(dir) / "map.yaml", m, raw);
+  if (err.empty()) err = map_io::write_ros_map(std::filesystem::path(dir) / "map_view.yaml", m);
+  if (err.empty()) err = map_io::write_map_png(std::filesystem::path(dir) / "map.png", m);
+  m.cells.swap(scratch);
+  return err;
+}
+
+std::string load_grid_snapshot(const std::string& dir, occupancy_grid::OccupancyGrid& grid) {
+  const std::filesystem::path yaml = std::filesystem::path(dir) / "map.yaml";
+  if (!std::filesystem::exists(yaml)) return "absent";
+  map_io::GridMap m;
+  if (std::string e = map_io::read_ros_map(yaml, m); !e.empty()) return e;
+  const map_io::GridMap h = header(grid);
+  if (m.width != h.width || m.height != h.height || std::abs(m.resolution - h.resolution) > 1e-9 ||
+      std::abs(m.origin_x - h.origin_x) > 1e-6 || std::abs(m.origin_y - h.origin_y) > 1e-6)
+    return yaml.string() + ": geometry differs from the configured grid; not restored";
+  grid.clear();
+  for (int row = 0; row < m.height; ++row)
+    for (int col = 0; col < m.width; ++col) {
+      const std::int8_t v = m.at(col, row);
+      if (v < 0) continue;
+      // Percent back to log-odds (1% steps; 0 and 100 map to the clamping bounds).
+      const double p = std::clamp(v / 100.0, 1e-4, 1.0 - 1e-4);
+      const double l = std::log(p / (1.0 - p)) * occupancy_grid::kLogOddsScale;
+      grid.set_raw_log_odds(col, row, static_cast<std::int16_t>(std::lround(std::clamp(l, -30000.0, 30000.0))));
+    }
+  return "";
+}
+
+}  // namespace sextant::mapper

@@ -1,0 +1,153 @@
+// 2D insertion of the 910 Intel corrected scans at 5 cm / 30 m max range:
+//   OccupancyGrid (ours) vs OctoMap OcTree::insertPointCloud (z = 0) vs a plain float grid,
+// same beams, same run. Prints the time ratios after the benchmarks.
+// Data: ../shared/data/radish/intel-corrected.log.gz (Radish repository, CC-BY).
+#include <benchmark/benchmark.h>
+#include <octomap/octomap.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+
+#include "../../mapper_common/radish_beams.hpp"
+#include "plain_float_grid.hpp"
+#include "sextant/occupancy_grid/occupancy_grid.hpp"
+
+namespace og = sextant::occupancy_grid;
+namespace mt = sextant::mapper_test;
+
+namespace {
+
+const mt::RadishScans& intel() {
+  static const mt::RadishScans data = [] {
+    const std::string path = std::string(SEXTANT_SHARED_DATA_DIR) + "/radish/intel-corrected.log.gz";
+    if (!std::filesystem::exists(path)) return mt::RadishScans{{}, "missing " + path};
+    return mt::load_radish(path);
+  }();
+  return data;
+}
+
+bool skip_if_no_data(benchmark::State& state) {
+  if (intel().error.empty() && !intel().scans.empty()) return false;
+  state.SkipWithError(intel().error.empty() ? "no scans" : intel().error.c_str());
+  return true;
+}
+
+// Grid sized to Intel's extent (+30 m reach): [-50, 50) m square, 5 cm.
+og::GridConfig intel_config() { return og::GridConfig{}; }
+
+// Arg 0: traversal (0 Bresenham, 1 exact DDA); arg 1: once per scan (1) or every visit (0).
+void BM_OccupancyGrid_Intel(benchmark::State& state) {
+  if (skip_if_no_data(state)) return;
+  og::GridConfig cfg = intel_config();
+  cfg.traversal = state.range(0) == 0 ? og::RayTraversal::kBresenham : og::RayTraversal::kExactDda;
+  cfg.update_once_per_scan = state.range(1) != 0;
+  og::OccupancyGrid grid(cfg);
+  std::uint64_t traversed = 0, updated = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    grid.clear();
+    state.ResumeTiming();
+    for (const auto& s : intel().scans) {
+      const og::InsertStats st = grid.insert_scan(mt::laser_pose(s), mt::scan_view(s));
+      traversed += st.cells_traversed;
+      updated += st.cells_updated;
+    }
+    benchmark::ClobberMemory();
+  }
+  state.counters["cell_visits/s"] = benchmark::Counter(static_cast<double>(traversed), benchmark::Counter::kIsRate);
+  state.counters["distinct_updates/s"] = benchmark::Counter(static_cast<double>(updated), benchmark::Counter::kIsRate);
+  state.counters["visits/log"] = static_cast<double>(traversed) / static_cast<double>(state.iterations());
+}
+
+void BM_PlainFloatGrid_Intel(benchmark::State& state) {
+  if (skip_if_no_data(state)) return;
+  sextant::mapper_bench::PlainFloatGrid grid(2000, 2000, 0.05, -50.0, -50.0);
+  std::uint64_t updates = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    grid.clear();
+    state.ResumeTiming();
+    for (const auto& s : intel().scans) {
+      updates += grid.insert(s.laser_pose.x, s.laser_pose.y, s.laser_pose.theta, s.ranges.data(),
+                             static_cast<int>(s.ranges.size()), static_cast<float>(s.angle_min),
+                             static_cast<float>(s.angle_increment), static_cast<float>(s.max_range), 30.0);
+    }
+    benchmark::ClobberMemory();
+  }
+  state.counters["cell_updates/s"] = benchmark::Counter(static_cast<double>(updates), benchmark::Counter::kIsRate);
+}
+
+void BM_OctoMap_Intel(benchmark::State& state) {
+  if (skip_if_no_data(state)) return;
+  octomap::Pointcloud cloud;
+  octomap::point3d origin;
+  std::size_t leaves = 0;
+  for (auto _ : state) {
+    octomap::OcTree tree(0.05);
+    mt::set_octomap_server_model(tree);
+    for (const auto& s : intel().scans) {
+      state.PauseTiming();
+      mt::to_octomap_cloud(s, cloud, origin);
+      state.ResumeTiming();
+      tree.insertPointCloud(cloud, origin, 30.0);
+    }
+    leaves = tree.getNumLeafNodes();
+  }
+  state.counters["leaves"] = static_cast<double>(leaves);
+}
+
+BENCHMARK(BM_OccupancyGrid_Intel)
+    ->ArgNames({"dda", "once"})
+    ->Args({0, 1})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(1.0);
+BENCHMARK(BM_PlainFloatGrid_Intel)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_OctoMap_Intel)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+// Console output plus a summary: time per whole log and the ratios.
+class RatioReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const Run& r : runs) {
+      if (!r.error_occurred && r.iterations > 0)
+        ms_[r.benchmark_name()] = r.GetAdjustedRealTime();  // in the benchmark's unit (ms)
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  void Finalize() override {
+    ConsoleReporter::Finalize();
+    auto get = [&](const char* prefix) -> double {
+      for (const auto& [name, t] : ms_) if (name.rfind(prefix, 0) == 0) return t;
+      return 0.0;
+    };
+    const double plain = get("BM_PlainFloatGrid_Intel");
+    const double octo = get("BM_OctoMap_Intel");
+    const char* names[3][2] = {{"BM_OccupancyGrid_Intel/dda:0/once:1", "bresenham, once per scan"},
+                               {"BM_OccupancyGrid_Intel/dda:0/once:0", "bresenham, every visit"},
+                               {"BM_OccupancyGrid_Intel/dda:1/once:1", "exact dda, once per scan"}};
+    for (const auto& n : names) {
+      const double ours = get(n[0]);
+      if (ours > 0.0 && octo > 0.0)
+        std::printf("SUMMARY intel 910 scans 5cm 30m, %s: %.2f ms (whole log); OctoMap %.1f ms ->"
+                    " OctoMap/ours = %.1fx; plain float grid %.2f ms -> plain/ours = %.2fx\n",
+                    n[1], ours, octo, octo / ours, plain, plain > 0.0 ? plain / ours : 0.0);
+    }
+  }
+
+ private:
+  std::map<std::string, double> ms_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,91 @@
+// sextant-map-render: renders a ROS map_server map (YAML + image) to PNG, optionally with a TUM
+// trajectory drawn on it (red polyline, green start, blue end).
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <sextant/map_io/atomic_file.hpp>
+#include <sextant/map_io/png_render.hpp>
+#include <sextant/map_io/ros_map.hpp>
+
+#include "sextant/map_tools/tum_trajectory.hpp"
+
+namespace {
+void usage(std::FILE* f) {
+  std::fprintf(f,
+      "Usage: sextant-map-render --map MAP.yaml --out OUT.png [--trajectory TRAJ.tum] [--scale N]\n"
+      "  --map FILE.yaml     ROS map_server map\n"
+      "  --out FILE.png      output picture (north up: +y is up)\n"
+      "  --trajectory FILE   TUM trajectory 't x y z qx qy qz qw' in the map frame\n"
+      "  --scale N           integer upscaling (default 1)\n"
+      "  --help\n");
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string map_path, out_path, traj_path;
+  int scale = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) { std::fprintf(stderr, "error: %s needs a value\n", a.c_str()); std::exit(2); }
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") { usage(stdout); return 0; }
+    else if (a == "--map") map_path = value();
+    else if (a == "--out") out_path = value();
+    else if (a == "--trajectory") traj_path = value();
+    else if (a == "--scale") {
+      const std::string v = value();
+      char* end = nullptr;
+      scale = static_cast<int>(std::strtol(v.c_str(), &end, 10));
+      if (end == v.c_str() || *end != '\0' || scale < 1 || scale > 16) { std::fprintf(stderr, "error: --scale: want 1..16, got '%s'\n", v.c_str()); return 2; }
+    } else { std::fprintf(stderr, "error: unknown option '%s' (see --help)\n", a.c_str()); return 2; }
+  }
+  if (map_path.empty() || out_path.empty()) { std::fprintf(stderr, "error: --map and --out are required (see --help)\n"); return 2; }
+  sextant::map_io::GridMap map;
+  if (const std::string e = sextant::map_io::read_ros_map(map_path, map); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }
+  std::vector<sextant::map_tools::TumPose> traj;
+  if (!traj_path.empty()) {
+    if (const std::string e = sextant::map_tools::read_tum(traj_path, traj); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }
+  }
+  const sextant::map_io::GrayImage gray = sextant::map_io::render_map(map);
+  cv::Mat g(gray.height, gray.width, CV_8UC1, const_cast<std::uint8_t*>(gray.pixels.data()));
+  cv::Mat img;
+  cv::cvtColor(g, img, cv::COLOR_GRAY2BGR);
+  if (scale > 1) cv::resize(img, img, cv::Size(), scale, scale, cv::INTER_NEAREST);
+  // World -> pixel: column from x, row from the top (image row 0 = highest y).
+  auto to_px = [&](double x, double y) {
+    const double c = (x - map.origin_x) / map.resolution * scale;
+    const double r = (map.height - (y - map.origin_y) / map.resolution) * scale;
+    return cv::Point(static_cast<int>(std::lround(c)), static_cast<int>(std::lround(r)));
+  };
+  std::size_t outside = 0;
+  if (!traj.empty()) {
+    std::vector<cv::Point> pts;
+    for (const auto& p : traj) {
+      pts.push_back(to_px(p.x, p.y));
+      if (pts.back().x < 0 || pts.back().y < 0 || pts.back().x >= img.cols || pts.back().y >= img.rows) ++outside;
+    }
+    cv::polylines(img, pts, false, cv::Scalar(0, 0, 255), std::max(1, scale), cv::LINE_AA);
+    cv::circle(img, pts.front(), 3 * std::max(1, scale), cv::Scalar(0, 160, 0), cv::FILLED);
+    cv::circle(img, pts.back(), 3 * std::max(1, scale), cv::Scalar(255, 0, 0), cv::FILLED);
+  }
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", img, png)) { std::fprintf(stderr, "error: PNG encoding failed\n"); return 1; }
+  if (const std::string e = sextant::map_io::write_file_atomically(
+          out_path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+      !e.empty()) {
+    std::fprintf(stderr, "error: %s\n", e.c_str());
+    return 1;
+  }
+  std::printf("%s: %d x %d px, %zu trajectory poses (%zu outside the map)\n", out_path.c_str(), img.cols,
+              img.rows, traj.size(), outside);
+  return 0;
+}
