@@ -1,0 +1,193 @@
+#pragma once
+// Monte Carlo localization on a known 2D grid map (Probabilistic Robotics ch. 8):
+//   motion      odometry motion model (table 5.6) on the odometry increment between filter
+//               updates, odometry interpolated to the scan time;
+//   measurement likelihood field (table 6.3) or map correlation (eq. 6.34), beams subsampled;
+//   weights     kept in log space, normalised by their maximum;
+//   resampling  systematic (table 4.4) when ESS = (sum w)^2 / sum w^2 < resample_ess_fraction * N;
+//   recovery    augmented MCL (table 8.3): w_slow/w_fast averages of the per-beam likelihood or
+//               of the scan's inlier fraction at the estimate (RecoverySignal),
+//               random particles uniform over free cells with probability
+//               max(0, 1 - w_fast/(recovery_ratio w_slow));
+//   adaptation  KLD-sampling (Fox 2003, eq. 11): N = (k-1)/(2 eps) {1 - 2/(9(k-1)) + sqrt(2/(9(k-1))) z}^3
+//               from the k non-empty pose bins, clamped to [min_particles, max_particles];
+//   estimate    weighted mean of the dominant cluster of connected occupied bins (circular mean
+//               for heading) and its weighted covariance.
+// Frames: poses are of base_link in the map frame; odometry is base_link in the odom frame.
+// Memory: every buffer is sized at construction from the config; update() never allocates,
+// never throws, and counts each bad input in Stats. Deterministic for a given config.seed.
+#include <Eigen/Core>
+#include <cstdint>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sextant/particle_filter/bin_table.hpp"
+#include "sextant/particle_filter/grid_view.hpp"
+#include "sextant/particle_filter/measurement_model.hpp"
+#include "sextant/particle_filter/motion_model.hpp"
+#include "sextant/particle_filter/odometry_buffer.hpp"
+#include "sextant/particle_filter/pose2.hpp"
+#include "sextant/particle_filter/scan_view.hpp"
+
+namespace sextant::particle_filter {
+
+// What the augmented-MCL averages w_slow / w_fast track.
+enum class RecoverySignal {
+  kAverageLikelihood,  // table 8.3: the weighted average measurement likelihood (per-beam geometric mean)
+  kInlierFraction,     // fraction of beams ending within inlier_distance of an obstacle at the estimate
+};
+
+struct ParticleFilterConfig {
+  std::uint64_t seed = 1;
+  int max_particles = 5000;   // capacity; amcl max_particles default
+  int min_particles = 3000;   // KLD lower bound (amcl: 100); Intel tracking RMSE 5.6 cm at 1000, 4.7 cm at 3000 (README)
+  OdometryMotionNoise motion;
+  MeasurementModelConfig measurement;
+  int max_beams = 30;         // beams used per scan, evenly subsampled (amcl laser_max_beams; 30 beat 60/120/180 on Intel)
+  int max_scan_ranges = 1100; // largest scan accepted (beam buffers are sized from it)
+  Pose2 laser_pose;           // laser in base_link [m, m, rad]
+  double resample_ess_fraction = 0.5;  // resample when ESS < this * N (Doucet's common choice)
+  // Augmented MCL (table 8.3). OFF by default (alpha_slow = 0, as amcl's recovery_alpha_slow
+  // default): on Intel any injection made the sharp (sigma_hit 0.07) track jump to look-alike
+  // places — RMSE 4.7 cm without, 3.6-11 m with (README). Enable it for kidnapping recovery.
+  double alpha_slow = 0.0;    // long-term rate; PR section 8.3.5 suggests e.g. 0.001 (alpha_slow << alpha_fast)
+  double alpha_fast = 0.1;    // short-term rate (amcl recovery_alpha_fast example value)
+  // Injection probability max(0, 1 - w_fast / (recovery_ratio * w_slow)); 1.0 is table 8.3.
+  RecoverySignal recovery_signal = RecoverySignal::kInlierFraction;
+  double recovery_ratio = 0.7;   // inject once the signal falls below 70 % of its long-term level
+  double inlier_distance = 0.2;  // [m] ~3 sigma_hit
+  bool kld_sampling = true;
+  double kld_epsilon = 0.05;  // KLD error bound (Fox 2003 evaluates 0.015..0.3; amcl uses 0.01)
+  double kld_z = 2.326;       // upper (1 - delta) standard normal quantile, delta = 0.01 (Fox 2003)
+  double kld_bin_xy = 0.5;    // [m] amcl's pf histogram bin
+  double kld_bin_theta = 0.17453292519943295;  // [rad] 10 deg, amcl's bin
+  double cluster_bin_xy = 0.5;  // [m] bins joined into clusters for the estimate
+  // Motion that triggers an update. amcl uses 0.2 m / pi/6; on Intel 0.05 m / 0.05 rad cut the
+  // tracking RMSE from 8.9 to 5.9 cm (README), at ~5x the update rate (still < 2 ms per update).
+  double update_min_d = 0.05;  // [m]
+  double update_min_a = 0.05;  // [rad]
+  std::size_t odometry_buffer = 512;      // odometry entries kept (> 5 s at 100 Hz)
+  std::int64_t max_odometry_hold_us = 500000;  // a scan up to this after the newest odometry uses it
+  // "Localized" = dominant cluster holds >= this weight fraction and its std devs are below:
+  double localized_min_cluster_weight = 0.6;
+  double localized_max_std_xy = 0.5;   // [m]
+  double localized_max_std_theta = 0.25;  // [rad]
+
+  [[nodiscard]] std::string validate() const;
+};
+
+struct Estimate {
+  Pose2 pose;                 // weighted mean of the dominant cluster, map frame
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of (x [m], y [m], theta [rad])
+  double cluster_weight = 0.0;  // fraction of the total weight in the dominant cluster
+  int clusters = 0;           // number of clusters found
+  bool localized = false;
+};
+
+enum class UpdateResult {
+  kUpdated,            // motion + measurement applied
+  kNoMotion,           // moved less than update_min_d/update_min_a since the last update: nothing done
+  kMotionOnly,         // motion applied, scan unusable (no valid beams)
+  kRejected,           // input counted as bad, filter unchanged
+};
+
+struct Stats {
+  std::uint64_t odometry_received = 0;
+  std::uint64_t odometry_nonfinite = 0;       // NaN/inf pose: dropped
+  std::uint64_t odometry_time_backwards = 0;  // utime <= previous: dropped
+  std::uint64_t scans_received = 0;
+  std::uint64_t scans_time_backwards = 0;     // utime < previous scan: dropped
+  std::uint64_t scans_without_odometry = 0;   // no odometry bracketing the scan time: dropped
+  std::uint64_t scans_not_initialized = 0;    // before any init_*(): dropped
+  std::uint64_t scans_too_large = 0;          // more than max_scan_ranges: dropped
+  std::uint64_t scans_no_valid_beams = 0;     // motion only
+  std::uint64_t beams_invalid = 0;            // NaN / out-of-range / max-range beams skipped
+  std::uint64_t updates = 0;
+  std::uint64_t no_motion_skips = 0;
+  std::uint64_t resamples = 0;
+  std::uint64_t injected_particles = 0;
+};
+
+class ParticleFilter {
+ public:
+  // Copies what it needs from `map`. Throws std::invalid_argument if config.validate() fails,
+  // the map is invalid or has no free cell.
+  ParticleFilter(const ParticleFilterConfig& config, const GridView& map);
+
+  // Gaussian initialisation around `mean` (covariance of x, y, theta), max_particles particles.
+  void init_gaussian(const Pose2& mean, const Eigen::Matrix3d& covariance) noexcept;
+  // Uniform over the free cells, uniform heading, max_particles particles.
+  void init_global() noexcept;
+
+  // Odometry pose of base_link in the odom frame. Non-finite or non-increasing utime: counted, dropped.
+  void add_odometry(std::int64_t utime, const Pose2& odom) noexcept;
+  // Filter update with one scan (see UpdateResult). Never throws, never allocates.
+  UpdateResult update(const ScanView& scan) noexcept;
+  // Forces the next update to run even without motion (e.g. after an initial pose).
+  void force_next_update() noexcept { force_update_ = true; }
+  // Forgets the odometry reference (e.g. after a log cut): the next scan's odometry becomes the
+  // reference with zero increment.
+  void reset_odometry() noexcept;
+
+  [[nodiscard]] const Estimate& estimate() const noexcept { return estimate_; }
+  // The estimate carried forward to `utime` by the odometry since the last update (what a
+  // localizer publishes between updates: map->odom held, odom->base moving). Falls back to the
+  // estimate itself when there is no odometry for `utime`.
+  [[nodiscard]] Pose2 pose_at(std::int64_t utime) const noexcept;
+  [[nodiscard]] const Stats& stats() const noexcept { return stats_; }
+  [[nodiscard]] int particle_count() const noexcept { return n_; }
+  [[nodiscard]] std::span<const double> x() const noexcept { return {x_.data(), static_cast<std::size_t>(n_)}; }
+  [[nodiscard]] std::span<const double> y() const noexcept { return {y_.data(), static_cast<std::size_t>(n_)}; }
+  [[nodiscard]] std::span<const double> theta() const noexcept { return {theta_.data(), static_cast<std::size_t>(n_)}; }
+  // Normalised weights (sum 1) of the current particles.
+  [[nodiscard]] std::span<const double> weights() const noexcept { return {w_.data(), static_cast<std::size_t>(n_)}; }
+  [[nodiscard]] double effective_sample_size() const noexcept { return ess_; }
+  [[nodiscard]] double w_slow() const noexcept { return w_slow_; }
+  [[nodiscard]] double w_fast() const noexcept { return w_fast_; }
+  [[nodiscard]] const MeasurementModel& measurement_model() const noexcept { return model_; }
+  [[nodiscard]] const ParticleFilterConfig& config() const noexcept { return config_; }
+
+  // The KLD-sampling particle count for k non-empty bins (Fox 2003 eq. 11), clamped.
+  [[nodiscard]] int kld_particle_count(std::size_t k) const noexcept;
+
+ private:
+  void motion_update(const OdometryDelta& delta) noexcept;
+  int prepare_beams(const ScanView& scan) noexcept;
+  void normalise_weights() noexcept;
+  void resample() noexcept;
+  void compute_estimate() noexcept;
+  [[nodiscard]] Pose2 random_free_pose() noexcept;
+  void update_recovery_averages(double w_avg) noexcept;
+  [[nodiscard]] double inlier_fraction(const Pose2& pose, int beams) const noexcept;
+
+  ParticleFilterConfig config_;
+  MeasurementModel model_;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+
+  int n_ = 0;
+  std::vector<double> x_, y_, theta_, log_w_, w_;          // current particles (capacity)
+  std::vector<double> nx_, ny_, ntheta_, log_l_;           // resampling targets, per-update likelihoods
+  std::vector<std::size_t> indices_;
+  std::vector<BeamEndpoint> beams_;
+  std::vector<std::int32_t> bin_of_particle_;
+  std::vector<std::int32_t> bin_label_, bfs_queue_;
+  std::vector<double> bin_weight_;
+  BinTable bins_;
+  OdometryBuffer odometry_;
+  bool has_reference_odom_ = false;
+  Pose2 reference_odom_;
+  std::int64_t last_scan_utime_ = 0;
+  bool any_scan_ = false;
+  bool initialized_ = false;
+  bool force_update_ = true;
+  double ess_ = 0.0;
+  double w_slow_ = 0.0, w_fast_ = 0.0;
+  Estimate estimate_;
+  Stats stats_;
+};
+
+}  // namespace sextant::particle_filter

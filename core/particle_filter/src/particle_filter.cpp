@@ -1,0 +1,345 @@
+#include "sextant/particle_filter/particle_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+
+#include "sextant/particle_filter/systematic_resampling.hpp"
+
+namespace sextant::particle_filter {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+std::string ParticleFilterConfig::validate() const {
+  if (max_particles < 1 || max_particles > 10'000'000) return "max_particles: must be in [1, 1e7]";
+  if (min_particles < 1 || min_particles > max_particles) return "min_particles: must be in [1, max_particles]";
+  for (double a : {motion.alpha1, motion.alpha2, motion.alpha3, motion.alpha4}) {
+    if (!(a >= 0.0) || !std::isfinite(a)) return "motion.alpha1..alpha4: must be finite and >= 0";
+  }
+  if (std::string e = measurement.validate(); !e.empty()) return e;
+  if (max_beams < 1) return "max_beams: must be >= 1";
+  if (max_scan_ranges < 1) return "max_scan_ranges: must be >= 1";
+  if (!laser_pose.finite()) return "laser_pose: must be finite";
+  if (!(resample_ess_fraction >= 0.0 && resample_ess_fraction <= 1.0)) return "resample_ess_fraction: must be in [0, 1]";
+  if (!(alpha_slow >= 0.0 && alpha_slow <= 1.0)) return "alpha_slow: must be in [0, 1]";
+  if (!(alpha_fast >= 0.0 && alpha_fast <= 1.0)) return "alpha_fast: must be in [0, 1]";
+  if (alpha_slow > 0.0 && !(alpha_fast > alpha_slow)) return "alpha_fast: must exceed alpha_slow";
+  if (!(recovery_ratio > 0.0 && recovery_ratio <= 1.0)) return "recovery_ratio: must be in (0, 1]";
+  if (!(inlier_distance > 0.0) || !std::isfinite(inlier_distance)) return "inlier_distance: must be > 0";
+  if (!(kld_epsilon > 0.0 && kld_epsilon < 1.0)) return "kld_epsilon: must be in (0, 1)";
+  if (!(kld_z > 0.0 && std::isfinite(kld_z))) return "kld_z: must be > 0";
+  if (!(kld_bin_xy > 0.0) || !(kld_bin_theta > 0.0)) return "kld_bin_xy/kld_bin_theta: must be > 0";
+  if (!(cluster_bin_xy > 0.0)) return "cluster_bin_xy: must be > 0";
+  if (!(update_min_d >= 0.0) || !(update_min_a >= 0.0)) return "update_min_d/update_min_a: must be >= 0";
+  if (odometry_buffer < 2) return "odometry_buffer: must be >= 2";
+  if (max_odometry_hold_us < 0) return "max_odometry_hold_us: must be >= 0";
+  if (!(localized_min_cluster_weight >= 0.0 && localized_min_cluster_weight <= 1.0)) {
+    return "localized_min_cluster_weight: must be in [0, 1]";
+  }
+  if (!(localized_max_std_xy > 0.0) || !(localized_max_std_theta > 0.0)) {
+    return "localized_max_std_xy/localized_max_std_theta: must be > 0";
+  }
+  return "";
+}
+
+namespace {
+const ParticleFilterConfig& checked(const ParticleFilterConfig& c) {
+  if (std::string e = c.validate(); !e.empty()) throw std::invalid_argument(e);
+  return c;
+}
+}  // namespace
+
+ParticleFilter::ParticleFilter(const ParticleFilterConfig& config, const GridView& map)
+    : config_(checked(config)),
+      model_(config.measurement, map, static_cast<std::size_t>(config.max_scan_ranges)),
+      rng_(config.seed),
+      bins_(static_cast<std::size_t>(config.max_particles)),
+      odometry_(config.odometry_buffer) {
+  if (model_.free_cells().empty()) throw std::invalid_argument("map: has no free cell");
+  const auto cap = static_cast<std::size_t>(config.max_particles);
+  for (auto* v : {&x_, &y_, &theta_, &log_w_, &w_, &nx_, &ny_, &ntheta_, &log_l_, &bin_weight_}) v->assign(cap, 0.0);
+  indices_.assign(cap, 0);
+  bin_of_particle_.assign(cap, 0);
+  bin_label_.assign(cap, 0);
+  bfs_queue_.assign(cap, 0);
+  beams_.resize(static_cast<std::size_t>(config.max_scan_ranges));
+}
+
+void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& covariance) noexcept {
+  // Sample x = mean + L n with L the Cholesky factor (LDLT-free: a 3x3 LLT on the stack).
+  Eigen::Matrix3d l = Eigen::Matrix3d::Zero();
+  Eigen::LLT<Eigen::Matrix3d> llt(covariance);
+  if (llt.info() == Eigen::Success && covariance.allFinite()) l = llt.matrixL();
+  n_ = config_.max_particles;
+  for (int i = 0; i < n_; ++i) {
+    const Eigen::Vector3d z(normal_(rng_), normal_(rng_), normal_(rng_));
+    const Eigen::Vector3d d = l * z;
+    x_[static_cast<std::size_t>(i)] = mean.x + d(0);
+    y_[static_cast<std::size_t>(i)] = mean.y + d(1);
+    theta_[static_cast<std::size_t>(i)] = wrap_angle(mean.theta + d(2));
+    log_w_[static_cast<std::size_t>(i)] = 0.0;
+  }
+  initialized_ = true;
+  force_update_ = true;
+  w_slow_ = w_fast_ = 0.0;
+  normalise_weights();
+  compute_estimate();
+}
+
+Pose2 ParticleFilter::random_free_pose() noexcept {
+  const auto free = model_.free_cells();
+  const auto k = static_cast<std::size_t>(uniform_(rng_) * static_cast<double>(free.size()));
+  const std::int32_t cell = free[std::min(k, free.size() - 1)];
+  const int col = cell % model_.width(), row = cell / model_.width();
+  const double res = model_.resolution();
+  return {model_.origin_x() + (col + uniform_(rng_)) * res, model_.origin_y() + (row + uniform_(rng_)) * res,
+          wrap_angle((2.0 * uniform_(rng_) - 1.0) * kPi)};
+}
+
+void ParticleFilter::init_global() noexcept {
+  n_ = config_.max_particles;
+  for (int i = 0; i < n_; ++i) {
+    const Pose2 p = random_free_pose();
+    x_[static_cast<std::size_t>(i)] = p.x;
+    y_[static_cast<std::size_t>(i)] = p.y;
+    theta_[static_cast<std::size_t>(i)] = p.theta;
+    log_w_[static_cast<std::size_t>(i)] = 0.0;
+  }
+  initialized_ = true;
+  force_update_ = true;
+  w_slow_ = w_fast_ = 0.0;
+  normalise_weights();
+  compute_estimate();
+}
+
+void ParticleFilter::add_odometry(std::int64_t utime, const Pose2& odom) noexcept {
+  ++stats_.odometry_received;
+  if (!odom.finite()) {
+    ++stats_.odometry_nonfinite;
+    return;
+  }
+  if (!odometry_.empty() && utime <= odometry_.newest_utime()) {
+    ++stats_.odometry_time_backwards;
+    return;
+  }
+  odometry_.push(utime, odom);
+}
+
+void ParticleFilter::update_recovery_averages(double w_avg) noexcept {
+  if (!std::isfinite(w_avg)) return;
+  w_slow_ = w_slow_ == 0.0 ? w_avg : w_slow_ + config_.alpha_slow * (w_avg - w_slow_);
+  w_fast_ = w_fast_ == 0.0 ? w_avg : w_fast_ + config_.alpha_fast * (w_avg - w_fast_);
+}
+
+double ParticleFilter::inlier_fraction(const Pose2& pose, int beams) const noexcept {
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const double inv = 1.0 / model_.resolution();
+  int inliers = 0;
+  for (int b = 0; b < beams; ++b) {
+    const BeamEndpoint& e = beams_[static_cast<std::size_t>(b)];
+    const double x = pose.x + c * e.x - s * e.y, y = pose.y + s * e.x + c * e.y;
+    const int col = static_cast<int>(std::floor((x - model_.origin_x()) * inv));
+    const int row = static_cast<int>(std::floor((y - model_.origin_y()) * inv));
+    if (col >= 0 && row >= 0 && col < model_.width() && row < model_.height() &&
+        model_.distance_at(col, row) <= config_.inlier_distance) {
+      ++inliers;
+    }
+  }
+  return beams > 0 ? static_cast<double>(inliers) / beams : 0.0;
+}
+
+Pose2 ParticleFilter::pose_at(std::int64_t utime) const noexcept {
+  if (!has_reference_odom_) return estimate_.pose;
+  const std::optional<Pose2> odom = odometry_.at(utime, config_.max_odometry_hold_us);
+  if (!odom) return estimate_.pose;
+  return compose(estimate_.pose, between(reference_odom_, *odom));
+}
+
+void ParticleFilter::reset_odometry() noexcept {
+  odometry_.clear();
+  has_reference_odom_ = false;
+}
+
+int ParticleFilter::prepare_beams(const ScanView& scan) noexcept {
+  // Evenly spaced subsample of the valid beams: first count them, then take every stride-th.
+  const std::size_t n = scan.ranges.size();
+  int valid = 0;
+  auto is_valid = [&](float r) {
+    return std::isfinite(r) && r >= scan.range_min && r < scan.range_max &&
+           r < static_cast<float>(config_.measurement.z_range);
+  };
+  for (std::size_t i = 0; i < n; ++i) valid += is_valid(scan.ranges[i]) ? 1 : 0;
+  stats_.beams_invalid += n - static_cast<std::size_t>(valid);
+  if (valid == 0 || !std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment)) return 0;
+  const int take = std::min(valid, config_.max_beams);
+  const double stride = static_cast<double>(valid) / take;
+  const double lc = std::cos(config_.laser_pose.theta), ls = std::sin(config_.laser_pose.theta);
+  int seen = 0, out = 0;
+  double next = 0.0;
+  for (std::size_t i = 0; i < n && out < take; ++i) {
+    const float r = scan.ranges[i];
+    if (!is_valid(r)) continue;
+    if (seen >= static_cast<int>(next)) {
+      const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+      const double bx = r * std::cos(a), by = r * std::sin(a);
+      beams_[static_cast<std::size_t>(out)] = {static_cast<float>(config_.laser_pose.x + lc * bx - ls * by),
+                                               static_cast<float>(config_.laser_pose.y + ls * bx + lc * by)};
+      ++out;
+      next += stride;
+    }
+    ++seen;
+  }
+  return out;
+}
+
+void ParticleFilter::motion_update(const OdometryDelta& delta) noexcept {
+  const OdometryDeltaVariance var = odometry_delta_variance(delta, config_.motion);
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const OdometryDelta s = sample_odometry_delta(delta, var, normal_, rng_);
+    const Pose2 p = apply_odometry_delta({x_[k], y_[k], theta_[k]}, s);
+    x_[k] = p.x;
+    y_[k] = p.y;
+    theta_[k] = p.theta;
+  }
+}
+
+void ParticleFilter::normalise_weights() noexcept {
+  const auto n = static_cast<std::size_t>(n_);
+  double max_log = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) max_log = std::max(max_log, log_w_[i]);
+  if (!std::isfinite(max_log)) max_log = 0.0;
+  double sum = 0.0, sum2 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    log_w_[i] -= max_log;  // keep log weights bounded: the largest is 0
+    w_[i] = std::exp(log_w_[i]);
+    sum += w_[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    w_[i] /= sum;
+    sum2 += w_[i] * w_[i];
+  }
+  ess_ = sum2 > 0.0 ? 1.0 / sum2 : 0.0;  // (sum w)^2 / sum w^2 with sum w = 1
+}
+
+int ParticleFilter::kld_particle_count(std::size_t k) const noexcept {
+  if (!config_.kld_sampling) return config_.max_particles;
+  if (k <= 1) return config_.min_particles;
+  const double km1 = static_cast<double>(k - 1);
+  const double a = 2.0 / (9.0 * km1);
+  const double b = 1.0 - a + std::sqrt(a) * config_.kld_z;
+  const double n = km1 / (2.0 * config_.kld_epsilon) * b * b * b;
+  if (!(n < static_cast<double>(config_.max_particles))) return config_.max_particles;
+  return std::clamp(static_cast<int>(std::ceil(n)), config_.min_particles, config_.max_particles);
+}
+
+void ParticleFilter::resample() noexcept {
+  // KLD: bins occupied by the current (moved, weighted) set decide the size of the new set.
+  bins_.clear();
+  const double inv_xy = 1.0 / config_.kld_bin_xy, inv_th = 1.0 / config_.kld_bin_theta;
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    (void)bins_.insert(BinTable::pack(bin_index(x_[k] * inv_xy), bin_index(y_[k] * inv_xy), bin_index(theta_[k] * inv_th)));
+  }
+  const int m = kld_particle_count(bins_.size());
+  const std::span<std::size_t> idx(indices_.data(), static_cast<std::size_t>(m));
+  if (!systematic_resample({w_.data(), static_cast<std::size_t>(n_)}, uniform_(rng_), idx)) return;
+  // Augmented MCL injection probability (table 8.3 line 14, scaled by recovery_ratio).
+  const double p_inject = (config_.alpha_slow > 0.0 && w_slow_ > 0.0)
+                              ? std::max(0.0, 1.0 - w_fast_ / (config_.recovery_ratio * w_slow_))
+                              : 0.0;
+  std::uint64_t injected = 0;
+  for (std::size_t j = 0; j < idx.size(); ++j) {
+    if (p_inject > 0.0 && uniform_(rng_) < p_inject) {
+      const Pose2 p = random_free_pose();
+      nx_[j] = p.x;
+      ny_[j] = p.y;
+      ntheta_[j] = p.theta;
+      ++injected;
+    } else {
+      nx_[j] = x_[idx[j]];
+      ny_[j] = y_[idx[j]];
+      ntheta_[j] = theta_[idx[j]];
+    }
+  }
+  stats_.injected_particles += injected;
+  n_ = m;
+  std::swap(x_, nx_);
+  std::swap(y_, ny_);
+  std::swap(theta_, ntheta_);
+  std::fill(log_w_.begin(), log_w_.begin() + n_, 0.0);
+  ++stats_.resamples;
+}
+
+UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
+  ++stats_.scans_received;
+  if (!initialized_) {
+    ++stats_.scans_not_initialized;
+    return UpdateResult::kRejected;
+  }
+  if (any_scan_ && scan.utime < last_scan_utime_) {
+    ++stats_.scans_time_backwards;
+    return UpdateResult::kRejected;
+  }
+  if (scan.ranges.size() > static_cast<std::size_t>(config_.max_scan_ranges)) {
+    ++stats_.scans_too_large;
+    return UpdateResult::kRejected;
+  }
+  const std::optional<Pose2> odom = odometry_.at(scan.utime, config_.max_odometry_hold_us);
+  if (!odom) {
+    ++stats_.scans_without_odometry;
+    return UpdateResult::kRejected;
+  }
+  any_scan_ = true;
+  last_scan_utime_ = scan.utime;
+  if (!has_reference_odom_) {
+    reference_odom_ = *odom;
+    has_reference_odom_ = true;
+  }
+  const OdometryDelta delta = decompose_odometry(reference_odom_, *odom);
+  const Pose2 rel = between(reference_odom_, *odom);
+  if (!force_update_ && std::hypot(rel.x, rel.y) < config_.update_min_d && std::abs(rel.theta) < config_.update_min_a) {
+    ++stats_.no_motion_skips;
+    return UpdateResult::kNoMotion;
+  }
+  force_update_ = false;
+  reference_odom_ = *odom;
+  motion_update(delta);
+  const int nb = prepare_beams(scan);
+  if (nb == 0) {
+    ++stats_.scans_no_valid_beams;
+    compute_estimate();
+    return UpdateResult::kMotionOnly;
+  }
+  const auto n = static_cast<std::size_t>(n_);
+  model_.log_likelihood({x_.data(), n}, {y_.data(), n}, {theta_.data(), n}, {beams_.data(), static_cast<std::size_t>(nb)},
+                        static_cast<float>(config_.laser_pose.x), static_cast<float>(config_.laser_pose.y),
+                        {log_l_.data(), n});
+  if (config_.recovery_signal == RecoverySignal::kAverageLikelihood) {
+    // Average likelihood (table 8.3 line 5), per beam so 30 and 360 beams give comparable scales:
+    // w_avg = exp(logsumexp_i(log w_i + log l_i) / beams) with the prior normalised weights w_i.
+    double max_l = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) max_l = std::max(max_l, log_l_[i]);
+    double acc = 0.0;
+    for (std::size_t i = 0; i < n; ++i) acc += w_[i] * std::exp(log_l_[i] - max_l);
+    update_recovery_averages(std::exp((max_l + std::log(acc)) / nb));
+  }
+  for (std::size_t i = 0; i < n; ++i) log_w_[i] += log_l_[i];
+  normalise_weights();
+  ++stats_.updates;
+  compute_estimate();  // on the weighted set, before resampling discards information
+  if (config_.recovery_signal == RecoverySignal::kInlierFraction) {
+    update_recovery_averages(inlier_fraction(estimate_.pose, nb));
+  }
+  if (ess_ < config_.resample_ess_fraction * n_) {
+    resample();
+    normalise_weights();
+  }
+  return UpdateResult::kUpdated;
+}
+
+}  // namespace sextant::particle_filter

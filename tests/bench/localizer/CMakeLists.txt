@@ -1,0 +1,3 @@
+sextant_benchmark(bench_localizer
+  SOURCES bench_localizer.cpp
+  DEPS sextant::particle_filter sextant::trajectory_eval)

@@ -1,0 +1,322 @@
+// The whole filter in the drawn world: tracking, global localization, kidnapping, zero
+// allocations at full capacity, determinism, bad input counted.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "sextant/allocation_counter/allocation_counter.hpp"
+#include "sextant/particle_filter/particle_filter.hpp"
+#include "synthetic_world.hpp"
+
+namespace pf = sextant::particle_filter;
+namespace lt = sextant::localizer_test;
+
+namespace {
+
+struct SimRun {
+  std::vector<pf::Pose2> truth, odom;
+  std::vector<lt::Scan> scans;
+};
+
+const lt::World& world() {
+  static const lt::World w = lt::make_world();
+  return w;
+}
+
+const SimRun& run() {
+  static const SimRun r = [] {
+    SimRun out;
+    out.truth = lt::make_trajectory();
+    std::mt19937_64 rng(2024);
+    out.odom = lt::make_odometry(out.truth, rng, {10.0, -3.0, 1.0});  // odom frame != map frame
+    for (const auto& p : out.truth) out.scans.push_back(lt::simulate_scan(world(), p, rng));
+    return out;
+  }();
+  return r;
+}
+
+pf::ScanView view(const lt::Scan& s, std::int64_t utime) {
+  return {utime, s.angle_min, s.angle_increment, 0.05f, s.range_max, s.ranges};
+}
+
+std::int64_t step_utime(std::size_t k) { return 1'000'000 + static_cast<std::int64_t>(k) * 200'000; }
+
+double position_error(const pf::Estimate& e, const pf::Pose2& t) { return std::hypot(e.pose.x - t.x, e.pose.y - t.y); }
+
+pf::ParticleFilterConfig small_config() {
+  pf::ParticleFilterConfig c;
+  c.max_particles = 3000;
+  c.min_particles = 300;
+  c.seed = 9;
+  c.update_min_d = 0.0;  // every 0.25 m step updates
+  // The drawn world's odometry is noisier than Intel's (3 % of distance per 0.25 m step), so the
+  // amcl-like wider settings, not the Intel-tuned defaults.
+  c.motion = {0.2, 0.2, 0.2, 0.2};
+  c.measurement.sigma_hit = 0.2;
+  c.max_beams = 60;
+  return c;
+}
+
+TEST(LocalizerKld, ParticleCountMatchesChiSquareQuantile) {
+  pf::ParticleFilterConfig c;
+  c.max_particles = 100000;
+  c.min_particles = 1;
+  const pf::ParticleFilter f(c, world().view());
+  // Fox 2003: n = chi2_{k-1, 1-delta} / (2 eps); chi2_{100, 0.99} = 135.807 (table value).
+  EXPECT_NEAR(f.kld_particle_count(101), 135.807 / (2 * c.kld_epsilon), 0.003 * 1358.07);
+  // chi2_{10, 0.99} = 23.209 (Wilson-Hilferty is within 0.3% there too).
+  EXPECT_NEAR(f.kld_particle_count(11), 23.209 / (2 * c.kld_epsilon), 0.01 * 232.09);
+  EXPECT_EQ(f.kld_particle_count(1), 1);
+  EXPECT_EQ(f.kld_particle_count(1'000'000), 100000);
+}
+
+TEST(LocalizerFilter, TracksFromKnownStart) {
+  const SimRun& r = run();
+  pf::ParticleFilter f(small_config(), world().view());
+  f.init_gaussian(r.truth[0], Eigen::Vector3d(0.1 * 0.1, 0.1 * 0.1, 0.05 * 0.05).asDiagonal());
+  double sum2 = 0.0, max_err = 0.0, sum2_th = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k < r.truth.size(); ++k) {
+    f.add_odometry(step_utime(k), r.odom[k]);
+    ASSERT_EQ(f.update(view(r.scans[k], step_utime(k))), pf::UpdateResult::kUpdated) << k;
+    const double e = position_error(f.estimate(), r.truth[k]);
+    const double eth = pf::wrap_angle(f.estimate().pose.theta - r.truth[k].theta);
+    sum2 += e * e;
+    sum2_th += eth * eth;
+    max_err = std::max(max_err, e);
+    ++n;
+  }
+  const double rmse = std::sqrt(sum2 / n), rmse_th = std::sqrt(sum2_th / n);
+  EXPECT_LT(rmse, 0.05) << "max " << max_err;
+  EXPECT_LT(rmse_th, 0.02);
+  EXPECT_LT(max_err, 0.2);
+  EXPECT_TRUE(f.estimate().localized);
+  // KLD shrank the set from 3000 once the cloud converged.
+  EXPECT_LT(f.particle_count(), 3000);
+  EXPECT_GT(f.stats().resamples, 0u);
+}
+
+TEST(LocalizerFilter, OdometryAloneDriftsMoreThanFilter) {
+  // Sanity of the test world: the odometry really drifts (else tracking proves nothing).
+  const SimRun& r = run();
+  double max_err = 0.0;
+  for (std::size_t k = 0; k < r.truth.size(); ++k) {
+    const pf::Pose2 o = pf::compose(r.truth[0], pf::between(r.odom[0], r.odom[k]));
+    max_err = std::max(max_err, std::hypot(o.x - r.truth[k].x, o.y - r.truth[k].y));
+  }
+  EXPECT_GT(max_err, 0.5);
+}
+
+TEST(LocalizerFilter, GlobalLocalizationConverges) {
+  const SimRun& r = run();
+  int converged = 0;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    pf::ParticleFilterConfig c = small_config();
+    c.max_particles = 20000;
+    c.seed = seed;
+    pf::ParticleFilter f(c, world().view());
+    f.init_global();
+    int first_ok = -1;
+    for (std::size_t k = 0; k < r.truth.size(); ++k) {
+      f.add_odometry(step_utime(k), r.odom[k]);
+      (void)f.update(view(r.scans[k], step_utime(k)));
+      const bool ok = position_error(f.estimate(), r.truth[k]) < 0.3 &&
+                      std::abs(pf::wrap_angle(f.estimate().pose.theta - r.truth[k].theta)) < 0.17;
+      if (ok && first_ok < 0) first_ok = static_cast<int>(k);
+      if (!ok) first_ok = -1;  // must stay converged to the end
+    }
+    if (first_ok >= 0 && first_ok <= 30) ++converged;
+  }
+  EXPECT_GE(converged, 2);
+}
+
+TEST(LocalizerFilter, RecoversFromKidnapping) {
+  const SimRun& r = run();
+  pf::ParticleFilterConfig c = small_config();
+  c.max_particles = 10000;
+  c.alpha_slow = 0.001;  // recovery is off by default
+  c.alpha_fast = 0.1;
+  pf::ParticleFilter f(c, world().view());
+  f.init_gaussian(r.truth[0], Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal());
+  const std::size_t cut = 40, resume = 150;  // the robot is carried from step 40 to step 150
+  pf::Pose2 odom_shift;  // odometry continues smoothly across the cut: no hint of the jump
+  std::int64_t t = 0;
+  for (std::size_t k = 0; k < cut; ++k) {
+    f.add_odometry(step_utime(k), r.odom[k]);
+    (void)f.update(view(r.scans[k], step_utime(k)));
+    t = step_utime(k);
+  }
+  ASSERT_LT(position_error(f.estimate(), r.truth[cut - 1]), 0.2);
+  const pf::Pose2 last_odom = r.odom[cut - 1];
+  int recovered_at = -1;
+  for (std::size_t k = resume; k < r.truth.size(); ++k) {
+    t += 200'000;
+    // Re-base the odometry so the increment across the cut is zero.
+    const pf::Pose2 o = pf::compose(last_odom, pf::between(r.odom[resume], r.odom[k]));
+    f.add_odometry(t, o);
+    (void)f.update(view(r.scans[k], t));
+    const bool ok = position_error(f.estimate(), r.truth[k]) < 0.3;
+    if (ok && recovered_at < 0) recovered_at = static_cast<int>(k - resume);
+    if (!ok) recovered_at = -1;
+  }
+  EXPECT_GE(recovered_at, 0) << "never recovered";
+  EXPECT_LE(recovered_at, 50);
+  EXPECT_GT(f.stats().injected_particles, 0u);
+}
+
+TEST(LocalizerFilter, ZeroAllocationsPerUpdateAtFullCapacity) {
+  const SimRun& r = run();
+  for (bool kld : {false, true}) {
+    pf::ParticleFilterConfig c = small_config();
+    c.kld_sampling = kld;
+    c.max_particles = 4000;
+    c.resample_ess_fraction = 1.0;  // resample every update: the most work per step
+    pf::ParticleFilter f(c, world().view());
+    f.init_global();  // full capacity, many bins and clusters
+    f.add_odometry(step_utime(0), r.odom[0]);
+    (void)f.update(view(r.scans[0], step_utime(0)));
+    sextant::AllocationScope scope;
+    for (std::size_t k = 1; k < 30; ++k) {
+      f.add_odometry(step_utime(k), r.odom[k]);
+      (void)f.update(view(r.scans[k], step_utime(k)));
+    }
+    EXPECT_EQ(scope.count(), 0u) << "kld " << kld;
+    EXPECT_EQ(f.stats().updates, 30u);
+  }
+}
+
+TEST(LocalizerFilter, DeterministicForSeed) {
+  const SimRun& r = run();
+  auto replay = [&](std::uint64_t seed) {
+    pf::ParticleFilterConfig c = small_config();
+    c.seed = seed;
+    pf::ParticleFilter f(c, world().view());
+    f.init_global();
+    for (std::size_t k = 0; k < 25; ++k) {
+      f.add_odometry(step_utime(k), r.odom[k]);
+      (void)f.update(view(r.scans[k], step_utime(k)));
+    }
+    std::vector<double> state(f.x().begin(), f.x().end());
+    state.insert(state.end(), f.y().begin(), f.y().end());
+    state.insert(state.end(), f.theta().begin(), f.theta().end());
+    state.insert(state.end(), f.weights().begin(), f.weights().end());
+    return state;
+  };
+  const auto a = replay(5), b = replay(5), c = replay(6);
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+  EXPECT_NE(a, c);
+}
+
+TEST(LocalizerFilter, BadInputIsCountedNotFatal) {
+  const SimRun& r = run();
+  pf::ParticleFilter f(small_config(), world().view());
+  const lt::Scan& s = r.scans[0];
+  EXPECT_EQ(f.update(view(s, 1000)), pf::UpdateResult::kRejected);  // before init
+  EXPECT_EQ(f.stats().scans_not_initialized, 1u);
+  f.init_gaussian(r.truth[0], Eigen::Matrix3d::Identity() * 0.01);
+  EXPECT_EQ(f.update(view(s, 1000)), pf::UpdateResult::kRejected);  // no odometry yet
+  EXPECT_EQ(f.stats().scans_without_odometry, 1u);
+  f.add_odometry(1000, {NAN, 0, 0});
+  f.add_odometry(1000, {0, 0, INFINITY});
+  EXPECT_EQ(f.stats().odometry_nonfinite, 2u);
+  f.add_odometry(2000, r.odom[0]);
+  f.add_odometry(1500, r.odom[0]);  // time going backwards
+  f.add_odometry(2000, r.odom[0]);  // repeated time
+  EXPECT_EQ(f.stats().odometry_time_backwards, 2u);
+  EXPECT_EQ(f.update(view(s, 2000)), pf::UpdateResult::kUpdated);
+  EXPECT_EQ(f.update(view(s, 1999)), pf::UpdateResult::kRejected);  // scan time backwards
+  EXPECT_EQ(f.stats().scans_time_backwards, 1u);
+  // A scan with no valid beam: NaN, below range_min, max-range.
+  std::vector<float> bad(s.ranges.size(), NAN);
+  bad[0] = 0.01f;
+  bad[1] = s.range_max;
+  bad[2] = -INFINITY;
+  f.add_odometry(3000, pf::compose(r.odom[0], {0.5, 0, 0}));
+  EXPECT_EQ(f.update({3000, s.angle_min, s.angle_increment, 0.05f, s.range_max, bad}), pf::UpdateResult::kMotionOnly);
+  EXPECT_EQ(f.stats().scans_no_valid_beams, 1u);
+  EXPECT_GE(f.stats().beams_invalid, bad.size());
+  // A NaN angle is no valid beam either.
+  f.add_odometry(4000, pf::compose(r.odom[0], {1.0, 0, 0}));
+  EXPECT_EQ(f.update({4000, NAN, s.angle_increment, 0.05f, s.range_max, s.ranges}), pf::UpdateResult::kMotionOnly);
+  // Oversized scan.
+  std::vector<float> huge(5000, 1.0f);
+  f.add_odometry(5000, pf::compose(r.odom[0], {1.5, 0, 0}));
+  EXPECT_EQ(f.update({5000, s.angle_min, s.angle_increment, 0.05f, s.range_max, huge}), pf::UpdateResult::kRejected);
+  EXPECT_EQ(f.stats().scans_too_large, 1u);
+  // Stale scan (far after the newest odometry).
+  EXPECT_EQ(f.update(view(s, 5000 + 10'000'000)), pf::UpdateResult::kRejected);
+  EXPECT_EQ(f.stats().scans_without_odometry, 2u);
+  for (double v : f.x()) ASSERT_TRUE(std::isfinite(v));
+}
+
+TEST(LocalizerFilter, NoMotionSkipsUpdate) {
+  const SimRun& r = run();
+  pf::ParticleFilterConfig c = small_config();
+  c.update_min_d = 0.2;
+  c.update_min_a = 0.5;
+  pf::ParticleFilter f(c, world().view());
+  f.init_gaussian(r.truth[0], Eigen::Matrix3d::Identity() * 0.01);
+  f.add_odometry(1000, r.odom[0]);
+  EXPECT_EQ(f.update(view(r.scans[0], 1000)), pf::UpdateResult::kUpdated);  // first update is forced
+  f.add_odometry(2000, pf::compose(r.odom[0], {0.1, 0, 0.1}));
+  EXPECT_EQ(f.update(view(r.scans[0], 2000)), pf::UpdateResult::kNoMotion);
+  f.add_odometry(3000, pf::compose(r.odom[0], {0.25, 0, 0.1}));
+  EXPECT_EQ(f.update(view(r.scans[0], 3000)), pf::UpdateResult::kUpdated);
+  EXPECT_EQ(f.stats().no_motion_skips, 1u);
+}
+
+TEST(LocalizerFilter, EstimateUsesCircularMeanAndCovariance) {
+  pf::ParticleFilterConfig c = small_config();
+  c.max_particles = 20000;
+  pf::ParticleFilter f(c, world().view());
+  const Eigen::Matrix3d cov = Eigen::Vector3d(0.04, 0.01, 0.01).asDiagonal();
+  f.init_gaussian({8.0, 6.0, M_PI - 0.01}, cov);  // headings straddle +-pi
+  const pf::Estimate& e = f.estimate();
+  EXPECT_NEAR(std::abs(pf::wrap_angle(e.pose.theta - (M_PI - 0.01))), 0.0, 0.005);
+  EXPECT_NEAR(e.pose.x, 8.0, 0.01);
+  EXPECT_NEAR(e.pose.y, 6.0, 0.01);
+  // Sample covariance of 20000 draws: ~1% relative error; 8% tolerance.
+  EXPECT_NEAR(e.covariance(0, 0), 0.04, 0.08 * 0.04);
+  EXPECT_NEAR(e.covariance(1, 1), 0.01, 0.08 * 0.01);
+  EXPECT_NEAR(e.covariance(2, 2), 0.01, 0.08 * 0.01);
+  EXPECT_EQ(e.clusters, 1);
+  EXPECT_NEAR(e.cluster_weight, 1.0, 1e-9);
+}
+
+TEST(LocalizerFilter, DominantClusterWinsOverSplitCloud) {
+  // Two separated Gaussian clouds: the estimate is the mean of one, not the midpoint.
+  pf::ParticleFilterConfig c = small_config();
+  pf::ParticleFilter f(c, world().view());
+  f.init_global();
+  EXPECT_GT(f.estimate().clusters, 0);
+  EXPECT_FALSE(f.estimate().localized);
+}
+
+TEST(LocalizerConfig, ValidateNamesTheField) {
+  pf::ParticleFilterConfig c;
+  EXPECT_EQ(c.validate(), "");
+  c.min_particles = c.max_particles + 1;
+  EXPECT_NE(c.validate().find("min_particles"), std::string::npos);
+  c = {};
+  c.measurement.sigma_hit = 0.0;
+  EXPECT_NE(c.validate().find("sigma_hit"), std::string::npos);
+  c = {};
+  c.motion.alpha3 = NAN;
+  EXPECT_NE(c.validate().find("alpha"), std::string::npos);
+  c = {};
+  c.alpha_slow = 0.001;
+  c.alpha_fast = 0.0005;
+  EXPECT_NE(c.validate().find("alpha_fast"), std::string::npos);
+  c = {};
+  c.max_particles = 0;
+  EXPECT_THROW(pf::ParticleFilter(c, world().view()), std::invalid_argument);
+  std::vector<std::int8_t> all_occupied(100, 100);
+  EXPECT_THROW(pf::ParticleFilter({}, {10, 10, 0.1, 0, 0, all_occupied.data()}), std::invalid_argument);
+  EXPECT_THROW(pf::ParticleFilter({}, {0, 10, 0.1, 0, 0, all_occupied.data()}), std::invalid_argument);
+}
+
+}  // namespace

@@ -1,0 +1,122 @@
+// Trajectory metrics vs hand-computed values, TUM round trip, and the Radish reference
+// matching on the real Intel logs (skipped when the data is absent).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "sextant/trajectory_eval/map_from_log.hpp"
+#include "sextant/trajectory_eval/radish_log.hpp"
+#include "sextant/trajectory_eval/trajectory.hpp"
+#include "sextant/trajectory_eval/trajectory_metrics.hpp"
+#include "sextant/trajectory_eval/trajectory_png.hpp"
+
+namespace te = sextant::trajectory_eval;
+
+namespace {
+
+std::string out_dir() {
+  std::filesystem::create_directories(SEXTANT_TEST_OUTPUT_DIR);
+  return SEXTANT_TEST_OUTPUT_DIR;
+}
+
+TEST(LocalizerTrajectoryMetrics, AteAndRpeHandComputed) {
+  // Reference: straight line along x. Estimate: offset by (0, 0.1) and rotated by 0.1 rad at k = 2.
+  const te::Trajectory ref{{0, 0, 0, 0}, {1, 1, 0, 0}, {2, 2, 0, 0}, {3, 3, 0, 0}};
+  const te::Trajectory est{{0, 0, 0.1, 0}, {1, 1, 0.1, 0}, {2, 2, 0.1, 0.1}, {3, 3, 0.1, 0.1}};
+  const te::TrajectoryErrors e = te::compare_trajectories(est, ref, 1);
+  EXPECT_EQ(e.ate_translation.count, 4u);
+  EXPECT_NEAR(e.ate_translation.rmse, 0.1, 1e-12);
+  EXPECT_NEAR(e.ate_translation.max, 0.1, 1e-12);
+  EXPECT_NEAR(e.ate_heading.rmse, std::sqrt(2 * 0.01 / 4), 1e-12);
+  // RPE pairs: (0,1) exact; (1,2): est moves 1 m along x, turns 0.1 -> error heading 0.1, trans 0;
+  // (2,3): est moves 1 m along x in the map but its frame is rotated 0.1: relative motion in
+  // est frame (cos 0.1, -sin 0.1), vs ref (1, 0): error translation = 2 sin(0.05).
+  ASSERT_EQ(e.rpe_translation.count, 3u);
+  EXPECT_NEAR(e.rpe_heading.max, 0.1, 1e-12);
+  EXPECT_NEAR(e.rpe_translation.max, 2 * std::sin(0.05), 1e-12);
+  const te::ErrorStats s = te::error_stats({3, 1, 2, 4});
+  EXPECT_DOUBLE_EQ(s.median, 2.5);
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_DOUBLE_EQ(s.rmse, std::sqrt(30.0 / 4));
+}
+
+TEST(LocalizerTrajectoryMetrics, AssociatesByNearestTime) {
+  const te::Trajectory ref{{1000, 0, 0, 0}, {2000, 1, 0, 0}, {9000, 2, 0, 0}};
+  const te::Trajectory est{{2100, 5, 0, 0}, {990, 4, 0, 0}, {1600, 6, 0, 0}};
+  te::Trajectory e, r;
+  te::associate_by_time(est, ref, 200, e, r);
+  ASSERT_EQ(e.size(), 2u);  // 9000 has nothing within 200 us
+  EXPECT_EQ(e[0].x, 4);
+  EXPECT_EQ(e[1].x, 5);
+  EXPECT_EQ(r[1].utime, 2000);
+}
+
+TEST(LocalizerTum, RoundTripAndErrors) {
+  const std::string path = out_dir() + "/traj.tum";
+  const te::Trajectory t{{976052857337284, 1.5, -2.25, 3.0}, {976052857537284, 0, 0, -3.1}, {5, 1, 2, 0.5}};
+  ASSERT_EQ(te::write_tum(path, t), "");
+  te::Trajectory back;
+  ASSERT_EQ(te::read_tum(path, back), "");
+  ASSERT_EQ(back.size(), t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    EXPECT_EQ(back[i].utime, t[i].utime);
+    EXPECT_NEAR(back[i].x, t[i].x, 1e-6);
+    EXPECT_NEAR(back[i].y, t[i].y, 1e-6);
+    EXPECT_NEAR(std::remainder(back[i].theta - t[i].theta, 2 * M_PI), 0.0, 1e-8);
+  }
+  {
+    std::ofstream bad(out_dir() + "/bad.tum");
+    bad << "# header\n1.0 2 3 0 0 0 0 1\n1.0 2 three 0 0 0 0 1\n";
+  }
+  const std::string err = te::read_tum(out_dir() + "/bad.tum", back);
+  EXPECT_NE(err.find("bad.tum:3"), std::string::npos) << err;
+  EXPECT_NE(te::read_tum(out_dir() + "/does-not-exist.tum", back), "");
+}
+
+TEST(LocalizerRadishReference, IntelMatchesEveryCorrectedScan) {
+  const std::string dir = SEXTANT_SHARED_DATA_DIR "/radish/";
+  if (!std::filesystem::exists(dir + "intel.clf.bz2")) GTEST_SKIP() << "missing " << dir << "intel.clf.bz2";
+  if (!std::filesystem::exists(dir + "intel-corrected.log.gz")) GTEST_SKIP() << "missing " << dir << "intel-corrected.log.gz";
+  te::RadishRun run;
+  ASSERT_EQ(te::load_radish_run(dir + "intel.clf.bz2", dir + "intel-corrected.log.gz", run), "");
+  EXPECT_EQ(run.matched, 910u);  // MANIFEST.md: intel 910/910
+  EXPECT_EQ(run.raw.front_scans.size(), 13631u);
+  // Matched raw/corrected times agree up to the documented offset (raw ~ corrected + 976052857.337 s).
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < run.reference.size(); ++i) {
+    if (!run.reference[i]) continue;
+    ++checked;
+    // Dense reference equals the sparse one where both exist.
+    EXPECT_NEAR(run.dense_reference[i].x, run.reference[i]->x, 1e-9);
+  }
+  EXPECT_EQ(checked, 910u);
+  // Events are in time order.
+  for (std::size_t k = 1; k < run.events.size(); ++k) ASSERT_LE(run.events[k - 1].utime, run.events[k].utime);
+  // The map from the corrected scans: the reference poses lie on free cells (p < 0.5, the mapper's threshold).
+  sextant::map_io::GridMap map;
+  ASSERT_EQ(te::build_map_from_scans(run.corrected.front_scans, {}, map), "");
+  std::size_t on_free = 0;
+  for (const auto& r : run.reference) {
+    if (!r) continue;
+    const int c = static_cast<int>(std::floor((r->x - map.origin_x) / map.resolution));
+    const int row = static_cast<int>(std::floor((r->y - map.origin_y) / map.resolution));
+    if (map.contains(c, row) && map.at(c, row) >= 0 && map.at(c, row) < 50) ++on_free;
+  }
+  EXPECT_GT(on_free, 900u);
+  te::Trajectory ref;
+  for (const auto& r : run.reference) {
+    if (r) ref.push_back({0, r->x, r->y, r->theta});
+  }
+  EXPECT_EQ(te::write_trajectory_png(out_dir() + "/intel-reference.png", map, ref, {}), "");
+  EXPECT_TRUE(std::filesystem::file_size(out_dir() + "/intel-reference.png") > 1000u);
+}
+
+TEST(LocalizerRadishReference, MissingFileIsAnErrorNamingIt) {
+  te::RadishRun run;
+  const std::string err = te::load_radish_run("/nonexistent/raw.clf", "/nonexistent/corr.log", run);
+  EXPECT_NE(err.find("/nonexistent/raw.clf"), std::string::npos) << err;
+}
+
+}  // namespace

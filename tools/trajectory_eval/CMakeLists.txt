@@ -1,0 +1,23 @@
+# Trajectory evaluation: reference poses for Radish raw logs, ATE/RPE, TUM export, PNG, and the
+# offline particle-filter evaluation (sextant-localize-eval).
+add_library(sextant_trajectory_eval STATIC
+  src/trajectory.cpp
+  src/trajectory_metrics.cpp
+  src/radish_log.cpp
+  src/map_from_log.cpp
+  src/offline_localization.cpp
+  src/trajectory_png.cpp)
+target_include_directories(sextant_trajectory_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sextant_trajectory_eval
+  PUBLIC sextant::particle_filter sextant::datasets sextant::map_io sextant::occupancy_grid
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+sextant_target_warnings(sextant_trajectory_eval)
+add_library(sextant::trajectory_eval ALIAS sextant_trajectory_eval)
+
+add_executable(sextant-localize-eval src/localize_eval_main.cpp)
+target_link_libraries(sextant-localize-eval PRIVATE sextant::trajectory_eval)
+sextant_target_warnings(sextant-localize-eval)
+
+add_executable(sextant-traj-eval src/traj_eval_main.cpp)
+target_link_libraries(sextant-traj-eval PRIVATE sextant::trajectory_eval)
+sextant_target_warnings(sextant-traj-eval)

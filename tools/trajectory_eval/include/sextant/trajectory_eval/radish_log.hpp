@@ -1,0 +1,42 @@
+#pragma once
+// A Radish raw log prepared for offline localization, with its reference poses.
+//
+// Reference: each scan of the *-corrected log is matched to the raw scan with identical ranges
+// (MANIFEST.md); its corrected laser pose, composed with the inverse front-laser offset, is the
+// reference pose of the robot base at that raw scan. A dense reference for every raw scan is
+// also built: the nearest matched scan's reference composed with the raw odometry increment
+// from it (FLASER odom_* fields), used only to judge convergence between sparse references.
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sextant/datasets/carmen_reader.hpp"
+#include "sextant/particle_filter/pose2.hpp"
+
+namespace sextant::trajectory_eval {
+
+using particle_filter::Pose2;
+
+struct LogEvent {
+  std::int64_t utime = 0;  // [us] ipc timestamp
+  bool is_scan = false;
+  std::size_t index = 0;   // into RadishRun::raw.front_scans or raw.odometry
+};
+
+struct RadishRun {
+  datasets::CarmenLog raw;
+  datasets::CarmenLog corrected;
+  double laser_offset_x = 0.0;  // [m] PARAM robot_frontlaser_offset (laser ahead of base)
+  std::vector<LogEvent> events;  // ODOM + FLASER of the raw log sorted by utime (stable)
+  std::vector<std::optional<Pose2>> reference;  // per raw scan: matched reference base pose
+  std::vector<Pose2> dense_reference;           // per raw scan
+  std::size_t matched = 0;
+};
+
+// Loads both logs, matches them, builds the events and references. "" on success, else the
+// error naming the file.
+[[nodiscard]] std::string load_radish_run(const std::string& raw_path, const std::string& corrected_path,
+                                          RadishRun& out);
+
+}  // namespace sextant::trajectory_eval

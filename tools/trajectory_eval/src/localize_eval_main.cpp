@@ -1,0 +1,395 @@
+// sextant-localize-eval: runs the particle filter over a Radish raw log against a map built
+// from the corrected log and scores it (tracking, global localization, kidnapping).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sextant/map_io/ros_map.hpp"
+#include "sextant/trajectory_eval/map_from_log.hpp"
+#include "sextant/trajectory_eval/offline_localization.hpp"
+#include "sextant/trajectory_eval/radish_log.hpp"
+#include "sextant/trajectory_eval/trajectory.hpp"
+#include "sextant/trajectory_eval/trajectory_metrics.hpp"
+#include "sextant/trajectory_eval/trajectory_png.hpp"
+
+namespace te = sextant::trajectory_eval;
+namespace pf = sextant::particle_filter;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+void usage(FILE* out) {
+  std::fprintf(out,
+               "usage: sextant-localize-eval --raw LOG.clf[.bz2] --corrected LOG-corrected.log.gz [options]\n"
+               "Runs particle-filter localization offline on a Radish raw log (odometry + scans) on a map\n"
+               "built from the corrected log (or --map), and reports errors against the reference poses\n"
+               "(corrected-log scans matched to raw scans by identical ranges).\n"
+               "  --mode track|global|kidnap|all   what to evaluate (default track)\n"
+               "  --map FILE.yaml                  use this ROS map instead of building one\n"
+               "  --save-map FILE.yaml             write the built map\n"
+               "  --map-resolution M               cell size of the built map [m] (default 0.05)\n"
+               "  --particles N                    max particles (default 5000; global/kidnap: 20000 unless set)\n"
+               "  --min-particles N                KLD lower bound (default: the core's, 3000)\n"
+               "  --beams N                        beams per update (default: the core's, 30)\n"
+               "  --model lf|mc                    likelihood field (default) or map correlation\n"
+               "  --sigma S                        likelihood-field sigma_hit [m] (default 0.07)\n"
+               "  --alphas a1,a2,a3,a4             odometry noise (default 0.1,0.1,0.1,0.1)\n"
+               "  --update-min-d M                 translation between updates [m] (default 0.05)\n"
+               "  --update-min-a A                 rotation between updates [rad] (default 0.05)\n"
+               "  --recovery as,af,ratio           augmented-MCL alpha_slow, alpha_fast, recovery_ratio (default 0,0.1,0.7 =\n"
+               "                                   off as in the core; kidnap mode: 0.001,0.1,0.7)\n"
+               "  --recovery-signal inlier|likelihood  what w_slow/w_fast average (default inlier)\n"
+               "  --ess F                          resample when ESS < F * N (default 0.5)\n"
+               "  --odometry odom|flaser           ODOM records interpolated to scan time, or the\n"
+               "                                   FLASER odom_* fields (default: the pose the logger stamped)\n"
+               "  --trials N                       global: start times (default 50); kidnap: trials (default 20)\n"
+               "  --seed S                         base seed (default 1)\n"
+               "  --tum PREFIX                     track: write PREFIX-estimate.tum and PREFIX-reference.tum\n"
+               "  --png FILE                       track: map + reference (green) + estimate (red)\n"
+               "  --help\n");
+}
+
+// Defaults are the core's (ParticleFilterConfig), except the odometry source.
+const pf::ParticleFilterConfig kDefaults{};
+struct Args {
+  std::string raw, corrected, map, save_map, mode = "track", tum, png, model = "lf", odometry = "flaser";
+  std::string signal = "inlier";
+  int particles = 0, min_particles = kDefaults.min_particles, beams = kDefaults.max_beams, trials = 0;
+  double sigma = kDefaults.measurement.sigma_hit, update_min_d = kDefaults.update_min_d, update_min_a = kDefaults.update_min_a;
+  double alphas[4] = {kDefaults.motion.alpha1, kDefaults.motion.alpha2, kDefaults.motion.alpha3, kDefaults.motion.alpha4};
+  double recovery[3] = {kDefaults.alpha_slow, kDefaults.alpha_fast, kDefaults.recovery_ratio};
+  double ess = kDefaults.resample_ess_fraction;
+  bool recovery_set = false;
+  double map_resolution = 0.05;
+  std::uint64_t seed = 1;
+};
+
+bool parse_number(const char* s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s, &end);
+  return end != s && *end == '\0' && std::isfinite(out);
+}
+
+int parse_args(int argc, char** argv, Args& a) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (k == "--help" || k == "-h") {
+      usage(stdout);
+      std::exit(0);
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "error: %s needs a value (see --help)\n", k.c_str());
+      return 2;
+    }
+    const char* v = argv[++i];
+    double d = 0.0;
+    auto num = [&](const char* name) {
+      if (!parse_number(v, d)) {
+        std::fprintf(stderr, "error: %s: '%s' is not a number\n", name, v);
+        return false;
+      }
+      return true;
+    };
+    if (k == "--raw") a.raw = v;
+    else if (k == "--corrected") a.corrected = v;
+    else if (k == "--map") a.map = v;
+    else if (k == "--save-map") a.save_map = v;
+    else if (k == "--mode") a.mode = v;
+    else if (k == "--tum") a.tum = v;
+    else if (k == "--png") a.png = v;
+    else if (k == "--model") a.model = v;
+    else if (k == "--odometry") a.odometry = v;
+    else if (k == "--recovery-signal") a.signal = v;
+    else if (k == "--particles") { if (!num("--particles") || d < 1) return 2; a.particles = static_cast<int>(d); }
+    else if (k == "--min-particles") { if (!num("--min-particles") || d < 1) return 2; a.min_particles = static_cast<int>(d); }
+    else if (k == "--beams") { if (!num("--beams") || d < 1) return 2; a.beams = static_cast<int>(d); }
+    else if (k == "--trials") { if (!num("--trials") || d < 1) return 2; a.trials = static_cast<int>(d); }
+    else if (k == "--seed") { if (!num("--seed") || d < 0) return 2; a.seed = static_cast<std::uint64_t>(d); }
+    else if (k == "--sigma") { if (!num("--sigma")) return 2; a.sigma = d; }
+    else if (k == "--update-min-d") { if (!num("--update-min-d")) return 2; a.update_min_d = d; }
+    else if (k == "--update-min-a") { if (!num("--update-min-a")) return 2; a.update_min_a = d; }
+    else if (k == "--map-resolution") { if (!num("--map-resolution") || !(d > 0.0)) return 2; a.map_resolution = d; }
+    else if (k == "--ess") { if (!num("--ess")) return 2; a.ess = d; }
+    else if (k == "--recovery") {
+      a.recovery_set = true;
+      if (std::sscanf(v, "%lf,%lf,%lf", &a.recovery[0], &a.recovery[1], &a.recovery[2]) != 3) {
+        std::fprintf(stderr, "error: --recovery: expected alpha_slow,alpha_fast,ratio, got '%s'\n", v);
+        return 2;
+      }
+    }
+    else if (k == "--alphas") {
+      if (std::sscanf(v, "%lf,%lf,%lf,%lf", &a.alphas[0], &a.alphas[1], &a.alphas[2], &a.alphas[3]) != 4) {
+        std::fprintf(stderr, "error: --alphas: expected a1,a2,a3,a4, got '%s'\n", v);
+        return 2;
+      }
+    } else {
+      std::fprintf(stderr, "error: unknown option %s (see --help)\n", k.c_str());
+      return 2;
+    }
+  }
+  if (a.raw.empty() || a.corrected.empty()) {
+    std::fprintf(stderr, "error: --raw and --corrected are required (see --help)\n");
+    return 2;
+  }
+  if (a.mode != "track" && a.mode != "global" && a.mode != "kidnap" && a.mode != "all") {
+    std::fprintf(stderr, "error: --mode: expected track|global|kidnap|all, got '%s'\n", a.mode.c_str());
+    return 2;
+  }
+  if (a.model != "lf" && a.model != "mc") {
+    std::fprintf(stderr, "error: --model: expected lf|mc, got '%s'\n", a.model.c_str());
+    return 2;
+  }
+  if (a.signal != "inlier" && a.signal != "likelihood") {
+    std::fprintf(stderr, "error: --recovery-signal: expected inlier|likelihood, got '%s'\n", a.signal.c_str());
+    return 2;
+  }
+  if (a.odometry != "odom" && a.odometry != "flaser") {
+    std::fprintf(stderr, "error: --odometry: expected odom|flaser, got '%s'\n", a.odometry.c_str());
+    return 2;
+  }
+  return 0;
+}
+
+te::OfflineOptions base_options(const Args& a, int default_particles) {
+  te::OfflineOptions o;
+  pf::ParticleFilterConfig& c = o.filter;
+  c.max_particles = a.particles > 0 ? a.particles : default_particles;
+  c.min_particles = std::min(a.min_particles, c.max_particles);
+  c.max_beams = a.beams;
+  c.measurement.kind = a.model == "mc" ? pf::MeasurementModelKind::kMapCorrelation : pf::MeasurementModelKind::kLikelihoodField;
+  c.measurement.sigma_hit = a.sigma;
+  c.motion = {a.alphas[0], a.alphas[1], a.alphas[2], a.alphas[3]};
+  c.update_min_d = a.update_min_d;
+  c.update_min_a = a.update_min_a;
+  c.seed = a.seed;
+  c.alpha_slow = a.recovery[0];
+  c.alpha_fast = a.recovery[1];
+  c.recovery_ratio = a.recovery[2];
+  c.recovery_signal = a.signal == "likelihood" ? pf::RecoverySignal::kAverageLikelihood : pf::RecoverySignal::kInlierFraction;
+  c.resample_ess_fraction = a.ess;
+  o.flaser_odometry = a.odometry == "flaser";
+  return o;
+}
+
+double pos_err(const pf::Pose2& a, const pf::Pose2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+double ang_err(const pf::Pose2& a, const pf::Pose2& b) { return std::abs(pf::wrap_angle(a.theta - b.theta)); }
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5))];
+}
+
+te::StampedPose stamped(std::int64_t t, const pf::Pose2& p) { return {t, p.x, p.y, p.theta}; }
+
+// Updates counted from the run's start (or the cut) until the estimate is within the bounds at
+// every later update (dense reference); -1 if it never settles.
+int settled_after(const std::vector<te::OfflineStep>& steps, const te::RadishRun& run, bool after_cut) {
+  int settled = -1;
+  std::size_t base = 0;
+  bool have_base = false;
+  for (const auto& s : steps) {
+    if (s.after_cut != after_cut) continue;
+    if (!have_base) {
+      base = s.updates;
+      have_base = true;
+    }
+    if (!s.updated) continue;
+    const pf::Pose2& ref = run.dense_reference[s.scan];
+    const bool ok = pos_err(s.pose, ref) < 0.3 && ang_err(s.pose, ref) < 10.0 * kPi / 180.0;
+    if (ok && settled < 0) settled = static_cast<int>(s.updates - base);
+    if (!ok) settled = -1;
+  }
+  return settled;
+}
+
+int run_track(const Args& a, const te::RadishRun& run, const sextant::map_io::GridMap& map, const pf::GridView& view) {
+  te::OfflineOptions o = base_options(a, 5000);
+  std::size_t first = 0;
+  while (!run.reference[first]) ++first;
+  o.start_scan = first;
+  o.init_pose = *run.reference[first];
+  pf::Stats stats;
+  const std::vector<te::OfflineStep> steps = te::run_offline(run, view, o, &stats);
+  te::Trajectory est, ref, odo, all_est;
+  const auto& s0 = run.raw.front_scans[first].robot_pose;
+  const pf::Pose2 odom0{s0.x, s0.y, s0.theta};
+  std::vector<double> cpu;
+  std::size_t not_localized = 0;
+  for (const auto& s : steps) {
+    all_est.push_back(stamped(s.utime, s.pose));
+    if (s.updated) {
+      cpu.push_back(s.cpu_seconds);
+      if (!s.localized) ++not_localized;
+    }
+    if (!run.reference[s.scan]) continue;
+    est.push_back(stamped(s.utime, s.pose));
+    ref.push_back(stamped(s.utime, *run.reference[s.scan]));
+    const auto& rp = run.raw.front_scans[s.scan].robot_pose;
+    odo.push_back(stamped(s.utime, pf::compose(o.init_pose, pf::between(odom0, {rp.x, rp.y, rp.theta}))));
+  }
+  const te::TrajectoryErrors e = te::compare_trajectories(est, ref);
+  const te::TrajectoryErrors eo = te::compare_trajectories(odo, ref);
+  std::printf("track: %zu reference poses, %zu scans, %llu updates, particles max %d, beams %d, model %s\n", est.size(),
+              steps.size(), static_cast<unsigned long long>(stats.updates), o.filter.max_particles, o.filter.max_beams,
+              a.model.c_str());
+  std::printf("  filter   ATE trans RMSE %.4f m  mean %.4f  max %.4f | heading RMSE %.3f deg max %.3f deg | RPE trans RMSE %.4f m heading %.3f deg\n",
+              e.ate_translation.rmse, e.ate_translation.mean, e.ate_translation.max, e.ate_heading.rmse * 180 / kPi,
+              e.ate_heading.max * 180 / kPi, e.rpe_translation.rmse, e.rpe_heading.rmse * 180 / kPi);
+  std::printf("  odometry ATE trans RMSE %.4f m  mean %.4f  max %.4f | heading RMSE %.3f deg max %.3f deg | RPE trans RMSE %.4f m heading %.3f deg\n",
+              eo.ate_translation.rmse, eo.ate_translation.mean, eo.ate_translation.max, eo.ate_heading.rmse * 180 / kPi,
+              eo.ate_heading.max * 180 / kPi, eo.rpe_translation.rmse, eo.rpe_heading.rmse * 180 / kPi);
+  std::printf("  lost (error > 0.3 m) at %zu of %zu reference poses; updates not 'localized': %zu\n",
+              static_cast<std::size_t>(std::count_if(est.begin(), est.end(),
+                                                     [&, k = std::size_t{0}](const te::StampedPose& p) mutable {
+                                                       const auto& r = ref[k++];
+                                                       return std::hypot(p.x - r.x, p.y - r.y) >= 0.3;
+                                                     })),
+              est.size(), not_localized);
+  std::printf("  update CPU: mean %.2f ms  p50 %.2f  p99 %.2f  max %.2f ms\n",
+              1e3 * (cpu.empty() ? 0.0 : [&] { double s = 0; for (double c : cpu) s += c; return s / cpu.size(); }()),
+              1e3 * percentile(cpu, 0.5), 1e3 * percentile(cpu, 0.99), 1e3 * percentile(cpu, 1.0));
+  std::printf("  input counters: odometry_time_backwards %llu scans_without_odometry %llu beams_invalid %llu resamples %llu injected %llu\n",
+              static_cast<unsigned long long>(stats.odometry_time_backwards),
+              static_cast<unsigned long long>(stats.scans_without_odometry),
+              static_cast<unsigned long long>(stats.beams_invalid), static_cast<unsigned long long>(stats.resamples),
+              static_cast<unsigned long long>(stats.injected_particles));
+  if (!a.tum.empty()) {
+    for (const auto& [name, t] : {std::pair{"-estimate.tum", &all_est}, std::pair{"-reference.tum", &ref}}) {
+      if (std::string err = te::write_tum(a.tum + name, *t); !err.empty()) {
+        std::fprintf(stderr, "error: %s\n", err.c_str());
+        return 1;
+      }
+    }
+  }
+  if (!a.png.empty()) {
+    if (std::string err = te::write_trajectory_png(a.png, map, ref, est); !err.empty()) {
+      std::fprintf(stderr, "error: %s\n", err.c_str());
+      return 1;
+    }
+  }
+  return 0;
+}
+
+// Start scans: one per equal segment of the log, at a seeded position inside it, leaving room
+// for `tail` scans after it.
+std::vector<std::size_t> start_scans(std::size_t scans, int trials, std::size_t tail, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<std::size_t> out;
+  const std::size_t usable = scans > tail ? scans - tail : 1;
+  for (int k = 0; k < trials; ++k) {
+    const std::size_t lo = usable * static_cast<std::size_t>(k) / static_cast<std::size_t>(trials);
+    const std::size_t hi = std::max(lo + 1, usable * static_cast<std::size_t>(k + 1) / static_cast<std::size_t>(trials));
+    out.push_back(lo + rng() % (hi - lo));
+  }
+  return out;
+}
+
+void print_distribution(const char* what, const std::vector<int>& v, int limit) {
+  std::vector<double> ok;
+  int failures = 0;
+  for (int x : v) {
+    if (x >= 0 && x <= limit) ok.push_back(x);
+    else ++failures;
+  }
+  std::printf("  %s: %zu/%zu within %d updates (%.0f%%); of those p50 %.0f p90 %.0f max %.0f updates; failures %d\n", what,
+              ok.size(), v.size(), limit, 100.0 * static_cast<double>(ok.size()) / static_cast<double>(v.size()),
+              percentile(ok, 0.5), percentile(ok, 0.9), percentile(ok, 1.0), failures);
+  std::printf("  per trial:");
+  for (int x : v) std::printf(" %d", x);
+  std::printf("\n");
+}
+
+int run_global(const Args& a, const te::RadishRun& run, const pf::GridView& view) {
+  const int trials = a.trials > 0 ? a.trials : 50;
+  std::vector<int> settled;
+  const std::size_t horizon = 80;  // 30 updates to converge, 50 more to show it stays
+  for (std::size_t k = 0; const std::size_t start : start_scans(run.raw.front_scans.size(), trials, 600, a.seed)) {
+    te::OfflineOptions o = base_options(a, 20000);
+    o.filter.seed = a.seed * 1000 + k++;
+    o.start_scan = start;
+    o.global_init = true;
+    o.max_updates = horizon;
+    const auto steps = te::run_offline(run, view, o);
+    settled.push_back(settled_after(steps, run, false));
+    std::fprintf(stderr, "global trial %zu/%d: start scan %zu, settled after %d updates\n", k, trials, start, settled.back());
+  }
+  std::printf("global: %d seeded start times, particles max %d, beams %d, horizon %zu updates\n", trials,
+              a.particles > 0 ? a.particles : 20000, a.beams, horizon);
+  print_distribution("converged (<0.3 m, <10 deg, and stays)", settled, 30);
+  return 0;
+}
+
+int run_kidnap(const Args& a, const te::RadishRun& run, const pf::GridView& view) {
+  const int trials = a.trials > 0 ? a.trials : 20;
+  std::vector<int> settled;
+  for (std::size_t k = 0; const std::size_t start : start_scans(run.raw.front_scans.size(), trials, 1500, a.seed + 7)) {
+    te::OfflineOptions o = base_options(a, 20000);
+    if (!a.recovery_set) o.filter.alpha_slow = 0.001;  // kidnapping needs the injection
+    o.filter.seed = a.seed * 2000 + k++;
+    o.start_scan = start;
+    o.init_pose = run.dense_reference[start];
+    o.cut_at_update = 20;
+    o.cut_seconds = 60.0;
+    o.max_updates = 20 + 100;
+    const auto steps = te::run_offline(run, view, o);
+    settled.push_back(settled_after(steps, run, true));
+    std::fprintf(stderr, "kidnap trial %zu/%d: start scan %zu, recovered after %d updates\n", k, trials, start, settled.back());
+  }
+  std::printf("kidnap: %d seeded trials, 20 updates tracking, cut 60 s (no odometry across), 100 updates after\n", trials);
+  print_distribution("recovered (<0.3 m, <10 deg, and stays)", settled, 50);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  if (int rc = parse_args(argc, argv, a); rc != 0) return rc;
+  std::fprintf(stderr, "loading %s and %s ...\n", a.raw.c_str(), a.corrected.c_str());
+  te::RadishRun run;
+  if (std::string err = te::load_radish_run(a.raw, a.corrected, run); !err.empty()) {
+    std::fprintf(stderr, "error: %s\n", err.c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "%zu raw scans, %zu odometry, %zu matched reference poses, laser offset %.3f m\n",
+               run.raw.front_scans.size(), run.raw.odometry.size(), run.matched, run.laser_offset_x);
+  sextant::map_io::GridMap map;
+  if (!a.map.empty()) {
+    if (std::string err = sextant::map_io::read_ros_map(a.map, map); !err.empty()) {
+      std::fprintf(stderr, "error: %s\n", err.c_str());
+      return 1;
+    }
+  } else {
+    te::MapBuildOptions mo;
+    mo.resolution = a.map_resolution;
+    if (std::string err = te::build_map_from_scans(run.corrected.front_scans, mo, map); !err.empty()) {
+      std::fprintf(stderr, "error: %s: %s\n", a.corrected.c_str(), err.c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "built map %dx%d at %.3f m from %zu corrected scans\n", map.width, map.height, map.resolution,
+                 run.corrected.front_scans.size());
+    if (!a.save_map.empty()) {
+      if (std::string err = sextant::map_io::write_ros_map(a.save_map, map); !err.empty()) {
+        std::fprintf(stderr, "error: %s\n", err.c_str());
+        return 1;
+      }
+    }
+  }
+  const pf::GridView view{map.width, map.height, map.resolution, map.origin_x, map.origin_y, map.cells.data()};
+  try {
+    int rc = 0;
+    if (a.mode == "track" || a.mode == "all") rc |= run_track(a, run, map, view);
+    if (a.mode == "global" || a.mode == "all") rc |= run_global(a, run, view);
+    if (a.mode == "kidnap" || a.mode == "all") rc |= run_kidnap(a, run, view);
+    return rc;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,67 @@
+#include "sextant/trajectory_eval/radish_log.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sextant/datasets/scan_matching.hpp"
+
+namespace sextant::trajectory_eval {
+namespace {
+Pose2 to_pose(const datasets::Pose2& p) { return {p.x, p.y, p.theta}; }
+}  // namespace
+
+std::string load_radish_run(const std::string& raw_path, const std::string& corrected_path, RadishRun& out) {
+  out = RadishRun{};
+  if (std::string e = datasets::read_carmen_log(raw_path, out.raw); !e.empty()) return e;
+  if (std::string e = datasets::read_carmen_log(corrected_path, out.corrected); !e.empty()) return e;
+  if (out.raw.front_scans.empty()) return raw_path + ": no front laser scans";
+  if (auto it = out.raw.params.find("robot_frontlaser_offset"); it != out.raw.params.end()) {
+    try {
+      out.laser_offset_x = std::stod(it->second);
+    } catch (...) {
+      return raw_path + ": PARAM robot_frontlaser_offset is not a number: " + it->second;
+    }
+  }
+  for (std::size_t i = 0; i < out.raw.front_scans.size(); ++i) {
+    out.events.push_back({out.raw.front_scans[i].stamp.utime, true, i});
+  }
+  for (std::size_t i = 0; i < out.raw.odometry.size(); ++i) {
+    out.events.push_back({out.raw.odometry[i].stamp.utime, false, i});
+  }
+  std::stable_sort(out.events.begin(), out.events.end(),
+                   [](const LogEvent& a, const LogEvent& b) { return a.utime < b.utime; });
+  // Reference base pose = corrected laser pose (+) inverse laser offset (the offset is along x).
+  const Pose2 laser_in_base{out.laser_offset_x, 0.0, 0.0};
+  const Pose2 base_in_laser = particle_filter::between(laser_in_base, Pose2{});
+  out.reference.assign(out.raw.front_scans.size(), std::nullopt);
+  for (const auto& m : datasets::match_scans_by_ranges(out.raw.front_scans, out.corrected.front_scans)) {
+    out.reference[m.raw_index] =
+        particle_filter::compose(to_pose(out.corrected.front_scans[m.corrected_index].laser_pose), base_in_laser);
+  }
+  out.matched = static_cast<std::size_t>(
+      std::count_if(out.reference.begin(), out.reference.end(), [](const auto& r) { return r.has_value(); }));
+  if (out.matched == 0) return corrected_path + ": no scan matches a scan of " + raw_path;
+  // Dense reference: from the nearest matched scan (by index) along the raw odometry.
+  const std::size_t n = out.raw.front_scans.size();
+  std::vector<std::size_t> nearest(n, 0);
+  std::optional<std::size_t> prev;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (out.reference[i]) prev = i;
+    nearest[i] = prev.value_or(n);
+  }
+  std::optional<std::size_t> next;
+  for (std::size_t i = n; i-- > 0;) {
+    if (out.reference[i]) next = i;
+    if (next && (nearest[i] == n || *next - i < i - nearest[i])) nearest[i] = *next;
+  }
+  out.dense_reference.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t j = nearest[i];
+    const Pose2 odom_j = to_pose(out.raw.front_scans[j].robot_pose);
+    const Pose2 odom_i = to_pose(out.raw.front_scans[i].robot_pose);
+    out.dense_reference[i] = particle_filter::compose(*out.reference[j], particle_filter::between(odom_j, odom_i));
+  }
+  return "";
+}
+
+}  // namespace sextant::trajectory_eval
