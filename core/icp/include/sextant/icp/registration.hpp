@@ -1,0 +1,90 @@
+#pragma once
+// Rigid registration of a source cloud onto a target cloud by ICP, in 2D or 3D.
+//
+//   Registration<3> reg(config);            // sizes every buffer from config.max_points
+//   reg.set_target(target_points);          // crop, voxelise, kd-tree, normals (once per cloud)
+//   auto r = reg.align(source_points, guess);  // r.transform = target_T_source
+//
+// Per iteration: each preprocessed source point, moved by the current estimate, takes its
+// nearest target point within max_correspondence_distance (kd-tree); pairs are weighted by the
+// robust kernel; the increment is the closed-form SVD solution (point-to-point) or one
+// Gauss-Newton step on the point-to-plane / point-to-line residual with the target normals.
+// Stops when an increment is below translation_epsilon and rotation_epsilon, or after
+// max_iterations.
+//
+// Memory: allocated in the constructor only; set_target() and align() never allocate and never
+// throw. Bad data gives a RegistrationStatus. Not thread-safe: one instance per thread. The
+// target span is copied (after preprocessing): callers may reuse their buffers.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "sextant/icp/icp_config.hpp"
+#include "sextant/icp/kd_tree.hpp"
+#include "sextant/icp/registration_result.hpp"
+#include "sextant/icp/rigid_types.hpp"
+#include "sextant/icp/voxel_filter.hpp"
+
+namespace sextant::icp {
+
+template <int D>
+class Registration {
+  static_assert(D == 2 || D == 3, "Registration supports 2D and 3D");
+
+ public:
+  // Throws std::invalid_argument naming the field when config.validate() fails (misuse).
+  explicit Registration(const IcpConfig& config);
+
+  // Preprocesses and indexes the target. Returns kOk, kEmptyTarget or kTooFewTargetPoints
+  // (then align() answers that status until a later set_target() succeeds).
+  [[nodiscard]] RegistrationStatus set_target(std::span<const Vec<D>> target);
+
+  // Estimates target_T_source starting from initial_guess (e.g. wheel odometry or a
+  // constant-velocity prediction).
+  [[nodiscard]] RegistrationResult<D> align(std::span<const Vec<D>> source,
+                                            const Isometry<D>& initial_guess);
+
+  // Changes the correspondence gate for later align() calls (adaptive thresholds); values
+  // that are not finite and positive are ignored.
+  void set_max_correspondence_distance(double distance);
+  // Changes the robust kernel scale [m] for later align() calls; same rule.
+  void set_kernel_scale(double scale);
+
+  [[nodiscard]] const IcpConfig& config() const noexcept { return config_; }
+  // Preprocessed target.
+  [[nodiscard]] std::span<const Vec<D>> target_points() const noexcept {
+    return {target_.data(), n_target_};
+  }
+  // Unit normal of target point i (PCA of its normal_neighbors nearest target points), or
+  // false when the neighbourhood is degenerate (all points equal, or collinear in 3D).
+  // Fitted at most once per point and target, on first use: a map-sized target only pays
+  // for the points that are actually matched.
+  [[nodiscard]] bool target_normal(std::size_t i, Vec<D>& normal);
+  [[nodiscard]] const CloudStats& target_stats() const noexcept { return target_stats_; }
+
+ private:
+  // Drops invalid and cropped points, decimates over max_points, voxelises into out.
+  CloudStats preprocess(std::span<const Vec<D>> in, std::vector<Vec<D>>& out, std::size_t& n_out);
+  void fit_normal(std::size_t i);
+  void evaluate(const Isometry<D>& t, RegistrationResult<D>& result);
+
+  IcpConfig config_;
+  VoxelFilter<D> voxel_;
+  KdTree<D> tree_;
+  std::vector<Vec<D>> raw_;      // scratch: valid points before voxelisation
+  std::vector<Vec<D>> target_;   // preprocessed target (first n_target_)
+  std::vector<Vec<D>> normals_;  // unit normals of target_
+  std::vector<std::uint8_t> normal_state_;  // 0 not fitted yet, 1 valid, 2 degenerate
+  std::vector<Vec<D>> source_;   // preprocessed source of the current align()
+  std::size_t n_target_ = 0;
+  std::size_t n_source_ = 0;
+  bool have_normals_ = false;
+  RegistrationStatus target_status_ = RegistrationStatus::kNoTarget;
+  CloudStats target_stats_;
+};
+
+extern template class Registration<2>;
+extern template class Registration<3>;
+
+}  // namespace sextant::icp

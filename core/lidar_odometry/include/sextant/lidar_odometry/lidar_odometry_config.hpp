@@ -1,0 +1,53 @@
+#pragma once
+// Configuration of sextant::lidar_odometry::LidarOdometry<D> (scan-to-local-map ICP with an
+// adaptive correspondence threshold, after KISS-ICP: Vizzo et al., RA-L 2023).
+// Units: metres, radians. No random choices: outputs are a pure function of inputs + config.
+#include <cstddef>
+#include <string>
+
+#include "sextant/icp/icp_config.hpp"
+
+namespace sextant::lidar_odometry {
+
+struct LidarOdometryConfig {
+  // Points per scan kept after range cropping (larger scans are stride-decimated, counted).
+  // 2048 covers a 361-beam planar scan; raise for 3D sweeps.
+  std::size_t max_scan_points = 2048;
+  // Beams nearer than min_range or farther than max_range are dropped [m]. 30 m: indoor planar
+  // logs (Intel, FR-079) have few useful returns beyond; 81.8 m is CARMEN's no-return value.
+  double min_range = 0.1;
+  double max_range = 30.0;
+  // Map voxel edge [m]. KISS-ICP uses max_range / 100 outdoors; 0.1 m suits indoor planar
+  // scans (tuned on intel.clf, see tools/icp_tools README).
+  double voxel_size = 0.1;
+  // Points stored per map voxel. KISS-ICP uses 20 for 3D sweeps; 5 is as accurate on planar
+  // scans (intel.clf, first 1500 scans) and keeps the per-scan map kd-tree small.
+  std::size_t max_points_per_voxel = 5;
+  // Map capacity in voxels; voxels farther than local_map_radius from the current position
+  // are dropped each scan. New voxels beyond capacity are refused and counted.
+  std::size_t max_voxels = 20000;
+  double local_map_radius = 30.0;
+  // Adaptive threshold (KISS-ICP eq. 3-5): sigma from the model deviation of past scans,
+  // correspondences gated at 3 sigma, kernel scale sigma / 3. Before the first sample, and
+  // whenever the robot moved less than min_motion between scans, initial_threshold is kept.
+  double initial_threshold = 2.0;  // [m] KISS-ICP default
+  // [m] KISS-ICP uses 0.1 m for 10 Hz vehicles; an indoor robot at 5 Hz moves ~0.05 m per
+  // scan, so with 0.1 the gate would never adapt (checked on intel.clf).
+  double min_motion = 0.02;
+  // Floor on the gate [m]: sigma can become tiny after many perfect predictions (2D scans of
+  // a parked robot); 2 * voxel_size keeps correspondences reachable.
+  double min_threshold = 0.2;
+  // ICP on each scan (KISS-ICP: point-to-point, Geman-McClure kernel, 500 iterations, 1e-4).
+  sextant::icp::IcpMethod method = sextant::icp::IcpMethod::kPointToPoint;
+  int max_iterations = 100;
+  double convergence_epsilon = 1e-4;
+  // A registration whose final pairs cover less than this fraction of the scan, or that is
+  // degenerate, falls back to the prediction (counted, flagged in the result).
+  double min_inlier_ratio = 0.3;
+  bool fallback_on_degenerate = true;
+
+  // "" when valid, else an error naming the first bad field.
+  [[nodiscard]] std::string validate() const;
+};
+
+}  // namespace sextant::lidar_odometry

@@ -1,0 +1,207 @@
+// 2D lidar odometry on scans ray-cast in a synthetic polygon world along a known trajectory:
+// drift against ground truth, use of the odometry prediction, zero allocations per step,
+// empty scans and a featureless corridor falling back to the prediction. Segment errors of
+// the evaluation tool against an analytic case.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "segment_errors.hpp"
+#include "sextant/allocation_counter/allocation_counter.hpp"
+#include "sextant/lidar_odometry/lidar_odometry.hpp"
+
+namespace sextant::lidar_odometry {
+namespace {
+
+using V2 = Eigen::Vector2d;
+struct Segment {
+  V2 a, b;
+};
+
+std::vector<Segment> polygon(const std::vector<V2>& c) {
+  std::vector<Segment> s;
+  for (std::size_t i = 0; i < c.size(); ++i) s.push_back({c[i], c[(i + 1) % c.size()]});
+  return s;
+}
+
+// An irregular room with two pillars: every direction is constrained.
+std::vector<Segment> room_world() {
+  auto w = polygon({{-6, -4}, {8, -5}, {9, 3}, {3, 6}, {-5, 5}});
+  for (const auto& s : polygon({{1, 0}, {1.6, 0.2}, {1.4, 0.9}, {0.8, 0.7}})) w.push_back(s);
+  for (const auto& s : polygon({{-3, -1}, {-2.5, -1.2}, {-2.3, -0.5}})) w.push_back(s);
+  return w;
+}
+
+// Ray-cast a 360-beam scan (1 deg) from pose; range noise sigma [m].
+std::vector<V2> cast(const std::vector<Segment>& world, const Eigen::Isometry2d& pose, std::mt19937_64& rng,
+                     double sigma) {
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<V2> pts;
+  const V2 o = pose.translation();
+  for (int i = 0; i < 360; ++i) {
+    const double a = -M_PI + i * M_PI / 180.0;
+    const V2 d_local(std::cos(a), std::sin(a));
+    const V2 d = pose.linear() * d_local;
+    double best = 30.0;
+    for (const auto& s : world) {
+      // Solve o + t d = a + u (b - a).
+      const V2 e = s.b - s.a;
+      const double den = d.x() * (-e.y()) - d.y() * (-e.x());
+      if (std::abs(den) < 1e-12) continue;
+      const V2 r = s.a - o;
+      const double t = (r.x() * (-e.y()) - r.y() * (-e.x())) / den;
+      const double u = (d.x() * r.y() - d.y() * r.x()) / den;
+      if (t > 0 && u >= 0 && u <= 1 && t < best) best = t;
+    }
+    if (best < 30.0) pts.push_back((best + noise(rng)) * d_local);
+  }
+  return pts;
+}
+
+Eigen::Isometry2d pose2(double x, double y, double th) {
+  Eigen::Isometry2d t = Eigen::Isometry2d::Identity();
+  t.linear() = Eigen::Rotation2Dd(th).toRotationMatrix();
+  t.translation() = V2(x, y);
+  return t;
+}
+
+// An elliptic loop (3.5 m x 1.5 m semi-axes) clear of the pillars: ~0.1 m and 1.8 deg per scan.
+std::vector<Eigen::Isometry2d> trajectory() {
+  std::vector<Eigen::Isometry2d> t;
+  for (int k = 0; k < 200; ++k) {
+    const double s = k * 2.0 * M_PI / 200.0;
+    const double dx = -3.5 * std::sin(s), dy = 1.5 * std::cos(s);
+    t.push_back(pose2(3.5 * std::cos(s), 2.5 + 1.5 * std::sin(s), std::atan2(dy, dx)));
+  }
+  return t;
+}
+
+TEST(IcpLidarOdometry, TracksSyntheticLoopWithLowDrift) {
+  const auto world = room_world();
+  const auto truth = trajectory();
+  std::mt19937_64 rng(21);
+  LidarOdometryConfig cfg;
+  cfg.voxel_size = 0.05;
+  LidarOdometry<2> lo(cfg);
+  std::normal_distribution<double> odo(0.0, 1.0);
+  double path = 0.0;
+  std::vector<Eigen::Isometry2d> est, wheel;
+  Eigen::Isometry2d wheel_pose = truth[0];
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    const auto scan = cast(world, truth[k], rng, 0.01);
+    Eigen::Isometry2d delta = Eigen::Isometry2d::Identity();
+    if (k > 0) {
+      // Wheel odometry: true delta with 5% scale error and heading noise.
+      const Eigen::Isometry2d d = truth[k - 1].inverse() * truth[k];
+      delta = pose2(1.05 * d.translation().x(), 1.05 * d.translation().y(),
+                    std::atan2(d.linear()(1, 0), d.linear()(0, 0)) + 0.01 * odo(rng));
+      path += d.translation().norm();
+    }
+    wheel_pose = wheel_pose * delta;
+    const auto r = lo.step(scan, k > 0 ? &delta : nullptr);
+    EXPECT_NE(r.status, OdometryStatus::kFallback) << "scan " << k;
+    est.push_back(truth[0] * r.pose);
+    wheel.push_back(wheel_pose);
+  }
+  const Eigen::Isometry2d err = truth.back().inverse() * est.back();
+  EXPECT_LT(err.translation().norm(), 0.01 * path) << "path " << path;  // < 1% drift
+  const auto e = icp_tools::segment_errors(truth, est, 1.0);
+  const auto w = icp_tools::segment_errors(truth, wheel, 1.0);
+  EXPECT_GT(e.segments, 100u);
+  EXPECT_LT(e.mean_translation, w.mean_translation / 3.0);
+  EXPECT_LT(e.mean_heading, w.mean_heading / 3.0);
+  EXPECT_EQ(lo.counters().registered, truth.size() - 1);
+}
+
+TEST(IcpLidarOdometry, ConstantVelocityWithoutOdometry) {
+  const auto world = room_world();
+  const auto truth = trajectory();
+  std::mt19937_64 rng(22);
+  LidarOdometryConfig cfg;
+  cfg.voxel_size = 0.05;
+  LidarOdometry<2> lo(cfg);
+  OdometryResult<2> r;
+  for (std::size_t k = 0; k < 100; ++k) {
+    r = lo.step(cast(world, truth[k], rng, 0.01));
+    if (getenv("ICP_DEBUG")) printf("%zu %d %d %f %f it %d inl %f thr %f map %zu\n", k, (int)r.status, (int)r.registration, r.pose.translation().x(), r.pose.translation().y(), r.iterations, r.inlier_ratio, r.threshold, r.map_points);
+  }
+  const Eigen::Isometry2d err = (truth[0].inverse() * truth[99]).inverse() * r.pose;
+  EXPECT_LT(err.translation().norm(), 0.1);
+  EXPECT_LT(std::abs(std::atan2(err.linear()(1, 0), err.linear()(0, 0))), 0.02);
+}
+
+TEST(IcpLidarOdometry, StepDoesNotAllocate) {
+  const auto world = room_world();
+  const auto truth = trajectory();
+  std::mt19937_64 rng(23);
+  LidarOdometryConfig cfg;
+  LidarOdometry<2> lo(cfg);
+  std::vector<std::vector<V2>> scans;
+  for (std::size_t k = 0; k < 40; ++k) scans.push_back(cast(world, truth[k], rng, 0.01));
+  for (std::size_t k = 0; k < 20; ++k) (void)lo.step(scans[k]);
+  AllocationScope scope;
+  for (std::size_t k = 20; k < 40; ++k) (void)lo.step(scans[k]);
+  EXPECT_EQ(scope.count(), 0u);
+}
+
+TEST(IcpLidarOdometry, EmptyScanAndCorridorFallBack) {
+  LidarOdometryConfig cfg;
+  LidarOdometry<2> lo(cfg);
+  const std::vector<V2> empty;
+  auto r = lo.step(empty);
+  EXPECT_EQ(r.status, OdometryStatus::kEmptyScan);
+  // Corridor: two long parallel walls, nothing else in range.
+  std::vector<Segment> corridor = {{{-100, 1}, {100, 1}}, {{-100, -1}, {100, -1}}};
+  std::mt19937_64 rng(24);
+  r = lo.step(cast(corridor, pose2(0, 0, 0), rng, 0.0));
+  EXPECT_EQ(r.status, OdometryStatus::kInitialized);
+  const Eigen::Isometry2d delta = pose2(0.3, 0.0, 0.0);
+  r = lo.step(cast(corridor, pose2(0.5, 0, 0), rng, 0.0), &delta);
+  EXPECT_EQ(r.status, OdometryStatus::kFallback);
+  EXPECT_TRUE(r.degenerate);
+  // The prediction is kept along the corridor.
+  EXPECT_NEAR(r.pose.translation().x(), 0.3, 1e-9);
+  EXPECT_EQ(lo.counters().fallbacks, 1u);
+  EXPECT_EQ(lo.counters().empty_scans, 1u);
+  // NaN points are skipped, not propagated.
+  std::vector<V2> with_nan = cast(corridor, pose2(0.6, 0, 0), rng, 0.0);
+  with_nan.push_back(V2(std::nan(""), 1.0));
+  r = lo.step(with_nan);
+  EXPECT_TRUE(r.pose.matrix().allFinite());
+}
+
+TEST(IcpLidarOdometry, ConfigValidation) {
+  EXPECT_EQ(LidarOdometryConfig{}.validate(), "");
+  LidarOdometryConfig c;
+  c.voxel_size = 0.0;
+  EXPECT_NE(c.validate().find("voxel_size"), std::string::npos);
+  EXPECT_THROW(LidarOdometry<2>{c}, std::invalid_argument);
+  c = LidarOdometryConfig{};
+  c.max_range = 0.05;
+  EXPECT_NE(c.validate().find("max_range"), std::string::npos);
+}
+
+TEST(IcpSegmentErrors, AnalyticHeadingBias) {
+  // Reference: straight line, 0.1 m per pose. Estimate: same steps with a heading bias of
+  // b rad per step. Over a segment of n steps the relative heading error is n b exactly.
+  const double b = 0.001;
+  std::vector<Eigen::Isometry2d> ref, est;
+  Eigen::Isometry2d e = Eigen::Isometry2d::Identity();
+  for (int k = 0; k < 200; ++k) {
+    ref.push_back(pose2(0.1 * k, 0, 0));
+    est.push_back(e);
+    e = e * pose2(0.1, 0, b);
+  }
+  const auto s = icp_tools::segment_errors(ref, est, 1.0);
+  // Path length reaches 1.0 m after 10 steps (up to rounding: 10 or 11 steps).
+  EXPECT_GT(s.segments, 180u);
+  EXPECT_NEAR(s.mean_heading, 10 * b, 1.01 * b);
+  const auto zero = icp_tools::segment_errors(ref, ref, 1.0);
+  EXPECT_DOUBLE_EQ(zero.mean_translation, 0.0);
+  EXPECT_DOUBLE_EQ(zero.mean_heading, 0.0);
+}
+
+}  // namespace
+}  // namespace sextant::lidar_odometry

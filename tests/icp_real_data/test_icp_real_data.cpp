@@ -1,0 +1,79 @@
+// ICP on the shared real clouds against published reference transforms (MANIFEST.md):
+//  - PCL's own registration test: bun0 -> bun4, max correspondence 0.05, 50 iterations,
+//    transformation epsilon 1e-8, point-to-point: R and t within 1e-3 of PCL's expectation.
+//  - velodyne_pair from identity, 0.25 m voxels, point-to-plane: within 2 cm and 0.3 deg of
+//    T_target_source.txt (koide3/small_gicp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "sextant/icp/registration.hpp"
+#include "sextant/pointcloud_io/point_cloud_file.hpp"
+#include "transform_file.hpp"
+
+namespace sextant::icp {
+namespace {
+
+const std::string kData = std::string(SEXTANT_SHARED_DATA_DIR) + "/pointclouds/";
+
+TEST(IcpRealData, Bun0ToBun4MatchesPclExpectation) {
+  const std::string src = kData + "pcl_test/bun0.pcd", dst = kData + "pcl_test/bun4.pcd";
+  if (!std::filesystem::exists(src)) GTEST_SKIP() << "missing " << src;
+  if (!std::filesystem::exists(dst)) GTEST_SKIP() << "missing " << dst;
+  pointcloud_io::PointCloud source, target;
+  ASSERT_EQ(pointcloud_io::read_pcd(src, source), "");
+  ASSERT_EQ(pointcloud_io::read_pcd(dst, target), "");
+  IcpConfig cfg;
+  cfg.max_points = 1000;
+  cfg.max_correspondence_distance = 0.05;
+  cfg.max_iterations = 50;
+  cfg.translation_epsilon = 1e-8;
+  cfg.rotation_epsilon = 1e-8;
+  Registration<3> reg(cfg);
+  ASSERT_EQ(reg.set_target(target.points), RegistrationStatus::kOk);
+  const auto r = reg.align(source.points, Isometry<3>::Identity());
+  ASSERT_EQ(r.status, RegistrationStatus::kOk);
+  // PCL test/registration/test_registration.cpp, TEST(PCL, IterativeClosestPoint).
+  Eigen::Matrix3d r_ref;
+  r_ref << 0.8806, 0.0365, -0.4724, -0.02354, 0.9992, 0.03326, 0.4732, -0.01817, 0.8808;
+  const Eigen::Vector3d t_ref(0.03453, -0.001519, 0.04116);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(r.transform.linear()(i, j), r_ref(i, j), 1e-3) << i << "," << j;
+    EXPECT_NEAR(r.transform.translation()(i), t_ref(i), 1e-3) << i;
+  }
+  EXPECT_EQ(r.correspondences, source.points.size());
+}
+
+TEST(IcpRealData, VelodynePairWithinTwoCmAndPointThreeDegrees) {
+  const std::string dir = kData + "velodyne_pair/";
+  for (const char* f : {"251370668.pcd", "251371071.pcd", "T_target_source.txt"}) {
+    if (!std::filesystem::exists(dir + f)) GTEST_SKIP() << "missing " << dir + f;
+  }
+  pointcloud_io::PointCloud target, source;
+  ASSERT_EQ(pointcloud_io::read_pcd(dir + "251370668.pcd", target), "");
+  ASSERT_EQ(pointcloud_io::read_pcd(dir + "251371071.pcd", source), "");
+  Eigen::Isometry3d ref;
+  ASSERT_EQ(icp_tools::read_transform(dir + "T_target_source.txt", ref), "");
+  IcpConfig cfg;
+  cfg.max_points = 80000;
+  cfg.voxel_size = 0.25;
+  cfg.method = IcpMethod::kPointToPlane;
+  cfg.max_correspondence_distance = 1.0;
+  cfg.max_iterations = 50;
+  Registration<3> reg(cfg);
+  ASSERT_EQ(reg.set_target(target.points), RegistrationStatus::kOk);
+  const auto r = reg.align(source.points, Isometry<3>::Identity());
+  ASSERT_EQ(r.status, RegistrationStatus::kOk);
+  const auto e = icp_tools::pose_error(ref, r.transform);
+  EXPECT_LT(e.translation, 0.02);
+  EXPECT_LT(e.rotation * 180.0 / M_PI, 0.3);
+  EXPECT_TRUE(r.converged);
+  EXPECT_FALSE(r.degenerate);
+  // From identity the start is 50 cm off: the result must have moved there.
+  EXPECT_GT(r.transform.translation().norm(), 0.4);
+}
+
+}  // namespace
+}  // namespace sextant::icp

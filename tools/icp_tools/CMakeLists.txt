@@ -1,0 +1,13 @@
+# Command-line ICP tools: sextant-register (two clouds) and sextant-lidar-odometry-eval (CARMEN logs).
+add_library(sextant_icp_tools_common STATIC src/transform_file.cpp src/segment_errors.cpp)
+target_include_directories(sextant_icp_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(sextant_icp_tools_common PUBLIC Eigen3::Eigen)
+sextant_target_warnings(sextant_icp_tools_common)
+
+add_executable(sextant-register src/register_main.cpp)
+target_link_libraries(sextant-register PRIVATE sextant::icp sextant::pointcloud_io sextant_icp_tools_common)
+sextant_target_warnings(sextant-register)
+
+add_executable(sextant-lidar-odometry-eval src/lidar_odometry_eval_main.cpp)
+target_link_libraries(sextant-lidar-odometry-eval PRIVATE sextant::lidar_odometry sextant::datasets sextant_icp_tools_common)
+sextant_target_warnings(sextant-lidar-odometry-eval)

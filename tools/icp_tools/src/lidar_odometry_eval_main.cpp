@@ -1,0 +1,217 @@
+// sextant-lidar-odometry-eval: runs 2D lidar odometry over the raw scans of a CARMEN log and
+// scores it, and the raw wheel odometry, against the corrected log's poses (matched by
+// identical ranges) with relative errors over fixed-length segments.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "sextant/datasets/carmen_reader.hpp"
+#include "sextant/datasets/scan_matching.hpp"
+#include "sextant/lidar_odometry/lidar_odometry.hpp"
+#include "segment_errors.hpp"
+
+namespace {
+
+constexpr const char* kHelp = R"(usage: sextant-lidar-odometry-eval [options] <raw.clf[.bz2|.gz]> <corrected.log[.gz]>
+
+Runs 2D scan-to-map lidar odometry on every front laser scan of the raw log (laser frame),
+matches raw scans to the corrected log's scans by identical ranges, and prints the mean
+relative translation / heading error over 1 m and 10 m segments of the corrected trajectory,
+for the lidar odometry and for the raw odometry (the raw log's laser poses).
+
+options (defaults in brackets):
+  --prediction odom|constvel   initial guess per scan: raw odometry delta or constant velocity [odom]
+  --voxel V                    map voxel size [m] [0.1]
+  --max-range R                beams beyond R are dropped [m] [30]
+  --points-per-voxel N         [5]
+  --min-motion M               adaptive threshold sampled only above this motion [m] [0.02]
+  --map-radius R               local map radius [m] [= max range]
+  --initial-threshold T        correspondence gate before adaptation [m] [2]
+  --method point|plane         ICP residual [point]
+  --segments L1,L2,...         segment lengths [m] [1,10]
+  --laser-offset X             score lidar and wheel poses composed with a forward offset X [m],
+                               i.e. as the pose of a frame X ahead of the laser (lever-arm check) [0]
+  --limit N                    only the first N scans [all]
+  --trajectory FILE            write "raw_index x y theta" of every estimated pose
+  --help
+Exit status: 0 ok, 1 bad input.
+)";
+
+Eigen::Isometry2d to_iso(const sextant::datasets::Pose2& p) {
+  Eigen::Isometry2d t = Eigen::Isometry2d::Identity();
+  t.linear() = Eigen::Rotation2Dd(p.theta).toRotationMatrix();
+  t.translation() = Eigen::Vector2d(p.x, p.y);
+  return t;
+}
+
+int bad(const std::string& what) {
+  std::fprintf(stderr, "sextant-lidar-odometry-eval: %s (see --help)\n", what.c_str());
+  return 1;
+}
+
+bool number(const char* s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s, &end);
+  return end != s && *end == '\0';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace lo = sextant::lidar_odometry;
+  namespace ds = sextant::datasets;
+  lo::LidarOdometryConfig cfg;
+  bool use_odom = true;
+  std::vector<double> lengths = {1.0, 10.0};
+  std::size_t limit = 0;
+  double laser_offset = 0.0;
+  std::string trajectory_file;
+  std::vector<std::string> files;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    double v = 0.0;
+    auto val = [&]() { return i + 1 < argc && number(argv[++i], v); };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    } else if (a == "--prediction" && i + 1 < argc) {
+      const std::string p = argv[++i];
+      if (p != "odom" && p != "constvel") return bad("--prediction must be odom or constvel");
+      use_odom = p == "odom";
+    } else if (a == "--method" && i + 1 < argc) {
+      const std::string m = argv[++i];
+      if (m != "point" && m != "plane") return bad("--method must be point or plane");
+      cfg.method = m == "point" ? sextant::icp::IcpMethod::kPointToPoint : sextant::icp::IcpMethod::kPointToPlane;
+    } else if (a == "--voxel") {
+      if (!val()) return bad("--voxel needs a number");
+      cfg.voxel_size = v;
+    } else if (a == "--max-range") {
+      if (!val()) return bad("--max-range needs a number");
+      cfg.max_range = v;
+      cfg.local_map_radius = v;
+    } else if (a == "--points-per-voxel") {
+      if (!val() || v < 1) return bad("--points-per-voxel needs a number >= 1");
+      cfg.max_points_per_voxel = static_cast<std::size_t>(v);
+    } else if (a == "--min-motion") {
+      if (!val()) return bad("--min-motion needs a number");
+      cfg.min_motion = v;
+    } else if (a == "--map-radius") {
+      if (!val()) return bad("--map-radius needs a number");
+      cfg.local_map_radius = v;
+    } else if (a == "--initial-threshold") {
+      if (!val()) return bad("--initial-threshold needs a number");
+      cfg.initial_threshold = v;
+    } else if (a == "--laser-offset") {
+      if (!val()) return bad("--laser-offset needs a number");
+      laser_offset = v;
+    } else if (a == "--limit") {
+      if (!val() || v < 1) return bad("--limit needs a number >= 1");
+      limit = static_cast<std::size_t>(v);
+    } else if (a == "--segments" && i + 1 < argc) {
+      lengths.clear();
+      std::string s = argv[++i];
+      std::size_t pos = 0;
+      while (pos <= s.size()) {
+        const std::size_t c = s.find(',', pos);
+        const std::string tok = s.substr(pos, c == std::string::npos ? std::string::npos : c - pos);
+        if (!number(tok.c_str(), v) || v <= 0) return bad("--segments: '" + tok + "' is not a positive number");
+        lengths.push_back(v);
+        if (c == std::string::npos) break;
+        pos = c + 1;
+      }
+    } else if (a == "--trajectory" && i + 1 < argc) {
+      trajectory_file = argv[++i];
+    } else if (!a.empty() && a[0] == '-') {
+      return bad("unknown option or missing value: " + a);
+    } else {
+      files.push_back(a);
+    }
+  }
+  if (files.size() != 2) return bad("need <raw log> <corrected log>");
+  if (auto e = cfg.validate(); !e.empty()) return bad("config: " + e);
+
+  ds::CarmenLog raw, corr;
+  std::fprintf(stderr, "reading %s ...\n", files[0].c_str());
+  if (auto e = ds::read_carmen_log(files[0], raw); !e.empty()) return bad(e);
+  std::fprintf(stderr, "reading %s ...\n", files[1].c_str());
+  if (auto e = ds::read_carmen_log(files[1], corr); !e.empty()) return bad(e);
+  const std::size_t n_scans = limit > 0 ? std::min(limit, raw.front_scans.size()) : raw.front_scans.size();
+  if (n_scans < 2) return bad(files[0] + ": fewer than 2 front laser scans");
+
+  lo::LidarOdometry<2> odom(cfg);
+  std::vector<Eigen::Vector2d> pts;
+  pts.reserve(4096);
+  std::vector<Eigen::Isometry2d> estimate(n_scans, Eigen::Isometry2d::Identity());
+  // Laser poses in the odometry frame; the lidar estimate starts at the first one so the
+  // trajectories share a frame (segment errors are frame-invariant anyway).
+  const Eigen::Isometry2d origin = to_iso(raw.front_scans[0].laser_pose);
+  double cpu_s = 0.0;
+  lo::OdometryResult<2> last;
+  for (std::size_t k = 0; k < n_scans; ++k) {
+    const auto& s = raw.front_scans[k];
+    pts.clear();
+    for (std::size_t b = 0; b < s.ranges.size(); ++b) {
+      const double r = s.ranges[b];
+      if (!(r < s.max_range)) continue;  // CARMEN no-return (>= 81.8 m)
+      const double a = s.angle_min + static_cast<double>(b) * s.angle_increment;
+      pts.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    Eigen::Isometry2d delta = Eigen::Isometry2d::Identity();
+    if (k > 0) delta = to_iso(raw.front_scans[k - 1].laser_pose).inverse() * to_iso(s.laser_pose);
+    const std::clock_t c0 = std::clock();
+    last = odom.step(pts, use_odom && k > 0 ? &delta : nullptr);
+    cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    estimate[k] = origin * last.pose;
+    if ((k + 1) % 2000 == 0) std::fprintf(stderr, "  %zu / %zu scans\n", k + 1, n_scans);
+  }
+  const auto& c = odom.counters();
+  std::printf("scans %zu registered %zu fallbacks %zu empty %zu degenerate %zu map_refused %zu final_gate %.3f m\n",
+              c.scans, c.registered, c.fallbacks, c.empty_scans, c.degenerate, c.map_points_refused, last.threshold);
+  const double t_first = raw.front_scans.front().stamp.ipc_timestamp;
+  const double t_last = raw.front_scans[n_scans - 1].stamp.ipc_timestamp;
+  const double period = (t_last - t_first) / static_cast<double>(n_scans - 1);
+  const double per_scan = cpu_s / static_cast<double>(n_scans);
+  std::printf("cpu per scan %.3f ms, mean scan period %.1f ms -> %.2f%% of the period\n", per_scan * 1e3, period * 1e3,
+              100.0 * per_scan / period);
+
+  std::size_t unmatched = 0;
+  const auto matches = ds::match_scans_by_ranges(raw.front_scans, corr.front_scans, &unmatched);
+  std::vector<Eigen::Isometry2d> ref, est, wheel;
+  std::size_t prev_raw = 0;
+  bool monotonic = true;
+  for (const auto& m : matches) {
+    if (m.raw_index >= n_scans) continue;
+    if (!ref.empty() && m.raw_index < prev_raw) monotonic = false;
+    prev_raw = m.raw_index;
+    ref.push_back(to_iso(corr.front_scans[m.corrected_index].laser_pose));
+    Eigen::Isometry2d off = Eigen::Isometry2d::Identity();
+    off.translation().x() = laser_offset;
+    est.push_back(estimate[m.raw_index] * off);
+    wheel.push_back(to_iso(raw.front_scans[m.raw_index].laser_pose) * off);
+  }
+  std::printf("reference poses %zu (unmatched corrected scans %zu, raw order %s)\n", ref.size(), unmatched,
+              monotonic ? "monotonic" : "NOT monotonic");
+  for (double L : lengths) {
+    const auto e = sextant::icp_tools::segment_errors(ref, est, L);
+    const auto w = sextant::icp_tools::segment_errors(ref, wheel, L);
+    std::printf("segment %5.1f m (%zu segments): lidar %.4f m %.3f deg | wheel %.4f m %.3f deg | ratio t %.3f h %.3f\n", L,
+                e.segments, e.mean_translation, e.mean_heading * 180.0 / M_PI, w.mean_translation,
+                w.mean_heading * 180.0 / M_PI, w.mean_translation > 0 ? e.mean_translation / w.mean_translation : 0.0,
+                w.mean_heading > 0 ? e.mean_heading / w.mean_heading : 0.0);
+  }
+  if (!trajectory_file.empty()) {
+    std::ofstream out(trajectory_file);
+    if (!out) return bad(trajectory_file + ": cannot write");
+    for (std::size_t k = 0; k < n_scans; ++k) {
+      const auto& t = estimate[k];
+      out << k << ' ' << t.translation().x() << ' ' << t.translation().y() << ' '
+          << std::atan2(t.linear()(1, 0), t.linear()(0, 0)) << '\n';
+    }
+  }
+  return 0;
+}

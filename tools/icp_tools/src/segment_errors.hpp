@@ -1,0 +1,23 @@
+#pragma once
+// Relative pose error over fixed-length segments of a reference trajectory (the KITTI odometry
+// metric, in 2D): for every start i, j is the first later pose whose reference path length
+// from i reaches `length`; the error is E = (G_i^-1 G_j)^-1 (P_i^-1 P_j) for reference G and
+// estimate P. Reported: mean |t(E)| [m], mean |theta(E)| [rad] over all such segments.
+#include <cstddef>
+#include <span>
+
+#include <Eigen/Geometry>
+
+namespace sextant::icp_tools {
+
+struct SegmentErrors {
+  std::size_t segments = 0;
+  double mean_translation = 0.0;  // [m]
+  double mean_heading = 0.0;      // [rad]
+  double rms_translation = 0.0;   // [m]
+};
+
+[[nodiscard]] SegmentErrors segment_errors(std::span<const Eigen::Isometry2d> reference,
+                                           std::span<const Eigen::Isometry2d> estimate, double length);
+
+}  // namespace sextant::icp_tools
