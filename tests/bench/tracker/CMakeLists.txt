@@ -1,0 +1,4 @@
+sextant_benchmark(tracker_bench_kalman SOURCES bench_kalman.cpp DEPS sextant::kalman opencv_core opencv_video)
+sextant_benchmark(tracker_bench_em SOURCES bench_em.cpp DEPS sextant::gmm opencv_core opencv_ml)
+sextant_benchmark(tracker_bench_detector SOURCES bench_detector.cpp
+  DEPS sextant::ball_detector opencv_core opencv_ml opencv_imgproc opencv_imgcodecs)

@@ -1,0 +1,4 @@
+# sextant-track-render: detection + track + covariance ellipse overlays on frames (PNG).
+add_executable(sextant-track-render src/track_render_main.cpp src/plane_fit.cpp)
+target_link_libraries(sextant-track-render PRIVATE sextant::color_model_file sextant::kalman opencv_imgproc opencv_imgcodecs)
+sextant_target_warnings(sextant-track-render)

@@ -1,0 +1,254 @@
+// sextant-track-render: runs the ball detector and tracker over a folder of frames and draws the
+// detection, the track and its covariance ellipse on each frame (PNG), plus an optional strip.
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
+
+#include "plane_fit.hpp"
+#include "sextant/ball_detector/ball_detector.hpp"
+#include "sextant/color_training/color_model_file.hpp"
+#include "sextant/kalman/ball_tracker.hpp"
+
+namespace sb = sextant::ball_detector;
+namespace sk = sextant::kalman;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kHelp = R"(usage: sextant-track-render --model MODEL.txt --frames DIR --out DIR [options]
+
+Detects the ball in every DIR/*.png (sorted by name) with the colour model, tracks it with the
+constant-velocity Kalman filter (pixel units) and writes DIR_OUT/<frame>.png with
+  green circle + cross: the detection (equivalent radius, centroid)
+  red dot:              the filtered track position
+  yellow ellipse:       the 95% position covariance ellipse of the track (chi2(2) = 5.99)
+  magenta line:         the predicted position --lookahead seconds ahead
+Options:
+  --scale N          output magnification (default 4)
+  --fps F            frame rate when no times are given (default 30)
+  --ball-csv FILE    course ball.csv (t, x, y): frame times, and when it has one row per frame a
+                     fitted affine and homography from pixel centroids to (x, y) with residuals
+  --min-area PX      smallest blob (default 8)
+  --lut-bits B       LUT bits per channel (default 6)
+  --q Q              tracker acceleration PSD [px^2/s^3] (default 20000)
+  --sigma S          tracker measurement sigma [px] (default 2; with q = 20000 the mean NIS on
+                     w2/training6 is 1.6 and 90 of 90 updates pass the gate)
+  --lookahead S      prediction look-ahead [s] (default 0.1)
+  --strip FILE.png   also write a grid of up to 12 evenly spaced output frames
+  --help
+Prints one line per frame and a summary (frames with a detection). Exit 1 on bad input.
+)";
+
+[[noreturn]] void fail(const std::string& m, int code = 1) {
+  std::fprintf(stderr, "sextant-track-render: %s\n", m.c_str());
+  std::exit(code);
+}
+
+double number(const std::string& opt, const char* v) {
+  char* end = nullptr;
+  const double d = std::strtod(v, &end);
+  if (end == v || *end != '\0' || !std::isfinite(d)) fail(opt + ": not a number: " + v + " (see --help)", 2);
+  return d;
+}
+
+struct Row {
+  double t, x, y;
+};
+
+std::vector<Row> read_ball_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) fail(path + ": cannot open");
+  std::string line;
+  std::getline(in, line);
+  std::vector<Row> rows;
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty()) continue;
+    Row r{};
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &r.t, &r.x, &r.y) != 3 || !std::isfinite(r.t + r.x + r.y))
+      fail(path + ":" + std::to_string(n) + ": expected t,x,y");
+    rows.push_back(r);
+  }
+  if (rows.empty()) fail(path + ": no rows");
+  return rows;
+}
+
+void draw_ellipse(cv::Mat& img, const Eigen::Vector2d& c, const Eigen::Matrix2d& p, double scale) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(p);
+  const double k = 5.991;  // chi2(2) 95%
+  const Eigen::Vector2d ev = es.eigenvalues().cwiseMax(0.0);
+  const Eigen::Vector2d major = es.eigenvectors().col(1);
+  const double angle = std::atan2(major(1), major(0)) * 180.0 / M_PI;
+  cv::ellipse(img, cv::Point2d(c(0) * scale, c(1) * scale),
+              cv::Size2d(std::sqrt(k * ev(1)) * scale, std::sqrt(k * ev(0)) * scale), angle, 0, 360,
+              cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string model_path, frames_dir, out_dir, ball_csv, strip;
+  double scale = 4, fps = 30, q = 20000, sigma = 2.0, lookahead = 0.1;
+  int min_area = 8, lut_bits = 6;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto val = [&]() -> const char* {
+      if (i + 1 >= argc) fail(a + " needs a value (see --help)", 2);
+      return argv[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::fputs(kHelp, stdout);
+      return 0;
+    } else if (a == "--model") model_path = val();
+    else if (a == "--frames") frames_dir = val();
+    else if (a == "--out") out_dir = val();
+    else if (a == "--ball-csv") ball_csv = val();
+    else if (a == "--strip") strip = val();
+    else if (a == "--scale") scale = number(a, val());
+    else if (a == "--fps") fps = number(a, val());
+    else if (a == "--q") q = number(a, val());
+    else if (a == "--sigma") sigma = number(a, val());
+    else if (a == "--lookahead") lookahead = number(a, val());
+    else if (a == "--min-area") min_area = static_cast<int>(number(a, val()));
+    else if (a == "--lut-bits") lut_bits = static_cast<int>(number(a, val()));
+    else fail("unknown option " + a + " (see --help)", 2);
+  }
+  if (model_path.empty() || frames_dir.empty() || out_dir.empty()) fail("--model, --frames and --out are required (see --help)", 2);
+  if (!(scale >= 1 && scale <= 16)) fail("--scale must be in [1, 16]", 2);
+  if (!(fps > 0)) fail("--fps must be > 0", 2);
+
+  sb::ColorModel model;
+  if (auto e = sextant::color_training::read_color_model(model_path, model); !e.empty()) fail(e);
+  std::vector<fs::path> frames;
+  std::error_code ec;
+  for (const auto& f : fs::directory_iterator(frames_dir, ec))
+    if (f.path().extension() == ".png") frames.push_back(f.path());
+  if (ec) fail(frames_dir + ": " + ec.message());
+  if (frames.empty()) fail(frames_dir + ": no *.png frames");
+  std::sort(frames.begin(), frames.end());
+  std::vector<Row> rows;
+  if (!ball_csv.empty()) rows = read_ball_csv(ball_csv);
+  const bool rows_per_frame = !rows.empty() && rows.size() == frames.size();
+  fs::create_directories(out_dir, ec);
+  if (ec) fail(out_dir + ": " + ec.message());
+
+  // Size the detector from the first frame.
+  const cv::Mat first = cv::imread(frames[0].string(), cv::IMREAD_COLOR);
+  if (first.empty()) fail(frames[0].string() + ": cannot read image");
+  sb::BallDetectorConfig dcfg;
+  dcfg.max_width = first.cols;
+  dcfg.max_height = first.rows;
+  dcfg.min_area = min_area;
+  dcfg.lut_bits = lut_bits;
+  if (auto e = dcfg.validate(); !e.empty()) fail("detector config: " + e, 2);
+  sb::BallDetector det(dcfg, model);
+  sk::BallTrackerConfig tcfg;
+  tcfg.process_noise = q;
+  tcfg.measurement_sigma = sigma;
+  tcfg.measurement_sigma_range_coeff = 0.0;
+  tcfg.initial_velocity_sigma = 100.0;
+  tcfg.max_position_sigma = 30.0;
+  if (auto e = tcfg.validate(); !e.empty()) fail("tracker config: " + e, 2);
+  sk::BallTracker tracker(tcfg);
+
+  std::vector<cv::Mat> outputs;
+  std::vector<Eigen::Vector2d> uv, xy;
+  int detected = 0;
+  double nis_sum = 0;
+  int nis_n = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const cv::Mat bgr = cv::imread(frames[i].string(), cv::IMREAD_COLOR);
+    if (bgr.empty()) fail(frames[i].string() + ": cannot read image");
+    if (bgr.cols > dcfg.max_width || bgr.rows > dcfg.max_height) fail(frames[i].string() + ": larger than the first frame");
+    std::array<sb::Detection, 4> dets;
+    const auto r = det.detect({bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]), sb::PixelOrder::kBgr}, dets);
+    if (r.status != sb::DetectStatus::kOk) fail(frames[i].string() + ": " + sb::detect_status_name(r.status));
+    std::array<Eigen::Vector2d, 4> z;
+    for (int k = 0; k < r.count; ++k) z[k] = Eigen::Vector2d(dets[k].u, dets[k].v);
+    const double t = rows_per_frame ? rows[i].t - rows[0].t : static_cast<double>(i) / fps;
+    const auto step = tracker.step(std::llround(t * 1e6), std::span<const Eigen::Vector2d>(z.data(), r.count));
+    if (r.count > 0) {
+      ++detected;
+      if (rows_per_frame) {
+        uv.push_back(z[0]);
+        xy.emplace_back(rows[i].x, rows[i].y);
+      }
+    }
+    if (std::isfinite(step.nis) && !step.started) {
+      nis_sum += step.nis;
+      ++nis_n;
+    }
+    cv::Mat out;
+    cv::resize(bgr, out, {}, scale, scale, cv::INTER_NEAREST);
+    for (int k = 0; k < r.count; ++k) {
+      const cv::Point2d c(dets[k].u * scale, dets[k].v * scale);
+      const cv::Scalar col = k == 0 ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 128, 0);
+      cv::circle(out, c, static_cast<int>(dets[k].radius * scale), col, 1, cv::LINE_AA);
+      cv::drawMarker(out, c, col, cv::MARKER_CROSS, static_cast<int>(2 * scale), 1);
+    }
+    const char* status = "none";
+    if (tracker.status() != sk::TrackStatus::kNone) {
+      status = tracker.status() == sk::TrackStatus::kConfirmed ? "confirmed" : "tentative";
+      const auto& x = tracker.filter().state();
+      draw_ellipse(out, x.head<2>(), tracker.filter().covariance().topLeftCorner<2, 2>(), scale);
+      cv::circle(out, cv::Point2d(x(0) * scale, x(1) * scale), 2, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);
+      sk::CvState xa;
+      sk::CvMatrix pa;
+      tracker.predict_ahead(lookahead, xa, pa);
+      cv::line(out, cv::Point2d(x(0) * scale, x(1) * scale), cv::Point2d(xa(0) * scale, xa(1) * scale),
+               cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+    }
+    char label[128];
+    std::snprintf(label, sizeof label, "%s det=%d track=%s", frames[i].stem().string().c_str(), r.count, status);
+    cv::putText(out, label, {4, 14}, cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(255, 255, 255), 1);
+    const std::string out_path = (fs::path(out_dir) / frames[i].filename()).string();
+    if (!cv::imwrite(out_path, out)) fail(out_path + ": cannot write");
+    std::printf("%s detections=%d", frames[i].filename().string().c_str(), r.count);
+    if (r.count > 0) std::printf(" u=%.2f v=%.2f r=%.2f area=%.0f score=%.2f", dets[0].u, dets[0].v, dets[0].radius, dets[0].area, dets[0].score);
+    std::printf(" track=%s", status);
+    if (tracker.status() != sk::TrackStatus::kNone)
+      std::printf(" x=%.2f y=%.2f nis=%.3f", tracker.filter().state()(0), tracker.filter().state()(1), step.nis);
+    std::printf("\n");
+    if (!strip.empty()) outputs.push_back(out);
+  }
+  std::printf("summary: %d of %zu frames with a detection (%.1f%%); mean NIS of accepted updates %.3f over %d\n", detected,
+              frames.size(), 100.0 * detected / static_cast<double>(frames.size()), nis_n ? nis_sum / nis_n : 0.0, nis_n);
+  if (rows_per_frame) {
+    const auto a = sextant::track_render::fit_affine(uv, xy);
+    const auto h = sextant::track_render::fit_homography(uv, xy);
+    std::printf("pixel centroid -> ball.csv (x, y) over %zu frames: affine RMS %.4f m (max %.4f); homography RMS %.4f m (max %.4f)\n",
+                uv.size(), a.rms, a.max, h.rms, h.max);
+  } else if (!rows.empty()) {
+    std::printf("ball.csv has %zu rows for %zu frames: no per-frame correspondence, no plane fit\n", rows.size(), frames.size());
+  }
+  if (!strip.empty() && !outputs.empty()) {
+    const std::size_t n = std::min<std::size_t>(12, outputs.size());
+    std::vector<cv::Mat> tiles;
+    for (std::size_t k = 0; k < n; ++k) {
+      cv::Mat t;
+      cv::resize(outputs[k * (outputs.size() - 1) / std::max<std::size_t>(1, n - 1)], t, {}, 0.5, 0.5, cv::INTER_AREA);
+      tiles.push_back(t);
+    }
+    while (tiles.size() % 4) tiles.push_back(cv::Mat::zeros(tiles[0].size(), tiles[0].type()));
+    std::vector<cv::Mat> rows_img;
+    for (std::size_t k = 0; k < tiles.size(); k += 4) {
+      cv::Mat row;
+      cv::hconcat(std::vector<cv::Mat>(tiles.begin() + k, tiles.begin() + k + 4), row);
+      rows_img.push_back(row);
+    }
+    cv::Mat grid;
+    cv::vconcat(rows_img, grid);
+    if (!cv::imwrite(strip, grid)) fail(strip + ": cannot write");
+    std::printf("wrote strip %s\n", strip.c_str());
+  }
+  return 0;
+}
