@@ -37,9 +37,13 @@ mio::GridMap small_map() {
   return m;
 }
 
-int run(const std::string& cmd) { return std::system((cmd + " > " + kOut + "/cmd.out 2>&1").c_str()); }
+// ctest runs each test in its own process, two at a time: one output file per test.
+std::string output_path() {
+  return kOut + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".cmd.out";
+}
+int run(const std::string& cmd) { return std::system((cmd + " > " + output_path() + " 2>&1").c_str()); }
 std::string last_output() {
-  std::ifstream in(kOut + "/cmd.out");
+  std::ifstream in(output_path());
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 }  // namespace

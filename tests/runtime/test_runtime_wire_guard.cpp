@@ -14,6 +14,7 @@
 #include <sextant/point_cloud_t.hpp>
 #include <sextant/pose2d_t.hpp>
 #include <sextant/pose3d_t.hpp>
+#include <sextant/scan_registration_t.hpp>
 #include <sextant/runtime/daemon.hpp>
 #include <sextant/runtime/wire_guard.hpp>
 #include <sextant/track_state_t.hpp>
@@ -104,6 +105,7 @@ void fill(sextant::pose3d_t& m, Rng& r) {
   m.frame = rand_string(r);
   m.child_frame = rand_string(r);
 }
+void fill(sextant::scan_registration_t& m, Rng& r) { m.frame = rand_string(r); }
 void fill(sextant::track_state_t& m, Rng& r) {
   m.frame = rand_string(r);
   m.units = rand_string(r);
@@ -141,6 +143,7 @@ TEST(RuntimeWireGuard, LayoutsMatchTheGeneratedEncodings) {
   check_layout<sextant::odometry2d_t>();
   check_layout<sextant::pose2d_t>();
   check_layout<sextant::pose3d_t>();
+  check_layout<sextant::scan_registration_t>();
   check_layout<sextant::track_state_t>();
 }
 

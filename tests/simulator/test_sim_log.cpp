@@ -40,7 +40,9 @@ struct ExeResult {
   std::string output;
 };
 ExeResult run_sim(const std::string& args) {
-  const fs::path log = out_dir() / "sim_stderr.txt";
+  // ctest runs each test in its own process, two at a time: one output file per test.
+  const fs::path log =
+      out_dir() / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".sim_output.txt");
   const std::string cmd = std::string(SEXTANT_SIM_EXE) + " " + args + " > " + log.string() + " 2>&1";
   const int rc = std::system(cmd.c_str());
   std::string text;

@@ -53,9 +53,10 @@ void compare_with_dense(std::uint64_t seed) {
   for (int i = 0; i < N * N; ++i) f(i) = 0.1 * nd(rng);  // near-identity, mildly (un)stable
   f += Eigen::Matrix<double, N, N>::Identity();
   // Keep the system stable (spectral radius <= 1) so P stays bounded and 1e-9 is a round-off
-  // bound, not a statement about an exponentially growing unobservable mode.
-  const double radius = f.eigenvalues().cwiseAbs().maxCoeff();
-  if (radius > 1.0) f /= radius;
+  // bound, not a statement about an exponentially growing unobservable mode. The induced
+  // infinity norm bounds the spectral radius and, unlike an eigen-solver, costs nothing to compile.
+  const double bound = f.cwiseAbs().rowwise().sum().maxCoeff();
+  if (bound > 1.0) f /= bound;
   Eigen::Matrix<double, M, N> h;
   for (int i = 0; i < M * N; ++i) h(i) = nd(rng);
   const auto q = random_spd<N>(rng, 0.1);

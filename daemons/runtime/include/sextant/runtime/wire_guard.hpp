@@ -36,6 +36,7 @@ class particle_set_t;
 class point_cloud_t;
 class pose2d_t;
 class pose3d_t;
+class scan_registration_t;
 class track_state_t;
 }  // namespace sextant
 
@@ -80,6 +81,8 @@ SEXTANT_WIRE_LAYOUT(particle_set_t, "i64 str i32 i32:n f32[n] f32[n] f32[n] f32[
 SEXTANT_WIRE_LAYOUT(point_cloud_t, "i64 str i32:n f32[n][3] i32:m f32[m]");
 SEXTANT_WIRE_LAYOUT(pose2d_t, "i64 str str f64 f64 f64 f64[9]");
 SEXTANT_WIRE_LAYOUT(pose3d_t, "i64 str str f64[3] f64[4] f64[36]");
+SEXTANT_WIRE_LAYOUT(scan_registration_t,
+                    "i64 i64 str i8 f64[3] f64[4] f64[36] i8 bool i32 i32 f32 f32");
 SEXTANT_WIRE_LAYOUT(track_state_t,
                     "i64 str str i32 i8 i32 i32 f64[4] f64[16] f64 f64 f64[2] f64[4]");
 
