@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SextantWarnings)
 include(SextantSanitizers)
+include(SextantComponents)
 
 option(SEXTANT_BUILD_BENCHMARKS "Build Google Benchmarks under tests/bench" ON)
 option(SEXTANT_WITH_PCL "Build the PCL peer benchmarks (needs libpcl-dev)" OFF)

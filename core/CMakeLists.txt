@@ -20,13 +20,7 @@ function(sextant_core_library name)
   set(SEXTANT_CORE_TARGETS "${SEXTANT_CORE_TARGETS};sextant_${name}" CACHE INTERNAL "")
 endfunction()
 
-file(GLOB core_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT core_dirs)
-foreach(dir IN LISTS core_dirs)
-  if(EXISTS ${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+sextant_add_component_dirs()
 
 # The layering rule: a core target must not see LCM.
 foreach(t IN LISTS SEXTANT_CORE_TARGETS)
