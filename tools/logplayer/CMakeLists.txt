@@ -5,7 +5,8 @@ add_library(sextant_logplayer_lib STATIC
   src/replay_clock.cpp
   src/player_options.cpp
   src/terminal_keys.cpp
-  src/player.cpp)
+  src/player.cpp
+  src/player_command.cpp)
 target_include_directories(sextant_logplayer_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sextant_logplayer_lib
   PUBLIC sextant::datasets sextant::lcmtypes PkgConfig::LCM

@@ -1,32 +1,4 @@
 // sextant-logplayer: replay a CARMEN log, an LCM log or an image folder on LCM (see --help).
-#include <signal.h>
+#include "sextant/logplayer/player_command.hpp"
 
-#include <atomic>
-#include <iostream>
-
-#include "sextant/logplayer/player.hpp"
-
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
-}  // namespace
-
-int main(int argc, char** argv) {
-  sextant::logplayer::PlayerOptions options;
-  const bool converter = false;
-  std::string err = sextant::logplayer::parse_player_options(argc - 1, argv + 1, converter, options);
-  if (!err.empty()) {
-    std::cerr << "sextant-logplayer: " << err << "\n";
-    return 2;
-  }
-  if (options.help) {
-    std::cout << sextant::logplayer::player_usage(converter);
-    return 0;
-  }
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;  // no SA_RESTART: sleeps return EINTR and see the flag
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  return sextant::logplayer::run_player(options, g_stop, std::cerr);
-}
+int main(int argc, char** argv) { return sextant::logplayer::player_command(argc, argv, false); }
