@@ -7,7 +7,8 @@ add_library(sextant_daemon_runtime STATIC
   src/daemon_loop.cpp
   src/status.cpp
   src/lockstep_replay.cpp
-  src/wire_guard.cpp)
+  src/wire_guard.cpp
+  src/array_sizes.cpp)
 target_include_directories(sextant_daemon_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sextant_daemon_runtime PUBLIC PkgConfig::LCM sextant::lcmtypes
                       sextant::allocation_counter)

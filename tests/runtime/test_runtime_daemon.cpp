@@ -4,11 +4,13 @@
 #include <lcm/lcm.h>
 #include <sextant/allocation_counter/allocation_counter.hpp>
 #include <sextant/daemon_status_t.hpp>
+#include <sextant/point_cloud_t.hpp>
 #include <sextant/pose2d_t.hpp>
 #include <sextant/runtime/daemon.hpp>
 #include <sextant/runtime/latency_window.hpp>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -115,6 +117,47 @@ TEST(RuntimeDecode, ReusedMessageDecodesWithoutAllocating) {
     ASSERT_EQ(intensities, scans[k].nintensities);
   }
   EXPECT_EQ(scope.count(), 0u) << "decode into the reused message allocated";
+}
+
+// LCM 1.3's decode() skips the resize of an array whose count is 0; the runtime must still
+// hand the handler a message whose arrays match their counts.
+TEST(RuntimeDecode, EmptyArraysAfterFullOnesReachTheHandlerEmpty) {
+  const sextant::laser_scan_t full = make_scan(50, 3, 1, true);
+  sextant::laser_scan_t empty = full;  // same frame and limits, no beams
+  empty.nranges = 0;
+  empty.ranges.clear();
+  empty.nintensities = 0;
+  empty.intensities.clear();
+  sextant::point_cloud_t cloud{};
+  cloud.frame = "velodyne";
+  cloud.npoints = 4;
+  cloud.points.assign(4, std::vector<float>{1.0f, 2.0f, 3.0f});
+  sextant::point_cloud_t no_points = cloud;
+  no_points.npoints = 0;
+  no_points.points.clear();
+
+  std::vector<std::size_t> ranges_seen, intensities_seen, points_seen;
+  auto on_scan = [&](const sextant::laser_scan_t& m) {
+    ranges_seen.push_back(m.ranges.size());
+    intensities_seen.push_back(m.intensities.size());
+  };
+  auto on_cloud = [&](const sextant::point_cloud_t& m) { points_seen.push_back(m.points.size()); };
+  rt::detail::TypedSubscription<sextant::laser_scan_t, decltype(on_scan)> scans(on_scan);
+  rt::detail::TypedSubscription<sextant::point_cloud_t, decltype(on_cloud)> clouds(on_cloud);
+  std::string error;
+  const rt::Event ev{"X", 0, 0};
+  using R = rt::detail::SubscriptionBase::Result;
+  for (const sextant::laser_scan_t* m : std::array<const sextant::laser_scan_t*, 4>{&full, &empty, &full, &empty}) {
+    const auto p = encode(*m);
+    ASSERT_EQ(scans.dispatch(p.data(), static_cast<int>(p.size()), ev, error), R::kProcessed);
+  }
+  for (const sextant::point_cloud_t* m : std::array<const sextant::point_cloud_t*, 2>{&cloud, &no_points}) {
+    const auto p = encode(*m);
+    ASSERT_EQ(clouds.dispatch(p.data(), static_cast<int>(p.size()), ev, error), R::kProcessed);
+  }
+  EXPECT_EQ(ranges_seen, (std::vector<std::size_t>{50, 0, 50, 0}));
+  EXPECT_EQ(intensities_seen, (std::vector<std::size_t>{50, 0, 50, 0}));
+  EXPECT_EQ(points_seen, (std::vector<std::size_t>{4, 0}));
 }
 
 TEST(RuntimeDecode, StrictDecodeRejectsTruncatedTrailingAndForeignPayloads) {

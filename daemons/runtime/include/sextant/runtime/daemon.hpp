@@ -53,6 +53,7 @@
 #include <utility>
 #include <vector>
 
+#include "sextant/runtime/array_sizes.hpp"
 #include "sextant/runtime/params.hpp"
 #include "sextant/runtime/wire_guard.hpp"
 
@@ -131,6 +132,7 @@ class TypedSubscription final : public SubscriptionBase {
       // largest message has been seen, decode allocates nothing. A payload must be consumed
       // exactly: trailing bytes mean a garbled or mis-typed message.
       if (msg_.decode(data, 0, size) != size) return Result::kDecodeError;
+      fit_array_sizes(msg_);  // an empty array must not leave the previous message's elements
     } catch (...) {
       // LCM 1.3's generated decoders throw std::length_error on negative lengths.
       return Result::kDecodeError;

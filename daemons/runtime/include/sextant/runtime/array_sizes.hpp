@@ -1,0 +1,37 @@
+#pragma once
+// Makes every variable-length array of a decoded message exactly as long as its count field.
+//
+// Why: LCM 1.3's generated decode() resizes an array only when its count is non-zero
+// (`if (this->n) { v.resize(n); ... }`), so a message object reused across decodes keeps the
+// previous message's elements after a message with an empty array. Handlers that iterate
+// `.size()` would then see stale data. Shrinking a vector never allocates, so this keeps the
+// runtime's decode path allocation-free. Daemon::subscribe() calls it after every decode.
+
+namespace sextant {
+class ball_detections_t;
+class daemon_status_t;
+class image_t;
+class laser_scan_t;
+class occupancy_grid_t;
+class octomap_t;
+class particle_set_t;
+class point_cloud_t;
+}  // namespace sextant
+
+namespace sextant::runtime {
+
+// Types without arrays (or without a specialisation) are left as decoded.
+template <class Msg>
+void fit_array_sizes(Msg&) noexcept {}
+
+// Call only on a message that decoded successfully (counts >= 0, arrays at least that long).
+void fit_array_sizes(sextant::ball_detections_t& m) noexcept;
+void fit_array_sizes(sextant::daemon_status_t& m) noexcept;
+void fit_array_sizes(sextant::image_t& m) noexcept;
+void fit_array_sizes(sextant::laser_scan_t& m) noexcept;
+void fit_array_sizes(sextant::occupancy_grid_t& m) noexcept;
+void fit_array_sizes(sextant::octomap_t& m) noexcept;
+void fit_array_sizes(sextant::particle_set_t& m) noexcept;
+void fit_array_sizes(sextant::point_cloud_t& m) noexcept;
+
+}  // namespace sextant::runtime
