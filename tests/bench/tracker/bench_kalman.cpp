@@ -1,6 +1,9 @@
 // KF step (predict + gated Joseph update, 4 states, 2 measurements, CV model) vs
 // cv::KalmanFilter (CV_64F, predict + correct) on the same measurement sequence.
-// BM_KalmanRatio runs both in one loop and reports the speed-up and the largest state difference.
+// BM_KalmanRatio runs all in one loop and reports the speed-ups and the largest state differences:
+//   general:    predict(F, Q) + update(z, H, R, gate) with dense F and H (Joseph form, NIS gate);
+//   structured: predict_constant_velocity(dt, Q) + update_leading(z, R, gate): the same Joseph form
+//               and gate exploiting F = [I dt I; 0 I] and H = [I 0] (kalman_filter.hpp).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -74,6 +77,21 @@ void BM_SextantKalmanStep(benchmark::State& state) {
 }
 BENCHMARK(BM_SextantKalmanStep);
 
+void BM_SextantKalmanStepStructured(benchmark::State& state) {
+  const Setup s;
+  sk::KalmanFilter<4, 2> kf;
+  kf.reset(s.x0, s.p0);
+  const auto& z = data();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    kf.predict_constant_velocity(kDt, s.q);
+    auto r = kf.update_leading(z[i++ & 4095], s.r, s.gate);
+    benchmark::DoNotOptimize(r);
+    benchmark::DoNotOptimize(kf.state().data());
+  }
+}
+BENCHMARK(BM_SextantKalmanStepStructured);
+
 void BM_OpenCvKalmanStep(benchmark::State& state) {
   const Setup s;
   cv::KalmanFilter k = make_cv(s);
@@ -93,7 +111,7 @@ BENCHMARK(BM_OpenCvKalmanStep);
 void BM_KalmanRatio(benchmark::State& state) {
   const Setup s;
   const auto& z = data();
-  double ours = 0, theirs = 0, max_diff = 0;
+  double ours = 0, structured = 0, theirs = 0, max_diff = 0, max_diff_structured = 0;
   std::int64_t steps = 0;
   for (auto _ : state) {
     sk::KalmanFilter<4, 2> kf;
@@ -107,6 +125,17 @@ void BM_KalmanRatio(benchmark::State& state) {
       xs[i] = kf.state();
     }
     auto t1 = tracker_bench::thread_cpu_seconds();
+    sk::KalmanFilter<4, 2> kfs;
+    kfs.reset(s.x0, s.p0);
+    std::vector<sk::CvState> xst(z.size());
+    auto t4 = tracker_bench::thread_cpu_seconds();
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      kfs.predict_constant_velocity(kDt, s.q);
+      (void)kfs.update_leading(z[i], s.r, s.gate);
+      xst[i] = kfs.state();
+    }
+    auto t5 = tracker_bench::thread_cpu_seconds();
+    structured += (t5 - t4);
     cv::Mat zm(2, 1, CV_64F);
     std::vector<sk::CvState> xo(z.size());
     auto t2 = tracker_bench::thread_cpu_seconds();
@@ -120,14 +149,20 @@ void BM_KalmanRatio(benchmark::State& state) {
     auto t3 = tracker_bench::thread_cpu_seconds();
     ours += (t1 - t0);
     theirs += (t3 - t2);
-    for (std::size_t i = 0; i < z.size(); ++i)
+    for (std::size_t i = 0; i < z.size(); ++i) {
       max_diff = std::max(max_diff, (xs[i] - xo[i]).norm() / (1.0 + xo[i].norm()));
+      max_diff_structured = std::max(max_diff_structured, (xst[i] - xo[i]).norm() / (1.0 + xo[i].norm()));
+    }
     steps += static_cast<std::int64_t>(z.size());
   }
   state.counters["sextant_ns_per_step"] = 1e9 * ours / static_cast<double>(steps);
   state.counters["opencv_ns_per_step"] = 1e9 * theirs / static_cast<double>(steps);
   state.counters["speedup"] = theirs / ours;
   state.counters["max_rel_state_diff"] = max_diff;
+  state.counters["structured_ns_per_step"] = 1e9 * structured / static_cast<double>(steps);
+  state.counters["speedup_structured"] = theirs / structured;
+  state.counters["max_rel_state_diff_structured"] = max_diff_structured;
+  if (max_diff > 1e-9 || max_diff_structured > 1e-9) state.SkipWithError("states differ from cv::KalmanFilter by more than 1e-9");
 }
 BENCHMARK(BM_KalmanRatio)->Unit(benchmark::kMillisecond);
 

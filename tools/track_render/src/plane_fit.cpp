@@ -1,6 +1,8 @@
 #include "plane_fit.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <opencv2/core.hpp>
 
 namespace sextant::track_render {
 namespace {
@@ -31,42 +33,61 @@ Eigen::Matrix3d normaliser(const std::vector<Eigen::Vector2d>& p) {
   return t;
 }
 
+// Inverse of a similarity [s 0 tx; 0 s ty; 0 0 1].
+Eigen::Matrix3d similarity_inverse(const Eigen::Matrix3d& t) {
+  const double s = t(0, 0);
+  Eigen::Matrix3d i;
+  i << 1 / s, 0, -t(0, 2) / s, 0, 1 / s, -t(1, 2) / s, 0, 0, 1;
+  return i;
+}
+
 }  // namespace
 
 PlaneFit fit_affine(const std::vector<Eigen::Vector2d>& uv, const std::vector<Eigen::Vector2d>& xy) {
   PlaneFit f;
-  const auto n = static_cast<Eigen::Index>(uv.size());
+  const int n = static_cast<int>(uv.size());
   if (n < 3 || uv.size() != xy.size()) return f;
-  Eigen::MatrixXd a(n, 3);
-  Eigen::MatrixXd b(n, 2);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    a.row(i) << uv[i](0), uv[i](1), 1.0;
-    b.row(i) << xy[i](0), xy[i](1);
+  cv::Mat a(n, 3, CV_64F), b(n, 2, CV_64F), sol;
+  for (int i = 0; i < n; ++i) {
+    a.at<double>(i, 0) = uv[static_cast<std::size_t>(i)](0);
+    a.at<double>(i, 1) = uv[static_cast<std::size_t>(i)](1);
+    a.at<double>(i, 2) = 1.0;
+    b.at<double>(i, 0) = xy[static_cast<std::size_t>(i)](0);
+    b.at<double>(i, 1) = xy[static_cast<std::size_t>(i)](1);
   }
-  const Eigen::MatrixXd sol = a.colPivHouseholderQr().solve(b);  // 3 x 2
-  f.h.topRows<2>() = sol.transpose();
-  f.ok = true;
-  residuals(f, uv, xy);
+  if (!cv::solve(a, b, sol, cv::DECOMP_SVD)) return f;  // least squares, 3 x 2
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 3; ++c) f.h(r, c) = sol.at<double>(c, r);
+  f.ok = f.h.allFinite();
+  if (f.ok) residuals(f, uv, xy);
   return f;
 }
 
 PlaneFit fit_homography(const std::vector<Eigen::Vector2d>& uv, const std::vector<Eigen::Vector2d>& xy) {
   PlaneFit f;
-  const auto n = static_cast<Eigen::Index>(uv.size());
+  const int n = static_cast<int>(uv.size());
   if (n < 4 || uv.size() != xy.size()) return f;
   const Eigen::Matrix3d tu = normaliser(uv), tx = normaliser(xy);
-  Eigen::MatrixXd a(2 * n, 9);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const Eigen::Vector3d p = tu * Eigen::Vector3d(uv[i](0), uv[i](1), 1.0);
-    const Eigen::Vector3d q = tx * Eigen::Vector3d(xy[i](0), xy[i](1), 1.0);
-    a.row(2 * i) << 0, 0, 0, -p.transpose(), q(1) * p.transpose();
-    a.row(2 * i + 1) << p.transpose(), 0, 0, 0, -q(0) * p.transpose();
+  cv::Mat a = cv::Mat::zeros(2 * n, 9, CV_64F);
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Eigen::Vector3d p = tu * Eigen::Vector3d(uv[k](0), uv[k](1), 1.0);
+    const Eigen::Vector3d q = tx * Eigen::Vector3d(xy[k](0), xy[k](1), 1.0);
+    double* r0 = a.ptr<double>(2 * i);
+    double* r1 = a.ptr<double>(2 * i + 1);
+    for (int j = 0; j < 3; ++j) {
+      r0[3 + j] = -p(j);
+      r0[6 + j] = q(1) * p(j);
+      r1[j] = p(j);
+      r1[6 + j] = -q(0) * p(j);
+    }
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(a, Eigen::ComputeFullV);
-  const Eigen::VectorXd h = svd.matrixV().col(8);
+  cv::Mat h;
+  cv::SVD::solveZ(a, h);  // unit vector minimising |A h|: the right singular vector of the smallest value
   Eigen::Matrix3d hn;
-  hn << h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8);
-  f.h = tx.inverse() * hn * tu;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) hn(r, c) = h.at<double>(3 * r + c);
+  f.h = similarity_inverse(tx) * hn * tu;
   f.h /= f.h(2, 2);
   f.ok = f.h.allFinite();
   if (f.ok) residuals(f, uv, xy);

@@ -3,8 +3,10 @@
 //   affine:      [x y]^T = A [u v 1]^T                    (6 parameters, linear least squares)
 //   homography:  [x y 1]^T ~ H [u v 1]^T                  (8 parameters, normalised DLT,
 //                Hartley & Zisserman 2003, algorithm 4.2)
-// Residuals are Euclidean distances in the plane units.
-#include <Eigen/Dense>
+// Residuals are Euclidean distances in the plane units. The decompositions are OpenCV's
+// precompiled SVD (cv::solve / cv::SVD::solveZ), not Eigen templates: this file used to
+// instantiate ColPivHouseholderQR and JacobiSVD on dynamic matrices, ~2 min to compile under ASan.
+#include <Eigen/Core>
 #include <vector>
 
 namespace sextant::track_render {

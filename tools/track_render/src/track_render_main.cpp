@@ -1,12 +1,20 @@
-// sextant-track-render: runs the ball detector and tracker over a folder of frames and draws the
-// detection, the track and its covariance ellipse on each frame (PNG), plus an optional strip.
-#include <Eigen/Eigenvalues>
+// sextant-track-render: runs the ball detector and tracker over a folder of frames (or reads the
+// tracker daemon's output log) and draws the detection, the track and its covariance ellipse on
+// each frame (PNG), plus an optional strip.
+#include <lcm/lcm-cpp.hpp>
+
+#include <sextant/ball_detections_t.hpp>
+#include <sextant/track_state_t.hpp>
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
+#include <span>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
@@ -24,14 +32,21 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* kHelp = R"(usage: sextant-track-render --model MODEL.txt --frames DIR --out DIR [options]
+       sextant-track-render --log TRACKER_OUT.lcm --frames DIR --out DIR [options]
 
 Detects the ball in every DIR/*.png (sorted by name) with the colour model, tracks it with the
-constant-velocity Kalman filter (pixel units) and writes DIR_OUT/<frame>.png with
+constant-velocity Kalman filter (pixel units) -- or, with --log, takes the detections
+(BALL_DETECTIONS) and track (BALL_TRACK) the tracker daemon published for those frames (the
+k-th message of each channel belongs to the k-th frame; counts must match) -- and writes
+DIR_OUT/<frame>.png with
   green circle + cross: the detection (equivalent radius, centroid)
   red dot:              the filtered track position
   yellow ellipse:       the 95% position covariance ellipse of the track (chi2(2) = 5.99)
   magenta line:         the predicted position --lookahead seconds ahead
 Options:
+  --log FILE         tracker daemon output log (lockstep --replay_out or lcm-logger); then the
+                     tracker options below are ignored (the log's values are drawn)
+  --detections-channel C, --track-channel C   channels in --log (default BALL_DETECTIONS, BALL_TRACK)
   --scale N          output magnification (default 4)
   --fps F            frame rate when no times are given (default 30)
   --ball-csv FILE    course ball.csv (t, x, y): frame times, and when it has one row per frame a
@@ -82,21 +97,89 @@ std::vector<Row> read_ball_csv(const std::string& path) {
   return rows;
 }
 
+// 95% ellipse of a 2x2 covariance. Eigenvalues of [a b; b d] in closed form:
+// l = (a + d)/2 +- sqrt(((a - d)/2)^2 + b^2); major axis at angle atan2(2b, a - d)/2.
 void draw_ellipse(cv::Mat& img, const Eigen::Vector2d& c, const Eigen::Matrix2d& p, double scale) {
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(p);
+  const double a = p(0, 0), b = 0.5 * (p(0, 1) + p(1, 0)), d = p(1, 1);
+  const double mid = 0.5 * (a + d), rad = std::hypot(0.5 * (a - d), b);
+  const double l1 = std::max(mid + rad, 0.0), l2 = std::max(mid - rad, 0.0);
   const double k = 5.991;  // chi2(2) 95%
-  const Eigen::Vector2d ev = es.eigenvalues().cwiseMax(0.0);
-  const Eigen::Vector2d major = es.eigenvectors().col(1);
-  const double angle = std::atan2(major(1), major(0)) * 180.0 / M_PI;
+  const double angle = 0.5 * std::atan2(2.0 * b, a - d) * 180.0 / M_PI;
   cv::ellipse(img, cv::Point2d(c(0) * scale, c(1) * scale),
-              cv::Size2d(std::sqrt(k * ev(1)) * scale, std::sqrt(k * ev(0)) * scale), angle, 0, 360,
+              cv::Size2d(std::sqrt(k * l1) * scale, std::sqrt(k * l2) * scale), angle, 0, 360,
               cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
+}
+
+// What one output frame shows: detections and the track (from the cores or from a log).
+struct FrameDraw {
+  int count = 0;
+  std::array<sb::Detection, 8> dets{};
+  const char* status = "none";
+  bool have_track = false;
+  Eigen::Vector2d x = Eigen::Vector2d::Zero(), ahead = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d p = Eigen::Matrix2d::Zero();
+  double nis = 0.0;
+};
+
+const char* track_status_name(std::int8_t s) {
+  switch (s) {
+    case sextant::track_state_t::STATUS_TENTATIVE: return "tentative";
+    case sextant::track_state_t::STATUS_CONFIRMED: return "confirmed";
+    case sextant::track_state_t::STATUS_COASTING: return "coasting";
+    case sextant::track_state_t::STATUS_LOST: return "lost";
+    default: return "none";
+  }
+}
+
+// The daemon's detections and tracks, one per frame in log order.
+std::vector<FrameDraw> read_tracker_log(const std::string& path, const std::string& det_ch, const std::string& trk_ch,
+                                        std::size_t frames) {
+  lcm::LogFile log(path, "r");
+  if (!log.good()) fail(path + ": cannot open LCM log");
+  std::vector<FrameDraw> dets, tracks;
+  while (const lcm::LogEvent* e = log.readNextEvent()) {
+    if (e->channel == det_ch) {
+      sextant::ball_detections_t m;
+      if (m.decode(e->data, 0, e->datalen) != e->datalen) fail(path + ": undecodable " + det_ch + " event " + std::to_string(e->eventnum));
+      FrameDraw f;
+      f.count = std::min<int>(m.ndetections, static_cast<int>(f.dets.size()));
+      for (int k = 0; k < f.count; ++k) {
+        const auto& d = m.detections[static_cast<std::size_t>(k)];
+        f.dets[static_cast<std::size_t>(k)].u = d.u;
+        f.dets[static_cast<std::size_t>(k)].v = d.v;
+        f.dets[static_cast<std::size_t>(k)].radius = d.radius;
+        f.dets[static_cast<std::size_t>(k)].area = d.area;
+        f.dets[static_cast<std::size_t>(k)].score = d.score;
+      }
+      dets.push_back(f);
+    } else if (e->channel == trk_ch) {
+      sextant::track_state_t m;
+      if (m.decode(e->data, 0, e->datalen) != e->datalen) fail(path + ": undecodable " + trk_ch + " event " + std::to_string(e->eventnum));
+      FrameDraw f;
+      f.status = track_status_name(m.status);
+      f.have_track = m.status != sextant::track_state_t::STATUS_NONE && m.status != sextant::track_state_t::STATUS_LOST;
+      f.x = {m.state[0], m.state[1]};
+      f.p << m.cov[0], m.cov[1], m.cov[4], m.cov[5];
+      f.ahead = {m.predicted[0], m.predicted[1]};
+      f.nis = m.nis;
+      tracks.push_back(f);
+    }
+  }
+  if (dets.size() != frames || tracks.size() != frames)
+    fail(path + ": " + std::to_string(dets.size()) + " " + det_ch + " and " + std::to_string(tracks.size()) + " " + trk_ch +
+         " messages for " + std::to_string(frames) + " frames (want one each per frame)");
+  for (std::size_t i = 0; i < frames; ++i) {
+    tracks[i].count = dets[i].count;
+    tracks[i].dets = dets[i].dets;
+  }
+  return tracks;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string model_path, frames_dir, out_dir, ball_csv, strip;
+  std::string model_path, frames_dir, out_dir, ball_csv, strip, log_path;
+  std::string det_channel = "BALL_DETECTIONS", track_channel = "BALL_TRACK";
   double scale = 4, fps = 30, q = 20000, sigma = 2.0, lookahead = 0.1;
   int min_area = 8, lut_bits = 6;
   for (int i = 1; i < argc; ++i) {
@@ -109,6 +192,9 @@ int main(int argc, char** argv) {
       std::fputs(kHelp, stdout);
       return 0;
     } else if (a == "--model") model_path = val();
+    else if (a == "--log") log_path = val();
+    else if (a == "--detections-channel") det_channel = val();
+    else if (a == "--track-channel") track_channel = val();
     else if (a == "--frames") frames_dir = val();
     else if (a == "--out") out_dir = val();
     else if (a == "--ball-csv") ball_csv = val();
@@ -122,12 +208,15 @@ int main(int argc, char** argv) {
     else if (a == "--lut-bits") lut_bits = static_cast<int>(number(a, val()));
     else fail("unknown option " + a + " (see --help)", 2);
   }
-  if (model_path.empty() || frames_dir.empty() || out_dir.empty()) fail("--model, --frames and --out are required (see --help)", 2);
+  if ((model_path.empty() && log_path.empty()) || frames_dir.empty() || out_dir.empty())
+    fail("--model (or --log), --frames and --out are required (see --help)", 2);
   if (!(scale >= 1 && scale <= 16)) fail("--scale must be in [1, 16]", 2);
   if (!(fps > 0)) fail("--fps must be > 0", 2);
 
   sb::ColorModel model;
-  if (auto e = sextant::color_training::read_color_model(model_path, model); !e.empty()) fail(e);
+  if (log_path.empty()) {
+    if (auto e = sextant::color_training::read_color_model(model_path, model); !e.empty()) fail(e);
+  }
   std::vector<fs::path> frames;
   std::error_code ec;
   for (const auto& f : fs::directory_iterator(frames_dir, ec))
@@ -150,7 +239,10 @@ int main(int argc, char** argv) {
   dcfg.min_area = min_area;
   dcfg.lut_bits = lut_bits;
   if (auto e = dcfg.validate(); !e.empty()) fail("detector config: " + e, 2);
-  sb::BallDetector det(dcfg, model);
+  std::vector<FrameDraw> logged;
+  if (!log_path.empty()) logged = read_tracker_log(log_path, det_channel, track_channel, frames.size());
+  std::optional<sb::BallDetector> det;
+  if (log_path.empty()) det.emplace(dcfg, model);
   sk::BallTrackerConfig tcfg;
   tcfg.process_noise = q;
   tcfg.measurement_sigma = sigma;
@@ -169,54 +261,70 @@ int main(int argc, char** argv) {
     const cv::Mat bgr = cv::imread(frames[i].string(), cv::IMREAD_COLOR);
     if (bgr.empty()) fail(frames[i].string() + ": cannot read image");
     if (bgr.cols > dcfg.max_width || bgr.rows > dcfg.max_height) fail(frames[i].string() + ": larger than the first frame");
-    std::array<sb::Detection, 4> dets;
-    const auto r = det.detect({bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]), sb::PixelOrder::kBgr}, dets);
-    if (r.status != sb::DetectStatus::kOk) fail(frames[i].string() + ": " + sb::detect_status_name(r.status));
-    std::array<Eigen::Vector2d, 4> z;
-    for (int k = 0; k < r.count; ++k) z[k] = Eigen::Vector2d(dets[k].u, dets[k].v);
-    const double t = rows_per_frame ? rows[i].t - rows[0].t : static_cast<double>(i) / fps;
-    const auto step = tracker.step(std::llround(t * 1e6), std::span<const Eigen::Vector2d>(z.data(), r.count));
-    if (r.count > 0) {
+    FrameDraw f;
+    if (det) {
+      std::span<sb::Detection> out_dets(f.dets.data(), 4);
+      const auto r = det->detect({bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]), sb::PixelOrder::kBgr}, out_dets);
+      if (r.status != sb::DetectStatus::kOk) fail(frames[i].string() + ": " + sb::detect_status_name(r.status));
+      f.count = r.count;
+      std::array<Eigen::Vector2d, 4> z;
+      for (int k = 0; k < r.count; ++k) z[k] = Eigen::Vector2d(f.dets[k].u, f.dets[k].v);
+      const double t = rows_per_frame ? rows[i].t - rows[0].t : static_cast<double>(i) / fps;
+      const auto step = tracker.step(std::llround(t * 1e6), std::span<const Eigen::Vector2d>(z.data(), r.count));
+      if (tracker.status() != sk::TrackStatus::kNone) {
+        f.status = tracker.status() == sk::TrackStatus::kConfirmed ? "confirmed" : "tentative";
+        f.have_track = true;
+        f.x = tracker.filter().state().head<2>();
+        f.p = tracker.filter().covariance().topLeftCorner<2, 2>();
+        sk::CvState xa;
+        sk::CvMatrix pa;
+        tracker.predict_ahead(lookahead, xa, pa);
+        f.ahead = xa.head<2>();
+      }
+      f.nis = step.nis;
+      if (std::isfinite(step.nis) && !step.started) {
+        nis_sum += step.nis;
+        ++nis_n;
+      }
+    } else {
+      f = logged[i];
+      if (f.nis > 0) {  // the daemon writes 0 when the frame had no update
+        nis_sum += f.nis;
+        ++nis_n;
+      }
+    }
+    if (f.count > 0) {
       ++detected;
       if (rows_per_frame) {
-        uv.push_back(z[0]);
+        uv.emplace_back(f.dets[0].u, f.dets[0].v);
         xy.emplace_back(rows[i].x, rows[i].y);
       }
     }
-    if (std::isfinite(step.nis) && !step.started) {
-      nis_sum += step.nis;
-      ++nis_n;
-    }
     cv::Mat out;
     cv::resize(bgr, out, {}, scale, scale, cv::INTER_NEAREST);
-    for (int k = 0; k < r.count; ++k) {
-      const cv::Point2d c(dets[k].u * scale, dets[k].v * scale);
+    for (int k = 0; k < f.count; ++k) {
+      const cv::Point2d c(f.dets[k].u * scale, f.dets[k].v * scale);
       const cv::Scalar col = k == 0 ? cv::Scalar(0, 255, 0) : cv::Scalar(0, 128, 0);
-      cv::circle(out, c, static_cast<int>(dets[k].radius * scale), col, 1, cv::LINE_AA);
+      cv::circle(out, c, static_cast<int>(f.dets[k].radius * scale), col, 1, cv::LINE_AA);
       cv::drawMarker(out, c, col, cv::MARKER_CROSS, static_cast<int>(2 * scale), 1);
     }
-    const char* status = "none";
-    if (tracker.status() != sk::TrackStatus::kNone) {
-      status = tracker.status() == sk::TrackStatus::kConfirmed ? "confirmed" : "tentative";
-      const auto& x = tracker.filter().state();
-      draw_ellipse(out, x.head<2>(), tracker.filter().covariance().topLeftCorner<2, 2>(), scale);
-      cv::circle(out, cv::Point2d(x(0) * scale, x(1) * scale), 2, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);
-      sk::CvState xa;
-      sk::CvMatrix pa;
-      tracker.predict_ahead(lookahead, xa, pa);
-      cv::line(out, cv::Point2d(x(0) * scale, x(1) * scale), cv::Point2d(xa(0) * scale, xa(1) * scale),
+    if (f.have_track) {
+      draw_ellipse(out, f.x, f.p, scale);
+      cv::circle(out, cv::Point2d(f.x(0) * scale, f.x(1) * scale), 2, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);
+      cv::line(out, cv::Point2d(f.x(0) * scale, f.x(1) * scale), cv::Point2d(f.ahead(0) * scale, f.ahead(1) * scale),
                cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
     }
     char label[128];
-    std::snprintf(label, sizeof label, "%s det=%d track=%s", frames[i].stem().string().c_str(), r.count, status);
+    std::snprintf(label, sizeof label, "%s det=%d track=%s", frames[i].stem().string().c_str(), f.count, f.status);
     cv::putText(out, label, {4, 14}, cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(255, 255, 255), 1);
     const std::string out_path = (fs::path(out_dir) / frames[i].filename()).string();
     if (!cv::imwrite(out_path, out)) fail(out_path + ": cannot write");
-    std::printf("%s detections=%d", frames[i].filename().string().c_str(), r.count);
-    if (r.count > 0) std::printf(" u=%.2f v=%.2f r=%.2f area=%.0f score=%.2f", dets[0].u, dets[0].v, dets[0].radius, dets[0].area, dets[0].score);
-    std::printf(" track=%s", status);
-    if (tracker.status() != sk::TrackStatus::kNone)
-      std::printf(" x=%.2f y=%.2f nis=%.3f", tracker.filter().state()(0), tracker.filter().state()(1), step.nis);
+    std::printf("%s detections=%d", frames[i].filename().string().c_str(), f.count);
+    if (f.count > 0)
+      std::printf(" u=%.2f v=%.2f r=%.2f area=%.0f score=%.2f", f.dets[0].u, f.dets[0].v, f.dets[0].radius, f.dets[0].area,
+                  f.dets[0].score);
+    std::printf(" track=%s", f.status);
+    if (f.have_track) std::printf(" x=%.2f y=%.2f nis=%.3f", f.x(0), f.x(1), f.nis);
     std::printf("\n");
     if (!strip.empty()) outputs.push_back(out);
   }

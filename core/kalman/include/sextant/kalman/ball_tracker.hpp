@@ -89,7 +89,9 @@ class BallTracker {
     }
     if (status_ != TrackStatus::kNone) {
       const double dt = 1e-6 * static_cast<double>(utime - last_utime_);
-      filter_.predict(cv_transition(dt), cv_process_noise(dt, cfg_.process_noise));
+      // Structured paths of KalmanFilter: same equations as predict(F, Q) / update(z, H, R) for
+      // F = cv_transition(dt), H = cv_observation() (tests/tracker_kalman checks the equality).
+      filter_.predict_constant_velocity(dt, cv_process_noise(dt, cfg_.process_noise));
       int best = -1;
       double best_nis = gate_;
       for (std::size_t i = 0; i < detections.size(); ++i) {
@@ -99,7 +101,7 @@ class BallTracker {
           best = static_cast<int>(i);
         }
       }
-      if (best >= 0 && filter_.update(detections[best], h_, measurement_covariance(detections[best]), gate_).accepted()) {
+      if (best >= 0 && filter_.update_leading(detections[best], measurement_covariance(detections[best]), gate_).accepted()) {
         res.used_detection = best;
         res.nis = best_nis;
         last_update_utime_ = utime;

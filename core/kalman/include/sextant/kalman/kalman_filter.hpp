@@ -9,6 +9,15 @@
 //             gain; Bar-Shalom, Li & Kirubarajan 2001, eq. 5.2.3-18)
 // Gating: a measurement whose NIS exceeds the gate (a chi2(M) quantile) is rejected and leaves
 // the state untouched. Bad data (non-finite z, S not positive definite) is rejected, not thrown.
+//
+// Structured fast paths (same equations, fewer flops; tests/tracker_kalman checks them against the
+// general ones on seeded sequences):
+//   predict_constant_velocity(dt, Q): F = [I dt*I; 0 I] (N even: N/2 positions, then velocities).
+//     With P = [A B; B^T C]: F P F^T = [A + dt (B + B^T) + dt^2 C, B + dt C; (B + dt C)^T, C].
+//   update_leading(z, R, gate): H = [I_M 0] (z measures the first M states). Then H P H^T is
+//     P's leading M x M block, P H^T its first M columns, and the Joseph form
+//     (I - K H) P (I - K H)^T + K R K^T is evaluated as A = P - K P_{1:M,:},
+//     P <- A - A_{:,1:M} K^T + K R K^T  (no N x N x N products).
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <Eigen/LU>
@@ -50,6 +59,45 @@ class KalmanFilter {
     x_ = f * x_;
     p_ = f * p_ * f.transpose() + q;
     p_ = 0.5 * (p_ + p_.transpose()).eval();  // remove round-off asymmetry
+  }
+
+  // predict() with F = [I dt*I; 0 I] (see the header comment); q is the process noise Q(dt).
+  void predict_constant_velocity(double dt, const StateMatrix& q) noexcept {
+    static_assert(N % 2 == 0, "constant-velocity state: positions then velocities");
+    constexpr int D = N / 2;
+    x_.template head<D>() += dt * x_.template tail<D>();
+    const Eigen::Matrix<double, D, D> b = p_.template topRightCorner<D, D>();
+    const Eigen::Matrix<double, D, D> c = p_.template bottomRightCorner<D, D>();
+    const Eigen::Matrix<double, D, D> bc = b + dt * c;  // top-right block of F P F^T
+    p_.template topLeftCorner<D, D>() += dt * (b + b.transpose()) + (dt * dt) * c;
+    p_.template topRightCorner<D, D>() = bc;
+    p_.template bottomLeftCorner<D, D>() = bc.transpose();
+    p_ += q;
+  }
+
+  // update() with H = [I_M 0] (see the header comment): Joseph form, gated, same results.
+  UpdateResult<M> update_leading(const MeasVector& z, const MeasMatrix& r,
+                                 double gate = std::numeric_limits<double>::infinity()) noexcept {
+    static_assert(M <= N, "measures a leading block of the state");
+    UpdateResult<M> res;
+    if (!z.allFinite()) return res;
+    MeasMatrix s_inv;
+    if (!invert_spd(p_.template topLeftCorner<M, M>() + r, s_inv)) return res;
+    res.innovation = z - x_.template head<M>();
+    res.nis = res.innovation.dot(s_inv * res.innovation);
+    if (!(res.nis <= gate)) {
+      res.status = std::isfinite(res.nis) ? UpdateStatus::kGated : UpdateStatus::kInvalid;
+      return res;
+    }
+    const GainMatrix k = p_.template leftCols<M>() * s_inv;
+    x_.noalias() += k * res.innovation;
+    StateMatrix a = p_;
+    a.noalias() -= k * p_.template topRows<M>();             // (I - K H) P
+    p_ = a;
+    p_.noalias() -= a.template leftCols<M>() * k.transpose();  // ... (I - K H)^T
+    p_.noalias() += k * (r * k.transpose());                  // + K R K^T
+    res.status = UpdateStatus::kAccepted;
+    return res;
   }
 
   // Innovation and NIS of z against the current prediction, without updating.

@@ -1,0 +1,9 @@
+# tracker daemon: PNG decoder and frame checks (unit), lockstep / in-process / live runs on
+# w2/training6 (through the built executables).
+sextant_test(test_tracker_daemon
+  SOURCES test_tracker_daemon.cpp test_tracker_frame_input.cpp
+  DEPS sextant::tracker_daemon_lib sextant::color_model_file sextant::kalman sextant::allocation_counter
+       sextant::lcmtypes PkgConfig::LCM opencv_core opencv_imgproc opencv_imgcodecs
+  TIMEOUT 300)
+add_dependencies(test_tracker_daemon tracker sextant-train-color sextant-log-convert sextant-logplayer
+  sextant-track-render)
