@@ -1,0 +1,63 @@
+#pragma once
+// The localizer daemon's configuration: channels, map source, initialisation, publication, and
+// the particle filter's config (sextant::particle_filter::ParticleFilterConfig, whose defaults
+// are the core's: see core/particle_filter/README.md for how each was measured on Intel).
+// One parameter table (add_localizer_params) drives --help, the config file and the CLI.
+#include <cstdint>
+#include <numbers>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "sextant/particle_filter/particle_filter.hpp"
+#include "sextant/runtime/params.hpp"
+
+namespace sextant::localizer {
+
+struct LocalizerConfig {
+  // Channels: the log player's / simulator's names (tools/logplayer, tools/simulator) and the
+  // mapper's grid channel (daemons/mapper).
+  std::string odom_in = "ODOMETRY";
+  std::string scan_in = "LIDAR_FRONT";
+  std::string initial_pose_in = "INITIAL_POSE";
+  std::string map_in = "MAP_GRID";         // used when `map` is ""
+  std::string pose_out = "POSE_ESTIMATE";
+  std::string particles_out = "PARTICLES";
+  std::string map_frame = "map";           // frame of published poses; INITIAL_POSE must be in it (or "")
+  std::string base_frame = "base_link";    // child_frame of published poses
+
+  std::string map;                         // ROS map_server YAML; "" = assemble from map_in tiles
+  std::int64_t map_max_cells = std::int64_t{1} << 24;  // 4096^2 cells = 205 m square at 5 cm; buffers sized from it
+  int map_max_tiles = 4096;                // >= 256 tiles of 256^2 (the mapper's tile size) for the cell limit
+
+  // Initialisation at start (and on each new map while not localized): "pose" around
+  // (init_x, init_y, init_theta) with the sigmas, or "global" (uniform over free cells).
+  std::string init = "pose";
+  double init_x = 0.0, init_y = 0.0, init_theta = 0.0;  // [m, m, rad] amcl's initial_pose default
+  double init_sigma_xy = 0.5;                           // [m] amcl initial_cov_xx = 0.5^2
+  double init_sigma_theta = std::numbers::pi / 12.0;    // [rad] amcl initial_cov_aa = (pi/12)^2
+
+  // [us] scans before this time are skipped (not used, not dropped; odometry is still buffered):
+  // start localizing part-way through a log, e.g. at the first reference pose. 0 = from the start.
+  std::int64_t start_utime = 0;
+
+  double particles_period = 1.0;   // [s] particle-set publication (for display; amcl publishes per update)
+  int particles_max_published = 500;  // subsampled to this many (a 5000-particle set is 80 kB)
+
+  // Filter (int64 seed on the command line; the core takes uint64).
+  std::int64_t seed = 1;
+  std::string model = "lf";        // lf = likelihood field (the core's default), mc = map correlation
+  particle_filter::ParticleFilterConfig filter;
+
+  // "" or the offending field.
+  [[nodiscard]] std::string validate() const;
+  // The filter config with seed/model/laser applied.
+  [[nodiscard]] particle_filter::ParticleFilterConfig filter_config() const;
+  // Covariance of the "pose" initialisation.
+  [[nodiscard]] Eigen::Matrix3d init_covariance() const;
+};
+
+// Binds every field of `cfg` (which must outlive `params`).
+void add_localizer_params(runtime::ParamTable& params, LocalizerConfig& cfg);
+
+}  // namespace sextant::localizer

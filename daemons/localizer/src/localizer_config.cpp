@@ -1,0 +1,80 @@
+#include "sextant/localizer/localizer_config.hpp"
+
+namespace sextant::localizer {
+
+std::string LocalizerConfig::validate() const {
+  if (init != "pose" && init != "global") return "init: want pose or global, got '" + init + "'";
+  if (model != "lf" && model != "mc") return "model: want lf or mc, got '" + model + "'";
+  if (odom_in == scan_in) return "scan_in: must differ from odom_in";
+  if (pose_out == particles_out) return "particles_out: must differ from pose_out";
+  if (init_sigma_xy <= 0.0 || init_sigma_theta <= 0.0) return "init_sigma_xy/init_sigma_theta: must be > 0";
+  return filter_config().validate();
+}
+
+particle_filter::ParticleFilterConfig LocalizerConfig::filter_config() const {
+  particle_filter::ParticleFilterConfig f = filter;
+  f.seed = static_cast<std::uint64_t>(seed);
+  f.measurement.kind = model == "mc" ? particle_filter::MeasurementModelKind::kMapCorrelation
+                                     : particle_filter::MeasurementModelKind::kLikelihoodField;
+  return f;
+}
+
+Eigen::Matrix3d LocalizerConfig::init_covariance() const {
+  return Eigen::Vector3d(init_sigma_xy * init_sigma_xy, init_sigma_xy * init_sigma_xy,
+                         init_sigma_theta * init_sigma_theta).asDiagonal();
+}
+
+void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
+  particle_filter::ParticleFilterConfig& f = c.filter;
+  p.add_channel("odom_in", "odometry (sextant::odometry2d_t, base_link in odom)", &c.odom_in);
+  p.add_channel("scan_in", "laser scans (sextant::laser_scan_t)", &c.scan_in);
+  p.add_channel("initial_pose_in", "re-initialisation (sextant::pose2d_t in map_frame, with cov)", &c.initial_pose_in);
+  p.add_channel("map_in", "grid tiles (sextant::occupancy_grid_t) when --map is \"\"", &c.map_in);
+  p.add_channel("pose_out", "pose estimate with covariance (sextant::pose2d_t), one per used scan", &c.pose_out);
+  p.add_channel("particles_out", "subsampled particle set (sextant::particle_set_t)", &c.particles_out);
+  p.add("map_frame", "frame of the published poses and of INITIAL_POSE", &c.map_frame);
+  p.add("base_frame", "child_frame of the published poses", &c.base_frame);
+  p.add("map", "ROS map_server YAML (PGM/PNG); \"\" = assemble the map from map_in tiles", &c.map);
+  p.add("map_max_cells", "largest map accepted [cells]; buffers are sized from it", &c.map_max_cells,
+        1, std::int64_t{1} << 28);
+  p.add("map_max_tiles", "largest tile count of a map version", &c.map_max_tiles, 1, 1 << 20);
+  p.add("init", "start: pose (init_x/y/theta, init_sigma_*) or global (uniform over free cells)", &c.init);
+  p.add("init_x", "initial pose x [m]", &c.init_x, -1e6, 1e6);
+  p.add("init_y", "initial pose y [m]", &c.init_y, -1e6, 1e6);
+  p.add("init_theta", "initial heading [rad]", &c.init_theta, -10.0, 10.0);
+  p.add("init_sigma_xy", "initial std dev of x and y [m]", &c.init_sigma_xy, 1e-6, 1e3);
+  p.add("init_sigma_theta", "initial std dev of heading [rad]", &c.init_sigma_theta, 1e-6, 10.0);
+  p.add("start_utime", "skip scans before this utime [us] (0 = none); odometry is still buffered", &c.start_utime,
+        0, INT64_MAX);
+  p.add("particles_period", "particle-set publication period [s]", &c.particles_period, 0.01, 3600.0);
+  p.add("particles_max_published", "particles per particle_set_t (subsampled)", &c.particles_max_published, 1, 1 << 20);
+  p.add("seed", "random seed of the filter", &c.seed, 0, INT64_MAX);
+  p.add("model", "measurement model: lf (likelihood field) or mc (map correlation)", &c.model);
+  p.add("max_particles", "particle capacity (KLD upper bound)", &f.max_particles, 1, 1 << 22);
+  p.add("min_particles", "KLD lower bound", &f.min_particles, 1, 1 << 22);
+  p.add("kld_sampling", "adapt the particle count by KLD-sampling", &f.kld_sampling);
+  p.add("kld_epsilon", "KLD error bound", &f.kld_epsilon, 1e-4, 1.0);
+  p.add("max_beams", "beams used per scan (evenly subsampled)", &f.max_beams, 1, 1 << 16);
+  p.add("max_scan_ranges", "largest scan accepted [beams]; larger ones are dropped", &f.max_scan_ranges, 1, 1 << 20);
+  p.add("alpha1", "odometry noise: rotation from rotation", &f.motion.alpha1, 0.0, 100.0);
+  p.add("alpha2", "odometry noise: rotation from translation", &f.motion.alpha2, 0.0, 100.0);
+  p.add("alpha3", "odometry noise: translation from translation", &f.motion.alpha3, 0.0, 100.0);
+  p.add("alpha4", "odometry noise: translation from rotation", &f.motion.alpha4, 0.0, 100.0);
+  p.add("sigma_hit", "likelihood field std dev [m]", &f.measurement.sigma_hit, 1e-4, 10.0);
+  p.add("z_hit", "likelihood field hit weight", &f.measurement.z_hit, 0.0, 1.0);
+  p.add("z_rand", "likelihood field random weight", &f.measurement.z_rand, 0.0, 1.0);
+  p.add("max_distance", "likelihood field distance clamp [m]", &f.measurement.max_distance, 0.01, 100.0);
+  p.add("update_min_d", "translation that triggers a filter update [m]", &f.update_min_d, 0.0, 100.0);
+  p.add("update_min_a", "rotation that triggers a filter update [rad]", &f.update_min_a, 0.0, 10.0);
+  p.add("resample_ess_fraction", "resample when ESS < this * N", &f.resample_ess_fraction, 0.0, 1.0);
+  p.add("alpha_slow", "augmented MCL long-term rate; 0 = no random-particle injection", &f.alpha_slow, 0.0, 1.0);
+  p.add("alpha_fast", "augmented MCL short-term rate", &f.alpha_fast, 0.0, 1.0);
+  p.add("recovery_ratio", "inject when w_fast < ratio * w_slow", &f.recovery_ratio, 0.0, 10.0);
+  p.add("laser_x", "laser position in base_link, forward [m]", &f.laser_pose.x, -100.0, 100.0);
+  p.add("laser_y", "laser position in base_link, left [m]", &f.laser_pose.y, -100.0, 100.0);
+  p.add("laser_yaw", "laser yaw in base_link [rad]", &f.laser_pose.theta, -10.0, 10.0);
+  p.add("max_odometry_hold_us", "a scan up to this after the newest odometry uses it [us]",
+        &f.max_odometry_hold_us, 0, 60'000'000);
+}
+
+}  // namespace sextant::localizer

@@ -1,0 +1,266 @@
+// localizer: Monte Carlo localization on a known 2D grid map (sextant::particle_filter).
+// Map: a ROS map_server YAML (--map) or the mapper's MAP_GRID tiles (a complete version is
+// assembled before the likelihood field is (re)built). Inputs: odometry2d_t (ODOMETRY),
+// laser_scan_t (LIDAR_FRONT), pose2d_t (INITIAL_POSE). The core is driven exactly as the offline
+// evaluation tool drives it (tools/trajectory_eval/src/offline_localization.cpp): odometry poses
+// go into the filter's buffer, each scan calls update() (the filter interpolates the odometry at
+// the scan's utime and updates only after update_min_d / update_min_a of motion), and the pose
+// published for the scan is pose_at(scan.utime). Outputs: pose2d_t with covariance per used scan
+// (POSE_ESTIMATE), a subsampled particle_set_t every particles_period (PARTICLES), status
+// (RUNNING when localized, DEGRADED when not).
+#include <sextant/laser_scan_t.hpp>
+#include <sextant/occupancy_grid_t.hpp>
+#include <sextant/odometry2d_t.hpp>
+#include <sextant/particle_set_t.hpp>
+#include <sextant/pose2d_t.hpp>
+#include <sextant/runtime/daemon.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <memory>
+#include <string>
+
+#include "sextant/localizer/localizer_config.hpp"
+#include "sextant/localizer/message_conversion.hpp"
+#include "sextant/localizer/tile_assembler.hpp"
+#include "sextant/map_io/ros_map.hpp"
+
+namespace pf = sextant::particle_filter;
+namespace rt = sextant::runtime;
+namespace lz = sextant::localizer;
+using Status = sextant::daemon_status_t;
+
+namespace {
+struct Counters {
+  long odometry = 0, odometry_nonfinite = 0, odometry_backwards = 0;
+  long scans = 0, scans_before_start = 0, scans_no_map = 0, scans_rejected = 0, scans_no_beams = 0, no_motion = 0;
+  long initial_poses = 0, initial_poses_bad = 0, map_builds = 0, map_build_errors = 0;
+  [[nodiscard]] long drops(const lz::TileAssemblerCounters& t) const {
+    return odometry_nonfinite + odometry_backwards + scans_no_map + scans_rejected + scans_no_beams +
+           initial_poses_bad + map_build_errors + static_cast<long>(t.tiles_rejected);
+  }
+};
+
+// The last odometry poses, replayed into a filter rebuilt for a new map (fixed size).
+struct OdometryRing {
+  static constexpr std::size_t kSize = 64;
+  std::array<std::int64_t, kSize> utime{};
+  std::array<pf::Pose2, kSize> pose{};
+  std::size_t head = 0, count = 0;
+  void push(std::int64_t t, const pf::Pose2& p) noexcept {
+    const std::size_t i = (head + count) % kSize;
+    utime[i] = t;
+    pose[i] = p;
+    if (count < kSize) ++count; else head = (head + 1) % kSize;
+  }
+};
+
+double thread_cpu_seconds() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  lz::LocalizerConfig cfg;
+  rt::ParamTable params;
+  lz::add_localizer_params(params, cfg);
+  rt::Daemon daemon("localizer", params);
+  daemon.set_description(
+      "Particle-filter localization on a known grid map (--map YAML, or MAP_GRID tiles): odometry + laser in,\n"
+      "pose with covariance out (POSE_ESTIMATE), particles at a low rate (PARTICLES), status (RUNNING = localized).");
+
+  std::unique_ptr<pf::ParticleFilter> filter;
+  // Loaded inside validation so that a bad map file is a configuration error (exit 2, message
+  // naming the file and field).
+  auto validate = [&]() -> std::string {
+    if (std::string e = cfg.validate(); !e.empty()) return e;
+    if (cfg.map.empty()) return "";
+    sextant::map_io::GridMap map;
+    if (std::string e = sextant::map_io::read_ros_map(cfg.map, map); !e.empty()) return "map: " + e;
+    if (static_cast<std::int64_t>(map.cells.size()) > cfg.map_max_cells)
+      return "map: " + cfg.map + ": " + std::to_string(map.width) + " x " + std::to_string(map.height) +
+             " cells exceed map_max_cells = " + std::to_string(cfg.map_max_cells);
+    if (std::abs(map.origin_yaw) > 1e-9) return "map: " + cfg.map + ": field 'origin': yaw must be 0 (rotated maps are not supported)";
+    const pf::GridView view{map.width, map.height, map.resolution, map.origin_x, map.origin_y, map.cells.data()};
+    try {
+      filter = std::make_unique<pf::ParticleFilter>(cfg.filter_config(), view);
+    } catch (const std::exception& e) {
+      return "map: " + cfg.map + ": " + e.what();
+    }
+    return "";
+  };
+  if (auto rc = daemon.configure(argc, argv, validate)) return *rc;
+
+  Counters n;
+  OdometryRing recent_odometry;
+  bool have_odometry = false;
+  std::int64_t last_odometry_utime = 0;
+  bool pending_initial = false;  // an INITIAL_POSE that arrived before the map
+  pf::Pose2 pending_pose;
+  Eigen::Matrix3d pending_cov = cfg.init_covariance();
+  double cpu_total = 0.0, cpu_max = 0.0;
+  long cpu_updates = 0;
+
+  auto initialise = [&](pf::ParticleFilter& f) {
+    if (pending_initial) f.init_gaussian(pending_pose, pending_cov);
+    else if (cfg.init == "global") f.init_global();
+    else f.init_gaussian({cfg.init_x, cfg.init_y, pf::wrap_angle(cfg.init_theta)}, cfg.init_covariance());
+    pending_initial = false;
+  };
+  auto update_state = [&] {
+    daemon.set_state(filter && filter->estimate().localized ? Status::STATE_RUNNING : Status::STATE_DEGRADED);
+  };
+  if (filter) initialise(*filter);
+  update_state();
+
+  // A complete new map version: rebuild the filter (likelihood field, free cells: this
+  // allocates, once per version), keep a localized estimate, replay the recent odometry.
+  auto rebuild = [&](const pf::GridView& view) {
+    std::unique_ptr<pf::ParticleFilter> next;
+    try {
+      next = std::make_unique<pf::ParticleFilter>(cfg.filter_config(), view);
+    } catch (const std::exception& e) {
+      ++n.map_build_errors;
+      daemon.report_error(std::string("MAP_GRID map rejected: ") + e.what());
+      return false;
+    }
+    for (std::size_t i = 0; i < recent_odometry.count; ++i) {
+      const std::size_t k = (recent_odometry.head + i) % OdometryRing::kSize;
+      next->add_odometry(recent_odometry.utime[k], recent_odometry.pose[k]);
+    }
+    if (filter && filter->estimate().localized && !pending_initial) {
+      // Carried to the newest odometry; the covariance floor keeps the Cholesky factor defined.
+      const pf::Pose2 p = filter->pose_at(last_odometry_utime);
+      const Eigen::Matrix3d c = filter->estimate().covariance +
+                                Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal().toDenseMatrix();
+      next->init_gaussian(p, c);
+    } else {
+      initialise(*next);
+    }
+    filter = std::move(next);
+    ++n.map_builds;
+    update_state();
+    return true;
+  };
+
+  auto pose_pub = daemon.publisher<sextant::pose2d_t>(cfg.pose_out);
+  auto particles_pub = daemon.publisher<sextant::particle_set_t>(cfg.particles_out);
+  sextant::pose2d_t pose_msg{};  // value-initialised: lockstep outputs must be byte-identical
+  pose_msg.frame = cfg.map_frame;
+  pose_msg.child_frame = cfg.base_frame;
+  sextant::particle_set_t particles_msg{};
+  particles_msg.frame = cfg.map_frame;
+  lz::reserve_particle_set(cfg.particles_max_published, particles_msg);
+
+  daemon.subscribe<sextant::odometry2d_t>(cfg.odom_in, [&](const sextant::odometry2d_t& m) -> rt::Outcome {
+    ++n.odometry;
+    const pf::Pose2 p{m.x, m.y, m.theta};
+    if (!p.finite()) { ++n.odometry_nonfinite; return rt::Outcome::kDropped; }
+    if (have_odometry && m.utime <= last_odometry_utime) { ++n.odometry_backwards; return rt::Outcome::kDropped; }
+    have_odometry = true;
+    last_odometry_utime = m.utime;
+    recent_odometry.push(m.utime, p);
+    if (filter) filter->add_odometry(m.utime, p);
+    return rt::Outcome::kProcessed;
+  });
+
+  daemon.subscribe<sextant::laser_scan_t>(cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
+    ++n.scans;
+    if (m.utime < cfg.start_utime) { ++n.scans_before_start; return rt::Outcome::kProcessed; }
+    if (!filter) { ++n.scans_no_map; return rt::Outcome::kDropped; }
+    const double t0 = thread_cpu_seconds();
+    const pf::UpdateResult r = filter->update(lz::scan_view(m));
+    if (r == pf::UpdateResult::kUpdated) {
+      const double dt = thread_cpu_seconds() - t0;
+      cpu_total += dt;
+      cpu_max = dt > cpu_max ? dt : cpu_max;
+      ++cpu_updates;
+    }
+    if (r == pf::UpdateResult::kRejected) {  // oversize, time going backwards, no odometry (the core's Stats say which)
+      ++n.scans_rejected;
+      return rt::Outcome::kDropped;
+    }
+    if (r == pf::UpdateResult::kNoMotion) ++n.no_motion;
+    // The estimate at the scan's time (motion since the last update by odometry), as the
+    // offline evaluation records it.
+    lz::fill_pose(m.utime, filter->pose_at(m.utime), filter->estimate().covariance, pose_msg);
+    pose_pub.publish(pose_msg);
+    update_state();
+    if (r == pf::UpdateResult::kMotionOnly) { ++n.scans_no_beams; return rt::Outcome::kDropped; }
+    return rt::Outcome::kProcessed;
+  });
+
+  daemon.subscribe<sextant::pose2d_t>(cfg.initial_pose_in, [&](const sextant::pose2d_t& m) -> rt::Outcome {
+    pf::Pose2 p;
+    Eigen::Matrix3d c;
+    if ((!m.frame.empty() && m.frame != cfg.map_frame) || !lz::initial_pose(m, cfg.init_covariance(), p, c)) {
+      ++n.initial_poses_bad;
+      daemon.report_error("INITIAL_POSE rejected: frame not map_frame, non-finite pose or covariance not SPD");
+      return rt::Outcome::kDropped;
+    }
+    ++n.initial_poses;
+    if (filter) {
+      filter->init_gaussian(p, c);
+      update_state();
+    } else {
+      pending_initial = true;
+      pending_pose = p;
+      pending_cov = c;
+    }
+    return rt::Outcome::kProcessed;
+  });
+
+  std::unique_ptr<lz::TileAssembler> tiles;
+  if (cfg.map.empty()) {
+    tiles = std::make_unique<lz::TileAssembler>(cfg.map_max_cells, cfg.map_max_tiles);
+    daemon.subscribe<sextant::occupancy_grid_t>(cfg.map_in, [&](const sextant::occupancy_grid_t& m) -> rt::Outcome {
+      switch (tiles->add(m)) {
+        case lz::TileResult::kRejected:
+          daemon.report_error(tiles->error());
+          return rt::Outcome::kDropped;
+        case lz::TileResult::kComplete:
+          return rebuild(tiles->view()) ? rt::Outcome::kProcessed : rt::Outcome::kDropped;
+        default:
+          return rt::Outcome::kProcessed;
+      }
+    });
+  }
+
+  daemon.every(cfg.particles_period, [&](std::int64_t now) {
+    if (!filter) return;
+    lz::fill_particle_set(now, *filter, cfg.particles_max_published, particles_msg);
+    particles_pub.publish(particles_msg);
+  });
+
+  const lz::TileAssemblerCounters no_tiles;
+  daemon.set_detail([&](std::string& d) {
+    const lz::TileAssemblerCounters& t = tiles ? tiles->counters() : no_tiles;
+    const pf::Stats* s = filter ? &filter->stats() : nullptr;
+    char buf[640];
+    std::snprintf(buf, sizeof buf,
+                  "localized=%d particles=%d neff=%.1f updates=%llu drops=%ld scans=%ld no_motion=%ld "
+                  "scans_rejected=%ld scans_no_beams=%ld scans_no_map=%ld odometry=%ld odometry_nonfinite=%ld "
+                  "odometry_backwards=%ld initial_poses=%ld initial_poses_bad=%ld map_builds=%ld "
+                  "map_tiles_rejected=%llu map_versions_too_large=%llu map_versions_abandoned=%llu scans_before_start=%ld",
+                  filter && filter->estimate().localized ? 1 : 0, filter ? filter->particle_count() : 0,
+                  filter ? filter->effective_sample_size() : 0.0,
+                  static_cast<unsigned long long>(s ? s->updates : 0), n.drops(t), n.scans, n.no_motion,
+                  n.scans_rejected, n.scans_no_beams, n.scans_no_map, n.odometry, n.odometry_nonfinite,
+                  n.odometry_backwards, n.initial_poses, n.initial_poses_bad, n.map_builds,
+                  static_cast<unsigned long long>(t.tiles_rejected),
+                  static_cast<unsigned long long>(t.versions_too_large),
+                  static_cast<unsigned long long>(t.versions_abandoned), n.scans_before_start);
+    d.append(buf);
+  });
+  daemon.on_shutdown([&] {
+    // CPU figures go to stderr only: lockstep outputs must not depend on the machine.
+    std::fprintf(stderr, "localizer: %ld filter updates, CPU per update mean %.3f ms, max %.3f ms\n", cpu_updates,
+                 cpu_updates > 0 ? 1e3 * cpu_total / static_cast<double>(cpu_updates) : 0.0, 1e3 * cpu_max);
+  });
+  return daemon.run();
+}
