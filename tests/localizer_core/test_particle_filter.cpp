@@ -115,7 +115,10 @@ TEST(LocalizerFilter, GlobalLocalizationConverges) {
   int converged = 0;
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     pf::ParticleFilterConfig c = small_config();
-    c.max_particles = 20000;
+    // 5000 particles from the best of 200,000 scan-scored candidates (the default 100 per
+    // particle at 20,000 particles is 2M candidates: too slow under ASan for a unit test).
+    c.max_particles = 5000;
+    c.global_candidates_per_particle = 40;
     c.seed = seed;
     pf::ParticleFilter f(c, world().view());
     f.init_global();
@@ -174,6 +177,7 @@ TEST(LocalizerFilter, ZeroAllocationsPerUpdateAtFullCapacity) {
     c.kld_sampling = kld;
     c.max_particles = 4000;
     c.resample_ess_fraction = 1.0;  // resample every update: the most work per step
+    c.global_candidates_per_particle = 1;  // a spread-out uniform set (the search is covered in test_global_search)
     pf::ParticleFilter f(c, world().view());
     f.init_global();  // full capacity, many bins and clusters
     f.add_odometry(step_utime(0), r.odom[0]);
@@ -193,6 +197,7 @@ TEST(LocalizerFilter, DeterministicForSeed) {
   auto replay = [&](std::uint64_t seed) {
     pf::ParticleFilterConfig c = small_config();
     c.seed = seed;
+    c.global_candidates_per_particle = 10;  // the candidate search is part of the replay
     pf::ParticleFilter f(c, world().view());
     f.init_global();
     for (std::size_t k = 0; k < 25; ++k) {

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "sextant/trajectory_eval/map_from_log.hpp"
+#include "sextant/trajectory_eval/odometry_repair.hpp"
 #include "sextant/trajectory_eval/radish_log.hpp"
 #include "sextant/trajectory_eval/trajectory.hpp"
 #include "sextant/trajectory_eval/trajectory_metrics.hpp"
@@ -117,6 +118,90 @@ TEST(LocalizerRadishReference, MissingFileIsAnErrorNamingIt) {
   te::RadishRun run;
   const std::string err = te::load_radish_run("/nonexistent/raw.clf", "/nonexistent/corr.log", run);
   EXPECT_NE(err.find("/nonexistent/raw.clf"), std::string::npos) << err;
+}
+
+// A robot drives 1 m forward along a gentle arc, then backs up 0.6 m; the logged poses were
+// integrated with |tv| (as FR-079's are), so the reverse part goes forward. The repair must give
+// back the signed integration, for ODOM and for FLASER poses between ODOM records.
+TEST(LocalizerOdometryRepair, ReversingLoggedAsForwardIsMirrored) {
+  namespace ds = sextant::datasets;
+  const double dt = 0.1, w = 0.05;
+  std::vector<double> tv;
+  for (int k = 0; k < 20; ++k) tv.push_back(0.5);   // 1 m forward
+  tv.push_back(0.0);                                 // a stop (a reversal passes through tv = 0)
+  for (int k = 0; k < 12; ++k) tv.push_back(-0.5);  // 0.6 m back
+  ds::CarmenLog log;
+  te::Pose2 truth{1.0, 2.0, 0.3}, logged = truth;
+  std::vector<te::Pose2> truth_at;
+  auto step = [&](te::Pose2 p, double v) {  // midpoint integration over dt
+    const double h = p.theta + 0.5 * w * dt;
+    return te::Pose2{p.x + v * dt * std::cos(h), p.y + v * dt * std::sin(h), p.theta + w * dt};
+  };
+  for (std::size_t k = 0; k <= tv.size(); ++k) {
+    ds::OdometryRecord r;
+    r.pose = {logged.x, logged.y, logged.theta};
+    r.tv = k == 0 ? 0.0 : tv[k - 1];
+    r.stamp.utime = 1'000'000 + static_cast<std::int64_t>(k) * 100'000;
+    log.odometry.push_back(r);
+    truth_at.push_back(truth);
+    // A scan half-way to the next record, logged with the same |tv| integration.
+    if (k < tv.size()) {
+      ds::LaserScanRecord s;
+      const te::Pose2 half_logged = step(logged, 0.5 * std::abs(tv[k]));
+      s.robot_pose = {half_logged.x, half_logged.y, half_logged.theta};
+      s.stamp.utime = r.stamp.utime + 50'000;
+      log.front_scans.push_back(s);
+      truth = step(truth, tv[k]);
+      logged = step(logged, std::abs(tv[k]));
+    }
+  }
+  const ds::CarmenLog before = log;
+  const te::OdometryRepairStats st = te::repair_reverse_odometry(log);
+  EXPECT_EQ(st.odom_mirrored, 12u);
+  for (std::size_t k = 0; k < log.odometry.size(); ++k) {
+    EXPECT_NEAR(log.odometry[k].pose.x, truth_at[k].x, 1e-9) << k;
+    EXPECT_NEAR(log.odometry[k].pose.y, truth_at[k].y, 1e-9) << k;
+    EXPECT_NEAR(log.odometry[k].pose.theta, truth_at[k].theta, 1e-9) << k;
+  }
+  // Scans: the half-step from the preceding record, in the signed direction.
+  EXPECT_EQ(st.scans_mirrored, 12u);
+  for (std::size_t k = 21; k < log.front_scans.size(); ++k) {
+    const te::Pose2 expect = step(truth_at[k], 0.5 * tv[k]);
+    EXPECT_NEAR(log.front_scans[k].robot_pose.x, expect.x, 1e-9) << k;
+    EXPECT_NEAR(log.front_scans[k].robot_pose.y, expect.y, 1e-9) << k;
+  }
+  // Forward part untouched (bit-identical).
+  for (std::size_t k = 0; k < 20; ++k) {
+    EXPECT_EQ(log.front_scans[k].robot_pose.x, before.front_scans[k].robot_pose.x) << k;
+    EXPECT_EQ(log.odometry[k].pose.y, before.odometry[k].pose.y) << k;
+  }
+}
+
+TEST(LocalizerOdometryRepair, ConsistentLogIsLeftBitIdentical) {
+  namespace ds = sextant::datasets;
+  ds::CarmenLog log;
+  for (int k = 0; k < 10; ++k) {
+    ds::OdometryRecord r;
+    r.pose = {0.1 * k, 0.01 * k * k, 0.02 * k};
+    r.tv = k % 3 == 0 ? -0.2 : 0.3;  // reverse records whose increments do go backwards are fine
+    if (r.tv < 0 && k > 0) r.pose.x = log.odometry.back().pose.x - 0.05;
+    r.stamp.utime = k * 100'000;
+    log.odometry.push_back(r);
+  }
+  // Record 3, 6, 9 go back in x; the others forward with tv > 0: nothing contradicts, except
+  // where the mean tv of a pair is negative while the motion is forward. Make tv agree.
+  for (std::size_t k = 1; k < log.odometry.size(); ++k) {
+    const double dx = log.odometry[k].pose.x - log.odometry[k - 1].pose.x;
+    log.odometry[k].tv = dx >= 0 ? 0.3 : -0.2;
+    if (dx >= 0 && log.odometry[k - 1].tv < 0) log.odometry[k].tv = 0.5;  // pair mean stays positive
+  }
+  const ds::CarmenLog before = log;
+  const te::OdometryRepairStats st = te::repair_reverse_odometry(log);
+  EXPECT_EQ(st.odom_mirrored, 0u);
+  for (std::size_t k = 0; k < log.odometry.size(); ++k) {
+    EXPECT_EQ(log.odometry[k].pose.x, before.odometry[k].pose.x);
+    EXPECT_EQ(log.odometry[k].pose.theta, before.odometry[k].pose.theta);
+  }
 }
 
 }  // namespace

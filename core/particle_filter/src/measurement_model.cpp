@@ -1,5 +1,6 @@
 #include "sextant/particle_filter/measurement_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -72,6 +73,13 @@ MeasurementModel::MeasurementModel(const MeasurementModelConfig& config, const G
         std::log(config.z_hit * norm * std::exp(-0.5 * dc * dc / (config.sigma_hit * config.sigma_hit)) + p_rand));
     log_p_outside_fixed_ = static_cast<std::int32_t>(std::lround(log_p_outside_ * kLogScale));
   }
+  const auto pw = static_cast<std::size_t>(width_) + 2, ph = static_cast<std::size_t>(height_) + 2;
+  log_p_padded_.assign(pw * ph, static_cast<std::int16_t>(log_p_outside_fixed_));
+  for (std::size_t r = 0; r < static_cast<std::size_t>(height_); ++r) {
+    std::copy_n(log_p_fixed_.begin() + static_cast<std::ptrdiff_t>(r * static_cast<std::size_t>(width_)),
+                static_cast<std::size_t>(width_),
+                log_p_padded_.begin() + static_cast<std::ptrdiff_t>((r + 1) * pw + 1));
+  }
 }
 
 void MeasurementModel::log_likelihood(std::span<const double> x, std::span<const double> y,
@@ -84,41 +92,80 @@ void MeasurementModel::log_likelihood(std::span<const double> x, std::span<const
   }
 }
 
+namespace {
+
+// The likelihood-field sum over beams for each particle, 16 particles per block: the lane loop
+// (rotation, translation, clamp, index) vectorises, the table reads are gathers. Built twice
+// (GCC function multi-versioning, picked at load time by the CPU): AVX2 (8 floats and a
+// hardware gather per instruction) and the x86-64 baseline (SSE2). No FMA in either, so both
+// give bit-identical sums. Measured 18 -> 10 ms (SSE2) / 7.4 ms (AVX2) for 20,000 particles x
+// 180 beams against the former per-particle loop with a bounds branch (README).
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__)) && !defined(__clang__)
+#define SEXTANT_LF_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define SEXTANT_LF_CLONES
+#endif
+
+struct FieldGeometry {
+  const std::int16_t* table;  // padded (width + 2) x (height + 2), row-major
+  int padded_width;
+  float max_x, max_y;         // width + 1, height + 1: the far border
+  double origin_x, origin_y, resolution;
+};
+
+SEXTANT_LF_CLONES void likelihood_field_sums(const FieldGeometry& g, const double* x, const double* y,
+                                             const double* theta, std::size_t n, const float* bx, const float* by,
+                                             std::size_t nb, double scale, double* out) noexcept {
+  constexpr std::size_t kLanes = 16;
+  float gx[kLanes], gy[kLanes], c[kLanes], s[kLanes];
+  std::int32_t sum[kLanes];
+  for (std::size_t i0 = 0; i0 < n; i0 += kLanes) {
+    const std::size_t lanes = std::min(kLanes, n - i0);
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      // Short last block: repeat the last particle (its sum is not written).
+      const std::size_t i = i0 + std::min(l, lanes - 1);
+      c[l] = static_cast<float>(std::cos(theta[i]));
+      s[l] = static_cast<float>(std::sin(theta[i]));
+      // Padded grid coordinates (+1: map cell (col, row) is padded cell (col + 1, row + 1)).
+      gx[l] = static_cast<float>((x[i] - g.origin_x) / g.resolution) + 1.0f;
+      gy[l] = static_cast<float>((y[i] - g.origin_y) / g.resolution) + 1.0f;
+      sum[l] = 0;
+    }
+    for (std::size_t b = 0; b < nb; ++b) {
+      const float ex = bx[b], ey = by[b];
+      std::int32_t idx[kLanes];
+      for (std::size_t l = 0; l < kLanes; ++l) {
+        // Clamped into [0, width + 1]: everything off the map lands on the border, which holds
+        // the outside value; std::max(0, NaN) is 0, so a NaN pose reads the border too.
+        const float px = std::min(std::max(0.0f, gx[l] + c[l] * ex - s[l] * ey), g.max_x);
+        const float py = std::min(std::max(0.0f, gy[l] + s[l] * ex + c[l] * ey), g.max_y);
+        idx[l] = static_cast<std::int32_t>(py) * g.padded_width + static_cast<std::int32_t>(px);
+      }
+      for (std::size_t l = 0; l < kLanes; ++l) sum[l] += g.table[idx[l]];
+    }
+    for (std::size_t l = 0; l < lanes; ++l) out[i0 + l] = static_cast<double>(sum[l]) / scale;
+  }
+}
+
+}  // namespace
+
 void MeasurementModel::likelihood_field(std::span<const double> x, std::span<const double> y,
                                         std::span<const double> theta, std::span<const BeamEndpoint> beams,
                                         std::span<double> out) const noexcept {
   // Hot loop of the filter: beams pre-scaled to cells once per call, the table in fixed point
-  // (int16, kLogScale units: exact integer sums, half the cache footprint of float).
+  // (int16, kLogScale units: exact integer sums, half the cache footprint of float) with a
+  // one-cell border holding the outside value, so endpoints are clamped instead of
+  // bounds-checked (no branch in the lane loop).
   const float inv_res = static_cast<float>(1.0 / resolution_);
   const std::size_t nb = std::min(beams.size(), scaled_x_.size());
   for (std::size_t b = 0; b < nb; ++b) {
     scaled_x_[b] = beams[b].x * inv_res;
     scaled_y_[b] = beams[b].y * inv_res;
   }
-  const float* bx = scaled_x_.data();
-  const float* by = scaled_y_.data();
-  const std::int16_t* table = log_p_fixed_.data();
-  const std::int32_t outside = log_p_outside_fixed_;
-  const auto w = static_cast<unsigned>(width_), h = static_cast<unsigned>(height_);
-  const std::size_t n = out.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const float c = static_cast<float>(std::cos(theta[i]));
-    const float s = static_cast<float>(std::sin(theta[i]));
-    // Grid coordinates of the particle, so each beam needs only a rotation and an add.
-    // +1 so that truncation toward zero is floor for every value > -1 (anything below maps to
-    // a negative index, out of the map like it should); NaN converts to an out-of-range index.
-    const float gx = static_cast<float>((x[i] - origin_x_) / resolution_) + 1.0f;
-    const float gy = static_cast<float>((y[i] - origin_y_) / resolution_) + 1.0f;
-    std::int32_t sum = 0;
-    for (std::size_t b = 0; b < nb; ++b) {
-      const float px = gx + c * bx[b] - s * by[b];
-      const float py = gy + s * bx[b] + c * by[b];
-      const unsigned col = static_cast<unsigned>(static_cast<int>(px) - 1);
-      const unsigned row = static_cast<unsigned>(static_cast<int>(py) - 1);
-      sum += (col < w && row < h) ? table[static_cast<std::size_t>(row) * w + col] : outside;
-    }
-    out[i] = static_cast<double>(sum) / kLogScale;
-  }
+  const FieldGeometry g{log_p_padded_.data(), width_ + 2, static_cast<float>(width_ + 1),
+                        static_cast<float>(height_ + 1), origin_x_, origin_y_, resolution_};
+  likelihood_field_sums(g, x.data(), y.data(), theta.data(), out.size(), scaled_x_.data(), scaled_y_.data(), nb,
+                        kLogScale, out.data());
 }
 
 void MeasurementModel::map_correlation(std::span<const double> x, std::span<const double> y,

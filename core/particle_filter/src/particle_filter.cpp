@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -43,6 +44,16 @@ std::string ParticleFilterConfig::validate() const {
   if (!(localized_max_std_xy > 0.0) || !(localized_max_std_theta > 0.0)) {
     return "localized_max_std_xy/localized_max_std_theta: must be > 0";
   }
+  if (global_candidates_per_particle < 1 || global_candidates_per_particle > 1000) {
+    return "global_candidates_per_particle: must be in [1, 1000]";
+  }
+  if (!(uniform_min_obstacle_distance >= 0.0) || !std::isfinite(uniform_min_obstacle_distance)) {
+    return "uniform_min_obstacle_distance: must be finite and >= 0";
+  }
+  if (!(sensor_reset_ratio >= 0.0 && sensor_reset_ratio < 1.0)) return "sensor_reset_ratio: must be in [0, 1)";
+  if (!(unlocalized_likelihood_exponent > 0.0 && unlocalized_likelihood_exponent <= 1.0)) {
+    return "unlocalized_likelihood_exponent: must be in (0, 1]";
+  }
   return "";
 }
 
@@ -67,6 +78,16 @@ ParticleFilter::ParticleFilter(const ParticleFilterConfig& config, const GridVie
   bin_label_.assign(cap, 0);
   bfs_queue_.assign(cap, 0);
   beams_.resize(static_cast<std::size_t>(config.max_scan_ranges));
+  for (const std::int32_t cell : model_.free_cells()) {
+    if (model_.distance_at(cell % model_.width(), cell / model_.width()) >= config.uniform_min_obstacle_distance) {
+      uniform_cells_.push_back(cell);
+    }
+  }
+  if (uniform_cells_.empty()) uniform_cells_.assign(model_.free_cells().begin(), model_.free_cells().end());
+  if (config.global_candidates_per_particle > 1) {
+    for (auto* v : {&cx_, &cy_, &ctheta_, &cl_}) v->assign(cap, 0.0);
+    merge_.assign(2 * cap, 0.0);
+  }
 }
 
 void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& covariance) noexcept {
@@ -83,6 +104,7 @@ void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov
     theta_[static_cast<std::size_t>(i)] = wrap_angle(mean.theta + d(2));
     log_w_[static_cast<std::size_t>(i)] = 0.0;
   }
+  pending_global_search_ = false;
   initialized_ = true;
   force_update_ = true;
   w_slow_ = w_fast_ = 0.0;
@@ -91,7 +113,7 @@ void ParticleFilter::init_gaussian(const Pose2& mean, const Eigen::Matrix3d& cov
 }
 
 Pose2 ParticleFilter::random_free_pose() noexcept {
-  const auto free = model_.free_cells();
+  const std::span<const std::int32_t> free = uniform_cells_;
   const auto k = static_cast<std::size_t>(uniform_(rng_) * static_cast<double>(free.size()));
   const std::int32_t cell = free[std::min(k, free.size() - 1)];
   const int col = cell % model_.width(), row = cell / model_.width();
@@ -112,8 +134,54 @@ void ParticleFilter::init_global() noexcept {
   initialized_ = true;
   force_update_ = true;
   w_slow_ = w_fast_ = 0.0;
+  pending_global_search_ = config_.global_candidates_per_particle > 1;
   normalise_weights();
   compute_estimate();
+}
+
+void ParticleFilter::global_candidate_search(int beams) noexcept {
+  // Keeps the N best of K*N uniform candidates: the kept set (x_, log_l_) and one chunk (cx_,
+  // cl_) are merged by the N-th largest log-likelihood of their union (nth_element on a copy).
+  ++stats_.global_candidate_searches;
+  const auto n = static_cast<std::size_t>(config_.max_particles);
+  n_ = config_.max_particles;
+  const std::span<const BeamEndpoint> b(beams_.data(), static_cast<std::size_t>(beams));
+  const auto lx = static_cast<float>(config_.laser_pose.x), ly = static_cast<float>(config_.laser_pose.y);
+  for (int chunk = 0; chunk < config_.global_candidates_per_particle; ++chunk) {
+    std::vector<double>& tx = chunk == 0 ? x_ : cx_;
+    std::vector<double>& ty = chunk == 0 ? y_ : cy_;
+    std::vector<double>& tt = chunk == 0 ? theta_ : ctheta_;
+    std::vector<double>& tl = chunk == 0 ? log_l_ : cl_;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Pose2 p = random_free_pose();
+      tx[i] = p.x;
+      ty[i] = p.y;
+      tt[i] = p.theta;
+    }
+    model_.log_likelihood({tx.data(), n}, {ty.data(), n}, {tt.data(), n}, b, lx, ly, {tl.data(), n});
+    if (chunk == 0) continue;
+    std::copy(log_l_.begin(), log_l_.begin() + static_cast<std::ptrdiff_t>(n), merge_.begin());
+    std::copy(cl_.begin(), cl_.begin() + static_cast<std::ptrdiff_t>(n), merge_.begin() + static_cast<std::ptrdiff_t>(n));
+    // merge_[n - 1] after partitioning descending = the N-th largest value of the union.
+    std::nth_element(merge_.begin(), merge_.begin() + static_cast<std::ptrdiff_t>(n - 1),
+                     merge_.begin() + static_cast<std::ptrdiff_t>(2 * n), std::greater<>());
+    const double threshold = merge_[n - 1];
+    // Candidates strictly above the threshold replace kept particles strictly below it (both
+    // counts are equal up to ties at the threshold, which are kept as they are).
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!(log_l_[i] < threshold)) continue;
+      while (j < n && !(cl_[j] > threshold)) ++j;
+      if (j == n) break;
+      x_[i] = cx_[j];
+      y_[i] = cy_[j];
+      theta_[i] = ctheta_[j];
+      log_l_[i] = cl_[j];
+      ++j;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) log_w_[i] = 0.0;
+  normalise_weights();
 }
 
 void ParticleFilter::add_odometry(std::int64_t utime, const Pose2& odom) noexcept {
@@ -315,10 +383,18 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
     compute_estimate();
     return UpdateResult::kMotionOnly;
   }
+  if (pending_global_search_ || (config_.sensor_reset_ratio > 0.0 && config_.alpha_slow > 0.0 && w_slow_ > 0.0 &&
+                                 w_fast_ < config_.sensor_reset_ratio * w_slow_ && !cl_.empty())) {
+    pending_global_search_ = false;
+    global_candidate_search(nb);
+    w_slow_ = w_fast_ = 0.0;  // the averages restart from the new set
+  } else {
+    const auto n = static_cast<std::size_t>(n_);
+    model_.log_likelihood({x_.data(), n}, {y_.data(), n}, {theta_.data(), n},
+                          {beams_.data(), static_cast<std::size_t>(nb)}, static_cast<float>(config_.laser_pose.x),
+                          static_cast<float>(config_.laser_pose.y), {log_l_.data(), n});
+  }
   const auto n = static_cast<std::size_t>(n_);
-  model_.log_likelihood({x_.data(), n}, {y_.data(), n}, {theta_.data(), n}, {beams_.data(), static_cast<std::size_t>(nb)},
-                        static_cast<float>(config_.laser_pose.x), static_cast<float>(config_.laser_pose.y),
-                        {log_l_.data(), n});
   if (config_.recovery_signal == RecoverySignal::kAverageLikelihood) {
     // Average likelihood (table 8.3 line 5), per beam so 30 and 360 beams give comparable scales:
     // w_avg = exp(logsumexp_i(log w_i + log l_i) / beams) with the prior normalised weights w_i.
@@ -328,7 +404,11 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
     for (std::size_t i = 0; i < n; ++i) acc += w_[i] * std::exp(log_l_[i] - max_l);
     update_recovery_averages(std::exp((max_l + std::log(acc)) / nb));
   }
-  for (std::size_t i = 0; i < n; ++i) log_w_[i] += log_l_[i];
+  // After a candidate search the kept N are weighted by the same scan as well (tried: uniform
+  // weights instead gave the same 16/25 FR-079 global starts and failed the drawn-world sensor
+  // reset test, so the simpler importance weighting stays).
+  const double exponent = estimate_.localized ? 1.0 : config_.unlocalized_likelihood_exponent;
+  for (std::size_t i = 0; i < n; ++i) log_w_[i] += exponent * log_l_[i];
   normalise_weights();
   ++stats_.updates;
   compute_estimate();  // on the weighted set, before resampling discards information

@@ -47,6 +47,12 @@ void usage(FILE* out) {
                "  --ess F                          resample when ESS < F * N (default 0.5)\n"
                "  --odometry odom|flaser           ODOM records interpolated to scan time, or the\n"
                "                                   FLASER odom_* fields (default: the pose the logger stamped)\n"
+               "  --odometry-repair on|off         mirror odometry increments that contradict the logged\n"
+               "                                   velocity sign (FR-079 logs reversing as forward; default on)\n"
+               "  --candidates K                   global init: best N of K*N uniform poses (default: the core's)\n"
+               "  --temper E                       likelihood exponent while not localized (default: the core's)\n"
+               "  --sensor-reset R                 re-run the global search if w_fast < R w_slow (default: the core's)\n"
+               "  --min-obstacle-distance M        uniform poses this far from obstacles [m] (default: the core's)\n"
                "  --trials N                       global: start times (default 50); kidnap: trials (default 20)\n"
                "  --seed S                         base seed (default 1)\n"
                "  --tum PREFIX                     track: write PREFIX-estimate.tum and PREFIX-reference.tum\n"
@@ -58,12 +64,15 @@ void usage(FILE* out) {
 const pf::ParticleFilterConfig kDefaults{};
 struct Args {
   std::string raw, corrected, map, save_map, mode = "track", tum, png, model = "lf", odometry = "flaser";
-  std::string signal = "inlier";
+  std::string signal = "inlier", repair = "on";
   int particles = 0, min_particles = kDefaults.min_particles, beams = kDefaults.max_beams, trials = 0;
   double sigma = kDefaults.measurement.sigma_hit, update_min_d = kDefaults.update_min_d, update_min_a = kDefaults.update_min_a;
   double alphas[4] = {kDefaults.motion.alpha1, kDefaults.motion.alpha2, kDefaults.motion.alpha3, kDefaults.motion.alpha4};
   double recovery[3] = {kDefaults.alpha_slow, kDefaults.alpha_fast, kDefaults.recovery_ratio};
   double ess = kDefaults.resample_ess_fraction;
+  int candidates = kDefaults.global_candidates_per_particle;
+  double temper = kDefaults.unlocalized_likelihood_exponent, sensor_reset = kDefaults.sensor_reset_ratio;
+  double min_obstacle_distance = kDefaults.uniform_min_obstacle_distance;
   bool recovery_set = false;
   double map_resolution = 0.05;
   std::uint64_t seed = 1;
@@ -105,6 +114,7 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--model") a.model = v;
     else if (k == "--odometry") a.odometry = v;
     else if (k == "--recovery-signal") a.signal = v;
+    else if (k == "--odometry-repair") a.repair = v;
     else if (k == "--particles") { if (!num("--particles") || d < 1) return 2; a.particles = static_cast<int>(d); }
     else if (k == "--min-particles") { if (!num("--min-particles") || d < 1) return 2; a.min_particles = static_cast<int>(d); }
     else if (k == "--beams") { if (!num("--beams") || d < 1) return 2; a.beams = static_cast<int>(d); }
@@ -115,6 +125,10 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--update-min-a") { if (!num("--update-min-a")) return 2; a.update_min_a = d; }
     else if (k == "--map-resolution") { if (!num("--map-resolution") || !(d > 0.0)) return 2; a.map_resolution = d; }
     else if (k == "--ess") { if (!num("--ess")) return 2; a.ess = d; }
+    else if (k == "--candidates") { if (!num("--candidates") || d < 1) return 2; a.candidates = static_cast<int>(d); }
+    else if (k == "--temper") { if (!num("--temper")) return 2; a.temper = d; }
+    else if (k == "--sensor-reset") { if (!num("--sensor-reset")) return 2; a.sensor_reset = d; }
+    else if (k == "--min-obstacle-distance") { if (!num("--min-obstacle-distance")) return 2; a.min_obstacle_distance = d; }
     else if (k == "--recovery") {
       a.recovery_set = true;
       if (std::sscanf(v, "%lf,%lf,%lf", &a.recovery[0], &a.recovery[1], &a.recovery[2]) != 3) {
@@ -148,6 +162,10 @@ int parse_args(int argc, char** argv, Args& a) {
     std::fprintf(stderr, "error: --recovery-signal: expected inlier|likelihood, got '%s'\n", a.signal.c_str());
     return 2;
   }
+  if (a.repair != "on" && a.repair != "off") {
+    std::fprintf(stderr, "error: --odometry-repair: expected on|off, got '%s'\n", a.repair.c_str());
+    return 2;
+  }
   if (a.odometry != "odom" && a.odometry != "flaser") {
     std::fprintf(stderr, "error: --odometry: expected odom|flaser, got '%s'\n", a.odometry.c_str());
     return 2;
@@ -172,6 +190,10 @@ te::OfflineOptions base_options(const Args& a, int default_particles) {
   c.recovery_ratio = a.recovery[2];
   c.recovery_signal = a.signal == "likelihood" ? pf::RecoverySignal::kAverageLikelihood : pf::RecoverySignal::kInlierFraction;
   c.resample_ess_fraction = a.ess;
+  c.global_candidates_per_particle = a.candidates;
+  c.unlocalized_likelihood_exponent = a.temper;
+  c.sensor_reset_ratio = a.sensor_reset;
+  c.uniform_min_obstacle_distance = a.min_obstacle_distance;
   o.flaser_odometry = a.odometry == "flaser";
   return o;
 }
@@ -254,11 +276,12 @@ int run_track(const Args& a, const te::RadishRun& run, const sextant::map_io::Gr
   std::printf("  update CPU: mean %.2f ms  p50 %.2f  p99 %.2f  max %.2f ms\n",
               1e3 * (cpu.empty() ? 0.0 : [&] { double s = 0; for (double c : cpu) s += c; return s / cpu.size(); }()),
               1e3 * percentile(cpu, 0.5), 1e3 * percentile(cpu, 0.99), 1e3 * percentile(cpu, 1.0));
-  std::printf("  input counters: odometry_time_backwards %llu scans_without_odometry %llu beams_invalid %llu resamples %llu injected %llu\n",
+  std::printf("  input counters: odometry_time_backwards %llu scans_without_odometry %llu beams_invalid %llu resamples %llu injected %llu sensor_resets %llu\n",
               static_cast<unsigned long long>(stats.odometry_time_backwards),
               static_cast<unsigned long long>(stats.scans_without_odometry),
               static_cast<unsigned long long>(stats.beams_invalid), static_cast<unsigned long long>(stats.resamples),
-              static_cast<unsigned long long>(stats.injected_particles));
+              static_cast<unsigned long long>(stats.injected_particles),
+              static_cast<unsigned long long>(stats.global_candidate_searches));
   if (!a.tum.empty()) {
     for (const auto& [name, t] : {std::pair{"-estimate.tum", &all_est}, std::pair{"-reference.tum", &ref}}) {
       if (std::string err = te::write_tum(a.tum + name, *t); !err.empty()) {
@@ -317,7 +340,10 @@ int run_global(const Args& a, const te::RadishRun& run, const pf::GridView& view
     o.max_updates = horizon;
     const auto steps = te::run_offline(run, view, o);
     settled.push_back(settled_after(steps, run, false));
-    std::fprintf(stderr, "global trial %zu/%d: start scan %zu, settled after %d updates\n", k, trials, start, settled.back());
+    const pf::Pose2 last_ref = steps.empty() ? pf::Pose2{} : run.dense_reference[steps.back().scan];
+    std::fprintf(stderr, "global trial %zu/%d: start scan %zu, settled after %d updates; final error %.2f m %.1f deg\n", k,
+                 trials, start, settled.back(), steps.empty() ? 0.0 : pos_err(steps.back().pose, last_ref),
+                 steps.empty() ? 0.0 : ang_err(steps.back().pose, last_ref) * 180.0 / kPi);
   }
   std::printf("global: %d seeded start times, particles max %d, beams %d, horizon %zu updates\n", trials,
               a.particles > 0 ? a.particles : 20000, a.beams, horizon);
@@ -339,7 +365,10 @@ int run_kidnap(const Args& a, const te::RadishRun& run, const pf::GridView& view
     o.max_updates = 20 + 100;
     const auto steps = te::run_offline(run, view, o);
     settled.push_back(settled_after(steps, run, true));
-    std::fprintf(stderr, "kidnap trial %zu/%d: start scan %zu, recovered after %d updates\n", k, trials, start, settled.back());
+    const pf::Pose2 last_ref = steps.empty() ? pf::Pose2{} : run.dense_reference[steps.back().scan];
+    std::fprintf(stderr, "kidnap trial %zu/%d: start scan %zu, recovered after %d updates; final error %.2f m %.1f deg\n", k,
+                 trials, start, settled.back(), steps.empty() ? 0.0 : pos_err(steps.back().pose, last_ref),
+                 steps.empty() ? 0.0 : ang_err(steps.back().pose, last_ref) * 180.0 / kPi);
   }
   std::printf("kidnap: %d seeded trials, 20 updates tracking, cut 60 s (no odometry across), 100 updates after\n", trials);
   print_distribution("recovered (<0.3 m, <10 deg, and stays)", settled, 50);
@@ -353,12 +382,14 @@ int main(int argc, char** argv) {
   if (int rc = parse_args(argc, argv, a); rc != 0) return rc;
   std::fprintf(stderr, "loading %s and %s ...\n", a.raw.c_str(), a.corrected.c_str());
   te::RadishRun run;
-  if (std::string err = te::load_radish_run(a.raw, a.corrected, run); !err.empty()) {
+  if (std::string err = te::load_radish_run(a.raw, a.corrected, run, a.repair == "on"); !err.empty()) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
   }
   std::fprintf(stderr, "%zu raw scans, %zu odometry, %zu matched reference poses, laser offset %.3f m\n",
                run.raw.front_scans.size(), run.raw.odometry.size(), run.matched, run.laser_offset_x);
+  std::fprintf(stderr, "odometry repair %s: %zu ODOM and %zu FLASER increments mirrored (tv < 0 but moving forward)\n",
+               a.repair.c_str(), run.repair.odom_mirrored, run.repair.scans_mirrored);
   sextant::map_io::GridMap map;
   if (!a.map.empty()) {
     if (std::string err = sextant::map_io::read_ros_map(a.map, map); !err.empty()) {

@@ -10,11 +10,13 @@ namespace {
 Pose2 to_pose(const datasets::Pose2& p) { return {p.x, p.y, p.theta}; }
 }  // namespace
 
-std::string load_radish_run(const std::string& raw_path, const std::string& corrected_path, RadishRun& out) {
+std::string load_radish_run(const std::string& raw_path, const std::string& corrected_path, RadishRun& out,
+                            bool repair_odometry) {
   out = RadishRun{};
   if (std::string e = datasets::read_carmen_log(raw_path, out.raw); !e.empty()) return e;
   if (std::string e = datasets::read_carmen_log(corrected_path, out.corrected); !e.empty()) return e;
   if (out.raw.front_scans.empty()) return raw_path + ": no front laser scans";
+  if (repair_odometry) out.repair = repair_reverse_odometry(out.raw);
   if (auto it = out.raw.params.find("robot_frontlaser_offset"); it != out.raw.params.end()) {
     try {
       out.laser_offset_x = std::stod(it->second);

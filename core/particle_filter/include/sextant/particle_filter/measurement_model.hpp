@@ -97,6 +97,7 @@ class MeasurementModel {
   std::vector<float> occupancy_;  // 1 occupied, 0 free, 0.5 unknown (map correlation)
   std::vector<std::int32_t> free_cells_;
   std::vector<std::int16_t> log_p_fixed_;  // log_p_ * kLogScale, rounded
+  std::vector<std::int16_t> log_p_padded_; // log_p_fixed_ with a 1-cell border of log_p_outside_fixed_
   float log_p_outside_;
   std::int32_t log_p_outside_fixed_ = 0;
   // Per-call scratch (beams in cell units); mutable: log_likelihood() is logically const.

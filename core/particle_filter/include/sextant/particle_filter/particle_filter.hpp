@@ -11,6 +11,9 @@
 //               max(0, 1 - w_fast/(recovery_ratio w_slow));
 //   adaptation  KLD-sampling (Fox 2003, eq. 11): N = (k-1)/(2 eps) {1 - 2/(9(k-1)) + sqrt(2/(9(k-1))) z}^3
 //               from the k non-empty pose bins, clamped to [min_particles, max_particles];
+//   global      uniform over free cells >= uniform_min_obstacle_distance from obstacles; the
+//               first update keeps the best N of K*N uniform poses scored against its scan
+//               (global_candidates_per_particle), optionally re-run as a sensor reset;
 //   estimate    weighted mean of the dominant cluster of connected occupied bins (circular mean
 //               for heading) and its weighted covariance.
 // Frames: poses are of base_link in the map frame; odometry is base_link in the odom frame.
@@ -74,6 +77,28 @@ struct ParticleFilterConfig {
   double localized_min_cluster_weight = 0.6;
   double localized_max_std_xy = 0.5;   // [m]
   double localized_max_std_theta = 0.25;  // [rad]
+  // Scan-driven global initialisation (a sensor reset, Lenser & Veloso 2000, in its simplest
+  // form): the first update after init_global() draws global_candidates_per_particle * N uniform
+  // poses in chunks of N, scores each against that scan and keeps the N best, uniformly weighted
+  // (1 = the plain uniform set of the textbook). FR-079, 25 start times: 52 % converged with 25,
+  // 64 % with 100 (README); the cost is paid once (100 likelihood passes over N particles,
+  // ~0.1-0.2 s at N = 20,000 x 30 beams), and after a sensor reset.
+  int global_candidates_per_particle = 100;
+  // Uniform poses (global init, injection, candidates) only in free cells at least this far from
+  // an occupied cell: the robot's centre cannot be closer to a wall than its radius. Default:
+  // 0.15 m (smaller than the Pioneer/B21 footprints of the Radish logs). 0 = every free cell.
+  double uniform_min_obstacle_distance = 0.15;  // [m]
+  // Sensor reset for kidnapping: if w_fast < sensor_reset_ratio * w_slow (the augmented-MCL
+  // averages, needs alpha_slow > 0) the next update re-runs the scan-driven global
+  // initialisation instead of injecting uniform particles. 0 = off.
+  double sensor_reset_ratio = 0.0;
+  // Tempered measurement while not localized: log w += exponent * log p(z | x) when the last
+  // estimate was not `localized` (Estimate::localized), 1 otherwise. Beams are not independent,
+  // so the product of 30 sharp beam likelihoods is overconfident; in global localization that
+  // collapses the set on the first look-alike place. FR-079 global starts: 26 -> 30 of 50 with
+  // 0.3 at 25 candidates per particle, no change at the default 100 (README), so 1 = untempered
+  // (the textbook) stays the default.
+  double unlocalized_likelihood_exponent = 1.0;
 
   [[nodiscard]] std::string validate() const;
 };
@@ -108,6 +133,7 @@ struct Stats {
   std::uint64_t no_motion_skips = 0;
   std::uint64_t resamples = 0;
   std::uint64_t injected_particles = 0;
+  std::uint64_t global_candidate_searches = 0;  // scan-driven (re)initialisations run
 };
 
 class ParticleFilter {
@@ -161,6 +187,9 @@ class ParticleFilter {
   [[nodiscard]] Pose2 random_free_pose() noexcept;
   void update_recovery_averages(double w_avg) noexcept;
   [[nodiscard]] double inlier_fraction(const Pose2& pose, int beams) const noexcept;
+  // The scan-driven global initialisation (see global_candidates_per_particle): leaves N
+  // particles with their log-likelihood for the current beams in log_l_.
+  void global_candidate_search(int beams) noexcept;
 
   ParticleFilterConfig config_;
   MeasurementModel model_;
@@ -172,6 +201,10 @@ class ParticleFilter {
   std::vector<double> x_, y_, theta_, log_w_, w_;          // current particles (capacity)
   std::vector<double> nx_, ny_, ntheta_, log_l_;           // resampling targets, per-update likelihoods
   std::vector<std::size_t> indices_;
+  std::vector<std::int32_t> uniform_cells_;                 // free cells far enough from obstacles
+  std::vector<double> cx_, cy_, ctheta_, cl_;               // candidate chunk (capacity)
+  std::vector<double> merge_;                               // 2 * capacity log-likelihoods
+  bool pending_global_search_ = false;
   std::vector<BeamEndpoint> beams_;
   std::vector<std::int32_t> bin_of_particle_;
   std::vector<std::int32_t> bin_label_, bfs_queue_;

@@ -13,6 +13,7 @@
 
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/particle_filter/pose2.hpp"
+#include "sextant/trajectory_eval/odometry_repair.hpp"
 
 namespace sextant::trajectory_eval {
 
@@ -32,11 +33,13 @@ struct RadishRun {
   std::vector<std::optional<Pose2>> reference;  // per raw scan: matched reference base pose
   std::vector<Pose2> dense_reference;           // per raw scan
   std::size_t matched = 0;
+  OdometryRepairStats repair;  // what repair_reverse_odometry() changed in `raw` (if asked)
 };
 
-// Loads both logs, matches them, builds the events and references. "" on success, else the
-// error naming the file.
+// Loads both logs, matches them, builds the events and references. With `repair_odometry` the
+// raw log's odometry goes through repair_reverse_odometry() first (odometry_repair.hpp), so the
+// filter input and the dense reference use it. "" on success, else the error naming the file.
 [[nodiscard]] std::string load_radish_run(const std::string& raw_path, const std::string& corrected_path,
-                                          RadishRun& out);
+                                          RadishRun& out, bool repair_odometry = true);
 
 }  // namespace sextant::trajectory_eval
