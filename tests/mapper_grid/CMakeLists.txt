@@ -1,4 +1,4 @@
 sextant_test(test_mapper_grid
-  SOURCES test_bresenham.cpp test_occupancy_grid.cpp test_floor_plan_recovery.cpp
+  SOURCES test_bresenham.cpp test_bresenham4.cpp test_occupancy_grid.cpp test_floor_plan_recovery.cpp
   DEPS sextant::occupancy_grid sextant::allocation_counter
   TIMEOUT 120)

@@ -41,8 +41,16 @@ const std::string& intel_path() {
 }
 
 // OctoMap built once for the suite.
+// Intel's explored area is > 500 m^2 = 200k cells (a third of the log under the sanitizers).
+#if defined(SEXTANT_SANITIZE)
+constexpr long kMinKnown = 100000;
+#else
+constexpr long kMinKnown = 200000;
+#endif
+
 struct Shared {
   mt::RadishScans data;
+  std::size_t scans_in_log = 0;
   std::unique_ptr<octomap::OcTree> tree;
 };
 const Shared& shared() {
@@ -50,6 +58,12 @@ const Shared& shared() {
     Shared out;
     out.data = mt::load_radish(intel_path());
     if (!out.data.error.empty()) return out;
+    out.scans_in_log = out.data.scans.size();
+#if defined(SEXTANT_SANITIZE)
+    // Under ASan every OctoMap allocation goes through the sanitizer's allocator (~5 min for the
+    // whole log on CI's loaded cores): the first third of the log checks memory safety as well.
+    out.data.scans.resize(std::min<std::size_t>(out.data.scans.size(), 300));
+#endif
     og::GridConfig cfg;
     out.tree = std::make_unique<octomap::OcTree>(cfg.resolution);
     mt::set_octomap_server_model(*out.tree);
@@ -113,7 +127,8 @@ Agreement build_and_compare(og::RayTraversal traversal) {
   std::printf("%s: known by either %ld, agree %.5f (both known %ld, agree there %.5f): both free %ld,"
               " both occ %ld, grid free/octo occ %ld, grid occ/octo free %ld, grid only %ld,"
               " octomap only %ld\n",
-              traversal == og::RayTraversal::kBresenham ? "bresenham" : "exact-dda", a.known_either(),
+              traversal == og::RayTraversal::kBresenham ? "bresenham"
+              : traversal == og::RayTraversal::kBresenham4 ? "bresenham4" : "exact-dda", a.known_either(),
               a.agreement(), a.both_known(), a.agreement_both_known(), a.both_free, a.both_occ,
               a.free_vs_occ, a.occ_vs_free, a.grid_only, a.octo_only);
   return a;
@@ -124,9 +139,9 @@ Agreement build_and_compare(og::RayTraversal traversal) {
 TEST(MapperGridVsOctomap, ExactDdaMatchesOctomapZ0Slice) {
   if (!std::filesystem::exists(intel_path())) GTEST_SKIP() << "missing " << intel_path();
   ASSERT_EQ(shared().data.error, "");
-  ASSERT_EQ(shared().data.scans.size(), 910u);
+  ASSERT_EQ(shared().scans_in_log, 910u);
   const Agreement a = build_and_compare(og::RayTraversal::kExactDda);
-  EXPECT_GT(a.known_either(), 200000);  // Intel's explored area is > 500 m^2 = 200k cells
+  EXPECT_GT(a.known_either(), kMinKnown);
   EXPECT_GE(a.agreement(), 0.999);
 }
 
@@ -138,4 +153,13 @@ TEST(MapperGridVsOctomap, BresenhamAgreesWhereBothKnow) {
   // The 8- vs 4-connected difference: OctoMap knows strictly more of the far field.
   EXPECT_GT(a.octo_only, 4 * a.grid_only);
   EXPECT_GE(a.agreement(), 0.80);
+  // The 4-connected integer Bresenham (in this test so that the OctoMap reference, ~1 min to
+  // build under load, is built once) visits OctoMap's far-field cells too: issue 4 asks >= 97% of
+  // the cells either map knows. Measured 0.99893 (exact DDA 0.99999); the float and integer
+  // traversals differ on 0.0007% of random rays' cells, so the rest is probably rays through
+  // exact cell corners (CARMEN poses are on a 1 mm grid), where float rounding decides.
+  const Agreement b4 = build_and_compare(og::RayTraversal::kBresenham4);
+  EXPECT_GT(b4.known_either(), kMinKnown);
+  EXPECT_GE(b4.agreement(), 0.99);
+  EXPECT_GE(b4.agreement_both_known(), 0.999);
 }

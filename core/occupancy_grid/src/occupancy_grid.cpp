@@ -64,7 +64,7 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) {
   end_col_.assign(static_cast<std::size_t>(config.max_beams), 0);
   end_row_.assign(static_cast<std::size_t>(config.max_beams), 0);
   end_kind_.assign(static_cast<std::size_t>(config.max_beams), 0);
-  if (config.traversal == RayTraversal::kExactDda) {
+  if (config.traversal != RayTraversal::kBresenham) {  // sub-cell end points
     end_u_.assign(static_cast<std::size_t>(config.max_beams), 0.0);
     end_v_.assign(static_cast<std::size_t>(config.max_beams), 0.0);
   }
@@ -184,7 +184,7 @@ bool OccupancyGrid::trace_free(int c0, int r0, int c1, int r1, InsertStats& stat
   // Slow path: part of the segment is outside; visit with bounds checks.
   bool left = false;
   std::uint64_t traversed = 0;
-  bresenham_visit(c0, r0, c1, r1, [&](int c, int r) {
+  auto visit = [&](int c, int r) {
     if (c < 0 || r < 0 || c >= w || r >= h) {
       left = true;
       return;
@@ -196,7 +196,8 @@ bool OccupancyGrid::trace_free(int c0, int r0, int c1, int r1, InsertStats& stat
     nt += log_step;
     updated -= static_cast<std::uint64_t>(static_cast<std::int64_t>(fresh));
     ++traversed;
-  });
+  };
+  bresenham_visit(c0, r0, c1, r1, visit);
   n_touched_ = nt;
   stats.cells_updated += updated;
   stats.cells_traversed += traversed;
@@ -217,6 +218,36 @@ bool OccupancyGrid::trace_free_dda(double u0, double v0, double u1, double v1, i
   std::uint32_t* const touched = touched_.data();
   std::size_t nt = n_touched_;
   std::uint64_t updated = 0;
+  if (inside0 && inside1 && config_.traversal == RayTraversal::kBresenham4) {
+    // Fast path, integer 4-connected (bresenham.hpp). A branch on the step direction measured
+    // faster than computing it as masks (the pattern along one ray is regular).
+    const LineSteps4 s = make_line_steps4(u0, v0, u1, v1, c0, r0, c1, r1, w);
+    std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(index(c0, r0));
+    const std::ptrdiff_t sx = s.x_step;
+    const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(s.y_step);
+    std::int64_t d = s.d0;
+    int rx = s.nx, ry = s.ny;
+    while (rx + ry > 0) {
+      std::int32_t fresh = 0;
+      base[idx] = static_cast<std::int16_t>(update_cell<false>(base[idx], inc4, bound4, flags, fresh));
+      touched[nt] = static_cast<std::uint32_t>(idx);
+      nt += log_step;
+      updated -= static_cast<std::uint64_t>(static_cast<std::int64_t>(fresh));
+      if (step4_is_x(d, rx, ry)) {
+        idx += sx;
+        d += s.add_x;
+        --rx;
+      } else {
+        idx += sy;
+        d -= s.sub_y;
+        --ry;
+      }
+    }
+    n_touched_ = nt;
+    stats.cells_updated += updated;
+    stats.cells_traversed += static_cast<std::uint64_t>(s.nx + s.ny);
+    return false;
+  }
   if (inside0 && inside1) {
     // Fast path: all cells lie in the bounding box of the two end cells, inside the map.
     DdaSteps s = make_dda_steps(u0, v0, u1, v1, c0, r0, c1, r1);
@@ -251,7 +282,7 @@ bool OccupancyGrid::trace_free_dda(double u0, double v0, double u1, double v1, i
   }
   bool left = false;
   std::uint64_t traversed = 0;
-  dda_visit(u0, v0, u1, v1, [&](int c, int r) {
+  auto visit = [&](int c, int r) {
     if (c < 0 || r < 0 || c >= w || r >= h) {
       left = true;
       return;
@@ -263,7 +294,9 @@ bool OccupancyGrid::trace_free_dda(double u0, double v0, double u1, double v1, i
     nt += log_step;
     updated -= static_cast<std::uint64_t>(static_cast<std::int64_t>(fresh));
     ++traversed;
-  });
+  };
+  if (config_.traversal == RayTraversal::kBresenham4) bresenham4_visit(u0, v0, u1, v1, visit);
+  else dda_visit(u0, v0, u1, v1, visit);
   n_touched_ = nt;
   stats.cells_updated += updated;
   stats.cells_traversed += traversed;
@@ -311,7 +344,7 @@ InsertStats OccupancyGrid::insert_scan(const Pose2& robot, const ScanView& scan)
   }
   const int c0 = static_cast<int>(fc0);
   const int r0 = static_cast<int>(fr0);
-  const bool dda = config_.traversal == RayTraversal::kExactDda;
+  const bool dda = config_.traversal != RayTraversal::kBresenham;  // exact or integer 4-connected
 
   // Free limit of a no-return beam: the sensor saw nothing up to range_max (if it states one).
   double free_limit = std::min(config_.max_range, config_.no_return_free_range);

@@ -7,22 +7,39 @@
 // every snapshot_period and on SIGINT/SIGTERM; on start it restores the last snapshot.
 // The pose source is a channel: POSE_RECORDED (log player), the localizer's or the ICP
 // odometry's output.
+// 3D: point clouds (sextant::point_cloud_t, sensor frame) with 3D sensor poses (pose3d_t),
+// associated by time the same way (position interpolated, orientation slerped), inserted into
+// sextant::octree_mapping (exact = insertPointCloud leaf for leaf, or fast), published as
+// octomap_t (.bt payload) every octomap_period if at most octomap_max_bytes, and saved as
+// map3d.ot (restored at start) + map3d.bt beside the grid snapshot.
+// Restart after a crash: resume.txt (written after the map files) holds the newest scan and
+// cloud time in the snapshot; older inputs are skipped, so replaying a log after kill -9
+// continues the map instead of counting the snapshotted scans twice.
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/occupancy_grid_t.hpp>
+#include <sextant/octomap_t.hpp>
+#include <sextant/point_cloud_t.hpp>
 #include <sextant/pose2d_t.hpp>
+#include <sextant/pose3d_t.hpp>
 #include <sextant/runtime/daemon.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "sextant/mapper/grid_snapshot.hpp"
 #include "sextant/mapper/grid_tiles.hpp"
+#include "sextant/mapper/octree_snapshot.hpp"
 #include "sextant/mapper/pose_buffer.hpp"
+#include "sextant/mapper/pose_buffer3.hpp"
+#include "sextant/mapper/resume_state.hpp"
 #include "sextant/occupancy_grid/occupancy_grid.hpp"
+#include "sextant/octree_mapping/octree_mapper.hpp"
 
 namespace og = sextant::occupancy_grid;
+namespace om = sextant::octree_mapping;
 namespace rt = sextant::runtime;
 
 namespace {
@@ -30,30 +47,48 @@ struct Config {
   std::string scan_in = "LIDAR_FRONT";     // log player's front laser channel
   std::string pose_in = "POSE_RECORDED";   // log player's recorded (laser) pose channel
   std::string grid_out = "MAP_GRID";
-  std::string traversal = "bresenham";     // or "dda" (OctoMap-consistent rays)
+  std::string traversal = "bresenham";     // or "bresenham4" / "dda" (OctoMap-consistent rays)
   double max_pose_gap = 0.25;              // [s] scan-to-pose time tolerance (CARMEN scans ~5 Hz)
   int pending_scans = 16;                  // scans waiting for a newer pose
   double publish_period = 10.0;            // [s] grid tiles (a 2000^2 map is ~0.1 s of CPU)
   int tile_side = 256;                     // 256^2 = MAX_TILE_CELLS
   std::string snapshot_dir;                // "" = no snapshots
   double snapshot_period = 30.0;           // [s]
+  bool resume = true;                      // skip inputs already in the restored snapshot
   og::GridConfig grid;
+  // 3D path.
+  std::string points_in = "POINTS";          // sextant-lidar3d-sim's cloud channel
+  std::string pose3d_in = "GROUND_TRUTH_3D"; // sextant-lidar3d-sim's sensor pose channel
+  std::string octomap_out = "MAP_OCTOMAP";
+  std::string octree_mode = "exact";         // or "fast" (core/octree_mapping InsertMode)
+  double max_pose3d_gap = 0.25;              // [s] as max_pose_gap (the simulator sweeps at 10 Hz)
+  int pending_clouds = 4;                    // clouds waiting for a newer pose
+  double octomap_period = 30.0;              // [s] low rate: a building-size .bt is a few MB
+  int octomap_max_bytes = 16 << 20;          // larger trees are not sent (counted); snapshots still are
+  om::OctreeConfig octree;
   std::string validate() const {
     if (scan_in == pose_in) return "pose_in: must differ from scan_in";
-    if (traversal != "bresenham" && traversal != "dda") return "traversal: want bresenham or dda";
+    if (points_in == pose3d_in) return "pose3d_in: must differ from points_in";
+    if (traversal != "bresenham" && traversal != "bresenham4" && traversal != "dda")
+      return "traversal: want bresenham, bresenham4 or dda";
+    if (octree_mode != "exact" && octree_mode != "fast") return "octree_mode: want exact or fast";
     if (tile_side * tile_side > sextant::occupancy_grid_t::MAX_TILE_CELLS) return "tile_side: tile exceeds MAX_TILE_CELLS";
+    if (std::string e = octree.validate(); !e.empty()) return "octree_" + e;
     return grid.validate();
   }
 };
 
 struct Counters {
   long scans = 0, inserted = 0, no_pose = 0, bad_pose = 0, bad_scan = 0, saves = 0, save_errors = 0;
+  long clouds = 0, clouds_inserted = 0, clouds_no_pose = 0, bad_pose3d = 0, bad_cloud = 0;
+  long skipped_resumed = 0, octomaps_sent = 0, octomaps_too_big = 0;
 };
 }  // namespace
 
 int main(int argc, char** argv) {
   Config cfg;
   cfg.grid.no_return_free_range = cfg.grid.max_range;
+  int max_points = static_cast<int>(cfg.octree.max_points);
   rt::ParamTable p;
   p.add_channel("scan_in", "laser scans (sextant::laser_scan_t)", &cfg.scan_in);
   p.add_channel("pose_in", "poses (sextant::pose2d_t) of the sensor, or of the robot with sensor_*", &cfg.pose_in);
@@ -75,32 +110,75 @@ int main(int argc, char** argv) {
   p.add("sensor_y", "sensor offset, left [m]", &cfg.grid.sensor_y, -100.0, 100.0);
   p.add("sensor_yaw", "sensor offset, yaw [rad]", &cfg.grid.sensor_yaw, -10.0, 10.0);
   p.add("max_beams", "largest scan accepted [beams]", &cfg.grid.max_beams, 1, 1 << 16);
-  p.add("traversal", "ray tracing: bresenham or dda", &cfg.traversal);
+  p.add("traversal", "ray tracing: bresenham (8-connected), bresenham4 (4-connected, integer) or dda (exact)",
+        &cfg.traversal);
   p.add("max_pose_gap", "scans farther than this from a pose are rejected [s]", &cfg.max_pose_gap, 0.0, 60.0);
   p.add("pending_scans", "scans buffered while waiting for a newer pose", &cfg.pending_scans, 1, 1024);
   p.add("publish_period", "grid publication period [s]", &cfg.publish_period, 0.05, 3600.0);
   p.add("tile_side", "tile side [cells]", &cfg.tile_side, 16, 256);
   p.add("snapshot_dir", "snapshot directory (\"\" = none); restored at start", &cfg.snapshot_dir);
   p.add("snapshot_period", "snapshot period [s]", &cfg.snapshot_period, 0.1, 86400.0);
+  p.add("resume", "after a restore, skip scans/clouds not newer than the snapshot's", &cfg.resume);
+  p.add_channel("points_in", "point clouds (sextant::point_cloud_t, sensor frame)", &cfg.points_in);
+  p.add_channel("pose3d_in", "3D sensor poses (sextant::pose3d_t, sensor -> map)", &cfg.pose3d_in);
+  p.add_channel("octomap_out", "3D map (sextant::octomap_t, .bt payload)", &cfg.octomap_out);
+  p.add("octree_mode", "3D insertion: exact (= insertPointCloud) or fast", &cfg.octree_mode);
+  p.add("octree_resolution", "3D leaf size [m]", &cfg.octree.resolution, 0.001, 10.0);
+  p.add("octree_max_range", "3D max range, -1 = unlimited [m]", &cfg.octree.max_range, -1.0, 1000.0);
+  p.add("octree_prob_hit", "3D sensor model, hit", &cfg.octree.prob_hit, 0.5, 1.0);
+  p.add("octree_prob_miss", "3D sensor model, miss", &cfg.octree.prob_miss, 0.0, 0.5);
+  p.add("octree_clamp_min", "3D clamping, low probability", &cfg.octree.clamp_min, 0.0, 1.0);
+  p.add("octree_clamp_max", "3D clamping, high probability", &cfg.octree.clamp_max, 0.0, 1.0);
+  p.add("octree_threads", "threads computing 3D ray keys", &cfg.octree.threads, 1, 64);
+  p.add("max_points", "largest cloud accepted [points]", &max_points, 1, 1 << 24);
+  p.add("max_pose3d_gap", "clouds farther than this from a 3D pose are rejected [s]", &cfg.max_pose3d_gap, 0.0, 60.0);
+  p.add("pending_clouds", "clouds buffered while waiting for a newer 3D pose", &cfg.pending_clouds, 1, 64);
+  p.add("octomap_period", "octomap_t publication period [s]", &cfg.octomap_period, 0.05, 86400.0);
+  p.add("octomap_max_bytes", "larger trees are not published (bandwidth bound) [bytes]", &cfg.octomap_max_bytes, 1024, 1 << 30);
 
   rt::Daemon daemon("mapper", p);
   daemon.set_description("2D occupancy grid mapping from laser scans with known poses");
   if (auto rc = daemon.configure(argc, argv, [&] { return cfg.validate(); })) return *rc;
-  cfg.grid.traversal = cfg.traversal == "dda" ? og::RayTraversal::kExactDda : og::RayTraversal::kBresenham;
+  cfg.grid.traversal = cfg.traversal == "dda"          ? og::RayTraversal::kExactDda
+                       : cfg.traversal == "bresenham4" ? og::RayTraversal::kBresenham4
+                                                       : og::RayTraversal::kBresenham;
+  cfg.octree.mode = cfg.octree_mode == "fast" ? om::InsertMode::kFast : om::InsertMode::kExact;
+  cfg.octree.max_points = static_cast<std::size_t>(max_points);
 
   og::OccupancyGrid grid(cfg.grid);
+  // The 3D mapper (worker threads, ~15 MB of key buffers) is made on the first cloud or restore.
+  std::unique_ptr<om::OctreeMapper> octree;
+  auto ensure_octree = [&]() -> om::OctreeMapper& {
+    if (!octree) octree = std::make_unique<om::OctreeMapper>(cfg.octree);
+    return *octree;
+  };
   Counters n;
+  sextant::mapper::ResumeState resume;  // what the snapshot on disk holds
   if (!cfg.snapshot_dir.empty()) {
-    const std::string e = sextant::mapper::load_grid_snapshot(cfg.snapshot_dir, grid);
+    std::string e = sextant::mapper::load_grid_snapshot(cfg.snapshot_dir, grid);
+    if (!e.empty() && e != "absent") daemon.report_error(e);
+    std::unique_ptr<octomap::OcTree> restored;
+    e = sextant::mapper::load_octree_snapshot(cfg.snapshot_dir, restored);
+    if (e.empty()) {
+      if (!ensure_octree().reset_tree(std::move(restored)))
+        daemon.report_error(cfg.snapshot_dir + "/map3d.ot: resolution differs from octree_resolution; not restored");
+    } else if (e != "absent") {
+      daemon.report_error(e);
+    }
+    e = sextant::mapper::load_resume_state(cfg.snapshot_dir, resume);
     if (!e.empty() && e != "absent") daemon.report_error(e);
   }
+  const sextant::mapper::ResumeState skip_until =
+      cfg.resume ? resume : sextant::mapper::ResumeState{};
+  bool grid_dirty = false, octree_dirty = false;  // changed since the last snapshot
+  bool octree_changed_since_publish = false;
   sextant::mapper::PoseBuffer poses(512);
   const std::int64_t max_gap = static_cast<std::int64_t>(cfg.max_pose_gap * 1e6);
   // Pending scans: a ring of reused messages (ranges keep their capacity).
   std::vector<sextant::laser_scan_t> pending(static_cast<std::size_t>(cfg.pending_scans));
   for (auto& s : pending) s.ranges.reserve(static_cast<std::size_t>(cfg.grid.max_beams));
   std::size_t pend_head = 0, pend_size = 0;
-  std::int64_t newest_data = 0;
+  std::int64_t newest_data = std::max<std::int64_t>(0, resume.grid_utime);
 
   auto integrate = [&](const sextant::laser_scan_t& scan) -> bool {
     sextant::mapper::StampedPose2 at;
@@ -117,6 +195,7 @@ int main(int argc, char** argv) {
     const og::InsertStats st = grid.insert_scan({at.x, at.y, at.theta}, v);
     if (st.rejected) { ++n.bad_scan; return false; }
     ++n.inserted;
+    grid_dirty = true;
     newest_data = std::max(newest_data, scan.utime);
     return true;
   };
@@ -145,6 +224,10 @@ int main(int argc, char** argv) {
       ++n.bad_scan;
       return rt::Outcome::kDropped;
     }
+    if (m.utime <= skip_until.grid_utime) {
+      ++n.skipped_resumed;  // already in the restored snapshot
+      return rt::Outcome::kProcessed;
+    }
     if (!poses.empty() && m.utime <= poses.newest_utime()) return integrate(m) ? rt::Outcome::kProcessed : rt::Outcome::kDropped;
     if (pend_size == pending.size()) flush(true);  // poses stalled: use what we have
     pending[(pend_head + pend_size) % pending.size()] = m;
@@ -167,19 +250,129 @@ int main(int argc, char** argv) {
     tile.map_utime = newest_data;
     (void)tiler.publish(cells, tile, [&](const sextant::occupancy_grid_t& t) { pub.publish(t); });
   });
+
+  // 3D path: the same time association as the 2D one, with clouds converted on arrival into a
+  // ring of reused point buffers.
+  sextant::mapper::PoseBuffer3 poses3(512);
+  const std::int64_t max_gap3 = static_cast<std::int64_t>(cfg.max_pose3d_gap * 1e6);
+  struct PendingCloud {
+    std::int64_t utime = 0;
+    std::vector<Eigen::Vector3f> points;
+  };
+  std::vector<PendingCloud> clouds(static_cast<std::size_t>(cfg.pending_clouds));
+  std::size_t cloud_head = 0, cloud_size = 0;
+  std::int64_t newest_cloud = std::max<std::int64_t>(0, resume.octree_utime);
+  auto integrate_cloud = [&](const PendingCloud& c) {
+    sextant::mapper::StampedPose3 at;
+    if (poses3.at(c.utime, max_gap3, at) != sextant::mapper::PoseLookup::kOk) {
+      ++n.clouds_no_pose;
+      return;
+    }
+    const om::CloudStats st = ensure_octree().insert_cloud(c.points, {at.position, at.orientation});
+    if (st.rejected) { ++n.bad_cloud; return; }
+    ++n.clouds_inserted;
+    octree_dirty = true;
+    octree_changed_since_publish = true;
+    newest_cloud = std::max(newest_cloud, c.utime);
+  };
+  auto flush_clouds = [&](bool all) {
+    while (cloud_size > 0) {
+      const PendingCloud& c = clouds[cloud_head];
+      if (!all && c.utime > poses3.newest_utime()) break;
+      integrate_cloud(c);
+      cloud_head = (cloud_head + 1) % clouds.size();
+      --cloud_size;
+    }
+  };
+  daemon.subscribe<sextant::pose3d_t>(cfg.pose3d_in, [&](const sextant::pose3d_t& m) -> rt::Outcome {
+    sextant::mapper::StampedPose3 p;
+    p.utime = m.utime;
+    p.position = {m.position[0], m.position[1], m.position[2]};
+    p.orientation = Eigen::Quaterniond(m.orientation[0], m.orientation[1], m.orientation[2], m.orientation[3]);
+    if (!poses3.push(p)) {
+      ++n.bad_pose3d;  // NaN, not a unit quaternion, or time not increasing
+      return rt::Outcome::kDropped;
+    }
+    flush_clouds(false);
+    return rt::Outcome::kProcessed;
+  });
+  daemon.subscribe<sextant::point_cloud_t>(cfg.points_in, [&](const sextant::point_cloud_t& m) -> rt::Outcome {
+    ++n.clouds;
+    if (m.npoints > max_points || m.npoints == 0) {
+      ++n.bad_cloud;
+      return rt::Outcome::kDropped;
+    }
+    if (m.utime <= skip_until.octree_utime) {
+      ++n.skipped_resumed;
+      return rt::Outcome::kProcessed;
+    }
+    if (cloud_size == clouds.size()) flush_clouds(true);  // poses stalled: use what we have
+    PendingCloud& c = clouds[(cloud_head + cloud_size) % clouds.size()];
+    ++cloud_size;
+    c.utime = m.utime;
+    c.points.resize(static_cast<std::size_t>(m.npoints));
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      const std::vector<float>& q = m.points[i];  // the decoder made each inner vector of size 3
+      c.points[i] = Eigen::Vector3f(q[0], q[1], q[2]);
+    }
+    flush_clouds(false);
+    return rt::Outcome::kProcessed;
+  });
+  auto pub3 = daemon.publisher<sextant::octomap_t>(cfg.octomap_out);
+  sextant::octomap_t omsg{};
+  omsg.frame = "map";
+  omsg.binary = true;
+  std::string bt;
+  daemon.every(cfg.octomap_period, [&](std::int64_t now) {
+    if (!octree || !octree_changed_since_publish) return;
+    const octomap::OcTree& tree = octree->tree();
+    sextant::mapper::serialize_octree_binary(tree, bt);
+    if (bt.size() > static_cast<std::size_t>(cfg.octomap_max_bytes)) {
+      ++n.octomaps_too_big;
+      return;
+    }
+    omsg.utime = now;
+    omsg.resolution = tree.getResolution();
+    omsg.size = static_cast<std::int32_t>(bt.size());
+    omsg.data.assign(bt.begin(), bt.end());
+    if (pub3.publish(omsg)) ++n.octomaps_sent;
+    octree_changed_since_publish = false;
+  });
+
   std::vector<std::int8_t> scratch;
+  std::string octree_buffer;
   auto save = [&] {
     if (cfg.snapshot_dir.empty()) return;
-    const std::string e = sextant::mapper::save_grid_snapshot(cfg.snapshot_dir, grid, scratch);
-    if (e.empty()) ++n.saves; else { ++n.save_errors; daemon.report_error(e); }
+    auto done = [&](const std::string& e) {
+      if (e.empty()) ++n.saves; else { ++n.save_errors; daemon.report_error(e); }
+      return e.empty();
+    };
+    bool saved = false;  // resume.txt only follows map files actually written
+    if (grid_dirty && done(sextant::mapper::save_grid_snapshot(cfg.snapshot_dir, grid, scratch))) {
+      grid_dirty = false;
+      resume.grid_utime = newest_data;
+      saved = true;
+    }
+    if (octree_dirty && octree &&
+        done(sextant::mapper::save_octree_snapshot(cfg.snapshot_dir, octree->tree(), octree_buffer))) {
+      octree_dirty = false;
+      resume.octree_utime = newest_cloud;
+      saved = true;
+    }
+    // After the map files, so a crash in between re-inserts a few scans rather than losing them.
+    if (saved) (void)done(sextant::mapper::save_resume_state(cfg.snapshot_dir, resume));
   };
   daemon.every(cfg.snapshot_period, [&](std::int64_t) { save(); });
-  daemon.on_shutdown([&] { flush(true); save(); });
+  daemon.on_shutdown([&] { flush(true); flush_clouds(true); save(); });
   daemon.set_detail([&](std::string& d) {
     d += "scans=" + std::to_string(n.scans) + " inserted=" + std::to_string(n.inserted) +
          " no_pose=" + std::to_string(n.no_pose) + " bad_pose=" + std::to_string(n.bad_pose) +
          " bad_scan=" + std::to_string(n.bad_scan) + " saves=" + std::to_string(n.saves) +
-         " clipped_beams=" + std::to_string(grid.totals().beams_clipped);
+         " clipped_beams=" + std::to_string(grid.totals().beams_clipped) +
+         " clouds=" + std::to_string(n.clouds) + " clouds_inserted=" + std::to_string(n.clouds_inserted) +
+         " clouds_no_pose=" + std::to_string(n.clouds_no_pose) + " bad_pose3d=" + std::to_string(n.bad_pose3d) +
+         " bad_cloud=" + std::to_string(n.bad_cloud) + " skipped_resumed=" + std::to_string(n.skipped_resumed) +
+         " octomaps_sent=" + std::to_string(n.octomaps_sent) + " octomaps_too_big=" + std::to_string(n.octomaps_too_big);
   });
   return daemon.run();
 }

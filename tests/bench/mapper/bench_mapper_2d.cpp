@@ -37,11 +37,14 @@ bool skip_if_no_data(benchmark::State& state) {
 // Grid sized to Intel's extent (+30 m reach): [-50, 50) m square, 5 cm.
 og::GridConfig intel_config() { return og::GridConfig{}; }
 
-// Arg 0: traversal (0 Bresenham, 1 exact DDA); arg 1: once per scan (1) or every visit (0).
+// Arg 0: traversal (0 Bresenham, 1 exact DDA, 2 4-connected integer Bresenham); arg 1: once per
+// scan (1) or every visit (0).
 void BM_OccupancyGrid_Intel(benchmark::State& state) {
   if (skip_if_no_data(state)) return;
   og::GridConfig cfg = intel_config();
-  cfg.traversal = state.range(0) == 0 ? og::RayTraversal::kBresenham : og::RayTraversal::kExactDda;
+  cfg.traversal = state.range(0) == 0   ? og::RayTraversal::kBresenham
+                  : state.range(0) == 1 ? og::RayTraversal::kExactDda
+                                        : og::RayTraversal::kBresenham4;
   cfg.update_once_per_scan = state.range(1) != 0;
   og::OccupancyGrid grid(cfg);
   std::uint64_t traversed = 0, updated = 0;
@@ -103,6 +106,7 @@ BENCHMARK(BM_OccupancyGrid_Intel)
     ->Args({0, 1})
     ->Args({0, 0})
     ->Args({1, 1})
+    ->Args({2, 1})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 BENCHMARK(BM_PlainFloatGrid_Intel)->Unit(benchmark::kMillisecond)->MinTime(1.0);
@@ -113,33 +117,41 @@ class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& r : runs) {
-      if (!r.error_occurred && r.iterations > 0)
+      if (!r.error_occurred && r.iterations > 0) {
         ms_[r.benchmark_name()] = r.GetAdjustedRealTime();  // in the benchmark's unit (ms)
+        cpu_ms_[r.benchmark_name()] = r.GetAdjustedCPUTime();
+      }
     }
     ConsoleReporter::ReportRuns(runs);
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
+    print(ms_, "wall");
+    // On a shared (loaded) machine wall time mostly measures waiting: CPU time too.
+    print(cpu_ms_, "cpu");
+  }
+
+ private:
+  static void print(const std::map<std::string, double>& ms, const char* clock) {
     auto get = [&](const char* prefix) -> double {
-      for (const auto& [name, t] : ms_) if (name.rfind(prefix, 0) == 0) return t;
+      for (const auto& [name, t] : ms) if (name.rfind(prefix, 0) == 0) return t;
       return 0.0;
     };
     const double plain = get("BM_PlainFloatGrid_Intel");
     const double octo = get("BM_OctoMap_Intel");
-    const char* names[3][2] = {{"BM_OccupancyGrid_Intel/dda:0/once:1", "bresenham, once per scan"},
+    const char* names[4][2] = {{"BM_OccupancyGrid_Intel/dda:0/once:1", "bresenham, once per scan"},
                                {"BM_OccupancyGrid_Intel/dda:0/once:0", "bresenham, every visit"},
-                               {"BM_OccupancyGrid_Intel/dda:1/once:1", "exact dda, once per scan"}};
+                               {"BM_OccupancyGrid_Intel/dda:1/once:1", "exact dda, once per scan"},
+                               {"BM_OccupancyGrid_Intel/dda:2/once:1", "bresenham4, once per scan"}};
     for (const auto& n : names) {
       const double ours = get(n[0]);
       if (ours > 0.0 && octo > 0.0)
-        std::printf("SUMMARY intel 910 scans 5cm 30m, %s: %.2f ms (whole log); OctoMap %.1f ms ->"
+        std::printf("SUMMARY (%s) intel 910 scans 5cm 30m, %s: %.2f ms (whole log); OctoMap %.1f ms ->"
                     " OctoMap/ours = %.1fx; plain float grid %.2f ms -> plain/ours = %.2fx\n",
-                    n[1], ours, octo, octo / ours, plain, plain > 0.0 ? plain / ours : 0.0);
+                    clock, n[1], ours, octo, octo / ours, plain, plain > 0.0 ? plain / ours : 0.0);
     }
   }
-
- private:
-  std::map<std::string, double> ms_;
+  std::map<std::string, double> ms_, cpu_ms_;
 };
 
 }  // namespace

@@ -30,7 +30,8 @@ void usage(std::FILE* f) {
       "  --out FILE.yaml     output map YAML\n"
       "  --resolution M      cell size (default 0.05)\n"
       "  --max-range M       beams longer than this: free up to it, no endpoint (default 30)\n"
-      "  --traversal T       bresenham (default) or dda (OctoMap-consistent rays)\n"
+      "  --traversal T       bresenham (default, 8-connected), bresenham4 (4-connected integer)\n"
+      "                      or dda (exact); the last two are OctoMap-consistent rays\n"
       "  --no-return-free M  no-return readings (>= 81.8 m) mark free up to M; 0 ignores them\n"
       "                      (default: the max range)\n"
       "  --help\n");
@@ -66,7 +67,8 @@ int main(int argc, char** argv) {
   if (log_path.empty() || out_yaml.empty()) { std::fprintf(stderr, "error: --log and --out are required (see --help)\n"); return 2; }
   if (!no_return_set) cfg.no_return_free_range = cfg.max_range;
   if (traversal == "dda") cfg.traversal = og::RayTraversal::kExactDda;
-  else if (traversal != "bresenham") { std::fprintf(stderr, "error: --traversal: want bresenham or dda, got '%s'\n", traversal.c_str()); return 2; }
+  else if (traversal == "bresenham4") cfg.traversal = og::RayTraversal::kBresenham4;
+  else if (traversal != "bresenham") { std::fprintf(stderr, "error: --traversal: want bresenham, bresenham4 or dda, got '%s'\n", traversal.c_str()); return 2; }
 
   ds::CarmenLog log;
   if (const std::string e = ds::read_carmen_log(log_path, log, ds::ReadPolicy::kLenient); !e.empty()) {

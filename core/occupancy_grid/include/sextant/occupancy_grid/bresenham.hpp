@@ -7,6 +7,7 @@
 // step k in [0, n) visits minor offset round_half_up(k * |d_minor| / n) (in magnitude, towards
 // the end cell), i.e. floor((2 k |d_minor| + n) / (2 n)). This is the classic decision variable
 // e_k = 2 k |d_minor| - (2 m_k - 1) n, stepping the minor axis when e >= 0.
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 
@@ -71,6 +72,80 @@ inline void bresenham_visit(int x0, int y0, int x1, int y1, Visit&& visit) {
     }
     err += d_minor2;
     if (x_major) x += sx; else y += sy;
+  }
+}
+
+// 4-connected integer Bresenham with sub-cell end points: the cells the segment from
+// (u0, v0) to (u1, v1) [cell units] passes through, |c1 - c0| + |r1 - r0| of them, the start
+// cell first, the end cell excluded. Positions are fixed point (kSubCell = 2^16 per cell, floor),
+// so all stepping is integer. With ix, iy the steps taken so far and fx, fy the distances from
+// the start to the first x / y cell boundary, the segment leaves the current cell through its x
+// side first when (fx + ix S) / |DX| < (fy + iy S) / |DY| (S = kSubCell, DX, DY the fixed-point
+// extent), i.e. when the decision variable
+//   d = (fx + ix S) |DY| - (fy + iy S) |DX|
+// is negative (Bresenham's midpoint test generalised to sub-cell starts; Amanatides & Woo 1987
+// in integer form; ties step y, as grid_dda.hpp). An x step adds S |DY|, a y step subtracts
+// S |DX|. This is the 2D analogue of OctoMap's computeRayKeys, as kExactDda, in integers.
+inline constexpr std::int64_t kSubCell = 65536;
+
+struct LineSteps4 {
+  int nx = 0, ny = 0;        // x and y steps to take (cells visited = nx + ny)
+  int x_step = 0;            // index delta of an x step (+-1)
+  std::int64_t y_step = 0;   // index delta of a y step (+-stride)
+  std::int64_t add_x = 0;    // S |DY|, added to d by an x step
+  std::int64_t sub_y = 0;    // S |DX|, subtracted by a y step
+  std::int64_t d0 = 0;       // fx |DY| - fy |DX|
+};
+
+// (u0, v0), (u1, v1): end points [cells]; (c0, r0), (c1, r1): their cells (floor). Limits:
+// |u|, |v| < 2^22 cells, so |U| < 2^38 and every product stays below 2^56.
+[[nodiscard]] inline LineSteps4 make_line_steps4(double u0, double v0, double u1, double v1, int c0,
+                                                 int r0, int c1, int r1, std::int64_t stride) noexcept {
+  const auto fixed = [](double a) { return static_cast<std::int64_t>(std::floor(a * kSubCell)); };
+  const std::int64_t U0 = fixed(u0), V0 = fixed(v0), U1 = fixed(u1), V1 = fixed(v1);
+  LineSteps4 s;
+  s.nx = std::abs(c1 - c0);
+  s.ny = std::abs(r1 - r0);
+  s.x_step = c1 >= c0 ? 1 : -1;
+  s.y_step = r1 >= r0 ? stride : -stride;
+  const std::int64_t ax = U1 >= U0 ? U1 - U0 : U0 - U1;
+  const std::int64_t ay = V1 >= V0 ? V1 - V0 : V0 - V1;
+  const std::int64_t fx = c1 >= c0 ? (c0 + 1) * kSubCell - U0 : U0 - c0 * kSubCell;
+  const std::int64_t fy = r1 >= r0 ? (r0 + 1) * kSubCell - V0 : V0 - r0 * kSubCell;
+  s.add_x = kSubCell * ay;
+  s.sub_y = kSubCell * ax;
+  s.d0 = fx * ay - fy * ax;
+  return s;
+}
+
+// Whether the next step is along x: the decision variable, and the remaining step counts (which
+// keep the walk on exactly nx x steps and ny y steps whatever the rounding).
+[[nodiscard]] inline bool step4_is_x(std::int64_t d, int rx, int ry) noexcept {
+  return ry == 0 || (rx > 0 && d < 0);
+}
+
+// Calls visit(x, y) for every cell of the 4-connected line, end cell excluded.
+template <class Visit>
+inline void bresenham4_visit(double u0, double v0, double u1, double v1, Visit&& visit) {
+  int x = static_cast<int>(std::floor(u0));
+  int y = static_cast<int>(std::floor(v0));
+  const int x1 = static_cast<int>(std::floor(u1));
+  const int y1 = static_cast<int>(std::floor(v1));
+  const LineSteps4 s = make_line_steps4(u0, v0, u1, v1, x, y, x1, y1, 1);
+  const int sy = y1 >= y ? 1 : -1;
+  std::int64_t d = s.d0;
+  int rx = s.nx, ry = s.ny;
+  while (rx + ry > 0) {
+    visit(x, y);
+    if (step4_is_x(d, rx, ry)) {
+      x += s.x_step;
+      d += s.add_x;
+      --rx;
+    } else {
+      y += sy;
+      d -= s.sub_y;
+      --ry;
+    }
   }
 }
 

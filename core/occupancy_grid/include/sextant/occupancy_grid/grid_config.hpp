@@ -13,6 +13,11 @@ enum class RayTraversal : std::uint8_t {
   // Exact segment traversal from the sensor's true position (4-connected, |dx|+|dy| cells,
   // Amanatides & Woo): the 2D analogue of OctoMap's computeRayKeys, for OctoMap-consistent maps.
   kExactDda = 1,
+  // Integer Bresenham, 4-connected, from the sensor's true position at 1/65536-cell precision
+  // (bresenham.hpp): integer stepping like kBresenham, the cells of kExactDda (up to the
+  // fixed-point rounding), so it agrees with OctoMap's z = 0 slice where kBresenham's 8-connected
+  // rays leave far-field gaps.
+  kBresenham4 = 2,
 };
 
 // Geometry, sensor model and sensor mounting of one OccupancyGrid.

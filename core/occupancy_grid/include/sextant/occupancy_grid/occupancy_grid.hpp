@@ -12,8 +12,11 @@
 // 1/kLogOddsScale (|l| <= 8.19), bit 1 "observed", bit 0 "updated by the current scan" (cleared
 // after each scan from a preallocated log of the visited cells).
 //
-// Beams are traced with config.traversal (Bresenham from the sensor cell, or the exact
-// 4-connected traversal OctoMap uses); cells along the beam are free, the end cell occupied.
+// Beams are traced with config.traversal (8-connected Bresenham from the sensor cell, its
+// 4-connected integer form from the sensor's sub-cell position, or the exact 4-connected
+// traversal OctoMap uses); cells along the beam are free, the end cell occupied. Sensor and end
+// points stay within 2^22 cells of the origin (width <= 2^20, max_range / resolution <= 10^6),
+// the bound of bresenham.hpp's fixed-point arithmetic.
 //
 // Update rule (Thrun, Burgard, Fox, Probabilistic Robotics, Table 9.1, eq. 9.7):
 //   l_t = clamp(l_{t-1} + logit(p_meas) - logit(prior), logit(clamp_min), logit(clamp_max)).
@@ -142,7 +145,8 @@ class OccupancyGrid {
   // Traces free cells from sensor cell (c0, r0) to (c1, r1), end cell excluded. Returns true
   // if the ray left the map.
   bool trace_free(int c0, int r0, int c1, int r1, InsertStats& stats) noexcept;
-  // Same with exact traversal of the segment (u0, v0) -> (u1, v1) in cell units.
+  // Same with exact traversal of the segment (u0, v0) -> (u1, v1) in cell units (kExactDda, or
+  // its integer form for kBresenham4).
   bool trace_free_dda(double u0, double v0, double u1, double v1, int c0, int r0, int c1, int r1,
                       InsertStats& stats) noexcept;
   bool mark_hit(int col, int row, InsertStats& stats) noexcept;

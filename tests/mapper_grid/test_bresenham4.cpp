@@ -1,0 +1,127 @@
+// 4-connected integer Bresenham with sub-cell end points (bresenham.hpp) against an oracle that
+// merges the exact boundary-crossing events of the segment (128-bit cross-multiplication), on
+// seeded random rays in all directions, plus corners, edges, zero length and the exact DDA.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <cstdint>
+#include <random>
+#include <utility>
+#include <vector>
+
+#include "sextant/occupancy_grid/bresenham.hpp"
+#include "sextant/occupancy_grid/grid_dda.hpp"
+
+namespace og = sextant::occupancy_grid;
+using Cells = std::vector<std::pair<int, int>>;
+
+namespace {
+constexpr std::int64_t S = og::kSubCell;
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+// Oracle: every x and y cell boundary the segment crosses, as the exact fraction t = num / den
+// of the segment, sorted (ties: y first, as the traversal), then walked from the start cell.
+Cells oracle(std::int64_t U0, std::int64_t V0, std::int64_t U1, std::int64_t V1) {
+  const std::int64_t c0 = floor_div(U0, S), r0 = floor_div(V0, S), c1 = floor_div(U1, S), r1 = floor_div(V1, S);
+  struct Ev { std::int64_t num, den; bool y; };
+  std::vector<Ev> ev;
+  const std::int64_t ax = U1 > U0 ? U1 - U0 : U0 - U1, ay = V1 > V0 ? V1 - V0 : V0 - V1;
+  for (std::int64_t c = c0; c != c1; c += (c1 > c0 ? 1 : -1)) {
+    const std::int64_t b = c1 > c0 ? (c + 1) * S : c * S;  // boundary left when moving on
+    ev.push_back({c1 > c0 ? b - U0 : U0 - b, ax, false});
+  }
+  for (std::int64_t r = r0; r != r1; r += (r1 > r0 ? 1 : -1)) {
+    const std::int64_t b = r1 > r0 ? (r + 1) * S : r * S;
+    ev.push_back({r1 > r0 ? b - V0 : V0 - b, ay, true});
+  }
+  std::stable_sort(ev.begin(), ev.end(), [](const Ev& a, const Ev& b) {
+    const __int128 l = static_cast<__int128>(a.num) * b.den, r = static_cast<__int128>(b.num) * a.den;
+    if (l != r) return l < r;
+    return a.y && !b.y;
+  });
+  Cells out;
+  std::int64_t c = c0, r = r0;
+  for (const Ev& e : ev) {
+    out.emplace_back(static_cast<int>(c), static_cast<int>(r));
+    if (e.y) r += r1 > r0 ? 1 : -1; else c += c1 > c0 ? 1 : -1;
+  }
+  return out;
+}
+
+Cells traced(std::int64_t U0, std::int64_t V0, std::int64_t U1, std::int64_t V1) {
+  Cells out;
+  const double k = static_cast<double>(S);
+  og::bresenham4_visit(U0 / k, V0 / k, U1 / k, V1 / k, [&](int x, int y) { out.emplace_back(x, y); });
+  return out;
+}
+}  // namespace
+
+TEST(MapperBresenham4, ZeroLengthAndSameCellVisitNothing) {
+  EXPECT_TRUE(traced(5 * S + 3, 7 * S + 9, 5 * S + 3, 7 * S + 9).empty());
+  EXPECT_TRUE(traced(5 * S + 3, 7 * S + 9, 5 * S + 200, 7 * S + 1).empty());
+}
+
+TEST(MapperBresenham4, EdgesCornersAndNegativeCoordinates) {
+  const std::int64_t h = S / 2;
+  // Axis-aligned, both directions, from cell centres.
+  EXPECT_EQ(traced(h, h, 4 * S + h, h), (Cells{{0, 0}, {1, 0}, {2, 0}, {3, 0}}));
+  EXPECT_EQ(traced(h, h, h, -3 * S + h), (Cells{{0, 0}, {0, -1}, {0, -2}}));
+  // Exact diagonal through the corners: ties step y first.
+  EXPECT_EQ(traced(h, h, 2 * S + h, 2 * S + h), (Cells{{0, 0}, {0, 1}, {1, 1}, {1, 2}}));
+  // Start exactly on a cell boundary, going negative.
+  EXPECT_EQ(traced(0, h, -2 * S - 1, h), (Cells{{0, 0}, {-1, 0}, {-2, 0}}));
+  for (const auto& [a, b, c, d] : std::vector<std::array<std::int64_t, 4>>{
+           {h, h, 2 * S + h, 2 * S + h}, {0, 0, -3 * S, -3 * S}, {-5 * S + 1, 7 * S - 1, 9 * S, -4 * S},
+           {3, 250, 3, -2000}, {-1, -1, 5000, -1}})
+    EXPECT_EQ(traced(a, b, c, d), oracle(a, b, c, d)) << a << " " << b << " " << c << " " << d;
+}
+
+TEST(MapperBresenham4, MatchesExactCrossingOracleOnRandomRays) {
+  std::mt19937_64 rng(20261212);
+  std::uniform_int_distribution<std::int64_t> start(-300 * S, 300 * S), len(-700 * S, 700 * S), small(-3 * S, 3 * S);
+  for (int i = 0; i < 4000; ++i) {
+    const std::int64_t U0 = start(rng), V0 = start(rng);
+    // Every fourth ray short (near-degenerate directions), every eighth on a cell boundary.
+    std::int64_t U1 = U0 + (i % 4 == 0 ? small(rng) : len(rng)), V1 = V0 + (i % 4 == 0 ? small(rng) : len(rng));
+    if (i % 8 == 1) U1 = floor_div(U1, S) * S;
+    const Cells got = traced(U0, V0, U1, V1);
+    ASSERT_EQ(got, oracle(U0, V0, U1, V1)) << "ray " << i << ": " << U0 << " " << V0 << " " << U1 << " " << V1;
+    // 4-connected, |dc| + |dr| cells, the last one next to the end cell.
+    const int c1 = static_cast<int>(floor_div(U1, S)), r1 = static_cast<int>(floor_div(V1, S));
+    ASSERT_EQ(got.size(), static_cast<std::size_t>(std::abs(c1 - static_cast<int>(floor_div(U0, S))) +
+                                                   std::abs(r1 - static_cast<int>(floor_div(V0, S)))));
+    for (std::size_t k = 1; k < got.size(); ++k)
+      ASSERT_EQ(std::abs(got[k].first - got[k - 1].first) + std::abs(got[k].second - got[k - 1].second), 1);
+    if (!got.empty()) {
+      ASSERT_EQ(std::abs(got.back().first - c1) + std::abs(got.back().second - r1), 1);
+    }
+  }
+}
+
+// Against the floating-point exact traversal (grid_dda.hpp) on arbitrary real end points: they
+// differ only where the segment passes within the 1/65536-cell rounding of a cell corner.
+TEST(MapperBresenham4, AgreesWithExactDdaOnRealEndPoints) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> start(-300.0, 300.0), len(-700.0, 700.0);
+  int identical = 0;
+  const int n = 5000;
+  std::size_t cells = 0, differing_cells = 0;
+  for (int i = 0; i < n; ++i) {
+    const double u0 = start(rng), v0 = start(rng), u1 = u0 + len(rng), v1 = v0 + len(rng);
+    Cells a, b;
+    og::bresenham4_visit(u0, v0, u1, v1, [&](int x, int y) { a.emplace_back(x, y); });
+    og::dda_visit(u0, v0, u1, v1, [&](int x, int y) { b.emplace_back(x, y); });
+    ASSERT_EQ(a.size(), b.size());
+    identical += a == b;
+    cells += a.size();
+    for (std::size_t k = 0; k < a.size(); ++k) differing_cells += a[k] != b[k];
+  }
+  std::printf("bresenham4 vs exact DDA: %d / %d rays identical, %zu of %zu cells differ\n", identical, n,
+              differing_cells, cells);
+  EXPECT_GE(identical, n * 9 / 10);
+  EXPECT_LE(differing_cells * 1000, cells);  // < 0.1% of the cells
+}
