@@ -1,0 +1,50 @@
+#pragma once
+// A fixed-capacity ring of wheel-odometry poses (odometry2d_t's x, y, theta in the odometry
+// frame), looked up at scan times: linear interpolation between the two bracketing samples
+// (heading along the shorter arc), or linear extrapolation from the newest two samples for a
+// scan at most `max_extrapolation` newer than the newest sample (odometry published at or after
+// the scan has not arrived yet). Units: us, m, rad. No allocation after construction.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace sextant::icp_odometry {
+
+struct StampedPose2 {
+  std::int64_t utime = 0;  // [us]
+  double x = 0.0;          // [m]
+  double y = 0.0;          // [m]
+  double theta = 0.0;      // [rad]
+};
+
+enum class OdometryLookup : std::uint8_t {
+  kOk,       // interpolated or extrapolated
+  kEmpty,    // no sample yet
+  kTooOld,   // before the oldest sample kept
+  kTooNew,   // newer than the newest sample by more than max_extrapolation (or one sample only)
+};
+
+class OdometryBuffer {
+ public:
+  // capacity >= 2 samples (the daemon keeps 2 s at 100 Hz: 256).
+  explicit OdometryBuffer(std::size_t capacity);
+
+  // false (and nothing stored) for a non-finite pose or a utime not after the newest one.
+  [[nodiscard]] bool push(const StampedPose2& sample);
+  [[nodiscard]] OdometryLookup at(std::int64_t utime, std::int64_t max_extrapolation, StampedPose2& out) const;
+
+  [[nodiscard]] std::size_t size() const noexcept { return size_; }
+  [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
+  [[nodiscard]] std::int64_t newest_utime() const noexcept;
+
+ private:
+  [[nodiscard]] const StampedPose2& get(std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }
+  std::vector<StampedPose2> ring_;
+  std::size_t head_ = 0;  // oldest
+  std::size_t size_ = 0;
+};
+
+// Pose between a (s = 0) and b (s = 1); s outside [0, 1] extrapolates.
+[[nodiscard]] StampedPose2 blend(const StampedPose2& a, const StampedPose2& b, std::int64_t utime);
+
+}  // namespace sextant::icp_odometry

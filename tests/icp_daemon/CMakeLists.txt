@@ -1,0 +1,13 @@
+# icp-odometry daemon: units, lockstep runs on simulator logs, robustness, 3D and live processes.
+sextant_test(test_icp_daemon_units
+  SOURCES test_icp_daemon_units.cpp
+  DEPS sextant::icp_odometry_daemon_lib sextant::allocation_counter
+  TIMEOUT 60)
+foreach(t lockstep robustness processes)
+  sextant_test(test_icp_daemon_${t}
+    SOURCES test_icp_daemon_${t}.cpp
+    DEPS sextant::icp_odometry_daemon_lib sextant::lcmtypes PkgConfig::LCM
+    TIMEOUT 300)
+  add_dependencies(test_icp_daemon_${t} icp-odometry sextant-sim)
+endforeach()
+add_dependencies(test_icp_daemon_processes sextant-lidar3d-sim sextant-logplayer)
