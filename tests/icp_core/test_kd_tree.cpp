@@ -57,6 +57,18 @@ void check_against_brute_force(std::size_t leaf) {
     } else {
       EXPECT_EQ(nr.index, -1);
     }
+    // Seeded with a random candidate (near or far, inside or outside the gate, or invalid):
+    // still the exact nearest within the gate.
+    const auto hint = static_cast<std::int32_t>(q % 7 == 0 ? -1 : (q * 7919) % static_cast<int>(pts.size() + 3));
+    const Neighbor nh = tree.nearest(x, radius2, hint);
+    if (sorted[0] < radius2) {
+      EXPECT_DOUBLE_EQ(nh.distance2, sorted[0]) << "hint " << hint;
+      EXPECT_DOUBLE_EQ(d2[static_cast<std::size_t>(nh.index)], sorted[0]);
+    } else {
+      EXPECT_EQ(nh.index, -1) << "hint " << hint;
+    }
+    const Neighbor nhu = tree.nearest(x, std::numeric_limits<double>::infinity(), nn.index);
+    EXPECT_DOUBLE_EQ(nhu.distance2, sorted[0]);
     const std::size_t k = 1 + static_cast<std::size_t>(q % 20);
     const std::size_t got = tree.knn(x, k, out);
     ASSERT_EQ(got, k);

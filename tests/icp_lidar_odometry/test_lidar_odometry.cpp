@@ -125,7 +125,6 @@ TEST(IcpLidarOdometry, ConstantVelocityWithoutOdometry) {
   OdometryResult<2> r;
   for (std::size_t k = 0; k < 100; ++k) {
     r = lo.step(cast(world, truth[k], rng, 0.01));
-    if (getenv("ICP_DEBUG")) printf("%zu %d %d %f %f it %d inl %f thr %f map %zu\n", k, (int)r.status, (int)r.registration, r.pose.translation().x(), r.pose.translation().y(), r.iterations, r.inlier_ratio, r.threshold, r.map_points);
   }
   const Eigen::Isometry2d err = (truth[0].inverse() * truth[99]).inverse() * r.pose;
   EXPECT_LT(err.translation().norm(), 0.1);
@@ -201,6 +200,41 @@ TEST(IcpSegmentErrors, AnalyticHeadingBias) {
   const auto zero = icp_tools::segment_errors(ref, ref, 1.0);
   EXPECT_DOUBLE_EQ(zero.mean_translation, 0.0);
   EXPECT_DOUBLE_EQ(zero.mean_heading, 0.0);
+}
+
+TEST(IcpSegmentErrors, Analytic3DScaleAndRotationBias) {
+  // Reference: 0.1 m steps along a line tilted out of the plane. Estimate: steps 2% too long
+  // with a rotation bias of b rad per step about a fixed axis. Over a segment of n steps the
+  // relative rotation error is n b exactly; with b = 0 the translation error is 0.02 * n * 0.1.
+  const Eigen::Vector3d dir = Eigen::Vector3d(1, 0.5, 0.2).normalized();
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.2, 1.0).normalized();
+  for (const double b : {0.0, 0.002}) {
+    std::vector<Eigen::Isometry3d> ref, est;
+    Eigen::Isometry3d e = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+    step.translation() = 0.102 * dir;
+    step.linear() = Eigen::AngleAxisd(b, axis).toRotationMatrix();
+    for (int k = 0; k < 200; ++k) {
+      Eigen::Isometry3d g = Eigen::Isometry3d::Identity();
+      g.translation() = 0.1 * k * dir;
+      ref.push_back(g);
+      est.push_back(e);
+      e = e * step;
+    }
+    const auto s = icp_tools::segment_errors(ref, est, 1.0);
+    ASSERT_GT(s.segments, 180u);
+    // 1.0 m is reached after 10 steps (11 when rounding puts the 10-step path just below 1.0).
+    EXPECT_NEAR(s.mean_heading, 10.0 * b, 1.01 * b + 1e-12);
+    if (b == 0.0) {
+      EXPECT_NEAR(s.mean_translation, 0.02, 0.0021);
+    }
+  }
+  std::vector<Eigen::Isometry3d> same(50, Eigen::Isometry3d::Identity());
+  for (int k = 0; k < 50; ++k) same[static_cast<std::size_t>(k)].translation().x() = 0.1 * k;
+  const auto zero = icp_tools::segment_errors(same, same, 1.0);
+  EXPECT_GT(zero.segments, 30u);
+  EXPECT_DOUBLE_EQ(zero.mean_translation, 0.0);
+  EXPECT_NEAR(zero.mean_heading, 0.0, 1e-7);
 }
 
 }  // namespace

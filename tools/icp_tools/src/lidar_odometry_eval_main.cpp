@@ -30,7 +30,8 @@ options (defaults in brackets):
   --max-range R                beams beyond R are dropped [m] [30]
   --points-per-voxel N         [5]
   --min-motion M               adaptive threshold sampled only above this motion [m] [0.02]
-  --map-radius R               local map radius [m] [= max range]
+  --map-radius R               local map radius [m] [15]
+  --max-voxels N               local map capacity in voxels [100000]
   --initial-threshold T        correspondence gate before adaptation [m] [2]
   --method point|plane         ICP residual [point]
   --segments L1,L2,...         segment lengths [m] [1,10]
@@ -93,7 +94,6 @@ int main(int argc, char** argv) {
     } else if (a == "--max-range") {
       if (!val()) return bad("--max-range needs a number");
       cfg.max_range = v;
-      cfg.local_map_radius = v;
     } else if (a == "--points-per-voxel") {
       if (!val() || v < 1) return bad("--points-per-voxel needs a number >= 1");
       cfg.max_points_per_voxel = static_cast<std::size_t>(v);
@@ -103,6 +103,9 @@ int main(int argc, char** argv) {
     } else if (a == "--map-radius") {
       if (!val()) return bad("--map-radius needs a number");
       cfg.local_map_radius = v;
+    } else if (a == "--max-voxels") {
+      if (!val() || v < 1) return bad("--max-voxels needs a number >= 1");
+      cfg.max_voxels = static_cast<std::size_t>(v);
     } else if (a == "--initial-threshold") {
       if (!val()) return bad("--initial-threshold needs a number");
       cfg.initial_threshold = v;

@@ -1,12 +1,21 @@
 #include "segment_errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 namespace sextant::icp_tools {
 
-SegmentErrors segment_errors(std::span<const Eigen::Isometry2d> reference,
-                             std::span<const Eigen::Isometry2d> estimate, double length) {
+namespace {
+
+double angle_of(const Eigen::Isometry2d& e) { return std::abs(std::atan2(e.linear()(1, 0), e.linear()(0, 0))); }
+double angle_of(const Eigen::Isometry3d& e) {
+  // theta = acos((trace R - 1) / 2), clamped against rounding.
+  return std::acos(std::clamp((e.linear().trace() - 1.0) / 2.0, -1.0, 1.0));
+}
+
+template <typename Iso>
+SegmentErrors segment_errors_impl(std::span<const Iso> reference, std::span<const Iso> estimate, double length) {
   SegmentErrors out;
   const std::size_t n = std::min(reference.size(), estimate.size());
   if (n < 2) return out;
@@ -19,11 +28,11 @@ SegmentErrors segment_errors(std::span<const Eigen::Isometry2d> reference,
     if (j < i) j = i;
     while (j < n && path[j] - path[i] < length) ++j;  // path is non-decreasing: j only advances
     if (j >= n) break;
-    const Eigen::Isometry2d g = reference[i].inverse() * reference[j];
-    const Eigen::Isometry2d p = estimate[i].inverse() * estimate[j];
-    const Eigen::Isometry2d e = g.inverse() * p;
+    const Iso g = reference[i].inverse() * reference[j];
+    const Iso p = estimate[i].inverse() * estimate[j];
+    const Iso e = g.inverse() * p;
     const double t = e.translation().norm();
-    const double h = std::abs(std::atan2(e.linear()(1, 0), e.linear()(0, 0)));
+    const double h = angle_of(e);
     sum_t += t;
     sum_t2 += t * t;
     sum_h += h;
@@ -36,6 +45,18 @@ SegmentErrors segment_errors(std::span<const Eigen::Isometry2d> reference,
     out.rms_translation = std::sqrt(sum_t2 / m);
   }
   return out;
+}
+
+}  // namespace
+
+SegmentErrors segment_errors(std::span<const Eigen::Isometry2d> reference,
+                             std::span<const Eigen::Isometry2d> estimate, double length) {
+  return segment_errors_impl<Eigen::Isometry2d>(reference, estimate, length);
+}
+
+SegmentErrors segment_errors(std::span<const Eigen::Isometry3d> reference,
+                             std::span<const Eigen::Isometry3d> estimate, double length) {
+  return segment_errors_impl<Eigen::Isometry3d>(reference, estimate, length);
 }
 
 }  // namespace sextant::icp_tools

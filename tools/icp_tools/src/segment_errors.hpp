@@ -19,5 +19,8 @@ struct SegmentErrors {
 
 [[nodiscard]] SegmentErrors segment_errors(std::span<const Eigen::Isometry2d> reference,
                                            std::span<const Eigen::Isometry2d> estimate, double length);
+// 3D: the same metric; "heading" is the rotation angle of E (axis-angle norm) [rad].
+[[nodiscard]] SegmentErrors segment_errors(std::span<const Eigen::Isometry3d> reference,
+                                           std::span<const Eigen::Isometry3d> estimate, double length);
 
 }  // namespace sextant::icp_tools

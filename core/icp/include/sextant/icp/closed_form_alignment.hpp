@@ -4,7 +4,10 @@
 //   minimise  sum_i w_i |R p_i + t - q_i|^2
 //   mu_p, mu_q = weighted centroids,  S = sum_i w_i (q_i - mu_q)(p_i - mu_p)^T = U Sigma V^T
 //   R = U diag(1, .., 1, det(U V^T)) V^T,   t = mu_q - R mu_p.
-// Fixed-size SVD: no allocation.
+// 2D needs no SVD: R(theta) maximises tr(R^T S) = cos(theta) (S00 + S11) + sin(theta) (S10 - S01),
+// so theta = atan2(S10 - S01, S00 + S11) exactly, always a proper rotation.
+// 3D: fixed-size SVD, no allocation.
+#include <cmath>
 #include <cstddef>
 #include <span>
 
@@ -40,10 +43,15 @@ class ClosedFormAlignment {
     if (!(weight_ > 0.0)) return false;
     const Vec<D> mp = sum_p_ / weight_, mq = sum_q_ / weight_;  // relative to p0_, q0_
     const Mat<D> s = sum_qp_ - weight_ * mq * mp.transpose();
-    const Eigen::JacobiSVD<Mat<D>> svd(s, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Mat<D> diag = Mat<D>::Identity();
-    if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) diag(D - 1, D - 1) = -1.0;
-    const Mat<D> r = svd.matrixU() * diag * svd.matrixV().transpose();
+    Mat<D> r;
+    if constexpr (D == 2) {
+      r = Eigen::Rotation2D<double>(std::atan2(s(1, 0) - s(0, 1), s(0, 0) + s(1, 1))).toRotationMatrix();
+    } else {
+      const Eigen::JacobiSVD<Mat<D>> svd(s, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Mat<D> diag = Mat<D>::Identity();
+      if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) diag(D - 1, D - 1) = -1.0;
+      r = svd.matrixU() * diag * svd.matrixV().transpose();
+    }
     out = Isometry<D>::Identity();
     out.linear() = r;
     out.translation() = (q0_ + mq) - r * (p0_ + mp);

@@ -58,6 +58,20 @@ class KdTree {
     return best;
   }
 
+  // The same query seeded with a candidate (e.g. the previous ICP iteration's match of this
+  // point, which has barely moved): its distance bounds the search from the start, so far
+  // fewer nodes are visited. Still the exact nearest neighbour; hint -1 (or out of range) = none.
+  [[nodiscard]] Neighbor nearest(const Vec<D>& q, double max_distance2, std::int32_t hint) const {
+    Neighbor best{-1, max_distance2};
+    if (hint >= 0 && static_cast<std::size_t>(hint) < points_.size()) {
+      const double d2 = (points_[static_cast<std::size_t>(hint)] - q).squaredNorm();
+      if (d2 < max_distance2) best = Neighbor{hint, d2};
+    }
+    if (!nodes_.empty()) search_nearest(0, q, best);
+    if (best.index < 0) best.distance2 = std::numeric_limits<double>::infinity();
+    return best;
+  }
+
   // Up to k (<= kMaxK, <= out.size()) nearest points sorted by distance; returns the count.
   std::size_t knn(const Vec<D>& q, std::size_t k, std::span<Neighbor> out) const {
     k = std::min({k, kMaxK, out.size(), points_.size()});

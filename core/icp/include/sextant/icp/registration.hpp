@@ -77,6 +77,7 @@ class Registration {
   std::vector<Vec<D>> normals_;  // unit normals of target_
   std::vector<std::uint8_t> normal_state_;  // 0 not fitted yet, 1 valid, 2 degenerate
   std::vector<Vec<D>> source_;   // preprocessed source of the current align()
+  std::vector<std::int32_t> match_;  // last iteration's target match per source point (kd hint)
   std::size_t n_target_ = 0;
   std::size_t n_source_ = 0;
   bool have_normals_ = false;

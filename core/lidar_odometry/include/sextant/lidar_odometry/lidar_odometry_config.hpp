@@ -25,8 +25,12 @@ struct LidarOdometryConfig {
   std::size_t max_points_per_voxel = 5;
   // Map capacity in voxels; voxels farther than local_map_radius from the current position
   // are dropped each scan. New voxels beyond capacity are refused and counted.
-  std::size_t max_voxels = 20000;
-  double local_map_radius = 30.0;
+  // Measured with sextant-lidar-odometry-eval (tools/icp_tools/README.md): 20000 voxels and a
+  // 30 m radius filled up on intel.clf (395,579 points refused, a stale map, 1 m segment error
+  // 0.20 m); 100000 voxels within 15 m refuse nothing there or on fr079.clf, and the smaller map
+  // cuts the per-scan kd-tree build (Intel 1 m error 0.04 m, 2.7 ms CPU per scan).
+  std::size_t max_voxels = 100000;
+  double local_map_radius = 15.0;
   // Adaptive threshold (KISS-ICP eq. 3-5): sigma from the model deviation of past scans,
   // correspondences gated at 3 sigma, kernel scale sigma / 3. Before the first sample, and
   // whenever the robot moved less than min_motion between scans, initial_threshold is kept.

@@ -1,3 +1,7 @@
+#pragma once
+// Definitions of Registration<D> (registration.hpp), included by registration_2d.cpp and
+// registration_3d.cpp only: each explicitly instantiates one dimension, so the two heavy
+// instantiations compile in parallel and neither TU pays for the other's Eigen solvers.
 #include "sextant/icp/registration.hpp"
 
 #include <algorithm>
@@ -13,9 +17,9 @@
 
 namespace sextant::icp {
 
-namespace {
+namespace registration_detail {
 
-const IcpConfig& checked(const IcpConfig& c) {
+inline const IcpConfig& checked(const IcpConfig& c) {
   const std::string err = c.validate();
   if (!err.empty()) throw std::invalid_argument("IcpConfig: " + err);
   return c;
@@ -28,7 +32,10 @@ bool is_rigid(const Isometry<D>& t) {
   return (r.transpose() * r - Mat<D>::Identity()).cwiseAbs().maxCoeff() < 1e-6 && r.determinant() > 0.0;
 }
 
-}  // namespace
+}  // namespace registration_detail
+
+using registration_detail::checked;
+using registration_detail::is_rigid;
 
 template <int D>
 Registration<D>::Registration(const IcpConfig& config)
@@ -39,7 +46,8 @@ Registration<D>::Registration(const IcpConfig& config)
       target_(config.max_points),
       normals_(config.max_points),
       normal_state_(config.max_points, 0),
-      source_(config.max_points) {}
+      source_(config.max_points),
+      match_(config.max_points, -1) {}
 
 template <int D>
 void Registration<D>::set_max_correspondence_distance(double distance) {
@@ -103,9 +111,15 @@ void Registration<D>::fit_normal(std::size_t i) {
     cov += d * d.transpose();
   }
   // Normal = eigenvector of the smallest eigenvalue of the neighbourhood scatter (PCA).
-  const Eigen::SelfAdjointEigenSolver<Mat<D>> es(cov);
+  // computeDirect: closed-form 2x2 / 3x3 (characteristic polynomial roots), far cheaper to run
+  // and to compile than the iterative QR solver, and accurate enough for a normal direction.
+  // The scatter is scaled to unit max entry first so the cubic stays well conditioned.
+  const double scale = cov.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0) || !std::isfinite(scale)) return;
+  Eigen::SelfAdjointEigenSolver<Mat<D>> es;
+  es.computeDirect(cov / scale);
   const Vec<D> ev = es.eigenvalues();
-  const bool spread = ev(D - 1) > 1e-20;
+  const bool spread = ev(D - 1) > 1e-20 / scale;
   const bool not_line = D == 2 || ev(1) > 1e-6 * ev(D - 1);  // 3D: plane, not a line
   if (es.info() != Eigen::Success || !spread || !not_line) return;
   normals_[i] = es.eigenvectors().col(0).normalized();
@@ -149,7 +163,7 @@ void Registration<D>::evaluate(const Isometry<D>& t, RegistrationResult<D>& res)
   std::size_t m = 0, m_rows = 0;
   for (std::size_t i = 0; i < n_source_; ++i) {
     const Vec<D> p = t * source_[i];
-    const Neighbor nb = tree_.nearest(p, max_d2);
+    const Neighbor nb = tree_.nearest(p, max_d2, match_[i]);
     if (nb.index < 0) continue;
     const auto j = static_cast<std::size_t>(nb.index);
     const Vec<D> d = p - target_[j];
@@ -194,7 +208,8 @@ void Registration<D>::evaluate(const Isometry<D>& t, RegistrationResult<D>& res)
   for (int k = 0; k < kDof<D>; ++k) inv(k) = 1.0 / std::max(es.eigenvalues()(k), lmax * 1e-12);
   res.covariance = sigma2 * es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
   if (sum_wn > 0.0) {
-    const Eigen::SelfAdjointEigenSolver<Mat<D>> en(nnt);
+    Eigen::SelfAdjointEigenSolver<Mat<D>> en;
+    en.computeDirect(nnt, Eigen::EigenvaluesOnly);  // closed form, as in fit_normal
     res.translation_constraint = std::max(0.0, en.eigenvalues()(0)) / sum_wn;
     res.degenerate = res.translation_constraint < config_.degeneracy_threshold;
   }
@@ -226,6 +241,7 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
   }
   const double max_d2 = config_.max_correspondence_distance * config_.max_correspondence_distance;
   const bool plane = config_.method == IcpMethod::kPointToPlane;
+  std::fill(match_.begin(), match_.begin() + static_cast<std::ptrdiff_t>(n_source_), -1);
   Isometry<D> t = initial_guess;
   res.status = RegistrationStatus::kOk;
   for (int it = 0; it < config_.max_iterations; ++it) {
@@ -235,7 +251,8 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
       ClosedFormAlignment<D> acc;
       for (std::size_t i = 0; i < n_source_; ++i) {
         const Vec<D> p = t * source_[i];
-        const Neighbor nb = tree_.nearest(p, max_d2);
+        const Neighbor nb = tree_.nearest(p, max_d2, match_[i]);
+        match_[i] = nb.index;
         if (nb.index < 0) continue;
         const double w = robust_weight(config_.kernel, std::sqrt(nb.distance2), config_.kernel_scale);
         acc.add(p, target_[static_cast<std::size_t>(nb.index)], w);
@@ -248,7 +265,8 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
       DofVec<D> g = DofVec<D>::Zero();
       for (std::size_t i = 0; i < n_source_; ++i) {
         const Vec<D> p = t * source_[i];
-        const Neighbor nb = tree_.nearest(p, max_d2);
+        const Neighbor nb = tree_.nearest(p, max_d2, match_[i]);
+        match_[i] = nb.index;
         if (nb.index < 0) continue;
         const auto j = static_cast<std::size_t>(nb.index);
         Vec<D> n;
@@ -295,8 +313,5 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
   evaluate(t, res);
   return res;
 }
-
-template class Registration<2>;
-template class Registration<3>;
 
 }  // namespace sextant::icp
