@@ -45,6 +45,11 @@ std::optional<int> EchoDaemon::configure(int argc, const char* const* argv) {
         scan_pub_.publish(out_);
         ++echoed_;
         return Outcome::kProcessed;
+      },
+      [this](sextant::laser_scan_t& in) {
+        in.ranges.reserve(static_cast<std::size_t>(cfg_.max_beams));
+        in.intensities.reserve(static_cast<std::size_t>(cfg_.max_beams));
+        in.frame.reserve(64);
       });
   daemon_.every(cfg_.save_period, [this](std::int64_t now_utime) {
     checkpoint_.utime = now_utime;

@@ -122,6 +122,9 @@ class TypedSubscription final : public SubscriptionBase {
  public:
   explicit TypedSubscription(F handler) : handler_(std::move(handler)) {}
 
+  // The reused message, for Daemon::subscribe()'s preallocation hook only.
+  Msg& message() noexcept { return msg_; }
+
   Result dispatch(const void* data, int size, const Event& event, std::string& error) override {
     // Structural pre-check (wire_guard.hpp): the generated decoder trusts array counts.
     if constexpr (WireLayout<Msg>::value != nullptr) {
@@ -221,6 +224,15 @@ class Daemon {
   // the call only.
   template <class Msg, class F>
   void subscribe(std::string_view channel, F&& handler) {
+    subscribe<Msg>(channel, std::forward<F>(handler), [](Msg&) {});
+  }
+
+  // The same, with `preallocate(Msg&)` called once on the subscription's message before the
+  // first decode: reserve the arrays and strings to their configured maxima there, so no
+  // message after start-up grows them (a vector grown from an empty array by decode() gets
+  // exactly the capacity it needs, so without this a later, larger message allocates).
+  template <class Msg, class F, class P>
+  void subscribe(std::string_view channel, F&& handler, P&& preallocate) {
     using Sub = detail::TypedSubscription<Msg, std::decay_t<F>>;
     if constexpr (WireLayout<Msg>::value != nullptr) {
       // A layout that disagrees with the generated code would drop every message: refuse it
@@ -232,7 +244,9 @@ class Daemon {
         throw std::logic_error(std::string("wire_guard.hpp: layout of ") + Msg::getTypeName() +
                                " does not match its encoding");
     }
-    add_subscription(channel, std::make_unique<Sub>(std::forward<F>(handler)));
+    auto sub = std::make_unique<Sub>(std::forward<F>(handler));
+    std::forward<P>(preallocate)(sub->message());
+    add_subscription(channel, std::move(sub));
   }
 
   // An output channel (call after configure()). Several publishers of one channel share its
