@@ -3,7 +3,8 @@
 // Fixed capacity (no allocation after construction). Poses must arrive in time order: an older
 // or equal stamp, or a non-finite pose, is rejected and counted by the caller.
 #include <cstdint>
-#include <vector>
+
+#include "sextant/mapper/stamped_ring.hpp"
 
 namespace sextant::mapper {
 
@@ -11,8 +12,6 @@ struct StampedPose2 {
   std::int64_t utime = 0;  // [us]
   double x = 0.0, y = 0.0, theta = 0.0;  // [m, m, rad]
 };
-
-enum class PoseLookup : std::uint8_t { kOk, kTooOld, kTooNew, kEmpty };
 
 class PoseBuffer {
  public:
@@ -24,17 +23,12 @@ class PoseBuffer {
   // away (kTooOld / kTooNew otherwise). Also kTooOld / kTooNew when the bracketing poses are
   // more than 2 * max_gap_us apart (a gap in the pose stream).
   [[nodiscard]] PoseLookup at(std::int64_t utime, std::int64_t max_gap_us, StampedPose2& out) const noexcept;
-  [[nodiscard]] std::size_t size() const noexcept { return size_; }
-  [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
-  [[nodiscard]] std::int64_t newest_utime() const noexcept;
+  [[nodiscard]] std::size_t size() const noexcept { return ring_.size(); }
+  [[nodiscard]] bool empty() const noexcept { return ring_.empty(); }
+  [[nodiscard]] std::int64_t newest_utime() const noexcept { return ring_.newest_utime(); }
 
  private:
-  [[nodiscard]] const StampedPose2& get(std::size_t i) const noexcept {  // 0 = oldest
-    return ring_[(head_ + i) % ring_.size()];
-  }
-  std::vector<StampedPose2> ring_;
-  std::size_t head_ = 0;
-  std::size_t size_ = 0;
+  StampedRing<StampedPose2> ring_;
 };
 
 }  // namespace sextant::mapper

@@ -6,9 +6,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
-#include <vector>
 
-#include "sextant/mapper/pose_buffer.hpp"  // PoseLookup
+#include "sextant/mapper/stamped_ring.hpp"
 
 namespace sextant::mapper {
 
@@ -27,17 +26,12 @@ class PoseBuffer3 {
   // interpolation of the position and slerp of the orientation (Shoemake 1985) at
   // s = (t - t_a) / (t_b - t_a); outside the span, the end pose if within `max_gap_us`.
   [[nodiscard]] PoseLookup at(std::int64_t utime, std::int64_t max_gap_us, StampedPose3& out) const noexcept;
-  [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
-  [[nodiscard]] std::size_t size() const noexcept { return size_; }
-  [[nodiscard]] std::int64_t newest_utime() const noexcept;
+  [[nodiscard]] bool empty() const noexcept { return ring_.empty(); }
+  [[nodiscard]] std::size_t size() const noexcept { return ring_.size(); }
+  [[nodiscard]] std::int64_t newest_utime() const noexcept { return ring_.newest_utime(); }
 
  private:
-  [[nodiscard]] const StampedPose3& get(std::size_t i) const noexcept {  // 0 = oldest
-    return ring_[(head_ + i) % ring_.size()];
-  }
-  std::vector<StampedPose3> ring_;
-  std::size_t head_ = 0;
-  std::size_t size_ = 0;
+  StampedRing<StampedPose3> ring_;
 };
 
 }  // namespace sextant::mapper
