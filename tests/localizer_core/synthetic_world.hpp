@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sextant/particle_filter/grid_view.hpp"
+#include "sextant/particle_filter/scan_view.hpp"
 #include "sextant/particle_filter/pose2.hpp"
 
 namespace sextant::localizer_test {
@@ -107,6 +108,27 @@ inline std::vector<Pose2> make_odometry(const std::vector<Pose2>& truth, std::mt
     odom.push_back(particle_filter::compose(odom.back(), d));
   }
   return odom;
+}
+
+// One drive through the world: the true poses, odometry starting at `odom_start` (an odom frame
+// other than the map frame) and a simulated scan at every true pose, all from `seed`.
+struct SimRun {
+  std::vector<Pose2> truth, odom;
+  std::vector<Scan> scans;
+};
+
+inline SimRun make_sim_run(const World& w, std::uint64_t seed, Pose2 odom_start) {
+  SimRun out;
+  out.truth = make_trajectory();
+  std::mt19937_64 rng(seed);
+  out.odom = make_odometry(out.truth, rng, odom_start);
+  for (const auto& p : out.truth) out.scans.push_back(simulate_scan(w, p, rng));
+  return out;
+}
+
+// The filter's view of a simulated scan (range_min 5 cm).
+inline particle_filter::ScanView scan_view(const Scan& s, std::int64_t utime) {
+  return {utime, s.angle_min, s.angle_increment, 0.05f, s.range_max, s.ranges};
 }
 
 }  // namespace sextant::localizer_test

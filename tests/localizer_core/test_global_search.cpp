@@ -15,10 +15,7 @@ namespace lt = sextant::localizer_test;
 
 namespace {
 
-struct SimRun {
-  std::vector<pf::Pose2> truth, odom;
-  std::vector<lt::Scan> scans;
-};
+using lt::SimRun;
 
 const lt::World& world() {
   static const lt::World w = lt::make_world();
@@ -26,20 +23,11 @@ const lt::World& world() {
 }
 
 const SimRun& run() {
-  static const SimRun r = [] {
-    SimRun out;
-    out.truth = lt::make_trajectory();
-    std::mt19937_64 rng(4048);
-    out.odom = lt::make_odometry(out.truth, rng, {-2.0, 5.0, 0.5});
-    for (const auto& p : out.truth) out.scans.push_back(lt::simulate_scan(world(), p, rng));
-    return out;
-  }();
+  static const SimRun r = lt::make_sim_run(world(), 4048, {-2.0, 5.0, 0.5});
   return r;
 }
 
-pf::ScanView view(const lt::Scan& s, std::int64_t utime) {
-  return {utime, s.angle_min, s.angle_increment, 0.05f, s.range_max, s.ranges};
-}
+pf::ScanView view(const lt::Scan& s, std::int64_t utime) { return lt::scan_view(s, utime); }
 
 std::int64_t step_utime(std::size_t k) { return 1'000'000 + static_cast<std::int64_t>(k) * 200'000; }
 
