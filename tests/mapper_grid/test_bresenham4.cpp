@@ -85,9 +85,11 @@ TEST(MapperBresenham4, MatchesExactCrossingOracleOnRandomRays) {
   std::uniform_int_distribution<std::int64_t> start(-300 * S, 300 * S), len(-700 * S, 700 * S), small(-3 * S, 3 * S);
   for (int i = 0; i < 4000; ++i) {
     const std::int64_t U0 = start(rng), V0 = start(rng);
-    // Every fourth ray short (near-degenerate directions), every eighth on a cell boundary.
+    // Every fourth ray short (near-degenerate directions); end points on an x border, a y border
+    // or a corner (the t = 1 ties discussed at bresenham4_visit when an axis steps negatively).
     std::int64_t U1 = U0 + (i % 4 == 0 ? small(rng) : len(rng)), V1 = V0 + (i % 4 == 0 ? small(rng) : len(rng));
-    if (i % 8 == 1) U1 = floor_div(U1, S) * S;
+    if (i % 8 == 1 || i % 8 == 3) U1 = floor_div(U1, S) * S;
+    if (i % 8 == 5 || i % 8 == 3 || i % 16 == 4) V1 = floor_div(V1, S) * S;
     const Cells got = traced(U0, V0, U1, V1);
     ASSERT_EQ(got, oracle(U0, V0, U1, V1)) << "ray " << i << ": " << U0 << " " << V0 << " " << U1 << " " << V1;
     // 4-connected, |dc| + |dr| cells, the last one next to the end cell.

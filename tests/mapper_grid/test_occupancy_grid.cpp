@@ -272,11 +272,14 @@ TEST(MapperGrid, SensorOffsetComposesWithRobotPose) {
   EXPECT_EQ(g.state(10, 10), og::CellState::kUnknown);
 }
 
-TEST(MapperGrid, RandomBeamsMatchOracleCells) {
-  // Each single-beam scan must mark exactly the Bresenham cells free and the end cell occupied.
-  std::mt19937_64 rng(42);
+namespace {
+// Single-beam scans on seeded random rays: the grid must mark exactly the oracle's cells free
+// and the end cell occupied, for the traversal under test.
+void expect_random_beams_match_oracle(og::RayTraversal traversal, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
   std::uniform_int_distribution<int> cell(0, 99);
   og::GridConfig c = unit_config(100, 100);
+  c.traversal = traversal;
   og::OccupancyGrid g(c);
   for (int trial = 0; trial < 300; ++trial) {
     g.clear();
@@ -286,7 +289,14 @@ TEST(MapperGrid, RandomBeamsMatchOracleCells) {
     const float a = static_cast<float>(std::atan2(dy, dx));
     (void)g.insert_scan({c0 + 0.5, r0 + 0.5, 0.0}, one_beam(&r, a));
     std::set<std::pair<int, int>> expect_free;
-    og::bresenham_visit(c0, r0, c1, r1, [&](int x, int y) { expect_free.emplace(x, y); });
+    const auto add = [&](int x, int y) { expect_free.emplace(x, y); };
+    if (traversal == og::RayTraversal::kBresenham) {
+      og::bresenham_visit(c0, r0, c1, r1, add);
+    } else {
+      // The end point as insert_scan computes it (1 m cells, origin 0): sensor + r (cos a, sin a).
+      const double ad = static_cast<double>(a);
+      og::bresenham4_visit(c0 + 0.5, r0 + 0.5, c0 + 0.5 + r * std::cos(ad), r0 + 0.5 + r * std::sin(ad), add);
+    }
     for (int y = 0; y < 100; ++y)
       for (int x = 0; x < 100; ++x) {
         og::CellState want = og::CellState::kUnknown;
@@ -296,6 +306,18 @@ TEST(MapperGrid, RandomBeamsMatchOracleCells) {
                                        << c0 << "," << r0 << " -> " << c1 << "," << r1;
       }
   }
+}
+}  // namespace
+
+TEST(MapperGrid, RandomBeamsMatchOracleCells) {
+  expect_random_beams_match_oracle(og::RayTraversal::kBresenham, 42);
+}
+
+// The default traversal (4-connected integer Bresenham) against bresenham4_visit, itself checked
+// against an exact border-crossing oracle in test_bresenham4.cpp.
+TEST(MapperGrid, RandomBeamsMatchOracleCellsBresenham4) {
+  EXPECT_EQ(og::GridConfig{}.traversal, og::RayTraversal::kBresenham4);
+  expect_random_beams_match_oracle(og::RayTraversal::kBresenham4, 43);
 }
 
 TEST(MapperGrid, StampWrapKeepsOncePerScanAndObservedCells) {
@@ -382,4 +404,59 @@ TEST(MapperGrid, NoReturnFreeRangeLimitsOrIgnoresNoReturnBeams) {
   (void)g2.insert_scan({2.5, 2.5, 0.0}, s2);
   EXPECT_EQ(g2.state(21, 2), og::CellState::kFree);
   EXPECT_EQ(g2.state(23, 2), og::CellState::kUnknown);
+}
+
+// Many-beam scans against a brute-force oracle of insertPointCloud's per-scan semantics: the
+// free set is the union of every beam's bresenham4_visit cells minus the scan's end cells, the
+// end cells of returns get one hit, the rest one miss, each clamped (eq. 9.7). 600 scans, so the
+// 1-byte scan stamp wraps around twice; beams overlap near the sensor and repeat (same angle).
+TEST(MapperGrid, ManyBeamScansMatchOncePerScanOracle) {
+  og::OccupancyGrid g(unit_config(100, 100));  // default traversal: 4-connected, once per scan
+  ASSERT_EQ(g.config().traversal, og::RayTraversal::kBresenham4);
+  std::vector<int> want(100 * 100, 0);  // raw log-odds
+  std::vector<bool> seen(100 * 100, false);
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> pos(25.0, 75.0);
+  std::uniform_real_distribution<float> range(0.0f, 24.0f), ang(-3.2f, 3.2f), inc(0.0f, 0.08f);
+  std::uint64_t updated_oracle = 0, updated_grid = 0;
+  for (int scan = 0; scan < 600; ++scan) {
+    const double sx = pos(rng), sy = pos(rng);
+    float ranges[24];
+    for (float& r : ranges) r = range(rng);
+    ranges[scan % 24] = 30.0f;  // >= range_max: no return, free up to range_max (25 m)
+    og::ScanView s;
+    s.ranges = ranges;
+    s.angle_min = ang(rng);
+    s.angle_increment = scan % 5 == 0 ? 0.0f : inc(rng);  // every fifth scan: all beams alike
+    s.range_max = 25.0f;
+    updated_grid += g.insert_scan({sx, sy, 0.0}, s).cells_updated;
+    // Oracle, end points computed as insert_scan does (1 m cells at origin 0).
+    std::set<int> hits, free_cells;
+    for (int i = 0; i < 24; ++i) {
+      const double a = 0.0 + s.angle_min + static_cast<double>(i) * s.angle_increment;
+      const bool hit = ranges[i] < s.range_max;
+      const double len = hit ? static_cast<double>(ranges[i]) : 25.0;
+      const double u1 = (sx + len * std::cos(a) - 0.0) / 1.0, v1 = (sy + len * std::sin(a) - 0.0) / 1.0;
+      if (hit) hits.insert(static_cast<int>(std::floor(v1)) * 100 + static_cast<int>(std::floor(u1)));
+      og::bresenham4_visit(sx, sy, u1, v1, [&](int x, int y) { free_cells.insert(y * 100 + x); });
+    }
+    for (int c : hits) {
+      want[c] = std::min(want[c] + 847, 3476);
+      seen[c] = true;
+    }
+    for (int c : free_cells) {
+      if (hits.count(c)) continue;
+      want[c] = std::max(want[c] - 405, -1992);
+      seen[c] = true;
+    }
+    updated_oracle += hits.size();
+    for (int c : free_cells) updated_oracle += hits.count(c) ? 0u : 1u;
+    if (scan % 100 == 99 || scan < 3) {
+      for (int c = 0; c < 100 * 100; ++c) {
+        ASSERT_EQ(g.observed(c % 100, c / 100), seen[c]) << "scan " << scan << " cell " << c % 100 << "," << c / 100;
+        ASSERT_EQ(g.raw_log_odds(c % 100, c / 100), want[c]) << "scan " << scan << " cell " << c % 100 << "," << c / 100;
+      }
+    }
+  }
+  EXPECT_EQ(updated_grid, updated_oracle);
 }

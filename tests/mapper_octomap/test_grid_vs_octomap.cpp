@@ -155,11 +155,12 @@ TEST(MapperGridVsOctomap, BresenhamAgreesWhereBothKnow) {
   EXPECT_GE(a.agreement(), 0.80);
   // The 4-connected integer Bresenham (in this test so that the OctoMap reference, ~1 min to
   // build under load, is built once) visits OctoMap's far-field cells too: issue 4 asks >= 97% of
-  // the cells either map knows. Measured 0.99893 (exact DDA 0.99999); the float and integer
-  // traversals differ on 0.0007% of random rays' cells, so the rest is probably rays through
-  // exact cell corners (CARMEN poses are on a 1 mm grid), where float rounding decides.
+  // the cells either map knows. Measured 0.99999 (874,206 cells), as exact DDA: the remaining 9
+  // cells show the same pattern with the double-precision exact traversal, so they come from
+  // OctoMap's float32 point/origin coordinates, not from the traversal.
   const Agreement b4 = build_and_compare(og::RayTraversal::kBresenham4);
   EXPECT_GT(b4.known_either(), kMinKnown);
   EXPECT_GE(b4.agreement(), 0.99);
   EXPECT_GE(b4.agreement_both_known(), 0.999);
+  EXPECT_EQ(og::GridConfig{}.traversal, og::RayTraversal::kBresenham4);  // the default: issue 4's >= 0.97
 }

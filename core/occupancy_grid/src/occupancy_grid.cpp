@@ -16,21 +16,28 @@ std::int16_t quantise(double log_odds) {
   return static_cast<std::int16_t>(std::lround(log_odds * static_cast<double>(kLogOddsScale)));
 }
 
-// One log-odds update (eq. 9.7 with clamping) of a packed cell, applied only if the cell was not
-// yet updated by this scan. Working on the packed word: (w | 3) sets observed + touched, adding
-// inc << 2 leaves those bits alone, and the clamp bound carries the same low bits, so a single
-// max (misses) or min (hits) clamps. Branch-free with masks (compilers otherwise emit a branch
-// on `fresh`, which is unpredictable near the sensor where beams overlap).
-// `fresh_mask` is -1 when the cell was updated now, 0 when it had been already.
-// `flags` is 3 in once-per-scan mode, 2 (observed only, touched bit never set) otherwise, and
-// `bound4` carries the same low bits.
+// One log-odds update (eq. 9.7 with clamping) of a packed cell w = (l << 2) | observed << 1.
+// Adding inc << 2 leaves the low bits alone and the clamp bound carries the observed bit, so a
+// single max (misses) or min (hits) clamps. `gate` is -1 to apply the update, 0 to keep the cell
+// (already updated by this scan): with inc masked to 0, max(w | 2, bound) = w because an updated
+// cell is observed and never below the bound. Branch-free: near the sensor, where beams overlap,
+// a branch on the gate is unpredictable.
 template <bool kHit>
-inline std::int32_t update_cell(std::int32_t w, std::int32_t inc4, std::int32_t bound4,
-                                std::int32_t flags, std::int32_t& fresh_mask) noexcept {
-  const std::int32_t moved = (w | flags) + inc4;
-  const std::int32_t nw = kHit ? std::min(moved, bound4) : std::max(moved, bound4);
-  fresh_mask = (w & 1) - 1;
-  return (nw & fresh_mask) | (w & ~fresh_mask);
+inline std::int16_t updated_cell(std::int32_t w, std::int32_t inc4, std::int32_t bound4,
+                                 std::int32_t gate) noexcept {
+  const std::int32_t moved = (w | 2) + (inc4 & gate);
+  return static_cast<std::int16_t>(kHit ? std::min(moved, bound4) : std::max(moved, bound4));
+}
+
+// Once-per-scan update of cell i: applied only if its stamp is not the current scan's; returns 1
+// if applied (a distinct cell), 0 otherwise.
+template <bool kHit>
+inline std::uint32_t update_once(std::int16_t* cells, std::uint8_t* stamps, std::size_t i,
+                                 std::int32_t inc4, std::int32_t bound4, std::uint8_t scan) noexcept {
+  const std::uint32_t fresh = stamps[i] != scan ? 1u : 0u;
+  cells[i] = updated_cell<kHit>(cells[i], inc4, bound4, -static_cast<std::int32_t>(fresh));
+  stamps[i] = scan;
+  return fresh;
 }
 
 }  // namespace
@@ -53,14 +60,11 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) {
     percent_lut_[static_cast<std::size_t>(raw - lo_min_)] =
         static_cast<std::int8_t>(std::lround(100.0 * (1.0 - 1.0 / (1.0 + std::exp(l)))));
   }
-  flags_ = once_ ? 3 : 2;
   const std::size_t ncells =
       static_cast<std::size_t>(config.width) * static_cast<std::size_t>(config.height);
   cells_.assign(ncells, static_cast<std::int16_t>(prior_raw_ * 4));
-  // Every visit of a scan is logged (once-per-scan mode only) (unconditionally, see trace_free): per beam at most
-  // |dc| + |dr| + 1 <= 2 (L/res + 1) + 1 visits.
-  const double per_beam = 2.0 * std::ceil(config.max_range / config.resolution) + 6.0;
-  touched_.assign(once_ ? static_cast<std::size_t>(per_beam * config.max_beams) : 1u, 0u);
+  // One stamp byte per cell (once-per-scan mode only): the last scan (mod 255) that updated it.
+  stamps_.assign(once_ ? ncells : 1u, 0u);
   end_col_.assign(static_cast<std::size_t>(config.max_beams), 0);
   end_row_.assign(static_cast<std::size_t>(config.max_beams), 0);
   end_kind_.assign(static_cast<std::size_t>(config.max_beams), 0);
@@ -104,201 +108,185 @@ void OccupancyGrid::set_raw_log_odds(int col, int row, std::int16_t value) noexc
 
 void OccupancyGrid::clear() noexcept {
   std::fill(cells_.begin(), cells_.end(), static_cast<std::int16_t>(prior_raw_ * 4));
-  n_touched_ = 0;
+  std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
+  scan_stamp_ = 0;
 }
 
-// Clears the "updated by this scan" bit of every cell visited (duplicates are harmless).
-void OccupancyGrid::clear_touched() noexcept {
-  for (std::size_t i = 0; i < n_touched_; ++i)
-    cells_[touched_[i]] = static_cast<std::int16_t>(cells_[touched_[i]] & ~kTouchedBit);
-  n_touched_ = 0;
+// Stamp of the next scan, 1..255 (0 = "no scan"). On wrap-around every stamp is reset, so a
+// stale stamp can never equal the current one: one pass over the stamps every 255 scans
+// (4 MB with the defaults, ~16 KB per scan amortised), instead of a log of the visited cells.
+void OccupancyGrid::next_scan_stamp() noexcept {
+  if (scan_stamp_ == 255) {
+    std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
+    scan_stamp_ = 0;
+  }
+  ++scan_stamp_;
 }
 
 bool OccupancyGrid::mark_hit(int col, int row, InsertStats& stats) noexcept {
   if (col < 0 || row < 0 || col >= config_.width || row >= config_.height) return false;
   const std::size_t i = index(col, row);
-  std::int32_t fresh = 0;
-  cells_[i] = static_cast<std::int16_t>(
-      update_cell<true>(cells_[i], hit_inc_ * 4, lo_max_ * 4 + flags_, flags_, fresh));
-  touched_[n_touched_] = static_cast<std::uint32_t>(i);
-  n_touched_ += once_ ? 1u : 0u;
-  stats.cells_updated += static_cast<std::uint64_t>(fresh & 1);
+  const std::int32_t inc4 = hit_inc_ * 4;
+  const std::int32_t bound4 = lo_max_ * 4 + kObservedBit;
+  if (once_) {
+    stats.cells_updated += update_once<true>(cells_.data(), stamps_.data(), i, inc4, bound4, scan_stamp_);
+  } else {
+    cells_[i] = updated_cell<true>(cells_[i], inc4, bound4, -1);
+    ++stats.cells_updated;
+  }
   ++stats.cells_traversed;
   return true;
 }
 
-bool OccupancyGrid::trace_free(int c0, int r0, int c1, int r1, InsertStats& stats) noexcept {
+// The free-cell walks. Each fast path is one loop over a precomputed cell count with both index
+// steps precomputed (the map is convex: a segment between two inside cells stays inside, so the
+// ray is clipped to the map once, before tracing, instead of per cell); kOnce selects the
+// stamped once-per-scan update at compile time so that the loop keeps everything in registers.
+template <bool kOnce>
+std::uint64_t OccupancyGrid::walk8(std::size_t start, int c0, int r0, int c1, int r1) noexcept {
+  const LineSteps s = make_line_steps(c0, r0, c1, r1, config_.width);
+  std::int16_t* const base = cells_.data();
+  std::uint8_t* const stamps = stamps_.data();
+  const std::uint8_t scan = scan_stamp_;
+  const std::int32_t inc4 = miss_inc_ * 4;
+  const std::int32_t bound4 = lo_min_ * 4 + kObservedBit;
+  std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(start);
+  const std::ptrdiff_t straight = s.major_step;
+  const std::ptrdiff_t minor = s.minor_step;
+  const std::int32_t e_straight = static_cast<std::int32_t>(s.d_minor2);
+  const std::int32_t e_minor = static_cast<std::int32_t>(-s.d_major2);
+  std::int32_t err = static_cast<std::int32_t>(s.err0);
+  std::uint64_t fresh = 0;
+  for (int k = 0; k < s.n; ++k) {
+    const std::size_t i = static_cast<std::size_t>(idx);
+    if constexpr (kOnce) fresh += update_once<false>(base, stamps, i, inc4, bound4, scan);
+    else base[i] = updated_cell<false>(base[i], inc4, bound4, -1);
+    // Minor step when err >= 0 (bresenham.hpp): mask = ~(err >> 31) is -1 then, 0 otherwise.
+    const std::int32_t step_mask = ~(err >> 31);
+    idx += straight + (minor & static_cast<std::ptrdiff_t>(step_mask));
+    err += e_straight + (e_minor & step_mask);
+  }
+  return kOnce ? fresh : static_cast<std::uint64_t>(s.n);
+}
+
+template <bool kOnce>
+std::uint64_t OccupancyGrid::walk4(std::size_t start, const LineSteps4& s) noexcept {
+  std::int16_t* const base = cells_.data();
+  std::uint8_t* const stamps = stamps_.data();
+  const std::uint8_t scan = scan_stamp_;
+  const std::int32_t inc4 = miss_inc_ * 4;
+  const std::int32_t bound4 = lo_min_ * 4 + kObservedBit;
+  std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(start);
+  std::int64_t d = s.d0;
+  std::uint64_t fresh = 0;
+  auto visit = [&](std::ptrdiff_t at) {
+    const std::size_t i = static_cast<std::size_t>(at);
+    if constexpr (kOnce) fresh += update_once<false>(base, stamps, i, inc4, bound4, scan);
+    else base[i] = updated_cell<false>(base[i], inc4, bound4, -1);
+  };
+  // One counter and a branch-free step (see bresenham4_visit): m = -1 steps x, 0 steps y.
+  const int n = s.nx + s.ny;
+  const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(s.y_step);
+  const std::ptrdiff_t dxy = s.x_step - sy;
+  const std::int64_t dd = s.add_x + s.sub_y;
+  const std::int64_t sub_y = s.sub_y;
+  for (int k = 0; k < n; ++k) {
+    visit(idx);
+    const std::int64_t m = d >> 63;
+    idx += sy + (dxy & static_cast<std::ptrdiff_t>(m));
+    d += (dd & m) - sub_y;
+  }
+  return kOnce ? fresh : static_cast<std::uint64_t>(n);
+}
+
+template <bool kOnce>
+std::uint64_t OccupancyGrid::walk_dda(std::size_t start, double u0, double v0, double u1, double v1,
+                                      int c0, int r0, int c1, int r1) noexcept {
+  DdaSteps s = make_dda_steps(u0, v0, u1, v1, c0, r0, c1, r1);
+  std::int16_t* const base = cells_.data();
+  std::uint8_t* const stamps = stamps_.data();
+  const std::uint8_t scan = scan_stamp_;
+  const std::int32_t inc4 = miss_inc_ * 4;
+  const std::int32_t bound4 = lo_min_ * 4 + kObservedBit;
+  std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(start);
+  const std::ptrdiff_t step_r = s.sy * static_cast<std::ptrdiff_t>(config_.width);
+  int nx = s.nx;
+  int ny = s.ny;
+  std::uint64_t fresh = 0;
+  while (nx + ny > 0) {
+    const std::size_t i = static_cast<std::size_t>(idx);
+    if constexpr (kOnce) fresh += update_once<false>(base, stamps, i, inc4, bound4, scan);
+    else base[i] = updated_cell<false>(base[i], inc4, bound4, -1);
+    const bool step_x = ny == 0 || (nx > 0 && s.t_max_x < s.t_max_y);
+    if (step_x) {
+      idx += s.sx;
+      s.t_max_x += s.t_delta_x;
+      --nx;
+    } else {
+      idx += step_r;
+      s.t_max_y += s.t_delta_y;
+      --ny;
+    }
+  }
+  return kOnce ? fresh : static_cast<std::uint64_t>(s.nx + s.ny);
+}
+
+bool OccupancyGrid::trace_free(double u0, double v0, double u1, double v1, int c0, int r0, int c1,
+                               int r1, InsertStats& stats) noexcept {
   const int w = config_.width;
   const int h = config_.height;
-  const std::int32_t inc4 = miss_inc_ * 4;
-  const std::int32_t flags = flags_;
-  const std::int32_t bound4 = lo_min_ * 4 + flags;
-  const std::size_t log_step = once_ ? 1u : 0u;
   const bool inside0 = c0 >= 0 && r0 >= 0 && c0 < w && r0 < h;
   const bool inside1 = c1 >= 0 && r1 >= 0 && c1 < w && r1 < h;
-  std::int16_t* const base = cells_.data();
-  std::uint32_t* const touched = touched_.data();
-  std::size_t nt = n_touched_;
-  std::uint64_t updated = 0;
   if (inside0 && inside1) {
-    // Fast path: the map is convex, so the whole segment is inside; walk linear indices with
-    // the Bresenham decision variable (see bresenham.hpp), both steps precomputed.
-    const LineSteps s = make_line_steps(c0, r0, c1, r1, w);
-    std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(index(c0, r0));
-    const std::ptrdiff_t straight = s.major_step;
-    const std::ptrdiff_t minor = s.minor_step;
-    const std::int32_t e_straight = static_cast<std::int32_t>(s.d_minor2);
-    const std::int32_t e_minor = static_cast<std::int32_t>(-s.d_major2);
-    std::int32_t err = static_cast<std::int32_t>(s.err0);
-    if (!once_) {
-      // Classic grid mapping: every visit updates (no per-scan deduplication, no visit log).
-      for (int k = 0; k < s.n; ++k) {
-        base[idx] = static_cast<std::int16_t>(std::max((base[idx] | 2) + inc4, bound4));
-        const std::int32_t step_mask = ~(err >> 31);
-        idx += straight + (minor & static_cast<std::ptrdiff_t>(step_mask));
-        err += e_straight + (e_minor & step_mask);
+    const std::size_t start = index(c0, r0);
+    std::uint64_t n = 0, fresh = 0;
+    switch (config_.traversal) {
+      case RayTraversal::kBresenham:
+        n = static_cast<std::uint64_t>(std::max(std::abs(c1 - c0), std::abs(r1 - r0)));
+        fresh = once_ ? walk8<true>(start, c0, r0, c1, r1) : walk8<false>(start, c0, r0, c1, r1);
+        break;
+      case RayTraversal::kBresenham4: {
+        const LineSteps4 s = make_line_steps4(u0, v0, u1, v1, c0, r0, c1, r1, w);
+        n = static_cast<std::uint64_t>(s.nx + s.ny);
+        fresh = once_ ? walk4<true>(start, s) : walk4<false>(start, s);
+        break;
       }
-      stats.cells_updated += static_cast<std::uint64_t>(s.n);
-      stats.cells_traversed += static_cast<std::uint64_t>(s.n);
-      return false;
+      case RayTraversal::kExactDda:
+        n = static_cast<std::uint64_t>(std::abs(c1 - c0) + std::abs(r1 - r0));
+        fresh = once_ ? walk_dda<true>(start, u0, v0, u1, v1, c0, r0, c1, r1)
+                      : walk_dda<false>(start, u0, v0, u1, v1, c0, r0, c1, r1);
+        break;
     }
-    for (int k = 0; k < s.n; ++k) {
-      std::int32_t fresh = 0;
-      base[idx] = static_cast<std::int16_t>(update_cell<false>(base[idx], inc4, bound4, flags, fresh));
-      // Log every visit at a data-independent address: appending only fresh cells made the
-      // store address depend on the cell just loaded, which serialised the loop on load latency
-      // (measured 2x slower).
-      touched[nt] = static_cast<std::uint32_t>(idx);
-      nt += log_step;
-      updated -= static_cast<std::uint64_t>(static_cast<std::int64_t>(fresh));
-      // Minor step when err >= 0: mask = ~(err >> 31) is -1 then, 0 otherwise.
-      const std::int32_t step_mask = ~(err >> 31);
-      idx += straight + (minor & static_cast<std::ptrdiff_t>(step_mask));
-      err += e_straight + (e_minor & step_mask);
-    }
-    n_touched_ = nt;
-    stats.cells_updated += updated;
-    stats.cells_traversed += static_cast<std::uint64_t>(s.n);
+    stats.cells_traversed += n;
+    stats.cells_updated += fresh;
     return false;
   }
   // Slow path: part of the segment is outside; visit with bounds checks.
   bool left = false;
-  std::uint64_t traversed = 0;
-  auto visit = [&](int c, int r) {
-    if (c < 0 || r < 0 || c >= w || r >= h) {
-      left = true;
-      return;
-    }
-    const std::size_t i = index(c, r);
-    std::int32_t fresh = 0;
-    base[i] = static_cast<std::int16_t>(update_cell<false>(base[i], inc4, bound4, flags, fresh));
-    touched[nt] = static_cast<std::uint32_t>(i);
-    nt += log_step;
-    updated -= static_cast<std::uint64_t>(static_cast<std::int64_t>(fresh));
-    ++traversed;
-  };
-  bresenham_visit(c0, r0, c1, r1, visit);
-  n_touched_ = nt;
-  stats.cells_updated += updated;
-  stats.cells_traversed += traversed;
-  return left;
-}
-
-bool OccupancyGrid::trace_free_dda(double u0, double v0, double u1, double v1, int c0, int r0,
-                                   int c1, int r1, InsertStats& stats) noexcept {
-  const int w = config_.width;
-  const int h = config_.height;
-  const std::int32_t inc4 = miss_inc_ * 4;
-  const std::int32_t flags = flags_;
-  const std::int32_t bound4 = lo_min_ * 4 + flags;
-  const std::size_t log_step = once_ ? 1u : 0u;
-  const bool inside0 = c0 >= 0 && r0 >= 0 && c0 < w && r0 < h;
-  const bool inside1 = c1 >= 0 && r1 >= 0 && c1 < w && r1 < h;
+  std::uint64_t traversed = 0, fresh = 0;
   std::int16_t* const base = cells_.data();
-  std::uint32_t* const touched = touched_.data();
-  std::size_t nt = n_touched_;
-  std::uint64_t updated = 0;
-  if (inside0 && inside1 && config_.traversal == RayTraversal::kBresenham4) {
-    // Fast path, integer 4-connected (bresenham.hpp). A branch on the step direction measured
-    // faster than computing it as masks (the pattern along one ray is regular).
-    const LineSteps4 s = make_line_steps4(u0, v0, u1, v1, c0, r0, c1, r1, w);
-    std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(index(c0, r0));
-    const std::ptrdiff_t sx = s.x_step;
-    const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(s.y_step);
-    std::int64_t d = s.d0;
-    int rx = s.nx, ry = s.ny;
-    while (rx + ry > 0) {
-      std::int32_t fresh = 0;
-      base[idx] = static_cast<std::int16_t>(update_cell<false>(base[idx], inc4, bound4, flags, fresh));
-      touched[nt] = static_cast<std::uint32_t>(idx);
-      nt += log_step;
-      updated -= static_cast<std::uint64_t>(static_cast<std::int64_t>(fresh));
-      if (step4_is_x(d, rx, ry)) {
-        idx += sx;
-        d += s.add_x;
-        --rx;
-      } else {
-        idx += sy;
-        d -= s.sub_y;
-        --ry;
-      }
-    }
-    n_touched_ = nt;
-    stats.cells_updated += updated;
-    stats.cells_traversed += static_cast<std::uint64_t>(s.nx + s.ny);
-    return false;
-  }
-  if (inside0 && inside1) {
-    // Fast path: all cells lie in the bounding box of the two end cells, inside the map.
-    DdaSteps s = make_dda_steps(u0, v0, u1, v1, c0, r0, c1, r1);
-    std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(index(c0, r0));
-    const std::ptrdiff_t step_r = s.sy * static_cast<std::ptrdiff_t>(w);
-    int nx = s.nx;
-    int ny = s.ny;
-    while (nx + ny > 0) {
-      std::int32_t fresh = 0;
-      base[idx] = static_cast<std::int16_t>(update_cell<false>(base[idx], inc4, bound4, flags, fresh));
-      // Log every visit at a data-independent address: appending only fresh cells made the
-      // store address depend on the cell just loaded, which serialised the loop on load latency
-      // (measured 2x slower).
-      touched[nt] = static_cast<std::uint32_t>(idx);
-      nt += log_step;
-      updated -= static_cast<std::uint64_t>(static_cast<std::int64_t>(fresh));
-      const bool step_x = ny == 0 || (nx > 0 && s.t_max_x < s.t_max_y);
-      if (step_x) {
-        idx += s.sx;
-        s.t_max_x += s.t_delta_x;
-        --nx;
-      } else {
-        idx += step_r;
-        s.t_max_y += s.t_delta_y;
-        --ny;
-      }
-    }
-    n_touched_ = nt;
-    stats.cells_updated += updated;
-    stats.cells_traversed += static_cast<std::uint64_t>(s.nx + s.ny);
-    return false;
-  }
-  bool left = false;
-  std::uint64_t traversed = 0;
+  const std::int32_t inc4 = miss_inc_ * 4;
+  const std::int32_t bound4 = lo_min_ * 4 + kObservedBit;
   auto visit = [&](int c, int r) {
     if (c < 0 || r < 0 || c >= w || r >= h) {
       left = true;
       return;
     }
     const std::size_t i = index(c, r);
-    std::int32_t fresh = 0;
-    base[i] = static_cast<std::int16_t>(update_cell<false>(base[i], inc4, bound4, flags, fresh));
-    touched[nt] = static_cast<std::uint32_t>(i);
-    nt += log_step;
-    updated -= static_cast<std::uint64_t>(static_cast<std::int64_t>(fresh));
+    if (once_) {
+      fresh += update_once<false>(base, stamps_.data(), i, inc4, bound4, scan_stamp_);
+    } else {
+      base[i] = updated_cell<false>(base[i], inc4, bound4, -1);
+      ++fresh;
+    }
     ++traversed;
   };
-  if (config_.traversal == RayTraversal::kBresenham4) bresenham4_visit(u0, v0, u1, v1, visit);
-  else dda_visit(u0, v0, u1, v1, visit);
-  n_touched_ = nt;
-  stats.cells_updated += updated;
+  switch (config_.traversal) {
+    case RayTraversal::kBresenham: bresenham_visit(c0, r0, c1, r1, visit); break;
+    case RayTraversal::kBresenham4: bresenham4_visit(u0, v0, u1, v1, visit); break;
+    case RayTraversal::kExactDda: dda_visit(u0, v0, u1, v1, visit); break;
+  }
+  stats.cells_updated += fresh;
   stats.cells_traversed += traversed;
   return left;
 }
@@ -351,6 +339,7 @@ InsertStats OccupancyGrid::insert_scan(const Pose2& robot, const ScanView& scan)
   if (scan.range_max > 0.0f) free_limit = std::min(free_limit, static_cast<double>(scan.range_max));
   const double min_r = std::max(config_.min_range, static_cast<double>(scan.range_min));
 
+  if (once_) next_scan_stamp();
   // Pass 1: endpoints (hits first so that occupied wins over free within the scan, as in
   // OctoMap's computeUpdate which removes occupied keys from the free set).
   for (std::size_t i = 0; i < nbeams; ++i) {
@@ -394,12 +383,11 @@ InsertStats OccupancyGrid::insert_scan(const Pose2& robot, const ScanView& scan)
     if (end_kind_[i] == 0) continue;
     const int c1 = end_col_[i];
     const int r1 = end_row_[i];
-    const bool left = dda ? trace_free_dda(u0, v0, end_u_[i], end_v_[i], c0, r0, c1, r1, st)
-                          : trace_free(c0, r0, c1, r1, st);
+    const bool left = dda ? trace_free(u0, v0, end_u_[i], end_v_[i], c0, r0, c1, r1, st)
+                          : trace_free(u0, v0, 0.0, 0.0, c0, r0, c1, r1, st);
     const bool end_out = c1 < 0 || r1 < 0 || c1 >= config_.width || r1 >= config_.height;
     if (left || end_out) ++st.beams_clipped;
   }
-  clear_touched();
   totals_.beams_clipped += st.beams_clipped;
   totals_.beams_invalid += st.beams_invalid;
   totals_.endpoints_outside += st.endpoints_outside;

@@ -47,7 +47,7 @@ struct Config {
   std::string scan_in = "LIDAR_FRONT";     // log player's front laser channel
   std::string pose_in = "POSE_RECORDED";   // log player's recorded (laser) pose channel
   std::string grid_out = "MAP_GRID";
-  std::string traversal = "bresenham";     // or "bresenham4" / "dda" (OctoMap-consistent rays)
+  std::string traversal = "bresenham4";    // GridConfig's default; or "bresenham" / "dda"
   double max_pose_gap = 0.25;              // [s] scan-to-pose time tolerance (CARMEN scans ~5 Hz)
   int pending_scans = 16;                  // scans waiting for a newer pose
   double publish_period = 10.0;            // [s] grid tiles (a 2000^2 map is ~0.1 s of CPU)
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
   p.add("sensor_y", "sensor offset, left [m]", &cfg.grid.sensor_y, -100.0, 100.0);
   p.add("sensor_yaw", "sensor offset, yaw [rad]", &cfg.grid.sensor_yaw, -10.0, 10.0);
   p.add("max_beams", "largest scan accepted [beams]", &cfg.grid.max_beams, 1, 1 << 16);
-  p.add("traversal", "ray tracing: bresenham (8-connected), bresenham4 (4-connected, integer) or dda (exact)",
+  p.add("traversal", "ray tracing: bresenham4 (4-connected, integer; OctoMap-consistent), bresenham (8-connected) or dda (exact)",
         &cfg.traversal);
   p.add("max_pose_gap", "scans farther than this from a pose are rejected [s]", &cfg.max_pose_gap, 0.0, 60.0);
   p.add("pending_scans", "scans buffered while waiting for a newer pose", &cfg.pending_scans, 1, 1024);

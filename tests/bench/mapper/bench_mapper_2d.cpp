@@ -107,6 +107,7 @@ BENCHMARK(BM_OccupancyGrid_Intel)
     ->Args({0, 0})
     ->Args({1, 1})
     ->Args({2, 1})
+    ->Args({2, 0})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(1.0);
 BENCHMARK(BM_PlainFloatGrid_Intel)->Unit(benchmark::kMillisecond)->MinTime(1.0);
@@ -120,6 +121,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
       if (!r.error_occurred && r.iterations > 0) {
         ms_[r.benchmark_name()] = r.GetAdjustedRealTime();  // in the benchmark's unit (ms)
         cpu_ms_[r.benchmark_name()] = r.GetAdjustedCPUTime();
+        const auto v = r.counters.find("visits/log");
+        if (v != r.counters.end()) visits_[r.benchmark_name()] = v->second.value;
       }
     }
     ConsoleReporter::ReportRuns(runs);
@@ -132,26 +135,30 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
 
  private:
-  static void print(const std::map<std::string, double>& ms, const char* clock) {
+  void print(const std::map<std::string, double>& ms, const char* clock) const {
     auto get = [&](const char* prefix) -> double {
       for (const auto& [name, t] : ms) if (name.rfind(prefix, 0) == 0) return t;
       return 0.0;
     };
     const double plain = get("BM_PlainFloatGrid_Intel");
     const double octo = get("BM_OctoMap_Intel");
-    const char* names[4][2] = {{"BM_OccupancyGrid_Intel/dda:0/once:1", "bresenham, once per scan"},
+    const char* names[5][2] = {{"BM_OccupancyGrid_Intel/dda:2/once:1", "bresenham4, once per scan (DEFAULT)"},
+                               {"BM_OccupancyGrid_Intel/dda:2/once:0", "bresenham4, every visit"},
+                               {"BM_OccupancyGrid_Intel/dda:0/once:1", "bresenham, once per scan"},
                                {"BM_OccupancyGrid_Intel/dda:0/once:0", "bresenham, every visit"},
-                               {"BM_OccupancyGrid_Intel/dda:1/once:1", "exact dda, once per scan"},
-                               {"BM_OccupancyGrid_Intel/dda:2/once:1", "bresenham4, once per scan"}};
+                               {"BM_OccupancyGrid_Intel/dda:1/once:1", "exact dda, once per scan"}};
     for (const auto& n : names) {
       const double ours = get(n[0]);
+      double visits = 0.0;
+      for (const auto& [name, v] : visits_) if (name.rfind(n[0], 0) == 0) visits = v;
       if (ours > 0.0 && octo > 0.0)
-        std::printf("SUMMARY (%s) intel 910 scans 5cm 30m, %s: %.2f ms (whole log); OctoMap %.1f ms ->"
-                    " OctoMap/ours = %.1fx; plain float grid %.2f ms -> plain/ours = %.2fx\n",
-                    clock, n[1], ours, octo, octo / ours, plain, plain > 0.0 ? plain / ours : 0.0);
+        std::printf("SUMMARY (%s) intel 910 scans 5cm 30m, %s: %.2f ms (whole log), %.0f M cell visits/s;"
+                    " OctoMap %.1f ms -> OctoMap/ours = %.1fx; plain float grid %.2f ms -> plain/ours = %.2fx\n",
+                    clock, n[1], ours, visits / (ours * 1e3), octo, octo / ours, plain,
+                    plain > 0.0 ? plain / ours : 0.0);
     }
   }
-  std::map<std::string, double> ms_, cpu_ms_;
+  std::map<std::string, double> ms_, cpu_ms_, visits_;
 };
 
 }  // namespace

@@ -30,8 +30,8 @@ void usage(std::FILE* f) {
       "  --out FILE.yaml     output map YAML\n"
       "  --resolution M      cell size (default 0.05)\n"
       "  --max-range M       beams longer than this: free up to it, no endpoint (default 30)\n"
-      "  --traversal T       bresenham (default, 8-connected), bresenham4 (4-connected integer)\n"
-      "                      or dda (exact); the last two are OctoMap-consistent rays\n"
+      "  --traversal T       bresenham4 (default, 4-connected integer), bresenham (8-connected)\n"
+      "                      or dda (exact); bresenham4 and dda are OctoMap-consistent rays\n"
       "  --no-return-free M  no-return readings (>= 81.8 m) mark free up to M; 0 ignores them\n"
       "                      (default: the max range)\n"
       "  --help\n");
@@ -39,7 +39,7 @@ void usage(std::FILE* f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string log_path, out_yaml, traversal = "bresenham";
+  std::string log_path, out_yaml, traversal = "bresenham4";
   og::GridConfig cfg;
   bool no_return_set = false;
   for (int i = 1; i < argc; ++i) {

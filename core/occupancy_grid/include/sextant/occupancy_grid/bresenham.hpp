@@ -106,24 +106,28 @@ struct LineSteps4 {
   LineSteps4 s;
   s.nx = std::abs(c1 - c0);
   s.ny = std::abs(r1 - r0);
-  s.x_step = c1 >= c0 ? 1 : -1;
-  s.y_step = r1 >= r0 ? stride : -stride;
-  const std::int64_t ax = U1 >= U0 ? U1 - U0 : U0 - U1;
-  const std::int64_t ay = V1 >= V0 ? V1 - V0 : V0 - V1;
-  const std::int64_t fx = c1 >= c0 ? (c0 + 1) * kSubCell - U0 : U0 - c0 * kSubCell;
-  const std::int64_t fy = r1 >= r0 ? (r0 + 1) * kSubCell - V0 : V0 - r0 * kSubCell;
+  // Directions from the fixed-point extent (not the cells): a segment that moves backwards
+  // inside its start cell then has its first border at t >= 1, so d never asks for a step on an
+  // axis with none to take. Where the cells differ both definitions agree.
+  const bool px = U1 >= U0;
+  const bool py = V1 >= V0;
+  s.x_step = px ? 1 : -1;
+  s.y_step = py ? stride : -stride;
+  const std::int64_t ax = px ? U1 - U0 : U0 - U1;
+  const std::int64_t ay = py ? V1 - V0 : V0 - V1;
+  const std::int64_t fx = px ? (c0 + 1) * kSubCell - U0 : U0 - c0 * kSubCell;
+  const std::int64_t fy = py ? (r0 + 1) * kSubCell - V0 : V0 - r0 * kSubCell;
   s.add_x = kSubCell * ay;
   s.sub_y = kSubCell * ax;
   s.d0 = fx * ay - fy * ax;
   return s;
 }
 
-// Whether the next step is along x: the decision variable, and the remaining step counts (which
-// keep the walk on exactly nx x steps and ny y steps whatever the rounding).
-[[nodiscard]] inline bool step4_is_x(std::int64_t d, int rx, int ry) noexcept {
-  return ry == 0 || (rx > 0 && d < 0);
-}
-
+// The sign of d alone decides every step, so a walk is one loop of nx + ny iterations: the
+// borders the segment crosses at t <= 1 are exactly the nx x and ny y counted ones, and an axis
+// with none left has its next border at t >= 1. Such a border can only tie (t = 1, end point on
+// the far border of a negatively stepped axis) with the last counted border of the other axis,
+// i.e. decide the step after the last visit, which is never taken.
 // Calls visit(x, y) for every cell of the 4-connected line, end cell excluded.
 template <class Visit>
 inline void bresenham4_visit(double u0, double v0, double u1, double v1, Visit&& visit) {
@@ -132,19 +136,16 @@ inline void bresenham4_visit(double u0, double v0, double u1, double v1, Visit&&
   const int x1 = static_cast<int>(std::floor(u1));
   const int y1 = static_cast<int>(std::floor(v1));
   const LineSteps4 s = make_line_steps4(u0, v0, u1, v1, x, y, x1, y1, 1);
-  const int sy = y1 >= y ? 1 : -1;
+  const int sy = static_cast<int>(s.y_step);
   std::int64_t d = s.d0;
-  int rx = s.nx, ry = s.ny;
-  while (rx + ry > 0) {
+  for (int k = s.nx + s.ny; k > 0; --k) {
     visit(x, y);
-    if (step4_is_x(d, rx, ry)) {
+    if (d < 0) {
       x += s.x_step;
       d += s.add_x;
-      --rx;
     } else {
       y += sy;
       d -= s.sub_y;
-      --ry;
     }
   }
 }

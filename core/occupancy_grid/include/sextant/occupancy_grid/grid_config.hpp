@@ -23,7 +23,8 @@ enum class RayTraversal : std::uint8_t {
 // Geometry, sensor model and sensor mounting of one OccupancyGrid.
 // Frames: the map frame is planar (x, y) [m]; the robot pose is given in it; the sensor pose
 // is robot pose (+) sensor offset (offset expressed in the robot frame, REP-103 axes).
-// Memory is width * height * 4 bytes, allocated once at construction.
+// Memory is width * height * 3 bytes (2-byte cell + 1-byte scan stamp; 2 bytes without
+// update_once_per_scan), allocated once at construction.
 struct GridConfig {
   // [m] cell side. 5 cm: the resolution issue 4 asks the Intel / fr079 maps at.
   double resolution = 0.05;
@@ -67,16 +68,21 @@ struct GridConfig {
   double sensor_y = 0.0;
   double sensor_yaw = 0.0;
 
-  // Bresenham by default (issue 4); kExactDda reproduces OctoMap's ray cells in the plane.
-  RayTraversal traversal = RayTraversal::kBresenham;
+  // 4-connected integer Bresenham by default: on the Intel corrected log it agrees with
+  // OctoMap's z = 0 slice on 0.99999 of the 874,206 cells either map knows where 8-connected
+  // Bresenham reaches 0.846 (its rays leave unvisited cells between neighbouring beams in the
+  // far field; tests/mapper_octomap), and 4-connected rays cannot slip through a diagonal wall
+  // between two of its cells. It visits |dx| + |dy| cells per ray instead of max(|dx|, |dy|)
+  // (+34% on Intel), the price measured in tests/bench/mapper. kBresenham stays for classic
+  // 8-connected maps; kExactDda reproduces OctoMap's ray cells in floating point.
+  RayTraversal traversal = RayTraversal::kBresenham4;
 
   // true: each cell at most one update per scan, hits win (OctoMap insertPointCloud semantics).
-  // false: every ray visit updates (classic; ~1.5-2x faster here, see tests/bench/mapper).
+  // false: every ray visit updates (classic; ~1.5x faster here, see tests/bench/mapper).
   bool update_once_per_scan = true;
 
   // Largest beam count accepted per scan; larger scans are rejected and counted (SICK LMS: 361,
-  // Hokuyo UTM-30LX: 1081). Sizes the per-scan visited-cell log:
-  // 4 bytes * max_beams * (2 * max_range / resolution + 6) (5.2 MB with the defaults).
+  // Hokuyo UTM-30LX: 1081). Sizes the per-beam end point buffers (25 bytes per beam).
   int max_beams = 1081;
   // [m] robot poses with |x| or |y| beyond this are treated as bad data (guards the float->int
   // cell conversion).

@@ -8,15 +8,16 @@
 //   the centre of cell (col, row) is origin + (index + 0.5) * res. Row 0 is the lowest y.
 // Storage: row-major, index = row * width + col (8 x 8 tiles were measured slower here: the
 // per-cell tiled index costs more than the cache lines it saves, see tests/bench/mapper).
-// One int16 per cell (2 bytes, so the explored part of a building at 5 cm stays in L2): bits 15..2 the clamped log-odds in units of
-// 1/kLogOddsScale (|l| <= 8.19), bit 1 "observed", bit 0 "updated by the current scan" (cleared
-// after each scan from a preallocated log of the visited cells).
+// One int16 per cell (2 bytes, so the explored part of a building at 5 cm stays in L2): bits
+// 15..2 the clamped log-odds in units of 1/kLogOddsScale (|l| <= 8.19), bit 1 "observed", bit 0
+// unused (0). In once-per-scan mode a parallel byte per cell holds the stamp (1..255) of the last
+// scan that updated it, so "already updated by this scan" costs no log and no clearing pass.
 //
-// Beams are traced with config.traversal (8-connected Bresenham from the sensor cell, its
-// 4-connected integer form from the sensor's sub-cell position, or the exact 4-connected
-// traversal OctoMap uses); cells along the beam are free, the end cell occupied. Sensor and end
-// points stay within 2^22 cells of the origin (width <= 2^20, max_range / resolution <= 10^6),
-// the bound of bresenham.hpp's fixed-point arithmetic.
+// Beams are traced with config.traversal (default: 4-connected integer Bresenham from the
+// sensor's sub-cell position; or 8-connected Bresenham from the sensor cell, or the exact
+// 4-connected floating-point traversal OctoMap uses); cells along the beam are free, the end
+// cell occupied. Sensor and end points stay within 2^22 cells of the origin (width <= 2^20,
+// max_range / resolution <= 10^6), the bound of bresenham.hpp's fixed-point arithmetic.
 //
 // Update rule (Thrun, Burgard, Fox, Probabilistic Robotics, Table 9.1, eq. 9.7):
 //   l_t = clamp(l_{t-1} + logit(p_meas) - logit(prior), logit(clamp_min), logit(clamp_max)).
@@ -34,6 +35,8 @@
 #include "sextant/occupancy_grid/grid_config.hpp"
 
 namespace sextant::occupancy_grid {
+
+struct LineSteps4;  // bresenham.hpp
 
 inline constexpr float kLogOddsScale = 1000.0f;  // log-odds unit = 1e-3 (14-bit: |l| <= 8.19)
 
@@ -139,23 +142,29 @@ class OccupancyGrid {
     return static_cast<std::size_t>(row) * static_cast<std::size_t>(config_.width) +
            static_cast<std::size_t>(col);
   }
-  static constexpr std::int16_t kTouchedBit = 1;
   static constexpr std::int16_t kObservedBit = 2;
-  void clear_touched() noexcept;
-  // Traces free cells from sensor cell (c0, r0) to (c1, r1), end cell excluded. Returns true
-  // if the ray left the map.
-  bool trace_free(int c0, int r0, int c1, int r1, InsertStats& stats) noexcept;
-  // Same with exact traversal of the segment (u0, v0) -> (u1, v1) in cell units (kExactDda, or
-  // its integer form for kBresenham4).
-  bool trace_free_dda(double u0, double v0, double u1, double v1, int c0, int r0, int c1, int r1,
-                      InsertStats& stats) noexcept;
+  void next_scan_stamp() noexcept;
+  // Traces free cells of the beam from sensor cell (c0, r0) to end cell (c1, r1), end cell
+  // excluded, with config.traversal; (u0, v0) -> (u1, v1) is the segment in cell units (used by
+  // the 4-connected traversals only). Returns true if the ray left the map.
+  bool trace_free(double u0, double v0, double u1, double v1, int c0, int r0, int c1, int r1,
+                  InsertStats& stats) noexcept;
+  // Fast paths for rays inside the map, from linear index `start`; return the cells updated.
+  template <bool kOnce>
+  std::uint64_t walk8(std::size_t start, int c0, int r0, int c1, int r1) noexcept;
+  template <bool kOnce>
+  std::uint64_t walk4(std::size_t start, const LineSteps4& s) noexcept;
+  template <bool kOnce>
+  std::uint64_t walk_dda(std::size_t start, double u0, double v0, double u1, double v1, int c0,
+                         int r0, int c1, int r1) noexcept;
   bool mark_hit(int col, int row, InsertStats& stats) noexcept;
 
   GridConfig config_;
-  std::vector<std::int16_t> cells_;  // (log-odds << 2) | observed << 1 | touched
+  std::vector<std::int16_t> cells_;  // (log-odds << 2) | observed << 1 (bit 0 unused, 0)
   std::vector<std::int8_t> percent_lut_;  // export: raw log-odds - lo_min_ -> percent
-  std::vector<std::uint32_t> touched_;  // cells visited by the current scan
-  std::size_t n_touched_ = 0;
+  // Once-per-scan mode: per cell, the stamp (1..255) of the last scan that updated it.
+  std::vector<std::uint8_t> stamps_;
+  std::uint8_t scan_stamp_ = 0;
   // Per-beam endpoint cells of the current scan (sized max_beams at construction).
   std::vector<std::int32_t> end_col_;
   std::vector<std::int32_t> end_row_;
@@ -168,8 +177,7 @@ class OccupancyGrid {
   std::int16_t lo_min_ = 0;
   std::int16_t lo_max_ = 0;
   std::int16_t occ_thres_raw_ = 0;
-  bool once_ = true;        // config.update_once_per_scan
-  std::int32_t flags_ = 3;  // low bits set by an update: observed | (once_ ? touched : 0)
+  bool once_ = true;  // config.update_once_per_scan
   GridTotals totals_;
 };
 
