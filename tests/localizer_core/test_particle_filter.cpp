@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -85,6 +86,55 @@ TEST(LocalizerFilter, TracksFromKnownStart) {
   // KLD shrank the set from 3000 once the cloud converged.
   EXPECT_LT(f.particle_count(), 3000);
   EXPECT_GT(f.stats().resamples, 0u);
+}
+
+// People around the robot: in every scan a seeded 50-beam sector (of 180) reads 0.4-1.2 m,
+// what the map does not have. Tracks the clutter-free start with and without beam skipping.
+struct ClutterResult {
+  double rmse = 0.0, max_err = 0.0;
+  std::uint64_t skipped = 0;
+  std::size_t allocations = 0;
+};
+ClutterResult track_with_clutter(double beam_skip_distance) {
+  const SimRun& r = run();
+  std::mt19937_64 rng(77);
+  std::vector<lt::Scan> scans = r.scans;
+  for (auto& s : scans) {
+    const std::size_t first = rng() % (s.ranges.size() - 50);
+    for (std::size_t i = first; i < first + 50; ++i) s.ranges[i] = static_cast<float>(0.4 + 0.8 * (rng() % 1000) / 1000.0);
+  }
+  pf::ParticleFilterConfig c = small_config();
+  c.beam_skip_distance = beam_skip_distance;
+  pf::ParticleFilter f(c, world().view());
+  f.init_gaussian(r.truth[0], Eigen::Vector3d(0.1 * 0.1, 0.1 * 0.1, 0.05 * 0.05).asDiagonal());
+  f.add_odometry(step_utime(0), r.odom[0]);
+  (void)f.update(view(scans[0], step_utime(0)));
+  ClutterResult out;
+  double sum2 = 0.0;
+  sextant::AllocationScope scope;
+  for (std::size_t k = 1; k < r.truth.size(); ++k) {
+    f.add_odometry(step_utime(k), r.odom[k]);
+    (void)f.update(view(scans[k], step_utime(k)));
+    const double e = position_error(f.estimate(), r.truth[k]);
+    sum2 += e * e;
+    out.max_err = std::max(out.max_err, e);
+  }
+  out.allocations = scope.count();
+  out.rmse = std::sqrt(sum2 / static_cast<double>(r.truth.size() - 1));
+  out.skipped = f.stats().beams_skipped;
+  return out;
+}
+
+TEST(LocalizerFilter, BeamSkippingDropsUnmappedReturnsWithoutAllocating) {
+  const ClutterResult off = track_with_clutter(0.0), on = track_with_clutter(0.5);
+  EXPECT_EQ(off.skipped, 0u);
+  EXPECT_GT(on.skipped, 0u);
+  EXPECT_EQ(on.allocations, 0u);
+  std::printf("clutter: rmse off %.3f m (max %.3f) on %.3f m (max %.3f), %llu beams skipped\n", off.rmse, off.max_err,
+              on.rmse, on.max_err, static_cast<unsigned long long>(on.skipped));
+  EXPECT_LT(on.rmse, 0.1);
+  EXPECT_LT(on.max_err, 0.3);
+  EXPECT_LT(on.rmse, off.rmse);  // measured: 0.072 vs 0.129 m (max 0.285 vs 0.701 m)
 }
 
 TEST(LocalizerFilter, OdometryAloneDriftsMoreThanFilter) {
@@ -304,6 +354,15 @@ TEST(LocalizerConfig, ValidateNamesTheField) {
   c.alpha_slow = 0.001;
   c.alpha_fast = 0.0005;
   EXPECT_NE(c.validate().find("alpha_fast"), std::string::npos);
+  c = {};
+  c.beam_skip_distance = -1.0;
+  EXPECT_NE(c.validate().find("beam_skip_distance"), std::string::npos);
+  c = {};
+  c.beam_skip_threshold = 1.5;
+  EXPECT_NE(c.validate().find("beam_skip_threshold"), std::string::npos);
+  c = {};
+  c.beam_skip_samples = 0;
+  EXPECT_NE(c.validate().find("beam_skip_samples"), std::string::npos);
   c = {};
   c.max_particles = 0;
   EXPECT_THROW(pf::ParticleFilter(c, world().view()), std::invalid_argument);

@@ -4,11 +4,16 @@
 
 #include <cmath>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <random>
+#include <string>
+#include <vector>
 
 #include "sextant/trajectory_eval/map_from_log.hpp"
 #include "sextant/trajectory_eval/odometry_repair.hpp"
 #include "sextant/trajectory_eval/radish_log.hpp"
+#include "sextant/trajectory_eval/stamp_repair.hpp"
 #include "sextant/trajectory_eval/trajectory.hpp"
 #include "sextant/trajectory_eval/trajectory_metrics.hpp"
 #include "sextant/trajectory_eval/trajectory_png.hpp"
@@ -93,6 +98,32 @@ TEST(LocalizerRadishReference, IntelMatchesEveryCorrectedScan) {
     EXPECT_NEAR(run.dense_reference[i].x, run.reference[i]->x, 1e-9);
   }
   EXPECT_EQ(checked, 910u);
+  // Stamp repair (stamp_repair.hpp): the signature is there and the ODOM records, interpolated
+  // at the scan times, now agree with the odometry the logger embedded in each FLASER line
+  // (as logged, without the repair: 298 of 13,630 scans disagree by > 2 deg, p99 6.7 deg).
+  EXPECT_TRUE(run.stamps.applied);
+  EXPECT_EQ(run.stamps.below_100ms, 0u);
+  EXPECT_GT(run.stamps.repaired, 3000u);
+  EXPECT_LT(run.stamps.backwards_after, run.stamps.backwards_before / 2);
+  {
+    std::vector<std::pair<std::int64_t, sextant::datasets::Pose2>> odom;
+    for (const auto& o : run.raw.odometry) odom.emplace_back(o.stamp.utime, o.pose);
+    std::stable_sort(odom.begin(), odom.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::size_t compared = 0, over_2deg = 0;
+    for (const auto& s : run.raw.front_scans) {
+      const auto it = std::upper_bound(odom.begin(), odom.end(), s.stamp.utime,
+                                       [](std::int64_t t, const auto& o) { return t < o.first; });
+      if (it == odom.begin() || it == odom.end()) continue;
+      const auto& a = *(it - 1);
+      const auto& b = *it;
+      const double u = b.first > a.first ? static_cast<double>(s.stamp.utime - a.first) / static_cast<double>(b.first - a.first) : 0.0;
+      const double th = a.second.theta + u * std::remainder(b.second.theta - a.second.theta, 2 * M_PI);
+      ++compared;
+      if (std::abs(std::remainder(th - s.robot_pose.theta, 2 * M_PI)) > 2.0 * M_PI / 180.0) ++over_2deg;
+    }
+    EXPECT_GT(compared, 13000u);
+    EXPECT_LT(over_2deg, 100u) << "of " << compared;
+  }
   // Events are in time order.
   for (std::size_t k = 1; k < run.events.size(); ++k) ASSERT_LE(run.events[k - 1].utime, run.events[k].utime);
   // The map from the corrected scans: the reference poses lie on free cells (p < 0.5, the mapper's threshold).
@@ -112,6 +143,66 @@ TEST(LocalizerRadishReference, IntelMatchesEveryCorrectedScan) {
   }
   EXPECT_EQ(te::write_trajectory_png(out_dir() + "/intel-reference.png", map, ref, {}), "");
   EXPECT_TRUE(std::filesystem::file_size(out_dir() + "/intel-reference.png") > 1000u);
+}
+
+// Stamps written the way intel.clf's logger wrote them: the microseconds without leading zeros,
+// padded on the right ("137.069049" -> "137.690490"). The repair must give back the true times.
+std::int64_t garble(std::int64_t t) {
+  const std::int64_t sec = t / 1'000'000, u = t % 1'000'000;
+  std::string digits = std::to_string(u);
+  digits.resize(6, '0');
+  return sec * 1'000'000 + std::stoll(digits);
+}
+
+TEST(LocalizerStampRepair, DroppedLeadingZerosAreRestored) {
+  std::mt19937_64 rng(5);
+  std::vector<std::int64_t> truth;
+  std::int64_t t = 976'052'857'000'000;
+  for (int k = 0; k < 5000; ++k) {
+    // Two interleaved streams: 1-60 ms apart, occasionally a 1-3 s gap.
+    t += 1000 + static_cast<std::int64_t>(rng() % 60'000) + (k % 700 == 0 ? 2'000'000 : 0);
+    if (t % 1'000'000 == 0) ++t;  // a zero fraction cannot be told apart from "000000"
+    truth.push_back(t);
+  }
+  std::vector<std::int64_t> logged(truth.size());
+  std::size_t garbled = 0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    logged[k] = garble(truth[k]);
+    garbled += logged[k] != truth[k] ? 1 : 0;
+  }
+  ASSERT_GT(garbled, 400u);  // ~10 % of the stamps have a fraction below 0.1 s
+  const te::StampRepairStats st = te::repair_dropped_leading_zeros(logged);
+  EXPECT_TRUE(st.applied);
+  EXPECT_GT(st.backwards_before, 100u);
+  std::size_t wrong = 0;
+  std::int64_t worst = 0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    wrong += logged[k] != truth[k] ? 1 : 0;
+    worst = std::max(worst, std::abs(logged[k] - truth[k]));
+  }
+  // Residual ambiguity: a shifted stamp that still fits between its neighbours is kept; its
+  // error is then below the gap to the next certain stamp (here < ~0.15 s).
+  EXPECT_LE(wrong, garbled / 10) << "of " << garbled << " garbled";
+  EXPECT_LE(worst, 150'000);
+  EXPECT_LE(st.backwards_after, st.backwards_before / 5);
+}
+
+TEST(LocalizerStampRepair, LogWithoutTheSignatureIsUnchanged) {
+  std::mt19937_64 rng(6);
+  std::vector<std::int64_t> t;
+  std::int64_t now = 1'211'000'000;
+  for (int k = 0; k < 3000; ++k) t.push_back(now += 10'000 + static_cast<std::int64_t>(rng() % 100'000));
+  const std::vector<std::int64_t> before = t;
+  const te::StampRepairStats st = te::repair_dropped_leading_zeros(t);
+  EXPECT_FALSE(st.applied);
+  EXPECT_GT(st.below_100ms, 0u);
+  EXPECT_EQ(st.repaired, 0u);
+  EXPECT_EQ(t, before);
+  std::vector<std::int64_t> few(before.begin(), before.begin() + 10);  // too few stamps to judge
+  for (auto& x : few) x = garble(x);
+  const std::vector<std::int64_t> few_before = few;
+  EXPECT_FALSE(te::repair_dropped_leading_zeros(few).applied);
+  EXPECT_EQ(few, few_before);
 }
 
 TEST(LocalizerRadishReference, MissingFileIsAnErrorNamingIt) {

@@ -51,6 +51,14 @@ std::string ParticleFilterConfig::validate() const {
     return "uniform_min_obstacle_distance: must be finite and >= 0";
   }
   if (!(sensor_reset_ratio >= 0.0 && sensor_reset_ratio < 1.0)) return "sensor_reset_ratio: must be in [0, 1)";
+  if (!(beam_skip_distance >= 0.0) || !std::isfinite(beam_skip_distance)) {
+    return "beam_skip_distance: must be finite and >= 0";
+  }
+  if (!(beam_skip_threshold >= 0.0 && beam_skip_threshold <= 1.0)) return "beam_skip_threshold: must be in [0, 1]";
+  if (!(beam_skip_error_threshold >= 0.0 && beam_skip_error_threshold <= 1.0)) {
+    return "beam_skip_error_threshold: must be in [0, 1]";
+  }
+  if (beam_skip_samples < 1) return "beam_skip_samples: must be >= 1";
   if (!(unlocalized_likelihood_exponent > 0.0 && unlocalized_likelihood_exponent <= 1.0)) {
     return "unlocalized_likelihood_exponent: must be in (0, 1]";
   }
@@ -264,6 +272,40 @@ int ParticleFilter::prepare_beams(const ScanView& scan) noexcept {
   return out;
 }
 
+int ParticleFilter::skip_unexpected_beams(int nb) noexcept {
+  // amcl's beam skipping, on an even subsample of the particles (the full set would double
+  // the update cost; a few hundred particles estimate a fraction to a few percent).
+  const int samples = std::min(n_, config_.beam_skip_samples);
+  if (samples < 1 || nb < 1) return nb;
+  const double inv = 1.0 / model_.resolution();
+  const double stride = static_cast<double>(n_) / samples;
+  const auto need = static_cast<int>(std::ceil(config_.beam_skip_threshold * samples));
+  int kept = 0;
+  for (int b = 0; b < nb; ++b) {
+    const BeamEndpoint e = beams_[static_cast<std::size_t>(b)];
+    int near = 0;
+    for (int s = 0; s < samples && near < need; ++s) {
+      const auto i = static_cast<std::size_t>(s * stride);
+      const double c = std::cos(theta_[i]), sn = std::sin(theta_[i]);
+      const double x = x_[i] + c * e.x - sn * e.y, y = y_[i] + sn * e.x + c * e.y;
+      const int col = static_cast<int>(std::floor((x - model_.origin_x()) * inv));
+      const int row = static_cast<int>(std::floor((y - model_.origin_y()) * inv));
+      if (col >= 0 && row >= 0 && col < model_.width() && row < model_.height() &&
+          model_.distance_at(col, row) <= config_.beam_skip_distance) {
+        ++near;
+      }
+    }
+    if (near >= need) beams_[static_cast<std::size_t>(kept++)] = e;  // kept <= b: in place
+  }
+  if (nb - kept > config_.beam_skip_error_threshold * nb) {
+    // Too many would go: the set, not the world, is probably wrong. The skipped beams were
+    // overwritten, so rebuild them from the scan: signalled to the caller by returning -1.
+    return -1;
+  }
+  stats_.beams_skipped += static_cast<std::uint64_t>(nb - kept);
+  return kept;
+}
+
 void ParticleFilter::motion_update(const OdometryDelta& delta) noexcept {
   const OdometryDeltaVariance var = odometry_delta_variance(delta, config_.motion);
   for (int i = 0; i < n_; ++i) {
@@ -377,7 +419,17 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
   force_update_ = false;
   reference_odom_ = *odom;
   motion_update(delta);
-  const int nb = prepare_beams(scan);
+  int nb = prepare_beams(scan);
+  if (nb > 0 && config_.beam_skip_distance > 0.0 && estimate_.localized && !pending_global_search_) {
+    const int kept = skip_unexpected_beams(nb);
+    if (kept >= 0) {
+      nb = kept;
+    } else {  // keep every beam: rebuild them (the invalid ones are already counted)
+      const std::uint64_t invalid = stats_.beams_invalid;
+      nb = prepare_beams(scan);
+      stats_.beams_invalid = invalid;
+    }
+  }
   if (nb == 0) {
     ++stats_.scans_no_valid_beams;
     compute_estimate();

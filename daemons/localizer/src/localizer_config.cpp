@@ -64,6 +64,9 @@ void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
   p.add("z_hit", "likelihood field hit weight", &f.measurement.z_hit, 0.0, 1.0);
   p.add("z_rand", "likelihood field random weight", &f.measurement.z_rand, 0.0, 1.0);
   p.add("max_distance", "likelihood field distance clamp [m]", &f.measurement.max_distance, 0.01, 100.0);
+  p.add("beam_skip_distance", "skip beams near an obstacle for < beam_skip_threshold of the particles [m]; 0 = off",
+        &f.beam_skip_distance, 0.0, 100.0);
+  p.add("beam_skip_threshold", "fraction of particles a beam must fit to be used", &f.beam_skip_threshold, 0.0, 1.0);
   p.add("update_min_d", "translation that triggers a filter update [m]", &f.update_min_d, 0.0, 100.0);
   p.add("update_min_a", "rotation that triggers a filter update [rad]", &f.update_min_a, 0.0, 10.0);
   p.add("resample_ess_fraction", "resample when ESS < this * N", &f.resample_ess_fraction, 0.0, 1.0);

@@ -38,6 +38,9 @@ void usage(FILE* out) {
                "  --beams N                        beams per update (default: the core's, 30)\n"
                "  --model lf|mc                    likelihood field (default) or map correlation\n"
                "  --sigma S                        likelihood-field sigma_hit [m] (default 0.07)\n"
+               "  --z-rand R                       likelihood-field z_rand (z_hit = 1 - R; default: the core's)\n"
+               "  --max-distance M                 likelihood-field distance clamp [m] (default: the core's)\n"
+               "  --beam-skip D                    amcl beam skipping distance [m] (0 = off; default: the core's)\n"
                "  --alphas a1,a2,a3,a4             odometry noise (default 0.1,0.1,0.1,0.1)\n"
                "  --update-min-d M                 translation between updates [m] (default 0.05)\n"
                "  --update-min-a A                 rotation between updates [rad] (default 0.05)\n"
@@ -49,6 +52,8 @@ void usage(FILE* out) {
                "                                   FLASER odom_* fields (default: the pose the logger stamped)\n"
                "  --odometry-repair on|off         mirror odometry increments that contradict the logged\n"
                "                                   velocity sign (FR-079 logs reversing as forward; default on)\n"
+               "  --stamp-repair on|off            restore timestamps whose microseconds lost their leading zeros\n"
+               "                                   (intel.clf; detected by its signature, see stamp_repair.hpp; default on)\n"
                "  --candidates K                   global init: best N of K*N uniform poses (default: the core's)\n"
                "  --temper E                       likelihood exponent while not localized (default: the core's)\n"
                "  --sensor-reset R                 re-run the global search if w_fast < R w_slow (default: the core's)\n"
@@ -64,12 +69,14 @@ void usage(FILE* out) {
 const pf::ParticleFilterConfig kDefaults{};
 struct Args {
   std::string raw, corrected, map, save_map, mode = "track", tum, png, model = "lf", odometry = "flaser";
-  std::string signal = "inlier", repair = "on";
+  std::string signal = "inlier", repair = "on", stamp_repair = "on";
   int particles = 0, min_particles = kDefaults.min_particles, beams = kDefaults.max_beams, trials = 0;
   double sigma = kDefaults.measurement.sigma_hit, update_min_d = kDefaults.update_min_d, update_min_a = kDefaults.update_min_a;
   double alphas[4] = {kDefaults.motion.alpha1, kDefaults.motion.alpha2, kDefaults.motion.alpha3, kDefaults.motion.alpha4};
   double recovery[3] = {kDefaults.alpha_slow, kDefaults.alpha_fast, kDefaults.recovery_ratio};
   double ess = kDefaults.resample_ess_fraction;
+  double beam_skip = kDefaults.beam_skip_distance;
+  double z_rand = kDefaults.measurement.z_rand, max_distance = kDefaults.measurement.max_distance;
   int candidates = kDefaults.global_candidates_per_particle;
   double temper = kDefaults.unlocalized_likelihood_exponent, sensor_reset = kDefaults.sensor_reset_ratio;
   double min_obstacle_distance = kDefaults.uniform_min_obstacle_distance;
@@ -115,6 +122,7 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--odometry") a.odometry = v;
     else if (k == "--recovery-signal") a.signal = v;
     else if (k == "--odometry-repair") a.repair = v;
+    else if (k == "--stamp-repair") a.stamp_repair = v;
     else if (k == "--particles") { if (!num("--particles") || d < 1) return 2; a.particles = static_cast<int>(d); }
     else if (k == "--min-particles") { if (!num("--min-particles") || d < 1) return 2; a.min_particles = static_cast<int>(d); }
     else if (k == "--beams") { if (!num("--beams") || d < 1) return 2; a.beams = static_cast<int>(d); }
@@ -124,6 +132,21 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--update-min-d") { if (!num("--update-min-d")) return 2; a.update_min_d = d; }
     else if (k == "--update-min-a") { if (!num("--update-min-a")) return 2; a.update_min_a = d; }
     else if (k == "--map-resolution") { if (!num("--map-resolution") || !(d > 0.0)) return 2; a.map_resolution = d; }
+    else if (k == "--z-rand") {
+      if (!num("--z-rand")) return 2;
+      if (!(d > 0.0 && d < 1.0)) { std::fprintf(stderr, "error: --z-rand: must be in (0, 1), got %s\n", v); return 2; }
+      a.z_rand = d;
+    }
+    else if (k == "--max-distance") {
+      if (!num("--max-distance")) return 2;
+      if (!(d > 0.0)) { std::fprintf(stderr, "error: --max-distance: must be > 0, got %s\n", v); return 2; }
+      a.max_distance = d;
+    }
+    else if (k == "--beam-skip") {
+      if (!num("--beam-skip")) return 2;
+      if (d < 0.0) { std::fprintf(stderr, "error: --beam-skip: must be >= 0, got %s\n", v); return 2; }
+      a.beam_skip = d;
+    }
     else if (k == "--ess") { if (!num("--ess")) return 2; a.ess = d; }
     else if (k == "--candidates") { if (!num("--candidates") || d < 1) return 2; a.candidates = static_cast<int>(d); }
     else if (k == "--temper") { if (!num("--temper")) return 2; a.temper = d; }
@@ -166,6 +189,10 @@ int parse_args(int argc, char** argv, Args& a) {
     std::fprintf(stderr, "error: --odometry-repair: expected on|off, got '%s'\n", a.repair.c_str());
     return 2;
   }
+  if (a.stamp_repair != "on" && a.stamp_repair != "off") {
+    std::fprintf(stderr, "error: --stamp-repair: expected on|off, got '%s'\n", a.stamp_repair.c_str());
+    return 2;
+  }
   if (a.odometry != "odom" && a.odometry != "flaser") {
     std::fprintf(stderr, "error: --odometry: expected odom|flaser, got '%s'\n", a.odometry.c_str());
     return 2;
@@ -181,6 +208,10 @@ te::OfflineOptions base_options(const Args& a, int default_particles) {
   c.max_beams = a.beams;
   c.measurement.kind = a.model == "mc" ? pf::MeasurementModelKind::kMapCorrelation : pf::MeasurementModelKind::kLikelihoodField;
   c.measurement.sigma_hit = a.sigma;
+  c.measurement.z_rand = a.z_rand;
+  c.measurement.z_hit = 1.0 - a.z_rand;
+  c.measurement.max_distance = a.max_distance;
+  c.beam_skip_distance = a.beam_skip;
   c.motion = {a.alphas[0], a.alphas[1], a.alphas[2], a.alphas[3]};
   c.update_min_d = a.update_min_d;
   c.update_min_a = a.update_min_a;
@@ -276,12 +307,13 @@ int run_track(const Args& a, const te::RadishRun& run, const sextant::map_io::Gr
   std::printf("  update CPU: mean %.2f ms  p50 %.2f  p99 %.2f  max %.2f ms\n",
               1e3 * (cpu.empty() ? 0.0 : [&] { double s = 0; for (double c : cpu) s += c; return s / cpu.size(); }()),
               1e3 * percentile(cpu, 0.5), 1e3 * percentile(cpu, 0.99), 1e3 * percentile(cpu, 1.0));
-  std::printf("  input counters: odometry_time_backwards %llu scans_without_odometry %llu beams_invalid %llu resamples %llu injected %llu sensor_resets %llu\n",
+  std::printf("  input counters: odometry_time_backwards %llu scans_without_odometry %llu beams_invalid %llu resamples %llu injected %llu sensor_resets %llu beams_skipped %llu\n",
               static_cast<unsigned long long>(stats.odometry_time_backwards),
               static_cast<unsigned long long>(stats.scans_without_odometry),
               static_cast<unsigned long long>(stats.beams_invalid), static_cast<unsigned long long>(stats.resamples),
               static_cast<unsigned long long>(stats.injected_particles),
-              static_cast<unsigned long long>(stats.global_candidate_searches));
+              static_cast<unsigned long long>(stats.global_candidate_searches),
+              static_cast<unsigned long long>(stats.beams_skipped));
   if (!a.tum.empty()) {
     for (const auto& [name, t] : {std::pair{"-estimate.tum", &all_est}, std::pair{"-reference.tum", &ref}}) {
       if (std::string err = te::write_tum(a.tum + name, *t); !err.empty()) {
@@ -382,7 +414,7 @@ int main(int argc, char** argv) {
   if (int rc = parse_args(argc, argv, a); rc != 0) return rc;
   std::fprintf(stderr, "loading %s and %s ...\n", a.raw.c_str(), a.corrected.c_str());
   te::RadishRun run;
-  if (std::string err = te::load_radish_run(a.raw, a.corrected, run, a.repair == "on"); !err.empty()) {
+  if (std::string err = te::load_radish_run(a.raw, a.corrected, run, a.repair == "on", a.stamp_repair == "on"); !err.empty()) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
   }
@@ -390,6 +422,11 @@ int main(int argc, char** argv) {
                run.raw.front_scans.size(), run.raw.odometry.size(), run.matched, run.laser_offset_x);
   std::fprintf(stderr, "odometry repair %s: %zu ODOM and %zu FLASER increments mirrored (tv < 0 but moving forward)\n",
                a.repair.c_str(), run.repair.odom_mirrored, run.repair.scans_mirrored);
+  std::fprintf(stderr,
+               "stamp repair %s: %zu stamps, %zu below 0.1 s -> %s; %zu repaired; backwards in file order %zu -> %zu\n",
+               a.stamp_repair.c_str(), run.stamps.stamps, run.stamps.below_100ms,
+               run.stamps.applied ? "leading zeros were dropped" : "signature absent, unchanged", run.stamps.repaired,
+               run.stamps.backwards_before, run.stamps.backwards_after);
   sextant::map_io::GridMap map;
   if (!a.map.empty()) {
     if (std::string err = sextant::map_io::read_ros_map(a.map, map); !err.empty()) {

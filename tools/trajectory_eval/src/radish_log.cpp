@@ -2,18 +2,59 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "sextant/datasets/scan_matching.hpp"
 
 namespace sextant::trajectory_eval {
 namespace {
 Pose2 to_pose(const datasets::Pose2& p) { return {p.x, p.y, p.theta}; }
+
+// datasets::read_carmen_log() with the front-scan / odometry file order kept, so the stamps
+// can be repaired in the order they were written (both kinds interleaved).
+std::string read_raw_log(const std::string& path, datasets::CarmenLog& log, bool repair_stamps,
+                         StampRepairStats& stats) {
+  datasets::CarmenReader reader(path);
+  datasets::CarmenRecord rec;
+  std::vector<std::pair<bool, std::size_t>> order;  // (is_scan, index) in file order
+  while (reader.next(rec)) {
+    if (rec.type == datasets::RecordType::kLaser) {
+      const bool rear = rec.laser.source == datasets::LaserSource::kRear ||
+                        rec.laser.source == datasets::LaserSource::kRobotLaserRear;
+      if (!rear) order.emplace_back(true, log.front_scans.size());
+      (rear ? log.rear_scans : log.front_scans).push_back(rec.laser);
+    } else if (rec.type == datasets::RecordType::kOdometry) {
+      order.emplace_back(false, log.odometry.size());
+      log.odometry.push_back(rec.odometry);
+    }
+  }
+  log.params = reader.params();
+  log.stats = reader.stats();
+  if (!reader.error().empty()) return reader.error().to_string();
+  if (!repair_stamps) return "";
+  auto stamp = [&](const std::pair<bool, std::size_t>& o) -> datasets::CarmenStamp& {
+    return o.first ? log.front_scans[o.second].stamp : log.odometry[o.second].stamp;
+  };
+  std::vector<std::int64_t> t(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) t[k] = stamp(order[k]).utime;
+  stats = repair_dropped_leading_zeros(t);
+  if (!stats.applied) return "";
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    datasets::CarmenStamp& s = stamp(order[k]);
+    const double shift = static_cast<double>(t[k] - s.utime) * 1e-6;  // the logger stamp shares the defect
+    s.utime = t[k];
+    s.ipc_timestamp += shift;
+    s.logger_timestamp += shift;
+  }
+  return "";
+}
 }  // namespace
 
 std::string load_radish_run(const std::string& raw_path, const std::string& corrected_path, RadishRun& out,
-                            bool repair_odometry) {
+                            bool repair_odometry, bool repair_stamps) {
   out = RadishRun{};
-  if (std::string e = datasets::read_carmen_log(raw_path, out.raw); !e.empty()) return e;
+  if (std::string e = read_raw_log(raw_path, out.raw, repair_stamps, out.stamps); !e.empty()) return e;
   if (std::string e = datasets::read_carmen_log(corrected_path, out.corrected); !e.empty()) return e;
   if (out.raw.front_scans.empty()) return raw_path + ": no front laser scans";
   if (repair_odometry) out.repair = repair_reverse_odometry(out.raw);

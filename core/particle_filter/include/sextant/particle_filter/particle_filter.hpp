@@ -99,6 +99,16 @@ struct ParticleFilterConfig {
   // 0.3 at 25 candidates per particle, no change at the default 100 (README), so 1 = untempered
   // (the textbook) stays the default.
   double unlocalized_likelihood_exponent = 1.0;
+  // Beam skipping (ROS amcl's do_beamskip): while localized, a beam whose endpoint lies within
+  // beam_skip_distance of an obstacle for fewer than beam_skip_threshold of the particles
+  // (judged on beam_skip_samples particles evenly spread over the set) is left out of this
+  // update -- it sees something the map does not have (people, moved furniture). If more than
+  // beam_skip_error_threshold of the beams would go, all are kept (the set is probably wrong,
+  // not the world). 0 = off. amcl defaults: 0.5 m, 0.3, 0.9.
+  double beam_skip_distance = 0.0;     // [m]
+  double beam_skip_threshold = 0.3;
+  double beam_skip_error_threshold = 0.9;
+  int beam_skip_samples = 256;
 
   [[nodiscard]] std::string validate() const;
 };
@@ -134,6 +144,7 @@ struct Stats {
   std::uint64_t resamples = 0;
   std::uint64_t injected_particles = 0;
   std::uint64_t global_candidate_searches = 0;  // scan-driven (re)initialisations run
+  std::uint64_t beams_skipped = 0;              // valid beams left out by beam skipping
 };
 
 class ParticleFilter {
@@ -181,6 +192,8 @@ class ParticleFilter {
  private:
   void motion_update(const OdometryDelta& delta) noexcept;
   int prepare_beams(const ScanView& scan) noexcept;
+  // Beam skipping (see beam_skip_distance): compacts beams_[0, nb) in place, returns the count.
+  int skip_unexpected_beams(int nb) noexcept;
   void normalise_weights() noexcept;
   void resample() noexcept;
   void compute_estimate() noexcept;

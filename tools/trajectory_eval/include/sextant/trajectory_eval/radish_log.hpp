@@ -14,6 +14,7 @@
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/particle_filter/pose2.hpp"
 #include "sextant/trajectory_eval/odometry_repair.hpp"
+#include "sextant/trajectory_eval/stamp_repair.hpp"
 
 namespace sextant::trajectory_eval {
 
@@ -34,12 +35,16 @@ struct RadishRun {
   std::vector<Pose2> dense_reference;           // per raw scan
   std::size_t matched = 0;
   OdometryRepairStats repair;  // what repair_reverse_odometry() changed in `raw` (if asked)
+  StampRepairStats stamps;     // what repair_dropped_leading_zeros() found / changed in `raw` (if asked)
 };
 
 // Loads both logs, matches them, builds the events and references. With `repair_odometry` the
 // raw log's odometry goes through repair_reverse_odometry() first (odometry_repair.hpp), so the
-// filter input and the dense reference use it. "" on success, else the error naming the file.
+// filter input and the dense reference use it. With `repair_stamps` the raw log's ODOM and
+// FLASER timestamps (ipc and logger) go through repair_dropped_leading_zeros() in file order
+// first (stamp_repair.hpp; changes intel.clf, not fr079.clf). "" on success, else the error
+// naming the file.
 [[nodiscard]] std::string load_radish_run(const std::string& raw_path, const std::string& corrected_path,
-                                          RadishRun& out, bool repair_odometry = true);
+                                          RadishRun& out, bool repair_odometry = true, bool repair_stamps = true);
 
 }  // namespace sextant::trajectory_eval
