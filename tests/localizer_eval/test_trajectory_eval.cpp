@@ -13,7 +13,7 @@
 #include "sextant/trajectory_eval/map_from_log.hpp"
 #include "sextant/trajectory_eval/odometry_repair.hpp"
 #include "sextant/trajectory_eval/radish_log.hpp"
-#include "sextant/trajectory_eval/stamp_repair.hpp"
+#include "sextant/datasets/stamp_repair.hpp"
 #include "sextant/trajectory_eval/trajectory.hpp"
 #include "sextant/trajectory_eval/trajectory_metrics.hpp"
 #include "sextant/trajectory_eval/trajectory_png.hpp"
@@ -171,7 +171,7 @@ TEST(LocalizerStampRepair, DroppedLeadingZerosAreRestored) {
     garbled += logged[k] != truth[k] ? 1 : 0;
   }
   ASSERT_GT(garbled, 400u);  // ~10 % of the stamps have a fraction below 0.1 s
-  const te::StampRepairStats st = te::repair_dropped_leading_zeros(logged);
+  const sextant::datasets::StampRepairStats st = sextant::datasets::repair_dropped_leading_zeros(logged);
   EXPECT_TRUE(st.applied);
   EXPECT_GT(st.backwards_before, 100u);
   std::size_t wrong = 0;
@@ -193,7 +193,7 @@ TEST(LocalizerStampRepair, LogWithoutTheSignatureIsUnchanged) {
   std::int64_t now = 1'211'000'000;
   for (int k = 0; k < 3000; ++k) t.push_back(now += 10'000 + static_cast<std::int64_t>(rng() % 100'000));
   const std::vector<std::int64_t> before = t;
-  const te::StampRepairStats st = te::repair_dropped_leading_zeros(t);
+  const sextant::datasets::StampRepairStats st = sextant::datasets::repair_dropped_leading_zeros(t);
   EXPECT_FALSE(st.applied);
   EXPECT_GT(st.below_100ms, 0u);
   EXPECT_EQ(st.repaired, 0u);
@@ -201,7 +201,7 @@ TEST(LocalizerStampRepair, LogWithoutTheSignatureIsUnchanged) {
   std::vector<std::int64_t> few(before.begin(), before.begin() + 10);  // too few stamps to judge
   for (auto& x : few) x = garble(x);
   const std::vector<std::int64_t> few_before = few;
-  EXPECT_FALSE(te::repair_dropped_leading_zeros(few).applied);
+  EXPECT_FALSE(sextant::datasets::repair_dropped_leading_zeros(few).applied);
   EXPECT_EQ(few, few_before);
 }
 

@@ -6,7 +6,8 @@ add_library(sextant_datasets STATIC
   src/line_source.cpp
   src/carmen_reader.cpp
   src/image_folder.cpp
-  src/scan_matching.cpp)
+  src/scan_matching.cpp
+  src/stamp_repair.cpp)
 target_include_directories(sextant_datasets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sextant_datasets PRIVATE ZLIB::ZLIB BZip2::BZip2)
 sextant_target_warnings(sextant_datasets)

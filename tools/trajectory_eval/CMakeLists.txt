@@ -7,7 +7,6 @@ add_library(sextant_trajectory_eval STATIC
   src/map_from_log.cpp
   src/offline_localization.cpp
   src/odometry_repair.cpp
-  src/stamp_repair.cpp
   src/trajectory_png.cpp)
 target_include_directories(sextant_trajectory_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sextant_trajectory_eval

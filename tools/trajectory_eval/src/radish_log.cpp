@@ -14,7 +14,7 @@ Pose2 to_pose(const datasets::Pose2& p) { return {p.x, p.y, p.theta}; }
 // datasets::read_carmen_log() with the front-scan / odometry file order kept, so the stamps
 // can be repaired in the order they were written (both kinds interleaved).
 std::string read_raw_log(const std::string& path, datasets::CarmenLog& log, bool repair_stamps,
-                         StampRepairStats& stats) {
+                         datasets::StampRepairStats& stats) {
   datasets::CarmenReader reader(path);
   datasets::CarmenRecord rec;
   std::vector<std::pair<bool, std::size_t>> order;  // (is_scan, index) in file order
@@ -38,7 +38,7 @@ std::string read_raw_log(const std::string& path, datasets::CarmenLog& log, bool
   };
   std::vector<std::int64_t> t(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) t[k] = stamp(order[k]).utime;
-  stats = repair_dropped_leading_zeros(t);
+  stats = datasets::repair_dropped_leading_zeros(t);
   if (!stats.applied) return "";
   for (std::size_t k = 0; k < order.size(); ++k) {
     datasets::CarmenStamp& s = stamp(order[k]);

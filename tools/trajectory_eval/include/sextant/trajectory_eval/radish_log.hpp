@@ -14,7 +14,7 @@
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/particle_filter/pose2.hpp"
 #include "sextant/trajectory_eval/odometry_repair.hpp"
-#include "sextant/trajectory_eval/stamp_repair.hpp"
+#include "sextant/datasets/stamp_repair.hpp"
 
 namespace sextant::trajectory_eval {
 
@@ -35,7 +35,7 @@ struct RadishRun {
   std::vector<Pose2> dense_reference;           // per raw scan
   std::size_t matched = 0;
   OdometryRepairStats repair;  // what repair_reverse_odometry() changed in `raw` (if asked)
-  StampRepairStats stamps;     // what repair_dropped_leading_zeros() found / changed in `raw` (if asked)
+  datasets::StampRepairStats stamps;     // what repair_dropped_leading_zeros() found / changed in `raw` (if asked)
 };
 
 // Loads both logs, matches them, builds the events and references. With `repair_odometry` the

@@ -1,11 +1,11 @@
-#include "sextant/trajectory_eval/stamp_repair.hpp"
+#include "sextant/datasets/stamp_repair.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <vector>
 
-namespace sextant::trajectory_eval {
+namespace sextant::datasets {
 namespace {
 constexpr std::int64_t kMicro = 1'000'000;
 constexpr std::int64_t kSignatureMinStamps = 1000;  // fewer: too little evidence for the signature
@@ -101,4 +101,4 @@ StampRepairStats repair_dropped_leading_zeros(std::span<std::int64_t> utime) {
   return st;
 }
 
-}  // namespace sextant::trajectory_eval
+}  // namespace sextant::datasets

@@ -25,7 +25,7 @@
 #include <cstdint>
 #include <span>
 
-namespace sextant::trajectory_eval {
+namespace sextant::datasets {
 
 struct StampRepairStats {
   std::size_t stamps = 0;           // stamps looked at
@@ -40,4 +40,4 @@ struct StampRepairStats {
 // as written); rewritten in place when the signature is found.
 StampRepairStats repair_dropped_leading_zeros(std::span<std::int64_t> utime);
 
-}  // namespace sextant::trajectory_eval
+}  // namespace sextant::datasets
