@@ -1,6 +1,7 @@
 // kd-tree and voxel filter against brute-force oracles on seeded random clouds.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <map>
 #include <random>
@@ -69,6 +70,18 @@ void check_against_brute_force(std::size_t leaf) {
     }
     const Neighbor nhu = tree.nearest(x, std::numeric_limits<double>::infinity(), nn.index);
     EXPECT_DOUBLE_EQ(nhu.distance2, sorted[0]);
+    // Radius-bounded k-nearest seeded with two hints (sometimes equal, invalid or outside the
+    // radius): the exact k nearest inside the radius, each point once.
+    const std::size_t kr = 1 + static_cast<std::size_t>(q % 5);
+    const auto hint_b = static_cast<std::int32_t>(q % 3 == 0 ? hint : (q * 31) % static_cast<int>(pts.size()));
+    const std::size_t inside = static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), radius2) - sorted.begin());
+    const std::size_t got_r = tree.knn(x, kr, radius2, out, hint, hint_b);
+    ASSERT_EQ(got_r, std::min(kr, inside)) << "hints " << hint << " " << hint_b;
+    for (std::size_t i = 0; i < got_r; ++i) {
+      EXPECT_DOUBLE_EQ(out[i].distance2, sorted[i]) << "rank " << i;
+      EXPECT_DOUBLE_EQ(d2[static_cast<std::size_t>(out[i].index)], sorted[i]);
+      for (std::size_t j = 0; j < i; ++j) EXPECT_NE(out[i].index, out[j].index);
+    }
     const std::size_t k = 1 + static_cast<std::size_t>(q % 20);
     const std::size_t got = tree.knn(x, k, out);
     ASSERT_EQ(got, k);

@@ -31,6 +31,7 @@ std::string IcpConfig::validate() const {
     return "degeneracy_threshold must be in [0, 1]";
   if (min_correspondences < 3) return "min_correspondences must be >= 3";
   if (kd_leaf_size < 1 || kd_leaf_size > 256) return "kd_leaf_size must be in [1, 256]";
+  if (cached_candidates < 2 || cached_candidates > 32) return "cached_candidates must be in [2, 32]";
   return "";
 }
 

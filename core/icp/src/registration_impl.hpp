@@ -47,7 +47,8 @@ Registration<D>::Registration(const IcpConfig& config)
       normals_(config.max_points),
       normal_state_(config.max_points, 0),
       source_(config.max_points),
-      match_(config.max_points, -1) {}
+      cache_(config.max_points),
+      candidates_(config.max_points * config.cached_candidates, -1) {}
 
 template <int D>
 void Registration<D>::set_max_correspondence_distance(double distance) {
@@ -135,6 +136,41 @@ bool Registration<D>::target_normal(std::size_t i, Vec<D>& normal) {
 }
 
 template <int D>
+Neighbor Registration<D>::correspondence(std::size_t i, const Vec<D>& p) {
+  // The exact search looks a little beyond the gate so that an unmatched point can stay
+  // unmatched for a few steps without a new search.
+  constexpr double kSearchMargin = 1.5;
+  MatchCache& c = cache_[i];
+  const std::size_t k = config_.cached_candidates;
+  std::int32_t* cand = candidates_.data() + i * k;
+  const double gate = config_.max_correspondence_distance;
+  const double gate2 = gate * gate;
+  Neighbor best;
+  for (std::uint32_t m = 0; m < c.count; ++m) {
+    const double d2 = (target_[static_cast<std::size_t>(cand[m])] - p).squaredNorm();
+    if (d2 < best.distance2) best = Neighbor{cand[m], d2};
+  }
+  if (c.bound >= 0.0) {
+    // Triangle inequality: every target point outside the candidates was at least `bound`
+    // from c.at, so it is at least bound - moved from p. The best candidate is therefore the
+    // exact nearest neighbour when it is closer than that, and nothing lies inside the gate
+    // when neither it nor bound - moved does.
+    const double reach = c.bound - (p - c.at).norm();
+    if (reach > 0.0 && best.distance2 <= reach * reach) return best.distance2 < gate2 ? best : Neighbor{};
+    if (reach >= gate && !(best.distance2 < gate2)) return Neighbor{};
+  }
+  const double radius = kSearchMargin * gate;
+  std::array<Neighbor, KdTree<D>::kMaxK> nb{};
+  const std::size_t n = tree_.knn(p, k, radius * radius, std::span<Neighbor>(nb.data(), k), best.index, -1);
+  c.at = p;
+  c.count = static_cast<std::uint32_t>(n);
+  for (std::size_t m = 0; m < n; ++m) cand[m] = nb[m].index;
+  // Everything outside the k found is at least as far as the k-th (or beyond the radius).
+  c.bound = n == k ? std::sqrt(nb[k - 1].distance2) : radius;
+  return n > 0 && nb[0].distance2 < gate2 ? nb[0] : Neighbor{};
+}
+
+template <int D>
 RegistrationStatus Registration<D>::set_target(std::span<const Vec<D>> target) {
   n_target_ = 0;
   have_normals_ = false;
@@ -155,7 +191,6 @@ RegistrationStatus Registration<D>::set_target(std::span<const Vec<D>> target) {
 
 template <int D>
 void Registration<D>::evaluate(const Isometry<D>& t, RegistrationResult<D>& res) {
-  const double max_d2 = config_.max_correspondence_distance * config_.max_correspondence_distance;
   const bool plane = config_.method == IcpMethod::kPointToPlane;
   DofMat<D> h = DofMat<D>::Zero();
   Mat<D> nnt = Mat<D>::Zero();
@@ -163,7 +198,7 @@ void Registration<D>::evaluate(const Isometry<D>& t, RegistrationResult<D>& res)
   std::size_t m = 0, m_rows = 0;
   for (std::size_t i = 0; i < n_source_; ++i) {
     const Vec<D> p = t * source_[i];
-    const Neighbor nb = tree_.nearest(p, max_d2, match_[i]);
+    const Neighbor nb = correspondence(i, p);
     if (nb.index < 0) continue;
     const auto j = static_cast<std::size_t>(nb.index);
     const Vec<D> d = p - target_[j];
@@ -239,9 +274,8 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
     res.status = RegistrationStatus::kTooFewSourcePoints;
     return res;
   }
-  const double max_d2 = config_.max_correspondence_distance * config_.max_correspondence_distance;
   const bool plane = config_.method == IcpMethod::kPointToPlane;
-  std::fill(match_.begin(), match_.begin() + static_cast<std::ptrdiff_t>(n_source_), -1);
+  std::fill(cache_.begin(), cache_.begin() + static_cast<std::ptrdiff_t>(n_source_), MatchCache{});
   Isometry<D> t = initial_guess;
   res.status = RegistrationStatus::kOk;
   for (int it = 0; it < config_.max_iterations; ++it) {
@@ -251,8 +285,7 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
       ClosedFormAlignment<D> acc;
       for (std::size_t i = 0; i < n_source_; ++i) {
         const Vec<D> p = t * source_[i];
-        const Neighbor nb = tree_.nearest(p, max_d2, match_[i]);
-        match_[i] = nb.index;
+        const Neighbor nb = correspondence(i, p);
         if (nb.index < 0) continue;
         const double w = robust_weight(config_.kernel, std::sqrt(nb.distance2), config_.kernel_scale);
         acc.add(p, target_[static_cast<std::size_t>(nb.index)], w);
@@ -265,8 +298,7 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
       DofVec<D> g = DofVec<D>::Zero();
       for (std::size_t i = 0; i < n_source_; ++i) {
         const Vec<D> p = t * source_[i];
-        const Neighbor nb = tree_.nearest(p, max_d2, match_[i]);
-        match_[i] = nb.index;
+        const Neighbor nb = correspondence(i, p);
         if (nb.index < 0) continue;
         const auto j = static_cast<std::size_t>(nb.index);
         Vec<D> n;

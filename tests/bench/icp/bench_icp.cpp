@@ -4,11 +4,11 @@
 //    counters give the error against T_target_source.txt;
 //  - bun0 -> bun4 with PCL's test settings; bun000.ply -> bun045.ply;
 //  - 2D: scan-to-scan ICP per Intel scan and one lidar-odometry step per Intel scan.
-// With -DSEXTANT_WITH_PCL=ON the same pairs run through pcl::IterativeClosestPoint (and
-// GICP) in the same process, and the time ratio is printed as a counter.
+// With -DSEXTANT_WITH_PCL=ON the same pairs then run through pcl::IterativeClosestPoint and
+// GICP (pcl_peer.cpp) in the same process, and a summary prints each method's CPU time, its
+// ratio to ours and its error against the pair's reference.
 #include <benchmark/benchmark.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -24,10 +24,10 @@
 #include "transform_file.hpp"
 
 #ifdef SEXTANT_WITH_PCL
-#include <pcl/filters/voxel_grid.h>
-#include <pcl/point_types.h>
-#include <pcl/registration/gicp.h>
-#include <pcl/registration/icp.h>
+#include <algorithm>
+#include <ctime>
+
+#include "pcl_peer.hpp"
 #endif
 
 namespace {
@@ -71,6 +71,23 @@ icp::IcpConfig velodyne_config() {
   c.method = icp::IcpMethod::kPointToPlane;
   c.max_correspondence_distance = 1.0;
   c.max_iterations = 50;
+  return c;
+}
+
+// PCL's registration test settings: point-to-point, 0.05 gate, 50 iterations, epsilon 1e-8.
+icp::IcpConfig bun0_config() {
+  icp::IcpConfig c;
+  c.max_points = 1000;
+  c.max_correspondence_distance = 0.05;
+  c.translation_epsilon = c.rotation_epsilon = 1e-8;
+  return c;
+}
+
+icp::IcpConfig bun045_config() {
+  icp::IcpConfig c;
+  c.max_points = 50000;
+  c.voxel_size = 0.003;  // ~3 mm: a few thousand points of the 40k
+  c.max_correspondence_distance = 0.02;
   return c;
 }
 
@@ -123,11 +140,7 @@ void BM_Bun0ToBun4PclSettings(benchmark::State& state) {
     state.SkipWithError("missing pcl_test data");
     return;
   }
-  icp::IcpConfig c;
-  c.max_points = 1000;
-  c.max_correspondence_distance = 0.05;
-  c.translation_epsilon = c.rotation_epsilon = 1e-8;
-  icp::Registration<3> reg(c);
+  icp::Registration<3> reg(bun0_config());
   icp::RegistrationResult<3> r;
   for (auto _ : state) {
     (void)reg.set_target(t.points);
@@ -145,11 +158,7 @@ void BM_Bun000ToBun045(benchmark::State& state) {
     state.SkipWithError("missing bunny ply data");
     return;
   }
-  icp::IcpConfig c;
-  c.max_points = 50000;
-  c.voxel_size = 0.003;  // ~3 mm: a few thousand points of the 40k
-  c.max_correspondence_distance = 0.02;
-  icp::Registration<3> reg(c);
+  icp::Registration<3> reg(bun045_config());
   icp::RegistrationResult<3> r;
   for (auto _ : state) {
     (void)reg.set_target(t.points);
@@ -248,64 +257,116 @@ void BM_IntelLidarOdometryStep(benchmark::State& state) {
 BENCHMARK(BM_IntelLidarOdometryStep)->Unit(benchmark::kMicrosecond);
 
 #ifdef SEXTANT_WITH_PCL
-pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const std::vector<icp::Vec<3>>& pts) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr c(new pcl::PointCloud<pcl::PointXYZ>);
-  for (const auto& p : pts) c->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
-  return c;
+// Side by side with PCL, same clouds, same process, same settings (voxel size, correspondence
+// distance, iteration cap): process CPU time per align() (median of the repetitions, the
+// target indexed once for every method) and the error against each pair's reference.
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-template <typename Reg>
-void run_pcl(benchmark::State& state, Reg& reg) {
-  const Pair& p = velodyne();
-  if (!p.ok) {
-    state.SkipWithError("missing velodyne_pair data");
-    return;
-  }
-  const auto t = to_pcl(p.target), s = to_pcl(p.source);
-  reg.setInputTarget(t);
-  reg.setInputSource(s);
-  reg.setMaxCorrespondenceDistance(1.0);
-  reg.setMaximumIterations(50);
-  pcl::PointCloud<pcl::PointXYZ> out;
-  double pcl_s = 0.0;
-  std::size_t runs = 0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    reg.align(out);
-    pcl_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++runs;
-  }
-  Eigen::Isometry3d est(reg.getFinalTransformation().template cast<double>());
-  report_error(state, p.reference, est);
-  // Ours on the same clouds in the same process (align only, target indexed once, as PCL's
-  // align reuses the target kd-tree built by setInputTarget).
-  icp::Registration<3> ours(velodyne_config());
-  (void)ours.set_target(p.target);
-  icp::RegistrationResult<3> r;
-  const int reps = 20;
-  const auto t0 = std::chrono::steady_clock::now();
+struct OursRun {
+  double seconds = 0.0;
+  icp::RegistrationResult<3> result;
+};
+
+OursRun run_ours(const icp::IcpConfig& c, const std::vector<icp::Vec<3>>& target,
+                 const std::vector<icp::Vec<3>>& source, int reps) {
+  icp::Registration<3> reg(c);
+  OursRun out;
+  if (reg.set_target(target) != icp::RegistrationStatus::kOk) return out;
+  std::vector<double> times;
   for (int i = 0; i < reps; ++i) {
-    r = ours.align(p.source, Eigen::Isometry3d::Identity());
-    benchmark::DoNotOptimize(r);
+    const double t0 = cpu_seconds();
+    out.result = reg.align(source, Eigen::Isometry3d::Identity());
+    times.push_back(cpu_seconds() - t0);
   }
-  const double ours_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / reps;
-  const auto e = sextant::icp_tools::pose_error(p.reference, r.transform);
-  state.counters["ours_ms"] = ours_s * 1e3;
-  state.counters["ours_err_cm"] = e.translation * 100.0;
-  state.counters["pcl_time_over_ours"] = runs > 0 ? (pcl_s / static_cast<double>(runs)) / ours_s : 0.0;
+  std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(times.size() / 2), times.end());
+  out.seconds = times[times.size() / 2];
+  return out;
 }
 
-void BM_PclIcpVelodyne(benchmark::State& state) {
-  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> reg;
-  run_pcl(state, reg);
+// Error of an estimate: against a reference transform (translation [cm], rotation [deg]), or,
+// without one, the largest entry difference of the 4x4 matrices against PCL's test expectation.
+void print_line(const char* pair, const char* method, double seconds, double ours_seconds,
+                const Eigen::Isometry3d& est, const Eigen::Isometry3d* ref, const char* note) {
+  std::printf("%-22s %-28s %9.2f ms  x%6.2f of ours", pair, method, seconds * 1e3, seconds / ours_seconds);
+  if (ref != nullptr) {
+    const auto e = sextant::icp_tools::pose_error(*ref, est);
+    std::printf("  err %6.2f cm %6.3f deg", e.translation * 100.0, e.rotation * 180.0 / M_PI);
+  }
+  std::printf("  %s\n", note);
 }
-BENCHMARK(BM_PclIcpVelodyne)->Unit(benchmark::kMillisecond);
 
-void BM_PclGicpVelodyne(benchmark::State& state) {
-  pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> reg;
-  run_pcl(state, reg);
+void compare_pair(const char* name, const std::vector<icp::Vec<3>>& target, const std::vector<icp::Vec<3>>& source,
+                  icp::IcpConfig ours_config, const Eigen::Isometry3d* ref, bool with_gicp, int reps) {
+  namespace pb = sextant::icp_bench;
+  pb::PclSettings st;
+  st.max_correspondence_distance = ours_config.max_correspondence_distance;
+  st.max_iterations = ours_config.max_iterations;
+  const OursRun ours = run_ours(ours_config, target, source, reps);
+  char note[160];
+  std::snprintf(note, sizeof note, "iterations %d, %zu/%zu matched, rmse %.4f m", ours.result.iterations,
+                ours.result.correspondences, source.size(), ours.result.rmse);
+  print_line(name, ours_config.method == icp::IcpMethod::kPointToPlane ? "ours point-to-plane" : "ours point-to-point",
+             ours.seconds, ours.seconds, ours.result.transform, ref, note);
+  for (const double eps : {0.0, ours_config.translation_epsilon * ours_config.translation_epsilon}) {
+    st.transformation_epsilon = eps;
+    const pb::PclRun r = pb::run_pcl(pb::PclMethod::kIcp, target, source, st, reps);
+    std::snprintf(note, sizeof note, "fitness %.5f m^2", r.fitness);
+    print_line(name, eps > 0.0 ? "pcl::ICP (epsilon = ours^2)" : "pcl::ICP (default epsilon)", r.seconds,
+               ours.seconds, r.transform, ref, note);
+    if (ref == nullptr) {
+      const auto d = sextant::icp_tools::pose_error(r.transform, ours.result.transform);
+      std::printf("%-22s   ours vs pcl::ICP: %.3f cm %.4f deg apart\n", name, d.translation * 100.0,
+                  d.rotation * 180.0 / M_PI);
+    }
+  }
+  if (with_gicp) {
+    st.transformation_epsilon = 0.0;
+    const pb::PclRun r = pb::run_pcl(pb::PclMethod::kGicp, target, source, st, reps);
+    std::snprintf(note, sizeof note, "fitness %.5f m^2", r.fitness);
+    print_line(name, "pcl::GICP (default epsilon)", r.seconds, ours.seconds, r.transform, ref, note);
+  }
 }
-BENCHMARK(BM_PclGicpVelodyne)->Unit(benchmark::kMillisecond);
+
+void compare_with_pcl() {
+  std::printf("\n== Side by side with PCL (process CPU time per align, median; ratio = method / ours) ==\n");
+  const Pair& v = velodyne();
+  if (v.ok) {
+    compare_pair("velodyne_pair 0.25m", v.target, v.source, velodyne_config(), &v.reference, true, 7);
+    icp::IcpConfig c8 = velodyne_config();
+    c8.normal_neighbors = 8;
+    const OursRun r8 = run_ours(c8, v.target, v.source, 7);
+    print_line("velodyne_pair 0.25m", "ours point-to-plane, 8-nn", r8.seconds, r8.seconds, r8.result.transform,
+               &v.reference, "normals from 8 instead of 10 neighbours");
+  } else {
+    std::printf("velodyne_pair: missing data\n");
+  }
+  sextant::pointcloud_io::PointCloud s, t;
+  if (sextant::pointcloud_io::read_pcd(kData + "/pointclouds/pcl_test/bun0.pcd", s).empty() &&
+      sextant::pointcloud_io::read_pcd(kData + "/pointclouds/pcl_test/bun4.pcd", t).empty()) {
+    // PCL test/registration/test_registration.cpp, TEST(PCL, IterativeClosestPoint).
+    Eigen::Isometry3d ref = Eigen::Isometry3d::Identity();
+    Eigen::Matrix3d r;
+    r << 0.8806, 0.0365, -0.4724, -0.02354, 0.9992, 0.03326, 0.4732, -0.01817, 0.8808;
+    ref.linear() = Eigen::Quaterniond(r).normalized().toRotationMatrix();
+    ref.translation() = Eigen::Vector3d(0.03453, -0.001519, 0.04116);
+    compare_pair("bun0->bun4 (pcl test)", t.points, s.points, bun0_config(), &ref, true, 15);
+  } else {
+    std::printf("pcl_test bunnies: missing data\n");
+  }
+  if (sextant::pointcloud_io::read_ply(kData + "/pointclouds/bun045.ply", s).empty() &&
+      sextant::pointcloud_io::read_ply(kData + "/pointclouds/bun000.ply", t).empty()) {
+    icp::IcpConfig c = bun045_config();
+    const double voxel = c.voxel_size;
+    c.voxel_size = 0.0;  // both clouds filtered once here, as for velodyne_pair
+    compare_pair("bun045->bun000 3mm", voxelized(t.points, voxel), voxelized(s.points, voxel), c, nullptr, true, 7);
+  } else {
+    std::printf("bunny ply: missing data\n");
+  }
+}
 #endif
 
 }  // namespace
@@ -318,5 +379,8 @@ int main(int argc, char** argv) {
 #endif
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
+#ifdef SEXTANT_WITH_PCL
+  compare_with_pcl();
+#endif
   return 0;
 }

@@ -52,6 +52,13 @@ struct IcpConfig {
   std::size_t min_correspondences = 10;
   // kd-tree leaf size (nanoflann's default is 10).
   std::size_t kd_leaf_size = 10;
+  // Each source point keeps the target points found by its last kd-tree search (its k
+  // nearest) and reuses them while the triangle inequality proves its nearest neighbour is
+  // among them, so later iterations, which move points by millimetres, search rarely; the
+  // correspondences stay exact. 2 (the nearest and the second nearest) gave the lowest
+  // velodyne_pair align time in bench_icp (2, 3, 4, 6, 8, 12, 16 measured: more candidates cost
+  // more per search than they save in searches). Memory: 4 bytes per candidate per max_points.
+  std::size_t cached_candidates = 2;
 
   // "" when valid, else an error naming the first bad field.
   [[nodiscard]] std::string validate() const;

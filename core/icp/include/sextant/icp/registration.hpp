@@ -6,7 +6,8 @@
 //   auto r = reg.align(source_points, guess);  // r.transform = target_T_source
 //
 // Per iteration: each preprocessed source point, moved by the current estimate, takes its
-// nearest target point within max_correspondence_distance (kd-tree); pairs are weighted by the
+// nearest target point within max_correspondence_distance (kd-tree; exact, but skipped when the
+// point has moved too little since its last search to change the answer); pairs are weighted by the
 // robust kernel; the increment is the closed-form SVD solution (point-to-point) or one
 // Gauss-Newton step on the point-to-plane / point-to-line residual with the target normals.
 // Stops when an increment is below translation_epsilon and rotation_epsilon, or after
@@ -68,6 +69,18 @@ class Registration {
   CloudStats preprocess(std::span<const Vec<D>> in, std::vector<Vec<D>>& out, std::size_t& n_out);
   void fit_normal(std::size_t i);
   void evaluate(const Isometry<D>& t, RegistrationResult<D>& result);
+  // Nearest target point of source point i, now at p (current estimate), within the gate:
+  // the exact answer, from the cache when the triangle inequality proves it unchanged.
+  [[nodiscard]] Neighbor correspondence(std::size_t i, const Vec<D>& p);
+
+  // What the last exact search around source point i established (reset by every align()):
+  // its cached_candidates nearest target points (indices in candidates_), and a bound such
+  // that every other target point was at least that far from where the point was.
+  struct MatchCache {
+    Vec<D> at = Vec<D>::Zero();  // where the point was when searched [m]
+    double bound = -1.0;         // [m]; < 0 = never searched
+    std::uint32_t count = 0;     // candidates stored
+  };
 
   IcpConfig config_;
   VoxelFilter<D> voxel_;
@@ -77,7 +90,8 @@ class Registration {
   std::vector<Vec<D>> normals_;  // unit normals of target_
   std::vector<std::uint8_t> normal_state_;  // 0 not fitted yet, 1 valid, 2 degenerate
   std::vector<Vec<D>> source_;   // preprocessed source of the current align()
-  std::vector<std::int32_t> match_;  // last iteration's target match per source point (kd hint)
+  std::vector<MatchCache> cache_;  // per source point, see correspondence()
+  std::vector<std::int32_t> candidates_;  // cached_candidates per source point
   std::size_t n_target_ = 0;
   std::size_t n_source_ = 0;
   bool have_normals_ = false;
