@@ -1,24 +1,21 @@
-// Held-out one-step-ahead prediction on the course's w2 ball.csv measurements: the tracker's
-// three noise parameters (process_noise, measurement_sigma, measurement_sigma_range_coeff) are
-// fitted on one file by maximum innovation likelihood over a log grid, then scored on the other
-// file against holding the last measurement and a finite-difference constant-velocity predictor,
-// with the mean NIS against its 95% chi-square interval. Prints the figures (they are the ones
-// the tracker's README reports); asserts only what holds on this data (see the comments).
+// Re-runs the maximum innovation-likelihood fit (ball_csv_fit.hpp: ten IMM parameters,
+// Nelder-Mead from a fixed round start) on the course's w2 ball.csv files and scores it:
+//   - pooled, each file's mean log-likelihood weighted equally: must reproduce
+//     w2_ball_csv_config() (its defaults come from this fit);
+//   - pooled by total log-likelihood (training6's 89 steps outweigh training5's 21): reported;
+//   - fitted on one file, scored on the other (held out): reported; asserted where it holds.
+// Prints every figure (the ones core/kalman/README.md reports).
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <array>
-#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
-#include "sextant/kalman/ball_tracker.hpp"
-#include "sextant/kalman/chi_square.hpp"
+#include "ball_csv_fit.hpp"
 #include "ball_csv_scoring.hpp"
+#include "sextant/kalman/w2_ball_csv_config.hpp"
 
 namespace sk = sextant::kalman;
 
@@ -26,102 +23,95 @@ namespace {
 
 using ball_csv::Row;
 using ball_csv::Scores;
-using ball_csv::evaluate;
-using ball_csv::load;
 
-// The grid of noise parameters both searches below use.
-template <class F>
-void for_each_config(F&& f) {
-  for (int iq = 0; iq <= 32; ++iq)
-    for (int is = 0; is <= 20; ++is)
-      for (double c : {0.0, 2.0, 5.0, 10.0, 14.0, 20.0}) {
-        sk::BallTrackerConfig cfg;
-        cfg.process_noise = std::pow(10.0, -2.0 + 0.125 * iq);
-        cfg.measurement_sigma = std::pow(10.0, -3.5 + 0.125 * is);
-        cfg.measurement_sigma_range_coeff = c;
-        f(cfg);
-      }
+struct Verdict {
+  Scores s;
+  double lo, hi;
+  [[nodiscard]] bool meets() const { return s.kf < s.hold && s.kf < s.fd && s.nis >= lo && s.nis <= hi; }
+};
+
+Verdict score(const std::vector<Row>& d, const sk::BallTrackerConfig& c) {
+  Verdict v{ball_csv::evaluate(d, c), 0, 0};
+  const auto iv = ball_csv::nis_interval(v.s.n);
+  v.lo = iv[0];
+  v.hi = iv[1];
+  return v;
 }
 
-// The grid point of smallest one-step RMSE on d (fitting for the score itself, not likelihood).
-sk::BallTrackerConfig fit_rmse(const std::vector<Row>& d) {
-  double best = std::numeric_limits<double>::infinity();
-  sk::BallTrackerConfig arg;
-  for_each_config([&](const sk::BallTrackerConfig& cfg) {
-    const double e = evaluate(d, cfg).kf;
-    if (e < best) {
-      best = e;
-      arg = cfg;
-    }
-  });
-  return arg;
+void print(const char* fit, const char* file, const Verdict& v) {
+  std::printf("  fit %-28s scored on %s: n=%d RMSE kf=%.4f hold=%.4f finite-diff=%.4f; mean NIS=%.3f "
+              "([%.3f, %.3f]) -> %s\n",
+              fit, file, v.s.n, v.s.kf, v.s.hold, v.s.fd, v.s.nis, v.lo, v.hi, v.meets() ? "meets" : "does NOT meet");
 }
 
-// Maximum innovation likelihood over a grid: q in 10^[-2, 2] and sigma in 10^[-3.5, -1] by 1/8
-// decade, c in {0 .. 20} (6,237 filter runs; ~0.1 s in Release).
-sk::BallTrackerConfig fit(const std::vector<Row>& d) {
-  sk::BallTrackerConfig best;
-  double best_nll = std::numeric_limits<double>::infinity();
-  for_each_config([&](const sk::BallTrackerConfig& cfg) {
-    const double nll = evaluate(d, cfg).nll;
-    if (nll < best_nll) {
-      best_nll = nll;
-      best = cfg;
-    }
-  });
-  return best;
+void print_config(const char* fit, const sk::BallTrackerConfig& c) {
+  std::printf("fit %s:", fit);
+  sk::BallTrackerConfig m = c;
+  for (int i = 0; i < ball_csv::kParams; ++i) std::printf(" %s=%.4g", ball_csv::param_name(i), *ball_csv::param_field(m, i));
+  std::printf("\n");
 }
 
-std::string path_of(const char* name) { return std::string(SEXTANT_SHARED_DATA_DIR) + "/course/w2/" + name + "/ball.csv"; }
+class TrackerBallCsvHeldOut : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    for (const char* f : {"training5", "training6"})
+      if (!std::filesystem::exists(ball_csv::path_of(f))) GTEST_SKIP() << "missing " << ball_csv::path_of(f);
+    d5 = ball_csv::load(ball_csv::path_of("training5"));
+    d6 = ball_csv::load(ball_csv::path_of("training6"));
+    ASSERT_EQ(d5.size(), 23u);
+    ASSERT_EQ(d6.size(), 91u);
+  }
+  std::vector<Row> d5, d6;
+};
+
+TEST_F(TrackerBallCsvHeldOut, PooledFitReproducesTheW2Config) {
+  const ball_csv::Objective eq{{&d5, &d6}, {1.0 / (d5.size() - 2), 1.0 / (d6.size() - 2)}};
+  const sk::BallTrackerConfig fitted = ball_csv::fit(eq);
+  print_config("pooled (per-file mean)", fitted);
+  const double at_config = eq(ball_csv::log_params_of(sk::w2_ball_csv_config()));
+  const double at_fit = eq(ball_csv::log_params_of(fitted));
+  std::printf("  objective: fit %.5f, w2_ball_csv_config %.5f\n", at_fit, at_config);
+  // The configuration is the fit rounded to 4 significant digits.
+  EXPECT_NEAR(at_config, at_fit, 1e-3);
+  const Verdict v5 = score(d5, fitted), v6 = score(d6, fitted);
+  print("pooled (per-file mean)", "training5", v5);
+  print("pooled (per-file mean)", "training6", v6);
+  EXPECT_TRUE(v5.meets());
+  EXPECT_TRUE(v6.meets());
+}
+
+TEST_F(TrackerBallCsvHeldOut, PooledByTotalLikelihoodIsReported) {
+  const ball_csv::Objective tot{{&d5, &d6}, {1.0, 1.0}};
+  const sk::BallTrackerConfig fitted = ball_csv::fit(tot);
+  print_config("pooled (total)", fitted);
+  const Verdict v5 = score(d5, fitted), v6 = score(d6, fitted);
+  print("pooled (total)", "training5", v5);
+  print("pooled (total)", "training6", v6);
+  // Weighted by steps the fit follows training6 (89 of 110 steps) and training5's mean NIS falls
+  // just under its interval (1.18 < 1.24): the RMSE criteria still hold on both.
+  EXPECT_LT(v5.s.kf, v5.s.hold);
+  EXPECT_LT(v5.s.kf, v5.s.fd);
+  EXPECT_TRUE(v6.meets());
+}
+
+TEST_F(TrackerBallCsvHeldOut, FittedOnOneFileScoredOnTheOther) {
+  const sk::BallTrackerConfig on6 = ball_csv::fit(ball_csv::Objective{{&d6}, {1.0}});
+  const sk::BallTrackerConfig on5 = ball_csv::fit(ball_csv::Objective{{&d5}, {1.0}});
+  print_config("training6", on6);
+  print("training6", "training5 (held out)", score(d5, on6));
+  print("training6", "training6 (in sample)", score(d6, on6));
+  print_config("training5", on5);
+  print("training5", "training6 (held out)", score(d6, on5));
+  print("training5", "training5 (in sample)", score(d5, on5));
+  // Fitted on training6 (kick, position steps, stale rows, gap), training5 held out meets all
+  // three criteria.
+  EXPECT_TRUE(score(d5, on6).meets());
+  // Fitted on training5 (a smooth 0.7 s roll at 0.5-1.1 m: no kick, no step, no range beyond
+  // 1.15 m), training6 is not predicted: its manoeuvres and 1.2-1.8 m noise are unseen. Reported:
+  // RMSE ~0.036 vs hold 0.0345 m, mean NIS ~4.6.
+  const Verdict v = score(d6, on5);
+  EXPECT_TRUE(std::isfinite(v.s.kf) && std::isfinite(v.s.nis));
+  EXPECT_LT(v.s.kf, v.s.fd);
+}
 
 }  // namespace
-
-TEST(TrackerBallCsvHeldOut, NoiseFittedOnOneFileScoredOnTheOther) {
-  for (const char* f : {"training5", "training6"})
-    if (!std::filesystem::exists(path_of(f))) GTEST_SKIP() << "missing " << path_of(f);
-  const auto d5 = load(path_of("training5")), d6 = load(path_of("training6"));
-  ASSERT_EQ(d5.size(), 23u);
-  ASSERT_EQ(d6.size(), 91u);
-  struct Case {
-    const char* train;
-    const char* test;
-    const std::vector<Row>* a;
-    const std::vector<Row>* b;
-  };
-  for (const Case& c : {Case{"training5", "training6", &d5, &d6}, Case{"training6", "training5", &d6, &d5}}) {
-    const sk::BallTrackerConfig cfg = fit(*c.a);
-    const Scores in = evaluate(*c.a, cfg), out = evaluate(*c.b, cfg);
-    const double lo = sk::chi_square_quantile(0.025, 2.0 * out.n) / out.n;
-    const double hi = sk::chi_square_quantile(0.975, 2.0 * out.n) / out.n;
-    std::printf("fit on %s: q=%.4g sigma=%.4g c=%.3g | in-sample RMSE kf=%.4f hold=%.4f NIS=%.3f | held-out %s n=%d "
-                "RMSE kf=%.4f hold=%.4f finite-diff=%.4f; mean NIS=%.3f (95%% interval [%.3f, %.3f])\n",
-                c.train, cfg.process_noise, cfg.measurement_sigma, cfg.measurement_sigma_range_coeff, in.kf, in.hold,
-                in.nis, c.test, out.n, out.kf, out.hold, out.fd, out.nis, lo, hi);
-    RecordProperty(std::string("heldout_") + c.test + "_rmse_kf", std::to_string(out.kf));
-    RecordProperty(std::string("heldout_") + c.test + "_rmse_hold", std::to_string(out.hold));
-    RecordProperty(std::string("heldout_") + c.test + "_nis", std::to_string(out.nis));
-    EXPECT_TRUE(std::isfinite(out.nis) && std::isfinite(out.kf));
-    // Second criterion: fit the one-step RMSE itself on the training file, score held out.
-    const sk::BallTrackerConfig rc = fit_rmse(*c.a);
-    const Scores rin = evaluate(*c.a, rc), rout = evaluate(*c.b, rc);
-    const Scores oracle = evaluate(*c.b, fit_rmse(*c.b));  // tuned on the test file: a bound, not a result
-    std::printf("RMSE fit on %s: q=%.4g sigma=%.4g c=%.3g | in-sample RMSE kf=%.4f | held-out %s RMSE kf=%.4f "
-                "hold=%.4f; mean NIS=%.3f | best RMSE tuned on %s itself %.4f\n",
-                c.train, rc.process_noise, rc.measurement_sigma, rc.measurement_sigma_range_coeff, rin.kf, c.test,
-                rout.kf, rout.hold, rout.nis, c.test, oracle.kf);
-    EXPECT_LE(rin.kf, in.kf + 1e-12);      // the RMSE fit is the grid's RMSE optimum
-    EXPECT_LE(oracle.kf, rout.kf + 1e-12);  // and the test-file optimum bounds every held-out score
-    EXPECT_LE(oracle.kf, out.kf + 1e-12);
-    if (std::string(c.test) == "training5") {
-      // Fitted on training6, held out on training5: the filter beats both baselines.
-      EXPECT_LT(out.kf, out.hold);
-      EXPECT_LT(out.kf, out.fd);
-    }
-    // Fitted on training5, held out on training6: the filter does NOT beat holding the last
-    // measurement (0.047 vs 0.035 m) and its NIS is far outside the interval: training6 starts at
-    // ~1.7 m range with 0.1-0.14 m measurement jumps (rows 1, 10, 23) that training5 (0.5-1.1 m,
-    // no jump above 8 cm) cannot teach. Tuned on training6 itself for RMSE, the CV filter reaches
-    // 0.0315 m only at the grid's corner (q = 100, sigma = 0.01, c = 20: NIS ~0.006, i.e. a
-    // filter that no longer models its noise). Reported, not asserted.
-  }
-}

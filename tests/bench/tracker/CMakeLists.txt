@@ -1,4 +1,5 @@
 sextant_benchmark(tracker_bench_kalman SOURCES bench_kalman.cpp DEPS sextant::kalman opencv_core opencv_video)
+sextant_benchmark(tracker_bench_ball_tracker SOURCES bench_ball_tracker.cpp DEPS sextant::kalman)
 sextant_benchmark(tracker_bench_em SOURCES bench_em.cpp DEPS sextant::gmm opencv_core opencv_ml)
 sextant_benchmark(tracker_bench_detector SOURCES bench_detector.cpp
   DEPS sextant::ball_detector opencv_core opencv_ml opencv_imgproc opencv_imgcodecs)

@@ -73,6 +73,10 @@ class KalmanFilter {
     p_.template topRightCorner<D, D>() = bc;
     p_.template bottomLeftCorner<D, D>() = bc.transpose();
     p_ += q;
+    // As predict(): remove round-off asymmetry. Without it the asymmetric part of P is never
+    // reset and grows under the Joseph update once P has cross-axis terms (IMM mixing creates
+    // them): measured indefinite after ~440 steps of tests/tracker_kalman's IMM simulation.
+    p_ = 0.5 * (p_ + p_.transpose()).eval();
   }
 
   // update() with H = [I_M 0] (see the header comment): Joseph form, gated, same results.
