@@ -1,4 +1,5 @@
-# icp-odometry daemon: units, lockstep runs on simulator logs, robustness, 3D and live processes.
+# icp-odometry daemon: units, lockstep runs on simulator logs, robustness, 3D and live processes,
+# and a real-log slice (intel.clf, skipped without ../shared/data).
 sextant_test(test_icp_daemon_units
   SOURCES test_icp_daemon_units.cpp
   DEPS sextant::icp_odometry_daemon_lib sextant::allocation_counter
@@ -11,3 +12,8 @@ foreach(t lockstep robustness processes)
   add_dependencies(test_icp_daemon_${t} icp-odometry sextant-sim)
 endforeach()
 add_dependencies(test_icp_daemon_processes sextant-lidar3d-sim sextant-logplayer)
+sextant_test(test_icp_daemon_intel
+  SOURCES test_icp_daemon_intel.cpp
+  DEPS sextant::icp_odometry_daemon_lib sextant::lcmtypes sextant::datasets PkgConfig::LCM
+  TIMEOUT 300)
+add_dependencies(test_icp_daemon_intel icp-odometry sextant-log-convert)

@@ -50,6 +50,32 @@ TEST(IcpDaemonUnits, OdometryBufferInterpolatesExtrapolatesAndRejects) {
   EXPECT_EQ(scope.count(), 0u);
 }
 
+// Bunched stamps (intel.clf: ODOM records 0.1 ms apart, 2 cm of motion apart): extrapolating from
+// the newest two samples multiplies that motion by the extrapolation time over 0.1 ms; with a
+// minimum baseline the velocity comes from a sample at least that much older.
+TEST(IcpDaemonUnits, OdometryExtrapolationUsesAMinimumBaseline) {
+  const io::StampedPose2 s0{0, 0.0, 0.0, 0.0}, s1{100000, 0.10, 0.0, 0.0}, s2{100100, 0.12, 0.0, 0.0};
+  io::StampedPose2 out;
+  io::OdometryBuffer newest_two(8, 0);
+  for (const auto& s : {s0, s1, s2}) ASSERT_TRUE(newest_two.push(s));
+  ASSERT_EQ(newest_two.at(150000, 100000, out), io::OdometryLookup::kOk);
+  EXPECT_NEAR(out.x, 0.10 + (150000.0 - 100000.0) / 100.0 * 0.02, 1e-9);  // 10.1 m: the failure mode
+  io::OdometryBuffer b(8, 50000);
+  for (const auto& s : {s0, s1, s2}) ASSERT_TRUE(b.push(s));
+  ASSERT_EQ(b.at(150000, 100000, out), io::OdometryLookup::kOk);
+  EXPECT_NEAR(out.x, 0.12 * 150000.0 / 100100.0, 1e-12);  // from s0 and s2
+  // Interpolation inside the burst is unaffected.
+  ASSERT_EQ(b.at(100050, 0, out), io::OdometryLookup::kOk);
+  EXPECT_NEAR(out.x, 0.11, 1e-12);
+  // Only samples closer than the baseline: no extrapolation.
+  io::OdometryBuffer c(8, 50000);
+  ASSERT_TRUE(c.push(s1));
+  ASSERT_TRUE(c.push(s2));
+  EXPECT_EQ(c.at(150000, 100000, out), io::OdometryLookup::kTooNew);
+  EXPECT_EQ(c.at(100100, 100000, out), io::OdometryLookup::kOk);  // exactly the newest: no extrapolation
+  EXPECT_EQ(out.x, 0.12);
+}
+
 TEST(IcpDaemonUnits, LaserScanConversionCountsBadBeamsAndDecimates) {
   sextant::laser_scan_t s{};
   s.angle_min = -1.5f;

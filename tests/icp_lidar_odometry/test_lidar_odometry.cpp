@@ -171,6 +171,54 @@ TEST(IcpLidarOdometry, EmptyScanAndCorridorFallBack) {
   EXPECT_TRUE(r.pose.matrix().allFinite());
 }
 
+// The sanity gate: a prediction 0.6 m off that ICP corrects (the initial gate of 2 m reaches the
+// true walls) is accepted without the gate, and rejected (fallback to the prediction, counted)
+// with max_correction 0.3 m. The reported correction is the same in both cases and equals the
+// distance between the prediction and the truth.
+TEST(IcpLidarOdometry, CorrectionGateRejectsJumpsFromThePrediction) {
+  const auto world = room_world();
+  const Eigen::Isometry2d p0 = pose2(0.0, 2.5, 0.0), p1 = pose2(0.1, 2.5, 0.02);
+  const Eigen::Isometry2d wrong = pose2(0.1 + 0.6, 2.5, 0.02);  // 0.6 m ahead of the truth
+  const Eigen::Isometry2d predicted = p0.inverse() * wrong;
+  double corrections[2] = {0.0, 0.0};
+  for (int gated = 0; gated < 2; ++gated) {
+    std::mt19937_64 rng(25);
+    LidarOdometryConfig cfg;
+    cfg.voxel_size = 0.05;
+    cfg.max_correction = gated ? 0.3 : 0.0;
+    LidarOdometry<2> lo(cfg);
+    (void)lo.step(cast(world, p0, rng, 0.0));
+    const auto r = lo.step(cast(world, p1, rng, 0.0), &predicted);
+    const Eigen::Isometry2d truth = p0.inverse() * p1;
+    corrections[gated] = r.correction;
+    EXPECT_NEAR(r.correction, 0.6, 0.05);  // ICP stops within a few cm of the truth (epsilon 1e-4 per step)
+    EXPECT_EQ(r.jump_rejected, gated == 1);
+    if (gated) {
+      EXPECT_EQ(r.status, OdometryStatus::kFallback);
+      EXPECT_LT((r.delta.translation() - predicted.translation()).norm(), 1e-9);
+      EXPECT_EQ(lo.counters().rejected_jumps, 1u);
+      EXPECT_EQ(lo.counters().fallbacks, 1u);
+    } else {
+      EXPECT_EQ(r.status, OdometryStatus::kRegistered);
+      EXPECT_LT((r.delta.translation() - truth.translation()).norm(), 0.05);
+      EXPECT_EQ(lo.counters().rejected_jumps, 0u);
+    }
+  }
+  EXPECT_NEAR(corrections[0], corrections[1], 1e-12);
+  // A rotation beyond max_correction_angle is rejected the same way.
+  std::mt19937_64 rng(26);
+  LidarOdometryConfig cfg;
+  cfg.voxel_size = 0.05;
+  cfg.max_correction_angle = 0.1;
+  LidarOdometry<2> lo(cfg);
+  (void)lo.step(cast(world, p0, rng, 0.0));
+  const Eigen::Isometry2d turned = p0.inverse() * pose2(0.1, 2.5, 0.02 + 0.25);
+  const auto r = lo.step(cast(world, p1, rng, 0.0), &turned);
+  EXPECT_NEAR(r.correction_angle, 0.25, 0.01);
+  EXPECT_TRUE(r.jump_rejected);
+  EXPECT_EQ(r.status, OdometryStatus::kFallback);
+}
+
 TEST(IcpLidarOdometry, ConfigValidation) {
   EXPECT_EQ(LidarOdometryConfig{}.validate(), "");
   LidarOdometryConfig c;
@@ -180,6 +228,12 @@ TEST(IcpLidarOdometry, ConfigValidation) {
   c = LidarOdometryConfig{};
   c.max_range = 0.05;
   EXPECT_NE(c.validate().find("max_range"), std::string::npos);
+  c = LidarOdometryConfig{};
+  c.max_correction = std::nan("");
+  EXPECT_NE(c.validate().find("max_correction"), std::string::npos);
+  c = LidarOdometryConfig{};
+  c.source_voxel_ratio = 0.0;
+  EXPECT_NE(c.validate().find("source_voxel_ratio"), std::string::npos);
 }
 
 TEST(IcpSegmentErrors, AnalyticHeadingBias) {

@@ -306,3 +306,77 @@ TEST(LogplayerConvert, ScanOdometryForLogsWithoutOdom) {
     EXPECT_EQ(odo[i].theta, scans_sorted[i].robot_pose.theta);
   }
 }
+
+// --odometry-source laser: ODOMETRY is the robot pose of each front scan line, at the scan time,
+// just before the scan; no ODOM record goes out. both: the two streams together.
+TEST(LogplayerConvert, OdometrySourceLaserPublishesScanOdometryBeforeEachScan) {
+  const std::string in = data("radish/intel.clf.bz2");
+  if (!fs::exists(in)) GTEST_SKIP() << "missing " << in;
+  const std::string out = out_path("intel30_laser_odometry.lcmlog");
+  ASSERT_EQ(convert({"--end", "30", "--odometry-source", "laser", in, out}), 0);
+  const std::vector<LoggedEvent> events = read_log(out);
+
+  // Independent expectation: the FLASER lines of the first 30 s (stable-sorted by utime).
+  ds::CarmenReader reader(in);
+  ds::CarmenRecord rec;
+  std::vector<ds::LaserScanRecord> scans;
+  std::size_t odom_records = 0;
+  std::int64_t first = INT64_MAX;
+  std::size_t records = 0;
+  while (reader.next(rec) && ++records < 3000) {
+    if (rec.type == ds::RecordType::kLaser) {
+      scans.push_back(rec.laser);
+      first = std::min(first, rec.laser.stamp.utime);
+    } else if (rec.type == ds::RecordType::kOdometry) {
+      first = std::min(first, rec.odometry.stamp.utime);
+      ++odom_records;
+    }
+  }
+  ASSERT_TRUE(reader.error().empty());
+  ASSERT_GT(odom_records, 0u);  // the log has ODOM records: none of them may appear
+  std::stable_sort(scans.begin(), scans.end(),
+                   [](const auto& a, const auto& b) { return a.stamp.utime < b.stamp.utime; });
+  std::vector<ds::LaserScanRecord> expected;
+  for (const auto& s : scans)
+    if (s.stamp.utime - first <= 30'000'000) expected.push_back(s);
+  ASSERT_GT(expected.size(), 50u);
+
+  std::size_t k = 0, n_odo = 0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    if (events[i].channel == "ODOMETRY") {
+      ++n_odo;
+      ASSERT_LT(k, expected.size());
+      ASSERT_LT(i + 1, events.size());
+      ASSERT_EQ(events[i + 1].channel, "LIDAR_FRONT") << "odometry " << i << " is not followed by its scan";
+      const auto odo = decode<sextant::odometry2d_t>(events[i]);
+      const auto scan = decode<sextant::laser_scan_t>(events[i + 1]);
+      const auto& s = expected[k++];
+      EXPECT_EQ(odo.utime, s.stamp.utime);
+      EXPECT_EQ(scan.utime, s.stamp.utime);
+      EXPECT_EQ(events[i].timestamp, s.stamp.utime);
+      EXPECT_EQ(scan.ranges, s.ranges);
+      EXPECT_EQ(odo.x, s.robot_pose.x);
+      EXPECT_EQ(odo.y, s.robot_pose.y);
+      EXPECT_EQ(odo.theta, s.robot_pose.theta);
+      EXPECT_EQ(odo.frame, "odom");
+      EXPECT_EQ(odo.child_frame, "base_link");
+    }
+  }
+  EXPECT_EQ(n_odo, expected.size());
+  EXPECT_EQ(k, expected.size());
+  EXPECT_EQ(std::count_if(events.begin(), events.end(), [](const LoggedEvent& e) { return e.channel == "LIDAR_FRONT"; }),
+            static_cast<std::ptrdiff_t>(expected.size()));
+
+  // both = the default conversion's ODOM records plus one odometry per scan.
+  const std::string out_odom = out_path("intel30_odom_odometry.lcmlog");
+  const std::string out_both = out_path("intel30_both_odometry.lcmlog");
+  ASSERT_EQ(convert({"--end", "30", in, out_odom}), 0);
+  ASSERT_EQ(convert({"--end", "30", "--odometry-source", "both", in, out_both}), 0);
+  auto count_odo = [](const std::vector<LoggedEvent>& v) {
+    return static_cast<std::size_t>(
+        std::count_if(v.begin(), v.end(), [](const LoggedEvent& e) { return e.channel == "ODOMETRY"; }));
+  };
+  const std::size_t from_records = count_odo(read_log(out_odom));
+  EXPECT_GT(from_records, 50u);
+  EXPECT_EQ(count_odo(read_log(out_both)), from_records + expected.size());
+}

@@ -104,4 +104,13 @@ TEST(LogplayerOptions, ParsesAndRejects) {
   EXPECT_EQ(parse({"--loop", "in", "out"}, u, true), "unknown option '--loop' (see --help)");
   lp::PlayerOptions v;
   EXPECT_EQ(parse({}, v), "expected one INPUT (see --help)");
+  lp::PlayerOptions w;
+  EXPECT_EQ(w.source.carmen.odometry_source, lp::OdometrySource::kOdomRecords);
+  EXPECT_EQ(parse({"--odometry-source", "laser", "in", "out"}, w, true), "");
+  EXPECT_EQ(w.source.carmen.odometry_source, lp::OdometrySource::kScans);
+  lp::PlayerOptions x;
+  EXPECT_EQ(parse({"--odometry-source", "wheels", "in"}, x), "--odometry-source: expected odom, laser or both, got 'wheels'");
+  lp::PlayerOptions y;
+  EXPECT_EQ(parse({"--scan-odometry", "in"}, y), "");
+  EXPECT_EQ(y.source.carmen.odometry_source, lp::OdometrySource::kBoth);
 }

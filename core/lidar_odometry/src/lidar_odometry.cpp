@@ -1,5 +1,6 @@
 #include "sextant/lidar_odometry/lidar_odometry.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -92,9 +93,10 @@ OdometryResult<D> LidarOdometry<D>::step(std::span<const Vec> scan, const Iso* p
     if (valid(p) && k++ % stride == 0) cropped_[n++] = p;
   }
   counters_.scan_points_over_limit += n_valid - n;
-  const std::size_t n_frame = filter_.apply(std::span<const Vec>(cropped_.data(), n), 0.5 * config_.voxel_size, frame_);
-  const std::size_t n_source =
-      filter_.apply(std::span<const Vec>(frame_.data(), n_frame), 1.5 * config_.voxel_size, source_);
+  const std::size_t n_frame =
+      filter_.apply(std::span<const Vec>(cropped_.data(), n), config_.map_voxel_ratio * config_.voxel_size, frame_);
+  const std::size_t n_source = filter_.apply(std::span<const Vec>(frame_.data(), n_frame),
+                                             config_.source_voxel_ratio * config_.voxel_size, source_);
   res.scan_points = n_source;
 
   Iso estimate = guess;
@@ -114,9 +116,22 @@ OdometryResult<D> LidarOdometry<D>::step(std::span<const Vec> scan, const Iso* p
     res.iterations = r.iterations;
     res.inlier_ratio = r.inlier_ratio;
     res.degenerate = r.degenerate;
+    res.rmse = r.rmse;
     if (r.degenerate) ++counters_.degenerate;
-    const bool ok = r.status == sextant::icp::RegistrationStatus::kOk && r.inlier_ratio >= config_.min_inlier_ratio &&
-                    !(config_.fallback_on_degenerate && r.degenerate);
+    bool ok = r.status == sextant::icp::RegistrationStatus::kOk && r.inlier_ratio >= config_.min_inlier_ratio &&
+              !(config_.fallback_on_degenerate && r.degenerate);
+    if (r.status == sextant::icp::RegistrationStatus::kOk) {
+      // Sanity gate: how far ICP moved the pose away from the prediction.
+      const Iso correction(guess.inverse() * r.transform);
+      res.correction = correction.translation().norm();
+      res.correction_angle = std::abs(sextant::icp::rotation_angle<D>(correction.linear()));
+      res.jump_rejected = (config_.max_correction > 0.0 && res.correction > config_.max_correction) ||
+                          (config_.max_correction_angle > 0.0 && res.correction_angle > config_.max_correction_angle);
+      if (ok && res.jump_rejected) {
+        ok = false;
+        ++counters_.rejected_jumps;
+      }
+    }
     if (ok) {
       estimate = r.transform;
       res.status = OdometryStatus::kRegistered;

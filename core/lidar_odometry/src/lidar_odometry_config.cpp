@@ -10,6 +10,8 @@ std::string LidarOdometryConfig::validate() const {
   if (!std::isfinite(min_range) || min_range < 0.0) return "min_range must be finite and >= 0";
   if (!pos(max_range) || max_range <= min_range) return "max_range must be finite and > min_range";
   if (!pos(voxel_size)) return "voxel_size must be finite and > 0";
+  if (!pos(source_voxel_ratio)) return "source_voxel_ratio must be finite and > 0";
+  if (!pos(map_voxel_ratio)) return "map_voxel_ratio must be finite and > 0";
   if (max_points_per_voxel < 1 || max_points_per_voxel > 1000) return "max_points_per_voxel must be in [1, 1000]";
   if (max_voxels < 1 || max_voxels * max_points_per_voxel > (std::size_t{1} << 26))
     return "max_voxels must be >= 1 with max_voxels * max_points_per_voxel <= 2^26";
@@ -23,6 +25,8 @@ std::string LidarOdometryConfig::validate() const {
   if (!std::isfinite(convergence_epsilon) || convergence_epsilon < 0.0) return "convergence_epsilon must be finite and >= 0";
   if (!std::isfinite(min_inlier_ratio) || min_inlier_ratio < 0.0 || min_inlier_ratio > 1.0)
     return "min_inlier_ratio must be in [0, 1]";
+  if (std::isnan(max_correction)) return "max_correction must not be NaN (<= 0 disables the gate)";
+  if (std::isnan(max_correction_angle)) return "max_correction_angle must not be NaN (<= 0 disables the gate)";
   return "";
 }
 

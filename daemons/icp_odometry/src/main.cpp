@@ -47,6 +47,9 @@ struct Config {
   double sensor_y = 0.0;
   double sensor_yaw = 0.0;
   double max_odom_extrapolation = 0.1;     // [s] scan newer than the newest odometry: 5 samples at 50 Hz
+  // [s] extrapolation velocity over at least this long: intel.clf's ODOM stamps come in bursts
+  // 0.1 ms apart (README "Time association"); 0.05 s is half of a 10 Hz odometry period.
+  double odom_min_baseline = 0.05;
   int odom_buffer = 256;                   // odometry samples kept (2.5 s at 100 Hz)
   // Core parameters; 0 = the mode's default: 2D the core's own defaults (tuned on intel.clf and
   // fr079.clf, core/lidar_odometry), 3D KISS-ICP-like values for a 16-ring indoor sweep (README).
@@ -54,6 +57,7 @@ struct Config {
   double voxel_size = 0.0;                 // 2D core default, 3D 0.3 m
   int points_per_voxel = 0;                // 2D core default, 3D 10
   int max_voxels = 0;                      // 2D core default, 3D 60000
+  double max_range = 0.0;                  // 2D core default (15 m, tuned on intel/fr079), 3D 30 m
   lo::LidarOdometryConfig core;
   std::string method = "point";            // "point" or "plane" (point-to-line in 2D)
   int max_iterations = 100;                // the core's default
@@ -77,6 +81,8 @@ struct Config {
     c.voxel_size = pick(voxel_size, 0.3, core.voxel_size, d3);
     c.max_points_per_voxel = pick(points_per_voxel, 10, core.max_points_per_voxel, d3);
     c.max_voxels = pick(max_voxels, 60000, core.max_voxels, d3);
+    c.max_range = pick(max_range, 30.0, core.max_range, d3);
+    if (d3) c.source_voxel_ratio = 1.5;  // KISS-ICP's value for sweeps (the 2D default is 0.5)
     c.method = method == "plane" ? sextant::icp::IcpMethod::kPointToPlane : sextant::icp::IcpMethod::kPointToPoint;
     c.max_iterations = max_iterations;
     return c;
@@ -85,6 +91,7 @@ struct Config {
 
 struct Counters {
   long scans = 0, registered = 0, fallbacks = 0, degenerate = 0, empty = 0, bad_scan = 0, time_backwards = 0;
+  long rejected_jumps = 0;
   long invalid_points = 0, max_range = 0, downsampled = 0, odom = 0, bad_odom = 0, odom_guess = 0, no_odom_guess = 0;
   long last_points = 0;
   double last_inlier_ratio = 0.0;
@@ -118,10 +125,13 @@ int main(int argc, char** argv) {
   p.add("sensor_yaw", "2D: laser yaw in child_frame [rad]", &cfg.sensor_yaw, -10.0, 10.0);
   p.add("max_odom_extrapolation", "scans newer than the newest odometry by more get no odometry guess [s]",
         &cfg.max_odom_extrapolation, 0.0, 10.0);
+  p.add("odom_min_baseline", "extrapolate odometry with a velocity over at least this long [s]",
+        &cfg.odom_min_baseline, 0.0, 10.0);
   p.add("odom_buffer", "odometry samples kept for interpolation", &cfg.odom_buffer, 2, 1 << 20);
   p.add("max_points", "points per scan kept after cropping (0 = the core default in 2D, 32768 in 3D)", &cfg.max_points, 0, 1 << 24);
   p.add("min_range", "beams/points nearer are dropped [m]", &cfg.core.min_range, 0.0, 1e4);
-  p.add("max_range", "beams/points farther are dropped [m]", &cfg.core.max_range, 0.001, 1e4);
+  p.add("max_range", "beams/points farther are dropped (0 = the core default in 2D, 30 m in 3D) [m]", &cfg.max_range,
+        0.0, 1e4);
   p.add("voxel_size", "map voxel edge (0 = the core default in 2D, 0.3 m in 3D) [m]", &cfg.voxel_size, 0.0, 100.0);
   p.add("points_per_voxel", "points stored per map voxel (0 = the core default in 2D, 10 in 3D)", &cfg.points_per_voxel, 0, 1000);
   p.add("max_voxels", "map capacity in voxels (0 = the core default in 2D, 60000 in 3D)", &cfg.max_voxels, 0, 1 << 24);
@@ -134,6 +144,9 @@ int main(int argc, char** argv) {
   p.add("convergence_epsilon", "ICP stops when a step moves less [m, rad]", &cfg.core.convergence_epsilon, 0.0, 1.0);
   p.add("min_inlier_ratio", "registrations with fewer matched points fall back [0, 1]", &cfg.core.min_inlier_ratio, 0.0, 1.0);
   p.add("fallback_on_degenerate", "degenerate registrations (corridor, single wall) fall back", &cfg.core.fallback_on_degenerate);
+  p.add("max_correction", "registrations moving the pose farther from the guess fall back (0 = off) [m]",
+        &cfg.core.max_correction, 0.0, 1e4);
+  p.add("max_correction_angle", "same for the rotation (0 = off) [rad]", &cfg.core.max_correction_angle, 0.0, 10.0);
 
   rt::Daemon daemon("icp_odometry", p);
   daemon.set_description(
@@ -155,7 +168,8 @@ int main(int argc, char** argv) {
     lo2.emplace(core_cfg);
     pts2.resize(core_cfg.max_scan_points);
   }
-  io::OdometryBuffer odom(static_cast<std::size_t>(cfg.odom_buffer));
+  io::OdometryBuffer odom(static_cast<std::size_t>(cfg.odom_buffer),
+                          static_cast<std::int64_t>(std::llround(cfg.odom_min_baseline * 1e6)));
   const std::int64_t max_extrap = static_cast<std::int64_t>(cfg.max_odom_extrapolation * 1e6);
   const Eigen::Isometry2d base_T_sensor = iso2(cfg.sensor_x, cfg.sensor_y, cfg.sensor_yaw);
   const Eigen::Isometry2d sensor_T_base = base_T_sensor.inverse();
@@ -187,6 +201,7 @@ int main(int argc, char** argv) {
     n.last_points = static_cast<long>(r.scan_points);
     n.last_inlier_ratio = r.inlier_ratio;
     if (r.degenerate) ++n.degenerate;
+    if (r.jump_rejected && r.status == lo::OdometryStatus::kFallback) ++n.rejected_jumps;
     if (r.status == lo::OdometryStatus::kEmptyScan) ++n.empty;
     if (source == sextant::scan_registration_t::SOURCE_ICP) {
       ++n.registered;
@@ -300,6 +315,7 @@ int main(int argc, char** argv) {
     kv("registered", n.registered);
     kv("fallbacks", n.fallbacks);
     kv("degenerate", n.degenerate);
+    kv("rejected_jumps", n.rejected_jumps);
     kv("empty", n.empty);
     kv("bad_scan", n.bad_scan);
     kv("time_backwards", n.time_backwards);

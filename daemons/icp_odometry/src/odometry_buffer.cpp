@@ -6,7 +6,8 @@
 
 namespace sextant::icp_odometry {
 
-OdometryBuffer::OdometryBuffer(std::size_t capacity) : ring_(std::max<std::size_t>(capacity, 2)) {}
+OdometryBuffer::OdometryBuffer(std::size_t capacity, std::int64_t min_baseline)
+    : ring_(std::max<std::size_t>(capacity, 2)), min_baseline_(std::max<std::int64_t>(min_baseline, 0)) {}
 
 std::int64_t OdometryBuffer::newest_utime() const noexcept {
   return size_ == 0 ? 0 : ring_[(head_ + size_ - 1) % ring_.size()].utime;
@@ -45,8 +46,15 @@ OdometryLookup OdometryBuffer::at(std::int64_t utime, std::int64_t max_extrapola
   }
   if (utime > newest.utime) {
     if (size_ < 2 || utime - newest.utime > max_extrapolation) return OdometryLookup::kTooNew;
-    out = blend(get(size_ - 2), newest, utime);
-    return OdometryLookup::kOk;
+    // Velocity over at least min_baseline: the newest sample that far back (newest first).
+    for (std::size_t i = size_ - 1; i > 0; --i) {
+      const StampedPose2& a = get(i - 1);
+      if (newest.utime - a.utime >= min_baseline_) {
+        out = blend(a, newest, utime);
+        return OdometryLookup::kOk;
+      }
+    }
+    return OdometryLookup::kTooNew;
   }
   if (utime < get(0).utime) return OdometryLookup::kTooOld;
   // Newest first: scans are usually close to the newest odometry.

@@ -96,6 +96,7 @@ int main(int argc, char** argv) {
   cfg.voxel_size = 0.25;
   cfg.max_voxels = 150000;
   cfg.max_range = 30.0;
+  cfg.source_voxel_ratio = 1.5;  // KISS-ICP's value for sweeps (the core's 2D default is 0.5)
   cfg.local_map_radius = 30.0;
   sim::LidarConfig lidar_cfg;
   lidar_cfg.range_noise_sigma = 0.02;

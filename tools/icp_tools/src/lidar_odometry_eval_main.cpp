@@ -1,6 +1,7 @@
 // sextant-lidar-odometry-eval: runs 2D lidar odometry over the raw scans of a CARMEN log and
 // scores it, and the raw wheel odometry, against the corrected log's poses (matched by
 // identical ranges) with relative errors over fixed-length segments.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -27,13 +28,22 @@ for the lidar odometry and for the raw odometry (the raw log's laser poses).
 options (defaults in brackets):
   --prediction odom|constvel   initial guess per scan: raw odometry delta or constant velocity [odom]
   --voxel V                    map voxel size [m] [0.1]
-  --max-range R                beams beyond R are dropped [m] [30]
+  --max-range R                beams beyond R are dropped [m] [15]
   --points-per-voxel N         [5]
+  --source-voxel-ratio R       registration source voxel = R * voxel [0.5]
+  --map-voxel-ratio R          map points voxelised at R * voxel [0.5]
+  --min-threshold T            floor of the adaptive correspondence gate [m] [0.2]
   --min-motion M               adaptive threshold sampled only above this motion [m] [0.02]
   --map-radius R               local map radius [m] [15]
   --max-voxels N               local map capacity in voxels [100000]
   --initial-threshold T        correspondence gate before adaptation [m] [2]
   --method point|plane         ICP residual [point]
+  --max-correction M           reject registrations moving the pose more than M [m] from the
+                               prediction (<= 0: off) [1]
+  --max-correction-angle A     same for the rotation [rad] [0.5]
+  --scan-order file|time       process scans in file order or sorted by their ipc_timestamp, as a
+                               time-ordered LCM log delivers them (the corrected log's poses are
+                               matched by ranges either way) [file]
   --segments L1,L2,...         segment lengths [m] [1,10]
   --laser-offset X             score lidar and wheel poses composed with a forward offset X [m],
                                i.e. as the pose of a frame X ahead of the laser (lever-arm check) [0]
@@ -72,6 +82,7 @@ int main(int argc, char** argv) {
   std::size_t limit = 0;
   double laser_offset = 0.0;
   std::string trajectory_file;
+  bool time_order = false;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -97,6 +108,15 @@ int main(int argc, char** argv) {
     } else if (a == "--points-per-voxel") {
       if (!val() || v < 1) return bad("--points-per-voxel needs a number >= 1");
       cfg.max_points_per_voxel = static_cast<std::size_t>(v);
+    } else if (a == "--source-voxel-ratio") {
+      if (!val()) return bad("--source-voxel-ratio needs a number");
+      cfg.source_voxel_ratio = v;
+    } else if (a == "--map-voxel-ratio") {
+      if (!val()) return bad("--map-voxel-ratio needs a number");
+      cfg.map_voxel_ratio = v;
+    } else if (a == "--min-threshold") {
+      if (!val()) return bad("--min-threshold needs a number");
+      cfg.min_threshold = v;
     } else if (a == "--min-motion") {
       if (!val()) return bad("--min-motion needs a number");
       cfg.min_motion = v;
@@ -109,6 +129,16 @@ int main(int argc, char** argv) {
     } else if (a == "--initial-threshold") {
       if (!val()) return bad("--initial-threshold needs a number");
       cfg.initial_threshold = v;
+    } else if (a == "--max-correction") {
+      if (!val()) return bad("--max-correction needs a number");
+      cfg.max_correction = v;
+    } else if (a == "--max-correction-angle") {
+      if (!val()) return bad("--max-correction-angle needs a number");
+      cfg.max_correction_angle = v;
+    } else if (a == "--scan-order" && i + 1 < argc) {
+      const std::string o = argv[++i];
+      if (o != "file" && o != "time") return bad("--scan-order must be file or time");
+      time_order = o == "time";
     } else if (a == "--laser-offset") {
       if (!val()) return bad("--laser-offset needs a number");
       laser_offset = v;
@@ -145,6 +175,17 @@ int main(int argc, char** argv) {
   if (auto e = ds::read_carmen_log(files[1], corr); !e.empty()) return bad(e);
   const std::size_t n_scans = limit > 0 ? std::min(limit, raw.front_scans.size()) : raw.front_scans.size();
   if (n_scans < 2) return bad(files[0] + ": fewer than 2 front laser scans");
+  // Processing order: file order, or by timestamp (stable), which is what a converter that sorts
+  // by utime hands a daemon (intel.clf's FLASER stamps go back by up to 0.9 s in file order).
+  std::vector<std::size_t> order(n_scans);
+  for (std::size_t k = 0; k < n_scans; ++k) order[k] = k;
+  if (time_order) {
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      return raw.front_scans[a].stamp.utime < raw.front_scans[b].stamp.utime;
+    });
+  }
+  std::size_t out_of_order = 0;
+  for (std::size_t k = 1; k < n_scans; ++k) out_of_order += order[k] != order[k - 1] + 1 ? 1 : 0;
 
   lo::LidarOdometry<2> odom(cfg);
   std::vector<Eigen::Vector2d> pts;
@@ -152,10 +193,12 @@ int main(int argc, char** argv) {
   std::vector<Eigen::Isometry2d> estimate(n_scans, Eigen::Isometry2d::Identity());
   // Laser poses in the odometry frame; the lidar estimate starts at the first one so the
   // trajectories share a frame (segment errors are frame-invariant anyway).
-  const Eigen::Isometry2d origin = to_iso(raw.front_scans[0].laser_pose);
+  const Eigen::Isometry2d origin = to_iso(raw.front_scans[order[0]].laser_pose);
   double cpu_s = 0.0;
   lo::OdometryResult<2> last;
-  for (std::size_t k = 0; k < n_scans; ++k) {
+  double max_accepted_correction = 0.0, max_accepted_angle = 0.0;
+  for (std::size_t j = 0; j < n_scans; ++j) {
+    const std::size_t k = order[j];
     const auto& s = raw.front_scans[k];
     pts.clear();
     for (std::size_t b = 0; b < s.ranges.size(); ++b) {
@@ -165,16 +208,24 @@ int main(int argc, char** argv) {
       pts.emplace_back(r * std::cos(a), r * std::sin(a));
     }
     Eigen::Isometry2d delta = Eigen::Isometry2d::Identity();
-    if (k > 0) delta = to_iso(raw.front_scans[k - 1].laser_pose).inverse() * to_iso(s.laser_pose);
+    if (j > 0) delta = to_iso(raw.front_scans[order[j - 1]].laser_pose).inverse() * to_iso(s.laser_pose);
     const std::clock_t c0 = std::clock();
-    last = odom.step(pts, use_odom && k > 0 ? &delta : nullptr);
+    last = odom.step(pts, use_odom && j > 0 ? &delta : nullptr);
     cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    if (last.status == lo::OdometryStatus::kRegistered) {
+      max_accepted_correction = std::max(max_accepted_correction, last.correction);
+      max_accepted_angle = std::max(max_accepted_angle, last.correction_angle);
+    }
     estimate[k] = origin * last.pose;
-    if ((k + 1) % 2000 == 0) std::fprintf(stderr, "  %zu / %zu scans\n", k + 1, n_scans);
+    if ((j + 1) % 2000 == 0) std::fprintf(stderr, "  %zu / %zu scans\n", j + 1, n_scans);
   }
   const auto& c = odom.counters();
-  std::printf("scans %zu registered %zu fallbacks %zu empty %zu degenerate %zu map_refused %zu final_gate %.3f m\n",
-              c.scans, c.registered, c.fallbacks, c.empty_scans, c.degenerate, c.map_points_refused, last.threshold);
+  std::printf("scans %zu (order %s, %zu out of file order) registered %zu fallbacks %zu (rejected jumps %zu) empty %zu "
+              "degenerate %zu map_refused %zu final_gate %.3f m\n",
+              c.scans, time_order ? "time" : "file", out_of_order, c.registered, c.fallbacks, c.rejected_jumps,
+              c.empty_scans, c.degenerate, c.map_points_refused, last.threshold);
+  std::printf("largest accepted correction from the prediction: %.3f m, %.2f deg\n", max_accepted_correction,
+              max_accepted_angle * 180.0 / M_PI);
   const double t_first = raw.front_scans.front().stamp.ipc_timestamp;
   const double t_last = raw.front_scans[n_scans - 1].stamp.ipc_timestamp;
   const double period = (t_last - t_first) / static_cast<double>(n_scans - 1);

@@ -65,10 +65,18 @@ void to_odometry(const ds::LaserScanRecord& in, sextant::odometry2d_t& out) {
 }
 
 void convert_record(const ds::CarmenRecord& rec, const CarmenConversion& conv, std::vector<Event>& out) {
+  const bool scan_odometry = conv.odometry_source != OdometrySource::kOdomRecords;
   if (rec.type == ds::RecordType::kLaser) {
     sextant::laser_scan_t scan;
     to_laser_scan(rec.laser, scan);
     const bool rear = is_rear(rec.laser);
+    if (scan_odometry && !rear) {
+      // Before the scan: same utime, and the reorder buffer is a stable sort.
+      sextant::odometry2d_t odo;
+      to_odometry(rec.laser, odo);
+      out.emplace_back();
+      encode_event(odo, odo.utime, conv.channels.odometry, out.back());
+    }
     out.emplace_back();
     encode_event(scan, scan.utime, rear ? conv.channels.rear_scan : conv.channels.front_scan, out.back());
     if (conv.publish_pose && !rear) {
@@ -77,13 +85,7 @@ void convert_record(const ds::CarmenRecord& rec, const CarmenConversion& conv, s
       out.emplace_back();
       encode_event(pose, pose.utime, conv.channels.pose, out.back());
     }
-    if (conv.odometry_from_scans && !rear) {
-      sextant::odometry2d_t odo;
-      to_odometry(rec.laser, odo);
-      out.emplace_back();
-      encode_event(odo, odo.utime, conv.channels.odometry, out.back());
-    }
-  } else if (rec.type == ds::RecordType::kOdometry) {
+  } else if (rec.type == ds::RecordType::kOdometry && conv.odometry_source != OdometrySource::kScans) {
     sextant::odometry2d_t odo;
     to_odometry(rec.odometry, odo);
     out.emplace_back();

@@ -46,7 +46,12 @@ std::string player_usage(bool converter) {
        "  --lenient          skip and count malformed lines instead of stopping at the first (file:line)\n"
        "  --pose-frame F     frame of POSE_RECORDED (default odom; use map for *-corrected logs)\n"
        "  --no-pose          do not publish the recorded pose\n"
-       "  --scan-odometry    also publish each front scan's robot pose on ODOMETRY (logs without ODOM lines)\n"
+       "  --odometry-source odom|laser|both\n"
+       "                     ODOMETRY from the ODOM records (odom, default), or from the robot pose stored\n"
+       "                     on each front scan line at the scan time, sent just before the scan (laser;\n"
+       "                     no ODOM record), or both. laser suits logs without ODOM lines and intel.clf,\n"
+       "                     whose ODOM stamps are bunched and disagree with the scans' odometry\n"
+       "  --scan-odometry    same as --odometry-source both\n"
        "  --image-raw        image folders: decode to RGB8 instead of passing PNG bytes through\n"
        "  --reorder-window S time-order messages within S seconds of log time (default 2)\n"
        "  --help             this text\n"
@@ -84,7 +89,20 @@ std::string parse_player_options(int argc, const char* const* argv, bool convert
     } else if (a == "--no-pose") {
       o.source.carmen.publish_pose = false;
     } else if (a == "--scan-odometry") {
-      o.source.carmen.odometry_from_scans = true;
+      o.source.carmen.odometry_source = OdometrySource::kBoth;
+    } else if (a == "--odometry-source") {
+      std::string v;
+      if (!value(v)) {
+        err = a + ": missing value";
+      } else if (v == "odom") {
+        o.source.carmen.odometry_source = OdometrySource::kOdomRecords;
+      } else if (v == "laser") {
+        o.source.carmen.odometry_source = OdometrySource::kScans;
+      } else if (v == "both") {
+        o.source.carmen.odometry_source = OdometrySource::kBoth;
+      } else {
+        err = a + ": expected odom, laser or both, got '" + v + "'";
+      }
     } else if (a == "--image-raw") {
       o.source.image_raw_rgb = true;
     } else if (a == "--start") {

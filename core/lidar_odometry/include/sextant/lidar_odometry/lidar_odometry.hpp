@@ -1,11 +1,12 @@
 #pragma once
 // Lidar odometry by scan-to-local-map ICP (KISS-ICP's pipeline, 2D for planar lidar or 3D):
-//   1. crop the scan to [min_range, max_range]; voxelise at 0.5 v (map update) and 1.5 v
-//      (registration source), v = voxel_size;
+//   1. crop the scan to [min_range, max_range]; voxelise at map_voxel_ratio v (map update,
+//      0.5) and source_voxel_ratio v (registration source, 1.5), v = voxel_size;
 //   2. predict: pose * (wheel-odometry delta if given, else the last delta: constant velocity);
 //   3. ICP of the source onto the local voxel map, gated at 3 sigma (adaptive threshold);
-//   4. a scan that does not register (too few points, low inlier ratio, degenerate, failure)
-//      keeps the prediction and says so in the result;
+//   4. a scan that does not register (too few points, low inlier ratio, degenerate, failure,
+//      or a result farther than max_correction from the prediction) keeps the prediction and
+//      says so in the result;
 //   5. add the 0.5 v points at the new pose, drop voxels beyond local_map_radius.
 //
 // Frames: the world frame is the sensor frame of the first scan. pose = world_T_sensor,
@@ -54,6 +55,14 @@ struct OdometryResult {
   // fallback, the ICP covariance is not meaningful and this is left zero.
   sextant::icp::DofMat<D> covariance = sextant::icp::DofMat<D>::Zero();
   bool degenerate = false;
+  // The registration moved the pose more than max_correction / max_correction_angle from the
+  // prediction and was rejected (status kFallback).
+  bool jump_rejected = false;
+  // |t| [m] and rotation angle [rad] of prediction^-1 * ICP estimate (0 when ICP did not run),
+  // reported also for rejected results.
+  double correction = 0.0;
+  double correction_angle = 0.0;
+  double rmse = 0.0;          // [m] of the final ICP correspondences (0 when ICP did not run)
   double threshold = 0.0;     // [m] correspondence gate used (3 sigma)
   int iterations = 0;
   double inlier_ratio = 0.0;
@@ -68,6 +77,7 @@ struct OdometryCounters {
   std::size_t fallbacks = 0;
   std::size_t empty_scans = 0;
   std::size_t degenerate = 0;
+  std::size_t rejected_jumps = 0;          // of fallbacks: registration beyond max_correction
   std::size_t scan_points_over_limit = 0;  // points dropped because of max_scan_points
   std::size_t map_points_refused = 0;      // points refused by a full map
 };

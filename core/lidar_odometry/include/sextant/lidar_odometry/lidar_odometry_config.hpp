@@ -13,13 +13,22 @@ struct LidarOdometryConfig {
   // Points per scan kept after range cropping (larger scans are stride-decimated, counted).
   // 2048 covers a 361-beam planar scan; raise for 3D sweeps.
   std::size_t max_scan_points = 2048;
-  // Beams nearer than min_range or farther than max_range are dropped [m]. 30 m: indoor planar
-  // logs (Intel, FR-079) have few useful returns beyond; 81.8 m is CARMEN's no-return value.
+  // Beams nearer than min_range or farther than max_range are dropped [m]. 15 m: measured with
+  // sextant-lidar-odometry-eval (tools/icp_tools/README.md), 15 m beats 30 m on FR-079 (1 m
+  // segments 0.449 vs 0.497 of the wheel error) and matches it on Intel (0.339 both, heading
+  // 0.121 vs 0.127); long beams graze walls at shallow angles. 81.8 m is CARMEN's no-return value.
   double min_range = 0.1;
-  double max_range = 30.0;
+  double max_range = 15.0;
   // Map voxel edge [m]. KISS-ICP uses max_range / 100 outdoors; 0.1 m suits indoor planar
   // scans (tuned on intel.clf, see tools/icp_tools README).
   double voxel_size = 0.1;
+  // Registration source voxel = source_voxel_ratio * voxel_size, map points at map_voxel_ratio *
+  // voxel_size. KISS-ICP uses 1.5 and 0.5 for 3D sweeps; a planar scan has few points, and a
+  // 0.5 source (0.05 m) measured better on both Radish logs (1 m segments, ratio to the wheel
+  // error: Intel 0.339 -> 0.305, FR-079 0.449 -> 0.342; tools/icp_tools/README.md). 3D users
+  // (icp-odometry --mode 3d, sextant-lidar3d-odometry-eval) set 1.5.
+  double source_voxel_ratio = 0.5;
+  double map_voxel_ratio = 0.5;
   // Points stored per map voxel. KISS-ICP uses 20 for 3D sweeps; 5 is as accurate on planar
   // scans (intel.clf, first 1500 scans) and keeps the per-scan map kd-tree small.
   std::size_t max_points_per_voxel = 5;
@@ -49,6 +58,15 @@ struct LidarOdometryConfig {
   // degenerate, falls back to the prediction (counted, flagged in the result).
   double min_inlier_ratio = 0.3;
   bool fallback_on_degenerate = true;
+  // Sanity gate on the registration: a result that moves the pose farther than this from the
+  // prediction (|t(prediction^-1 * estimate)| [m], or its rotation angle [rad]) is rejected,
+  // falls back to the prediction and is counted (OdometryCounters::rejected_jumps). ICP in a
+  // repetitive building can converge onto a wrong wall; a planar robot at 5 Hz does not move
+  // 1 m or 30 deg more than its odometry says between two scans. Measured on intel.clf /
+  // fr079.clf with the embedded-odometry guess: the largest accepted correction is far below
+  // (tools/icp_tools/README.md). <= 0 disables the gate.
+  double max_correction = 1.0;
+  double max_correction_angle = 0.5;
 
   // "" when valid, else an error naming the first bad field.
   [[nodiscard]] std::string validate() const;

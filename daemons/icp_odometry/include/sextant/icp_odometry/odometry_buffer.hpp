@@ -1,9 +1,13 @@
 #pragma once
 // A fixed-capacity ring of wheel-odometry poses (odometry2d_t's x, y, theta in the odometry
 // frame), looked up at scan times: linear interpolation between the two bracketing samples
-// (heading along the shorter arc), or linear extrapolation from the newest two samples for a
-// scan at most `max_extrapolation` newer than the newest sample (odometry published at or after
-// the scan has not arrived yet). Units: us, m, rad. No allocation after construction.
+// (heading along the shorter arc), or linear extrapolation for a scan at most
+// `max_extrapolation` newer than the newest sample (odometry published at or after the scan has
+// not arrived yet). The extrapolation's velocity comes from the newest sample and the newest one
+// at least `min_baseline` older: logged stamps can be bunched (intel.clf has ODOM records
+// 0.1 ms apart that are 20 ms of motion apart), and extrapolating 0.1 s from such a pair
+// multiplies that motion by 1000 (a 20 m guess, the session-2 daemon failure).
+// Units: us, m, rad. No allocation after construction.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -21,13 +25,15 @@ enum class OdometryLookup : std::uint8_t {
   kOk,       // interpolated or extrapolated
   kEmpty,    // no sample yet
   kTooOld,   // before the oldest sample kept
-  kTooNew,   // newer than the newest sample by more than max_extrapolation (or one sample only)
+  kTooNew,   // newer than the newest sample by more than max_extrapolation, or no sample kept
+             // at least min_baseline before the newest one (one sample only, a burst)
 };
 
 class OdometryBuffer {
  public:
-  // capacity >= 2 samples (the daemon keeps 2 s at 100 Hz: 256).
-  explicit OdometryBuffer(std::size_t capacity);
+  // capacity >= 2 samples (the daemon keeps 2 s at 100 Hz: 256). min_baseline [us] >= 0: the
+  // shortest time between the two samples an extrapolation uses (0 = the newest two).
+  explicit OdometryBuffer(std::size_t capacity, std::int64_t min_baseline = 0);
 
   // false (and nothing stored) for a non-finite pose or a utime not after the newest one.
   [[nodiscard]] bool push(const StampedPose2& sample);
@@ -42,6 +48,7 @@ class OdometryBuffer {
   std::vector<StampedPose2> ring_;
   std::size_t head_ = 0;  // oldest
   std::size_t size_ = 0;
+  std::int64_t min_baseline_ = 0;
 };
 
 // Pose between a (s = 0) and b (s = 1); s outside [0, 1] extrapolates.

@@ -7,8 +7,12 @@
 //   RLASER / ROBOTLASER2 -> laser_scan_t on `rear_scan` (frame "laser_rear"); no pose message
 //   ODOM                 -> sextant::odometry2d_t on `odometry` (frame "odom", child "base_link",
 //                           v = tv, omega = rv, covariance unknown = all zero)
+//                           (odometry_source kOdomRecords or kBoth)
 //   PARAM                -> nothing (kept by the reader)
-//   odometry_from_scans  -> also the scan's robot pose as odometry2d_t on `odometry`
+//   odometry_source kScans / kBoth -> the front scan's robot pose as odometry2d_t on `odometry`,
+//                           stamped with the scan time and emitted before the scan, so a consumer
+//                           that handles messages in order has the odometry at the scan time
+//                           when the scan arrives
 // Scan fields: utime = CarmenStamp::utime (the ipc_timestamp, exact decimal -> us);
 // angle_min / angle_increment from the record (FLASER: -pi/2 and pi/n, see carmen_records.hpp);
 // range_min = 0 (CARMEN logs state none; a 0.00 reading is therefore a valid "0 m");
@@ -36,14 +40,20 @@ struct ChannelNames {
   std::string camera = "CAMERA";
 };
 
+enum class OdometrySource : std::uint8_t { kOdomRecords, kScans, kBoth };
+
 struct CarmenConversion {
   ChannelNames channels;
   std::string pose_frame = "odom";   // raw logs: the odometry frame; use "map" for *-corrected logs
   bool publish_pose = true;          // the recorded pose on channels.pose
-  // Also publish each front scan's robot pose (FLASER odom_*, ROBOTLASER robot_* with tv/rv) as
-  // odometry2d_t on channels.odometry: for logs whose odometry is only inside the scan lines
-  // (mit-csail, fr-clinic). Off by default so logs with ODOM lines do not get it twice.
-  bool odometry_from_scans = false;
+  // What goes out on channels.odometry:
+  //   kOdomRecords: the ODOM records (default; the logs' own odometry stream);
+  //   kScans: each front scan's robot pose (FLASER odom_*, ROBOTLASER robot_* with tv/rv) at the
+  //     scan time, and no ODOM record. For logs whose odometry is only inside the scan lines
+  //     (mit-csail, fr-clinic), and for intel.clf, whose ODOM stamps are bunched and disagree
+  //     with the scans' embedded odometry by up to 0.89 m (tools/logplayer/README.md);
+  //   kBoth: both streams interleaved (the former --scan-odometry).
+  OdometrySource odometry_source = OdometrySource::kOdomRecords;
 };
 
 // The robot pose of a scan line as odometry (frame "odom", child "base_link").
