@@ -23,6 +23,7 @@
 
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/datasets/image_folder.hpp"
+#include "sextant/datasets/stamp_repair.hpp"
 #include "sextant/logplayer/player.hpp"
 
 namespace ds = sextant::datasets;
@@ -80,7 +81,7 @@ TEST(LogplayerConvert, IntelFirst60sEqualsParsedInput) {
   const std::string in = data("radish/intel.clf.bz2");
   if (!fs::exists(in)) GTEST_SKIP() << "missing " << in;
   const std::string out = out_path("intel60.lcmlog");
-  ASSERT_EQ(convert({"--end", "60", in, out}), 0);
+  ASSERT_EQ(convert({"--end", "60", "--stamp-repair", "off", in, out}), 0);
   std::vector<LoggedEvent> events = read_log(out);
 
   // Independent expectation: parse the log, keep records of the first 60 s, stable-sort by utime.
@@ -313,7 +314,7 @@ TEST(LogplayerConvert, OdometrySourceLaserPublishesScanOdometryBeforeEachScan) {
   const std::string in = data("radish/intel.clf.bz2");
   if (!fs::exists(in)) GTEST_SKIP() << "missing " << in;
   const std::string out = out_path("intel30_laser_odometry.lcmlog");
-  ASSERT_EQ(convert({"--end", "30", "--odometry-source", "laser", in, out}), 0);
+  ASSERT_EQ(convert({"--end", "30", "--stamp-repair", "off", "--odometry-source", "laser", in, out}), 0);
   const std::vector<LoggedEvent> events = read_log(out);
 
   // Independent expectation: the FLASER lines of the first 30 s (stable-sorted by utime).
@@ -370,8 +371,8 @@ TEST(LogplayerConvert, OdometrySourceLaserPublishesScanOdometryBeforeEachScan) {
   // both = the default conversion's ODOM records plus one odometry per scan.
   const std::string out_odom = out_path("intel30_odom_odometry.lcmlog");
   const std::string out_both = out_path("intel30_both_odometry.lcmlog");
-  ASSERT_EQ(convert({"--end", "30", in, out_odom}), 0);
-  ASSERT_EQ(convert({"--end", "30", "--odometry-source", "both", in, out_both}), 0);
+  ASSERT_EQ(convert({"--end", "30", "--stamp-repair", "off", in, out_odom}), 0);
+  ASSERT_EQ(convert({"--end", "30", "--stamp-repair", "off", "--odometry-source", "both", in, out_both}), 0);
   auto count_odo = [](const std::vector<LoggedEvent>& v) {
     return static_cast<std::size_t>(
         std::count_if(v.begin(), v.end(), [](const LoggedEvent& e) { return e.channel == "ODOMETRY"; }));
@@ -379,4 +380,69 @@ TEST(LogplayerConvert, OdometrySourceLaserPublishesScanOdometryBeforeEachScan) {
   const std::size_t from_records = count_odo(read_log(out_odom));
   EXPECT_GT(from_records, 50u);
   EXPECT_EQ(count_odo(read_log(out_both)), from_records + expected.size());
+}
+
+namespace {
+// A stamp as intel.clf's logger printed it: the microseconds without their leading zeros,
+// padded on the right (137.069049 -> "137.690490"; see datasets/stamp_repair.hpp).
+std::string defective_stamp(std::int64_t utime) {
+  std::string frac = std::to_string(utime % 1000000);
+  frac.resize(6, '0');
+  return std::to_string(utime / 1000000) + "." + frac;
+}
+}  // namespace
+
+// The converter repairs the dropped-leading-zero stamps: a synthetic log written with the
+// defect (true stamps known) converts to the true stamps; --stamp-repair off keeps the logged ones.
+TEST(LogplayerConvert, DroppedLeadingZeroStampsAreRepaired) {
+  const std::string in = out_path("dropped_zeros.clf");
+  std::vector<std::int64_t> truth;
+  {
+    std::ofstream f(in);
+    std::int64_t t = 976052857'000000;
+    for (int k = 0; k < 1500; ++k) {
+      t += 37'013 + (k * 7919) % 9'000;  // irregular steps: most last digits are not 0
+      truth.push_back(t);
+      const std::string s = defective_stamp(t);
+      f << "ODOM " << 0.001 * k << " 0.000000 0.000000 0.100000 0.000000 0.000000 " << s << " nohost " << s << "\n";
+    }
+  }
+  std::size_t logged_wrong = 0;
+  for (const std::int64_t t : truth) logged_wrong += (t % 1000000) < 100000 ? 1 : 0;
+  ASSERT_GT(logged_wrong, 100u);  // the defect really is in the file
+
+  const std::string on = out_path("dropped_zeros_on.lcmlog"), off = out_path("dropped_zeros_off.lcmlog");
+  std::string msg;
+  ASSERT_EQ(convert({in, on}, &msg), 0);
+  EXPECT_NE(msg.find("repaired"), std::string::npos) << msg;
+  ASSERT_EQ(convert({"--stamp-repair", "off", in, off}), 0);
+  std::vector<std::int64_t> got_on, got_off;
+  for (const auto& e : read_log(on)) {
+    if (e.channel == "ODOMETRY") got_on.push_back(decode<sextant::odometry2d_t>(e).utime);
+  }
+  for (const auto& e : read_log(off)) {
+    if (e.channel == "ODOMETRY") got_off.push_back(decode<sextant::odometry2d_t>(e).utime);
+  }
+  ASSERT_EQ(got_on.size(), truth.size());
+  ASSERT_EQ(got_off.size(), truth.size());
+  // Repaired: the stamps are the true ones except where the rule cannot tell (stamp_repair.hpp):
+  // a shifted candidate that still fits between its certain neighbours within the 20 ms of
+  // allowed interleaving, so its error stays below one step (37-46 ms) plus those 20 ms.
+  std::size_t wrong = 0;
+  std::int64_t worst = 0;
+  for (std::size_t k = 0; k < truth.size(); ++k) {
+    wrong += got_on[k] != truth[k] ? 1 : 0;
+    worst = std::max(worst, std::abs(got_on[k] - truth[k]));
+  }
+  EXPECT_LT(wrong, logged_wrong / 10) << "of " << logged_wrong << " logged wrong";
+  EXPECT_LT(worst, 66'000);
+  // Not repaired: the converter time-sorts the logged stamps, which are wrong where the true
+  // fraction was below 0.1 s.
+  std::vector<std::int64_t> logged;
+  for (const std::int64_t t : truth) logged.push_back(t - t % 1000000 + std::stoll(defective_stamp(t).substr(10)));
+  std::sort(logged.begin(), logged.end());
+  EXPECT_EQ(got_off, logged);
+  std::int64_t worst_off = 0;
+  for (std::size_t k = 0; k < truth.size(); ++k) worst_off = std::max(worst_off, std::abs(got_off[k] - truth[k]));
+  EXPECT_GT(worst_off, 300'000);  // without the repair the stamps are off by up to 0.9 s
 }

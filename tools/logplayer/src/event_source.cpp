@@ -14,6 +14,7 @@
 
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/datasets/image_folder.hpp"
+#include "sextant/datasets/stamp_repair.hpp"
 #include "sextant/logplayer/reorder_buffer.hpp"
 
 namespace sextant::logplayer {
@@ -50,13 +51,29 @@ class BufferedSource : public EventSource {
   bool done_ = false;
 };
 
+ds::CarmenStamp* stamp_of(ds::CarmenRecord& r) {
+  if (r.type == ds::RecordType::kLaser) return &r.laser.stamp;
+  if (r.type == ds::RecordType::kOdometry) return &r.odometry.stamp;
+  return nullptr;
+}
+
 class CarmenSource final : public BufferedSource {
  public:
   CarmenSource(const std::string& path, const SourceOptions& o)
-      : BufferedSource(window_us(o)), reader_(path, o.policy), conv_(o.carmen) {}
+      : BufferedSource(window_us(o)), reader_(path, o.policy), conv_(o.carmen) {
+    if (o.repair_carmen_stamps) collect_repaired_stamps(path, o.policy);
+  }
   std::size_t skipped() const override { return reader_.stats().skipped_lines; }
+  std::size_t stamps_repaired() const override { return repair_.repaired; }
   bool fill() override {
     while (reader_.next(rec_)) {
+      if (ds::CarmenStamp* s = stamp_of(rec_); s != nullptr && next_stamp_ < repaired_.size()) {
+        // The logger stamp was printed the same way, so it moves by the same amount.
+        const double shift = static_cast<double>(repaired_[next_stamp_] - s->utime) * 1e-6;
+        s->utime = repaired_[next_stamp_++];
+        s->ipc_timestamp += shift;
+        s->logger_timestamp += shift;
+      }
       scratch_.clear();
       convert_record(rec_, conv_, scratch_);
       if (scratch_.empty()) continue;
@@ -68,10 +85,27 @@ class CarmenSource final : public BufferedSource {
   }
 
  private:
+  // The repair resolves each run of ambiguous stamps against the certain stamps around it,
+  // which needs the whole file: one pass reads every stamp in file order, the streaming pass
+  // then substitutes them record by record (same reader, same policy, same record sequence).
+  void collect_repaired_stamps(const std::string& path, ds::ReadPolicy policy) {
+    ds::CarmenReader pass(path, policy);
+    ds::CarmenRecord r;
+    while (pass.next(r)) {
+      if (const ds::CarmenStamp* s = stamp_of(r); s != nullptr) repaired_.push_back(s->utime);
+    }
+    // On a read error the streaming pass reports it where it happens; nothing is repaired.
+    if (pass.error().empty()) repair_ = ds::repair_dropped_leading_zeros(repaired_);
+    if (!repair_.applied) repaired_.clear();
+  }
+
   ds::CarmenReader reader_;
   CarmenConversion conv_;
   ds::CarmenRecord rec_;
   std::vector<Event> scratch_;
+  std::vector<std::int64_t> repaired_;  // repaired utime of every laser/odometry record, file order
+  std::size_t next_stamp_ = 0;
+  ds::StampRepairStats repair_;
 };
 
 class LcmLogSource final : public BufferedSource {

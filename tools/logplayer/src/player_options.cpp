@@ -52,6 +52,10 @@ std::string player_usage(bool converter) {
        "                     no ODOM record), or both. laser suits logs without ODOM lines and intel.clf,\n"
        "                     whose ODOM stamps are bunched and disagree with the scans' odometry\n"
        "  --scan-odometry    same as --odometry-source both\n"
+       "  --stamp-repair on|off\n"
+       "                     CARMEN: repair stamps whose microseconds lost their leading zeros (intel.clf,\n"
+       "                     found by its signature: no stamp with a fraction below 0.1 s; other logs are\n"
+       "                     untouched; default on)\n"
        "  --image-raw        image folders: decode to RGB8 instead of passing PNG bytes through\n"
        "  --reorder-window S time-order messages within S seconds of log time (default 2)\n"
        "  --help             this text\n"
@@ -102,6 +106,15 @@ std::string parse_player_options(int argc, const char* const* argv, bool convert
         o.source.carmen.odometry_source = OdometrySource::kBoth;
       } else {
         err = a + ": expected odom, laser or both, got '" + v + "'";
+      }
+    } else if (a == "--stamp-repair") {
+      std::string v;
+      if (!value(v)) {
+        err = a + ": missing value";
+      } else if (v == "on" || v == "off") {
+        o.source.repair_carmen_stamps = v == "on";
+      } else {
+        err = a + ": expected on or off, got '" + v + "'";
       }
     } else if (a == "--image-raw") {
       o.source.image_raw_rgb = true;

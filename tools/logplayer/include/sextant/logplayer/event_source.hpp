@@ -22,6 +22,10 @@ struct SourceOptions {
   // interleave processes: intel's ipc times go back by up to 0.9 s in file order, so 2 s covers
   // them; an event older than the window is released late and counted in out_of_order().
   double reorder_window_s = 2.0;
+  // CARMEN logs whose microseconds lost their leading zeros (intel.clf; the signature and the
+  // rule are in datasets/stamp_repair.hpp) get their stamps repaired from a first pass over the
+  // file. Logs without the signature (fr079.clf, every simulator log) are left bit-identical.
+  bool repair_carmen_stamps = true;
 };
 
 class EventSource {
@@ -34,6 +38,8 @@ class EventSource {
   [[nodiscard]] virtual std::size_t out_of_order() const = 0;
   // Lines/events skipped in lenient mode.
   [[nodiscard]] virtual std::size_t skipped() const = 0;
+  // Stamps changed by the CARMEN stamp repair (0 for other sources or logs without the defect).
+  [[nodiscard]] virtual std::size_t stamps_repaired() const { return 0; }
 };
 
 // Directory -> image folder; file starting with the LCM log magic -> LCM log; else CARMEN.
