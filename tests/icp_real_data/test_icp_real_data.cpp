@@ -46,29 +46,49 @@ TEST(IcpRealData, Bun0ToBun4MatchesPclExpectation) {
   EXPECT_EQ(r.correspondences, source.points.size());
 }
 
-TEST(IcpRealData, VelodynePairWithinTwoCmAndPointThreeDegrees) {
+// velodyne_pair from identity at the settings of issue 6's accuracy lines (0.25 m voxels,
+// point-to-plane, 1 m gate, 50 iterations); `normal_neighbors` is the one setting that varies.
+struct VelodyneRun {
+  std::string missing;  // a file that is not there: the test skips naming it
+  RegistrationResult<3> result;
+  icp_tools::PoseError error;
+};
+
+VelodyneRun align_velodyne_pair(int normal_neighbors) {
+  VelodyneRun run;
   const std::string dir = kData + "velodyne_pair/";
   for (const char* f : {"251370668.pcd", "251371071.pcd", "T_target_source.txt"}) {
-    if (!std::filesystem::exists(dir + f)) GTEST_SKIP() << "missing " << dir + f;
+    if (!std::filesystem::exists(dir + f)) {
+      run.missing = dir + f;
+      return run;
+    }
   }
   pointcloud_io::PointCloud target, source;
-  ASSERT_EQ(pointcloud_io::read_pcd(dir + "251370668.pcd", target), "");
-  ASSERT_EQ(pointcloud_io::read_pcd(dir + "251371071.pcd", source), "");
+  EXPECT_EQ(pointcloud_io::read_pcd(dir + "251370668.pcd", target), "");
+  EXPECT_EQ(pointcloud_io::read_pcd(dir + "251371071.pcd", source), "");
   Eigen::Isometry3d ref;
-  ASSERT_EQ(icp_tools::read_transform(dir + "T_target_source.txt", ref), "");
+  EXPECT_EQ(icp_tools::read_transform(dir + "T_target_source.txt", ref), "");
   IcpConfig cfg;
   cfg.max_points = 80000;
   cfg.voxel_size = 0.25;
   cfg.method = IcpMethod::kPointToPlane;
   cfg.max_correspondence_distance = 1.0;
   cfg.max_iterations = 50;
+  cfg.normal_neighbors = normal_neighbors;
   Registration<3> reg(cfg);
-  ASSERT_EQ(reg.set_target(target.points), RegistrationStatus::kOk);
-  const auto r = reg.align(source.points, Isometry<3>::Identity());
+  EXPECT_EQ(reg.set_target(target.points), RegistrationStatus::kOk);
+  run.result = reg.align(source.points, Isometry<3>::Identity());
+  run.error = icp_tools::pose_error(ref, run.result.transform);
+  return run;
+}
+
+TEST(IcpRealData, VelodynePairWithinTwoCmAndPointThreeDegrees) {
+  const VelodyneRun run = align_velodyne_pair(IcpConfig{}.normal_neighbors);
+  if (!run.missing.empty()) GTEST_SKIP() << "missing " << run.missing;
+  const auto& r = run.result;
   ASSERT_EQ(r.status, RegistrationStatus::kOk);
-  const auto e = icp_tools::pose_error(ref, r.transform);
-  EXPECT_LT(e.translation, 0.02);
-  EXPECT_LT(e.rotation * 180.0 / M_PI, 0.3);
+  EXPECT_LT(run.error.translation, 0.02);
+  EXPECT_LT(run.error.rotation * 180.0 / M_PI, 0.3);
   EXPECT_TRUE(r.converged);
   EXPECT_FALSE(r.degenerate);
   // From identity the start is 50 cm off: the result must have moved there.
@@ -81,30 +101,12 @@ TEST(IcpRealData, VelodynePairWithinTwoCmAndPointThreeDegrees) {
 // setting bench_icp reports next to the 10-neighbour default, which lands 1.7 cm / 0.22 deg)
 // ours is inside both bounds.
 TEST(IcpRealData, VelodynePairAtLeastAsAccurateAsQuotedPclIcp) {
-  const std::string dir = kData + "velodyne_pair/";
-  for (const char* f : {"251370668.pcd", "251371071.pcd", "T_target_source.txt"}) {
-    if (!std::filesystem::exists(dir + f)) GTEST_SKIP() << "missing " << dir + f;
-  }
-  pointcloud_io::PointCloud target, source;
-  ASSERT_EQ(pointcloud_io::read_pcd(dir + "251370668.pcd", target), "");
-  ASSERT_EQ(pointcloud_io::read_pcd(dir + "251371071.pcd", source), "");
-  Eigen::Isometry3d ref;
-  ASSERT_EQ(icp_tools::read_transform(dir + "T_target_source.txt", ref), "");
-  IcpConfig cfg;
-  cfg.max_points = 80000;
-  cfg.voxel_size = 0.25;
-  cfg.method = IcpMethod::kPointToPlane;
-  cfg.max_correspondence_distance = 1.0;
-  cfg.max_iterations = 50;
-  cfg.normal_neighbors = 8;
-  Registration<3> reg(cfg);
-  ASSERT_EQ(reg.set_target(target.points), RegistrationStatus::kOk);
-  const auto r = reg.align(source.points, Isometry<3>::Identity());
-  ASSERT_EQ(r.status, RegistrationStatus::kOk);
-  const auto e = icp_tools::pose_error(ref, r.transform);
-  EXPECT_LT(e.translation, 0.033);
-  EXPECT_LT(e.rotation * 180.0 / M_PI, 0.19);
-  EXPECT_TRUE(r.converged);
+  const VelodyneRun run = align_velodyne_pair(8);
+  if (!run.missing.empty()) GTEST_SKIP() << "missing " << run.missing;
+  ASSERT_EQ(run.result.status, RegistrationStatus::kOk);
+  EXPECT_LT(run.error.translation, 0.033);
+  EXPECT_LT(run.error.rotation * 180.0 / M_PI, 0.19);
+  EXPECT_TRUE(run.result.converged);
 }
 
 }  // namespace
