@@ -7,20 +7,11 @@
 
 #include "sextant/allocation_counter/allocation_counter.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
+#include "pixel_tracker_config.hpp"
 
 namespace sk = sextant::kalman;
 
 namespace {
-
-sk::BallTrackerConfig pixel_config() {
-  sk::BallTrackerConfig c;
-  c.process_noise = 1000.0;  // px^2/s^3
-  c.measurement_sigma = 1.0;  // px
-  c.measurement_sigma_range_coeff = 0.0;
-  c.initial_velocity_sigma = 100.0;
-  c.max_position_sigma = 50.0;
-  return c;
-}
 
 TEST(TrackerBallTracker, ConfigValidationNamesTheField) {
   sk::BallTrackerConfig c;
@@ -36,7 +27,7 @@ TEST(TrackerBallTracker, ConfigValidationNamesTheField) {
 }
 
 TEST(TrackerBallTracker, StartConfirmCoastLose) {
-  sk::BallTracker tr(pixel_config());
+  sk::BallTracker tr(tracker_test::pixel_tracker_config());
   std::int64_t t = 1'000'000;
   const std::int64_t dt = 33'333;
   Eigen::Vector2d pos(100, 50);
@@ -80,7 +71,7 @@ TEST(TrackerBallTracker, StartConfirmCoastLose) {
 }
 
 TEST(TrackerBallTracker, GateRejectsOutlierAndPicksBestDetection) {
-  sk::BallTracker tr(pixel_config());
+  sk::BallTracker tr(tracker_test::pixel_tracker_config());
   std::int64_t t = 0;
   for (int k = 0; k < 10; ++k) {
     std::array<Eigen::Vector2d, 1> det{Eigen::Vector2d(50.0 + k, 50.0)};
@@ -101,7 +92,7 @@ TEST(TrackerBallTracker, GateRejectsOutlierAndPicksBestDetection) {
 }
 
 TEST(TrackerBallTracker, NonIncreasingTimeIsSkippedAndCounted) {
-  sk::BallTracker tr(pixel_config());
+  sk::BallTracker tr(tracker_test::pixel_tracker_config());
   std::array<Eigen::Vector2d, 1> det{Eigen::Vector2d(1, 1)};
   (void)tr.step(100, det);
   const auto x = tr.filter().state();
@@ -110,12 +101,12 @@ TEST(TrackerBallTracker, NonIncreasingTimeIsSkippedAndCounted) {
   EXPECT_EQ(tr.skipped_steps(), 2);
   EXPECT_EQ(tr.filter().state(), x);
   std::array<Eigen::Vector2d, 1> nan{Eigen::Vector2d(std::nan(""), 1)};
-  sk::BallTracker fresh(pixel_config());
+  sk::BallTracker fresh(tracker_test::pixel_tracker_config());
   EXPECT_FALSE(fresh.step(10, nan).started);
 }
 
 TEST(TrackerBallTracker, StepAllocatesNothing) {
-  sk::BallTracker tr(pixel_config());
+  sk::BallTracker tr(tracker_test::pixel_tracker_config());
   std::mt19937_64 rng(1);
   std::normal_distribution<double> nd;
   std::array<Eigen::Vector2d, 3> det;

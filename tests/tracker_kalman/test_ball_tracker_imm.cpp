@@ -16,6 +16,7 @@
 
 #include "sextant/allocation_counter/allocation_counter.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
+#include "pixel_tracker_config.hpp"
 #include "sextant/kalman/chi_square.hpp"
 #include "sextant/kalman/w2_ball_csv_config.hpp"
 
@@ -23,18 +24,8 @@ namespace sk = sextant::kalman;
 
 namespace {
 
-sk::BallTrackerConfig pixel_single() {
-  sk::BallTrackerConfig c;
-  c.process_noise = 1000.0;  // px^2/s^3
-  c.measurement_sigma = 1.0;  // px
-  c.measurement_sigma_range_coeff = 0.0;
-  c.initial_velocity_sigma = 100.0;
-  c.max_position_sigma = 50.0;
-  return c;
-}
-
 TEST(TrackerBallTrackerImm, IdenticalModesEqualTheSingleFilter) {
-  const sk::BallTrackerConfig single = pixel_single();
+  const sk::BallTrackerConfig single = tracker_test::pixel_tracker_config();
   sk::BallTrackerConfig imm = single;
   imm.manoeuvre_process_noise = single.process_noise;  // two copies of the same model
   imm.lateral_sigma_ratio = 1.0;
@@ -112,7 +103,7 @@ SimScore simulate_and_score(const sk::BallTrackerConfig& truth, const sk::BallTr
 }
 
 sk::BallTrackerConfig pixel_imm() {
-  sk::BallTrackerConfig c = pixel_single();
+  sk::BallTrackerConfig c = tracker_test::pixel_tracker_config();
   c.process_noise = 50.0;              // px^2/s^3: a smooth roll
   c.manoeuvre_process_noise = 5000.0;  // px^2/s^3: kicks and bounces
   c.manoeuvre_position_psd = 5.0;      // px^2/s
@@ -151,7 +142,7 @@ TEST(TrackerBallTrackerImm, NisIsConsistentOnItsOwnModelAndBeatsEachMode) {
 }
 
 TEST(TrackerBallTrackerImm, RepeatedDetectionIsSkippedAsStale) {
-  sk::BallTrackerConfig c = pixel_single();
+  sk::BallTrackerConfig c = tracker_test::pixel_tracker_config();
   c.skip_repeated_detections = true;
   sk::BallTracker tr(c);
   std::int64_t t = 0;
