@@ -2,9 +2,11 @@
 // covariances) for the same number of iterations, K = 3, full covariances, on the course's 4,868
 // ball pixels and on 10^6 synthetic 3D samples. trainE with maxCount = T runs T E steps and T - 1
 // M steps; ours runs the same. Reports ms per iteration for each, the speed-up and the largest
-// relative parameter difference.
+// relative difference per parameter kind (weights, means, covariances), also as a plain-text
+// summary line because Google Benchmark shows tiny counters with SI prefixes (f = 1e-15).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include "thread_cpu_time.hpp"
@@ -65,7 +67,7 @@ Start start_for(const Samples& x) {
   return s;
 }
 
-void run_ratio(benchmark::State& state, const Samples& x, int iterations) {
+void run_ratio(benchmark::State& state, const char* label, const Samples& x, int iterations) {
   if (x.cols() == 0) {
     state.SkipWithError("missing data");
     return;
@@ -85,7 +87,11 @@ void run_ratio(benchmark::State& state, const Samples& x, int iterations) {
     weights0.at<double>(0, k) = s.w[k];
     cv::eigen2cv(s.cov[k], covs0[k]);
   }
-  double ours = 0, theirs = 0, max_rel = 0;
+  double ours = 0, theirs = 0;
+  // Largest relative difference per parameter kind over components (and runs): weights relative
+  // to OpenCV's weight, means per coordinate relative to max(1, |mean|), covariances as
+  // ||C - C_ocv||_F / ||C_ocv||_F.
+  double rel_w = 0, rel_mu = 0, rel_cov = 0;
   int runs = 0;
   for (auto _ : state) {
     auto t0 = tracker_bench::thread_cpu_seconds();
@@ -110,32 +116,43 @@ void run_ratio(benchmark::State& state, const Samples& x, int iterations) {
     std::vector<cv::Mat> oc;
     ocv->getCovs(oc);
     for (int k = 0; k < 3; ++k) {
-      max_rel = std::max(max_rel, std::abs(em.weight(k) - ow.at<double>(0, k)) / ow.at<double>(0, k));
+      rel_w = std::max(rel_w, std::abs(em.weight(k) - ow.at<double>(0, k)) / ow.at<double>(0, k));
       for (int d = 0; d < 3; ++d)
-        max_rel = std::max(max_rel, std::abs(em.mean(k)(d) - om.at<double>(k, d)) / std::max(1.0, std::abs(om.at<double>(k, d))));
+        rel_mu = std::max(rel_mu, std::abs(em.mean(k)(d) - om.at<double>(k, d)) /
+                                      std::max(1.0, std::abs(om.at<double>(k, d))));
       Eigen::Matrix3d c;
       cv::cv2eigen(oc[k], c);
-      max_rel = std::max(max_rel, (em.covariance(k) - c).norm() / c.norm());
+      rel_cov = std::max(rel_cov, (em.covariance(k) - c).norm() / c.norm());
     }
   }
   const double per = static_cast<double>(runs) * iterations;
+  const double max_rel = std::max({rel_w, rel_mu, rel_cov});
   state.counters["samples"] = static_cast<double>(x.cols());
   state.counters["iterations"] = iterations;
   state.counters["sextant_ms_per_iter"] = 1e3 * ours / per;
   state.counters["opencv_ms_per_iter"] = 1e3 * theirs / per;
   state.counters["speedup"] = theirs / ours;
+  // Google Benchmark prints counters with SI prefixes: "60.6f" is 60.6e-15, not 60.6. The summary
+  // line below prints the same figures in plain scientific notation.
   state.counters["max_rel_param_diff"] = max_rel;
+  state.counters["max_rel_weight_diff"] = rel_w;
+  state.counters["max_rel_mean_diff"] = rel_mu;
+  state.counters["max_rel_cov_diff"] = rel_cov;
+  std::printf("%s: %lld samples, %d iterations: sextant %.4f ms/iter, opencv %.4f ms/iter, "
+              "speedup %.1fx; max relative diff: weights %.3e, means %.3e, covariances %.3e (all %.3e)\n",
+              label, static_cast<long long>(x.cols()), iterations, 1e3 * ours / per,
+              1e3 * theirs / per, theirs / ours, rel_w, rel_mu, rel_cov, max_rel);
 }
 
 void BM_EmRatioCourse(benchmark::State& state) {
   static const Samples x = course_pixels();
-  run_ratio(state, x, 100);
+  run_ratio(state, "BM_EmRatioCourse", x, 100);
 }
 BENCHMARK(BM_EmRatioCourse)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 void BM_EmRatioSynthetic1M(benchmark::State& state) {
   static const Samples x = synthetic(1'000'000);
-  run_ratio(state, x, 3);
+  run_ratio(state, "BM_EmRatioSynthetic1M", x, 3);
 }
 BENCHMARK(BM_EmRatioSynthetic1M)->Unit(benchmark::kMillisecond)->Iterations(1);
 
