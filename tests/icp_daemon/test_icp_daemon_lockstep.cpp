@@ -45,7 +45,8 @@ Drift drift_against_truth(const std::vector<std::pair<std::int64_t, Eigen::Isome
 
 TEST(IcpDaemon, LockstepTwiceIsByteIdenticalAndFollowsGroundTruth) {
   if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
-  const std::string in = make_sim_log(40.0);
+  // 25 s = 251 scans, 10.5 m (40 s before session 3b: two ASan daemon runs dominated the test time).
+  const std::string in = make_sim_log(25.0);
   const std::string a = out_path("a.lcm"), b = out_path("b.lcm");
   ASSERT_EQ(run_daemon(in, a), 0) << read_file(a + ".txt");
   ASSERT_EQ(run_daemon(in, b), 0) << read_file(b + ".txt");
@@ -94,7 +95,7 @@ TEST(IcpDaemon, LockstepTwiceIsByteIdenticalAndFollowsGroundTruth) {
 
 TEST(IcpDaemon, OutputEqualsTheCoreDrivenDirectly) {
   if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
-  const std::string in = make_sim_log(20.0);
+  const std::string in = make_sim_log(12.0);  // 121 scans: the comparison is per scan
   const std::string out = out_path("out.lcm");
   ASSERT_EQ(run_daemon(in, out), 0) << read_file(out + ".txt");
   const auto input = read_log(in);

@@ -4,6 +4,7 @@
 // the evaluation tool against an analytic case.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -234,6 +235,36 @@ TEST(IcpLidarOdometry, ConfigValidation) {
   c = LidarOdometryConfig{};
   c.source_voxel_ratio = 0.0;
   EXPECT_NE(c.validate().find("source_voxel_ratio"), std::string::npos);
+}
+
+TEST(IcpLidarOdometry, MethodDefaultsPerDimension) {
+  // Unset method: point-to-line in 2D (measured default, tools/icp_tools/README.md), the
+  // KISS-ICP point-to-point in 3D; an explicit method wins in both.
+  const LidarOdometryConfig c;
+  EXPECT_FALSE(c.method.has_value());
+  EXPECT_EQ(c.method_for(2), icp::IcpMethod::kPointToPlane);
+  EXPECT_EQ(c.method_for(3), icp::IcpMethod::kPointToPoint);
+  LidarOdometryConfig p = c, q = c;
+  p.method = icp::IcpMethod::kPointToPoint;
+  q.method = icp::IcpMethod::kPointToPlane;
+  EXPECT_EQ(p.method_for(2), icp::IcpMethod::kPointToPoint);
+  EXPECT_EQ(q.method_for(3), icp::IcpMethod::kPointToPlane);
+  // The core really runs the default: a default 2D run is bit-identical to an explicit
+  // point-to-line run on the same scans and differs from a point-to-point run.
+  const auto world = room_world();
+  const auto truth = trajectory();
+  std::mt19937_64 rng(24);
+  std::vector<std::vector<V2>> scans;
+  for (std::size_t k = 0; k < 15; ++k) scans.push_back(cast(world, truth[k], rng, 0.01));
+  LidarOdometry<2> by_default(c), by_line(q), by_point(p);
+  double max_line_diff = 0.0, max_point_diff = 0.0;
+  for (const auto& scan : scans) {
+    const auto d = by_default.step(scan), l = by_line.step(scan), t = by_point.step(scan);
+    max_line_diff = std::max(max_line_diff, (d.pose.matrix() - l.pose.matrix()).cwiseAbs().maxCoeff());
+    max_point_diff = std::max(max_point_diff, (d.pose.matrix() - t.pose.matrix()).cwiseAbs().maxCoeff());
+  }
+  EXPECT_EQ(max_line_diff, 0.0);
+  EXPECT_GT(max_point_diff, 1e-9);
 }
 
 TEST(IcpSegmentErrors, AnalyticHeadingBias) {

@@ -22,7 +22,7 @@ template <int D>
 sextant::icp::IcpConfig icp_config(const LidarOdometryConfig& c) {
   sextant::icp::IcpConfig r;
   r.max_points = c.max_voxels * c.max_points_per_voxel;  // the map is the largest cloud
-  r.method = c.method;
+  r.method = c.method_for(D);
   r.max_correspondence_distance = c.initial_threshold;
   r.max_iterations = c.max_iterations;
   r.translation_epsilon = c.convergence_epsilon;

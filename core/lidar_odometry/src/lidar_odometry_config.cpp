@@ -19,7 +19,7 @@ std::string LidarOdometryConfig::validate() const {
   if (!pos(initial_threshold)) return "initial_threshold must be finite and > 0";
   if (!std::isfinite(min_motion) || min_motion < 0.0) return "min_motion must be finite and >= 0";
   if (!pos(min_threshold)) return "min_threshold must be finite and > 0";
-  if (method != sextant::icp::IcpMethod::kPointToPoint && method != sextant::icp::IcpMethod::kPointToPlane)
+  if (method && *method != sextant::icp::IcpMethod::kPointToPoint && *method != sextant::icp::IcpMethod::kPointToPlane)
     return "method is not a known IcpMethod";
   if (max_iterations < 1) return "max_iterations must be >= 1";
   if (!std::isfinite(convergence_epsilon) || convergence_epsilon < 0.0) return "convergence_epsilon must be finite and >= 0";

@@ -59,12 +59,14 @@ struct Config {
   int max_voxels = 0;                      // 2D core default, 3D 60000
   double max_range = 0.0;                  // 2D core default (15 m, tuned on intel/fr079), 3D 30 m
   lo::LidarOdometryConfig core;
-  std::string method = "point";            // "point" or "plane" (point-to-line in 2D)
+  // "auto" = the mode's default, which is the core's per-dimension default: point-to-line ("plane")
+  // in 2D (all eight Radish segment ratios <= 1/3, tools/icp_tools/README.md), point-to-point in 3D.
+  std::string method = "auto";
   int max_iterations = 100;                // the core's default
 
   std::string validate() const {
     if (mode != "2d" && mode != "3d") return "mode: want 2d or 3d";
-    if (method != "point" && method != "plane") return "method: want point or plane";
+    if (method != "auto" && method != "point" && method != "plane") return "method: want auto, point or plane";
     if (mode == "2d" && use_odometry && odom_in == scan_in) return "odom_in: must differ from scan_in";
     if (motion_out == pose_out || motion_out == pose3d_out) return "motion_out: must differ from pose_out/pose3d_out";
     if (!std::isfinite(sensor_x) || !std::isfinite(sensor_y) || !std::isfinite(sensor_yaw)) return "sensor_x: not finite";
@@ -83,7 +85,8 @@ struct Config {
     c.max_voxels = pick(max_voxels, 60000, core.max_voxels, d3);
     c.max_range = pick(max_range, 30.0, core.max_range, d3);
     if (d3) c.source_voxel_ratio = 1.5;  // KISS-ICP's value for sweeps (the 2D default is 0.5)
-    c.method = method == "plane" ? sextant::icp::IcpMethod::kPointToPlane : sextant::icp::IcpMethod::kPointToPoint;
+    if (method == "plane") c.method = sextant::icp::IcpMethod::kPointToPlane;
+    if (method == "point") c.method = sextant::icp::IcpMethod::kPointToPoint;  // "auto": left unset
     c.max_iterations = max_iterations;
     return c;
   }
@@ -139,7 +142,8 @@ int main(int argc, char** argv) {
   p.add("initial_threshold", "correspondence gate before it adapts [m]", &cfg.core.initial_threshold, 1e-4, 1e3);
   p.add("min_threshold", "floor of the adaptive gate [m]", &cfg.core.min_threshold, 1e-4, 1e3);
   p.add("min_motion", "motion below which the gate does not adapt [m]", &cfg.core.min_motion, 0.0, 100.0);
-  p.add("method", "ICP residual: point (point-to-point) or plane (point-to-line/plane)", &cfg.method);
+  p.add("method", "ICP residual: point (point-to-point), plane (point-to-line/plane) or auto (2d plane, 3d point)",
+        &cfg.method);
   p.add("max_iterations", "ICP iteration cap", &cfg.max_iterations, 1, 10000);
   p.add("convergence_epsilon", "ICP stops when a step moves less [m, rad]", &cfg.core.convergence_epsilon, 0.0, 1.0);
   p.add("min_inlier_ratio", "registrations with fewer matched points fall back [0, 1]", &cfg.core.min_inlier_ratio, 0.0, 1.0);

@@ -37,7 +37,7 @@ options (defaults in brackets):
   --map-radius R               local map radius [m] [15]
   --max-voxels N               local map capacity in voxels [100000]
   --initial-threshold T        correspondence gate before adaptation [m] [2]
-  --method point|plane         ICP residual [point]
+  --method point|plane         ICP residual; plane = point-to-line, the core's 2D default [plane]
   --max-correction M           reject registrations moving the pose more than M [m] from the
                                prediction (<= 0: off) [1]
   --max-correction-angle A     same for the rotation [rad] [0.5]

@@ -1,9 +1,11 @@
 #pragma once
 // Lidar odometry by scan-to-local-map ICP (KISS-ICP's pipeline, 2D for planar lidar or 3D):
 //   1. crop the scan to [min_range, max_range]; voxelise at map_voxel_ratio v (map update,
-//      0.5) and source_voxel_ratio v (registration source, 1.5), v = voxel_size;
+//      0.5) and source_voxel_ratio v (registration source; 0.5 default, 3D users set 1.5),
+//      v = voxel_size;
 //   2. predict: pose * (wheel-odometry delta if given, else the last delta: constant velocity);
-//   3. ICP of the source onto the local voxel map, gated at 3 sigma (adaptive threshold);
+//   3. ICP of the source onto the local voxel map, gated at 3 sigma (adaptive threshold),
+//      point-to-line in 2D / point-to-point in 3D unless config.method says otherwise;
 //   4. a scan that does not register (too few points, low inlier ratio, degenerate, failure,
 //      or a result farther than max_correction from the prediction) keeps the prediction and
 //      says so in the result;

@@ -3,6 +3,7 @@
 // adaptive correspondence threshold, after KISS-ICP: Vizzo et al., RA-L 2023).
 // Units: metres, radians. No random choices: outputs are a pure function of inputs + config.
 #include <cstddef>
+#include <optional>
 #include <string>
 
 #include "sextant/icp/icp_config.hpp"
@@ -50,8 +51,12 @@ struct LidarOdometryConfig {
   // Floor on the gate [m]: sigma can become tiny after many perfect predictions (2D scans of
   // a parked robot); 2 * voxel_size keeps correspondences reachable.
   double min_threshold = 0.2;
-  // ICP on each scan (KISS-ICP: point-to-point, Geman-McClure kernel, 500 iterations, 1e-4).
-  sextant::icp::IcpMethod method = sextant::icp::IcpMethod::kPointToPoint;
+  // ICP residual; unset = the dimension's default (method_for): point-to-line in 2D,
+  // point-to-point in 3D (KISS-ICP: point-to-point, Geman-McClure kernel, 500 iterations, 1e-4).
+  // 2D default measured with sextant-lidar-odometry-eval (tools/icp_tools/README.md): on the
+  // 1 m / 10 m segments of intel.clf and fr079.clf point-to-line keeps all eight ratios to the
+  // wheel error <= 1/3, point-to-point misses FR-079's 1 m translation (0.342).
+  std::optional<sextant::icp::IcpMethod> method;
   int max_iterations = 100;
   double convergence_epsilon = 1e-4;
   // A registration whose final pairs cover less than this fraction of the scan, or that is
@@ -67,6 +72,13 @@ struct LidarOdometryConfig {
   // (tools/icp_tools/README.md). <= 0 disables the gate.
   double max_correction = 1.0;
   double max_correction_angle = 0.5;
+
+  // The ICP residual used by LidarOdometry<dimension>: method if set, else point-to-line for
+  // dimension 2 and point-to-point otherwise.
+  [[nodiscard]] sextant::icp::IcpMethod method_for(int dimension) const noexcept {
+    if (method) return *method;
+    return dimension == 2 ? sextant::icp::IcpMethod::kPointToPlane : sextant::icp::IcpMethod::kPointToPoint;
+  }
 
   // "" when valid, else an error naming the first bad field.
   [[nodiscard]] std::string validate() const;
