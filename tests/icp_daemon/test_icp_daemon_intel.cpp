@@ -142,10 +142,11 @@ TEST(IcpDaemonIntel, OdomRecordsSourceTracksTheReference) {
   expect_tracks(s);
 }
 
-// Without odometry: constant velocity on scans whose stamps are not in acquisition order (the
-// converter sorts by stamp; intel's FLASER stamps go back by up to 0.9 s), so the prediction is
-// sometimes the previous motion reversed. Weaker bounds (measured: RPE rmse 0.10 m, max 0.38 m,
-// heading max 0.50 rad; with laser odometry 0.048 / 0.10 m / < 0.1 rad), still no multi-metre jump.
+// Without odometry: constant velocity. Before the converter repaired intel.clf's stamps
+// (tools/logplayer/README.md, "Stamp repair") the scans arrived out of acquisition order and the
+// prediction was sometimes the previous motion reversed (RPE rmse 0.10 m, max 0.38 m, heading max
+// 0.50 rad). With the repair: rmse 0.039 m, max 0.109 m. The bounds stay those loose ones: this
+// case guards against multi-metre jumps, the two cases above against accuracy loss.
 TEST(IcpDaemonIntel, ConstantVelocityHasNoJumps) {
   if (!have_data()) GTEST_SKIP() << "missing " << kRaw << " or " << kCorrected;
   const Scored s = run_slice("", "--use_odometry false");
