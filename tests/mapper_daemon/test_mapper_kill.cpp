@@ -23,6 +23,7 @@
 #include <sextant/map_io/ros_map.hpp>
 
 #include "room_log.hpp"
+#include "map_file_compare.hpp"
 #include "sextant/map_tools/grid_compare.hpp"
 
 namespace {
@@ -117,14 +118,6 @@ long long snapshot_utime(const std::string& snap) {
   return -1;
 }
 
-sextant::map_tools::GridComparison compare(const std::string& a, const std::string& b) {
-  sextant::map_io::GridMap ma, mb;
-  sextant::map_tools::GridComparison c;
-  EXPECT_EQ(sextant::map_io::read_ros_map(a, ma), "");
-  EXPECT_EQ(sextant::map_io::read_ros_map(b, mb), "");
-  EXPECT_EQ(sextant::map_tools::compare_grids(ma, mb, c), "");
-  return c;
-}
 }  // namespace
 
 TEST(MapperDaemonKill, SigkillMidReplayThenRestartKeepsTheMap) {
@@ -162,8 +155,8 @@ TEST(MapperDaemonKill, SigkillMidReplayThenRestartKeepsTheMap) {
 
   // Restart on the same log: restores the snapshot, skips the scans it holds, finishes.
   ASSERT_EQ(run_to_end(mapper_args(log, snap, 30.0), d + "/restart.txt"), 0) << read_all(d + "/restart.txt");
-  const auto at_kill_vs_full = compare(d + "/snap_at_kill/map.yaml", d + "/snap_full/map.yaml");
-  const auto final_vs_full = compare(snap + "/map.yaml", d + "/snap_full/map.yaml");
+  const auto at_kill_vs_full = mapper_test::compare_map_files(d + "/snap_at_kill/map.yaml", d + "/snap_full/map.yaml");
+  const auto final_vs_full = mapper_test::compare_map_files(snap + "/map.yaml", d + "/snap_full/map.yaml");
   std::printf("killed at log time %.1f s of %.1f s; snapshot at the kill vs uninterrupted: %.4f; "
               "after the restart: %.5f of %llu known cells\n",
               (at_kill - kT0) / 1e6, (kScans - 1) * kDt / 1e6, at_kill_vs_full.agreement(), final_vs_full.agreement(),

@@ -22,6 +22,7 @@
 
 #include <sextant/map_io/ros_map.hpp>
 
+#include "map_file_compare.hpp"
 #include "sextant/map_tools/grid_compare.hpp"
 
 namespace {
@@ -63,14 +64,6 @@ std::vector<std::pair<double, std::string>> flaser_lines(const std::string& path
   return out;
 }
 
-sextant::map_tools::GridComparison compare(const std::string& a, const std::string& b) {
-  sextant::map_io::GridMap ma, mb;
-  sextant::map_tools::GridComparison c;
-  EXPECT_EQ(sextant::map_io::read_ros_map(a, ma), "");
-  EXPECT_EQ(sextant::map_io::read_ros_map(b, mb), "");
-  EXPECT_EQ(sextant::map_tools::compare_grids(ma, mb, c), "");
-  return c;
-}
 }  // namespace
 
 TEST(MapperDaemonVsOffline, IntelMapsAgreeAndDifferOnlyByScanOrder) {
@@ -111,8 +104,8 @@ TEST(MapperDaemonVsOffline, IntelMapsAgreeAndDifferOnlyByScanOrder) {
   EXPECT_NE(read_all(d + "/out.lcm").find("inserted=910 "), std::string::npos);
 
   // Both write the trinary ROS view (map_view.yaml is the daemon's; map.yaml is raw percent).
-  const auto same_order = compare(d + "/snap/map_view.yaml", d + "/offline_sorted/intel.yaml");
-  const auto file_order = compare(d + "/snap/map_view.yaml", d + "/offline/intel.yaml");
+  const auto same_order = mapper_test::compare_map_files(d + "/snap/map_view.yaml", d + "/offline_sorted/intel.yaml");
+  const auto file_order = mapper_test::compare_map_files(d + "/snap/map_view.yaml", d + "/offline/intel.yaml");
   std::printf("daemon vs offline (file order): %.6f of %llu known cells; vs offline (time order): %.6f\n",
               file_order.agreement(), static_cast<unsigned long long>(file_order.known_either()),
               same_order.agreement());
