@@ -23,16 +23,19 @@ struct Reference {
 };
 
 // The loop of Registration<3>::align() for point-to-point without kernel, same arithmetic,
-// every correspondence by brute force (strictly inside the gate, first index on ties).
+// every correspondence by brute force (strictly inside the gate, first index on ties), with
+// the coarse-to-fine rule of icp_config.hpp: every coarse_stride-th point until a step is below
+// coarse_translation and coarse_rotation, no convergence test before that.
 Reference brute_force_icp(const std::vector<Vec<3>>& target, const std::vector<Vec<3>>& source,
                           const IcpConfig& c) {
   Reference out;
   Isometry<3> t = Isometry<3>::Identity();
   const double gate2 = c.max_correspondence_distance * c.max_correspondence_distance;
+  bool coarse = c.coarse_stride > 1;
   for (int it = 0; it < c.max_iterations; ++it) {
     ClosedFormAlignment<3> acc;
-    for (const auto& s : source) {
-      const Vec<3> p = t * s;
+    for (std::size_t i = 0; i < source.size(); i += coarse ? c.coarse_stride : 1) {
+      const Vec<3> p = t * source[i];
       double best = gate2;
       std::size_t j = target.size();
       for (std::size_t k = 0; k < target.size(); ++k) {
@@ -49,6 +52,10 @@ Reference brute_force_icp(const std::vector<Vec<3>>& target, const std::vector<V
     out.last_pairs = acc.count();
     t = orthonormalized<3>(Isometry<3>(step * t));
     out.iterations = it + 1;
+    if (coarse) {
+      coarse = !(step.translation().norm() < c.coarse_translation && rotation_angle<3>(step.linear()) < c.coarse_rotation);
+      continue;
+    }
     if (step.translation().norm() < c.translation_epsilon && rotation_angle<3>(step.linear()) < c.rotation_epsilon)
       break;
   }
@@ -56,7 +63,7 @@ Reference brute_force_icp(const std::vector<Vec<3>>& target, const std::vector<V
   return out;
 }
 
-void check_against_brute_force(std::uint64_t seed, std::size_t candidates) {
+void check_against_brute_force(std::uint64_t seed, std::size_t candidates, std::size_t coarse_stride = 1) {
   std::mt19937_64 rng(seed);
   const auto target = test::scene_3d(1200, rng);
   // Moved far enough (0.3 m, 0.25 rad) that early iterations must search again and late ones
@@ -70,6 +77,7 @@ void check_against_brute_force(std::uint64_t seed, std::size_t candidates) {
   c.max_iterations = 60;
   c.detect_degeneracy = false;
   c.cached_candidates = candidates;
+  c.coarse_stride = coarse_stride;
   Registration<3> reg(c);
   ASSERT_EQ(reg.set_target(target), RegistrationStatus::kOk);
   const auto r = reg.align(source, Isometry<3>::Identity());
@@ -88,6 +96,37 @@ TEST(IcpCorrespondenceCache, MatchesBruteForceIcpWithTwoCandidates) {
 
 TEST(IcpCorrespondenceCache, MatchesBruteForceIcpWithManyCandidates) {
   for (std::uint64_t seed : {21u, 24u}) check_against_brute_force(seed, 12);
+}
+
+// Coarse-to-fine: the caches of the points skipped in the coarse stage start empty in the fine
+// stage, and the fine stage must still match the oracle's schedule iteration by iteration.
+TEST(IcpCorrespondenceCache, CoarseToFineMatchesBruteForceSchedule) {
+  for (std::uint64_t seed : {21u, 22u, 25u}) check_against_brute_force(seed, 2, 4);
+}
+
+// ... and it lands where the full-cloud iteration lands.
+TEST(IcpCorrespondenceCache, CoarseToFineReachesTheFullCloudAnswer) {
+  std::mt19937_64 rng(26);
+  const auto target = test::scene_3d(1200, rng);
+  const Isometry<3> motion = test::random_motion<3>(rng, 0.3, 0.25);
+  std::vector<Vec<3>> source;
+  for (const auto& p : test::scene_3d(600, rng)) source.push_back(motion * p);
+  IcpConfig c;
+  c.max_points = 2000;
+  c.max_correspondence_distance = 0.25;
+  c.max_iterations = 60;
+  c.translation_epsilon = c.rotation_epsilon = 1e-9;
+  Registration<3> full(c);
+  c.coarse_stride = 4;
+  Registration<3> coarse(c);
+  ASSERT_EQ(full.set_target(target), RegistrationStatus::kOk);
+  ASSERT_EQ(coarse.set_target(target), RegistrationStatus::kOk);
+  const auto a = full.align(source, Isometry<3>::Identity());
+  const auto b = coarse.align(source, Isometry<3>::Identity());
+  ASSERT_TRUE(a.converged);
+  ASSERT_TRUE(b.converged);
+  EXPECT_LT((a.transform.matrix() - b.transform.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(a.correspondences, b.correspondences);
 }
 
 }  // namespace

@@ -331,6 +331,12 @@ TEST(IcpConfig, ValidateNamesTheField) {
   c.normal_neighbors = 64;
   EXPECT_NE(c.validate().find("normal_neighbors"), std::string::npos);
   c = IcpConfig{};
+  c.coarse_stride = 0;
+  EXPECT_NE(c.validate().find("coarse_stride"), std::string::npos);
+  c = IcpConfig{};
+  c.coarse_translation = std::nan("");
+  EXPECT_NE(c.validate().find("coarse_translation"), std::string::npos);
+  c = IcpConfig{};
   c.max_points = 0;
   EXPECT_NE(c.validate().find("max_points"), std::string::npos);
   EXPECT_THROW(Registration<3>{c}, std::invalid_argument);

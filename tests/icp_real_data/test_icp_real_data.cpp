@@ -46,15 +46,16 @@ TEST(IcpRealData, Bun0ToBun4MatchesPclExpectation) {
   EXPECT_EQ(r.correspondences, source.points.size());
 }
 
-// velodyne_pair from identity at the settings of issue 6's accuracy lines (0.25 m voxels,
-// point-to-plane, 1 m gate, 50 iterations); `normal_neighbors` is the one setting that varies.
+// velodyne_pair from identity at the settings of issue 6's accuracy lines and of bench_icp
+// (0.25 m voxels, point-to-plane, 1 m gate, 50 iterations, coarse-to-fine on every 4th point);
+// `normal_neighbors` and `coarse_stride` are the settings that vary.
 struct VelodyneRun {
   std::string missing;  // a file that is not there: the test skips naming it
   RegistrationResult<3> result;
   icp_tools::PoseError error;
 };
 
-VelodyneRun align_velodyne_pair(int normal_neighbors) {
+VelodyneRun align_velodyne_pair(int normal_neighbors, std::size_t coarse_stride = 4) {
   VelodyneRun run;
   const std::string dir = kData + "velodyne_pair/";
   for (const char* f : {"251370668.pcd", "251371071.pcd", "T_target_source.txt"}) {
@@ -75,6 +76,7 @@ VelodyneRun align_velodyne_pair(int normal_neighbors) {
   cfg.max_correspondence_distance = 1.0;
   cfg.max_iterations = 50;
   cfg.normal_neighbors = normal_neighbors;
+  cfg.coarse_stride = coarse_stride;
   Registration<3> reg(cfg);
   EXPECT_EQ(reg.set_target(target.points), RegistrationStatus::kOk);
   run.result = reg.align(source.points, Isometry<3>::Identity());
@@ -107,6 +109,21 @@ TEST(IcpRealData, VelodynePairAtLeastAsAccurateAsQuotedPclIcp) {
   EXPECT_LT(run.error.translation, 0.033);
   EXPECT_LT(run.error.rotation * 180.0 / M_PI, 0.19);
   EXPECT_TRUE(run.result.converged);
+}
+
+// Coarse-to-fine is a speed setting only: its answer is the full cloud's (both converge to the
+// same fixed point of the full-cloud iteration, to within the convergence tolerance).
+TEST(IcpRealData, VelodynePairCoarseToFineLandsOnTheFullCloudAnswer) {
+  const VelodyneRun coarse = align_velodyne_pair(IcpConfig{}.normal_neighbors, 4);
+  if (!coarse.missing.empty()) GTEST_SKIP() << "missing " << coarse.missing;
+  const VelodyneRun full = align_velodyne_pair(IcpConfig{}.normal_neighbors, 1);
+  ASSERT_EQ(coarse.result.status, RegistrationStatus::kOk);
+  ASSERT_EQ(full.result.status, RegistrationStatus::kOk);
+  const auto d = icp_tools::pose_error(full.result.transform, coarse.result.transform);
+  EXPECT_LT(d.translation, 1e-3);
+  EXPECT_LT(d.rotation, 1e-4);
+  EXPECT_TRUE(coarse.result.converged);
+  EXPECT_EQ(coarse.result.correspondences, full.result.correspondences);
 }
 
 }  // namespace

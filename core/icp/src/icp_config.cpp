@@ -32,6 +32,9 @@ std::string IcpConfig::validate() const {
   if (min_correspondences < 3) return "min_correspondences must be >= 3";
   if (kd_leaf_size < 1 || kd_leaf_size > 256) return "kd_leaf_size must be in [1, 256]";
   if (cached_candidates < 2 || cached_candidates > 32) return "cached_candidates must be in [2, 32]";
+  if (coarse_stride < 1 || coarse_stride > 1024) return "coarse_stride must be in [1, 1024]";
+  if (!finite_nonneg(coarse_translation)) return "coarse_translation must be finite and >= 0";
+  if (!finite_nonneg(coarse_rotation)) return "coarse_rotation must be finite and >= 0";
   return "";
 }
 

@@ -278,12 +278,14 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
   std::fill(cache_.begin(), cache_.begin() + static_cast<std::ptrdiff_t>(n_source_), MatchCache{});
   Isometry<D> t = initial_guess;
   res.status = RegistrationStatus::kOk;
+  bool coarse = config_.coarse_stride > 1 && n_source_ / config_.coarse_stride >= config_.min_correspondences;
   for (int it = 0; it < config_.max_iterations; ++it) {
+    const std::size_t stride = coarse ? config_.coarse_stride : 1;
     Isometry<D> step = Isometry<D>::Identity();
     std::size_t m = 0;
     if (!plane) {
       ClosedFormAlignment<D> acc;
-      for (std::size_t i = 0; i < n_source_; ++i) {
+      for (std::size_t i = 0; i < n_source_; i += stride) {
         const Vec<D> p = t * source_[i];
         const Neighbor nb = correspondence(i, p);
         if (nb.index < 0) continue;
@@ -296,7 +298,7 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
       // Gauss-Newton on r = n . (p' - q), J = [n^T, n^T dR(w)p'/dw]: (sum w J^T J) delta = -sum w J^T r.
       DofMat<D> h = DofMat<D>::Zero();
       DofVec<D> g = DofVec<D>::Zero();
-      for (std::size_t i = 0; i < n_source_; ++i) {
+      for (std::size_t i = 0; i < n_source_; i += stride) {
         const Vec<D> p = t * source_[i];
         const Neighbor nb = correspondence(i, p);
         if (nb.index < 0) continue;
@@ -328,8 +330,13 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
     }
     t = orthonormalized<D>(Isometry<D>(step * t));
     res.iterations = it + 1;
-    if (step.translation().norm() < config_.translation_epsilon &&
-        rotation_angle<D>(step.linear()) < config_.rotation_epsilon) {
+    const double moved = step.translation().norm();
+    const double turned = rotation_angle<D>(step.linear());
+    if (coarse) {
+      if (moved < config_.coarse_translation && turned < config_.coarse_rotation) coarse = false;
+      continue;
+    }
+    if (moved < config_.translation_epsilon && turned < config_.rotation_epsilon) {
       res.converged = true;
       break;
     }

@@ -71,6 +71,7 @@ icp::IcpConfig velodyne_config() {
   c.method = icp::IcpMethod::kPointToPlane;
   c.max_correspondence_distance = 1.0;
   c.max_iterations = 50;
+  c.coarse_stride = 4;  // coarse-to-fine (icp_config.hpp); same answer as all points to 0.1 mm
   return c;
 }
 
@@ -341,6 +342,20 @@ void compare_with_pcl() {
     const OursRun r8 = run_ours(c8, v.target, v.source, 7);
     print_line("velodyne_pair 0.25m", "ours point-to-plane, 8-nn", r8.seconds, r8.seconds, r8.result.transform,
                &v.reference, "normals from 8 instead of 10 neighbours");
+    // Issue 6's quoted PCL figure (about 58 ms, 3.3 cm / 0.19 deg) is pcl::ICP at its default
+    // iteration cap, 10, with the same 1 m gate: the speed line compares against that run.
+    sextant::icp_bench::PclSettings st10;
+    st10.max_correspondence_distance = 1.0;
+    st10.max_iterations = 10;
+    const auto p10 = sextant::icp_bench::run_pcl(sextant::icp_bench::PclMethod::kIcp, v.target, v.source, st10, 7);
+    print_line("velodyne_pair 0.25m", "pcl::ICP (10 iterations)", p10.seconds, r8.seconds, p10.transform, &v.reference,
+               "PCL's default iteration cap; ratio to ours 8-nn");
+    const auto e_ours = sextant::icp_tools::pose_error(v.reference, r8.result.transform);
+    const auto e_pcl = sextant::icp_tools::pose_error(v.reference, p10.transform);
+    std::printf("SPEED LINE velodyne_pair: pcl::ICP 10 it %.2f ms / ours 8-nn %.2f ms = %.1fx; error ours %.2f cm %.3f deg,"
+                " pcl %.2f cm %.3f deg\n", p10.seconds * 1e3, r8.seconds * 1e3, p10.seconds / r8.seconds,
+                e_ours.translation * 100.0, e_ours.rotation * 180.0 / M_PI, e_pcl.translation * 100.0,
+                e_pcl.rotation * 180.0 / M_PI);
   } else {
     std::printf("velodyne_pair: missing data\n");
   }

@@ -60,6 +60,17 @@ struct IcpConfig {
   // more per search than they save in searches). Memory: 4 bytes per candidate per max_points.
   std::size_t cached_candidates = 2;
 
+  // Coarse-to-fine: while the estimate is still far off, only every coarse_stride-th source
+  // point takes part (1 = off). The first iterations move every point by more than its cached
+  // neighbours' margin, so each costs a full kd-tree search per point; on a subsample they find
+  // the same basin for a fraction of the searches. Once an iteration moves less than
+  // coarse_translation [m] and coarse_rotation [rad], all points take part until convergence,
+  // so the answer is that of the full cloud (convergence is only tested on the full cloud).
+  // velodyne_pair at 0.25 m voxels (tests/bench/icp): stride 4 halves the align time and
+  // lands 0.06 mm / 0.0005 deg from the full-cloud answer.
+  std::size_t coarse_stride = 1;
+  double coarse_translation = 0.05;
+  double coarse_rotation = 0.01;
   // "" when valid, else an error naming the first bad field.
   [[nodiscard]] std::string validate() const;
 };

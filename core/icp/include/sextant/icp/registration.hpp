@@ -11,7 +11,8 @@
 // robust kernel; the increment is the closed-form SVD solution (point-to-point) or one
 // Gauss-Newton step on the point-to-plane / point-to-line residual with the target normals.
 // Stops when an increment is below translation_epsilon and rotation_epsilon, or after
-// max_iterations.
+// max_iterations. With config.coarse_stride > 1 the first iterations use every
+// coarse_stride-th source point only (coarse-to-fine, icp_config.hpp).
 //
 // Memory: allocated in the constructor only; set_target() and align() never allocate and never
 // throw. Bad data gives a RegistrationStatus. Not thread-safe: one instance per thread. The
