@@ -41,7 +41,8 @@ pf::ParticleFilterConfig config(int candidates) {
   c.min_particles = 300;
   c.seed = 5;
   c.update_min_d = 0.0;
-  c.motion = {0.2, 0.2, 0.2, 0.2};  // the drawn world's odometry is noisier than Intel's
+  c.motion = {0.2, 0.2, 0.2, 0.2, 0.0, 0.0};  // the drawn world's odometry is noisier than Intel's
+  c.update_max_interval = 0.0;  // floors and timed updates off: see small_config() in test_particle_filter.cpp
   c.measurement.sigma_hit = 0.2;
   c.max_beams = 60;
   c.global_candidates_per_particle = candidates;

@@ -31,7 +31,7 @@ TEST(LocalizerMotionModel, DecomposeAndApplyRoundTrip) {
 TEST(LocalizerMotionModel, SampleMomentsMatchTable56) {
   // Small translation noise keeps the sampled translation positive (a negative one would flip
   // rot1 by pi in the decomposition used to read the samples back).
-  const pf::OdometryMotionNoise noise{0.1, 0.05, 0.02, 0.02};
+  const pf::OdometryMotionNoise noise{0.1, 0.05, 0.02, 0.02, 0.0, 0.0};  // floors off: the textbook
   const pf::Pose2 from{1.0, 2.0, 0.3};
   const pf::Pose2 to = pf::compose(from, {0.8, 0.3, 0.4});
   const pf::OdometryDelta d = pf::decompose_odometry(from, to);
@@ -71,10 +71,52 @@ TEST(LocalizerMotionModel, SampleMomentsMatchTable56) {
 
 TEST(LocalizerMotionModel, NoMotionNoNoise) {
   const pf::OdometryDelta d = pf::decompose_odometry({1, 1, 1}, {1, 1, 1});
-  const pf::OdometryDeltaVariance v = pf::odometry_delta_variance(d, {});
+  const pf::OdometryDeltaVariance v = pf::odometry_delta_variance(d, {0.1, 0.1, 0.1, 0.1, 0.0, 0.0});
   EXPECT_EQ(v.rot1, 0.0);
   EXPECT_EQ(v.trans, 0.0);
   EXPECT_EQ(v.rot2, 0.0);
+  // With the floors (the defaults) a still robot gets exactly the floor variances.
+  const pf::OdometryMotionNoise defaults;
+  const pf::OdometryDeltaVariance f = pf::odometry_delta_variance(d, defaults);
+  EXPECT_EQ(f.rot1, 0.0);
+  EXPECT_DOUBLE_EQ(f.trans, defaults.min_translation_std * defaults.min_translation_std);
+  EXPECT_DOUBLE_EQ(f.rot2, defaults.min_rotation_std * defaults.min_rotation_std);
+}
+
+TEST(LocalizerMotionModel, FloorsAddToTable56Variances) {
+  // Sampled moments with the floors: table 5.6 plus floor^2 on trans and rot2 (rot1 unchanged).
+  const pf::OdometryMotionNoise noise{0.1, 0.05, 0.02, 0.02, 0.03, 0.02};
+  const pf::Pose2 from{-1.0, 0.5, -2.0};
+  const pf::Pose2 to = pf::compose(from, {0.3, -0.1, -0.2});
+  const pf::OdometryDelta d = pf::decompose_odometry(from, to);
+  const double t2 = d.trans * d.trans;
+  const double v_rot1 = 0.1 * d.rot1 * d.rot1 + 0.05 * t2;
+  const double v_trans = 0.02 * t2 + 0.02 * (d.rot1 * d.rot1 + d.rot2 * d.rot2) + 0.02 * 0.02;
+  const double v_rot2 = 0.1 * d.rot2 * d.rot2 + 0.05 * t2 + 0.03 * 0.03;
+  const pf::OdometryDeltaVariance var = pf::odometry_delta_variance(d, noise);
+  EXPECT_NEAR(var.rot1, v_rot1, 1e-15);
+  EXPECT_NEAR(var.trans, v_trans, 1e-15);
+  EXPECT_NEAR(var.rot2, v_rot2, 1e-15);
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = 200000;
+  double m[3] = {0, 0, 0}, s[3] = {0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    // Moments of the sampled increment itself (the translation can now come out negative, which
+    // the pose round trip of SampleMomentsMatchTable56 would misread).
+    const pf::OdometryDelta r = pf::sample_odometry_delta(d, var, normal, rng);
+    const double e[3] = {r.rot1 - d.rot1, r.trans - d.trans, r.rot2 - d.rot2};
+    for (int k = 0; k < 3; ++k) {
+      m[k] += e[k];
+      s[k] += e[k] * e[k];
+    }
+  }
+  const double expect_var[3] = {v_rot1, v_trans, v_rot2};
+  for (int k = 0; k < 3; ++k) {
+    const double mean = m[k] / n;
+    EXPECT_NEAR(mean, 0.0, 5.0 * std::sqrt(expect_var[k] / n)) << "component " << k;
+    EXPECT_NEAR((s[k] / n - mean * mean) / expect_var[k], 1.0, 0.02) << "component " << k;
+  }
 }
 
 TEST(LocalizerSystematicResampling, HandComputedIndices) {

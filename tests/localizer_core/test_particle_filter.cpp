@@ -43,7 +43,12 @@ pf::ParticleFilterConfig small_config() {
   c.update_min_d = 0.0;  // every 0.25 m step updates
   // The drawn world's odometry is noisier than Intel's (3 % of distance per 0.25 m step), so the
   // amcl-like wider settings, not the Intel-tuned defaults.
-  c.motion = {0.2, 0.2, 0.2, 0.2};
+  // Floors and the time-triggered update off (on by default since session 4): the drawn
+  // world's odometry sees every motion, so here they only add noise (TracksFromKnownStart,
+  // seed 9: RMSE 0.065 m with them, over its 0.05 m bound). Seeds 9, 1-5 (session 4): the
+  // beam-skipping run diverges for 2 of the 6 with or without them (1, 4 without; 9, 5 with).
+  c.motion = {0.2, 0.2, 0.2, 0.2, 0.0, 0.0};
+  c.update_max_interval = 0.0;
   c.measurement.sigma_hit = 0.2;
   c.max_beams = 60;
   return c;
@@ -310,6 +315,52 @@ TEST(LocalizerFilter, NoMotionSkipsUpdate) {
   f.add_odometry(3000, pf::compose(r.odom[0], {0.25, 0, 0.1}));
   EXPECT_EQ(f.update(view(r.scans[0], 3000)), pf::UpdateResult::kUpdated);
   EXPECT_EQ(f.stats().no_motion_skips, 1u);
+}
+
+// The robot is turned in place by 10 deg while its odometry reads no motion at all (FR-079
+// does this: wheels slipping, the robot pushed). Every update_min_d / update_min_a filter skips
+// the scans and keeps the old heading; with update_max_interval and the motion noise floors
+// (the defaults) the set follows the scans to the true heading, without allocating.
+double heading_error_after_unseen_turn(bool defaults, std::size_t* allocations) {
+  const pf::Pose2 start{4.0, 2.5, 0.3};
+  const pf::Pose2 turned{4.0, 2.5, 0.3 + 10.0 * M_PI / 180.0};
+  pf::ParticleFilterConfig c = small_config();
+  c.update_min_d = 0.05;
+  c.update_min_a = 0.05;
+  if (defaults) {  // the core's floors and interval (small_config() turns them off)
+    c.motion.min_rotation_std = pf::OdometryMotionNoise{}.min_rotation_std;
+    c.motion.min_translation_std = pf::OdometryMotionNoise{}.min_translation_std;
+    c.update_max_interval = pf::ParticleFilterConfig{}.update_max_interval;
+  }
+  pf::ParticleFilter f(c, world().view());
+  f.init_gaussian(start, Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal());
+  std::mt19937_64 rng(31);
+  const pf::Pose2 odom{-3.0, 7.0, 2.0};
+  std::vector<lt::Scan> scans;
+  for (int k = 0; k < 60; ++k) scans.push_back(lt::simulate_scan(world(), k == 0 ? start : turned, rng));
+  f.add_odometry(step_utime(0), odom);
+  EXPECT_EQ(f.update(view(scans[0], step_utime(0))), pf::UpdateResult::kUpdated);  // forced first update
+  sextant::AllocationScope scope;
+  for (std::size_t k = 1; k < scans.size(); ++k) {  // 12 s at 5 Hz, odometry constant
+    f.add_odometry(step_utime(k), odom);
+    (void)f.update(view(scans[k], step_utime(k)));
+  }
+  *allocations = scope.count();
+  return std::abs(pf::wrap_angle(f.estimate().pose.theta - turned.theta));
+}
+
+TEST(LocalizerFilter, UnseenTurnIsFollowedAfterTheUpdateInterval) {
+  std::size_t alloc_off = 0, alloc_on = 0;
+  const double off = heading_error_after_unseen_turn(false, &alloc_off);
+  const double on = heading_error_after_unseen_turn(true, &alloc_on);
+  ASSERT_GT(pf::ParticleFilterConfig{}.update_max_interval, 0.0);
+  ASSERT_GT(pf::OdometryMotionNoise{}.min_rotation_std, 0.0);
+  std::printf("heading error after an unseen 10 deg turn: %.2f deg motion-triggered only, %.2f deg with the defaults\n",
+              off * 180.0 / M_PI, on * 180.0 / M_PI);
+  EXPECT_GT(off, 9.0 * M_PI / 180.0);  // no update ran: the old heading
+  EXPECT_LT(on, 1.5 * M_PI / 180.0);
+  EXPECT_EQ(alloc_off, 0u);
+  EXPECT_EQ(alloc_on, 0u);
 }
 
 TEST(LocalizerFilter, EstimateUsesCircularMeanAndCovariance) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <algorithm>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include "sextant/trajectory_eval/map_from_log.hpp"
 #include "sextant/trajectory_eval/odometry_repair.hpp"
 #include "sextant/trajectory_eval/radish_log.hpp"
+#include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/datasets/stamp_repair.hpp"
 #include "sextant/trajectory_eval/trajectory.hpp"
 #include "sextant/trajectory_eval/trajectory_metrics.hpp"
@@ -143,6 +145,65 @@ TEST(LocalizerRadishReference, IntelMatchesEveryCorrectedScan) {
   }
   EXPECT_EQ(te::write_trajectory_png(out_dir() + "/intel-reference.png", map, ref, {}), "");
   EXPECT_TRUE(std::filesystem::file_size(out_dir() + "/intel-reference.png") > 1000u);
+}
+
+// Fraction of the endpoints of `scans` (stamped in [t0, t1] s after the first one, at their own
+// corrected laser poses) within `radius` of a cell the filter takes as an obstacle (>= 65).
+double endpoints_explained(const std::vector<sextant::datasets::LaserScanRecord>& scans,
+                           const sextant::map_io::GridMap& map, double t0, double t1, double radius) {
+  const std::int64_t start = scans.front().stamp.utime;
+  const int r = static_cast<int>(std::ceil(radius / map.resolution));
+  std::size_t total = 0, near = 0;
+  for (const auto& s : scans) {
+    const double t = 1e-6 * static_cast<double>(s.stamp.utime - start);
+    if (t < t0 || t > t1) continue;
+    for (std::size_t i = 0; i < s.ranges.size(); ++i) {
+      if (!(s.ranges[i] > 0.0f) || s.ranges[i] >= s.max_range) continue;
+      const double a = s.laser_pose.theta + s.angle_min + static_cast<double>(i) * s.angle_increment;
+      const double x = s.laser_pose.x + s.ranges[i] * std::cos(a), y = s.laser_pose.y + s.ranges[i] * std::sin(a);
+      const int c = static_cast<int>(std::floor((x - map.origin_x) / map.resolution));
+      const int row = static_cast<int>(std::floor((y - map.origin_y) / map.resolution));
+      ++total;
+      bool hit = false;
+      for (int dr = -r; dr <= r && !hit; ++dr) {
+        for (int dc = -r; dc <= r && !hit; ++dc) {
+          const double dx = dc * map.resolution, dy = dr * map.resolution;
+          hit = dx * dx + dy * dy <= radius * radius + 1e-12 && map.contains(c + dc, row + dr) &&
+                map.at(c + dc, row + dr) >= 65;
+        }
+      }
+      near += hit ? 1 : 0;
+    }
+  }
+  return total == 0 ? 0.0 : static_cast<double>(near) / static_cast<double>(total);
+}
+
+// The FR-079 hall (246-268 s into the corrected log), where the tracker used to lose the pose.
+// The map of those very scans must explain them; with no-return readings traced free for 30 m
+// (the SICK also reports "no return" on glass and dark surfaces) the hall's furniture and walls
+// were erased: 14.9 % of the endpoints within 0.1 m of an obstacle there, against 93.9 % with
+// the default, which ignores no-return readings as the main job's mapper run does (session 4).
+TEST(LocalizerMapFromLog, Fr079HallScansAreExplainedByTheirMap) {
+  const std::string path = SEXTANT_SHARED_DATA_DIR "/radish/freiburg-079-corrected.log.gz";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "missing " << path;
+  sextant::datasets::CarmenLog log;
+  ASSERT_EQ(sextant::datasets::read_carmen_log(path, log), "");
+  ASSERT_EQ(log.front_scans.size(), 4791u);
+  sextant::map_io::GridMap map, map_30m;
+  const te::MapBuildOptions defaults;
+  EXPECT_EQ(defaults.no_return_free_range, 0.0);
+  ASSERT_EQ(te::build_map_from_scans(log.front_scans, defaults, map), "");
+  te::MapBuildOptions traced = defaults;
+  traced.no_return_free_range = 30.0;
+  ASSERT_EQ(te::build_map_from_scans(log.front_scans, traced, map_30m), "");
+  const double explained = endpoints_explained(log.front_scans, map, 246.0, 268.0, 0.1);
+  const double explained_30m = endpoints_explained(log.front_scans, map_30m, 246.0, 268.0, 0.1);
+  std::printf("fr079 hall 246-268 s: endpoints within 0.1 m of an obstacle: %.3f (no-return ignored), %.3f (traced 30 m)\n",
+              explained, explained_30m);
+  EXPECT_GT(explained, 0.75);
+  EXPECT_LT(explained_30m, 0.3);
+  // The whole log: most endpoints explained with the default.
+  EXPECT_GT(endpoints_explained(log.front_scans, map, 0.0, 1e9, 0.1), 0.8);
 }
 
 // Stamps written the way intel.clf's logger wrote them: the microseconds without leading zeros,

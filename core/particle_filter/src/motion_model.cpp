@@ -23,7 +23,8 @@ OdometryDeltaVariance odometry_delta_variance(const OdometryDelta& d, const Odom
   OdometryDeltaVariance v;
   v.rot1 = n.alpha1 * r1 * r1 + n.alpha2 * t2;
   v.trans = n.alpha3 * t2 + n.alpha4 * (r1 * r1 + r2 * r2);
-  v.rot2 = n.alpha1 * r2 * r2 + n.alpha2 * t2;
+  v.rot2 = n.alpha1 * r2 * r2 + n.alpha2 * t2 + n.min_rotation_std * n.min_rotation_std;
+  v.trans += n.min_translation_std * n.min_translation_std;
   return v;
 }
 

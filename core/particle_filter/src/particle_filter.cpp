@@ -36,6 +36,13 @@ std::string ParticleFilterConfig::validate() const {
   if (!(kld_bin_xy > 0.0) || !(kld_bin_theta > 0.0)) return "kld_bin_xy/kld_bin_theta: must be > 0";
   if (!(cluster_bin_xy > 0.0)) return "cluster_bin_xy: must be > 0";
   if (!(update_min_d >= 0.0) || !(update_min_a >= 0.0)) return "update_min_d/update_min_a: must be >= 0";
+  if (!(update_max_interval >= 0.0) || !std::isfinite(update_max_interval)) {
+    return "update_max_interval: must be finite and >= 0";
+  }
+  if (!(motion.min_rotation_std >= 0.0) || !std::isfinite(motion.min_rotation_std) ||
+      !(motion.min_translation_std >= 0.0) || !std::isfinite(motion.min_translation_std)) {
+    return "motion.min_rotation_std/min_translation_std: must be finite and >= 0";
+  }
   if (odometry_buffer < 2) return "odometry_buffer: must be >= 2";
   if (max_odometry_hold_us < 0) return "max_odometry_hold_us: must be >= 0";
   if (!(localized_min_cluster_weight >= 0.0 && localized_min_cluster_weight <= 1.0)) {
@@ -412,12 +419,16 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
   }
   const OdometryDelta delta = decompose_odometry(reference_odom_, *odom);
   const Pose2 rel = between(reference_odom_, *odom);
-  if (!force_update_ && std::hypot(rel.x, rel.y) < config_.update_min_d && std::abs(rel.theta) < config_.update_min_a) {
+  const bool stale = config_.update_max_interval > 0.0 &&
+                     static_cast<double>(scan.utime - last_update_utime_) >= 1e6 * config_.update_max_interval;
+  if (!force_update_ && !stale && std::hypot(rel.x, rel.y) < config_.update_min_d &&
+      std::abs(rel.theta) < config_.update_min_a) {
     ++stats_.no_motion_skips;
     return UpdateResult::kNoMotion;
   }
   force_update_ = false;
   reference_odom_ = *odom;
+  last_update_utime_ = scan.utime;
   motion_update(delta);
   int nb = prepare_beams(scan);
   if (nb > 0 && config_.beam_skip_distance > 0.0 && estimate_.localized && !pending_global_search_) {

@@ -60,6 +60,9 @@ void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
   p.add("alpha2", "odometry noise: rotation from translation", &f.motion.alpha2, 0.0, 100.0);
   p.add("alpha3", "odometry noise: translation from translation", &f.motion.alpha3, 0.0, 100.0);
   p.add("alpha4", "odometry noise: translation from rotation", &f.motion.alpha4, 0.0, 100.0);
+  p.add("min_rotation_std", "odometry noise floor per update, rotation [rad]", &f.motion.min_rotation_std, 0.0, 10.0);
+  p.add("min_translation_std", "odometry noise floor per update, translation [m]", &f.motion.min_translation_std,
+        0.0, 10.0);
   p.add("sigma_hit", "likelihood field std dev [m]", &f.measurement.sigma_hit, 1e-4, 10.0);
   p.add("z_hit", "likelihood field hit weight", &f.measurement.z_hit, 0.0, 1.0);
   p.add("z_rand", "likelihood field random weight", &f.measurement.z_rand, 0.0, 1.0);
@@ -69,6 +72,8 @@ void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
   p.add("beam_skip_threshold", "fraction of particles a beam must fit to be used", &f.beam_skip_threshold, 0.0, 1.0);
   p.add("update_min_d", "translation that triggers a filter update [m]", &f.update_min_d, 0.0, 100.0);
   p.add("update_min_a", "rotation that triggers a filter update [rad]", &f.update_min_a, 0.0, 10.0);
+  p.add("update_max_interval", "update after this long even without motion [s]; 0 = only after motion",
+        &f.update_max_interval, 0.0, 3600.0);
   p.add("resample_ess_fraction", "resample when ESS < this * N", &f.resample_ess_fraction, 0.0, 1.0);
   p.add("alpha_slow", "augmented MCL long-term rate; 0 = no random-particle injection", &f.alpha_slow, 0.0, 1.0);
   p.add("alpha_fast", "augmented MCL short-term rate", &f.alpha_fast, 0.0, 1.0);

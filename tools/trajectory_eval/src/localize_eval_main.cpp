@@ -33,6 +33,8 @@ void usage(FILE* out) {
                "  --map FILE.yaml                  use this ROS map instead of building one\n"
                "  --save-map FILE.yaml             write the built map\n"
                "  --map-resolution M               cell size of the built map [m] (default 0.05)\n"
+               "  --map-no-return M                built map: no-return readings mark free space up to M [m],\n"
+               "                                   0 ignores them (default: MapBuildOptions')\n"
                "  --particles N                    max particles (default 5000; global/kidnap: 20000 unless set)\n"
                "  --min-particles N                KLD lower bound (default: the core's, 3000)\n"
                "  --beams N                        beams per update (default: the core's, 30)\n"
@@ -44,12 +46,17 @@ void usage(FILE* out) {
                "  --alphas a1,a2,a3,a4             odometry noise (default 0.1,0.1,0.1,0.1)\n"
                "  --update-min-d M                 translation between updates [m] (default 0.05)\n"
                "  --update-min-a A                 rotation between updates [rad] (default 0.05)\n"
+               "  --update-max-interval S          update after S seconds even without motion (default: the core's)\n"
+               "  --noise-floor R,T                motion noise floors: rotation std [rad], translation std [m]\n"
+               "                                   per update (default: the core's)\n"
                "  --recovery as,af,ratio           augmented-MCL alpha_slow, alpha_fast, recovery_ratio (default 0,0.1,0.7 =\n"
                "                                   off as in the core; kidnap mode: 0.001,0.1,0.7)\n"
                "  --recovery-signal inlier|likelihood  what w_slow/w_fast average (default inlier)\n"
                "  --ess F                          resample when ESS < F * N (default 0.5)\n"
                "  --odometry odom|flaser           ODOM records interpolated to scan time, or the\n"
                "                                   FLASER odom_* fields (default: the pose the logger stamped)\n"
+               "  --scan-latency S                 scans were taken S seconds before their stamps: the filter sees\n"
+               "                                   stamp - S, the error is taken at that time (default 0)\n"
                "  --odometry-repair on|off         mirror odometry increments that contradict the logged\n"
                "                                   velocity sign (FR-079 logs reversing as forward; default on)\n"
                "  --stamp-repair on|off            restore timestamps whose microseconds lost their leading zeros\n"
@@ -82,6 +89,10 @@ struct Args {
   double min_obstacle_distance = kDefaults.uniform_min_obstacle_distance;
   bool recovery_set = false;
   double map_resolution = 0.05;
+  double map_no_return = -1.0;  // < 0: MapBuildOptions' default
+  double scan_latency = 0.0;    // [s]
+  double noise_floor[2] = {kDefaults.motion.min_rotation_std, kDefaults.motion.min_translation_std};
+  double update_max_interval = kDefaults.update_max_interval;
   std::uint64_t seed = 1;
 };
 
@@ -131,6 +142,23 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--sigma") { if (!num("--sigma")) return 2; a.sigma = d; }
     else if (k == "--update-min-d") { if (!num("--update-min-d")) return 2; a.update_min_d = d; }
     else if (k == "--update-min-a") { if (!num("--update-min-a")) return 2; a.update_min_a = d; }
+    else if (k == "--noise-floor") {
+      if (std::sscanf(v, "%lf,%lf", &a.noise_floor[0], &a.noise_floor[1]) != 2) {
+        std::fprintf(stderr, "error: --noise-floor: expected rot_std,trans_std, got '%s'\n", v);
+        return 2;
+      }
+    }
+    else if (k == "--update-max-interval") { if (!num("--update-max-interval")) return 2; a.update_max_interval = d; }
+    else if (k == "--scan-latency") {
+      if (!num("--scan-latency")) return 2;
+      if (std::abs(d) > 1.0) { std::fprintf(stderr, "error: --scan-latency: must be in [-1, 1] s, got %s\n", v); return 2; }
+      a.scan_latency = d;
+    }
+    else if (k == "--map-no-return") {
+      if (!num("--map-no-return")) return 2;
+      if (d < 0.0) { std::fprintf(stderr, "error: --map-no-return: must be >= 0, got %s\n", v); return 2; }
+      a.map_no_return = d;
+    }
     else if (k == "--map-resolution") { if (!num("--map-resolution") || !(d > 0.0)) return 2; a.map_resolution = d; }
     else if (k == "--z-rand") {
       if (!num("--z-rand")) return 2;
@@ -215,6 +243,9 @@ te::OfflineOptions base_options(const Args& a, int default_particles) {
   c.motion = {a.alphas[0], a.alphas[1], a.alphas[2], a.alphas[3]};
   c.update_min_d = a.update_min_d;
   c.update_min_a = a.update_min_a;
+  c.update_max_interval = a.update_max_interval;
+  c.motion.min_rotation_std = a.noise_floor[0];
+  c.motion.min_translation_std = a.noise_floor[1];
   c.seed = a.seed;
   c.alpha_slow = a.recovery[0];
   c.alpha_fast = a.recovery[1];
@@ -226,6 +257,7 @@ te::OfflineOptions base_options(const Args& a, int default_particles) {
   c.sensor_reset_ratio = a.sensor_reset;
   c.uniform_min_obstacle_distance = a.min_obstacle_distance;
   o.flaser_odometry = a.odometry == "flaser";
+  o.scan_latency_us = static_cast<std::int64_t>(std::llround(a.scan_latency * 1e6));
   return o;
 }
 
@@ -373,9 +405,13 @@ int run_global(const Args& a, const te::RadishRun& run, const pf::GridView& view
     const auto steps = te::run_offline(run, view, o);
     settled.push_back(settled_after(steps, run, false));
     const pf::Pose2 last_ref = steps.empty() ? pf::Pose2{} : run.dense_reference[steps.back().scan];
-    std::fprintf(stderr, "global trial %zu/%d: start scan %zu, settled after %d updates; final error %.2f m %.1f deg\n", k,
-                 trials, start, settled.back(), steps.empty() ? 0.0 : pos_err(steps.back().pose, last_ref),
-                 steps.empty() ? 0.0 : ang_err(steps.back().pose, last_ref) * 180.0 / kPi);
+    const pf::Pose2 last = steps.empty() ? pf::Pose2{} : steps.back().pose;
+    std::fprintf(stderr,
+                 "global trial %zu/%d: start scan %zu, settled after %d updates; final error %.2f m %.1f deg "
+                 "(estimate %.2f %.2f %.1f deg, reference %.2f %.2f %.1f deg)\n",
+                 k, trials, start, settled.back(), steps.empty() ? 0.0 : pos_err(last, last_ref),
+                 steps.empty() ? 0.0 : ang_err(last, last_ref) * 180.0 / kPi, last.x, last.y, last.theta * 180.0 / kPi,
+                 last_ref.x, last_ref.y, last_ref.theta * 180.0 / kPi);
   }
   std::printf("global: %d seeded start times, particles max %d, beams %d, horizon %zu updates\n", trials,
               a.particles > 0 ? a.particles : 20000, a.beams, horizon);
@@ -436,6 +472,7 @@ int main(int argc, char** argv) {
   } else {
     te::MapBuildOptions mo;
     mo.resolution = a.map_resolution;
+    if (a.map_no_return >= 0.0) mo.no_return_free_range = a.map_no_return;
     if (std::string err = te::build_map_from_scans(run.corrected.front_scans, mo, map); !err.empty()) {
       std::fprintf(stderr, "error: %s: %s\n", a.corrected.c_str(), err.c_str());
       return 1;

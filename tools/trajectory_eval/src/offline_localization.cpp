@@ -40,7 +40,8 @@ std::vector<OfflineStep> run_offline(const RadishRun& run, const particle_filter
     if (ev.index < o.start_scan) continue;
     const auto& s = scans[ev.index];
     if (o.flaser_odometry) f.add_odometry(ev.utime, {s.robot_pose.x, s.robot_pose.y, s.robot_pose.theta});
-    const particle_filter::ScanView view{ev.utime,
+    const std::int64_t taken = ev.utime - o.scan_latency_us;
+    const particle_filter::ScanView view{taken,
                                          static_cast<float>(s.angle_min),
                                          static_cast<float>(s.angle_increment),
                                          0.0f,
@@ -53,7 +54,7 @@ std::vector<OfflineStep> run_offline(const RadishRun& run, const particle_filter
     OfflineStep st;
     st.scan = ev.index;
     st.utime = ev.utime;
-    st.pose = f.pose_at(ev.utime);
+    st.pose = f.pose_at(taken);
     st.updated = r == particle_filter::UpdateResult::kUpdated;
     st.localized = f.estimate().localized;
     st.particles = f.particle_count();

@@ -6,6 +6,7 @@
 //   rot1:  alpha1 * rot1^2 + alpha2 * trans^2
 //   trans: alpha3 * trans^2 + alpha4 * (rot1^2 + rot2^2)
 //   rot2:  alpha1 * rot2^2 + alpha2 * trans^2
+// (plus the floors min_rotation_std^2 on rot2 and min_translation_std^2 on trans, below)
 // and the perturbed motion is applied to each particle (table 5.6, lines 5-10).
 #include <random>
 
@@ -20,6 +21,14 @@ struct OdometryMotionNoise {
   double alpha2 = 0.1;  // rotation noise from translation
   double alpha3 = 0.1;  // translation noise from translation
   double alpha4 = 0.1;  // translation noise from rotation
+  // Noise floors added to every sampled increment (variance += floor^2 on rot2 and on trans),
+  // for motion the odometry does not see: table 5.6 gives a robot whose odometry stands still
+  // no noise at all, yet FR-079's robot turns by 6-16 deg within 0.2-1 s while its odometry
+  // reads < 1 deg (scans confirm the turn; 63 such scan pairs). 0, 0 = the textbook model.
+  // Defaults with ParticleFilterConfig::update_max_interval 0.5 s (core README, session 4):
+  // heading RMSE FR-079 1.79 -> 1.46 deg, Intel 0.79 -> 0.76 deg, 3 seeds each.
+  double min_rotation_std = 0.02;     // [rad] (1.15 deg) added to rot2
+  double min_translation_std = 0.01;  // [m] added to trans
 };
 
 // The rot-trans-rot decomposition of an odometry increment (eq. 5.33-5.35).

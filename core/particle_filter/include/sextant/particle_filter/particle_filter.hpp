@@ -71,6 +71,12 @@ struct ParticleFilterConfig {
   // tracking RMSE from 8.9 to 5.9 cm (README), at ~5x the update rate (still < 2 ms per update).
   double update_min_d = 0.05;  // [m]
   double update_min_a = 0.05;  // [rad]
+  // [s] update anyway once this long has passed since the last update, even without odometry
+  // motion: with the motion noise floors (motion.min_rotation_std / min_translation_std) the set
+  // then follows a turn the odometry missed instead of waiting for the next odometry motion.
+  // 0 = only after motion, as amcl. 0.5 s with the default floors: see motion_model.hpp (0.25 s:
+  // FR-079 heading 1.34 deg but 2 poses > 0.3 m; 1 s with floors 0.01 / 0.005: 1.52 deg).
+  double update_max_interval = 0.5;
   std::size_t odometry_buffer = 512;      // odometry entries kept (> 5 s at 100 Hz)
   std::int64_t max_odometry_hold_us = 500000;  // a scan up to this after the newest odometry uses it
   // "Localized" = dominant cluster holds >= this weight fraction and its std devs are below:
@@ -227,6 +233,7 @@ class ParticleFilter {
   bool has_reference_odom_ = false;
   Pose2 reference_odom_;
   std::int64_t last_scan_utime_ = 0;
+  std::int64_t last_update_utime_ = 0;  // utime of the last scan that ran the motion update
   bool any_scan_ = false;
   bool initialized_ = false;
   bool force_update_ = true;

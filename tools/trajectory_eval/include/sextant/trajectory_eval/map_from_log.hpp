@@ -13,6 +13,14 @@ struct MapBuildOptions {
   double resolution = 0.05;   // [m] the mapper's default (issue 4 asks for 5 cm Intel/FR-079 maps)
   double max_range = 30.0;    // [m] beams used up to this range (the mapper's default)
   double margin = 1.0;        // [m] around the extent of the scan endpoints
+  // [m] no-return readings (>= the scan's max range, 81.8 m in CARMEN logs) mark free space up
+  // to this (occupancy_grid GridConfig::no_return_free_range); 0 ignores them. 0 by default, as
+  // the main job's mapper runs (--no_return_free_range 0): the SICK of fr079 returns "no return"
+  // on glass and dark surfaces too, and those beams, traced free for 30 m, erased the hall's
+  // furniture and walls. Endpoints of fr079's corrected scans in its hall (246-268 s) within
+  // 0.1 m of an obstacle: 14.9 % with 30 m, 93.9 % with 0 (tests/localizer_eval). Filter track
+  // RMSE (session 4): fr079 57.9 -> 6.75 cm, Intel 5.16 -> 5.15 cm (core/particle_filter/README.md).
+  double no_return_free_range = 0.0;
 };
 
 // "" on success; `map` receives -1 unknown / 0..100 cells.

@@ -22,6 +22,11 @@ struct OfflineOptions {
   std::size_t max_updates = 0;    // stop after this many filter updates (0 = to the end)
   std::optional<std::size_t> cut_at_update;  // kidnap: after this many updates, skip cut_seconds
   double cut_seconds = 60.0;
+  // [us] the scans were taken this long before their stamps (transfer and driver delay): the
+  // filter gets each scan at stamp - scan_latency_us (odometry interpolated there), and the
+  // step's pose is the estimate at that time, the time the reference pose (the corrected pose
+  // of that scan) refers to. 0 = the stamp as logged.
+  std::int64_t scan_latency_us = 0;
 };
 
 struct OfflineStep {
