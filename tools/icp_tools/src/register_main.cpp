@@ -28,6 +28,8 @@ options (defaults in brackets):
   --kernel none|huber|cauchy|gm   robust kernel [none]
   --kernel-scale K        kernel scale [m] [0.1]
   --normals K             neighbours per target normal [10]
+  --coarse S              coarse-to-fine: every S-th source point until a step is < 5 cm and
+                          < 0.01 rad, then all points; 1 = off [1]
   --init FILE             initial guess, 4x4 row-major text [identity]
   --reference FILE        print the error of the result against this 4x4 transform
   --repeat N              run N times and report the mean time [1]
@@ -97,6 +99,9 @@ int main(int argc, char** argv) {
     } else if (a == "--normals") {
       if (!value(v)) return bad("--normals needs a number");
       cfg.normal_neighbors = static_cast<int>(v);
+    } else if (a == "--coarse") {
+      if (!value(v) || v < 1 || v > 1024) return bad("--coarse needs a number in [1, 1024]");
+      cfg.coarse_stride = static_cast<std::size_t>(v);
     } else if (a == "--repeat") {
       if (!value(v) || v < 1) return bad("--repeat needs a number >= 1");
       repeat = static_cast<int>(v);
