@@ -171,32 +171,46 @@ std::uint64_t OccupancyGrid::walk8(std::size_t start, int c0, int r0, int c1, in
 
 template <bool kOnce>
 std::uint64_t OccupancyGrid::walk4(std::size_t start, const LineSteps4& s) noexcept {
-  std::int16_t* const base = cells_.data();
-  std::uint8_t* const stamps = stamps_.data();
-  const std::uint8_t scan = scan_stamp_;
+  std::int16_t* __restrict const base = cells_.data();
   const std::int32_t inc4 = miss_inc_ * 4;
   const std::int32_t bound4 = lo_min_ * 4 + kObservedBit;
   std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(start);
   std::int64_t d = s.d0;
-  std::uint64_t fresh = 0;
-  auto visit = [&](std::ptrdiff_t at) {
-    const std::size_t i = static_cast<std::size_t>(at);
-    if constexpr (kOnce) fresh += update_once<false>(base, stamps, i, inc4, bound4, scan);
-    else base[i] = updated_cell<false>(base[i], inc4, bound4, -1);
-  };
   // One counter and a branch-free step (see bresenham4_visit): m = -1 steps x, 0 steps y.
   const int n = s.nx + s.ny;
   const std::ptrdiff_t sy = static_cast<std::ptrdiff_t>(s.y_step);
   const std::ptrdiff_t dxy = s.x_step - sy;
   const std::int64_t dd = s.add_x + s.sub_y;
   const std::int64_t sub_y = s.sub_y;
-  for (int k = 0; k < n; ++k) {
-    visit(idx);
-    const std::int64_t m = d >> 63;
-    idx += sy + (dxy & static_cast<std::ptrdiff_t>(m));
-    d += (dd & m) - sub_y;
+  if constexpr (kOnce) {
+    // Written for the register allocator: with the masked update of update_once() GCC spilled
+    // three constants to the stack. A count-down loop and a select on the stamp: 24 instead of
+    // 31 instructions per cell on the Intel log (cachegrind), 14% less time (bench_mapper_2d,
+    // the two builds alternated 8 times).
+    std::uint8_t* __restrict const stamps = stamps_.data();
+    const std::uint8_t scan = scan_stamp_;
+    std::uint64_t fresh = 0;
+    for (int k = n; k > 0; --k) {
+      const bool is_new = stamps[idx] != scan;
+      stamps[idx] = scan;
+      const std::int32_t w = base[idx];
+      const std::int32_t moved = std::max((w | kObservedBit) + inc4, bound4);
+      base[idx] = static_cast<std::int16_t>(is_new ? moved : w);
+      fresh += is_new ? 1u : 0u;
+      const std::int64_t m = d >> 63;
+      idx += sy + (dxy & static_cast<std::ptrdiff_t>(m));
+      d += (dd & m) - sub_y;
+    }
+    return fresh;
+  } else {
+    for (int k = n; k > 0; --k) {
+      base[idx] = updated_cell<false>(base[idx], inc4, bound4, -1);
+      const std::int64_t m = d >> 63;
+      idx += sy + (dxy & static_cast<std::ptrdiff_t>(m));
+      d += (dd & m) - sub_y;
+    }
+    return static_cast<std::uint64_t>(n);
   }
-  return kOnce ? fresh : static_cast<std::uint64_t>(n);
 }
 
 template <bool kOnce>
