@@ -63,18 +63,35 @@ Reference brute_force_icp(const std::vector<Vec<3>>& target, const std::vector<V
   return out;
 }
 
-void check_against_brute_force(std::uint64_t seed, std::size_t candidates, std::size_t coarse_stride = 1) {
+// A seeded scene and a second scan of it moved far enough (0.3 m, 0.25 rad) that early
+// iterations must search again and late ones reuse their candidates; some source points stay
+// outside the gate of scene_config().
+struct MovedScene {
+  std::vector<Vec<3>> target, source;
+};
+
+MovedScene moved_scene(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  const auto target = test::scene_3d(1200, rng);
-  // Moved far enough (0.3 m, 0.25 rad) that early iterations must search again and late ones
-  // reuse their candidates; some source points stay outside the gate.
+  MovedScene m;
+  m.target = test::scene_3d(1200, rng);
   const Isometry<3> motion = test::random_motion<3>(rng, 0.3, 0.25);
-  std::vector<Vec<3>> source;
-  for (const auto& p : test::scene_3d(600, rng)) source.push_back(motion * p);
+  for (const auto& p : test::scene_3d(600, rng)) m.source.push_back(motion * p);
+  return m;
+}
+
+IcpConfig scene_config() {
   IcpConfig c;
   c.max_points = 2000;
   c.max_correspondence_distance = 0.25;
   c.max_iterations = 60;
+  return c;
+}
+
+void check_against_brute_force(std::uint64_t seed, std::size_t candidates, std::size_t coarse_stride = 1) {
+  const MovedScene scene = moved_scene(seed);
+  const auto& target = scene.target;
+  const auto& source = scene.source;
+  IcpConfig c = scene_config();
   c.detect_degeneracy = false;
   c.cached_candidates = candidates;
   c.coarse_stride = coarse_stride;
@@ -106,23 +123,16 @@ TEST(IcpCorrespondenceCache, CoarseToFineMatchesBruteForceSchedule) {
 
 // ... and it lands where the full-cloud iteration lands.
 TEST(IcpCorrespondenceCache, CoarseToFineReachesTheFullCloudAnswer) {
-  std::mt19937_64 rng(26);
-  const auto target = test::scene_3d(1200, rng);
-  const Isometry<3> motion = test::random_motion<3>(rng, 0.3, 0.25);
-  std::vector<Vec<3>> source;
-  for (const auto& p : test::scene_3d(600, rng)) source.push_back(motion * p);
-  IcpConfig c;
-  c.max_points = 2000;
-  c.max_correspondence_distance = 0.25;
-  c.max_iterations = 60;
+  const MovedScene scene = moved_scene(26);
+  IcpConfig c = scene_config();
   c.translation_epsilon = c.rotation_epsilon = 1e-9;
   Registration<3> full(c);
   c.coarse_stride = 4;
   Registration<3> coarse(c);
-  ASSERT_EQ(full.set_target(target), RegistrationStatus::kOk);
-  ASSERT_EQ(coarse.set_target(target), RegistrationStatus::kOk);
-  const auto a = full.align(source, Isometry<3>::Identity());
-  const auto b = coarse.align(source, Isometry<3>::Identity());
+  ASSERT_EQ(full.set_target(scene.target), RegistrationStatus::kOk);
+  ASSERT_EQ(coarse.set_target(scene.target), RegistrationStatus::kOk);
+  const auto a = full.align(scene.source, Isometry<3>::Identity());
+  const auto b = coarse.align(scene.source, Isometry<3>::Identity());
   ASSERT_TRUE(a.converged);
   ASSERT_TRUE(b.converged);
   EXPECT_LT((a.transform.matrix() - b.transform.matrix()).cwiseAbs().maxCoeff(), 1e-6);
