@@ -1,8 +1,12 @@
 // The map tools: grid / tree comparison against hand-counted cases, the CLIs end to end on a
 // small synthetic CARMEN log (exit codes, outputs).
 #include <gtest/gtest.h>
-#include <octomap/OcTree.h>
 
+#include <octomap/OcTree.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -153,6 +157,33 @@ TEST(MapperTools, ClisEndToEndOnSyntheticCarmenLog) {
   // Render with the trajectory; compare with itself (1.0) and with a damaged copy (< 1).
   ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut + "/room.tum --out " + kOut + "/r.png --scale 2"), 0) << last_output();
   EXPECT_NE(last_output().find("20 trajectory poses (0 outside"), std::string::npos) << last_output();
+  {
+    // Default crop: every known cell but the outermost 0.1 % per side, the trajectory, plus
+    // 1 m; --full: the whole canvas. The crop is exactly a window of the full picture.
+    ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut + "/room.tum --out " + kOut + "/c.png"), 0) << last_output();
+    int c0 = 0, c1 = 0, r0 = 0, r1 = 0;
+    const auto at = last_output().find("map cells ");
+    ASSERT_NE(at, std::string::npos) << last_output();
+    ASSERT_EQ(std::sscanf(last_output().c_str() + at, "map cells %d..%d x %d..%d", &c0, &c1, &r0, &r1), 4);
+    ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut + "/room.tum --out " + kOut + "/f.png --full"), 0) << last_output();
+    const cv::Mat crop = cv::imread(kOut + "/c.png", cv::IMREAD_UNCHANGED);
+    const cv::Mat full = cv::imread(kOut + "/f.png", cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(full.cols, m.width);
+    ASSERT_EQ(full.rows, m.height);
+    ASSERT_EQ(crop.cols, c1 - c0 + 1);
+    ASSERT_EQ(crop.rows, r1 - r0 + 1);
+    EXPECT_LT(crop.cols, full.cols);  // the room's map has unknown borders to crop
+    EXPECT_LT(crop.rows, full.rows);
+    const cv::Mat window = full(cv::Rect(c0, m.height - 1 - r1, crop.cols, crop.rows));
+    cv::Mat diff;
+    cv::absdiff(crop, window, diff);
+    EXPECT_EQ(cv::sum(diff), cv::Scalar::all(0));
+    std::size_t known = 0, known_in = 0;
+    for (int r = 0; r < m.height; ++r)
+      for (int c = 0; c < m.width; ++c)
+        if (m.at(c, r) >= 0) ++known, known_in += (c >= c0 && c <= c1 && r >= r0 && r <= r1) ? 1u : 0u;
+    EXPECT_GE(static_cast<double>(known_in), 0.998 * static_cast<double>(known));
+  }
   ASSERT_EQ(run(kBin + "sextant-map-compare " + yaml + " " + yaml + " --min-agreement 1"), 0) << last_output();
   EXPECT_NE(last_output().find("agreement 1.00000"), std::string::npos);
   mio::GridMap d = m;

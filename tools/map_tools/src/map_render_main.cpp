@@ -4,6 +4,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,10 +21,14 @@ namespace {
 void usage(std::FILE* f) {
   std::fprintf(f,
       "Usage: sextant-map-render --map MAP.yaml --out OUT.png [--trajectory TRAJ.tum] [--scale N]\n"
+      "                          [--margin M | --full]\n"
       "  --map FILE.yaml     ROS map_server map\n"
       "  --out FILE.png      output picture (north up: +y is up)\n"
       "  --trajectory FILE   TUM trajectory 't x y z qx qy qz qw' in the map frame\n"
       "  --scale N           integer upscaling (default 1)\n"
+      "  --margin M          crop to the known cells (less the outermost 0.1 %% per side) and the\n"
+      "                      trajectory, plus M metres (default 1)\n"
+      "  --full              the whole map canvas, no crop\n"
       "  --help\n");
 }
 }  // namespace
@@ -31,6 +36,7 @@ void usage(std::FILE* f) {
 int main(int argc, char** argv) {
   std::string map_path, out_path, traj_path;
   int scale = 1;
+  double margin = 1.0;  // [m]; < 0 = no crop
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -41,6 +47,13 @@ int main(int argc, char** argv) {
     else if (a == "--map") map_path = value();
     else if (a == "--out") out_path = value();
     else if (a == "--trajectory") traj_path = value();
+    else if (a == "--full") margin = -1.0;
+    else if (a == "--margin") {
+      const std::string v = value();
+      char* end = nullptr;
+      margin = std::strtod(v.c_str(), &end);
+      if (end == v.c_str() || *end != '\0' || !(margin >= 0.0 && margin <= 1e4)) { std::fprintf(stderr, "error: --margin: want metres in [0, 1e4], got '%s'\n", v.c_str()); return 2; }
+    }
     else if (a == "--scale") {
       const std::string v = value();
       char* end = nullptr;
@@ -55,15 +68,57 @@ int main(int argc, char** argv) {
   if (!traj_path.empty()) {
     if (const std::string e = sextant::map_tools::read_tum(traj_path, traj); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }
   }
+  // Crop box in cells: the known cells and the trajectory, plus the margin, inside the map (a
+  // building mapped on a canvas sized for the worst case is otherwise a small picture in grey).
+  int c0 = 0, c1 = map.width - 1, r0 = 0, r1 = map.height - 1;  // columns, rows (row 0 = lowest y)
+  if (margin >= 0.0) {
+    c0 = map.width, c1 = -1, r0 = map.height, r1 = -1;
+    auto include = [&](double fc, double fr) {
+      if (!(std::isfinite(fc) && std::isfinite(fr))) return;
+      const int c = static_cast<int>(std::clamp(std::floor(fc), 0.0, map.width - 1.0));
+      const int r = static_cast<int>(std::clamp(std::floor(fr), 0.0, map.height - 1.0));
+      c0 = std::min(c0, c), c1 = std::max(c1, c), r0 = std::min(r0, r), r1 = std::max(r1, r);
+    };
+    // Known cells per column and per row; the outermost 0.1 % on each side are dropped (single
+    // stray returns far outside the building would otherwise set the box).
+    std::vector<std::size_t> per_col(static_cast<std::size_t>(map.width), 0), per_row(static_cast<std::size_t>(map.height), 0);
+    std::size_t known = 0;
+    for (int r = 0; r < map.height; ++r)
+      for (int c = 0; c < map.width; ++c)
+        if (map.at(c, r) >= 0) ++per_col[static_cast<std::size_t>(c)], ++per_row[static_cast<std::size_t>(r)], ++known;
+    const auto trimmed = [&](const std::vector<std::size_t>& count, int& lo, int& hi) {
+      const std::size_t cut = known / 1000;
+      std::size_t acc = 0;
+      lo = 0;
+      while (lo + 1 < static_cast<int>(count.size()) && (acc += count[static_cast<std::size_t>(lo)]) <= cut) ++lo;
+      acc = 0;
+      hi = static_cast<int>(count.size()) - 1;
+      while (hi > 0 && (acc += count[static_cast<std::size_t>(hi)]) <= cut) --hi;
+    };
+    if (known > 0) {
+      int kc0, kc1, kr0, kr1;
+      trimmed(per_col, kc0, kc1);
+      trimmed(per_row, kr0, kr1);
+      include(kc0, kr0);
+      include(kc1, kr1);
+    }
+    for (const auto& p : traj) include((p.x - map.origin_x) / map.resolution, (p.y - map.origin_y) / map.resolution);
+    if (c1 < 0) c0 = 0, c1 = map.width - 1, r0 = 0, r1 = map.height - 1;  // nothing known: all
+    const int m = static_cast<int>(std::ceil(margin / map.resolution));
+    c0 = std::max(0, c0 - m), c1 = std::min(map.width - 1, c1 + m);
+    r0 = std::max(0, r0 - m), r1 = std::min(map.height - 1, r1 + m);
+  }
   const sextant::map_io::GrayImage gray = sextant::map_io::render_map(map);
-  cv::Mat g(gray.height, gray.width, CV_8UC1, const_cast<std::uint8_t*>(gray.pixels.data()));
+  const cv::Mat full(gray.height, gray.width, CV_8UC1, const_cast<std::uint8_t*>(gray.pixels.data()));
+  // Image row 0 is the highest map row.
+  const cv::Mat g = full(cv::Rect(c0, map.height - 1 - r1, c1 - c0 + 1, r1 - r0 + 1));
   cv::Mat img;
   cv::cvtColor(g, img, cv::COLOR_GRAY2BGR);
   if (scale > 1) cv::resize(img, img, cv::Size(), scale, scale, cv::INTER_NEAREST);
-  // World -> pixel: column from x, row from the top (image row 0 = highest y).
+  // World -> pixel: column from x, row from the top of the crop (image row 0 = highest y).
   auto to_px = [&](double x, double y) {
-    const double c = (x - map.origin_x) / map.resolution * scale;
-    const double r = (map.height - (y - map.origin_y) / map.resolution) * scale;
+    const double c = ((x - map.origin_x) / map.resolution - c0) * scale;
+    const double r = (r1 + 1 - (y - map.origin_y) / map.resolution) * scale;
     return cv::Point(static_cast<int>(std::lround(c)), static_cast<int>(std::lround(r)));
   };
   std::size_t outside = 0;
@@ -85,7 +140,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", e.c_str());
     return 1;
   }
-  std::printf("%s: %d x %d px, %zu trajectory poses (%zu outside the map)\n", out_path.c_str(), img.cols,
-              img.rows, traj.size(), outside);
+  std::printf("%s: %d x %d px (map cells %d..%d x %d..%d of %d x %d), %zu trajectory poses (%zu outside the map)\n",
+              out_path.c_str(), img.cols, img.rows, c0, c1, r0, r1, map.width, map.height, traj.size(), outside);
   return 0;
 }
