@@ -119,6 +119,54 @@ TEST(RuntimeDecode, ReusedMessageDecodesWithoutAllocating) {
   EXPECT_EQ(scope.count(), 0u) << "decode into the reused message allocated";
 }
 
+// point_cloud_t's points are a nested array (a vector of 3-float vectors): clouds of varying
+// size must decode without allocating too, once the largest has been seen (DecodePool).
+TEST(RuntimeDecode, VaryingPointCloudsDecodeWithoutAllocating) {
+  std::vector<std::vector<std::uint8_t>> payloads;
+  std::vector<double> expected;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> coord(-20.0f, 20.0f);
+  for (int n : {400, 37, 250, 0, 399, 1, 120}) {
+    sextant::point_cloud_t c{};
+    c.utime = n;
+    c.frame = n % 2 ? "lidar" : "velodyne";
+    c.npoints = n;
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) {
+      c.points.push_back({coord(rng), coord(rng), coord(rng)});
+      for (float v : c.points.back()) sum += v;
+    }
+    c.nintensities = 0;
+    payloads.push_back(encode(c));
+    expected.push_back(sum);
+  }
+  double sum = 0.0;
+  std::size_t seen = 0;
+  auto handler = [&](const sextant::point_cloud_t& m) {
+    sum = 0.0;
+    for (const auto& p : m.points) for (float v : p) sum += v;
+    seen = m.points.size();
+  };
+  rt::detail::TypedSubscription<sextant::point_cloud_t, decltype(handler)> sub(handler);
+  std::string error;
+  const rt::Event ev{"CLOUD", 0, 0};
+  for (const auto& p : payloads)  // warm-up: the largest cloud sizes the pool
+    ASSERT_EQ(sub.dispatch(p.data(), static_cast<int>(p.size()), ev, error), rt::detail::SubscriptionBase::Result::kProcessed);
+  sextant::AllocationScope scope;
+  for (int round = 0; round < 100; ++round) {
+    const std::size_t k = static_cast<std::size_t>(round * 3) % payloads.size();
+    ASSERT_EQ(sub.dispatch(payloads[k].data(), static_cast<int>(payloads[k].size()), ev, error),
+              rt::detail::SubscriptionBase::Result::kProcessed);
+    ASSERT_EQ(sum, expected[k]);  // same floats, same order: exact
+    ASSERT_EQ(static_cast<std::int32_t>(seen), sub.message().npoints);
+  }
+  EXPECT_EQ(scope.count(), 0u) << "decoding clouds of varying size allocated";
+  // A truncated payload is still rejected after the pool adjusted the message.
+  const auto& big = payloads[0];
+  EXPECT_EQ(sub.dispatch(big.data(), static_cast<int>(big.size()) - 5, ev, error),
+            rt::detail::SubscriptionBase::Result::kDecodeError);
+}
+
 // LCM 1.3's decode() skips the resize of an array whose count is 0; the runtime must still
 // hand the handler a message whose arrays match their counts.
 TEST(RuntimeDecode, EmptyArraysAfterFullOnesReachTheHandlerEmpty) {

@@ -7,6 +7,8 @@
 // `.size()` would then see stale data. Shrinking a vector never allocates, so this keeps the
 // runtime's decode path allocation-free. Daemon::subscribe() calls it after every decode.
 
+#include <vector>
+
 namespace sextant {
 class ball_detections_t;
 class daemon_status_t;
@@ -33,5 +35,23 @@ void fit_array_sizes(sextant::occupancy_grid_t& m) noexcept;
 void fit_array_sizes(sextant::octomap_t& m) noexcept;
 void fit_array_sizes(sextant::particle_set_t& m) noexcept;
 void fit_array_sizes(sextant::point_cloud_t& m) noexcept;
+
+// Nested arrays. LCM 1.3 generates `float points[npoints][3]` as a vector of 3-float vectors,
+// and its decode() resizes the outer vector to the count: a shorter message frees the inner
+// vectors of the longer one before it, and the next longer message allocates them again (one
+// allocation per point). A DecodePool keeps them: before each decode it moves inner vectors
+// between the message and its spare list so that the outer vector already holds the incoming
+// count (read from the payload, which wire_guard has checked), and decode's resizes change
+// nothing. Types without nested arrays get the empty pool.
+template <class Msg>
+struct DecodePool {
+  void before_decode(Msg&, const void*, int) noexcept {}
+};
+
+template <>
+struct DecodePool<sextant::point_cloud_t> {
+  std::vector<std::vector<float>> spare;  // inner vectors of earlier, longer clouds
+  void before_decode(sextant::point_cloud_t& m, const void* data, int size) noexcept;
+};
 
 }  // namespace sextant::runtime

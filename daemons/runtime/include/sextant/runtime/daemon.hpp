@@ -130,6 +130,7 @@ class TypedSubscription final : public SubscriptionBase {
     if constexpr (WireLayout<Msg>::value != nullptr) {
       if (!wire_ok(WireLayout<Msg>::value, data, size)) return Result::kDecodeError;
     }
+    pool_.before_decode(msg_, data, size);
     try {
       // Decoding into the same object every time keeps vector/string capacity: once the
       // largest message has been seen, decode allocates nothing. A payload must be consumed
@@ -175,6 +176,7 @@ class TypedSubscription final : public SubscriptionBase {
   }
 
   Msg msg_{};  // value-initialised: no indeterminate scalars before the first decode
+  DecodePool<Msg> pool_;  // keeps nested-array elements across decodes (array_sizes.hpp)
   F handler_;
 };
 }  // namespace detail
