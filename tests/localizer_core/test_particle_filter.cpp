@@ -51,6 +51,9 @@ pf::ParticleFilterConfig small_config() {
   c.update_max_interval = 0.0;
   c.measurement.sigma_hit = 0.2;
   c.max_beams = 60;
+  // The estimate refinement (on by default since session 5) off: these tests check the filter's
+  // own cluster mean; RefinedEstimate* below check the refinement.
+  c.refine_beams = 0;
   return c;
 }
 
@@ -363,6 +366,121 @@ TEST(LocalizerFilter, UnseenTurnIsFollowedAfterTheUpdateInterval) {
   EXPECT_EQ(alloc_on, 0u);
 }
 
+// The refinement (refine_beams): the same in-place turn the odometry does not see, no timed
+// update (small_config). On the first scan after the turn no update runs (kNoMotion); the
+// published pose follows the scan from the mean carried by the odometry, within the shift bound,
+// and the particles are exactly those of the run without refinement.
+struct RefineTurnResult {
+  pf::UpdateResult result = pf::UpdateResult::kRejected;
+  double heading_error = 0.0;  // published pose_at(scan time) vs the true heading [rad]
+  double shift = 0.0;          // published vs cluster-mean heading [rad]
+  std::vector<double> theta;   // particle headings after the scan
+  std::size_t allocations = 0;
+};
+RefineTurnResult refine_after_unseen_turn(int refine_beams, double turn) {
+  const pf::Pose2 start{4.0, 2.5, 0.3};
+  const pf::Pose2 turned{4.0, 2.5, 0.3 + turn};
+  pf::ParticleFilterConfig c = small_config();
+  c.update_min_d = 0.05;
+  c.update_min_a = 0.05;
+  c.refine_beams = refine_beams;
+  pf::ParticleFilter f(c, world().view());
+  f.init_gaussian(start, Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal());
+  std::mt19937_64 rng(31);
+  const pf::Pose2 odom{-3.0, 7.0, 2.0};
+  const lt::Scan s0 = lt::simulate_scan(world(), start, rng), s1 = lt::simulate_scan(world(), turned, rng);
+  f.add_odometry(step_utime(0), odom);
+  EXPECT_EQ(f.update(view(s0, step_utime(0))), pf::UpdateResult::kUpdated);  // forced first update
+  EXPECT_TRUE(f.estimate().localized);
+  RefineTurnResult out;
+  f.add_odometry(step_utime(1), odom);
+  {
+    sextant::AllocationScope scope;
+    out.result = f.update(view(s1, step_utime(1)));
+    out.allocations = scope.count();
+  }
+  // The cluster mean, recomputed from the particles (unchanged by the refinement).
+  double ss = 0.0, sc = 0.0;
+  for (std::size_t i = 0; i < f.theta().size(); ++i) {
+    ss += f.weights()[i] * std::sin(f.theta()[i]);
+    sc += f.weights()[i] * std::cos(f.theta()[i]);
+  }
+  const double published = f.pose_at(step_utime(1)).theta;
+  out.heading_error = std::abs(pf::wrap_angle(published - turned.theta));
+  out.shift = std::abs(pf::wrap_angle(published - std::atan2(ss, sc)));
+  out.theta.assign(f.theta().begin(), f.theta().end());
+  return out;
+}
+
+TEST(LocalizerFilter, RefinedEstimateFollowsAnUnseenTurnBeforeTheNextUpdate) {
+  const pf::ParticleFilterConfig defaults;
+  ASSERT_GT(defaults.refine_beams, 0);
+  const double turn = 8.0 * M_PI / 180.0;  // < refine_max_shift_theta (0.2 rad = 11.5 deg)
+  const RefineTurnResult off = refine_after_unseen_turn(0, turn);
+  const RefineTurnResult on = refine_after_unseen_turn(defaults.refine_beams, turn);
+  std::printf("unseen 8 deg turn, first scan: published heading error %.2f deg unrefined, %.2f deg refined\n",
+              off.heading_error * 180.0 / M_PI, on.heading_error * 180.0 / M_PI);
+  EXPECT_EQ(off.result, pf::UpdateResult::kNoMotion);
+  EXPECT_EQ(on.result, pf::UpdateResult::kNoMotion);
+  EXPECT_GT(off.heading_error, 7.0 * M_PI / 180.0);  // the old heading, carried by still odometry
+  EXPECT_LT(on.heading_error, 0.5 * M_PI / 180.0);   // scan noise 2 cm, 180 beams: well below a degree
+  EXPECT_EQ(on.theta, off.theta);                    // the particles are not touched
+  EXPECT_EQ(on.allocations, 0u);
+  // A turn beyond the bound: the published pose moves by at most refine_max_shift_theta.
+  const RefineTurnResult far = refine_after_unseen_turn(defaults.refine_beams, 20.0 * M_PI / 180.0);
+  EXPECT_LE(far.shift, defaults.refine_max_shift_theta + 1e-9);
+  EXPECT_GT(far.heading_error, (20.0 * M_PI / 180.0) - defaults.refine_max_shift_theta - 0.02);
+}
+
+// A set that sits at a known offset from the true pose (inside the shift bound): after one
+// update the published pose is the scan's best fit: it scores at least as high as the true pose
+// with every beam, and its heading is the true one to a fraction of a degree while the cluster
+// mean's is still ~2.4 deg off. Translation is not pulled all the way to the truth in this world:
+// its walls are 3 cells thick and the likelihood field is flat inside an obstacle (an endpoint
+// pushed into a wall scores as well as one on its face), so the best fit of the noisy scan sits
+// ~7 cm off; that is the model's, not the search's (the drawn run does not improve its RMSE
+// with the refinement either: README, session 5).
+TEST(LocalizerFilter, RefinedEstimateIsTheScansBestFit) {
+  const pf::Pose2 truth{9.0, 6.0, 0.4};
+  const pf::Pose2 start{9.08, 5.94, 0.4 + 3.0 * M_PI / 180.0};
+  std::mt19937_64 rng(5);
+  const lt::Scan scan = lt::simulate_scan(world(), truth, rng);
+  std::vector<pf::BeamEndpoint> beams;  // every valid beam, base frame (laser at the base)
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    if (!(scan.ranges[i] < scan.range_max)) continue;
+    const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    beams.push_back({static_cast<float>(scan.ranges[i] * std::cos(a)), static_cast<float>(scan.ranges[i] * std::sin(a))});
+  }
+  for (const int refine_beams : {0, pf::ParticleFilterConfig{}.refine_beams}) {
+    pf::ParticleFilterConfig c = small_config();
+    c.refine_beams = refine_beams;
+    pf::ParticleFilter f(c, world().view());
+    f.init_gaussian(start, Eigen::Vector3d(0.01 * 0.01, 0.01 * 0.01, 0.005 * 0.005).asDiagonal());
+    f.add_odometry(step_utime(0), {1.0, 2.0, 0.0});
+    sextant::AllocationScope scope;
+    ASSERT_EQ(f.update(view(scan, step_utime(0))), pf::UpdateResult::kUpdated);
+    EXPECT_EQ(scope.count(), 0u);
+    ASSERT_TRUE(f.estimate().localized);
+    const pf::Pose2 est = f.estimate().pose;
+    const std::vector<double> xs{truth.x, est.x}, ys{truth.y, est.y}, ts{truth.theta, est.theta};
+    std::vector<double> score(2);
+    f.measurement_model().log_likelihood(xs, ys, ts, beams, 0.0f, 0.0f, score);
+    const double e = position_error(f.estimate(), truth);
+    const double eth = std::abs(pf::wrap_angle(est.theta - truth.theta));
+    std::printf("offset start 0.10 m / 3 deg, refine_beams %d: %.3f m %.2f deg, log-likelihood %.1f (truth %.1f)\n",
+                refine_beams, e, eth * 180.0 / M_PI, score[1], score[0]);
+    if (refine_beams == 0) {
+      EXPECT_LT(score[1], score[0]);  // the mean is not the best fit
+      EXPECT_GT(eth, 2.0 * M_PI / 180.0);
+    } else {
+      EXPECT_GE(score[1], score[0]);
+      EXPECT_LT(eth, 1.0 * M_PI / 180.0);
+      EXPECT_LT(e, 0.1);  // started 0.10 m off; the plateau above bounds how close it gets
+      EXPECT_LE(std::hypot(est.x - f.x()[0], est.y - f.y()[0]), c.refine_max_shift_xy + 0.05);
+    }
+  }
+}
+
 TEST(LocalizerFilter, EstimateUsesCircularMeanAndCovariance) {
   pf::ParticleFilterConfig c = small_config();
   c.max_particles = 20000;
@@ -414,6 +532,15 @@ TEST(LocalizerConfig, ValidateNamesTheField) {
   c = {};
   c.beam_skip_samples = 0;
   EXPECT_NE(c.validate().find("beam_skip_samples"), std::string::npos);
+  c = {};
+  c.refine_beams = -1;
+  EXPECT_NE(c.validate().find("refine_beams"), std::string::npos);
+  c = {};
+  c.refine_step_theta = 0.0;
+  EXPECT_NE(c.validate().find("refine_step_theta"), std::string::npos);
+  c = {};
+  c.refine_max_shift_xy = NAN;
+  EXPECT_NE(c.validate().find("refine_max_shift_xy"), std::string::npos);
   c = {};
   c.max_particles = 0;
   EXPECT_THROW(pf::ParticleFilter(c, world().view()), std::invalid_argument);

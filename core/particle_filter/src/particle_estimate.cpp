@@ -77,6 +77,7 @@ void ParticleFilter::compute_estimate() noexcept {
     cov += (w_[i] / sw) * d * d.transpose();
   }
   e.covariance = cov;
+  mean_pose_ = e.pose;
   e.cluster_weight = sw;  // weights are normalised to sum 1
   e.localized = e.cluster_weight >= config_.localized_min_cluster_weight &&
                 std::sqrt(cov(0, 0) + cov(1, 1)) <= config_.localized_max_std_xy &&

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 
 #include "sextant/particle_filter/systematic_resampling.hpp"
 
@@ -69,6 +70,19 @@ std::string ParticleFilterConfig::validate() const {
   if (!(unlocalized_likelihood_exponent > 0.0 && unlocalized_likelihood_exponent <= 1.0)) {
     return "unlocalized_likelihood_exponent: must be in (0, 1]";
   }
+  if (refine_beams < 0) return "refine_beams: must be >= 0";
+  if (!(refine_step_xy > 0.0) || !std::isfinite(refine_step_xy) || !(refine_step_theta > 0.0) ||
+      !std::isfinite(refine_step_theta)) {
+    return "refine_step_xy/refine_step_theta: must be finite and > 0";
+  }
+  if (!(refine_max_shift_xy >= 0.0) || !std::isfinite(refine_max_shift_xy) || !(refine_max_shift_theta >= 0.0) ||
+      !std::isfinite(refine_max_shift_theta)) {
+    return "refine_max_shift_xy/refine_max_shift_theta: must be finite and >= 0";
+  }
+  if (!(refine_prior_min_std_xy > 0.0) || !std::isfinite(refine_prior_min_std_xy) ||
+      !(refine_prior_min_std_theta > 0.0) || !std::isfinite(refine_prior_min_std_theta)) {
+    return "refine_prior_min_std_xy/refine_prior_min_std_theta: must be finite and > 0";
+  }
   return "";
 }
 
@@ -93,6 +107,10 @@ ParticleFilter::ParticleFilter(const ParticleFilterConfig& config, const GridVie
   bin_label_.assign(cap, 0);
   bfs_queue_.assign(cap, 0);
   beams_.resize(static_cast<std::size_t>(config.max_scan_ranges));
+  if (config.refine_beams > 0) {
+    refine_beams_.resize(static_cast<std::size_t>(config.max_scan_ranges));
+    for (auto* v : {&rx_, &ry_, &rtheta_, &rl_}) v->assign(27, 0.0);
+  }
   for (const std::int32_t cell : model_.free_cells()) {
     if (model_.distance_at(cell % model_.width(), cell / model_.width()) >= config.uniform_min_obstacle_distance) {
       uniform_cells_.push_back(cell);
@@ -247,36 +265,103 @@ void ParticleFilter::reset_odometry() noexcept {
   has_reference_odom_ = false;
 }
 
-int ParticleFilter::prepare_beams(const ScanView& scan) noexcept {
+bool ParticleFilter::beam_is_valid(const ScanView& scan, float r) const noexcept {
+  return std::isfinite(r) && r >= scan.range_min && r < scan.range_max &&
+         r < static_cast<float>(config_.measurement.z_range);
+}
+
+int ParticleFilter::select_beams(const ScanView& scan, int take_max, BeamEndpoint* out_beams) const noexcept {
   // Evenly spaced subsample of the valid beams: first count them, then take every stride-th.
   const std::size_t n = scan.ranges.size();
   int valid = 0;
-  auto is_valid = [&](float r) {
-    return std::isfinite(r) && r >= scan.range_min && r < scan.range_max &&
-           r < static_cast<float>(config_.measurement.z_range);
-  };
-  for (std::size_t i = 0; i < n; ++i) valid += is_valid(scan.ranges[i]) ? 1 : 0;
-  stats_.beams_invalid += n - static_cast<std::size_t>(valid);
+  for (std::size_t i = 0; i < n; ++i) valid += beam_is_valid(scan, scan.ranges[i]) ? 1 : 0;
   if (valid == 0 || !std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment)) return 0;
-  const int take = std::min(valid, config_.max_beams);
+  const int take = std::min(valid, take_max);
   const double stride = static_cast<double>(valid) / take;
   const double lc = std::cos(config_.laser_pose.theta), ls = std::sin(config_.laser_pose.theta);
   int seen = 0, out = 0;
   double next = 0.0;
   for (std::size_t i = 0; i < n && out < take; ++i) {
     const float r = scan.ranges[i];
-    if (!is_valid(r)) continue;
+    if (!beam_is_valid(scan, r)) continue;
     if (seen >= static_cast<int>(next)) {
       const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
       const double bx = r * std::cos(a), by = r * std::sin(a);
-      beams_[static_cast<std::size_t>(out)] = {static_cast<float>(config_.laser_pose.x + lc * bx - ls * by),
-                                               static_cast<float>(config_.laser_pose.y + ls * bx + lc * by)};
+      out_beams[out] = {static_cast<float>(config_.laser_pose.x + lc * bx - ls * by),
+                        static_cast<float>(config_.laser_pose.y + ls * bx + lc * by)};
       ++out;
       next += stride;
     }
     ++seen;
   }
   return out;
+}
+
+int ParticleFilter::prepare_beams(const ScanView& scan) noexcept {
+  const std::size_t n = scan.ranges.size();
+  std::size_t valid = 0;
+  for (std::size_t i = 0; i < n; ++i) valid += beam_is_valid(scan, scan.ranges[i]) ? 1 : 0;
+  stats_.beams_invalid += n - valid;
+  return select_beams(scan, config_.max_beams, beams_.data());
+}
+
+void ParticleFilter::refine_estimate(const ScanView& scan, const Pose2& rel) noexcept {
+  const int nb = select_beams(scan, config_.refine_beams, refine_beams_.data());
+  if (nb == 0) return;
+  const std::span<const BeamEndpoint> b(refine_beams_.data(), static_cast<std::size_t>(nb));
+  const auto lx = static_cast<float>(config_.laser_pose.x), ly = static_cast<float>(config_.laser_pose.y);
+  const Pose2 mean = compose(mean_pose_, rel);
+  Pose2 best = mean;
+  // Prior: the cluster's covariance (floored: a collapsed cloud is not certain to the mm), so a
+  // direction the scan does not constrain (a corridor's axis) stays at the filter's mean.
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();  // fixed size: no allocation
+  bool use_prior = false;
+  if (config_.refine_prior) {
+    Eigen::Matrix3d cov = estimate_.covariance;
+    cov(0, 0) += config_.refine_prior_min_std_xy * config_.refine_prior_min_std_xy;
+    cov(1, 1) += config_.refine_prior_min_std_xy * config_.refine_prior_min_std_xy;
+    cov(2, 2) += config_.refine_prior_min_std_theta * config_.refine_prior_min_std_theta;
+    info = cov.inverse();
+    use_prior = info.allFinite();
+  }
+  double step_xy = config_.refine_step_xy, step_th = config_.refine_step_theta;
+  // Halving 4 times ends at 1/16 of the first steps (1.25 mm / 0.036 deg at the defaults),
+  // well below what 5 cm cells resolve; the pass limit bounds the cost if the score keeps rising.
+  int halvings = 0;
+  for (int pass = 0; pass < 64 && halvings <= 4; ++pass) {
+    std::size_t k = 0;
+    for (int dt = -1; dt <= 1; ++dt) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx, ++k) {
+          rx_[k] = best.x + dx * step_xy;
+          ry_[k] = best.y + dy * step_xy;
+          rtheta_[k] = best.theta + dt * step_th;
+        }
+      }
+    }
+    model_.log_likelihood(rx_, ry_, rtheta_, b, lx, ly, rl_);
+    if (use_prior) {
+      for (std::size_t i = 0; i < k; ++i) {
+        const Eigen::Vector3d d(rx_[i] - mean.x, ry_[i] - mean.y, wrap_angle(rtheta_[i] - mean.theta));
+        rl_[i] -= 0.5 * d.dot(info * d);
+      }
+    }
+    std::size_t arg = 13;  // the centre (dx = dy = dt = 0): ties keep the current pose
+    for (std::size_t i = 0; i < k; ++i) {
+      const bool inside = std::hypot(rx_[i] - mean.x, ry_[i] - mean.y) <= config_.refine_max_shift_xy &&
+                          std::abs(wrap_angle(rtheta_[i] - mean.theta)) <= config_.refine_max_shift_theta;
+      if (inside && rl_[i] > rl_[arg]) arg = i;
+    }
+    if (arg == 13) {
+      step_xy *= 0.5;
+      step_th *= 0.5;
+      ++halvings;
+    } else {
+      best = {rx_[arg], ry_[arg], wrap_angle(rtheta_[arg])};
+    }
+  }
+  // Stored relative to the odometry of the last update, so pose_at(scan time) returns `best`.
+  estimate_.pose = compose(best, between(rel, Pose2{}));
 }
 
 int ParticleFilter::skip_unexpected_beams(int nb) noexcept {
@@ -424,6 +509,9 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
   if (!force_update_ && !stale && std::hypot(rel.x, rel.y) < config_.update_min_d &&
       std::abs(rel.theta) < config_.update_min_a) {
     ++stats_.no_motion_skips;
+    // A turn the odometry missed shows in the scan before the next update: the published pose
+    // follows it (FR-079: the reference turns 6-10 deg in one scan with < 2 deg of odometry).
+    if (config_.refine_beams > 0 && estimate_.localized && !pending_global_search_) refine_estimate(scan, rel);
     return UpdateResult::kNoMotion;
   }
   force_update_ = false;
@@ -478,6 +566,9 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
   if (config_.recovery_signal == RecoverySignal::kInlierFraction) {
     update_recovery_averages(inlier_fraction(estimate_.pose, nb));
   }
+  // After the recovery signal: judged at the refined pose, a wrong place fits the scan better
+  // and the sensor reset fired later (FR-079 kidnap: 2 failures in the first 17 trials, session 5).
+  if (config_.refine_beams > 0 && estimate_.localized && !pending_global_search_) refine_estimate(scan, Pose2{});
   if (ess_ < config_.resample_ess_fraction * n_) {
     resample();
     normalise_weights();

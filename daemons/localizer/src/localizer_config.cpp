@@ -74,6 +74,11 @@ void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
   p.add("update_min_a", "rotation that triggers a filter update [rad]", &f.update_min_a, 0.0, 10.0);
   p.add("update_max_interval", "update after this long even without motion [s]; 0 = only after motion",
         &f.update_max_interval, 0.0, 3600.0);
+  p.add("refine_beams", "beams for the published pose's refinement (likelihood-field fit around the mean); 0 = off",
+        &f.refine_beams, 0, 1 << 16);
+  p.add("refine_max_shift_xy", "refinement: largest move from the cluster mean [m]", &f.refine_max_shift_xy, 0.0, 10.0);
+  p.add("refine_max_shift_theta", "refinement: largest turn from the cluster mean [rad]", &f.refine_max_shift_theta,
+        0.0, 3.2);
   p.add("resample_ess_fraction", "resample when ESS < this * N", &f.resample_ess_fraction, 0.0, 1.0);
   p.add("alpha_slow", "augmented MCL long-term rate; 0 = no random-particle injection", &f.alpha_slow, 0.0, 1.0);
   p.add("alpha_fast", "augmented MCL short-term rate", &f.alpha_fast, 0.0, 1.0);

@@ -77,7 +77,9 @@ pf::GridView view(const Data& d) {
   return {d.map.width, d.map.height, d.map.resolution, d.map.origin_x, d.map.origin_y, d.map.cells.data()};
 }
 
-void BM_ParticleFilterUpdate(benchmark::State& state) {
+// refine_beams: 0 for the table against the reference MCL (which has no refinement of the
+// published pose); BM_RefinedUpdate below adds the core's default refinement (session 5).
+void particle_filter_update(benchmark::State& state, int refine_beams) {
   const Data& d = data();
   if (!d.ok) {
     state.SkipWithError(("missing data: " + d.error).c_str());
@@ -93,6 +95,7 @@ void BM_ParticleFilterUpdate(benchmark::State& state) {
   c.update_min_d = 0.0;
   c.update_min_a = 0.0;
   c.max_scan_ranges = 400;
+  c.refine_beams = refine_beams;
   pf::ParticleFilter f(c, view(d));
   f.init_gaussian(d.start, Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
   std::int64_t utime = 1'000'000;
@@ -113,6 +116,12 @@ void BM_ParticleFilterUpdate(benchmark::State& state) {
                          seq.ranges[k]};
     benchmark::DoNotOptimize(f.update(v));
   }
+}
+
+void BM_ParticleFilterUpdate(benchmark::State& state) { particle_filter_update(state, 0); }
+// Named apart so the ratio table below does not pick it up.
+void BM_RefinedUpdate(benchmark::State& state) {
+  particle_filter_update(state, pf::ParticleFilterConfig{}.refine_beams);
 }
 
 void BM_ReferenceMclUpdate(benchmark::State& state) {
@@ -160,6 +169,8 @@ void args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_ParticleFilterUpdate)->Apply(args);
 BENCHMARK(BM_ReferenceMclUpdate)->Apply(args);
+BENCHMARK(BM_RefinedUpdate)->Args({5000, 30})->Args({5000, 360})->Args({20000, 180})
+    ->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 // Collects CPU time per iteration by configuration and prints the comparison at the end.
 class RatioReporter : public benchmark::ConsoleReporter {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -43,6 +44,10 @@ void usage(FILE* out) {
                "  --z-rand R                       likelihood-field z_rand (z_hit = 1 - R; default: the core's)\n"
                "  --max-distance M                 likelihood-field distance clamp [m] (default: the core's)\n"
                "  --beam-skip D                    amcl beam skipping distance [m] (0 = off; default: the core's)\n"
+               "  --refine-beams N                 refine the published estimate with N beams (0 = off; default: the core's)\n"
+               "  --refine-shift XY,TH             refinement bound from the cluster mean [m],[rad] (default: the core's)\n"
+               "  --refine-prior on|off|XY,TH      refinement prior: cluster covariance + these std floors [m],[rad]\n"
+               "                                   (default: the core's)\n"
                "  --alphas a1,a2,a3,a4             odometry noise (default 0.1,0.1,0.1,0.1)\n"
                "  --update-min-d M                 translation between updates [m] (default 0.05)\n"
                "  --update-min-a A                 rotation between updates [rad] (default 0.05)\n"
@@ -83,6 +88,10 @@ struct Args {
   double recovery[3] = {kDefaults.alpha_slow, kDefaults.alpha_fast, kDefaults.recovery_ratio};
   double ess = kDefaults.resample_ess_fraction;
   double beam_skip = kDefaults.beam_skip_distance;
+  int refine_beams = kDefaults.refine_beams;
+  double refine_shift[2] = {kDefaults.refine_max_shift_xy, kDefaults.refine_max_shift_theta};
+  bool refine_prior = kDefaults.refine_prior;
+  double refine_prior_std[2] = {kDefaults.refine_prior_min_std_xy, kDefaults.refine_prior_min_std_theta};
   double z_rand = kDefaults.measurement.z_rand, max_distance = kDefaults.measurement.max_distance;
   int candidates = kDefaults.global_candidates_per_particle;
   double temper = kDefaults.unlocalized_likelihood_exponent, sensor_reset = kDefaults.sensor_reset_ratio;
@@ -175,6 +184,23 @@ int parse_args(int argc, char** argv, Args& a) {
       if (d < 0.0) { std::fprintf(stderr, "error: --beam-skip: must be >= 0, got %s\n", v); return 2; }
       a.beam_skip = d;
     }
+    else if (k == "--refine-beams") {
+      if (!num("--refine-beams")) return 2;
+      if (d < 0.0) { std::fprintf(stderr, "error: --refine-beams: must be >= 0, got %s\n", v); return 2; }
+      a.refine_beams = static_cast<int>(d);
+    }
+    else if (k == "--refine-shift") {
+      if (std::sscanf(v, "%lf,%lf", &a.refine_shift[0], &a.refine_shift[1]) != 2) {
+        std::fprintf(stderr, "error: --refine-shift: expected xy,theta, got '%s'\n", v);
+        return 2;
+      }
+    }
+    else if (k == "--refine-prior") {
+      if (std::strcmp(v, "on") == 0) a.refine_prior = true;
+      else if (std::strcmp(v, "off") == 0) a.refine_prior = false;
+      else if (std::sscanf(v, "%lf,%lf", &a.refine_prior_std[0], &a.refine_prior_std[1]) == 2) a.refine_prior = true;
+      else { std::fprintf(stderr, "error: --refine-prior: expected on, off or xy_std,theta_std, got '%s'\n", v); return 2; }
+    }
     else if (k == "--ess") { if (!num("--ess")) return 2; a.ess = d; }
     else if (k == "--candidates") { if (!num("--candidates") || d < 1) return 2; a.candidates = static_cast<int>(d); }
     else if (k == "--temper") { if (!num("--temper")) return 2; a.temper = d; }
@@ -240,6 +266,12 @@ te::OfflineOptions base_options(const Args& a, int default_particles) {
   c.measurement.z_hit = 1.0 - a.z_rand;
   c.measurement.max_distance = a.max_distance;
   c.beam_skip_distance = a.beam_skip;
+  c.refine_beams = a.refine_beams;
+  c.refine_max_shift_xy = a.refine_shift[0];
+  c.refine_max_shift_theta = a.refine_shift[1];
+  c.refine_prior = a.refine_prior;
+  c.refine_prior_min_std_xy = a.refine_prior_std[0];
+  c.refine_prior_min_std_theta = a.refine_prior_std[1];
   c.motion = {a.alphas[0], a.alphas[1], a.alphas[2], a.alphas[3]};
   c.update_min_d = a.update_min_d;
   c.update_min_a = a.update_min_a;

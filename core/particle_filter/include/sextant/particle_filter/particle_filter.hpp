@@ -115,12 +115,44 @@ struct ParticleFilterConfig {
   double beam_skip_threshold = 0.3;
   double beam_skip_error_threshold = 0.9;
   int beam_skip_samples = 256;
+  // Estimate refinement: while localized, the published pose is moved from the dominant
+  // cluster's mean to the nearest local maximum of the likelihood field scored with up to
+  // refine_beams beams of the scan (pattern search on x, y, theta: 3x3x3 poses per step, steps
+  // from refine_step_xy / refine_step_theta halved down to 1/16 of them), at most
+  // refine_max_shift_xy / refine_max_shift_theta from the mean. It runs after every measurement
+  // update and also on scans that do not update the filter (too little odometry motion), from
+  // the mean carried by the odometry: FR-079's reference turns 6-10 deg within one scan while the
+  // odometry reads < 2 deg, no update runs for up to update_max_interval, and the carried mean
+  // was 5-13 deg off for those scans. The particles are not changed: only estimate().pose and
+  // pose_at(); the recovery signal is taken at the unrefined mean. Why the mean needs it beyond
+  // the turns: 30 beams (max_beams) pick the right cluster but leave its mean ~1 deg off; the fit
+  // with all beams of the scan is closer. Measured (README, session 5; seeds 1/2/3): FR-079
+  // heading RMSE 1.46 -> 0.98 deg, ATE 6.7 -> 5.8 cm; Intel 5.0 -> 3.3 cm, 0.76 -> 0.55 deg;
+  // eval update CPU 1.5 -> 1.8-2.4 ms. 360 = every beam of the logs' scans (90: FR-079 1.07 deg).
+  // 0 = off (the cluster mean).
+  int refine_beams = 360;
+  double refine_step_xy = 0.02;         // [m] first step (< half a 5 cm cell)
+  double refine_step_theta = 0.01;      // [rad] first step (0.57 deg)
+  // Bound from the mean (FR-079, 180 beams, seed 1): 0.1 rad held the misses at 5.7 deg
+  // (1.02 deg RMSE); 0.2 rad covers the 10 deg ones (1.00 deg); 0.3 m / 0.3 rad: 0.995 deg.
+  double refine_max_shift_xy = 0.2;     // [m]
+  double refine_max_shift_theta = 0.2;  // [rad]
+  // Optional prior for the refinement: score - 0.5 d' C^-1 d with d the offset from the mean and
+  // C the cluster covariance plus these floors squared, so directions the scan does not
+  // constrain stay at the filter's mean. Off by default: on the logs it was worse (FR-079
+  // 1.02 vs 0.98 deg, Intel 3.7 vs 3.3 cm, seed 1; the 360-beam likelihood is far sharper than
+  // the prior wherever the scan constrains the pose, and after an unseen turn the cluster
+  // covariance is too small); in the drawn world (sigma_hit 0.2) it keeps translation at the
+  // mean's (README, session 5).
+  bool refine_prior = false;
+  double refine_prior_min_std_xy = 0.01;      // [m]
+  double refine_prior_min_std_theta = 0.005;  // [rad]
 
   [[nodiscard]] std::string validate() const;
 };
 
 struct Estimate {
-  Pose2 pose;                 // weighted mean of the dominant cluster, map frame
+  Pose2 pose;                 // weighted mean of the dominant cluster (refined: see refine_beams), map frame
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // of (x [m], y [m], theta [rad])
   double cluster_weight = 0.0;  // fraction of the total weight in the dominant cluster
   int clusters = 0;           // number of clusters found
@@ -198,6 +230,12 @@ class ParticleFilter {
  private:
   void motion_update(const OdometryDelta& delta) noexcept;
   int prepare_beams(const ScanView& scan) noexcept;
+  // Writes an even subsample of at most `take_max` valid beams of `scan` to `out` (base frame).
+  [[nodiscard]] bool beam_is_valid(const ScanView& scan, float r) const noexcept;
+  int select_beams(const ScanView& scan, int take_max, BeamEndpoint* out) const noexcept;
+  // See refine_beams: moves estimate_.pose to a local maximum of the likelihood field.
+  // `rel`: odometry from the last update to the scan (identity at an update).
+  void refine_estimate(const ScanView& scan, const Pose2& rel) noexcept;
   // Beam skipping (see beam_skip_distance): compacts beams_[0, nb) in place, returns the count.
   int skip_unexpected_beams(int nb) noexcept;
   void normalise_weights() noexcept;
@@ -225,6 +263,8 @@ class ParticleFilter {
   std::vector<double> merge_;                               // 2 * capacity log-likelihoods
   bool pending_global_search_ = false;
   std::vector<BeamEndpoint> beams_;
+  std::vector<BeamEndpoint> refine_beams_;                  // max_scan_ranges if refine_beams > 0
+  std::vector<double> rx_, ry_, rtheta_, rl_;               // the 27 poses of one refinement step
   std::vector<std::int32_t> bin_of_particle_;
   std::vector<std::int32_t> bin_label_, bfs_queue_;
   std::vector<double> bin_weight_;
@@ -240,6 +280,7 @@ class ParticleFilter {
   double ess_ = 0.0;
   double w_slow_ = 0.0, w_fast_ = 0.0;
   Estimate estimate_;
+  Pose2 mean_pose_;  // the dominant cluster's mean at the last update (estimate_.pose unrefined)
   Stats stats_;
 };
 
