@@ -2,7 +2,9 @@
 // hand-computed indices, KLD count vs the chi-square quantile, odometry interpolation.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -28,6 +30,29 @@ TEST(LocalizerMotionModel, DecomposeAndApplyRoundTrip) {
   EXPECT_NEAR(back.theta, to.theta, 1e-12);
 }
 
+// 200,000 draws; error(normal, rng) gives one draw's (rot1, trans, rot2) deviation from the
+// commanded increment. Means within 5 sigma of 0; sample variances (relative std sqrt(2/n) ~
+// 0.32 %) within 2 % (> 6 sigma) of expect_var.
+template <class Error>
+void expect_sampled_moments(std::uint64_t seed, const std::array<double, 3>& expect_var, Error&& error) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int n = 200000;
+  double m[3] = {0, 0, 0}, s[3] = {0, 0, 0};
+  for (int i = 0; i < n; ++i) {
+    const std::array<double, 3> e = error(normal, rng);
+    for (int k = 0; k < 3; ++k) {
+      m[k] += e[k];
+      s[k] += e[k] * e[k];
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double mean = m[k] / n;
+    EXPECT_NEAR(mean, 0.0, 5.0 * std::sqrt(expect_var[k] / n)) << "component " << k;
+    EXPECT_NEAR((s[k] / n - mean * mean) / expect_var[k], 1.0, 0.02) << "component " << k;
+  }
+}
+
 TEST(LocalizerMotionModel, SampleMomentsMatchTable56) {
   // Small translation noise keeps the sampled translation positive (a negative one would flip
   // rot1 by pi in the decomposition used to read the samples back).
@@ -45,28 +70,12 @@ TEST(LocalizerMotionModel, SampleMomentsMatchTable56) {
   EXPECT_NEAR(var.trans, v_trans, 1e-15);
   EXPECT_NEAR(var.rot2, v_rot2, 1e-15);
 
-  std::mt19937_64 rng(11);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const int n = 200000;
-  double m[3] = {0, 0, 0}, s[3] = {0, 0, 0};
-  for (int i = 0; i < n; ++i) {
+  expect_sampled_moments(11, {v_rot1, v_trans, v_rot2}, [&](auto& normal, auto& rng) {
     const pf::Pose2 p = pf::apply_odometry_delta(from, pf::sample_odometry_delta(d, var, normal, rng));
     // Recover the perturbed (rot1, trans, rot2) from the sampled pose: the decomposition is invertible.
     const pf::OdometryDelta r = pf::decompose_odometry(from, p);
-    const double e[3] = {r.rot1 - d.rot1, r.trans - d.trans, pf::wrap_angle(r.rot2 - d.rot2)};
-    for (int k = 0; k < 3; ++k) {
-      m[k] += e[k];
-      s[k] += e[k] * e[k];
-    }
-  }
-  const double expect_var[3] = {v_rot1, v_trans, v_rot2};
-  for (int k = 0; k < 3; ++k) {
-    const double mean = m[k] / n;
-    const double variance = s[k] / n - mean * mean;
-    EXPECT_NEAR(mean, 0.0, 5.0 * std::sqrt(expect_var[k] / n)) << "component " << k;
-    // Sample variance has relative std sqrt(2/n) ~ 0.32%: 2% is > 6 sigma.
-    EXPECT_NEAR(variance / expect_var[k], 1.0, 0.02) << "component " << k;
-  }
+    return std::array<double, 3>{r.rot1 - d.rot1, r.trans - d.trans, pf::wrap_angle(r.rot2 - d.rot2)};
+  });
 }
 
 TEST(LocalizerMotionModel, NoMotionNoNoise) {
@@ -97,26 +106,12 @@ TEST(LocalizerMotionModel, FloorsAddToTable56Variances) {
   EXPECT_NEAR(var.rot1, v_rot1, 1e-15);
   EXPECT_NEAR(var.trans, v_trans, 1e-15);
   EXPECT_NEAR(var.rot2, v_rot2, 1e-15);
-  std::mt19937_64 rng(12);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const int n = 200000;
-  double m[3] = {0, 0, 0}, s[3] = {0, 0, 0};
-  for (int i = 0; i < n; ++i) {
+  expect_sampled_moments(12, {v_rot1, v_trans, v_rot2}, [&](auto& normal, auto& rng) {
     // Moments of the sampled increment itself (the translation can now come out negative, which
     // the pose round trip of SampleMomentsMatchTable56 would misread).
     const pf::OdometryDelta r = pf::sample_odometry_delta(d, var, normal, rng);
-    const double e[3] = {r.rot1 - d.rot1, r.trans - d.trans, r.rot2 - d.rot2};
-    for (int k = 0; k < 3; ++k) {
-      m[k] += e[k];
-      s[k] += e[k] * e[k];
-    }
-  }
-  const double expect_var[3] = {v_rot1, v_trans, v_rot2};
-  for (int k = 0; k < 3; ++k) {
-    const double mean = m[k] / n;
-    EXPECT_NEAR(mean, 0.0, 5.0 * std::sqrt(expect_var[k] / n)) << "component " << k;
-    EXPECT_NEAR((s[k] / n - mean * mean) / expect_var[k], 1.0, 0.02) << "component " << k;
-  }
+    return std::array<double, 3>{r.rot1 - d.rot1, r.trans - d.trans, r.rot2 - d.rot2};
+  });
 }
 
 TEST(LocalizerSystematicResampling, HandComputedIndices) {
