@@ -51,7 +51,7 @@ pf::ParticleFilterConfig small_config() {
   c.update_max_interval = 0.0;
   c.measurement.sigma_hit = 0.2;
   c.max_beams = 60;
-  // The estimate refinement (on by default since session 5) off: these tests check the filter's
+  // The estimate refinement (on by default since session 4b) off: these tests check the filter's
   // own cluster mean; RefinedEstimate* below check the refinement.
   c.refine_beams = 0;
   return c;
@@ -439,7 +439,7 @@ TEST(LocalizerFilter, RefinedEstimateFollowsAnUnseenTurnBeforeTheNextUpdate) {
 // its walls are 3 cells thick and the likelihood field is flat inside an obstacle (an endpoint
 // pushed into a wall scores as well as one on its face), so the best fit of the noisy scan sits
 // ~7 cm off; that is the model's, not the search's (the drawn run does not improve its RMSE
-// with the refinement either: README, session 5).
+// with the refinement either: README, session 4b).
 TEST(LocalizerFilter, RefinedEstimateIsTheScansBestFit) {
   const pf::Pose2 truth{9.0, 6.0, 0.4};
   const pf::Pose2 start{9.08, 5.94, 0.4 + 3.0 * M_PI / 180.0};

@@ -567,7 +567,7 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
     update_recovery_averages(inlier_fraction(estimate_.pose, nb));
   }
   // After the recovery signal: judged at the refined pose, a wrong place fits the scan better
-  // and the sensor reset fired later (FR-079 kidnap: 2 failures in the first 17 trials, session 5).
+  // and the sensor reset fired later (FR-079 kidnap: 2 failures in the first 17 trials, session 4b).
   if (config_.refine_beams > 0 && estimate_.localized && !pending_global_search_) refine_estimate(scan, Pose2{});
   if (ess_ < config_.resample_ess_fraction * n_) {
     resample();

@@ -126,7 +126,7 @@ struct ParticleFilterConfig {
   // was 5-13 deg off for those scans. The particles are not changed: only estimate().pose and
   // pose_at(); the recovery signal is taken at the unrefined mean. Why the mean needs it beyond
   // the turns: 30 beams (max_beams) pick the right cluster but leave its mean ~1 deg off; the fit
-  // with all beams of the scan is closer. Measured (README, session 5; seeds 1/2/3): FR-079
+  // with all beams of the scan is closer. Measured (README, session 4b; seeds 1/2/3): FR-079
   // heading RMSE 1.46 -> 0.98 deg, ATE 6.7 -> 5.8 cm; Intel 5.0 -> 3.3 cm, 0.76 -> 0.55 deg;
   // eval update CPU 1.5 -> 1.8-2.4 ms. 360 = every beam of the logs' scans (90: FR-079 1.07 deg).
   // 0 = off (the cluster mean).
@@ -143,7 +143,7 @@ struct ParticleFilterConfig {
   // 1.02 vs 0.98 deg, Intel 3.7 vs 3.3 cm, seed 1; the 360-beam likelihood is far sharper than
   // the prior wherever the scan constrains the pose, and after an unseen turn the cluster
   // covariance is too small); in the drawn world (sigma_hit 0.2) it keeps translation at the
-  // mean's (README, session 5).
+  // mean's (README, session 4b).
   bool refine_prior = false;
   double refine_prior_min_std_xy = 0.01;      // [m]
   double refine_prior_min_std_theta = 0.005;  // [rad]
