@@ -324,28 +324,40 @@ TEST(LocalizerFilter, NoMotionSkipsUpdate) {
 // does this: wheels slipping, the robot pushed). Every update_min_d / update_min_a filter skips
 // the scans and keeps the old heading; with update_max_interval and the motion noise floors
 // (the defaults) the set follows the scans to the true heading, without allocating.
-double heading_error_after_unseen_turn(bool defaults, std::size_t* allocations) {
-  const pf::Pose2 start{4.0, 2.5, 0.3};
-  const pf::Pose2 turned{4.0, 2.5, 0.3 + 10.0 * M_PI / 180.0};
+// Shared by the unseen-turn tests: the robot at kTurnStart, odometry frozen at kTurnOdom,
+// motion-triggered updates at 5 cm / 0.05 rad.
+const pf::Pose2 kTurnStart{4.0, 2.5, 0.3};
+const pf::Pose2 kTurnOdom{-3.0, 7.0, 2.0};
+pf::Pose2 turned_by(double turn) { return {kTurnStart.x, kTurnStart.y, kTurnStart.theta + turn}; }
+pf::ParticleFilterConfig unseen_turn_config() {
   pf::ParticleFilterConfig c = small_config();
   c.update_min_d = 0.05;
   c.update_min_a = 0.05;
+  return c;
+}
+// A tight set at kTurnStart and the forced first update on `first` (a scan from kTurnStart).
+void start_unseen_turn(pf::ParticleFilter& f, const lt::Scan& first) {
+  f.init_gaussian(kTurnStart, Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal());
+  f.add_odometry(step_utime(0), kTurnOdom);
+  EXPECT_EQ(f.update(view(first, step_utime(0))), pf::UpdateResult::kUpdated);
+}
+
+double heading_error_after_unseen_turn(bool defaults, std::size_t* allocations) {
+  const pf::Pose2 turned = turned_by(10.0 * M_PI / 180.0);
+  pf::ParticleFilterConfig c = unseen_turn_config();
   if (defaults) {  // the core's floors and interval (small_config() turns them off)
     c.motion.min_rotation_std = pf::OdometryMotionNoise{}.min_rotation_std;
     c.motion.min_translation_std = pf::OdometryMotionNoise{}.min_translation_std;
     c.update_max_interval = pf::ParticleFilterConfig{}.update_max_interval;
   }
   pf::ParticleFilter f(c, world().view());
-  f.init_gaussian(start, Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal());
   std::mt19937_64 rng(31);
-  const pf::Pose2 odom{-3.0, 7.0, 2.0};
   std::vector<lt::Scan> scans;
-  for (int k = 0; k < 60; ++k) scans.push_back(lt::simulate_scan(world(), k == 0 ? start : turned, rng));
-  f.add_odometry(step_utime(0), odom);
-  EXPECT_EQ(f.update(view(scans[0], step_utime(0))), pf::UpdateResult::kUpdated);  // forced first update
+  for (int k = 0; k < 60; ++k) scans.push_back(lt::simulate_scan(world(), k == 0 ? kTurnStart : turned, rng));
+  start_unseen_turn(f, scans[0]);
   sextant::AllocationScope scope;
   for (std::size_t k = 1; k < scans.size(); ++k) {  // 12 s at 5 Hz, odometry constant
-    f.add_odometry(step_utime(k), odom);
+    f.add_odometry(step_utime(k), kTurnOdom);
     (void)f.update(view(scans[k], step_utime(k)));
   }
   *allocations = scope.count();
@@ -378,22 +390,16 @@ struct RefineTurnResult {
   std::size_t allocations = 0;
 };
 RefineTurnResult refine_after_unseen_turn(int refine_beams, double turn) {
-  const pf::Pose2 start{4.0, 2.5, 0.3};
-  const pf::Pose2 turned{4.0, 2.5, 0.3 + turn};
-  pf::ParticleFilterConfig c = small_config();
-  c.update_min_d = 0.05;
-  c.update_min_a = 0.05;
+  const pf::Pose2 turned = turned_by(turn);
+  pf::ParticleFilterConfig c = unseen_turn_config();
   c.refine_beams = refine_beams;
   pf::ParticleFilter f(c, world().view());
-  f.init_gaussian(start, Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal());
   std::mt19937_64 rng(31);
-  const pf::Pose2 odom{-3.0, 7.0, 2.0};
-  const lt::Scan s0 = lt::simulate_scan(world(), start, rng), s1 = lt::simulate_scan(world(), turned, rng);
-  f.add_odometry(step_utime(0), odom);
-  EXPECT_EQ(f.update(view(s0, step_utime(0))), pf::UpdateResult::kUpdated);  // forced first update
+  const lt::Scan s0 = lt::simulate_scan(world(), kTurnStart, rng), s1 = lt::simulate_scan(world(), turned, rng);
+  start_unseen_turn(f, s0);
   EXPECT_TRUE(f.estimate().localized);
   RefineTurnResult out;
-  f.add_odometry(step_utime(1), odom);
+  f.add_odometry(step_utime(1), kTurnOdom);
   {
     sextant::AllocationScope scope;
     out.result = f.update(view(s1, step_utime(1)));

@@ -270,11 +270,13 @@ bool ParticleFilter::beam_is_valid(const ScanView& scan, float r) const noexcept
          r < static_cast<float>(config_.measurement.z_range);
 }
 
-int ParticleFilter::select_beams(const ScanView& scan, int take_max, BeamEndpoint* out_beams) const noexcept {
+int ParticleFilter::select_beams(const ScanView& scan, int take_max, BeamEndpoint* out_beams,
+                                 int* valid_beams) const noexcept {
   // Evenly spaced subsample of the valid beams: first count them, then take every stride-th.
   const std::size_t n = scan.ranges.size();
   int valid = 0;
   for (std::size_t i = 0; i < n; ++i) valid += beam_is_valid(scan, scan.ranges[i]) ? 1 : 0;
+  if (valid_beams != nullptr) *valid_beams = valid;
   if (valid == 0 || !std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment)) return 0;
   const int take = std::min(valid, take_max);
   const double stride = static_cast<double>(valid) / take;
@@ -298,14 +300,14 @@ int ParticleFilter::select_beams(const ScanView& scan, int take_max, BeamEndpoin
 }
 
 int ParticleFilter::prepare_beams(const ScanView& scan) noexcept {
-  const std::size_t n = scan.ranges.size();
-  std::size_t valid = 0;
-  for (std::size_t i = 0; i < n; ++i) valid += beam_is_valid(scan, scan.ranges[i]) ? 1 : 0;
-  stats_.beams_invalid += n - valid;
-  return select_beams(scan, config_.max_beams, beams_.data());
+  int valid = 0;
+  const int nb = select_beams(scan, config_.max_beams, beams_.data(), &valid);
+  stats_.beams_invalid += scan.ranges.size() - static_cast<std::size_t>(valid);
+  return nb;
 }
 
 void ParticleFilter::refine_estimate(const ScanView& scan, const Pose2& rel) noexcept {
+  if (config_.refine_beams <= 0 || !estimate_.localized || pending_global_search_) return;
   const int nb = select_beams(scan, config_.refine_beams, refine_beams_.data());
   if (nb == 0) return;
   const std::span<const BeamEndpoint> b(refine_beams_.data(), static_cast<std::size_t>(nb));
@@ -511,7 +513,7 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
     ++stats_.no_motion_skips;
     // A turn the odometry missed shows in the scan before the next update: the published pose
     // follows it (FR-079: the reference turns 6-10 deg in one scan with < 2 deg of odometry).
-    if (config_.refine_beams > 0 && estimate_.localized && !pending_global_search_) refine_estimate(scan, rel);
+    refine_estimate(scan, rel);
     return UpdateResult::kNoMotion;
   }
   force_update_ = false;
@@ -568,7 +570,7 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
   }
   // After the recovery signal: judged at the refined pose, a wrong place fits the scan better
   // and the sensor reset fired later (FR-079 kidnap: 2 failures in the first 17 trials, session 4b).
-  if (config_.refine_beams > 0 && estimate_.localized && !pending_global_search_) refine_estimate(scan, Pose2{});
+  refine_estimate(scan, Pose2{});
   if (ess_ < config_.resample_ess_fraction * n_) {
     resample();
     normalise_weights();

@@ -230,10 +230,12 @@ class ParticleFilter {
  private:
   void motion_update(const OdometryDelta& delta) noexcept;
   int prepare_beams(const ScanView& scan) noexcept;
-  // Writes an even subsample of at most `take_max` valid beams of `scan` to `out` (base frame).
   [[nodiscard]] bool beam_is_valid(const ScanView& scan, float r) const noexcept;
-  int select_beams(const ScanView& scan, int take_max, BeamEndpoint* out) const noexcept;
-  // See refine_beams: moves estimate_.pose to a local maximum of the likelihood field.
+  // Writes an even subsample of at most `take_max` valid beams of `scan` to `out` (base frame);
+  // returns the count written, and the scan's valid beams in *valid_beams if given.
+  int select_beams(const ScanView& scan, int take_max, BeamEndpoint* out, int* valid_beams = nullptr) const noexcept;
+  // See refine_beams: moves estimate_.pose to a local maximum of the likelihood field; does
+  // nothing when refinement is off, the filter is not localized or a global search is pending.
   // `rel`: odometry from the last update to the scan (identity at an update).
   void refine_estimate(const ScanView& scan, const Pose2& rel) noexcept;
   // Beam skipping (see beam_skip_distance): compacts beams_[0, nb) in place, returns the count.
