@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 #include <utility>
+#include <span>
 #include <vector>
 
 #include "sextant/allocation_counter/allocation_counter.hpp"
@@ -318,6 +319,36 @@ TEST(MapperGrid, RandomBeamsMatchOracleCells) {
 TEST(MapperGrid, RandomBeamsMatchOracleCellsBresenham4) {
   EXPECT_EQ(og::GridConfig{}.traversal, og::RayTraversal::kBresenham4);
   expect_random_beams_match_oracle(og::RayTraversal::kBresenham4, 43);
+}
+
+// insert_scan caches cos / sin of the beams' sensor-frame angles per scan geometry: a scan whose
+// angle_min, angle_increment or beam count differs from the last one must not reuse stale
+// directions. Each scan of the sequence, inserted after the others into one grid (cleared in
+// between), must leave exactly the cells a fresh grid fed that scan alone has.
+TEST(MapperGrid, BeamDirectionCacheFollowsScanGeometry) {
+  const std::vector<float> ranges = {20.0f, 25.0f, 18.5f, 30.0f, 22.0f, 27.5f, 19.0f, 24.0f};
+  struct Geometry { std::size_t beams; float angle_min, angle_increment; };
+  const Geometry seq[] = {{5, -1.0f, 0.3f}, {3, -1.0f, 0.3f}, {5, -1.0f, 0.35f}, {8, -1.0f, 0.35f},
+                          {8, -0.4f, 0.35f}, {8, -0.4f, -0.35f}, {2, -0.4f, -0.35f}};
+  og::OccupancyGrid reused(unit_config());
+  for (const Geometry& g : seq) {
+    og::ScanView s;
+    s.ranges = std::span<const float>(ranges.data(), g.beams);
+    s.angle_min = g.angle_min;
+    s.angle_increment = g.angle_increment;
+    reused.clear();
+    (void)reused.insert_scan({32.2, 31.7, 0.4}, s);
+    og::OccupancyGrid fresh(unit_config());
+    (void)fresh.insert_scan({32.2, 31.7, 0.4}, s);
+    int known = 0;
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        ASSERT_EQ(reused.raw_log_odds(x, y), fresh.raw_log_odds(x, y)) << x << "," << y << " beams " << g.beams;
+        ASSERT_EQ(reused.observed(x, y), fresh.observed(x, y));
+        known += fresh.observed(x, y) ? 1 : 0;
+      }
+    EXPECT_GT(known, static_cast<int>(15 * g.beams));  // the beams were traced
+  }
 }
 
 TEST(MapperGrid, StampWrapKeepsOncePerScanAndObservedCells) {

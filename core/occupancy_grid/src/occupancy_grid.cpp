@@ -1,6 +1,7 @@
 #include "sextant/occupancy_grid/occupancy_grid.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -68,6 +69,8 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) {
   end_col_.assign(static_cast<std::size_t>(config.max_beams), 0);
   end_row_.assign(static_cast<std::size_t>(config.max_beams), 0);
   end_kind_.assign(static_cast<std::size_t>(config.max_beams), 0);
+  beam_cos_.assign(static_cast<std::size_t>(config.max_beams), 0.0);
+  beam_sin_.assign(static_cast<std::size_t>(config.max_beams), 0.0);
   if (config.traversal != RayTraversal::kBresenham) {  // sub-cell end points
     end_u_.assign(static_cast<std::size_t>(config.max_beams), 0.0);
     end_v_.assign(static_cast<std::size_t>(config.max_beams), 0.0);
@@ -121,6 +124,21 @@ void OccupancyGrid::next_scan_stamp() noexcept {
     scan_stamp_ = 0;
   }
   ++scan_stamp_;
+}
+
+void OccupancyGrid::update_beam_table(const ScanView& scan, std::size_t nbeams) noexcept {
+  // Bit patterns, so that a NaN key never matches and -0.0 is not +0.0.
+  if (nbeams <= table_beams_ && std::bit_cast<std::uint32_t>(scan.angle_min) == table_angle_min_ &&
+      std::bit_cast<std::uint32_t>(scan.angle_increment) == table_angle_increment_)
+    return;
+  for (std::size_t i = 0; i < nbeams; ++i) {
+    const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    beam_cos_[i] = std::cos(a);
+    beam_sin_[i] = std::sin(a);
+  }
+  table_beams_ = nbeams;
+  table_angle_min_ = std::bit_cast<std::uint32_t>(scan.angle_min);
+  table_angle_increment_ = std::bit_cast<std::uint32_t>(scan.angle_increment);
 }
 
 bool OccupancyGrid::mark_hit(int col, int row, InsertStats& stats) noexcept {
@@ -183,22 +201,26 @@ std::uint64_t OccupancyGrid::walk4(std::size_t start, const LineSteps4& s) noexc
   const std::int64_t dd = s.add_x + s.sub_y;
   const std::int64_t sub_y = s.sub_y;
   if constexpr (kOnce) {
-    // Written for the register allocator: with the masked update of update_once() GCC spilled
-    // three constants to the stack. A count-down loop and a select on the stamp: 24 instead of
-    // 31 instructions per cell on the Intel log (cachegrind), 14% less time (bench_mapper_2d,
-    // the two builds alternated 8 times).
-    std::uint8_t* __restrict const stamps = stamps_.data();
+    // Written for the register allocator (with the masked update of update_once() GCC spilled
+    // three constants to the stack): a count-down loop, and two pointers stepped by one delta
+    // instead of two bases and an index, which keeps the stamps' base out of the stack. 23
+    // instructions per cell instead of 31 (cachegrind). GCC turns the select on the stamp into a
+    // branch; a forced branch-free form (mask arithmetic, cmov) measured slower.
+    std::int16_t* __restrict cell = base + idx;
+    std::uint8_t* __restrict stamp = stamps_.data() + idx;
     const std::uint8_t scan = scan_stamp_;
     std::uint64_t fresh = 0;
     for (int k = n; k > 0; --k) {
-      const bool is_new = stamps[idx] != scan;
-      stamps[idx] = scan;
-      const std::int32_t w = base[idx];
+      const bool is_new = *stamp != scan;
+      *stamp = scan;
+      const std::int32_t w = *cell;
       const std::int32_t moved = std::max((w | kObservedBit) + inc4, bound4);
-      base[idx] = static_cast<std::int16_t>(is_new ? moved : w);
+      *cell = static_cast<std::int16_t>(is_new ? moved : w);
       fresh += is_new ? 1u : 0u;
       const std::int64_t m = d >> 63;
-      idx += sy + (dxy & static_cast<std::ptrdiff_t>(m));
+      const std::ptrdiff_t delta = sy + (dxy & static_cast<std::ptrdiff_t>(m));
+      cell += delta;
+      stamp += delta;
       d += (dd & m) - sub_y;
     }
     return fresh;
@@ -353,6 +375,10 @@ InsertStats OccupancyGrid::insert_scan(const Pose2& robot, const ScanView& scan)
   if (scan.range_max > 0.0f) free_limit = std::min(free_limit, static_cast<double>(scan.range_max));
   const double min_r = std::max(config_.min_range, static_cast<double>(scan.range_min));
 
+  update_beam_table(scan, nbeams);
+  const double c_s = std::cos(sth);
+  const double s_s = std::sin(sth);
+  const double inv_res = 1.0 / res;
   if (once_) next_scan_stamp();
   // Pass 1: endpoints (hits first so that occupied wins over free within the scan, as in
   // OctoMap's computeUpdate which removes occupied keys from the free set).
@@ -363,9 +389,11 @@ InsertStats OccupancyGrid::insert_scan(const Pose2& robot, const ScanView& scan)
       ++st.beams_invalid;
       continue;
     }
-    const double a = sth + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-    const double ca = std::cos(a);
-    const double sa = std::sin(a);
+    // Direction of beam i: the sensor's heading composed with the beam's angle in the sensor
+    // frame (the latter from the per-geometry table: one sincos per beam per scan is ~15% of
+    // the whole insertion otherwise).
+    const double ca = c_s * beam_cos_[i] - s_s * beam_sin_[i];
+    const double sa = s_s * beam_cos_[i] + c_s * beam_sin_[i];
     const bool no_return = scan.range_max > 0.0f && r >= scan.range_max;
     const bool hit = !no_return && r <= config_.max_range;
     if (no_return && free_limit <= 0.0) {
@@ -373,10 +401,10 @@ InsertStats OccupancyGrid::insert_scan(const Pose2& robot, const ScanView& scan)
       continue;
     }
     const double len = hit ? static_cast<double>(r) : (no_return ? free_limit : config_.max_range);
-    const double u1 = (sx + len * ca - config_.origin_x) / res;
-    const double v1 = (sy + len * sa - config_.origin_y) / res;
-    const int c1 = static_cast<int>(std::floor(u1));
-    const int r1 = static_cast<int>(std::floor(v1));
+    const double u1 = (sx + len * ca - config_.origin_x) * inv_res;
+    const double v1 = (sy + len * sa - config_.origin_y) * inv_res;
+    const int c1 = static_cast<int>(floor_to_int64(u1));
+    const int r1 = static_cast<int>(floor_to_int64(v1));
     if (dda) {
       end_u_[i] = u1;
       end_v_[i] = v1;

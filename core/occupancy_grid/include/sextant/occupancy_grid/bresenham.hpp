@@ -88,6 +88,13 @@ inline void bresenham_visit(int x0, int y0, int x1, int y1, Visit&& visit) {
 // S |DX|. This is the 2D analogue of OctoMap's computeRayKeys, as kExactDda, in integers.
 inline constexpr std::int64_t kSubCell = 65536;
 
+// floor(a) for finite |a| < 2^63, inline: std::floor is a libm call here (no SSE4.1 in the
+// x86-64 baseline), and the grid takes six per beam.
+[[nodiscard]] inline std::int64_t floor_to_int64(double a) noexcept {
+  const auto t = static_cast<std::int64_t>(a);  // towards zero
+  return t - (static_cast<double>(t) > a ? 1 : 0);
+}
+
 struct LineSteps4 {
   int nx = 0, ny = 0;        // x and y steps to take (cells visited = nx + ny)
   int x_step = 0;            // index delta of an x step (+-1)
@@ -101,7 +108,7 @@ struct LineSteps4 {
 // |u|, |v| < 2^22 cells, so |U| < 2^38 and every product stays below 2^56.
 [[nodiscard]] inline LineSteps4 make_line_steps4(double u0, double v0, double u1, double v1, int c0,
                                                  int r0, int c1, int r1, std::int64_t stride) noexcept {
-  const auto fixed = [](double a) { return static_cast<std::int64_t>(std::floor(a * kSubCell)); };
+  const auto fixed = [](double a) { return floor_to_int64(a * kSubCell); };
   const std::int64_t U0 = fixed(u0), V0 = fixed(v0), U1 = fixed(u1), V1 = fixed(v1);
   LineSteps4 s;
   s.nx = std::abs(c1 - c0);

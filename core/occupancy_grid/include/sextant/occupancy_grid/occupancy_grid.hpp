@@ -171,6 +171,14 @@ class OccupancyGrid {
   std::vector<double> end_u_;  // end point in cell units (kExactDda only)
   std::vector<double> end_v_;
   std::vector<std::uint8_t> end_kind_;  // 0 skip, 1 hit, 2 max-range (free only)
+  // cos / sin of angle_min + i * angle_increment (sensor frame) for the last scan geometry seen:
+  // valid for i < table_beams_ while the angles' bit patterns match.
+  void update_beam_table(const ScanView& scan, std::size_t nbeams) noexcept;
+  std::vector<double> beam_cos_;
+  std::vector<double> beam_sin_;
+  std::size_t table_beams_ = 0;
+  std::uint32_t table_angle_min_ = 0;
+  std::uint32_t table_angle_increment_ = 0;
   std::int16_t prior_raw_ = 0;
   std::int16_t hit_inc_ = 0;
   std::int16_t miss_inc_ = 0;
