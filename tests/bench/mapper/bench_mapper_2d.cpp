@@ -5,10 +5,13 @@
 #include <benchmark/benchmark.h>
 #include <octomap/octomap.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "../../mapper_common/radish_beams.hpp"
 #include "plain_float_grid.hpp"
@@ -101,6 +104,63 @@ void BM_OctoMap_Intel(benchmark::State& state) {
   state.counters["leaves"] = static_cast<double>(leaves);
 }
 
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The ratio the issue asks for, measured so that this VM's drift (the same binary runs up to
+// 1.5x slower minutes later) cancels: rounds of [our default grid, whole log, 5 times; OctoMap,
+// whole log, once], back to back, thread CPU time. Each round's ratio is OctoMap over the median
+// of our 5 passes around it; the summary is the median over the rounds. OctoMap's clouds are
+// converted before timing, as BM_OctoMap_Intel pauses its timer for the conversion.
+void BM_InterleavedRatio_Intel(benchmark::State& state) {
+  if (skip_if_no_data(state)) return;
+  constexpr int kRounds = 5;
+  constexpr int kOursPerRound = 5;
+  std::vector<octomap::Pointcloud> clouds(intel().scans.size());
+  std::vector<octomap::point3d> origins(intel().scans.size());
+  for (std::size_t i = 0; i < clouds.size(); ++i) mt::to_octomap_cloud(intel().scans[i], clouds[i], origins[i]);
+  og::OccupancyGrid grid(intel_config());
+  std::vector<double> ratios;
+  for (auto _ : state) {
+    for (int round = 0; round < kRounds; ++round) {
+      std::vector<double> ours;
+      for (int k = 0; k < kOursPerRound; ++k) {
+        grid.clear();
+        const double t0 = thread_cpu_ms();
+        for (const auto& s : intel().scans) benchmark::DoNotOptimize(grid.insert_scan(mt::laser_pose(s), mt::scan_view(s)));
+        ours.push_back(thread_cpu_ms() - t0);
+      }
+      double octo = 0.0;
+      {
+        const double t0 = thread_cpu_ms();
+        octomap::OcTree tree(0.05);
+        mt::set_octomap_server_model(tree);
+        for (std::size_t i = 0; i < clouds.size(); ++i) tree.insertPointCloud(clouds[i], origins[i], 30.0);
+        octo = thread_cpu_ms() - t0;
+      }
+      const double m = median(ours);
+      ratios.push_back(octo / m);
+      std::printf("INTERLEAVED round %d: ours (default) median of %d = %.2f ms [%.2f .. %.2f], OctoMap %.1f ms -> %.1fx\n",
+                  round + 1, kOursPerRound, m, *std::min_element(ours.begin(), ours.end()),
+                  *std::max_element(ours.begin(), ours.end()), octo, octo / m);
+    }
+  }
+  const auto [lo, hi] = std::minmax_element(ratios.begin(), ratios.end());
+  std::printf("SUMMARY (interleaved, thread cpu) intel 910 scans 5cm 30m, default grid vs OctoMap insertPointCloud: "
+              "median ratio over %zu rounds %.1fx (min %.1fx, max %.1fx)\n",
+              ratios.size(), median(ratios), *lo, *hi);
+  state.counters["median_ratio"] = median(ratios);
+}
+
 BENCHMARK(BM_OccupancyGrid_Intel)
     ->ArgNames({"dda", "once"})
     ->Args({0, 1})
@@ -112,6 +172,7 @@ BENCHMARK(BM_OccupancyGrid_Intel)
     ->MinTime(1.0);
 BENCHMARK(BM_PlainFloatGrid_Intel)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_OctoMap_Intel)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_InterleavedRatio_Intel)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // Console output plus a summary: time per whole log and the ratios.
 class RatioReporter : public benchmark::ConsoleReporter {
