@@ -3,6 +3,7 @@
 add_library(sextant_map_io STATIC
   src/atomic_file.cpp
   src/grid_map.cpp
+  src/map_crop.cpp
   src/pgm.cpp
   src/png_render.cpp
   src/ros_map.cpp)

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <opencv2/core.hpp>
@@ -9,6 +11,7 @@
 
 #include "sextant/map_io/atomic_file.hpp"
 #include "sextant/map_io/grid_map.hpp"
+#include "sextant/map_io/map_crop.hpp"
 #include "sextant/map_io/pgm.hpp"
 #include "sextant/map_io/png_render.hpp"
 #include "sextant/map_io/ros_map.hpp"
@@ -439,3 +442,50 @@ TEST(MapIo, ValidateNamesTheField) {
 }
 
 }  // namespace
+
+// Crop box: a 100 x 60 block of known cells plus one stray return far away (dropped: fewer
+// than 0.1 % of the known cells lie beyond it), grown by the margin, by points to keep, and
+// clipped to the map; the crop's cells and origin against the hand-computed window.
+TEST(MapCrop, BoxAroundTheKnownCellsDropsStrayReturnsAndKeepsPoints) {
+  GridMap m;
+  m.resolution = 0.1;
+  m.origin_x = -3.0;
+  m.origin_y = 2.0;
+  m.resize(200, 100);
+  for (int r = 20; r <= 79; ++r)
+    for (int c = 50; c <= 149; ++c) m.at(c, r) = static_cast<std::int8_t>((c + r) % 101);
+  m.at(195, 95) = kOccupied;
+  const CellBox b = known_cells_box(m, {}, 0.5);  // 5 cells
+  EXPECT_EQ(b.c0, 45);
+  EXPECT_EQ(b.c1, 154);
+  EXPECT_EQ(b.r0, 15);
+  EXPECT_EQ(b.r1, 84);
+  // A kept point in cell (100, 95): the box reaches row 95 + 5, clipped to row 99.
+  const MapPoint keep[] = {{-3.0 + 10.05, 2.0 + 9.55}, {std::nan(""), 0.0}};
+  const CellBox k = known_cells_box(m, keep, 0.5);
+  EXPECT_EQ(k.c0, 45);
+  EXPECT_EQ(k.c1, 154);
+  EXPECT_EQ(k.r1, 99);
+  // Nothing known: the whole map.
+  GridMap empty = m;
+  std::fill(empty.cells.begin(), empty.cells.end(), kUnknown);
+  const CellBox all = known_cells_box(empty, {}, 0.5);
+  EXPECT_EQ(all.c0, 0);
+  EXPECT_EQ(all.r0, 0);
+  EXPECT_EQ(all.c1, 199);
+  EXPECT_EQ(all.r1, 99);
+
+  const GridMap c = crop_map(m, b);
+  ASSERT_EQ(c.width, 110);
+  ASSERT_EQ(c.height, 70);
+  EXPECT_EQ(c.validate(), "");
+  EXPECT_NEAR(c.origin_x, -3.0 + 4.5, 1e-12);
+  EXPECT_NEAR(c.origin_y, 2.0 + 1.5, 1e-12);
+  for (int r = 0; r < c.height; ++r)
+    for (int col = 0; col < c.width; ++col) ASSERT_EQ(c.at(col, r), m.at(col + 45, r + 15)) << col << "," << r;
+  // With the grid turned 90 degrees the corner offset turns with it: grid +x is map +y.
+  m.origin_yaw = std::acos(0.0);
+  const GridMap turned = crop_map(m, b);
+  EXPECT_NEAR(turned.origin_x, -3.0 - 1.5, 1e-12);
+  EXPECT_NEAR(turned.origin_y, 2.0 + 4.5, 1e-12);
+}

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include <sextant/map_io/map_crop.hpp>
 #include <sextant/map_io/png_render.hpp>
 #include <sextant/map_io/ros_map.hpp>
 
@@ -34,7 +35,11 @@ std::string save_grid_snapshot(const std::string& dir, const occupancy_grid::Occ
   raw.mode = map_io::PixelMode::kRaw;
   if (err.empty()) err = map_io::write_ros_map(std::filesystem::path(dir) / "map.yaml", m, raw);
   if (err.empty()) err = map_io::write_ros_map(std::filesystem::path(dir) / "map_view.yaml", m);
-  if (err.empty()) err = map_io::write_map_png(std::filesystem::path(dir) / "map.png", m);
+  // The picture is for people: cropped to the mapped area (+1 m), as sextant-map-render does by
+  // default; the PGM + YAML keep the whole grid, which a restart reloads.
+  if (err.empty())
+    err = map_io::write_map_png(std::filesystem::path(dir) / "map.png",
+                                map_io::crop_map(m, map_io::known_cells_box(m, {}, 1.0)));
   m.cells.swap(scratch);
   return err;
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <sextant/datasets/carmen_reader.hpp>
+#include <sextant/map_io/map_crop.hpp>
 #include <sextant/map_io/png_render.hpp>
 #include <sextant/map_io/ros_map.hpp>
 
@@ -130,7 +131,12 @@ int main(int argc, char** argv) {
   if (const std::string e = sextant::map_io::write_ros_map(yaml, map); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }
   std::filesystem::path png = yaml;
   png.replace_extension(".png");
-  if (const std::string e = sextant::map_io::write_map_png(png, map); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }
+  // The picture is cropped to the mapped area and trajectory + 1 m (the YAML keeps the canvas).
+  std::vector<sextant::map_io::MapPoint> keep;
+  keep.reserve(traj.size());
+  for (const auto& p : traj) keep.push_back({p.x, p.y});
+  const sextant::map_io::GridMap shown = sextant::map_io::crop_map(map, sextant::map_io::known_cells_box(map, keep, 1.0));
+  if (const std::string e = sextant::map_io::write_map_png(png, shown); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }
   std::filesystem::path tum = yaml;
   tum.replace_extension(".tum");
   if (const std::string e = sextant::map_tools::write_tum(tum, traj); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }

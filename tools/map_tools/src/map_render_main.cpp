@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <sextant/map_io/atomic_file.hpp>
+#include <sextant/map_io/map_crop.hpp>
 #include <sextant/map_io/png_render.hpp>
 #include <sextant/map_io/ros_map.hpp>
 
@@ -68,46 +69,15 @@ int main(int argc, char** argv) {
   if (!traj_path.empty()) {
     if (const std::string e = sextant::map_tools::read_tum(traj_path, traj); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }
   }
-  // Crop box in cells: the known cells and the trajectory, plus the margin, inside the map (a
-  // building mapped on a canvas sized for the worst case is otherwise a small picture in grey).
-  int c0 = 0, c1 = map.width - 1, r0 = 0, r1 = map.height - 1;  // columns, rows (row 0 = lowest y)
+  // Crop box in cells: the known cells and the trajectory, plus the margin.
+  sextant::map_io::CellBox box{0, 0, map.width - 1, map.height - 1};
   if (margin >= 0.0) {
-    c0 = map.width, c1 = -1, r0 = map.height, r1 = -1;
-    auto include = [&](double fc, double fr) {
-      if (!(std::isfinite(fc) && std::isfinite(fr))) return;
-      const int c = static_cast<int>(std::clamp(std::floor(fc), 0.0, map.width - 1.0));
-      const int r = static_cast<int>(std::clamp(std::floor(fr), 0.0, map.height - 1.0));
-      c0 = std::min(c0, c), c1 = std::max(c1, c), r0 = std::min(r0, r), r1 = std::max(r1, r);
-    };
-    // Known cells per column and per row; the outermost 0.1 % on each side are dropped (single
-    // stray returns far outside the building would otherwise set the box).
-    std::vector<std::size_t> per_col(static_cast<std::size_t>(map.width), 0), per_row(static_cast<std::size_t>(map.height), 0);
-    std::size_t known = 0;
-    for (int r = 0; r < map.height; ++r)
-      for (int c = 0; c < map.width; ++c)
-        if (map.at(c, r) >= 0) ++per_col[static_cast<std::size_t>(c)], ++per_row[static_cast<std::size_t>(r)], ++known;
-    const auto trimmed = [&](const std::vector<std::size_t>& count, int& lo, int& hi) {
-      const std::size_t cut = known / 1000;
-      std::size_t acc = 0;
-      lo = 0;
-      while (lo + 1 < static_cast<int>(count.size()) && (acc += count[static_cast<std::size_t>(lo)]) <= cut) ++lo;
-      acc = 0;
-      hi = static_cast<int>(count.size()) - 1;
-      while (hi > 0 && (acc += count[static_cast<std::size_t>(hi)]) <= cut) --hi;
-    };
-    if (known > 0) {
-      int kc0, kc1, kr0, kr1;
-      trimmed(per_col, kc0, kc1);
-      trimmed(per_row, kr0, kr1);
-      include(kc0, kr0);
-      include(kc1, kr1);
-    }
-    for (const auto& p : traj) include((p.x - map.origin_x) / map.resolution, (p.y - map.origin_y) / map.resolution);
-    if (c1 < 0) c0 = 0, c1 = map.width - 1, r0 = 0, r1 = map.height - 1;  // nothing known: all
-    const int m = static_cast<int>(std::ceil(margin / map.resolution));
-    c0 = std::max(0, c0 - m), c1 = std::min(map.width - 1, c1 + m);
-    r0 = std::max(0, r0 - m), r1 = std::min(map.height - 1, r1 + m);
+    std::vector<sextant::map_io::MapPoint> keep;
+    keep.reserve(traj.size());
+    for (const auto& p : traj) keep.push_back({p.x, p.y});
+    box = sextant::map_io::known_cells_box(map, keep, margin);
   }
+  const int c0 = box.c0, c1 = box.c1, r0 = box.r0, r1 = box.r1;  // columns, rows (row 0 = lowest y)
   const sextant::map_io::GrayImage gray = sextant::map_io::render_map(map);
   const cv::Mat full(gray.height, gray.width, CV_8UC1, const_cast<std::uint8_t*>(gray.pixels.data()));
   // Image row 0 is the highest map row.
