@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <algorithm>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "sextant/trajectory_eval/radish_log.hpp"
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/datasets/stamp_repair.hpp"
+#include "sextant/occupancy_grid/grid_config.hpp"
 #include "sextant/trajectory_eval/trajectory.hpp"
 #include "sextant/trajectory_eval/trajectory_metrics.hpp"
 #include "sextant/trajectory_eval/trajectory_png.hpp"
@@ -182,7 +184,9 @@ double endpoints_explained(const std::vector<sextant::datasets::LaserScanRecord>
 // The map of those very scans must explain them; with no-return readings traced free for 30 m
 // (the SICK also reports "no return" on glass and dark surfaces) the hall's furniture and walls
 // were erased: 14.9 % of the endpoints within 0.1 m of an obstacle there, against 93.9 % with
-// the default, which ignores no-return readings as the main job's mapper run does (session 4).
+// the default, which ignores no-return readings as the main job's mapper run does (session 4,
+// miss probability 0.4). With the eval map's miss probability since session 5 (0.46) each miss
+// erases less: 61.1 % traced, 97.9 % ignored.
 TEST(LocalizerMapFromLog, Fr079HallScansAreExplainedByTheirMap) {
   const std::string path = SEXTANT_SHARED_DATA_DIR "/radish/freiburg-079-corrected.log.gz";
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "missing " << path;
@@ -200,10 +204,49 @@ TEST(LocalizerMapFromLog, Fr079HallScansAreExplainedByTheirMap) {
   const double explained_30m = endpoints_explained(log.front_scans, map_30m, 246.0, 268.0, 0.1);
   std::printf("fr079 hall 246-268 s: endpoints within 0.1 m of an obstacle: %.3f (no-return ignored), %.3f (traced 30 m)\n",
               explained, explained_30m);
-  EXPECT_GT(explained, 0.75);
-  EXPECT_LT(explained_30m, 0.3);
+  EXPECT_GT(explained, 0.9);
+  EXPECT_LT(explained_30m, 0.75);
   // The whole log: most endpoints explained with the default.
   EXPECT_GT(endpoints_explained(log.front_scans, map, 0.0, 1e9, 0.1), 0.8);
+}
+
+// Why MapBuildOptions::prob_miss is 0.46, not the mapper's 0.4: every beam lowers the cells it
+// passes, so with 0.4 cells where other beams of the same surface ended (range noise, other
+// viewpoints) are erased and the surfaces in the map lie behind where the scans saw them:
+// FR-079's reference scans fit the map best 2.3 cm ahead of their own poses (laser frame), and
+// the filter tracks 3 cm ahead (core/particle_filter/README.md, session 5). Measured here on the
+// reference scans themselves: the share of endpoints whose own cell is an obstacle.
+TEST(LocalizerMapFromLog, Fr079MissProbabilityKeepsSurfacesWhereTheScansSawThem) {
+  const std::string path = SEXTANT_SHARED_DATA_DIR "/radish/freiburg-079-corrected.log.gz";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "missing " << path;
+  sextant::datasets::CarmenLog log;
+  ASSERT_EQ(sextant::datasets::read_carmen_log(path, log), "");
+  sextant::map_io::GridMap mapper_default_map, eval_map;
+  te::MapBuildOptions o;
+  EXPECT_EQ(o.prob_miss, 0.46);
+  ASSERT_EQ(te::build_map_from_scans(log.front_scans, o, eval_map), "");
+  o.prob_miss = sextant::occupancy_grid::GridConfig{}.prob_miss;
+  EXPECT_EQ(o.prob_miss, 0.4);
+  ASSERT_EQ(te::build_map_from_scans(log.front_scans, o, mapper_default_map), "");
+  const double own_default = endpoints_explained(log.front_scans, mapper_default_map, 0.0, 1e9, 0.0);
+  const double own_eval = endpoints_explained(log.front_scans, eval_map, 0.0, 1e9, 0.0);
+  std::printf("fr079 endpoints in an obstacle cell: %.3f (prob_miss 0.4), %.3f (0.46)\n", own_default, own_eval);
+  EXPECT_GT(own_eval, own_default + 0.05);
+}
+
+TEST(LocalizerMapFromLog, InvalidMissProbabilityIsRejected) {
+  sextant::datasets::LaserScanRecord s;
+  s.angle_min = -std::numbers::pi / 2.0;
+  s.angle_increment = std::numbers::pi / 180.0;
+  s.ranges.assign(180, 3.0f);
+  sextant::map_io::GridMap map;
+  te::MapBuildOptions o;
+  for (const double p : {0.5, 0.0, 0.7}) {
+    o.prob_miss = p;
+    EXPECT_NE(te::build_map_from_scans({s}, o, map).find("prob_miss"), std::string::npos) << p;
+  }
+  o.prob_miss = 0.48;
+  EXPECT_EQ(te::build_map_from_scans({s}, o, map), "");
 }
 
 // Stamps written the way intel.clf's logger wrote them: the microseconds without leading zeros,

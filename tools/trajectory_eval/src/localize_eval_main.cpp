@@ -36,6 +36,9 @@ void usage(FILE* out) {
                "  --map-resolution M               cell size of the built map [m] (default 0.05)\n"
                "  --map-no-return M                built map: no-return readings mark free space up to M [m],\n"
                "                                   0 ignores them (default: MapBuildOptions')\n"
+               "  --map-prob-miss P                built map: miss probability of the inverse sensor model,\n"
+               "                                   in (0, 0.5) (default: MapBuildOptions', 0.46; the mapper's\n"
+               "                                   own default is octomap_server's 0.4)\n"
                "  --particles N                    max particles (default 5000; global/kidnap: 20000 unless set)\n"
                "  --min-particles N                KLD lower bound (default: the core's, 3000)\n"
                "  --beams N                        beams per update (default: the core's, 30)\n"
@@ -99,6 +102,7 @@ struct Args {
   bool recovery_set = false;
   double map_resolution = 0.05;
   double map_no_return = -1.0;  // < 0: MapBuildOptions' default
+  double map_prob_miss = -1.0;  // < 0: MapBuildOptions' default
   double scan_latency = 0.0;    // [s]
   double noise_floor[2] = {kDefaults.motion.min_rotation_std, kDefaults.motion.min_translation_std};
   double update_max_interval = kDefaults.update_max_interval;
@@ -167,6 +171,11 @@ int parse_args(int argc, char** argv, Args& a) {
       if (!num("--map-no-return")) return 2;
       if (d < 0.0) { std::fprintf(stderr, "error: --map-no-return: must be >= 0, got %s\n", v); return 2; }
       a.map_no_return = d;
+    }
+    else if (k == "--map-prob-miss") {
+      if (!num("--map-prob-miss")) return 2;
+      if (!(d > 0.0 && d < 0.5)) { std::fprintf(stderr, "error: --map-prob-miss: must be in (0, 0.5), got %s\n", v); return 2; }
+      a.map_prob_miss = d;
     }
     else if (k == "--map-resolution") { if (!num("--map-resolution") || !(d > 0.0)) return 2; a.map_resolution = d; }
     else if (k == "--z-rand") {
@@ -505,6 +514,7 @@ int main(int argc, char** argv) {
     te::MapBuildOptions mo;
     mo.resolution = a.map_resolution;
     if (a.map_no_return >= 0.0) mo.no_return_free_range = a.map_no_return;
+    if (a.map_prob_miss >= 0.0) mo.prob_miss = a.map_prob_miss;
     if (std::string err = te::build_map_from_scans(run.corrected.front_scans, mo, map); !err.empty()) {
       std::fprintf(stderr, "error: %s: %s\n", a.corrected.c_str(), err.c_str());
       return 1;

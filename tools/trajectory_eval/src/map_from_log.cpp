@@ -37,6 +37,7 @@ std::string build_map_from_scans(const std::vector<datasets::LaserScanRecord>& s
   cfg.height = static_cast<int>(std::ceil((y1 + o.margin - cfg.origin_y) / o.resolution));
   cfg.max_range = o.max_range;
   cfg.no_return_free_range = o.no_return_free_range;
+  cfg.prob_miss = o.prob_miss;  // validated by cfg.validate() below
   if (std::string e = cfg.validate(); !e.empty()) return "map config: " + e;
   occupancy_grid::OccupancyGrid grid(cfg);
   for (const auto& s : scans) {

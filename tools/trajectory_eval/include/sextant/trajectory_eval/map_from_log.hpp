@@ -21,6 +21,16 @@ struct MapBuildOptions {
   // 0.1 m of an obstacle: 14.9 % with 30 m, 93.9 % with 0 (tests/localizer_eval). Filter track
   // RMSE (session 4): fr079 57.9 -> 6.75 cm, Intel 5.16 -> 5.15 cm (core/particle_filter/README.md).
   double no_return_free_range = 0.0;
+  // Inverse sensor model miss probability (occupancy_grid GridConfig::prob_miss; the mapper's
+  // own default is octomap_server's 0.4). Every beam lowers the cells it passes, so with 0.4 the
+  // near side of a wall, grazed by beams ending just behind it (range noise, other viewpoints),
+  // is erased and the wall moves away from where the robot saw it: only 67 % of FR-079's
+  // reference endpoints lie in an obstacle cell, its reference scans fit the map 2.3 cm ahead of
+  // their own poses and the filter tracks 3 cm ahead (5.8 cm RMSE). 0.46, chosen over 0.45-0.49
+  // on both logs x 3 seeds in track, global and kidnap modes (core/particle_filter/README.md,
+  // session 5): FR-079 track 4.8 cm, Intel 3.0 cm, global 49-50 / 50 on both. Cartographer's 2D
+  // default miss probability (0.49) is close to 0.5 for the same reason.
+  double prob_miss = 0.46;
 };
 
 // "" on success; `map` receives -1 unknown / 0..100 cells.
