@@ -35,6 +35,9 @@ void usage(std::FILE* f) {
       "                      or dda (exact); bresenham4 and dda are OctoMap-consistent rays\n"
       "  --no-return-free M  no-return readings (>= 81.8 m) mark free up to M; 0 ignores them\n"
       "                      (default: the max range)\n"
+      "  --prob-miss P       miss probability of the inverse sensor model, in (0, 0.5)\n"
+      "                      (default 0.4, octomap_server's; 0.46 keeps walls where the scans saw\n"
+      "                      them, for maps meant for localization: core/particle_filter/README.md)\n"
       "  --help\n");
 }
 }  // namespace
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
     else if (a == "--max-range") cfg.max_range = number();
     else if (a == "--traversal") traversal = value();
     else if (a == "--no-return-free") { cfg.no_return_free_range = number(); no_return_set = true; }
+    else if (a == "--prob-miss") cfg.prob_miss = number();  // range checked by cfg.validate() below
     else { std::fprintf(stderr, "error: unknown option '%s' (see --help)\n", a.c_str()); return 2; }
   }
   if (log_path.empty() || out_yaml.empty()) { std::fprintf(stderr, "error: --log and --out are required (see --help)\n"); return 2; }
