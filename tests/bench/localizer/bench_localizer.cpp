@@ -185,6 +185,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const double ms = r.GetAdjustedCPUTime();  // in the benchmark's unit (ms)
       if (name.rfind("BM_ParticleFilterUpdate", 0) == 0) ours_[args] = ms;
       if (name.rfind("BM_ReferenceMclUpdate", 0) == 0) ref_[args] = ms;
+      if (name.rfind("BM_RefinedUpdate", 0) == 0) refined_[args] = ms;
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -199,10 +200,14 @@ class RatioReporter : public benchmark::ConsoleReporter {
       std::printf("%10d x %-9d %12.3f %9.2f%% %14.3f %10.1f\n", args.first, args.second, ms,
                   100.0 * ms / period_ms, it == ref_.end() ? 0.0 : it->second, it == ref_.end() ? 0.0 : it->second / ms);
     }
+    // The core's defaults publish a refined pose (BM_RefinedUpdate): the cost a user pays.
+    if (!refined_.empty()) std::printf("with the default refined pose:\n");
+    for (const auto& [args, ms] : refined_)
+      std::printf("%10d x %-9d %12.3f %9.2f%%\n", args.first, args.second, ms, 100.0 * ms / period_ms);
   }
 
  private:
-  std::map<std::pair<int, int>, double> ours_, ref_;
+  std::map<std::pair<int, int>, double> ours_, ref_, refined_;
 };
 
 }  // namespace
