@@ -136,10 +136,8 @@ int main(int argc, char** argv) {
   std::filesystem::path png = yaml;
   png.replace_extension(".png");
   // The picture is cropped to the mapped area and trajectory + 1 m (the YAML keeps the canvas).
-  std::vector<sextant::map_io::MapPoint> keep;
-  keep.reserve(traj.size());
-  for (const auto& p : traj) keep.push_back({p.x, p.y});
-  const sextant::map_io::GridMap shown = sextant::map_io::crop_map(map, sextant::map_io::known_cells_box(map, keep, 1.0));
+  const sextant::map_io::GridMap shown =
+      sextant::map_io::crop_map(map, sextant::map_io::known_cells_box(map, sextant::map_tools::planar_positions(traj), 1.0));
   if (const std::string e = sextant::map_io::write_map_png(png, shown); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }
   std::filesystem::path tum = yaml;
   tum.replace_extension(".tum");

@@ -71,17 +71,10 @@ int main(int argc, char** argv) {
   }
   // Crop box in cells: the known cells and the trajectory, plus the margin.
   sextant::map_io::CellBox box{0, 0, map.width - 1, map.height - 1};
-  if (margin >= 0.0) {
-    std::vector<sextant::map_io::MapPoint> keep;
-    keep.reserve(traj.size());
-    for (const auto& p : traj) keep.push_back({p.x, p.y});
-    box = sextant::map_io::known_cells_box(map, keep, margin);
-  }
+  if (margin >= 0.0) box = sextant::map_io::known_cells_box(map, sextant::map_tools::planar_positions(traj), margin);
   const int c0 = box.c0, c1 = box.c1, r0 = box.r0, r1 = box.r1;  // columns, rows (row 0 = lowest y)
-  const sextant::map_io::GrayImage gray = sextant::map_io::render_map(map);
-  const cv::Mat full(gray.height, gray.width, CV_8UC1, const_cast<std::uint8_t*>(gray.pixels.data()));
-  // Image row 0 is the highest map row.
-  const cv::Mat g = full(cv::Rect(c0, map.height - 1 - r1, c1 - c0 + 1, r1 - r0 + 1));
+  const sextant::map_io::GrayImage gray = sextant::map_io::render_map(sextant::map_io::crop_map(map, box));
+  const cv::Mat g(gray.height, gray.width, CV_8UC1, const_cast<std::uint8_t*>(gray.pixels.data()));
   cv::Mat img;
   cv::cvtColor(g, img, cv::COLOR_GRAY2BGR);
   if (scale > 1) cv::resize(img, img, cv::Size(), scale, scale, cv::INTER_NEAREST);

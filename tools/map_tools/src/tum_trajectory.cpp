@@ -41,4 +41,11 @@ std::string write_tum(const std::filesystem::path& path, const std::vector<TumPo
   return out ? "" : path.string() + ": write failed";
 }
 
+std::vector<map_io::MapPoint> planar_positions(const std::vector<TumPose>& poses) {
+  std::vector<map_io::MapPoint> out;
+  out.reserve(poses.size());
+  for (const TumPose& p : poses) out.push_back({p.x, p.y});
+  return out;
+}
+
 }  // namespace sextant::map_tools

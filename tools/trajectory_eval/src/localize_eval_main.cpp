@@ -102,7 +102,7 @@ struct Args {
   bool recovery_set = false;
   double map_resolution = 0.05;
   double map_no_return = -1.0;  // < 0: MapBuildOptions' default
-  double map_prob_miss = -1.0;  // < 0: MapBuildOptions' default
+  double map_prob_miss = te::MapBuildOptions{}.prob_miss;
   double scan_latency = 0.0;    // [s]
   double noise_floor[2] = {kDefaults.motion.min_rotation_std, kDefaults.motion.min_translation_std};
   double update_max_interval = kDefaults.update_max_interval;
@@ -514,7 +514,7 @@ int main(int argc, char** argv) {
     te::MapBuildOptions mo;
     mo.resolution = a.map_resolution;
     if (a.map_no_return >= 0.0) mo.no_return_free_range = a.map_no_return;
-    if (a.map_prob_miss >= 0.0) mo.prob_miss = a.map_prob_miss;
+    mo.prob_miss = a.map_prob_miss;
     if (std::string err = te::build_map_from_scans(run.corrected.front_scans, mo, map); !err.empty()) {
       std::fprintf(stderr, "error: %s: %s\n", a.corrected.c_str(), err.c_str());
       return 1;

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <sextant/map_io/map_crop.hpp>
+
 namespace sextant::map_tools {
 
 struct TumPose {
@@ -17,5 +19,7 @@ struct TumPose {
 [[nodiscard]] std::string read_tum(const std::filesystem::path& path, std::vector<TumPose>& out);
 // Planar poses (yaw about z) to TUM text; "" on success.
 [[nodiscard]] std::string write_tum(const std::filesystem::path& path, const std::vector<TumPose>& poses);
+// The poses' (x, y), e.g. to keep a trajectory inside a map crop (map_io::known_cells_box).
+[[nodiscard]] std::vector<map_io::MapPoint> planar_positions(const std::vector<TumPose>& poses);
 
 }  // namespace sextant::map_tools

@@ -26,9 +26,10 @@ struct MapBuildOptions {
   // near side of a wall, grazed by beams ending just behind it (range noise, other viewpoints),
   // is erased and the wall moves away from where the robot saw it: only 67 % of FR-079's
   // reference endpoints lie in an obstacle cell, its reference scans fit the map 2.3 cm ahead of
-  // their own poses and the filter tracks 3 cm ahead (5.8 cm RMSE). 0.46, chosen over 0.45-0.49
-  // on both logs x 3 seeds in track, global and kidnap modes (core/particle_filter/README.md,
-  // session 5): FR-079 track 4.8 cm, Intel 3.0 cm, global 49-50 / 50 on both. Cartographer's 2D
+  // their own poses and the filter tracks 3 cm ahead (5.8 cm RMSE). 0.46 from a sweep of 0.4-0.49
+  // (track on 3 seeds, global on seed 1), then checked on both logs in global (3 seeds) and
+  // kidnap (2 seeds) mode (core/particle_filter/README.md, session 5): FR-079 track 4.8 cm,
+  // Intel 3.0 cm, global 49-50 / 50 on both. Cartographer's 2D
   // default miss probability (0.49) is close to 0.5 for the same reason.
   double prob_miss = 0.46;
 };
