@@ -132,17 +132,34 @@ TEST(MapperBresenham4, AgreesWithExactDdaOnRealEndPoints) {
 // steps: for every row m of random segments (axis-parallel ones, end points on borders and
 // far-reaching ones included), the visit index, x steps and decision value where the walk first
 // stands m rows from its start; past the last row, the end of the walk.
-TEST(MapperBresenham4, RowEntryStateMatchesStepping) {
-  std::mt19937_64 rng(20261218);
+namespace {
+// Seeded segments for the row tests: random, horizontal, vertical, starting on a border or a
+// corner, along a border, nearly horizontal, with a start row that ends exactly on a y border,
+// and near the coordinate limits (every 300th).
+std::vector<og::LineSteps4> row_test_segments(std::uint64_t seed, int count) {
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> start(-300.0, 300.0), len(-700.0, 700.0);
-  int checked = 0;
-  for (int i = 0; i < 3000; ++i) {
+  std::vector<og::LineSteps4> out;
+  for (int i = 0; i < count; ++i) {
     double u0 = start(rng), v0 = start(rng), u1 = u0 + len(rng), v1 = v0 + len(rng);
     if (i % 7 == 1) v1 = v0;                    // horizontal: no y step
     if (i % 7 == 2) u1 = u0;                    // vertical: no x step
     if (i % 7 == 3) u0 = std::floor(u0);        // start on an x border
     if (i % 7 == 4) v0 = std::floor(v0);        // start on a y border
     if (i % 7 == 5) v1 = v0 + (i % 2 ? 0.3 : -0.3) * (u1 - u0) / 700.0;  // nearly horizontal
+    if (i % 11 == 8) {  // start on a corner
+      u0 = std::floor(u0);
+      v0 = std::floor(v0);
+    }
+    if (i % 13 == 9) u1 = u0 = std::floor(u0);  // vertical along an x border
+    if (i % 17 == 10) {  // from a cell centre with |dx| an odd multiple of |dy|: d0 = -k add_x
+      u0 = std::floor(u0) + 0.5;
+      v0 = std::floor(v0) + 0.5;
+      const double dy = 1.0 + std::floor(std::abs(len(rng)) / 35.0);
+      const double dx = dy * (2.0 * std::floor(std::abs(len(rng)) / 100.0) + 1.0);
+      u1 = u0 + (i % 2 ? dx : -dx);
+      v1 = v0 + (i % 4 < 2 ? dy : -dy);
+    }
     if (i % 300 == 6) {  // near the coordinate limits: 128-bit products
       u0 = 4.0e6 * (start(rng) / 300.0);
       v0 = -4.0e6 * (start(rng) / 300.0);
@@ -151,7 +168,17 @@ TEST(MapperBresenham4, RowEntryStateMatchesStepping) {
     }
     const int c0 = static_cast<int>(std::floor(u0)), r0 = static_cast<int>(std::floor(v0));
     const int c1 = static_cast<int>(std::floor(u1)), r1 = static_cast<int>(std::floor(v1));
-    const og::LineSteps4 s = og::make_line_steps4(u0, v0, u1, v1, c0, r0, c1, r1, 1);
+    out.push_back(og::make_line_steps4(u0, v0, u1, v1, c0, r0, c1, r1, 1));
+  }
+  return out;
+}
+}  // namespace
+
+TEST(MapperBresenham4, RowEntryStateMatchesStepping) {
+  const std::vector<og::LineSteps4> segments = row_test_segments(20261218, 3000);
+  int checked = 0;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const og::LineSteps4& s = segments[i];
     const int n = s.nx + s.ny;
     // Stepping: the first visit of every row offset.
     std::vector<og::Line4State> first(static_cast<std::size_t>(s.ny) + 1);
@@ -182,4 +209,52 @@ TEST(MapperBresenham4, RowEntryStateMatchesStepping) {
     }
   }
   EXPECT_GT(checked, 300000);
+}
+
+// The row-by-row form (Line4Rows): the x steps of every row and the decision value before every
+// y step, against taking the steps one by one.
+TEST(MapperBresenham4, RowRunsMatchStepping) {
+  const std::vector<og::LineSteps4> segments = row_test_segments(20261219, 3000);
+  int rows_checked = 0, border_starts = 0;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    const og::LineSteps4& s = segments[i];
+    if (s.ny == 0) continue;  // one row: nothing to recur
+    // Stepping: x steps per row, d just before each y step.
+    std::vector<std::int64_t> x_steps(static_cast<std::size_t>(s.ny) + 1, 0), before_y;
+    std::int64_t d = s.d0;
+    std::size_t row = 0;
+    for (int j = 0; j < s.nx + s.ny; ++j) {
+      if (d < 0) {
+        ++x_steps[row];
+        d += s.add_x;
+      } else {
+        before_y.push_back(d);
+        ++row;
+        d -= s.sub_y;
+      }
+    }
+    ASSERT_EQ(before_y.size(), static_cast<std::size_t>(s.ny)) << "ray " << i;
+    const std::int64_t k0 = og::line4_start_row_x_steps(s);
+    ASSERT_EQ(k0, x_steps[0]) << "ray " << i;
+    std::int64_t t = s.d0 + k0 * s.add_x;
+    ASSERT_EQ(t, before_y[0]) << "ray " << i;
+    if (t >= s.add_x) {  // the start on a border (see bresenham.hpp): no x step in its row
+      ASSERT_EQ(k0, 0) << "ray " << i;
+      ++border_starts;
+      continue;
+    }
+    const og::Line4Rows rows = og::make_line4_rows(s);
+    for (int m = 1; m <= s.ny; ++m) {
+      const std::int64_t k = og::line4_next_row(rows, t);
+      if (m < s.ny) {
+        ASSERT_EQ(k, x_steps[static_cast<std::size_t>(m)]) << "ray " << i << " row " << m;
+        ASSERT_EQ(t, before_y[static_cast<std::size_t>(m)]) << "ray " << i << " row " << m;
+      } else {  // the last row ends at the end cell, before its remaining x steps
+        ASSERT_GE(k, x_steps[static_cast<std::size_t>(m)]) << "ray " << i;
+      }
+      ++rows_checked;
+    }
+  }
+  EXPECT_GT(rows_checked, 300000);
+  std::printf("rows checked %d, border starts without the recurrence %d\n", rows_checked, border_starts);
 }

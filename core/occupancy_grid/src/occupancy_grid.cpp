@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "sextant/occupancy_grid/bresenham.hpp"
+#include "sextant/occupancy_grid/free_run_update.hpp"
 #include "sextant/occupancy_grid/grid_dda.hpp"
 #include "sextant/worker_pool/worker_pool.hpp"
 
@@ -257,6 +258,35 @@ std::uint64_t OccupancyGrid::walk4(std::size_t start, std::int64_t d, int n,
   }
 }
 
+std::uint64_t OccupancyGrid::walk4_once(std::size_t start, const LineSteps4& s) noexcept {
+  const std::int64_t n = s.nx + s.ny;
+  if (n == 0) return 0;
+  const std::ptrdiff_t p = static_cast<std::ptrdiff_t>(start);
+  const std::ptrdiff_t all = static_cast<std::ptrdiff_t>(cells_.size());
+  if (s.ny == 0) return free_run(s.x_step > 0 ? p : p - (n - 1), n, 0, all);  // one row
+  if (s.add_x > s.sub_y) return walk4<true>(start, s.d0, static_cast<int>(n), s);  // steep
+  const std::int64_t k = line4_start_row_x_steps(s);
+  const std::int64_t t = s.d0 + k * s.add_x;
+  if (t >= s.add_x) return walk4<true>(start, s.d0, static_cast<int>(n), s);  // start on a border
+  return walk4_rows(p, k, t, n, s, make_line4_rows(s), 0, all);
+}
+
+std::uint64_t OccupancyGrid::walk4_rows(std::ptrdiff_t p, std::int64_t k, std::int64_t t, std::int64_t count,
+                                        const LineSteps4& s, const Line4Rows& rows, std::ptrdiff_t lo,
+                                        std::ptrdiff_t hi) noexcept {
+  const MissUpdate u{miss_inc_ * 4, lo_min_ * 4 + kObservedBit, scan_stamp_};
+  const std::ptrdiff_t ys = static_cast<std::ptrdiff_t>(s.y_step);
+  return s.x_step > 0 ? free_rows<true>(cells_.data(), stamps_.data(), p, k, t, count, ys, rows, lo, hi, u)
+                      : free_rows<false>(cells_.data(), stamps_.data(), p, k, t, count, ys, rows, lo, hi, u);
+}
+
+std::uint64_t OccupancyGrid::free_run(std::ptrdiff_t a, std::int64_t len, std::ptrdiff_t lo,
+                                      std::ptrdiff_t hi) noexcept {
+  // One row: a walk with len - 1 x steps, rightwards from a.
+  return free_rows<true>(cells_.data(), stamps_.data(), a, len - 1, 0, len, 0, Line4Rows{}, lo, hi,
+                         MissUpdate{miss_inc_ * 4, lo_min_ * 4 + kObservedBit, scan_stamp_});
+}
+
 template <bool kOnce>
 std::uint64_t OccupancyGrid::walk_dda(std::size_t start, double u0, double v0, double u1, double v1,
                                       int c0, int r0, int c1, int r1) noexcept {
@@ -306,8 +336,7 @@ bool OccupancyGrid::trace_free(double u0, double v0, double u1, double v1, int c
       case RayTraversal::kBresenham4: {
         const LineSteps4 s = make_line_steps4(u0, v0, u1, v1, c0, r0, c1, r1, w);
         n = static_cast<std::uint64_t>(s.nx + s.ny);
-        fresh = once_ ? walk4<true>(start, s.d0, s.nx + s.ny, s)
-                      : walk4<false>(start, s.d0, s.nx + s.ny, s);
+        fresh = once_ ? walk4_once(start, s) : walk4<false>(start, s.d0, s.nx + s.ny, s);
         break;
       }
       case RayTraversal::kExactDda:
@@ -433,6 +462,8 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
     if (after_lo && before_hi) (void)mark_hit(c1, r1, st);
   }
   std::uint64_t updated = 0, visited = 0;
+  const std::ptrdiff_t lo_idx = static_cast<std::ptrdiff_t>(index(lo.col, lo.row));
+  const std::ptrdiff_t hi_idx = static_cast<std::ptrdiff_t>(index(hi.col, hi.row));
   for (std::size_t i = 0; i < job.nbeams; ++i) {
     const std::int32_t n = b.cells[i];
     if (n <= 0) continue;  // serial (-1) or empty
@@ -441,22 +472,42 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
     const LineSteps4 s =
         make_line_steps4_fixed(U0, V0, to_subcell(b.u[i]), to_subcell(b.v[i]), job.c0, r0, b.col[i], r1, w);
     const bool up = s.y_step > 0;
-    const auto walk = [&](const Line4State& at, int t0, int count) {
-      // From visit at.visit + t0, t0 x steps into the row run that starts at `at`.
+    // Linear index of visit at.visit + t0, t0 x steps into the row run that starts at `at`.
+    const auto cell_of = [&](const Line4State& at, int t0) {
       const int y_steps = at.visit - at.x_steps;
-      const std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(start) + (at.x_steps + t0) * s.x_step +
-                                 y_steps * static_cast<std::ptrdiff_t>(s.y_step);
-      const std::int64_t d = at.d + t0 * s.add_x;
-      visited += static_cast<std::uint64_t>(count);
-      updated += once_ ? walk4<true>(static_cast<std::size_t>(idx), d, count, s)
-                       : walk4<false>(static_cast<std::size_t>(idx), d, count, s);
+      return static_cast<std::ptrdiff_t>(start) + (at.x_steps + t0) * s.x_step +
+             y_steps * static_cast<std::ptrdiff_t>(s.y_step);
     };
     // Whole rows [ra, rb): one run of visits.
     const auto rows = [&](int ra, int rb) {
       if (ra >= rb) return;
       const Line4State in = line4_state_entering_row(s, up ? ra - r0 : r0 - rb + 1);
       const int out = line4_state_entering_row(s, up ? rb - r0 : r0 - ra + 1).visit;
-      if (out > in.visit) walk(in, 0, out - in.visit);
+      if (out <= in.visit) return;
+      const int count = out - in.visit;
+      const std::ptrdiff_t p = cell_of(in, 0);
+      visited += static_cast<std::uint64_t>(count);
+      if (!once_ || s.add_x > s.sub_y) {
+        updated += once_ ? walk4<true>(static_cast<std::size_t>(p), in.d, count, s)
+                         : walk4<false>(static_cast<std::size_t>(p), in.d, count, s);
+      } else if (s.ny == 0) {  // one row: add_x may be 0
+        updated += free_run(s.x_step > 0 ? p : p - (count - 1), count, lo_idx, hi_idx);
+      } else {
+        const Line4Rows rs = make_line4_rows(s);
+        std::int64_t k = 0, t = 0;
+        if (in.visit == 0) {  // the start row
+          k = line4_start_row_x_steps(s);
+          t = s.d0 + k * s.add_x;
+          if (t >= s.add_x) {  // start on a border
+            updated += walk4<true>(static_cast<std::size_t>(p), in.d, count, s);
+            return;
+          }
+        } else {
+          t = in.d + s.sub_y;  // d before the y step that entered the row
+          k = line4_next_row(rs, t);
+        }
+        updated += walk4_rows(p, k, t, count, s, rs, lo_idx, hi_idx);
+      }
     };
     // Columns [ca, cb) of row `row`: part of the beam's x run in that row.
     const auto part = [&](int row, int ca, int cb) {
@@ -468,7 +519,14 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
       const int base = s.x_step > 0 ? job.c0 + in.x_steps : job.c0 - in.x_steps;
       const int t0 = std::max(0, s.x_step > 0 ? ca - base : base - cb + 1);
       const int t1 = std::min(len, s.x_step > 0 ? cb - base : base - ca + 1);
-      if (t1 > t0) walk(in, t0, t1 - t0);
+      if (t1 <= t0) return;
+      const int count = t1 - t0;
+      const std::ptrdiff_t p = cell_of(in, t0);
+      visited += static_cast<std::uint64_t>(count);
+      if (once_)
+        updated += free_run(s.x_step > 0 ? p : p - (count - 1), count, lo_idx, hi_idx);
+      else
+        updated += walk4<false>(static_cast<std::size_t>(p), in.d + t0 * s.add_x, count, s);
     };
     if (lo.col > 0) part(lo.row, lo.col, one_row ? hi.col : w);
     rows(lo.col > 0 ? lo.row + 1 : lo.row, hi.row);

@@ -178,6 +178,33 @@ struct Line4State {
   return {kx + m, kx, static_cast<std::int64_t>(d)};
 }
 
+// The same walk row by row (a run-slice form): how many x steps each row takes, without a
+// division per row. Let t be d just before the y step that enters a row (t >= 0: y steps need
+// d >= 0; t < add_x: the x step before it, if any, started below 0, and a row without x steps
+// entered at d = t' - sub_y < add_x). The row then takes the fewest k >= 0 x steps with
+// t - sub_y + k add_x >= 0, and with sub_y = q add_x + rem (0 <= rem < add_x) that is
+// k = q + (t < rem), leaving t' = t - rem + (t < rem ? add_x : 0), again in [0, add_x).
+// Requires add_x > 0 (the segment crosses a y border: ny >= 1). Tested against stepping
+// (tests/mapper_grid).
+struct Line4Rows {
+  std::int64_t q = 0, rem = 0, add_x = 1;
+};
+[[nodiscard]] inline Line4Rows make_line4_rows(const LineSteps4& s) noexcept {
+  return {s.sub_y / s.add_x, s.sub_y % s.add_x, s.add_x};
+}
+// x steps of the row entered by the y step taken at t; advances t to the next row's.
+[[nodiscard]] inline std::int64_t line4_next_row(const Line4Rows& r, std::int64_t& t) noexcept {
+  const bool below = t < r.rem;
+  t += (below ? r.add_x : 0) - r.rem;
+  return r.q + (below ? 1 : 0);
+}
+// The start row's x steps (from d0; add_x > 0): the fewest k >= 0 with d0 + k add_x >= 0. The
+// t of the next row is d0 + k add_x; it can reach add_x (then line4_next_row does not apply)
+// only when the start lies on a border it leaves through at once (fx = S with fy |DX| = 0).
+[[nodiscard]] inline std::int64_t line4_start_row_x_steps(const LineSteps4& s) noexcept {
+  return s.d0 < 0 ? (s.add_x - 1 - s.d0) / s.add_x : 0;
+}
+
 // The sign of d alone decides every step, so a walk is one loop of nx + ny iterations: the
 // borders the segment crosses at t <= 1 are exactly the nx x and ny y counted ones, and an axis
 // with none left has its next border at t >= 1. Such a border can only tie (t = 1, end point on
