@@ -16,6 +16,17 @@ namespace {
 
 double logit(double p) { return std::log(p / (1.0 - p)); }
 
+// The estimated time of walking `cells` visits over `rows` rows of one beam, in units of one
+// visit of the cell-by-cell walk, for balancing the threads: with rows_walk (x-major beams once
+// per scan) each row costs about 1.5 visits and each cell of its run 0.2. These weights cut the
+// threads' mean per-scan difference on the Intel log by about 30% against counting visits
+// (daemons/mapper/README.md, session 7).
+constexpr double kRowCost = 1.5;
+constexpr double kRunCellCost = 0.2;
+double walk_cost(bool rows_walk, int cells, int rows) {
+  return rows_walk ? kRowCost * rows + kRunCellCost * cells : static_cast<double>(cells);
+}
+
 std::int16_t quantise(double log_odds) {
   return static_cast<std::int16_t>(std::lround(log_odds * static_cast<double>(kLogOddsScale)));
 }
@@ -91,7 +102,7 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) {
   }
   if (parallel) {
     shares_.resize(static_cast<std::size_t>(config.threads));
-    speed_.assign(static_cast<std::size_t>(config.threads), 3.0e8);  // cells / s, equal to start
+    speed_.assign(static_cast<std::size_t>(config.threads), 3.0e8);  // walk_cost / s, equal to start
     pool_ = std::make_unique<WorkerPool>(config.threads);
   }
 }
@@ -436,7 +447,7 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
   BeamBuffers& b = beams_[static_cast<std::size_t>(worker)];
   WorkerShare& share = shares_[static_cast<std::size_t>(worker)];
   share.stats = InsertStats{};
-  share.visits = 0;
+  share.work = 0.0;
   share.seconds = 0.0;
   compute_beams(b, share.stats);
   plan_cuts(b);
@@ -461,7 +472,8 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
     const bool before_hi = r1 < hi.row || (r1 == hi.row && c1 < hi.col);
     if (after_lo && before_hi) (void)mark_hit(c1, r1, st);
   }
-  std::uint64_t updated = 0, visited = 0;
+  std::uint64_t updated = 0;
+  double work = 0.0;  // walk_cost of the runs walked
   const std::ptrdiff_t lo_idx = static_cast<std::ptrdiff_t>(index(lo.col, lo.row));
   const std::ptrdiff_t hi_idx = static_cast<std::ptrdiff_t>(index(hi.col, hi.row));
   for (std::size_t i = 0; i < job.nbeams; ++i) {
@@ -482,11 +494,13 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
     const auto rows = [&](int ra, int rb) {
       if (ra >= rb) return;
       const Line4State in = line4_state_entering_row(s, up ? ra - r0 : r0 - rb + 1);
-      const int out = line4_state_entering_row(s, up ? rb - r0 : r0 - ra + 1).visit;
+      const Line4State out_state = line4_state_entering_row(s, up ? rb - r0 : r0 - ra + 1);
+      const int out = out_state.visit;
       if (out <= in.visit) return;
       const int count = out - in.visit;
       const std::ptrdiff_t p = cell_of(in, 0);
-      visited += static_cast<std::uint64_t>(count);
+      const int n_rows = std::max(1, (out - out_state.x_steps) - (in.visit - in.x_steps));
+      work += walk_cost(once_ && s.add_x <= s.sub_y, count, n_rows);
       if (!once_ || s.add_x > s.sub_y) {
         updated += once_ ? walk4<true>(static_cast<std::size_t>(p), in.d, count, s)
                          : walk4<false>(static_cast<std::size_t>(p), in.d, count, s);
@@ -522,7 +536,7 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
       if (t1 <= t0) return;
       const int count = t1 - t0;
       const std::ptrdiff_t p = cell_of(in, t0);
-      visited += static_cast<std::uint64_t>(count);
+      work += walk_cost(once_, count, 1);
       if (once_)
         updated += free_run(s.x_step > 0 ? p : p - (count - 1), count, lo_idx, hi_idx);
       else
@@ -534,12 +548,13 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
   }
   st.cells_updated += updated;
   share.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  share.visits = visited;
+  share.work = work;
 }
 
 // Which beams the workers trace (segment inside the map: cells[i] = |dx| + |dy| visits; -1
-// otherwise, traced on the calling thread afterwards), and the cuts: the visits per row, each
-// beam's spread evenly over its rows, cut where their running sum passes job_.split[k] of all.
+// otherwise, traced on the calling thread afterwards), and the cuts: the estimated walk time per
+// row (walk_cost), each beam's spread evenly over its rows, cut where the running sum passes
+// job_.split[k] of all.
 void OccupancyGrid::plan_cuts(BeamBuffers& b) const noexcept {
   const ScanJob& job = job_;
   const int w = config_.width;
@@ -549,7 +564,7 @@ void OccupancyGrid::plan_cuts(BeamBuffers& b) const noexcept {
   // Zero between scans: only the entries a scan used are cleared after it.
   double* const load = b.row_load.data() + reach;  // load[k]: row r0 + k (difference array)
   std::uint64_t total = 0;
-  double sampled = 0.0;  // visits of the beams that set the loads
+  double sampled = 0.0;  // walk_cost of the beams that set the loads
   int rmin = r0, rmax = r0;
   // The loads from every stride-th beam (about 48 per scan): neighbouring beams are alike, and the
   // balance only needs to be close (a worker that ends early costs the difference, nothing more),
@@ -574,8 +589,10 @@ void OccupancyGrid::plan_cuts(BeamBuffers& b) const noexcept {
     rmin = std::min(rmin, a);
     rmax = std::max(rmax, e);
     if (!sample || n == 0) continue;
-    sampled += n;
-    const double per_row = static_cast<double>(n) / static_cast<double>(e - a + 1);
+    const int dy = std::abs(r1 - r0);
+    const double cost = walk_cost(once_ && std::abs(c1 - c0) >= dy, n, dy + 1);
+    sampled += cost;
+    const double per_row = cost / static_cast<double>(e - a + 1);
     load[a - r0] += per_row;
     load[e + 1 - r0] -= per_row;
   }
@@ -586,7 +603,7 @@ void OccupancyGrid::plan_cuts(BeamBuffers& b) const noexcept {
   b.cut[0] = {rmin, 0};
   b.cut[workers] = {rmax + 1, 0};
   int k = sampled > 0.0 ? 1 : workers;
-  double rate = 0.0, below = 0.0;  // visits per row; visits in the rows before r
+  double rate = 0.0, below = 0.0;  // cost per row; cost of the rows before r
   for (int r = rmin; r <= rmax && k < workers; ++r) {
     rate += load[r - r0];
     while (k < workers && below + rate >= sampled * job_.split[k]) {
@@ -601,7 +618,7 @@ void OccupancyGrid::plan_cuts(BeamBuffers& b) const noexcept {
   std::fill(load + (rmin - r0), load + (rmax + 2 - r0), 0.0);
 }
 
-// Where in row `row` the cut falls that leaves `want` of the row's visits before it: each beam's
+// Where in row `row` the cut falls that leaves `want` of the row's cost before it: each beam's
 // share of the row (as in the row loads) spread evenly over the columns its segment crosses in
 // that row (difference array, columns c0 + k).
 OccupancyGrid::Cut OccupancyGrid::cut_in_row(BeamBuffers& b, int row, double want) const noexcept {
@@ -630,7 +647,8 @@ OccupancyGrid::Cut OccupancyGrid::cut_in_row(BeamBuffers& b, int row, double wan
     const int lo = std::max(std::min(0, c1), -reach + 1), hi = std::min(std::max(0, c1), reach - 1);
     const int ca = std::clamp(static_cast<int>(floor_to_int64(std::min(xa, xb))) - c0, lo, hi);
     const int cb = std::clamp(static_cast<int>(floor_to_int64(std::max(xa, xb))) - c0, lo, hi);
-    const double per_col = static_cast<double>(n) / static_cast<double>(std::abs(r1 - r0) + 1) /
+    const int dy = std::abs(r1 - r0);
+    const double per_col = walk_cost(once_ && std::abs(c1) >= dy, n, dy + 1) / static_cast<double>(dy + 1) /
                            static_cast<double>(cb - ca + 1);
     load[ca] += per_col;
     load[cb + 1] -= per_col;
@@ -724,13 +742,13 @@ InsertStats OccupancyGrid::insert_scan(const Pose2& robot, const ScanView& scan)
       job_.split[k + 1] = job_.split[k] + speed_[static_cast<std::size_t>(k)] / speed_sum;
     job_.split[workers] = 1.0;
     pool_->run(&OccupancyGrid::scan_job, this);
-    // Each worker's cells per second, smoothed over scans: a core that runs slower (another
+    // Each worker's walk_cost per second, smoothed over scans: a core that runs slower (another
     // process on it, a busy hypervisor) gets a smaller share of the next scans.
     for (int k = 0; k < workers; ++k) {
       const WorkerShare& sh = shares_[static_cast<std::size_t>(k)];
-      if (sh.visits < 1000 || !(sh.seconds > 0.0)) continue;
+      if (sh.work < 1000.0 || !(sh.seconds > 0.0)) continue;
       double& v = speed_[static_cast<std::size_t>(k)];
-      v = 0.9 * v + 0.1 * (static_cast<double>(sh.visits) / sh.seconds);
+      v = 0.9 * v + 0.1 * (sh.work / sh.seconds);
     }
     const InsertStats& first = shares_[0].stats;
     st.beams_hit = first.beams_hit;

@@ -187,8 +187,9 @@ class OccupancyGrid {
   // the row at either end of its range, so no two workers write the same cell and they share at
   // most the cache line at a cut. A 4-connected walk is monotone in y and runs along x within a
   // row, so each beam's visits in a worker's range are at most three runs, entered in closed
-  // form (line4_state_entering_row, bresenham.hpp). The cuts split the scan's visits about
-  // evenly (each beam spread evenly over its rows; within the cut row over the columns it
+  // form (line4_state_entering_row, bresenham.hpp). The cuts split the scan's estimated walk
+  // time (walk_cost in occupancy_grid.cpp: row runs and cell-by-cell walks cost differently)
+  // about evenly (each beam spread evenly over its rows; within the cut row over the columns it
   // crosses there), also through the sensor's row, where a corridor puts most of a scan. Every
   // worker computes the end points and the cuts itself from the same inputs (identical results),
   // then marks the hits and walks the beams inside its range: nothing a worker reads was written
@@ -208,7 +209,7 @@ class OccupancyGrid {
     int c0 = 0, r0 = 0;               // sensor cell
     double free_limit = 0.0;          // [m] free length of a no-return beam
     double min_r = 0.0;               // [m] shortest valid reading
-    double split[5] = {};             // worker w gets visits from split[w] to split[w + 1] of all
+    double split[5] = {};             // worker w gets split[w] to split[w + 1] of the walk cost
   };
   // One worker's pass-1 results (sized at construction; index = beam).
   struct BeamBuffers {
@@ -216,7 +217,7 @@ class OccupancyGrid {
     std::vector<double> u, v;            // end point [cells] (not with kBresenham)
     std::vector<std::uint8_t> kind;      // 0 skip, 1 hit, 2 max-range (free only)
     std::vector<std::int32_t> cells;     // visits of a beam inside the map, -1 otherwise
-    // Cut balancing: visits per row, then per column of a cut row, as offsets from the sensor
+    // Cut balancing: walk cost per row, then per column of a cut row, as offsets from the sensor
     // cell (difference arrays of 2 (max_range / resolution + 4) entries).
     std::vector<double> row_load, col_load;
     std::uint64_t visits = 0;  // sum of cells
@@ -225,7 +226,7 @@ class OccupancyGrid {
   };
   struct alignas(64) WorkerShare {
     InsertStats stats;  // beam counts from pass 1; end cells marked; cells updated
-    std::uint64_t visits = 0;  // cells walked in its range
+    double work = 0.0;         // estimated cost of the runs walked in its range (walk_cost)
     double seconds = 0.0;      // time for its range (hits and walks)
   };
   static void scan_job(void* grid, int worker, int workers);
@@ -259,7 +260,7 @@ class OccupancyGrid {
   bool once_ = true;  // config.update_once_per_scan
   std::unique_ptr<WorkerPool> pool_;  // null: one thread
   std::vector<WorkerShare> shares_;
-  std::vector<double> speed_;  // per worker: smoothed cells per second, sets job_.split
+  std::vector<double> speed_;  // per worker: smoothed walk_cost per second, sets job_.split
   ScanJob job_;
   GridTotals totals_;
 };
