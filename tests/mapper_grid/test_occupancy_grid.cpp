@@ -372,6 +372,45 @@ TEST(MapperGrid, StampWrapKeepsOncePerScanAndObservedCells) {
   EXPECT_EQ(g.raw_log_odds(4, 1), 2 * 847);
 }
 
+// The reset on stamp wrap-around clears only the cells scans could have stamped. A scan at
+// stamp 1, then 254 scans with no valid beam, then the same scan again at stamp 1 after the
+// reset: every cell of that scan must get its second update, as in a grid fed the scan twice in
+// a row. Two scans: beams all round (the box's edges are end cells) and a half plane (the
+// sensor's column is the box's edge); one and two threads.
+TEST(MapperGrid, StampResetCoversEveryStampedCell) {
+  std::vector<float> ranges(181);
+  for (std::size_t i = 0; i < ranges.size(); ++i) ranges[i] = 9.0f + static_cast<float>(i % 7);
+  for (const float increment : {0.0349f, 0.0161f}) {  // 2 pi around; +-1.45 rad ahead
+    for (const int threads : {1, 2}) {
+      og::GridConfig c = unit_config(64, 64);
+      c.threads = threads;
+      og::OccupancyGrid wrapped(c), fresh(c);
+      og::ScanView s;
+      s.ranges = ranges;
+      s.angle_min = increment > 0.03f ? -3.14159f : -1.45f;
+      s.angle_increment = increment;
+      s.range_max = 1000.0f;
+      const og::Pose2 pose{30.3, 31.7, increment > 0.03f ? 0.1 : 0.0};
+      (void)wrapped.insert_scan(pose, s);
+      (void)fresh.insert_scan(pose, s);
+      const std::vector<float> invalid(8, -1.0f);
+      og::ScanView none = s;
+      none.ranges = invalid;
+      for (int i = 0; i < 254; ++i) (void)wrapped.insert_scan(pose, none);
+      const std::uint64_t second = wrapped.insert_scan(pose, s).cells_updated;
+      EXPECT_EQ(second, fresh.insert_scan(pose, s).cells_updated);
+      int known = 0;
+      for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+          ASSERT_EQ(wrapped.raw_log_odds(x, y), fresh.raw_log_odds(x, y))
+              << "cell " << x << "," << y << " threads " << threads << " increment " << increment;
+          known += fresh.observed(x, y) ? 1 : 0;
+        }
+      EXPECT_GT(known, 150);
+    }
+  }
+}
+
 TEST(MapperGrid, ZeroAllocationsPerScan) {
   og::GridConfig c;  // defaults: 2000 x 2000 at 5 cm
   og::OccupancyGrid g(c);

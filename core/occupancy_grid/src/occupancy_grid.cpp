@@ -4,6 +4,7 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "sextant/occupancy_grid/bresenham.hpp"
@@ -147,17 +148,40 @@ void OccupancyGrid::clear() noexcept {
   std::fill(cells_.begin(), cells_.end(), static_cast<std::int16_t>(prior_raw_ * 4));
   std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
   scan_stamp_ = 0;
+  stamped_ = StampBox{};
 }
 
 // Stamp of the next scan, 1..255 (0 = "no scan"). On wrap-around every stamp is reset, so a
-// stale stamp can never equal the current one: one pass over the stamps every 255 scans
-// (4 MB with the defaults, ~16 KB per scan amortised), instead of a log of the visited cells.
+// stale stamp can never equal the current one: one pass every 255 scans over the rectangle of
+// cells the scans since the last reset could have stamped (stamped_), instead of a log of the
+// visited cells or a pass over the whole map (4 MB with the defaults; the Intel log stamps a
+// sixth of it).
 void OccupancyGrid::next_scan_stamp() noexcept {
   if (scan_stamp_ == 255) {
-    std::fill(stamps_.begin(), stamps_.end(), std::uint8_t{0});
+    const std::size_t w = static_cast<std::size_t>(config_.width);
+    for (int r = stamped_.rmin; r <= stamped_.rmax; ++r) {
+      std::uint8_t* const row = stamps_.data() + static_cast<std::size_t>(r) * w;
+      std::fill(row + stamped_.cmin, row + stamped_.cmax + 1, std::uint8_t{0});
+    }
+    stamped_ = StampBox{};
     scan_stamp_ = 0;
   }
   ++scan_stamp_;
+}
+
+// Every cell a scan stamps lies on a segment from the sensor's cell to an end cell (4-connected
+// walks and the DDA stay within their end cells' bounding box), inside the map.
+void OccupancyGrid::note_stamped(const BeamBuffers& b) noexcept {
+  if (b.box_cmin > b.box_cmax) return;  // no beam traced
+  const int cmin = std::max(0, std::min(job_.c0, b.box_cmin));
+  const int cmax = std::min(config_.width - 1, std::max(job_.c0, b.box_cmax));
+  const int rmin = std::max(0, std::min(job_.r0, b.box_rmin));
+  const int rmax = std::min(config_.height - 1, std::max(job_.r0, b.box_rmax));
+  if (cmin > cmax || rmin > rmax) return;  // all outside the map
+  stamped_.cmin = std::min(stamped_.cmin, cmin);
+  stamped_.cmax = std::max(stamped_.cmax, cmax);
+  stamped_.rmin = std::min(stamped_.rmin, rmin);
+  stamped_.rmax = std::max(stamped_.rmax, rmax);
 }
 
 void OccupancyGrid::update_beam_table(const ScanView& scan, std::size_t nbeams) noexcept {
@@ -400,6 +424,8 @@ void OccupancyGrid::compute_beams(BeamBuffers& b, InsertStats& st) const noexcep
   const ScanView& scan = *job.scan;
   const double inv_res = 1.0 / config_.resolution;
   const bool dda = config_.traversal != RayTraversal::kBresenham;  // exact or integer 4-connected
+  b.box_cmin = b.box_rmin = std::numeric_limits<int>::max();
+  b.box_cmax = b.box_rmax = std::numeric_limits<int>::min();
   for (std::size_t i = 0; i < job.nbeams; ++i) {
     const float r = scan.ranges[i];
     b.kind[i] = 0;
@@ -429,6 +455,10 @@ void OccupancyGrid::compute_beams(BeamBuffers& b, InsertStats& st) const noexcep
     }
     b.col[i] = c1;
     b.row[i] = r1;
+    b.box_cmin = std::min(b.box_cmin, c1);
+    b.box_cmax = std::max(b.box_cmax, c1);
+    b.box_rmin = std::min(b.box_rmin, r1);
+    b.box_rmax = std::max(b.box_rmax, r1);
     if (hit) {
       b.kind[i] = 1;
       ++st.beams_hit;
@@ -783,6 +813,7 @@ InsertStats OccupancyGrid::insert_scan(const Pose2& robot, const ScanView& scan)
       if (left || end_out) ++st.beams_clipped;
     }
   }
+  if (once_) note_stamped(b);  // beams_[0]: computed by worker 0, this thread
   totals_.beams_clipped += st.beams_clipped;
   totals_.beams_invalid += st.beams_invalid;
   totals_.endpoints_outside += st.endpoints_outside;

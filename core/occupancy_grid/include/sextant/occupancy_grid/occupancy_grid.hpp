@@ -30,6 +30,7 @@
 // Threading: not thread-safe; one writer. With config.threads > 1 the grid owns threads - 1
 // helper threads (started at construction) that insert_scan() uses and waits for.
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <vector>
@@ -221,6 +222,7 @@ class OccupancyGrid {
     // cell (difference arrays of 2 (max_range / resolution + 4) entries).
     std::vector<double> row_load, col_load;
     std::uint64_t visits = 0;  // sum of cells
+    int box_cmin = 0, box_cmax = -1, box_rmin = 0, box_rmax = -1;  // end cells of traced beams
     std::size_t stride = 1;    // every stride-th beam sets the loads
     Cut cut[5] = {};           // worker w: cells from cut[w] up to (excluding) cut[w + 1]
   };
@@ -241,6 +243,14 @@ class OccupancyGrid {
   // Once-per-scan mode: per cell, the stamp (1..255) of the last scan that updated it.
   std::vector<std::uint8_t> stamps_;
   std::uint8_t scan_stamp_ = 0;
+  // Cells [cmin, cmax] x [rmin, rmax] hold every stamp set since the last reset (empty if
+  // cmin > cmax): next_scan_stamp clears only these on wrap-around.
+  struct StampBox {
+    int cmin = std::numeric_limits<int>::max(), cmax = -1;
+    int rmin = std::numeric_limits<int>::max(), rmax = -1;
+  };
+  StampBox stamped_;
+  void note_stamped(const BeamBuffers& b) noexcept;
   // beams_[w]: worker w's pass-1 results (one entry without threads).
   std::vector<BeamBuffers> beams_;
   // cos / sin of angle_min + i * angle_increment (sensor frame) for the last scan geometry seen:
