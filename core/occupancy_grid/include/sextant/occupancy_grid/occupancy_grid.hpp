@@ -12,6 +12,9 @@
 // 15..2 the clamped log-odds in units of 1/kLogOddsScale (|l| <= 8.19), bit 1 "observed", bit 0
 // unused (0). In once-per-scan mode a parallel byte per cell holds the stamp (1..255) of the last
 // scan that updated it, so "already updated by this scan" costs no log and no clearing pass.
+// There the default traversal walks x-major beams row by row, each row's cells as one run
+// updated eight at a time with SSE2 (free_run_update.hpp; no branch per visit), and steep beams
+// cell by cell (a row run per cell, or a column-run loop, measured no faster there).
 //
 // Beams are traced with config.traversal (default: 4-connected integer Bresenham from the
 // sensor's sub-cell position; or 8-connected Bresenham from the sensor cell, or the exact
