@@ -86,7 +86,7 @@ struct GridConfig {
   // thread owns a range of rows (cut inside a row where needed), so no two threads write the
   // same cell, and computes the scan's end points itself; the map is the same whatever the
   // thread count (tests/mapper_grid). On this project's 2-core VM two threads take the Intel
-  // log from 39-41 to 28-32 ms (tests/bench/mapper); where the two CPUs are hyperthreads of one
+  // log from 30-33 to 26-29 ms (tests/bench/mapper); where the two CPUs are hyperthreads of one
   // core they slow each other and 1 may be faster. A helper thread waits by spinning up to
   // 200 us after each scan, then sleeps.
   int threads = 2;
