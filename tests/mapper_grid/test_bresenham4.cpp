@@ -152,6 +152,13 @@ std::vector<og::LineSteps4> row_test_segments(std::uint64_t seed, int count) {
       v0 = std::floor(v0);
     }
     if (i % 13 == 9) u1 = u0 = std::floor(u0);  // vertical along an x border
+    if (i % 19 == 11) {  // from a corner, +x and -y, |dx| a multiple of |dy|: d0 = add_x
+      u0 = std::floor(u0);
+      v0 = std::floor(v0);
+      const double dy = 1.0 + std::floor(std::abs(len(rng)) / 35.0);
+      u1 = u0 + dy * (1.0 + std::floor(std::abs(len(rng)) / 100.0));
+      v1 = v0 - dy;
+    }
     if (i % 17 == 10) {  // from a cell centre with |dx| an odd multiple of |dy|: d0 = -k add_x
       u0 = std::floor(u0) + 0.5;
       v0 = std::floor(v0) + 0.5;
@@ -190,8 +197,10 @@ TEST(MapperBresenham4, RowEntryStateMatchesStepping) {
       if (ky <= s.ny && first[static_cast<std::size_t>(ky)].visit == 0 && ky > 0)
         first[static_cast<std::size_t>(ky)] = {j + 1, kx, d};
     }
-    ASSERT_EQ(kx, s.nx);
-    ASSERT_EQ(ky, s.ny);
+    // The n-th step comes after the last visit, never taken by a walk; a segment from a corner to
+    // a corner can take it on the axis without steps left (a tie at t = 1, bresenham.hpp).
+    ASSERT_EQ(kx + ky, n);
+    ASSERT_TRUE(kx == s.nx || (kx == s.nx - 1 && ky == s.ny + 1)) << "ray " << i;
     for (int m = -1; m <= s.ny + 1; ++m) {
       const og::Line4State got = og::line4_state_entering_row(s, m);
       if (m <= 0) {
@@ -215,12 +224,12 @@ TEST(MapperBresenham4, RowEntryStateMatchesStepping) {
 // y step, against taking the steps one by one.
 TEST(MapperBresenham4, RowRunsMatchStepping) {
   const std::vector<og::LineSteps4> segments = row_test_segments(20261219, 3000);
-  int rows_checked = 0, border_starts = 0;
+  int rows_checked = 0, border_starts = 0, border_entries = 0;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const og::LineSteps4& s = segments[i];
     if (s.ny == 0) continue;  // one row: nothing to recur
     // Stepping: x steps per row, d just before each y step.
-    std::vector<std::int64_t> x_steps(static_cast<std::size_t>(s.ny) + 1, 0), before_y;
+    std::vector<std::int64_t> x_steps(static_cast<std::size_t>(s.ny) + 2, 0), before_y;
     std::int64_t d = s.d0;
     std::size_t row = 0;
     for (int j = 0; j < s.nx + s.ny; ++j) {
@@ -233,7 +242,25 @@ TEST(MapperBresenham4, RowRunsMatchStepping) {
         d -= s.sub_y;
       }
     }
-    ASSERT_EQ(before_y.size(), static_cast<std::size_t>(s.ny)) << "ray " << i;
+    // The last y step may be the never-taken n-th step (see RowEntryStateMatchesStepping).
+    ASSERT_TRUE(before_y.size() == static_cast<std::size_t>(s.ny) ||
+                before_y.size() == static_cast<std::size_t>(s.ny) + 1) << "ray " << i;
+    const og::Line4Rows rows = og::make_line4_rows(s);
+    // Entered at any row, as the grid and its threads do (line4_row_entry): where it applies,
+    // the row's x steps and the next t; it may refuse only the first row after a border start
+    // (or the rows of a vertical segment, whose t stays add_x; the grid walks those cell by
+    // cell as steep).
+    for (int m = 0; m < s.ny; m += 1 + m / 40) {
+      std::int64_t k = 0, t = 0;
+      const og::Line4State in = og::line4_state_entering_row(s, m);
+      if (!og::line4_row_entry(s, rows, in, k, t)) {
+        ASSERT_TRUE(m <= 1 || s.sub_y == 0) << "ray " << i << " row " << m;
+        ++border_entries;
+        continue;
+      }
+      ASSERT_EQ(k, x_steps[static_cast<std::size_t>(m)]) << "ray " << i << " row " << m;
+      ASSERT_EQ(t, before_y[static_cast<std::size_t>(m)]) << "ray " << i << " row " << m;
+    }
     const std::int64_t k0 = og::line4_start_row_x_steps(s);
     ASSERT_EQ(k0, x_steps[0]) << "ray " << i;
     std::int64_t t = s.d0 + k0 * s.add_x;
@@ -243,7 +270,6 @@ TEST(MapperBresenham4, RowRunsMatchStepping) {
       ++border_starts;
       continue;
     }
-    const og::Line4Rows rows = og::make_line4_rows(s);
     for (int m = 1; m <= s.ny; ++m) {
       const std::int64_t k = og::line4_next_row(rows, t);
       if (m < s.ny) {
@@ -256,5 +282,7 @@ TEST(MapperBresenham4, RowRunsMatchStepping) {
     }
   }
   EXPECT_GT(rows_checked, 300000);
-  std::printf("rows checked %d, border starts without the recurrence %d\n", rows_checked, border_starts);
+  EXPECT_GT(border_entries, 10);
+  std::printf("rows checked %d, border starts without the recurrence %d, entries at t = add_x %d\n",
+              rows_checked, border_starts, border_entries);
 }

@@ -33,7 +33,7 @@ TEST(MapperFreeRows, MatchCellByCellUpdate) {
   std::uniform_int_distribution<int> raw(-1992, 3476), scan_d(1, 255), bit(0, 1);
   const og::MissUpdate u0{-405 * 4, -1992 * 4 + 2, 1};
   const std::size_t n_cells = static_cast<std::size_t>(kWidth) * kHeight;
-  int walks = 0, windows_near_edge = 0;
+  int walks = 0, windows_near_edge = 0, corner_entries = 0;
   std::uint64_t updated_total = 0;
   for (int trial = 0; trial < 4000; ++trial) {
     og::MissUpdate u = u0;
@@ -48,8 +48,15 @@ TEST(MapperFreeRows, MatchCellByCellUpdate) {
       a.stamps[i] = static_cast<std::uint8_t>(i % 3 == 0 ? u.scan : stamp_d(rng));
     }
     // A segment inside the map, x-major or one row (the grid's row walks), sub-cell ends.
-    const double u_a = 0.01 + pos(rng) * (kWidth - 0.02), v_a = 0.01 + pos(rng) * (kHeight - 0.02);
+    double u_a = 0.01 + pos(rng) * (kWidth - 0.02), v_a = 0.01 + pos(rng) * (kHeight - 0.02);
     double u_b = 0.01 + pos(rng) * (kWidth - 0.02), v_b = 0.01 + pos(rng) * (kHeight - 0.02);
+    if (trial % 11 == 3) {  // from a cell corner, +x and -y, |dx| a multiple of |dy|
+      u_a = std::floor(u_a * 0.5);
+      v_a = std::floor(v_a * 0.5) + 20.0;
+      const double dy = 1.0 + trial % 5;
+      u_b = u_a + dy * (1.0 + trial % 3);
+      v_b = v_a - dy;
+    }
     if (trial % 5 == 0) v_b = v_a;                                       // one row
     if (trial % 5 == 1) v_b = v_a + (v_b - v_a) * 0.1;                   // long rows
     if (trial % 7 == 2) u_b = trial % 2 ? kWidth - 0.01 : 0.01;         // to the map's side
@@ -69,13 +76,9 @@ TEST(MapperFreeRows, MatchCellByCellUpdate) {
       k = count - 1;
     } else {
       rows = og::make_line4_rows(s);
-      if (in.visit == 0) {
-        k = og::line4_start_row_x_steps(s);
-        t = s.d0 + k * s.add_x;
-        if (t >= s.add_x) continue;  // the grid steps cell by cell there
-      } else {
-        t = in.d + s.sub_y;
-        k = og::line4_next_row(rows, t);
+      if (!og::line4_row_entry(s, rows, in, k, t)) {  // the grid steps cell by cell there
+        ++corner_entries;
+        continue;
       }
     }
     const std::ptrdiff_t p = static_cast<std::ptrdiff_t>(r0) * kWidth + c0 + in.x_steps * s.x_step +
@@ -132,6 +135,7 @@ TEST(MapperFreeRows, MatchCellByCellUpdate) {
     updated_total += got_updated;
   }
   EXPECT_GT(walks, 1500);
+  EXPECT_GT(corner_entries, 10);
   EXPECT_GT(windows_near_edge, 100);
   EXPECT_GT(updated_total, 10000u);
 }

@@ -67,6 +67,12 @@ TEST(MapperGrid, ConfigValidateNamesField) {
     c.threads = threads;
     EXPECT_NE(c.validate().find("threads"), std::string::npos) << threads;
   }
+  // A miss increment beyond the 16-bit update (logit(0.0002) = -8.5 from a prior of 0.5).
+  c = og::GridConfig{};
+  c.prob_miss = 0.0002;
+  EXPECT_NE(c.validate().find("prob_miss"), std::string::npos);
+  c.prob_miss = 0.0004;  // -7.8: accepted
+  EXPECT_EQ(c.validate(), "");
 }
 
 TEST(MapperGrid, WorldToCellFloorConvention) {

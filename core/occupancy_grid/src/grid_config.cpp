@@ -30,6 +30,10 @@ std::string GridConfig::validate() const {
   if (std::abs(std::log(clamp_min / (1.0 - clamp_min))) > 8.0)
     return "clamp_min must be >= 0.0004 (14-bit log-odds)";
   if (!(prob_miss < prior && prior < prob_hit)) return "prior must be in (prob_miss, prob_hit)";
+  // The miss update runs in 16 bits (free_run_update.hpp): its increment, like the log-odds,
+  // stays within 8 (one miss from 0.5 then reaches p = 0.0003 at most).
+  if (std::log(prob_miss / (1.0 - prob_miss)) - std::log(prior / (1.0 - prior)) < -8.0)
+    return "prob_miss must be >= prior / (prior + (1 - prior) e^8) (log-odds increment >= -8)";
   if (!(std::isfinite(max_range) && max_range > 0.0)) return "max_range must be > 0";
   if (max_range / resolution > 1.0e6) return "max_range/resolution must be <= 1e6 cells";
   if (!std::isfinite(no_return_free_range)) return "no_return_free_range must be finite";

@@ -300,10 +300,11 @@ std::uint64_t OccupancyGrid::walk4_once(std::size_t start, const LineSteps4& s) 
   const std::ptrdiff_t all = static_cast<std::ptrdiff_t>(cells_.size());
   if (s.ny == 0) return free_run(s.x_step > 0 ? p : p - (n - 1), n, 0, all);  // one row
   if (s.add_x > s.sub_y) return walk4<true>(start, s.d0, static_cast<int>(n), s);  // steep
-  const std::int64_t k = line4_start_row_x_steps(s);
-  const std::int64_t t = s.d0 + k * s.add_x;
-  if (t >= s.add_x) return walk4<true>(start, s.d0, static_cast<int>(n), s);  // start on a border
-  return walk4_rows(p, k, t, n, s, make_line4_rows(s), 0, all);
+  const Line4Rows rows = make_line4_rows(s);
+  std::int64_t k = 0, t = 0;
+  if (!line4_row_entry(s, rows, Line4State{0, 0, s.d0}, k, t))  // start on a border
+    return walk4<true>(start, s.d0, static_cast<int>(n), s);
+  return walk4_rows(p, k, t, n, s, rows, 0, all);
 }
 
 std::uint64_t OccupancyGrid::walk4_rows(std::ptrdiff_t p, std::int64_t k, std::int64_t t, std::int64_t count,
@@ -539,16 +540,9 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
       } else {
         const Line4Rows rs = make_line4_rows(s);
         std::int64_t k = 0, t = 0;
-        if (in.visit == 0) {  // the start row
-          k = line4_start_row_x_steps(s);
-          t = s.d0 + k * s.add_x;
-          if (t >= s.add_x) {  // start on a border
-            updated += walk4<true>(static_cast<std::size_t>(p), in.d, count, s);
-            return;
-          }
-        } else {
-          t = in.d + s.sub_y;  // d before the y step that entered the row
-          k = line4_next_row(rs, t);
+        if (!line4_row_entry(s, rs, in, k, t)) {  // the first row after a start on a border
+          updated += walk4<true>(static_cast<std::size_t>(p), in.d, count, s);
+          return;
         }
         updated += walk4_rows(p, k, t, count, s, rs, lo_idx, hi_idx);
       }

@@ -205,6 +205,23 @@ struct Line4Rows {
   return s.d0 < 0 ? (s.add_x - 1 - s.d0) / s.add_x : 0;
 }
 
+// The row-by-row state at `in`, the entry of a row (line4_state_entering_row; visit 0, the start,
+// included): k, the x steps that row takes, and t for line4_next_row. False where the recurrence
+// does not apply: t = add_x, at the first y step after a start on a border (fx = S, fy |DX| = 0),
+// where the walk must go step by step. Requires add_x > 0 (ny >= 1).
+[[nodiscard]] inline bool line4_row_entry(const LineSteps4& s, const Line4Rows& rows, const Line4State& in,
+                                          std::int64_t& k, std::int64_t& t) noexcept {
+  if (in.visit == 0) {
+    k = line4_start_row_x_steps(s);
+    t = s.d0 + k * s.add_x;
+    return t < s.add_x;
+  }
+  t = in.d + s.sub_y;  // d before the y step that entered the row
+  if (t >= s.add_x) return false;
+  k = line4_next_row(rows, t);
+  return true;
+}
+
 // The sign of d alone decides every step, so a walk is one loop of nx + ny iterations: the
 // borders the segment crosses at t <= 1 are exactly the nx x and ny y counted ones, and an axis
 // with none left has its next border at t >= 1. Such a border can only tie (t = 1, end point on

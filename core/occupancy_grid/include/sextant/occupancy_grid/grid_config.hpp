@@ -41,7 +41,7 @@ struct GridConfig {
   // Inverse sensor model, probabilities in (0, 1): octomap_server defaults
   // (sensor_model/hit 0.7, sensor_model/miss 0.4, sensor_model/min 0.12, sensor_model/max 0.97).
   double prob_hit = 0.7;
-  double prob_miss = 0.4;
+  double prob_miss = 0.4;  // its log-odds increment logit(prob_miss) - logit(prior) must be >= -8
   double clamp_min = 0.12;
   double clamp_max = 0.97;
   // Prior occupancy of an unobserved cell; 0.5 (log-odds 0) as OctoMap creates new nodes.
