@@ -298,7 +298,7 @@ std::uint64_t OccupancyGrid::walk4_once(std::size_t start, const LineSteps4& s) 
   if (n == 0) return 0;
   const std::ptrdiff_t p = static_cast<std::ptrdiff_t>(start);
   const std::ptrdiff_t all = static_cast<std::ptrdiff_t>(cells_.size());
-  if (s.ny == 0) return free_run(s.x_step > 0 ? p : p - (n - 1), n, 0, all);  // one row
+  if (s.ny == 0) return walk4_rows(p, n - 1, 0, n, s, Line4Rows{}, 0, all);  // one row
   if (s.add_x > s.sub_y) return walk4<true>(start, s.d0, static_cast<int>(n), s);  // steep
   const Line4Rows rows = make_line4_rows(s);
   std::int64_t k = 0, t = 0;
@@ -314,13 +314,6 @@ std::uint64_t OccupancyGrid::walk4_rows(std::ptrdiff_t p, std::int64_t k, std::i
   const std::ptrdiff_t ys = static_cast<std::ptrdiff_t>(s.y_step);
   return s.x_step > 0 ? free_rows<true>(cells_.data(), stamps_.data(), p, k, t, count, ys, rows, lo, hi, u)
                       : free_rows<false>(cells_.data(), stamps_.data(), p, k, t, count, ys, rows, lo, hi, u);
-}
-
-std::uint64_t OccupancyGrid::free_run(std::ptrdiff_t a, std::int64_t len, std::ptrdiff_t lo,
-                                      std::ptrdiff_t hi) noexcept {
-  // One row: a walk with len - 1 x steps, rightwards from a.
-  return free_rows<true>(cells_.data(), stamps_.data(), a, len - 1, 0, len, 0, Line4Rows{}, lo, hi,
-                         MissUpdate{miss_inc_ * 4, lo_min_ * 4 + kObservedBit, scan_stamp_});
 }
 
 template <bool kOnce>
@@ -535,8 +528,8 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
       if (!once_ || s.add_x > s.sub_y) {
         updated += once_ ? walk4<true>(static_cast<std::size_t>(p), in.d, count, s)
                          : walk4<false>(static_cast<std::size_t>(p), in.d, count, s);
-      } else if (s.ny == 0) {  // one row: add_x may be 0
-        updated += free_run(s.x_step > 0 ? p : p - (count - 1), count, lo_idx, hi_idx);
+      } else if (s.ny == 0) {  // one row (add_x may be 0: no recurrence)
+        updated += walk4_rows(p, count - 1, 0, count, s, Line4Rows{}, lo_idx, hi_idx);
       } else {
         const Line4Rows rs = make_line4_rows(s);
         std::int64_t k = 0, t = 0;
@@ -561,8 +554,8 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
       const int count = t1 - t0;
       const std::ptrdiff_t p = cell_of(in, t0);
       work += walk_cost(once_, count, 1);
-      if (once_)
-        updated += free_run(s.x_step > 0 ? p : p - (count - 1), count, lo_idx, hi_idx);
+      if (once_)  // within one row: count - 1 x steps
+        updated += walk4_rows(p, count - 1, 0, count, s, Line4Rows{}, lo_idx, hi_idx);
       else
         updated += walk4<false>(static_cast<std::size_t>(p), in.d + t0 * s.add_x, count, s);
     };

@@ -20,7 +20,8 @@
 
 namespace sextant::occupancy_grid {
 
-// One miss: cell = max((cell | observed) + inc4, bound4), inc4 < 0 (GridConfig::validate).
+// One miss: cell = max((cell | observed) + inc4, bound4), -32768 <= inc4 < 0 (GridConfig::validate:
+// the SSE2 path holds it in 16 bits).
 struct MissUpdate {
   std::int32_t inc4 = 0;    // miss increment << 2
   std::int32_t bound4 = 0;  // (clamp_min log-odds << 2) | observed
@@ -70,9 +71,10 @@ template <bool kRight>
   std::size_t span = 0;
   if (hi - lo >= 8) span = static_cast<std::size_t>(hi - 8 - lo);
   else lo = hi;
-  // Cells [w, w + n), 1 <= n <= 8, through the window [w, w + 8). Stamps never exceed the scan's
-  // within a stamp cycle (occupancy_grid.cpp resets them all when it wraps), so the run's lanes
-  // take max(stamp, scan) and the others max(stamp, 0); unchanged stamps mark the lanes to keep.
+  // Cells [w, w + n), 1 <= n <= 8, through the window [w, w + 8). Stamps never exceed the
+  // scan's within a stamp cycle (occupancy_grid.cpp resets every stamp set when it wraps), so
+  // the run's lanes take max(stamp, scan) and the others max(stamp, 0); unchanged stamps mark
+  // the lanes to keep.
   const auto window = [&](std::ptrdiff_t w, std::int64_t n) {
     const __m128i lanes = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(kLanes + 8 - n));
     __m128i* const sp = reinterpret_cast<__m128i*>(stamps + w);

@@ -175,12 +175,11 @@ class OccupancyGrid {
   // one run (free_run_update.hpp): no branch per visit. walk4_once: a whole beam inside the map
   // from linear index `start`. walk4_rows: `count` visits from cell p, which has k more x steps
   // in its row, t the decision value at the next y step; writes only within linear indices
-  // [lo, hi) (its thread's range). Both return the cells updated.
+  // [lo, hi) (its thread's range); a part of one row is k = count - 1 with any t and rows. Both
+  // return the cells updated.
   std::uint64_t walk4_once(std::size_t start, const LineSteps4& s) noexcept;
   std::uint64_t walk4_rows(std::ptrdiff_t p, std::int64_t k, std::int64_t t, std::int64_t count,
                            const LineSteps4& s, const Line4Rows& rows, std::ptrdiff_t lo, std::ptrdiff_t hi) noexcept;
-  // Cells [a, a + len) of one row, as walk4_rows.
-  std::uint64_t free_run(std::ptrdiff_t a, std::int64_t len, std::ptrdiff_t lo, std::ptrdiff_t hi) noexcept;
   template <bool kOnce>
   std::uint64_t walk_dda(std::size_t start, double u0, double v0, double u1, double v1, int c0,
                          int r0, int c1, int r1) noexcept;
