@@ -24,6 +24,11 @@ function(sextant_lcm_cpp target)
   add_custom_target(${target}_gen DEPENDS ${headers})
   add_library(${target} INTERFACE)
   add_dependencies(${target} ${target}_gen)
-  target_include_directories(${target} SYSTEM INTERFACE ${out_dir})
+  target_include_directories(${target} SYSTEM INTERFACE
+    $<BUILD_INTERFACE:${out_dir}> $<INSTALL_INTERFACE:include>)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME lcmtypes)
+  # For the install rules: the .lcm files and the folder holding sextant/xxx_t.hpp.
+  set(SEXTANT_LCM_FILES_ABS ${abs_files} CACHE INTERNAL "")
+  set(SEXTANT_LCM_GEN_DIR ${out_dir} CACHE INTERNAL "")
   target_link_libraries(${target} INTERFACE PkgConfig::LCM)
 endfunction()

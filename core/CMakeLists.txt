@@ -8,15 +8,20 @@ function(sextant_core_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   if(ARG_SOURCES)
     add_library(sextant_${name} STATIC ${ARG_SOURCES})
-    target_include_directories(sextant_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(sextant_${name} PUBLIC
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
     target_link_libraries(sextant_${name} PUBLIC Eigen3::Eigen ${ARG_DEPS})
     sextant_target_warnings(sextant_${name})
   else()
     add_library(sextant_${name} INTERFACE)
-    target_include_directories(sextant_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(sextant_${name} INTERFACE
+      $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
     target_link_libraries(sextant_${name} INTERFACE Eigen3::Eigen ${ARG_DEPS})
   endif()
   add_library(sextant::${name} ALIAS sextant_${name})
+  # Installed as Sextant::<name> (cmake/SextantInstall.cmake), headers as <sextant/<name>/...>.
+  set_target_properties(sextant_${name} PROPERTIES EXPORT_NAME ${name})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION include)
   set(SEXTANT_CORE_TARGETS "${SEXTANT_CORE_TARGETS};sextant_${name}" CACHE INTERNAL "")
 endfunction()
 

@@ -5,6 +5,6 @@ target_link_libraries(sextant_icp_odometry_daemon_lib PUBLIC sextant::lidar_odom
 sextant_target_warnings(sextant_icp_odometry_daemon_lib)
 add_library(sextant::icp_odometry_daemon_lib ALIAS sextant_icp_odometry_daemon_lib)
 
-add_executable(icp-odometry src/main.cpp)
-target_link_libraries(icp-odometry PRIVATE sextant::icp_odometry_daemon_lib sextant::daemon_runtime)
-sextant_target_warnings(icp-odometry)
+add_executable(sextant-icp-odometry src/main.cpp)
+target_link_libraries(sextant-icp-odometry PRIVATE sextant::icp_odometry_daemon_lib sextant::daemon_runtime)
+sextant_target_warnings(sextant-icp-odometry)

@@ -11,9 +11,9 @@ target_link_libraries(sextant_localizer_daemon_lib
 sextant_target_warnings(sextant_localizer_daemon_lib)
 add_library(sextant::localizer_daemon_lib ALIAS sextant_localizer_daemon_lib)
 
-add_executable(localizer src/main.cpp)
-target_link_libraries(localizer PRIVATE sextant::localizer_daemon_lib sextant::map_io)
-sextant_target_warnings(localizer)
+add_executable(sextant-localizer src/main.cpp)
+target_link_libraries(sextant-localizer PRIVATE sextant::localizer_daemon_lib sextant::map_io)
+sextant_target_warnings(sextant-localizer)
 
 add_executable(sextant-localizer-tum src/poses_to_tum_main.cpp)
 target_link_libraries(sextant-localizer-tum PRIVATE sextant::lcmtypes PkgConfig::LCM)

@@ -9,6 +9,6 @@ target_link_libraries(sextant_mapper_daemon_lib PUBLIC
 sextant_target_warnings(sextant_mapper_daemon_lib)
 add_library(sextant::mapper_daemon_lib ALIAS sextant_mapper_daemon_lib)
 
-add_executable(mapper src/main.cpp)
-target_link_libraries(mapper PRIVATE sextant::mapper_daemon_lib sextant::daemon_runtime)
-sextant_target_warnings(mapper)
+add_executable(sextant-mapper src/main.cpp)
+target_link_libraries(sextant-mapper PRIVATE sextant::mapper_daemon_lib sextant::daemon_runtime)
+sextant_target_warnings(sextant-mapper)

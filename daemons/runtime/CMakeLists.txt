@@ -8,9 +8,10 @@ add_library(sextant_daemon_runtime STATIC
   src/status.cpp
   src/lockstep_replay.cpp
   src/wire_guard.cpp
-  src/array_sizes.cpp)
+  src/array_sizes.cpp
+  src/service_notify.cpp)
 target_include_directories(sextant_daemon_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sextant_daemon_runtime PUBLIC PkgConfig::LCM sextant::lcmtypes
-                      sextant::allocation_counter)
+                      sextant::allocation_counter PRIVATE PkgConfig::SYSTEMD)
 sextant_target_warnings(sextant_daemon_runtime)
 add_library(sextant::daemon_runtime ALIAS sextant_daemon_runtime)

@@ -6,7 +6,7 @@ target_link_libraries(sextant_tracker_daemon_lib PUBLIC sextant::ball_detector s
 sextant_target_warnings(sextant_tracker_daemon_lib)
 add_library(sextant::tracker_daemon_lib ALIAS sextant_tracker_daemon_lib)
 
-add_executable(tracker src/main.cpp)
-target_link_libraries(tracker PRIVATE sextant::tracker_daemon_lib sextant::color_model_file sextant::kalman
+add_executable(sextant-tracker src/main.cpp)
+target_link_libraries(sextant-tracker PRIVATE sextant::tracker_daemon_lib sextant::color_model_file sextant::kalman
   sextant::daemon_runtime)
-sextant_target_warnings(tracker)
+sextant_target_warnings(sextant-tracker)

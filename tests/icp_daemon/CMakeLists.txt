@@ -9,11 +9,11 @@ foreach(t lockstep robustness processes)
     SOURCES test_icp_daemon_${t}.cpp
     DEPS sextant::icp_odometry_daemon_lib sextant::lcmtypes PkgConfig::LCM
     TIMEOUT 300)
-  add_dependencies(test_icp_daemon_${t} icp-odometry sextant-sim)
+  add_dependencies(test_icp_daemon_${t} sextant-icp-odometry sextant-sim)
 endforeach()
 add_dependencies(test_icp_daemon_processes sextant-lidar3d-sim sextant-logplayer)
 sextant_test(test_icp_daemon_intel
   SOURCES test_icp_daemon_intel.cpp
   DEPS sextant::icp_odometry_daemon_lib sextant::lcmtypes sextant::datasets PkgConfig::LCM
   TIMEOUT 300)
-add_dependencies(test_icp_daemon_intel icp-odometry sextant-log-convert)
+add_dependencies(test_icp_daemon_intel sextant-icp-odometry sextant-log-convert)

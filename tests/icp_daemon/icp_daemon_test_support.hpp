@@ -24,7 +24,7 @@
 namespace icp_daemon_test {
 
 inline const std::string kBin = SEXTANT_BINARY_DIR;
-inline const std::string kDaemon = kBin + "/daemons/icp_odometry/icp-odometry";
+inline const std::string kDaemon = kBin + "/daemons/icp_odometry/sextant-icp-odometry";
 inline const std::string kSim = kBin + "/tools/simulator/sextant-sim";
 inline const std::string kSim3d = kBin + "/tools/lidar3d_simulator/sextant-lidar3d-sim";
 inline const std::string kPlayer = kBin + "/tools/logplayer/sextant-logplayer";

@@ -17,6 +17,6 @@ sextant_test(test_localizer_live
   DEPS sextant::lcmtypes PkgConfig::LCM
   TIMEOUT 300)
 foreach(t lockstep inputs live)
-  add_dependencies(test_localizer_${t} localizer sextant-sim)
+  add_dependencies(test_localizer_${t} sextant-localizer sextant-sim)
 endforeach()
 add_dependencies(test_localizer_live sextant-logplayer)

@@ -19,7 +19,7 @@
 namespace loctest {
 
 inline const std::string kOut = SEXTANT_TEST_OUTPUT_DIR;
-inline const std::string kLocalizer = std::string(SEXTANT_BINARY_DIR) + "/daemons/localizer/localizer";
+inline const std::string kLocalizer = std::string(SEXTANT_BINARY_DIR) + "/daemons/localizer/sextant-localizer";
 inline const std::string kSim = std::string(SEXTANT_BINARY_DIR) + "/tools/simulator/sextant-sim";
 inline const std::string kPlayer = std::string(SEXTANT_BINARY_DIR) + "/tools/logplayer/sextant-logplayer";
 

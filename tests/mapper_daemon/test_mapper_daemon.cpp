@@ -27,7 +27,7 @@ using mapper_test::make_log;
 
 namespace {
 const std::string kOut = SEXTANT_TEST_OUTPUT_DIR;
-const std::string kExe = std::string(SEXTANT_BINARY_DIR) + "/daemons/mapper/mapper";
+const std::string kExe = std::string(SEXTANT_BINARY_DIR) + "/daemons/mapper/sextant-mapper";
 
 std::string read_all(const std::string& p) {
   std::ifstream in(p, std::ios::binary);

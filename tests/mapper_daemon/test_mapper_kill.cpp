@@ -28,7 +28,7 @@
 
 namespace {
 const std::string kOut = SEXTANT_TEST_OUTPUT_DIR;
-const std::string kExe = std::string(SEXTANT_BINARY_DIR) + "/daemons/mapper/mapper";
+const std::string kExe = std::string(SEXTANT_BINARY_DIR) + "/daemons/mapper/sextant-mapper";
 constexpr int kScans = 1500;  // 300 s of log at 5 Hz
 constexpr std::int64_t kT0 = 1'000'000, kDt = 200'000;
 

@@ -29,7 +29,7 @@ namespace {
 const std::string kOut = SEXTANT_TEST_OUTPUT_DIR;
 const std::string kBin = SEXTANT_BINARY_DIR;
 const std::string kIntel = std::string(SEXTANT_SHARED_DATA_DIR) + "/radish/intel-corrected.log.gz";
-const std::string kMapper = kBin + "/daemons/mapper/mapper";
+const std::string kMapper = kBin + "/daemons/mapper/sextant-mapper";
 const std::string kConvert = kBin + "/tools/logplayer/sextant-log-convert";
 const std::string kOffline = kBin + "/tools/map_tools/sextant-map-from-carmen";
 

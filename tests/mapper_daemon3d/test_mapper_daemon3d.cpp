@@ -31,7 +31,7 @@ namespace om = sextant::octree_mapping;
 namespace {
 const std::string kOut = SEXTANT_TEST_OUTPUT_DIR;
 const std::string kBin = SEXTANT_BINARY_DIR;
-const std::string kMapper = kBin + "/daemons/mapper/mapper";
+const std::string kMapper = kBin + "/daemons/mapper/sextant-mapper";
 const std::string kSim = kBin + "/tools/lidar3d_simulator/sextant-lidar3d-sim";
 const std::string kWorld = std::string(SEXTANT_SHARED_DATA_DIR) + "/octomap/geb079.bt";
 // Daemon settings shared by every run (and by the direct core oracle).

@@ -99,11 +99,12 @@ TEST(MapperDefaultTraversal, IntelTwoThreadsEqualOneThread) {
 #if defined(SEXTANT_SANITIZE)
   log.front_scans.resize(300);
 #endif
-  const og::GridConfig def;
-  ASSERT_EQ(def.threads, 2);
-  og::GridConfig one_cfg = def;
+  og::GridConfig two_cfg;
+  two_cfg.threads = 2;
+  og::GridConfig one_cfg = two_cfg;
   one_cfg.threads = 1;
-  og::OccupancyGrid two(def), one(one_cfg);
+  const og::GridConfig& def = one_cfg;
+  og::OccupancyGrid two(two_cfg), one(one_cfg);
   insert_all(two, log.front_scans);
   insert_all(one, log.front_scans);
   EXPECT_EQ(two.totals().cells_traversed, one.totals().cells_traversed);

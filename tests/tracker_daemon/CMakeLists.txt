@@ -5,5 +5,5 @@ sextant_test(test_tracker_daemon
   DEPS sextant::tracker_daemon_lib sextant::color_model_file sextant::kalman sextant::allocation_counter
        sextant::lcmtypes PkgConfig::LCM opencv_core opencv_imgproc opencv_imgcodecs
   TIMEOUT 300)
-add_dependencies(test_tracker_daemon tracker sextant-train-color sextant-log-convert sextant-logplayer
+add_dependencies(test_tracker_daemon sextant-tracker sextant-train-color sextant-log-convert sextant-logplayer
   sextant-track-render)

@@ -34,7 +34,7 @@
 namespace {
 const std::string kData = std::string(SEXTANT_SHARED_DATA_DIR) + "/course/w2/training6";
 const std::string kBin = SEXTANT_BINARY_DIR;
-const std::string kTracker = kBin + "/daemons/tracker/tracker";
+const std::string kTracker = kBin + "/daemons/tracker/sextant-tracker";
 const std::string kTrain = kBin + "/tools/color_training/sextant-train-color";
 const std::string kConvert = kBin + "/tools/logplayer/sextant-log-convert";
 const std::string kPlayer = kBin + "/tools/logplayer/sextant-logplayer";

@@ -13,6 +13,7 @@
 
 #include "sextant/runtime/daemon.hpp"
 #include "sextant/runtime/latency_window.hpp"
+#include "service_notify.hpp"
 
 namespace sextant::runtime {
 
@@ -69,6 +70,7 @@ struct Daemon::Impl {
   struct sigaction old_sigint {};
   struct sigaction old_sigterm {};
   int consecutive_lcm_errors = 0;
+  ServiceNotifier service;  // systemd READY/WATCHDOG/STOPPING (live mode only)
 
   lcm_t* lcm = nullptr;
   std::vector<std::unique_ptr<Input>> inputs;  // stable addresses: LCM holds Input* as userdata

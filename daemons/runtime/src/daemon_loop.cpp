@@ -235,6 +235,8 @@ bool Daemon::poll(int timeout_ms) {
   }
   if (lockstep()) return impl_->replay_step() && !stop_requested();
 
+  impl_->service.ready();
+  impl_->service.tick(steady_us());
   impl_->run_due_timers(impl_->schedule_now());
   const int wait = impl_->ms_until_next_timer(std::clamp(timeout_ms, 0, kMaxWaitMs));
   errno = 0;
@@ -275,6 +277,7 @@ int Daemon::run() {
 void Daemon::shutdown() {
   if (impl_->shut_down || !impl_->configured) return;
   impl_->shut_down = true;
+  if (!lockstep()) impl_->service.stopping();  // before the final save, which may take a while
   for (auto& hook : impl_->shutdown_hooks) {
     try {
       hook();

@@ -117,9 +117,9 @@ double median(std::vector<double> v) {
 }
 
 // The ratio the issue asks for, measured so that this VM's drift (the same binary runs up to
-// 1.5x slower minutes later) cancels: rounds of [our default grid (2 threads), whole log, 5
-// times; the same grid on 1 thread, 5 times; OctoMap, whole log, once], back to back, wall-clock
-// time (the default grid's time is its two threads' elapsed time). Each round's ratio is OctoMap
+// 1.5x slower minutes later) cancels: rounds of [our grid on 2 threads, whole log, 5
+// times; the same grid on 1 thread (the default), 5 times; OctoMap, whole log, once], back to back, wall-clock
+// time (the 2-thread grid's time is its two threads' elapsed time). Each round's ratio is OctoMap
 // over the median of our 5 passes around it; the summary is the median over the rounds.
 // OctoMap's clouds are converted before timing, as BM_OctoMap_Intel pauses its timer for the
 // conversion.
@@ -130,9 +130,11 @@ void BM_InterleavedRatio_Intel(benchmark::State& state) {
   std::vector<octomap::Pointcloud> clouds(intel().scans.size());
   std::vector<octomap::point3d> origins(intel().scans.size());
   for (std::size_t i = 0; i < clouds.size(); ++i) mt::to_octomap_cloud(intel().scans[i], clouds[i], origins[i]);
+  og::GridConfig two_threads = intel_config();
+  two_threads.threads = 2;
   og::GridConfig one_thread = intel_config();
   one_thread.threads = 1;
-  og::OccupancyGrid grids[2] = {og::OccupancyGrid(intel_config()), og::OccupancyGrid(one_thread)};
+  og::OccupancyGrid grids[2] = {og::OccupancyGrid(two_threads), og::OccupancyGrid(one_thread)};
   std::vector<double> ratios[2];
   for (auto _ : state) {
     for (int round = 0; round < kRounds; ++round) {
@@ -157,12 +159,12 @@ void BM_InterleavedRatio_Intel(benchmark::State& state) {
         octo = wall_ms() - t0;
       }
       for (int g = 0; g < 2; ++g) ratios[g].push_back(octo / m[g]);
-      std::printf("INTERLEAVED round %d: ours default (2 threads) median of %d = %.2f ms, 1 thread %.2f ms, "
-                  "OctoMap %.1f ms -> %.1fx (1 thread %.1fx)\n",
+      std::printf("INTERLEAVED round %d: ours on 2 threads median of %d = %.2f ms, 1 thread %.2f ms, "
+                  "OctoMap %.1f ms -> %.1fx (1 thread, default, %.1fx)\n",
                   round + 1, kOursPerRound, m[0], m[1], octo, octo / m[0], octo / m[1]);
     }
   }
-  const char* label[2] = {"default grid (2 threads)", "1 thread"};
+  const char* label[2] = {"grid on 2 threads", "grid on 1 thread (default)"};
   for (int g = 0; g < 2; ++g) {
     const auto [lo, hi] = std::minmax_element(ratios[g].begin(), ratios[g].end());
     std::printf("SUMMARY (interleaved, wall) intel 910 scans 5cm 30m, %s vs OctoMap insertPointCloud: "
@@ -219,8 +221,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
     const double plain = get("BM_PlainFloatGrid_Intel");
     const double octo = get("BM_OctoMap_Intel");
     const char* names[7][2] = {
-        {"BM_OccupancyGrid_Intel/dda:2/once:1/threads:2", "bresenham4, once per scan, 2 threads (DEFAULT)"},
-        {"BM_OccupancyGrid_Intel/dda:2/once:1/threads:1", "bresenham4, once per scan, 1 thread"},
+        {"BM_OccupancyGrid_Intel/dda:2/once:1/threads:2", "bresenham4, once per scan, 2 threads"},
+        {"BM_OccupancyGrid_Intel/dda:2/once:1/threads:1", "bresenham4, once per scan, 1 thread (DEFAULT)"},
         {"BM_OccupancyGrid_Intel/dda:2/once:0/threads:2", "bresenham4, every visit, 2 threads"},
         {"BM_OccupancyGrid_Intel/dda:2/once:0/threads:1", "bresenham4, every visit, 1 thread"},
         {"BM_OccupancyGrid_Intel/dda:0/once:1/threads:1", "bresenham, once per scan"},

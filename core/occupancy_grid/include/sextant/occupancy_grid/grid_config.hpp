@@ -85,11 +85,12 @@ struct GridConfig {
   // traversal when the sensor is inside the map; the other traversals run on one thread. Each
   // thread owns a range of rows (cut inside a row where needed), so no two threads write the
   // same cell, and computes the scan's end points itself; the map is the same whatever the
-  // thread count (tests/mapper_grid). On this project's 2-core VM two threads take the Intel
-  // log from 30-33 to 26-29 ms (tests/bench/mapper); where the two CPUs are hyperthreads of one
-  // core they slow each other and 1 may be faster. A helper thread waits by spinning up to
-  // 200 us after each scan, then sleeps.
-  int threads = 2;
+  // thread count (tests/mapper_grid). Default 1: on a robot computer the daemons share the
+  // cores, and a helper thread that waits for a core another process holds makes the scan wait
+  // too, while one thread needs well under 1 % of a core for a 5 Hz lidar (the whole Intel log,
+  // 910 scans, is tens of ms; tests/bench/mapper). More threads pay only on an idle machine.
+  // A helper thread waits by spinning up to 200 us after each scan, then sleeps.
+  int threads = 1;
 
   // Largest beam count accepted per scan; larger scans are rejected and counted (SICK LMS: 361,
   // Hokuyo UTM-30LX: 1081). Sizes the per-beam end point buffers (25 bytes per beam).
