@@ -1,0 +1,229 @@
+// sextant-monitor: every daemon's sextant::daemon_status_t on the status channel, one row per
+// daemon, redrawn in place on a terminal; --once and --json for scripts (README.md).
+#include <poll.h>
+#include <signal.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <lcm/lcm-cpp.hpp>
+#include <string>
+#include <string_view>
+
+#include "sextant/monitor/status_board.hpp"
+
+namespace {
+
+struct Options {
+  std::string channel = "SEXTANT_STATUS";
+  std::string lcm_url;  // "" = $LCM_DEFAULT_URL, else LCM's default
+  bool once = false;
+  bool json = false;
+  double window = 2.5;       // [s] --once listens this long: two reports of a 1 Hz daemon
+  double period = 0.5;       // [s] redraw period
+  double stale_after = 2.5;  // [s] 1 Hz reports: stale at most 2.5 s + one period after the last
+};
+
+const char* kUsage =
+    "usage: sextant-monitor [options]\n"
+    "  Shows the daemon_status_t reports on the status channel: one row per daemon with its\n"
+    "  state, uptime, latency p50/p99 (handler, ms), input drops, steady-state allocations,\n"
+    "  restarts seen (new pid or uptime going back), input rates (msg/s from two consecutive\n"
+    "  reports) and last error. A daemon with no report for --stale-after seconds is 'stale'.\n"
+    "  On a terminal the table is redrawn in place (q or Ctrl-C quits).\n"
+    "options:\n"
+    "  --channel NAME      status channel (default SEXTANT_STATUS)\n"
+    "  --lcm-url URL       LCM provider (default: $LCM_DEFAULT_URL, else LCM's udpm default)\n"
+    "  --once              listen for --window seconds, print once, exit\n"
+    "  --json              JSON instead of the table (one object; without --once one per line\n"
+    "                      every --period)\n"
+    "  --window S          listening time of --once, seconds (default 2.5)\n"
+    "  --period S          redraw period, seconds (default 0.5)\n"
+    "  --stale-after S     seconds without a report before a daemon is stale (default 2.5)\n"
+    "  --help              this text\n"
+    "Exit status: 0 (--once: at least one daemon reported), 1 --once heard no daemon,\n"
+    "  2 bad command line or LCM URL.\n";
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+double now_s() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+std::string parse_options(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const char* v = nullptr;
+    auto take = [&]() { return (v = i + 1 < argc ? argv[++i] : nullptr) != nullptr; };
+    auto seconds = [&](double& d) -> std::string {
+      if (!take()) return a + ": missing value";
+      const std::string_view s(v);
+      auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), d);
+      if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(d) || d <= 0.0)
+        return a + ": expects a number of seconds > 0, got '" + std::string(s) + "'";
+      return "";
+    };
+    std::string err;
+    if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else if (a == "--channel" || a == "--lcm-url") {
+      if (!take()) return a + ": missing value";
+      (a == "--channel" ? o.channel : o.lcm_url) = v;
+      if (a == "--channel" && o.channel.empty()) return "--channel: empty name";
+    } else if (a == "--once") {
+      o.once = true;
+    } else if (a == "--json") {
+      o.json = true;
+    } else if (a == "--window") {
+      err = seconds(o.window);
+    } else if (a == "--period") {
+      err = seconds(o.period);
+    } else if (a == "--stale-after") {
+      err = seconds(o.stale_after);
+    } else {
+      return "unknown argument '" + a + "' (see --help)";
+    }
+    if (!err.empty()) return err;
+  }
+  return "";
+}
+
+// Raw keys and the alternate screen while a terminal view runs; restored by the destructor.
+class TerminalView {
+ public:
+  explicit TerminalView(bool on) : on_(on) {
+    if (!on_) return;
+    keys_ = ::isatty(0) && ::tcgetattr(0, &saved_) == 0;
+    if (keys_) {
+      termios raw = saved_;
+      raw.c_lflag &= static_cast<tcflag_t>(~(ICANON | ECHO));
+      raw.c_cc[VMIN] = 0;
+      raw.c_cc[VTIME] = 0;
+      ::tcsetattr(0, TCSANOW, &raw);
+    }
+    std::fputs("\x1b[?1049h\x1b[?25l", stdout);  // alternate screen, hide the cursor
+    std::fflush(stdout);
+  }
+  ~TerminalView() {
+    if (!on_) return;
+    std::fputs("\x1b[?25h\x1b[?1049l", stdout);
+    std::fflush(stdout);
+    if (keys_) ::tcsetattr(0, TCSANOW, &saved_);
+  }
+  TerminalView(const TerminalView&) = delete;
+  TerminalView& operator=(const TerminalView&) = delete;
+  [[nodiscard]] bool keys() const { return keys_; }
+
+  void draw(const std::string& header, const std::string& table) const {
+    std::string s = "\x1b[H" + header + "\x1b[K\n";
+    for (std::size_t b = 0; b < table.size();) {
+      const auto e = table.find('\n', b);
+      s += table.substr(b, e - b) + "\x1b[K\n";
+      b = e == std::string::npos ? table.size() : e + 1;
+    }
+    s += "\x1b[J";
+    std::fputs(s.c_str(), stdout);
+    std::fflush(stdout);
+  }
+
+ private:
+  bool on_;
+  bool keys_ = false;
+  termios saved_{};
+};
+
+std::size_t terminal_width() {
+  winsize w{};
+  if (::ioctl(1, TIOCGWINSZ, &w) == 0 && w.ws_col > 0) return w.ws_col;
+  return 0;
+}
+
+struct Receiver {
+  sextant::monitor::StatusBoard* board;
+  void on_message(const lcm::ReceiveBuffer* rbuf, const std::string&) {
+    board->ingest(rbuf->data, rbuf->data_size, now_s());
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  if (const auto err = parse_options(argc, argv, opt); !err.empty()) {
+    std::fprintf(stderr, "sextant-monitor: %s\n", err.c_str());
+    return 2;
+  }
+  lcm::LCM lcm(opt.lcm_url);
+  if (!lcm.good()) {
+    std::fprintf(stderr, "sextant-monitor: --lcm-url '%s': cannot create LCM\n",
+                 opt.lcm_url.c_str());
+    return 2;
+  }
+  sextant::monitor::StatusBoard board(opt.stale_after);
+  Receiver rx{&board};
+  lcm.subscribe(opt.channel, &Receiver::on_message, &rx);
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  ::sigaction(SIGINT, &sa, nullptr);
+  ::sigaction(SIGTERM, &sa, nullptr);
+
+  const bool tty_view = !opt.once && !opt.json && ::isatty(1);
+  TerminalView view(tty_view);
+  const double start = now_s();
+  double next_draw = opt.once ? start + opt.window : start + opt.period;
+  while (!g_stop) {
+    const double t = now_s();
+    if (t >= next_draw) {
+      const std::size_t width = tty_view ? terminal_width() : 0;
+      if (opt.once) break;
+      if (opt.json) {
+        std::printf("%s\n", board.json(t).c_str());
+        std::fflush(stdout);
+      } else if (tty_view) {
+        view.draw("sextant-monitor  " + opt.channel + "  " + std::to_string(board.daemons()) +
+                      " daemon(s)  q quits",
+                  board.table(t, width));
+      } else {
+        std::printf("%s\n", board.table(t, 0).c_str());
+        std::fflush(stdout);
+      }
+      next_draw += opt.period;
+      if (next_draw < t) next_draw = t + opt.period;
+    }
+    pollfd fds[2] = {{lcm.getFileno(), POLLIN, 0}, {0, POLLIN, 0}};
+    const nfds_t n = view.keys() ? 2 : 1;
+    const int timeout_ms = static_cast<int>(std::ceil(std::max(0.0, next_draw - now_s()) * 1e3));
+    if (::poll(fds, n, timeout_ms) > 0) {
+      if (fds[0].revents & POLLIN) lcm.handle();
+      if (n == 2 && (fds[1].revents & POLLIN)) {
+        char c = 0;
+        while (::read(0, &c, 1) == 1)
+          if (c == 'q' || c == 'Q') g_stop = true;
+      }
+    }
+  }
+  if (!opt.once) return 0;
+  const double t = now_s();
+  if (opt.json)
+    std::printf("%s\n", board.json(t).c_str());
+  else
+    std::fputs(board.table(t, 0).c_str(), stdout);
+  if (board.daemons() == 0) {
+    std::fprintf(stderr, "sextant-monitor: no daemon status on %s within %.1f s\n",
+                 opt.channel.c_str(), opt.window);
+    return 1;
+  }
+  return 0;
+}
