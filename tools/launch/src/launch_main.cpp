@@ -212,7 +212,7 @@ class Launcher {
     std::vector<char*> argv;
     for (auto& a : c.argv) argv.push_back(a.data());
     argv.push_back(nullptr);
-    const std::string exec_failed = "sextant-launch: cannot execute " + c.exe + "\n";
+    const std::string exec_failed = "sextant-launch: cannot execute " + c.exe + ": ";
     const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
     if (pid < 0) {
@@ -236,7 +236,10 @@ class Launcher {
       const int devnull = ::open("/dev/null", O_RDONLY);
       if (devnull >= 0) ::dup2(devnull, 0);
       ::execv(c.exe.c_str(), argv.data());
+      const char* why = std::strerror(errno);
       [[maybe_unused]] auto n = ::write(2, exec_failed.data(), exec_failed.size());
+      n = ::write(2, why, std::strlen(why));
+      n = ::write(2, "\n", 1);
       _exit(127);
     }
     ::setpgid(pid, pid);  // also from the parent, so the group exists before any kill

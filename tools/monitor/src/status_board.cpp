@@ -58,12 +58,16 @@ std::int32_t be32(const unsigned char* p) {
                                    static_cast<std::uint32_t>(p[2]) << 8 | p[3]);
 }
 
-// The generated decoder resizes `channels` to the count on the wire before reading them, so the
-// count is checked first: the prefix of daemon_status_t (lcmtypes/daemon_status_t.lcm) is hash
+std::string json_number(double v) { return std::isfinite(v) ? fmt("%.6g", v) : "null"; }
+
+}  // namespace
+
+// The prefix of daemon_status_t (lcmtypes/daemon_status_t.lcm) is hash
 // (8), utime (8), name (int32 length incl. NUL + bytes), pid (4), uptime (8), state (1), then
 // nchannels (4); each channel_stats_t takes at least 38 bytes (an empty string is 5, boolean 1,
 // four int64 32).
-bool channel_count_fits(const unsigned char* p, std::size_t n) {
+bool channel_count_fits(const void* data, std::size_t n) {
+  const auto* p = static_cast<const unsigned char*>(data);
   if (n < 20) return false;
   const std::int32_t name_len = be32(p + 16);
   if (name_len < 1 || static_cast<std::size_t>(name_len) > n - 20) return false;
@@ -72,10 +76,6 @@ bool channel_count_fits(const unsigned char* p, std::size_t n) {
   const std::int32_t count = be32(p + at);
   return count >= 0 && static_cast<std::size_t>(count) <= (n - at - 4) / 38;
 }
-
-std::string json_number(double v) { return std::isfinite(v) ? fmt("%.6g", v) : "null"; }
-
-}  // namespace
 
 std::string json_string(const std::string& s) {
   std::string o = "\"";
@@ -113,8 +113,7 @@ std::string json_string(const std::string& s) {
 
 bool StatusBoard::ingest(const void* data, std::size_t size, double now) {
   daemon_status_t m;
-  bool ok = size <= static_cast<std::size_t>(INT32_MAX) &&
-            channel_count_fits(static_cast<const unsigned char*>(data), size);
+  bool ok = size <= static_cast<std::size_t>(INT32_MAX) && channel_count_fits(data, size);
   try {
     // A zero string length on the wire makes the generated decoder throw (length_error).
     ok = ok && m.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size);

@@ -66,6 +66,11 @@ class StatusBoard {
   std::map<std::string, Entry> entries_;
 };
 
+// True when the channel count of an encoded daemon_status_t fits in its `size` bytes. The
+// generated decoder resizes `channels` to that count before reading them, so ingest() checks
+// it first: a corrupted count cannot make the monitor allocate gigabytes.
+[[nodiscard]] bool channel_count_fits(const void* data, std::size_t size);
+
 // `s` as a JSON string literal: quotes, backslash and control characters escaped, invalid UTF-8
 // bytes replaced by U+FFFD.
 [[nodiscard]] std::string json_string(const std::string& s);
