@@ -109,7 +109,7 @@ restart)
   [ "$rc" -eq 0 ] || fail "launcher exit code $rc after a daemon exited 0"
   grep -qE "mapper \(pid [0-9]+\) exited with status 0 after [0-9.]+ s; not restarted" "$log" ||
     fail "no 'not restarted' line"
-  grep -q "restart" "$log" | grep -v "not restarted" && fail "restarted a daemon that exited 0"
+  grep "restart" "$log" | grep -vq "not restarted" && fail "restarted a daemon that exited 0"
   ;;
 signals)
   for sig in TERM INT; do

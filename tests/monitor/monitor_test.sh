@@ -108,9 +108,9 @@ once)
     echo "ODOM 0 0 0 0 0 0 $t monitor-test $t" >> odom.clf
     k=$((k + 1))
   done
-  "$build/tools/logplayer/sextant-log-convert" odom.clf odom.lcmlog > monitor.convert 2>&1 ||
+  timeout 30 "$build/tools/logplayer/sextant-log-convert" odom.clf odom.lcmlog > monitor.convert 2>&1 ||
     fail "sextant-log-convert"
-  "$build/tools/logplayer/sextant-logplayer" --quiet --no-keyboard --lcm-url "$URL" odom.lcmlog &
+  timeout 30 "$build/tools/logplayer/sextant-logplayer" --quiet --no-keyboard --lcm-url "$URL" odom.lcmlog &
   P=$!
   sleep 2
   timeout 20 "$monitor" --once --json --window 3 --lcm-url "$URL" > monitor.json 2> monitor.err
@@ -143,6 +143,10 @@ once)
   timeout 20 "$monitor" --lcm-url bogus://x > monitor.bad 2>&1
   [ $? -eq 2 ] || fail "a bad URL should exit 2"
   grep -qF "sextant-monitor: --lcm-url 'bogus://x': cannot create LCM" monitor.bad || fail "bad URL message"
+  timeout 10 "$monitor" --help > monitor.help 2>&1 || fail "--help exit code"
+  grep -q "^usage: sextant-monitor \[options\]" monitor.help || fail "--help text"
+  grep -qE -- "--stale-after S +seconds without a report before a daemon is stale \(default 2.5\)" \
+    monitor.help || fail "--help: --stale-after default"
   stop_stack
   ;;
 tmux)

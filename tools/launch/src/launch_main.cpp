@@ -22,7 +22,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sextant/launch/stack_file.hpp"
@@ -37,35 +39,72 @@ struct Options {
   double backoff_initial = 0.5;  // [s] first restart delay; doubles per consecutive quick crash
   double backoff_max = 30.0;     // [s]
   double start_grace = 5.0;      // [s] a crash within this time of the start is a start failure
-  int max_start_failures = 5;    // consecutive start failures before giving up (systemd's burst)
+  int max_start_failures = 5;    // in a row before giving up (systemd's StartLimitBurst default)
   double stop_timeout = 20.0;    // [s] after the forwarded signal, then SIGKILL
   bool check = false;
 };
 
-const char* kUsage =
-    "usage: sextant-launch [options] STACK.conf\n"
-    "  Starts the daemons listed in STACK.conf (each with --config FILE and its args, all on the\n"
-    "  stack's LCM URL via $LCM_DEFAULT_URL), restarts one that crashes (non-zero exit or signal)\n"
-    "  after 0.5 s, 1 s, 2 s, ... (a daemon that exits 0 is not restarted), gives up on one that\n"
-    "  fails within the start grace N times in a row and then stops the stack, forwards\n"
-    "  SIGINT/SIGTERM to every daemon and exits when all have stopped. One line per start, exit\n"
-    "  and restart on stderr.\n"
-    "options:\n"
-    "  --bin-dir DIR             look for sextant-<daemon> in DIR first\n"
-    "  --lcm-url URL             LCM URL for every daemon (overrides the stack file's lcm-url)\n"
-    "  --backoff-initial S       first restart delay, seconds (default 0.5)\n"
-    "  --backoff-max S           longest restart delay, seconds (default 30)\n"
-    "  --start-grace S           a crash within S seconds of its start is a start failure (default "
-    "5)\n"
-    "  --max-start-failures N    start failures in a row before giving up (default 5)\n"
-    "  --stop-timeout S          seconds between the forwarded signal and SIGKILL (default 20)\n"
-    "  --check                   read the stack file, resolve executables, print the commands, "
-    "exit\n"
-    "  --help                    this text\n"
-    "Exit status: 0 every daemon stopped with status 0 (or by the forwarded signal); 1 a daemon "
-    "was\n"
-    "  given up, killed at the stop timeout or exited non-zero while stopping; 2 bad command line\n"
-    "  or stack file (the message names file:line).\n";
+std::string format_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// One row per option: the option table drives parsing and --help (defaults read from the fields).
+struct Flag {
+  const char* name;
+  const char* arg;  // "" for a switch
+  const char* doc;
+  std::string* text = nullptr;
+  double* number = nullptr;
+  int* integer = nullptr;
+  bool* on = nullptr;
+  double min = 0.0;
+};
+
+std::vector<Flag> flags(Options& o) {
+  return {
+      {"--bin-dir", "DIR", "look for sextant-<daemon> in DIR first", &o.bin_dir},
+      {"--lcm-url", "URL", "LCM URL of every daemon (overrides the stack file's lcm-url)",
+       &o.lcm_url},
+      {"--backoff-initial", "S", "first restart delay, seconds", nullptr, &o.backoff_initial},
+      {"--backoff-max", "S", "longest restart delay, seconds", nullptr, &o.backoff_max},
+      {"--start-grace", "S", "a crash within S seconds of its start is a start failure", nullptr,
+       &o.start_grace},
+      {"--max-start-failures", "N", "start failures in a row before giving up", nullptr, nullptr,
+       &o.max_start_failures, nullptr, 1.0},
+      {"--stop-timeout", "S", "seconds between the forwarded signal and SIGKILL", nullptr,
+       &o.stop_timeout},
+      {"--check", "", "read the stack file, resolve the executables, print the commands, exit",
+       nullptr, nullptr, nullptr, &o.check},
+  };
+}
+
+std::string usage() {
+  Options defaults;
+  std::string u =
+      "usage: sextant-launch [options] STACK.conf\n"
+      "  Starts the daemons listed in STACK.conf (each with --config FILE and its args, all on\n"
+      "  the stack's LCM URL via $LCM_DEFAULT_URL), restarts one that crashes (non-zero exit or\n"
+      "  signal) after --backoff-initial, doubling per crash within --start-grace (a daemon that\n"
+      "  exits 0 is not restarted), gives up on one that fails within the start grace\n"
+      "  --max-start-failures times in a row and then stops the stack, forwards SIGINT/SIGTERM\n"
+      "  to every daemon and exits when all have stopped. One line per start, exit and restart\n"
+      "  on stderr.\noptions:\n";
+  for (const auto& f : flags(defaults)) {
+    std::string head = std::string("  ") + f.name + (*f.arg ? " " : "") + f.arg;
+    head.resize(std::max<std::size_t>(head.size() + 1, 27), ' ');
+    std::string def;
+    if (f.number) def = " (default " + format_number(*f.number) + ")";
+    if (f.integer) def = " (default " + std::to_string(*f.integer) + ")";
+    u += head + f.doc + def + "\n";
+  }
+  u += "  --help                   this text\n"
+       "Exit status: 0 every daemon stopped with status 0 (or by the forwarded signal); 1 a\n"
+       "  daemon was given up, killed at the stop timeout or exited non-zero while stopping;\n"
+       "  2 bad command line or stack file (the message names file:line).\n";
+  return u;
+}
 
 double now_s() {
   timespec t{};
@@ -73,53 +112,52 @@ double now_s() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-bool parse_number(const char* s, double& v, double min) {
-  const std::string_view sv(s);
+bool parse_number(std::string_view sv, double& v, double min) {
   auto [p, ec] = std::from_chars(sv.data(), sv.data() + sv.size(), v);
   return ec == std::errc() && p == sv.data() + sv.size() && std::isfinite(v) && v >= min;
 }
 
-// nullopt-like: "" on success, else the message.
+// "" on success, else the message. Options take their value as the next word or after '='.
 std::string parse_options(int argc, char** argv, Options& o) {
+  const auto table = flags(o);
   for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    auto number = [&](double& d, double min) -> std::string {
-      const char* v = value();
-      if (!v || !parse_number(v, d, min)) return a + ": expects a number >= " + std::to_string(min);
-      return "";
-    };
-    std::string err;
+    std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
+      std::fputs(usage().c_str(), stdout);
       std::exit(0);
-    } else if (a == "--bin-dir" || a == "--lcm-url") {
-      const char* v = value();
-      if (!v) return a + ": missing value";
-      (a == "--bin-dir" ? o.bin_dir : o.lcm_url) = v;
-    } else if (a == "--backoff-initial") {
-      err = number(o.backoff_initial, 0.0);
-    } else if (a == "--backoff-max") {
-      err = number(o.backoff_max, 0.0);
-    } else if (a == "--start-grace") {
-      err = number(o.start_grace, 0.0);
-    } else if (a == "--stop-timeout") {
-      err = number(o.stop_timeout, 0.0);
-    } else if (a == "--max-start-failures") {
-      double n = 0;
-      err = number(n, 1.0);
-      if (err.empty() && n != std::floor(n)) err = a + ": expects an integer";
-      o.max_start_failures = static_cast<int>(std::min(n, 1e6));
-    } else if (a == "--check") {
-      o.check = true;
-    } else if (a.size() > 1 && a[0] == '-') {
-      return "unknown option '" + a + "' (see --help)";
-    } else if (o.stack.empty()) {
-      o.stack = a;
-    } else {
-      return "one stack file expected, got '" + o.stack + "' and '" + a + "'";
     }
-    if (!err.empty()) return err;
+    if (a.size() < 2 || a[0] != '-') {
+      if (!o.stack.empty()) return "one stack file expected, got '" + o.stack + "' and '" + a + "'";
+      o.stack = a;
+      continue;
+    }
+    std::optional<std::string> value;
+    if (const auto eq = a.find('='); eq != std::string::npos) {
+      value = a.substr(eq + 1);
+      a.resize(eq);
+    }
+    const auto f =
+        std::find_if(table.begin(), table.end(), [&](const Flag& t) { return a == t.name; });
+    if (f == table.end()) return "unknown option '" + a + "' (see --help)";
+    if (f->on) {
+      if (value) return a + ": takes no value";
+      *f->on = true;
+      continue;
+    }
+    if (!value) {
+      if (i + 1 >= argc) return a + ": missing value";
+      value = argv[++i];
+    }
+    if (f->text) {
+      *f->text = *value;
+      continue;
+    }
+    double v = 0.0;
+    if (!parse_number(*value, v, f->min) || (f->integer && (v != std::floor(v) || v > 1e6)))
+      return a + ": expects " + (f->integer ? "an integer" : "a number") +
+             " >= " + format_number(f->min) + ", got '" + *value + "'";
+    if (f->number) *f->number = v;
+    if (f->integer) *f->integer = static_cast<int>(v);
   }
   if (o.stack.empty()) return "missing STACK.conf (see --help)";
   return "";
@@ -388,6 +426,11 @@ int main(int argc, char** argv) {
     return 0;
   }
 
+  // An ignored signal never reaches a signalfd: a launcher started in the background of a
+  // non-interactive shell inherits SIGINT ignored, and must still forward it. (SIGHUP keeps an
+  // inherited SIG_IGN, as under nohup.)
+  ::signal(SIGINT, SIG_DFL);
+  ::signal(SIGTERM, SIG_DFL);
   sigset_t mask;
   sigemptyset(&mask);
   for (int s : {SIGCHLD, SIGINT, SIGTERM, SIGHUP}) sigaddset(&mask, s);

@@ -7,6 +7,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <charconv>
 #include <cmath>
@@ -30,25 +31,60 @@ struct Options {
   double stale_after = 2.5;  // [s] 1 Hz reports: stale at most 2.5 s + one period after the last
 };
 
-const char* kUsage =
-    "usage: sextant-monitor [options]\n"
-    "  Shows the daemon_status_t reports on the status channel: one row per daemon with its\n"
-    "  state, uptime, latency p50/p99 (handler, ms), input drops, steady-state allocations,\n"
-    "  restarts seen (new pid or uptime going back), input rates (msg/s from two consecutive\n"
-    "  reports) and last error. A daemon with no report for --stale-after seconds is 'stale'.\n"
-    "  On a terminal the table is redrawn in place (q or Ctrl-C quits).\n"
-    "options:\n"
-    "  --channel NAME      status channel (default SEXTANT_STATUS)\n"
-    "  --lcm-url URL       LCM provider (default: $LCM_DEFAULT_URL, else LCM's udpm default)\n"
-    "  --once              listen for --window seconds, print once, exit\n"
-    "  --json              JSON instead of the table (one object; without --once one per line\n"
-    "                      every --period)\n"
-    "  --window S          listening time of --once, seconds (default 2.5)\n"
-    "  --period S          redraw period, seconds (default 0.5)\n"
-    "  --stale-after S     seconds without a report before a daemon is stale (default 2.5)\n"
-    "  --help              this text\n"
-    "Exit status: 0 (--once: at least one daemon reported), 1 --once heard no daemon,\n"
-    "  2 bad command line or LCM URL.\n";
+std::string format_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+// One row per option: the table drives parsing and --help (defaults read from the fields).
+struct Flag {
+  const char* name;
+  const char* arg;  // "" for a switch
+  const char* doc;
+  std::string* text = nullptr;
+  double* seconds = nullptr;  // > 0
+  bool* on = nullptr;
+};
+
+std::vector<Flag> flags(Options& o) {
+  return {
+      {"--channel", "NAME", "status channel", &o.channel},
+      {"--lcm-url", "URL", "LCM provider (\"\" = $LCM_DEFAULT_URL, else LCM's udpm default)",
+       &o.lcm_url},
+      {"--once", "", "listen for --window seconds, print once, exit", nullptr, nullptr, &o.once},
+      {"--json", "",
+       "JSON instead of the table (without --once: one object per line every --period)", nullptr,
+       nullptr, &o.json},
+      {"--window", "S", "listening time of --once, seconds", nullptr, &o.window},
+      {"--period", "S", "redraw period, seconds", nullptr, &o.period},
+      {"--stale-after", "S", "seconds without a report before a daemon is stale", nullptr,
+       &o.stale_after},
+  };
+}
+
+std::string usage() {
+  Options defaults;
+  std::string u =
+      "usage: sextant-monitor [options]\n"
+      "  Shows the daemon_status_t reports on the status channel: one row per daemon with its\n"
+      "  state, uptime, latency p50/p99 (handler, ms), input drops, steady-state allocations,\n"
+      "  restarts seen (new pid or uptime going back), last error and input rates (msg/s from\n"
+      "  two consecutive reports). A daemon with no report for --stale-after seconds is 'stale'.\n"
+      "  On a terminal the table is redrawn in place (q or Ctrl-C quits).\noptions:\n";
+  for (const auto& f : flags(defaults)) {
+    std::string head = std::string("  ") + f.name + (*f.arg ? " " : "") + f.arg;
+    head.resize(std::max<std::size_t>(head.size() + 1, 20), ' ');
+    std::string def;
+    if (f.text && !f.text->empty()) def = " (default " + *f.text + ")";
+    if (f.seconds) def = " (default " + format_number(*f.seconds) + ")";
+    u += head + f.doc + def + "\n";
+  }
+  u += "  --help            this text\n"
+       "Exit status: 0 (--once: at least one daemon reported), 1 --once heard no daemon,\n"
+       "  2 bad command line or LCM URL.\n";
+  return u;
+}
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
@@ -59,42 +95,43 @@ double now_s() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+// "" on success, else the message. Options take their value as the next word or after '='.
 std::string parse_options(int argc, char** argv, Options& o) {
+  const auto table = flags(o);
   for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const char* v = nullptr;
-    auto take = [&]() { return (v = i + 1 < argc ? argv[++i] : nullptr) != nullptr; };
-    auto seconds = [&](double& d) -> std::string {
-      if (!take()) return a + ": missing value";
-      const std::string_view s(v);
-      auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), d);
-      if (ec != std::errc() || p != s.data() + s.size() || !std::isfinite(d) || d <= 0.0)
-        return a + ": expects a number of seconds > 0, got '" + std::string(s) + "'";
-      return "";
-    };
-    std::string err;
+    std::string a = argv[i];
     if (a == "--help" || a == "-h") {
-      std::fputs(kUsage, stdout);
+      std::fputs(usage().c_str(), stdout);
       std::exit(0);
-    } else if (a == "--channel" || a == "--lcm-url") {
-      if (!take()) return a + ": missing value";
-      (a == "--channel" ? o.channel : o.lcm_url) = v;
-      if (a == "--channel" && o.channel.empty()) return "--channel: empty name";
-    } else if (a == "--once") {
-      o.once = true;
-    } else if (a == "--json") {
-      o.json = true;
-    } else if (a == "--window") {
-      err = seconds(o.window);
-    } else if (a == "--period") {
-      err = seconds(o.period);
-    } else if (a == "--stale-after") {
-      err = seconds(o.stale_after);
-    } else {
-      return "unknown argument '" + a + "' (see --help)";
     }
-    if (!err.empty()) return err;
+    std::optional<std::string> value;
+    if (const auto eq = a.find('='); eq != std::string::npos && a.rfind("--", 0) == 0) {
+      value = a.substr(eq + 1);
+      a.resize(eq);
+    }
+    const auto f =
+        std::find_if(table.begin(), table.end(), [&](const Flag& t) { return a == t.name; });
+    if (f == table.end()) return "unknown argument '" + a + "' (see --help)";
+    if (f->on) {
+      if (value) return a + ": takes no value";
+      *f->on = true;
+      continue;
+    }
+    if (!value) {
+      if (i + 1 >= argc) return a + ": missing value";
+      value = argv[++i];
+    }
+    if (f->text) {
+      *f->text = *value;
+      continue;
+    }
+    double d = 0.0;
+    auto [p, ec] = std::from_chars(value->data(), value->data() + value->size(), d);
+    if (ec != std::errc() || p != value->data() + value->size() || !std::isfinite(d) || d <= 0.0)
+      return a + ": expects a number of seconds > 0, got '" + *value + "'";
+    *f->seconds = d;
   }
+  if (o.channel.empty()) return "--channel: empty name";
   return "";
 }
 
