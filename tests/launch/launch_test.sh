@@ -4,7 +4,8 @@
 # Usage: launch_test.sh CASE BUILD_DIR OUT_DIR
 #   restart   a daemon killed with SIGKILL is restarted after 0.5 s, then 1 s (backoff doubles);
 #             one that exits 0 is not restarted
-#   signals   SIGTERM and SIGINT are forwarded to every daemon; all exit 0, the launcher exits 0
+#   signals   SIGTERM and SIGINT are forwarded to every daemon; all exit 0, the launcher exits 0;
+#             a daemon ignoring SIGTERM is killed at --stop-timeout, or at once on a second signal
 #   errors    unknown daemon / key, missing config, bad exec, a daemon exiting at start: exit
 #             code and a message naming the stack file and line; --check with --bin-dir
 #   orphans   the launcher killed with SIGKILL leaves no daemon running (PR_SET_PDEATHSIG)
@@ -135,6 +136,29 @@ signals)
     done
     grep -q "sextant-launch: all daemons stopped" "$log" || fail "no final line"
     grep -q "restart" "$log" && fail "SIG$sig: a daemon was restarted while stopping"
+  done
+  # A daemon that ignores SIGTERM is killed --stop-timeout seconds later (exit code 1); a second
+  # signal kills at once.
+  printf '#!/bin/sh\ntrap "" TERM\necho deaf-started >&2\nwhile :; do sleep 0.1; done\n' > deaf.sh
+  chmod 755 deaf.sh
+  printf '[mapper]\nexec = deaf.sh\n[localizer]\nargs = --lcm_url memq://\n' > deaf.conf
+  for second in no yes; do
+    "$launch" --stop-timeout 1 deaf.conf > "$log" 2>&1 &
+    L=$!
+    wait_for "deaf-started" 10
+    wait_for "effective config:" 10
+    kill -TERM "$L"
+    [ $second = yes ] && sleep 0.2 && kill -TERM "$L"
+    wait_launcher "$L" 20
+    [ "$rc" -eq 1 ] || fail "a daemon killed at the stop timeout: exit code $rc, expected 1"
+    grep -qE "mapper \(pid [0-9]+\) killed by signal 9 \(Killed\)" "$log" || fail "deaf daemon not killed"
+    grep -qE "localizer \(pid [0-9]+\) exited with status 0" "$log" || fail "localizer not stopped in order"
+    if [ $second = no ]; then
+      grep -qF "sextant-launch: mapper (pid $(started mapper)) still running 1 s after the signal: SIGKILL" "$log" ||
+        fail "no stop-timeout line"
+    else
+      grep -q "still running" "$log" && fail "the second signal did not kill at once"
+    fi
   done
   ;;
 errors)

@@ -7,7 +7,8 @@
 #          ODOMETRY at 10 Hz by sextant-logplayer: pids equal the launcher's, rates match the
 #          publication rates; no daemon -> exit 1; a bad URL -> exit 2
 #   tmux   the terminal view in a tmux pane (send-keys / capture-pane) on a three-daemon stack:
-#          redrawn in place, the mapper's row turns stale within 3 s of its exit, q quits
+#          redrawn in place, the mapper's row turns stale within 3 s of its exit, a daemon
+#          killed and restarted by the launcher shows its new pid and 1 restart, q quits
 set -u
 case_name=$1
 build=$2
@@ -188,6 +189,12 @@ tmux)
   grep -qE "^localizer +[0-9]+ +(running|degraded)" pane.txt || fail "localizer turned stale too"
   grep -qE "^icp_odometry +[0-9]+ +running" pane.txt || fail "icp_odometry turned stale too"
   cp pane.txt pane_stale.txt
+  # A crash (SIGKILL): the launcher restarts icp-odometry; the row shows the new pid, 1 restart.
+  c=$(started icp-odometry)
+  kill -KILL "$c"
+  wait_for "$log" "restart icp-odometry \(restart 1\) pid" 10
+  c2=$(started icp-odometry)
+  until_pane "^icp_odometry +$c2 +running +[0-9:]+ +[0-9.]+ +[0-9.]+ +0 +0 +1 " 10
   $T send-keys -t mon q
   until_pane "monitor-exit-0" 5
   $T kill-server
