@@ -2,9 +2,10 @@
 // exponential backoff, forwards SIGINT/SIGTERM and exits when all have stopped (README.md).
 //
 // One thread, one loop: SIGCHLD, SIGINT, SIGTERM and SIGHUP are blocked and read from a
-// signalfd; poll() wakes for them or for the next restart / stop deadline. Each child runs in
-// its own process group with PR_SET_PDEATHSIG = SIGTERM, so it stops (orderly: daemons save
-// their state on SIGTERM) when the launcher dies, even by SIGKILL.
+// signalfd; poll() wakes for them or for the next restart / stop deadline. Each child leads its
+// own process group (signals are sent to the group, so a wrapper script's children get them
+// too) and has PR_SET_PDEATHSIG = SIGTERM, so it stops (orderly: daemons save their state on
+// SIGTERM) when the launcher dies, even by SIGKILL.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -216,7 +217,7 @@ class Launcher {
                          "sextant-launch: %s (pid %d) still running %.0f s after the "
                          "signal: SIGKILL\n",
                          c.entry->daemon.c_str(), c.pid, opt_.stop_timeout);
-            ::kill(c.pid, SIGKILL);
+            ::kill(-c.pid, SIGKILL);
             failed_ = true;
           }
         killed_ = true;
@@ -344,7 +345,7 @@ class Launcher {
     if (stopping_) {
       // A second signal: do not wait for orderly shutdowns.
       for (auto& c : children_)
-        if (c.state == State::kRunning) ::kill(c.pid, SIGKILL);
+        if (c.state == State::kRunning) ::kill(-c.pid, SIGKILL);
       killed_ = true;
       return;
     }
@@ -356,7 +357,7 @@ class Launcher {
       if (c.state == State::kRunning) {
         std::fprintf(stderr, "sextant-launch: %s (pid %d): sending %s\n", c.entry->daemon.c_str(),
                      c.pid, sigabbrev_np(signo));
-        ::kill(c.pid, signo);
+        ::kill(-c.pid, signo);
       }
     }
   }
