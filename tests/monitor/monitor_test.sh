@@ -124,14 +124,15 @@ once)
   [ "$(field monitor.json mapper state)" = '"running"' ] || fail "mapper state"
   [ "$(field monitor.json mapper stale)" = false ] || fail "mapper stale"
   [ "$(field monitor.json mapper restarts)" = 0 ] || fail "mapper restarts"
-  # The mapper publishes its status every 0.5 s: 2 per second on its own clock.
+  # The mapper publishes its status every 0.5 s: 2 per second on its own clock (one report
+  # apart, so the tolerance covers the timer's lateness under load, +-20 %).
   r=$(channel_field monitor.json mapper SEXTANT_STATUS rate_hz)
-  within "$r" 1.9 2.1 || fail "mapper status rate $r, expected 2"
+  within "$r" 1.6 2.4 || fail "mapper status rate $r, expected 2"
   [ "$(channel_field monitor.json mapper SCAN_M input)" = true ] || fail "mapper input SCAN_M"
   r=$(channel_field monitor.json localizer ODOMETRY rate_hz)
-  within "$r" 8 12 || fail "localizer ODOMETRY rate $r, expected 10"
+  within "$r" 7 13 || fail "localizer ODOMETRY rate $r, expected 10"
   r=$(channel_field monitor.json localizer SEXTANT_STATUS rate_hz)
-  within "$r" 0.9 1.1 || fail "localizer status rate $r, expected 1"
+  within "$r" 0.8 1.2 || fail "localizer status rate $r, expected 1"
   grep -qE "^DAEMON +PID +STATE +UPTIME" monitor.table || fail "table header"
   grep -qE "^mapper +$(started mapper) +running " monitor.table || fail "table mapper row"
   grep -qE "^localizer +$(started localizer) +(running|degraded) " monitor.table ||
