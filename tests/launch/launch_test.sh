@@ -30,7 +30,9 @@ fail() {
   exit 1
 }
 
-# wait_for PATTERN SECONDS: until the launcher's output matches PATTERN (grep -E).
+# wait_for PATTERN SECONDS: until the launcher's output matches PATTERN (grep -E). Every start
+# truncates $log first, in this shell: the background job's own redirection may happen after
+# the next wait_for has read the previous run's lines.
 wait_for() {
   i=0
   while ! grep -qE "$1" "$log" 2>/dev/null; do
@@ -80,6 +82,7 @@ wait_launcher() {
 case $case_name in
 restart)
   printf 'lcm-url = memq://\n[mapper]\n[localizer]\n' > stack.conf
+  : > "$log"
   "$launch" stack.conf > "$log" 2>&1 &
   L=$!
   wait_for "start localizer pid" 10
@@ -104,6 +107,7 @@ restart)
   [ "$(grep -c 'sextant-launch: start localizer' "$log")" -eq 1 ] || fail "localizer restarted"
   # A daemon that exits 0 (here: --help) is not restarted, and the launcher then ends with 0.
   printf '[mapper]\nargs = --help\n' > once.conf
+  : > "$log"
   "$launch" once.conf > "$log" 2>&1 &
   L=$!
   wait_launcher "$L" 10
@@ -115,6 +119,7 @@ restart)
 signals)
   for sig in TERM INT; do
     printf 'lcm-url = memq://\n[mapper]\n[localizer]\n[icp-odometry]\n' > stack.conf
+    : > "$log"
     "$launch" stack.conf > "$log" 2>&1 &
     L=$!
     wait_for "start icp-odometry pid" 10
@@ -143,12 +148,18 @@ signals)
   chmod 755 deaf.sh
   printf '[mapper]\nexec = deaf.sh\n[localizer]\nargs = --lcm_url memq://\n' > deaf.conf
   for second in no yes; do
-    "$launch" --stop-timeout 1 deaf.conf > "$log" 2>&1 &
+    stop_s=1
+    [ $second = yes ] && stop_s=60
+    : > "$log"
+    "$launch" --stop-timeout $stop_s deaf.conf > "$log" 2>&1 &
     L=$!
     wait_for "deaf-started" 10
     wait_for "effective config:" 10
     kill -TERM "$L"
-    [ $second = yes ] && sleep 0.2 && kill -TERM "$L"
+    if [ $second = yes ]; then
+      wait_for "localizer \(pid [0-9]+\) exited with status 0" 10
+      kill -TERM "$L"
+    fi
     wait_launcher "$L" 20
     [ "$rc" -eq 1 ] || fail "a daemon killed at the stop timeout: exit code $rc, expected 1"
     grep -qE "mapper \(pid [0-9]+\) killed by signal 9 \(Killed\)" "$log" || fail "deaf daemon not killed"
@@ -217,6 +228,7 @@ errors)
   ;;
 orphans)
   printf 'lcm-url = memq://\n[mapper]\n[localizer]\n' > stack.conf
+  : > "$log"
   "$launch" stack.conf > "$log" 2>&1 &
   L=$!
   wait_for "start localizer pid" 10

@@ -55,8 +55,10 @@ started() {
   grep -E "sextant-launch: (re)?start $1 " "$log" | tail -n 1 | sed -E 's/.* pid ([0-9]+).*/\1/'
 }
 
-# start_stack N: starts the launcher on stack.conf and waits for N effective-config lines.
+# start_stack N: starts the launcher on stack.conf and waits for N effective-config lines
+# ($log is truncated first, in this shell, so no wait reads an earlier run's lines).
 start_stack() {
+  : > "$log"
   "$launch" stack.conf > "$log" 2>&1 &
   L=$!
   i=0
