@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <limits>
 #include <random>
+#include <regex>
 #include <sextant/daemon_status_t.hpp>
 #include <vector>
 
@@ -36,8 +38,11 @@ daemon_status_t status(const std::string& name, int pid, double uptime,
   m.state = daemon_status_t::STATE_RUNNING;
   m.channels = std::move(channels);
   m.nchannels = static_cast<std::int32_t>(m.channels.size());
+  m.processed = 0;
   m.latency_p50 = 250.0;
   m.latency_p99 = 1250.0;
+  m.latency_max = 2000.0;
+  m.steady_state_allocations = 0;
   return m;
 }
 
@@ -196,6 +201,22 @@ TEST(StatusBoard, TableAndJsonShowEveryDaemon) {
   EXPECT_NE(j.find("\"steady_state_allocations\":9,"), std::string::npos);
   EXPECT_NE(j.find("\"rate_hz\":null"), std::string::npos);
   EXPECT_LT(j.find("localizer"), j.find("mapper"));
+}
+
+TEST(StatusBoard, NonFiniteNumbersPrintAsDashAndNull) {
+  StatusBoard board;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto m = status("bad", 1, nan, {channel("IN", true, 5)});
+  m.latency_p50 = std::numeric_limits<double>::infinity();
+  ASSERT_TRUE(feed(board, m, 0.0));
+  m.uptime = 1e300;
+  ASSERT_TRUE(feed(board, m, 0.5));
+  const auto t = board.table(0.5, 0);
+  EXPECT_TRUE(std::regex_search(t, std::regex("\nbad +1 +running +- +inf +1\\.25 +0 +0 +0 "))) << t;
+  const auto j = board.json(0.5);
+  EXPECT_NE(j.find("\"uptime_s\":1e+300,"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"latency_p50_us\":null,"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"rate_hz\":null"), std::string::npos) << j;  // no rate across a NaN uptime
 }
 
 TEST(StatusBoard, JsonStringsFollowRfc8259) {

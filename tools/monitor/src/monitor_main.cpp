@@ -49,7 +49,7 @@ struct Flag {
 
 std::vector<Flag> flags(Options& o) {
   return {
-      {"--channel", "NAME", "status channel", &o.channel},
+      {"--channel", "NAME", "status channel (LCM matches it as a regular expression)", &o.channel},
       {"--lcm-url", "URL", "LCM provider (\"\" = $LCM_DEFAULT_URL, else LCM's udpm default)",
        &o.lcm_url},
       {"--once", "", "listen for --window seconds, print once, exit", nullptr, nullptr, &o.once},

@@ -29,8 +29,10 @@ std::string fmt(const char* f, double v) {
   return b;
 }
 
+// h:mm:ss; "-" for a value no daemon can have been up for (negative, NaN, over 10^9 s).
 std::string hms(double s) {
-  const long t = static_cast<long>(std::max(0.0, s));
+  if (!(s >= 0.0 && s < 1e9)) return "-";
+  const long t = static_cast<long>(s);
   char b[48];
   std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
   return b;
