@@ -94,7 +94,7 @@ restart)
   m2=$(started mapper)
   [ "$m2" != "$m1" ] || fail "no new mapper pid"
   kill -0 "$m2" || fail "restarted mapper $m2 is not running"
-  grep -q daemons/mapper/mapper /proc/"$m2"/cmdline || fail "pid $m2 is not the mapper"
+  grep -q daemons/mapper/sextant-mapper /proc/"$m2"/cmdline || fail "pid $m2 is not the mapper"
   # Killed again within the start grace (5 s): the delay doubles.
   kill -KILL "$m2"
   wait_for "mapper \(pid $m2\) killed by signal 9 \(Killed\) after [0-9.]+ s; restart 2 in 1.0 s" 5
@@ -210,17 +210,17 @@ errors)
   grep -qE "localizer \(pid [0-9]+\) exited with status 0" "$log" || fail "localizer not stopped"
   # --check: the resolved commands; --bin-dir is searched first, --lcm-url overrides the file.
   mkdir -p bin
-  ln -sf "$build/daemons/mapper/mapper" bin/sextant-mapper
+  ln -sf "$build/daemons/mapper/sextant-mapper" bin/sextant-mapper
   timeout 10 "$launch" --check --bin-dir "$out/bin" --lcm-url memq://check start.conf > "$log" 2>&1 ||
     fail "--check failed"
   grep -qxF "LCM_DEFAULT_URL=memq://check" "$log" || fail "--lcm-url not applied"
   grep -qxF "$out/bin/sextant-mapper --config $out/mapper.conf --no_such_parameter 1" "$log" ||
     fail "--bin-dir not searched first"
-  grep -qxF "$build/daemons/localizer/localizer" "$log" || fail "build-tree lookup"
+  grep -qxF "$build/daemons/localizer/sextant-localizer" "$log" || fail "build-tree lookup"
   # The README's example stack file reads and resolves.
   timeout 10 "$launch" --check "$src/replay.stack.conf" > "$log" 2>&1 || fail "example stack file"
   grep -qxF "LCM_DEFAULT_URL=udpm://239.255.76.67:7667?ttl=0" "$log" || fail "example: lcm-url"
-  grep -qxF "$build/daemons/mapper/mapper --snapshot_dir /tmp/sextant-replay-map" "$log" ||
+  grep -qxF "$build/daemons/mapper/sextant-mapper --snapshot_dir /tmp/sextant-replay-map" "$log" ||
     fail "example: mapper args"
   [ "$(wc -l < "$log")" -eq 4 ] || fail "example: expected the URL and three commands"
   timeout 10 "$launch" --help > "$log" 2>&1 || fail "--help exit code"

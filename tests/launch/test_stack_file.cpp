@@ -70,7 +70,7 @@ TEST(StackFile, ReadsSectionsPathsAndComments) {
 TEST(StackFile, ExecutableLookupOrder) {
   const fs::path dir = kDir / "lookup";
   fs::remove_all(dir);
-  // A build tree: <build>/tools/launch/sextant-launch, <build>/daemons/icp_odometry/icp-odometry.
+  // A build tree: <build>/tools/launch/sextant-launch, <build>/daemons/icp_odometry/sextant-icp-odometry.
   const fs::path self = dir / "build" / "tools" / "launch";
   const fs::path tree = dir / "build" / "daemons" / "icp_odometry";
   const fs::path bin = dir / "bin", path_dir = dir / "path";
@@ -91,8 +91,6 @@ TEST(StackFile, ExecutableLookupOrder) {
   // Each candidate added wins over the ones added before it, in reverse lookup order.
   write(path_dir / "sextant-icp-odometry", "", true);
   EXPECT_EQ(find(bin.string()), (path_dir / "sextant-icp-odometry").string());
-  write(tree / "icp-odometry", "", true);
-  EXPECT_EQ(find(bin.string()), (tree / "icp-odometry").lexically_normal().string());
   write(tree / "sextant-icp-odometry", "", true);
   EXPECT_EQ(find(bin.string()), (tree / "sextant-icp-odometry").lexically_normal().string());
   write(self / "sextant-icp-odometry", "", true);

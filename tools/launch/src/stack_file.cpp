@@ -41,10 +41,10 @@ bool executable(const fs::path& p) {
 }  // namespace
 
 const std::vector<KnownDaemon>& known_daemons() {
-  static const std::vector<KnownDaemon> k = {{"mapper", "mapper", "mapper"},
-                                             {"localizer", "localizer", "localizer"},
-                                             {"icp-odometry", "icp_odometry", "icp-odometry"},
-                                             {"tracker", "tracker", "tracker"}};
+  static const std::vector<KnownDaemon> k = {{"mapper", "mapper"},
+                                             {"localizer", "localizer"},
+                                             {"icp-odometry", "icp_odometry"},
+                                             {"tracker", "tracker"}};
   return k;
 }
 
@@ -154,7 +154,6 @@ std::string resolve_executable(const StackFile& stack, const StackEntry& e,
   candidates.push_back(fs::path(self_dir) / installed);
   const fs::path build = fs::path(self_dir) / ".." / ".." / "daemons" / k->build_dir;
   candidates.push_back((build / installed).lexically_normal());
-  candidates.push_back((build / k->target).lexically_normal());
   for (const auto& c : candidates)
     if (executable(c)) return c.string();
   if (const char* path = std::getenv("PATH")) {

@@ -6,7 +6,7 @@
 //   [mapper]                                    # one section per daemon, each at most once
 //   config = mapper.conf                        # optional; relative to the stack file's folder
 //   args = --scan_in LIDAR_FRONT --pose_in POSE_ESTIMATE   # optional; quotes group words
-//   exec = ../build/daemons/mapper/mapper       # optional; else resolved by name
+//   exec = ../build/daemons/mapper/sextant-mapper       # optional; else resolved by name
 //
 // Every error names the stack file and line ("stack.conf:3: unknown daemon 'mapr' ...").
 #include <optional>
@@ -19,7 +19,6 @@ namespace sextant::launch {
 struct KnownDaemon {
   const char* name;       // as written in the stack file, e.g. "icp-odometry"
   const char* build_dir;  // folder under <build>/daemons, e.g. "icp_odometry"
-  const char* target;     // CMake target name in that folder, e.g. "icp-odometry"
 };
 const std::vector<KnownDaemon>& known_daemons();
 
@@ -47,8 +46,8 @@ struct StackFile {
 [[nodiscard]] std::optional<std::vector<std::string>> split_words(const std::string& s);
 
 // The executable of `e`: its exec key, else sextant-<daemon> in bin_dir (if given), next to the
-// launcher (self_dir), in the build tree (self_dir/../../daemons/<build_dir>/{sextant-<daemon>,
-// <target>}), then on PATH. Returns the path, or an error "path:line: ..." listing where it looked.
+// launcher (self_dir), in the build tree (self_dir/../../daemons/<build_dir>/sextant-<daemon>),
+// then on PATH. Returns the path, or an error "path:line: ..." listing where it looked.
 [[nodiscard]] std::string resolve_executable(const StackFile& stack, const StackEntry& e,
                                              const std::string& bin_dir,
                                              const std::string& self_dir, std::string& error);
