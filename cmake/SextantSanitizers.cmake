@@ -3,7 +3,7 @@ option(SEXTANT_SANITIZE "Build with ASan + UBSan" OFF)
 if(SEXTANT_SANITIZE)
   # -O1 -g1 override the build type's -O2 -g: line tables are enough for sanitizer stack traces,
   # and -O1 compiles the Eigen-heavy code about 20% faster on CI's two cores (measured on
-  # a session-1 test_kalman_filter.cpp: 313 s -> 253 s) while keeping the tests' run time reasonable.
+  # test_kalman_filter.cpp: 313 s -> 253 s) while keeping the tests' run time reasonable.
   # UBSan's alignment, null and object-size checks are left out: they more than double the
   # compile time of the Eigen-heavy files (tests/icp_core/test_kd_tree.cpp: 17 s with ASan alone,
   # 43 s with all of UBSan, 20 s without those three), which kept CI above its time budget.

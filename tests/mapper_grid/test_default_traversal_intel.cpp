@@ -1,7 +1,7 @@
 // The default GridConfig on the real Intel corrected log (910 scans, 5 cm, 30 m) against the
 // exact floating-point traversal, which tests/mapper_octomap shows equal to OctoMap's z = 0 slice
-// (0.99999 of the cells either map knows). Cheap stand-in, without OctoMap, for issue 4's
-// ">= 97% agreement with OctoMap" of the default grid: the default must keep the 4-connected,
+// (0.99999 of the cells either map knows). Cheap stand-in, without OctoMap, for the
+// ">= 97% agreement with OctoMap" the default grid must keep: the default must keep the 4-connected,
 // once-per-scan semantics (8-connected Bresenham, for contrast, misses far-field cells).
 #include <gtest/gtest.h>
 

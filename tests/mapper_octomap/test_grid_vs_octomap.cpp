@@ -154,7 +154,7 @@ TEST(MapperGridVsOctomap, BresenhamAgreesWhereBothKnow) {
   EXPECT_GT(a.octo_only, 4 * a.grid_only);
   EXPECT_GE(a.agreement(), 0.80);
   // The 4-connected integer Bresenham (in this test so that the OctoMap reference, ~1 min to
-  // build under load, is built once) visits OctoMap's far-field cells too: issue 4 asks >= 97% of
+  // build under load, is built once) visits OctoMap's far-field cells too: the bar is >= 97% of
   // the cells either map knows. Measured 0.99999 (874,206 cells), as exact DDA: the remaining 9
   // cells show the same pattern with the double-precision exact traversal, so they come from
   // OctoMap's float32 point/origin coordinates, not from the traversal.
@@ -162,5 +162,5 @@ TEST(MapperGridVsOctomap, BresenhamAgreesWhereBothKnow) {
   EXPECT_GT(b4.known_either(), kMinKnown);
   EXPECT_GE(b4.agreement(), 0.99);
   EXPECT_GE(b4.agreement_both_known(), 0.999);
-  EXPECT_EQ(og::GridConfig{}.traversal, og::RayTraversal::kBresenham4);  // the default: issue 4's >= 0.97
+  EXPECT_EQ(og::GridConfig{}.traversal, og::RayTraversal::kBresenham4);  // the default: >= 0.97
 }

@@ -21,7 +21,7 @@ double logit(double p) { return std::log(p / (1.0 - p)); }
 // visit of the cell-by-cell walk, for balancing the threads: with rows_walk (x-major beams once
 // per scan) each row costs about 1.5 visits and each cell of its run 0.2. These weights cut the
 // threads' mean per-scan difference on the Intel log by about 30% against counting visits
-// (daemons/mapper/README.md, session 7).
+// (measured with per-scan timing of bench_mapper_2d, two threads).
 constexpr double kRowCost = 1.5;
 constexpr double kRunCellCost = 0.2;
 double walk_cost(bool rows_walk, int cells, int rows) {
@@ -257,7 +257,7 @@ std::uint64_t OccupancyGrid::walk4(std::size_t start, std::int64_t d, int n,
     // Two pointers stepped by one delta (with two bases and an index GCC spilled the stamps'
     // base), stores only for a fresh cell, and the x / y choice (see bresenham4_visit) as a
     // branch: 221 M walk instructions per Intel log instead of 309 M with the branch-free masked
-    // update and step, and less time (daemons/mapper/README.md, session 6).
+    // update and step, and less time (cachegrind on bench_mapper_2d).
     std::int16_t* __restrict cell = base + idx;
     std::uint8_t* __restrict stamp = stamps_.data() + idx;
     const std::uint8_t scan = scan_stamp_;

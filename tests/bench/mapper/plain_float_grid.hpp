@@ -1,7 +1,7 @@
 #pragma once
 // Reference baseline for the benchmark only: the textbook float log-odds grid (one float per
 // cell, every ray cell updated every time, no per-scan deduplication) traced with the same
-// Bresenham. Issue 4 quotes ~330 M cell updates/s for this kind of grid on this machine.
+// Bresenham: what a textbook grid costs, as a regression guard.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>

@@ -26,7 +26,7 @@ enum class RayTraversal : std::uint8_t {
 // Memory is width * height * 3 bytes (2-byte cell + 1-byte scan stamp; 2 bytes without
 // update_once_per_scan), allocated once at construction.
 struct GridConfig {
-  // [m] cell side. 5 cm: the resolution issue 4 asks the Intel / fr079 maps at.
+  // [m] cell side. 5 cm: the resolution of the Intel / fr079 maps and of tests/bench/mapper.
   double resolution = 0.05;
   // [m] world position of the lower-left corner of cell (0, 0), as in ROS map_server's origin.
   // Keep it a multiple of `resolution` to make cell borders coincide with OctoMap's voxel borders
@@ -52,7 +52,7 @@ struct GridConfig {
   double occupied_threshold = 0.5;
 
   // [m] beams longer than this (or max-range readings) mark free space up to this distance and
-  // no endpoint, as octomap_server's max_range. 30 m: the benchmark setting of issue 4.
+  // no endpoint, as octomap_server's max_range. 30 m: the setting of tests/bench/mapper.
   double max_range = 30.0;
   // [m] a no-return reading (>= the scan's range_max) marks free space up to
   // min(this, max_range, range_max); <= 0 ignores no-return beams (counted, no cells). Default

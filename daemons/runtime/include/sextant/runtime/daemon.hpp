@@ -65,9 +65,9 @@ namespace sextant::runtime {
 struct RuntimeConfig {
   // LCM URL; "" = LCM's default ($LCM_DEFAULT_URL, else udpm://239.255.76.67:7667?ttl=0).
   std::string lcm_url;
-  // Channel of sextant::daemon_status_t. Project convention (issue 2).
+  // Channel of sextant::daemon_status_t. Project convention: one status channel for every daemon.
   std::string status_channel = "SEXTANT_STATUS";
-  // [s] status publication period; 1 Hz is the project convention (issue 2).
+  // [s] status publication period; 1 Hz is the project convention.
   double status_period = 1.0;
   // Lockstep replay: input LCM event log ("" = live mode) and output log ("" = discard outputs).
   std::string replay_in;
