@@ -44,6 +44,7 @@ endif()
 
 add_subdirectory(lcmtypes)
 add_subdirectory(core)
+add_subdirectory(io)
 add_subdirectory(daemons)
 add_subdirectory(tools)
 if(BUILD_TESTING)

@@ -16,5 +16,5 @@ target_link_libraries(localizer PRIVATE sextant::localizer_daemon_lib sextant::m
 sextant_target_warnings(localizer)
 
 add_executable(sextant-localizer-tum src/poses_to_tum_main.cpp)
-target_link_libraries(sextant-localizer-tum PRIVATE sextant::lcmtypes PkgConfig::LCM)
+target_link_libraries(sextant-localizer-tum PRIVATE sextant::lcmtypes sextant::io_lcm_log)
 sextant_target_warnings(sextant-localizer-tum)

@@ -236,7 +236,10 @@ TEST(LogplayerConvert, BadInputFailsNamingFileAndLineAndRemovesOutput) {
   std::string bytes{std::istreambuf_iterator<char>(g), {}};
   std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 7);
   EXPECT_EQ(convert({cut, out}, &msg), 1);
-  EXPECT_NE(msg.find(cut + ": truncated or corrupt event after event 1"), std::string::npos) << msg;
+  // Two events of the same size: the second starts half-way.
+  EXPECT_NE(msg.find(cut + ": truncated or corrupt event at byte " + std::to_string(bytes.size() / 2)),
+            std::string::npos)
+      << msg;
   // Missing input.
   EXPECT_EQ(convert({out_path("missing.clf"), out}, &msg), 1);
   EXPECT_NE(msg.find("missing.clf: cannot open"), std::string::npos) << msg;

@@ -9,7 +9,7 @@ add_library(sextant_logplayer_lib STATIC
   src/player_command.cpp)
 target_include_directories(sextant_logplayer_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sextant_logplayer_lib
-  PUBLIC sextant::datasets sextant::lcmtypes PkgConfig::LCM
+  PUBLIC sextant::datasets sextant::lcmtypes PkgConfig::LCM sextant::io_lcm_log
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 sextant_target_warnings(sextant_logplayer_lib)
 add_library(sextant::logplayer ALIAS sextant_logplayer_lib)
@@ -27,5 +27,5 @@ target_link_libraries(sextant-replay-timing PRIVATE sextant::logplayer)
 sextant_target_warnings(sextant-replay-timing)
 
 add_executable(sextant-lcmlog-diff src/lcmlog_diff_main.cpp)
-target_link_libraries(sextant-lcmlog-diff PRIVATE PkgConfig::LCM)
+target_link_libraries(sextant-lcmlog-diff PRIVATE sextant::io_lcm_log)
 sextant_target_warnings(sextant-lcmlog-diff)

@@ -6,11 +6,13 @@
 #include <signal.h>
 
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "sextant/io/lcm_log_reader.hpp"
 #include "sextant/runtime/daemon.hpp"
 #include "sextant/runtime/latency_window.hpp"
 
@@ -55,6 +57,7 @@ struct Daemon::Impl {
   // --- lockstep_replay.cpp ---
   [[nodiscard]] std::string open_replay();  // "" or an error naming the parameter and file
   [[nodiscard]] bool replay_step();         // dispatches one event; false at the end
+  void read_next_event();  // into `pending`; reports and skips corrupt events
   bool write_replay(Output& out, std::size_t size);
   void close_replay();
 
@@ -68,6 +71,7 @@ struct Daemon::Impl {
   bool handlers_installed = false;
   struct sigaction old_sigint {};
   struct sigaction old_sigterm {};
+  std::terminate_handler old_terminate = nullptr;  // restored by the destructor
   int consecutive_lcm_errors = 0;
 
   lcm_t* lcm = nullptr;
@@ -87,13 +91,11 @@ struct Daemon::Impl {
   std::int64_t start_steady_us = 0;
 
   // Lockstep replay.
-  std::unique_ptr<lcm::LogFile> replay_in;
+  sextant::io::LcmLogReader replay_in;
   std::unique_ptr<lcm::LogFile> replay_out;
-  const lcm::LogEvent* pending = nullptr;  // next input event (owned by replay_in)
-  long pending_end = 0;                    // file offset just past `pending`
-  long good_end = 0;                       // file offset past the last complete event read
-  long input_size = 0;
-  bool replay_truncated = false;
+  sextant::io::LcmLogEvent pending;  // next input event (buffers reused for every event)
+  bool has_pending = false;
+  bool replay_truncated = false;  // the input held a truncated or corrupt event
   std::int64_t log_now = 0;    // [us] timestamp of the event being processed
   std::int64_t log_start = 0;  // [us] timestamp of the first event
   std::int64_t out_events = 0;

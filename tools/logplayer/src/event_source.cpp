@@ -1,7 +1,5 @@
 #include "sextant/logplayer/event_source.hpp"
 
-#include <lcm/lcm-cpp.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +13,7 @@
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/datasets/image_folder.hpp"
 #include "sextant/datasets/stamp_repair.hpp"
+#include "sextant/io/lcm_log_reader.hpp"
 #include "sextant/logplayer/reorder_buffer.hpp"
 
 namespace sextant::logplayer {
@@ -22,8 +21,6 @@ namespace ds = sextant::datasets;
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr std::uint32_t kLcmLogMagic = 0xEDA1DA01;  // lcm eventlog: big-endian sync word
 
 std::int64_t window_us(const SourceOptions& o) {
   return static_cast<std::int64_t>(std::llround(std::max(0.0, o.reorder_window_s) * 1e6));
@@ -110,49 +107,35 @@ class CarmenSource final : public BufferedSource {
 
 class LcmLogSource final : public BufferedSource {
  public:
-  LcmLogSource(const std::string& path, const SourceOptions& o)
-      : BufferedSource(window_us(o)), path_(path), log_(path, "r") {
-    std::error_code ec;
-    size_ = fs::file_size(path, ec);
+  LcmLogSource(const std::string& path, const SourceOptions& o) : BufferedSource(window_us(o)) {
+    open_error_ = log_.open(path);
   }
-  bool good() const { return log_.good(); }
+  const std::string& open_error() const { return open_error_; }
   std::size_t skipped() const override { return 0; }
   bool fill() override {
-    const lcm::LogEvent* e = log_.readNextEvent();
-    // lcm's reader returns NULL both at the end and on a short event, and silently scans past
-    // bytes that are not a sync word: check that every event starts where the previous ended
-    // (header = sync 4 + eventnum 8 + timestamp 8 + channel length 4 + data length 4 bytes).
-    if (e == nullptr) {
-      if (end_offset_ < size_) {
-        error_ = path_ + ": truncated or corrupt event after event " + std::to_string(events_) + " (byte " +
-                 std::to_string(end_offset_) + " of " + std::to_string(size_) + ")";
-      }
-      return false;
+    switch (log_.next(event_)) {
+      case sextant::io::LcmLogStatus::kEnd:
+        return false;
+      case sextant::io::LcmLogStatus::kCorrupt:
+        // A converted log must hold every input event: truncated events and garbage between
+        // events end the replay with the reader's message (it names the byte offset).
+        error_ = log_.error();
+        return false;
+      case sextant::io::LcmLogStatus::kEvent:
+        break;
     }
-    const long pos = std::ftell(log_.getFilePtr());
-    const auto event_bytes = static_cast<std::uintmax_t>(28 + e->channel.size() + static_cast<std::size_t>(e->datalen));
-    if (pos < 0 || static_cast<std::uintmax_t>(pos) != end_offset_ + event_bytes) {
-      error_ = path_ + ": corrupt bytes before event " + std::to_string(events_ + 1) + " (at byte " +
-               std::to_string(end_offset_) + ")";
-      return false;
-    }
-    end_offset_ = static_cast<std::uintmax_t>(pos);
-    ++events_;
     Event ev;
-    ev.utime = e->timestamp;
-    ev.channel = e->channel;
-    const auto* p = static_cast<const std::uint8_t*>(e->data);
-    ev.data.assign(p, p + e->datalen);
+    ev.utime = event_.timestamp;
+    ev.channel = event_.channel;
+    ev.data = event_.data;
     buffer_.push(std::move(ev));
     return true;
   }
 
  private:
-  std::string path_;
-  lcm::LogFile log_;
-  std::uintmax_t size_ = 0;
-  std::size_t events_ = 0;
-  std::uintmax_t end_offset_ = 0;  // byte after the last good event
+  sextant::io::LcmLogReader log_;
+  sextant::io::LcmLogEvent event_;  // reused for every event
+  std::string open_error_;
 };
 
 class ImageFolderSource final : public BufferedSource {
@@ -201,7 +184,8 @@ class ImageFolderSource final : public BufferedSource {
       img.height = rgb.rows;
       img.row_stride = rgb.cols * 3;
       img.encoding = sextant::image_t::ENCODING_RGB8;
-      img.data.resize(static_cast<std::size_t>(img.row_stride) * static_cast<std::size_t>(img.height));
+      img.data.resize(static_cast<std::size_t>(img.row_stride) *
+                      static_cast<std::size_t>(img.height));
       for (int r = 0; r < rgb.rows; ++r) {
         std::copy(rgb.ptr<std::uint8_t>(r), rgb.ptr<std::uint8_t>(r) + img.row_stride,
                   img.data.begin() + static_cast<std::ptrdiff_t>(r) * img.row_stride);
@@ -240,14 +224,15 @@ InputKind detect_input(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   unsigned char b[4] = {0, 0, 0, 0};
   if (in.read(reinterpret_cast<char*>(b), 4)) {
-    std::uint32_t magic = (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) | b[3];
-    if (magic == kLcmLogMagic) return InputKind::kLcmLog;
+    std::uint32_t magic = (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) |
+                          (std::uint32_t{b[2]} << 8) | b[3];
+    if (magic == sextant::io::LcmLogReader::kSyncWord) return InputKind::kLcmLog;
   }
   return InputKind::kCarmen;
 }
 
-std::unique_ptr<EventSource> open_event_source(const std::string& path, const SourceOptions& options,
-                                               std::string& error) {
+std::unique_ptr<EventSource> open_event_source(const std::string& path,
+                                               const SourceOptions& options, std::string& error) {
   error.clear();
   switch (detect_input(path)) {
     case InputKind::kImageFolder: {
@@ -258,8 +243,8 @@ std::unique_ptr<EventSource> open_event_source(const std::string& path, const So
     }
     case InputKind::kLcmLog: {
       auto src = std::make_unique<LcmLogSource>(path, options);
-      if (!src->good()) {
-        error = path + ": cannot open as an LCM log";
+      if (!src->open_error().empty()) {
+        error = src->open_error();
         return nullptr;
       }
       return src;

@@ -1,15 +1,16 @@
 // sextant-lcmlog-diff A.lcmlog B.lcmlog: compares two LCM event logs message by message
 // (channel and payload bytes, in order; event timestamps are ignored since a recording has
 // receive times). Exit 0 when identical, 1 when they differ (first difference and per-channel
-// counts printed), 2 on a bad command line or unreadable file.
-#include <lcm/lcm-cpp.hpp>
-
+// counts printed), 2 on a bad command line or an unreadable, truncated or corrupt file (the
+// message names the byte offset of the bad event).
 #include <cstring>
 #include <iostream>
 #include <map>
 #include <set>
 #include <string>
 #include <vector>
+
+#include "sextant/io/lcm_log_reader.hpp"
 
 namespace {
 
@@ -19,15 +20,21 @@ struct Msg {
 };
 
 bool load(const std::string& path, const std::set<std::string>& ignore, std::vector<Msg>& out) {
-  lcm::LogFile log(path, "r");
-  if (!log.good()) {
-    std::cerr << "sextant-lcmlog-diff: " << path << ": cannot open as an LCM log\n";
+  sextant::io::LcmLogReader log;
+  if (const std::string err = log.open(path); !err.empty()) {
+    std::cerr << "sextant-lcmlog-diff: " << err << "\n";
     return false;
   }
-  for (const lcm::LogEvent* e = log.readNextEvent(); e != nullptr; e = log.readNextEvent()) {
-    if (ignore.count(e->channel)) continue;
-    const auto* p = static_cast<const unsigned char*>(e->data);
-    out.push_back({e->channel, std::vector<unsigned char>(p, p + e->datalen)});
+  sextant::io::LcmLogEvent e;
+  for (;;) {
+    const sextant::io::LcmLogStatus st = log.next(e);
+    if (st == sextant::io::LcmLogStatus::kEnd) break;
+    if (st == sextant::io::LcmLogStatus::kCorrupt) {
+      std::cerr << "sextant-lcmlog-diff: " << log.error() << "\n";
+      return false;
+    }
+    if (ignore.count(e.channel)) continue;
+    out.push_back({e.channel, std::vector<unsigned char>(e.data.begin(), e.data.end())});
   }
   return true;
 }
@@ -42,7 +49,7 @@ int main(int argc, char** argv) {
     if (a == "--help" || a == "-h") {
       std::cout << "usage: sextant-lcmlog-diff [--ignore CHANNEL]... A.lcmlog B.lcmlog\n"
                    "  Compares channel and payload of every event, in order (timestamps ignored).\n"
-                   "  Exit 0 identical, 1 different, 2 usage or unreadable file.\n";
+                   "  Exit 0 identical, 1 different, 2 usage or unreadable/corrupt file.\n";
       return 0;
     }
     if (a == "--ignore" && i + 1 < argc) {
@@ -71,8 +78,10 @@ int main(int argc, char** argv) {
     }
   }
   const bool same = a.size() == b.size() && first_diff == a.size();
-  std::cout << (same ? "identical" : "DIFFERENT") << ": " << a.size() << " vs " << b.size() << " messages\n";
-  for (const auto& [ch, n] : counts) std::cout << "  " << ch << ": " << n.first << " vs " << n.second << "\n";
+  std::cout << (same ? "identical" : "DIFFERENT") << ": " << a.size() << " vs " << b.size()
+            << " messages\n";
+  for (const auto& [ch, n] : counts)
+    std::cout << "  " << ch << ": " << n.first << " vs " << n.second << "\n";
   if (!same) std::cout << "first difference at message " << first_diff << "\n";
   return same ? 0 : 1;
 }
