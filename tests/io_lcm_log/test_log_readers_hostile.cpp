@@ -1,20 +1,17 @@
 // Every executable that reads LCM event logs, run on a log whose second event claims a data
 // length of 0x7FFFFFFF (liblcm's reader crashed on it): each must exit by itself, with a
 // failure code and a message naming the byte offset of the bad event.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <lcm/eventlog.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <thread>
 #include <vector>
+
+#include "../common/child_process.hpp"
 
 namespace {
 
@@ -28,45 +25,10 @@ std::string bytes_of(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-struct Result {
-  bool exited = false;  // false: killed by a signal or by the timeout
-  int code = -1;
-  std::string err;
-};
+using Result = sextant::testing::ChildExit;
 
 Result run(const std::vector<std::string>& argv, const std::string& tag) {
-  const std::string err_path = out_path(tag + ".stderr");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int fe = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int fo = open("/dev/null", O_WRONLY);
-    const int fi = open("/dev/null", O_RDONLY);
-    dup2(fe, 2);
-    dup2(fo, 1);
-    dup2(fi, 0);
-    std::vector<char*> args;
-    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  int status = 0;
-  const auto start = std::chrono::steady_clock::now();
-  bool timed_out = false;
-  while (waitpid(pid, &status, WNOHANG) != pid) {
-    if (std::chrono::steady_clock::now() - start > std::chrono::seconds(60)) {
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      timed_out = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  Result r;
-  r.exited = !timed_out && WIFEXITED(status);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = bytes_of(err_path);
-  return r;
+  return sextant::testing::run_child_process(argv, out_path(tag + ".stderr"));
 }
 
 // Three small events; the second one's data length field is then set to 0x7FFFFFFF.

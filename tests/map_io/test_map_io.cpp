@@ -1,4 +1,7 @@
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "sextant/map_io/atomic_file.hpp"
 #include "sextant/map_io/grid_map.hpp"
@@ -369,6 +373,52 @@ TEST(MapIo, AtomicWriteReplacesAndLeavesNoTemporaries) {
   GridMap m;
   m.resize(2, 2, 0);
   EXPECT_NE(write_ros_map(d / "no_dir" / "m.yaml", m).find("no_dir/m.pgm"), std::string::npos);
+}
+
+// A writer killed inside write_file_atomically() (here by SIGXFSZ: the child's file-size limit
+// is below the payload, so the kernel ends it in the middle of write(2), as kill -9 would)
+// leaves its temporary; remove_atomic_temp_files() removes exactly such files.
+TEST(MapIo, TemporariesOfAKilledWriterAreRemovedAndNothingElse) {
+  const fs::path d = out_dir("stale_tmp");
+  ASSERT_EQ(write_file_atomically(d / "map.pgm", "old map"), "");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const rlimit lim{4096, 4096};
+    const rlimit no_core{0, 0};
+    setrlimit(RLIMIT_CORE, &no_core);
+    setrlimit(RLIMIT_FSIZE, &lim);
+    (void)write_file_atomically(d / "map.pgm", std::string(1 << 20, 'x'));
+    _exit(0);  // not reached: SIGXFSZ ends the process inside write()
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the writer was expected to be killed";
+  std::vector<std::string> stale;
+  for (const auto& e : fs::directory_iterator(d))
+    if (e.path().filename() != "map.pgm") stale.push_back(e.path().filename().string());
+  ASSERT_EQ(stale.size(), 1u);
+  EXPECT_TRUE(is_atomic_temp_name(stale[0])) << stale[0];
+  // Look-alikes that are not ours stay.
+  const std::vector<std::string> keep = {"map.pgm", ".map.pgm.tmp.ab",     "x.tmp.abcdef",
+                                         ".hidden", ".map.pgm.tmp.abc-ef", ".tmp.abcdef"};
+  for (const std::string& k : keep) {
+    EXPECT_FALSE(is_atomic_temp_name(k)) << k;
+    if (k != "map.pgm") std::ofstream(d / k) << "keep";
+  }
+  fs::create_directories(d / ".dir.tmp.abcdef");  // a folder with a temporary's name
+  fs::create_symlink("map.pgm", d / ".link.tmp.abcdef");
+  std::string err;
+  EXPECT_EQ(remove_atomic_temp_files(d, err), 1u);
+  EXPECT_EQ(err, "");
+  EXPECT_FALSE(fs::exists(d / stale[0]));
+  for (const std::string& k : keep) EXPECT_TRUE(fs::exists(d / k)) << k;
+  EXPECT_TRUE(fs::is_directory(d / ".dir.tmp.abcdef"));
+  EXPECT_TRUE(fs::is_symlink(d / ".link.tmp.abcdef"));
+  std::string s;
+  ASSERT_EQ(read_whole_file(d / "map.pgm", s), "");
+  EXPECT_EQ(s, "old map");  // the interrupted save never replaced the file
+  EXPECT_EQ(remove_atomic_temp_files(d / "missing", err), 0u);
+  EXPECT_NE(err.find("missing: cannot list"), std::string::npos) << err;
 }
 
 // Seeded mutations of valid files (flipped bytes, truncation, inserted junk): the parsers either

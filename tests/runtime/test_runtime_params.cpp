@@ -134,6 +134,29 @@ TEST(RuntimeParams, FileErrorsNameFileLineAndField) {
   EXPECT_EQ(t.load_file("/nonexistent/x.conf"), "/nonexistent/x.conf: cannot open config file");
 }
 
+TEST(RuntimeParams, ConfigFileIsARegularFileOfBoundedSize) {
+  Cfg c;
+  rt::ParamTable t;
+  bind(t, c);
+  // Devices, directories and FIFOs are refused before anything is read.
+  EXPECT_EQ(t.load_file("/dev/zero"), "/dev/zero: config file is not a regular file");
+  const std::string dir = write_file("dir_probe.conf", "");
+  std::filesystem::remove(dir);
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(t.load_file(dir), dir + ": config file is not a regular file");
+  EXPECT_EQ(parse(t, {"--config", dir}).error, dir + ": config file is not a regular file");
+  // The size bound: exactly kMaxConfigFileBytes of comments is read, one byte more is not.
+  const std::uint64_t max = rt::ParamTable::kMaxConfigFileBytes;
+  std::string text = "ratio = 0.25\n#";
+  text.append(max - text.size() - 1, 'x');
+  text.push_back('\n');
+  ASSERT_EQ(text.size(), max);
+  EXPECT_EQ(t.load_file(write_file("max.conf", text)), "");
+  EXPECT_EQ(c.ratio, 0.25);
+  const std::string big = write_file("big.conf", text + "\n");
+  EXPECT_EQ(t.load_file(big), big + ": config file larger than " + std::to_string(max) + " bytes");
+}
+
 TEST(RuntimeParams, CommandLineErrorsNameTheField) {
   Cfg c;
   rt::ParamTable t;

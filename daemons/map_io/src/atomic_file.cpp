@@ -69,6 +69,41 @@ std::string write_file_atomically(const std::filesystem::path& path, std::string
   return "";
 }
 
+bool is_atomic_temp_name(std::string_view name) {
+  constexpr std::string_view kTag = ".tmp.";
+  constexpr std::size_t kRandom = 6;  // mkstemp's XXXXXX
+  // "." + at least one character + ".tmp." + 6 alphanumerics.
+  if (name.size() < 1 + 1 + kTag.size() + kRandom || name.front() != '.') return false;
+  const std::string_view random = name.substr(name.size() - kRandom);
+  for (char c : random)
+    if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9'))) return false;
+  return name.substr(name.size() - kRandom - kTag.size(), kTag.size()) == kTag;
+}
+
+std::size_t remove_atomic_temp_files(const std::filesystem::path& dir, std::string& error) {
+  error.clear();
+  std::size_t removed = 0;
+  std::error_code ec;
+  std::filesystem::directory_iterator it(dir, ec);
+  if (ec) {
+    error = dir.string() + ": cannot list: " + ec.message();
+    return 0;
+  }
+  for (; it != std::filesystem::directory_iterator(); it.increment(ec)) {
+    if (ec) break;
+    const std::filesystem::directory_entry& e = *it;
+    if (!is_atomic_temp_name(e.path().filename().string())) continue;
+    if (e.is_symlink(ec) || !e.is_regular_file(ec)) continue;
+    if (std::filesystem::remove(e.path(), ec)) {
+      ++removed;
+    } else if (ec && error.empty()) {
+      error = e.path().string() + ": cannot remove: " + ec.message();
+    }
+  }
+  if (ec && error.empty()) error = dir.string() + ": cannot list: " + ec.message();
+  return removed;
+}
+
 std::string read_whole_file(const std::filesystem::path& path, std::string& out) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return path.string() + ": no such file";

@@ -21,10 +21,13 @@
 #include <sextant/point_cloud_t.hpp>
 #include <sextant/pose2d_t.hpp>
 #include <sextant/pose3d_t.hpp>
+#include <sextant/map_io/atomic_file.hpp>
 #include <sextant/runtime/daemon.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -74,6 +77,12 @@ struct Config {
     if (octree_mode != "exact" && octree_mode != "fast") return "octree_mode: want exact or fast";
     if (tile_side * tile_side > sextant::occupancy_grid_t::MAX_TILE_CELLS) return "tile_side: tile exceeds MAX_TILE_CELLS";
     if (std::string e = octree.validate(); !e.empty()) return "octree_" + e;
+    if (!snapshot_dir.empty()) {
+      std::error_code ec;
+      const std::filesystem::file_status st = std::filesystem::status(snapshot_dir, ec);
+      if (std::filesystem::exists(st) && !std::filesystem::is_directory(st))
+        return "snapshot_dir: '" + snapshot_dir + "' exists and is not a directory";
+    }
     return grid.validate();
   }
 };
@@ -146,6 +155,21 @@ int main(int argc, char** argv) {
                                                        : og::RayTraversal::kBresenham;
   cfg.octree.mode = cfg.octree_mode == "fast" ? om::InsertMode::kFast : om::InsertMode::kExact;
   cfg.octree.max_points = static_cast<std::size_t>(max_points);
+  if (!cfg.snapshot_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(cfg.snapshot_dir, ec);
+    if (ec) {
+      std::fprintf(stderr, "mapper: snapshot_dir: cannot create '%s': %s\n", cfg.snapshot_dir.c_str(),
+                   ec.message().c_str());
+      return 2;
+    }
+    // Temporaries of a save that was killed (kill -9, power loss) before its rename.
+    std::string e;
+    if (const std::size_t stale = sextant::map_io::remove_atomic_temp_files(cfg.snapshot_dir, e); stale > 0)
+      std::fprintf(stderr, "mapper: %s: removed %zu temporary files of an interrupted save\n",
+                   cfg.snapshot_dir.c_str(), stale);
+    if (!e.empty()) daemon.report_error(e);
+  }
 
   og::OccupancyGrid grid(cfg.grid);
   // The 3D mapper (worker threads, ~15 MB of key buffers) is made on the first cloud or restore.

@@ -8,7 +8,10 @@
 #include <chrono>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <limits>
+#include <new>
 #include <stdexcept>
 
 #include "daemon_impl.hpp"
@@ -31,6 +34,39 @@ constexpr int kMaxWaitMs = 100;
 // Consecutive failing handleTimeout calls (not caused by a signal) before the live loop gives
 // up: LCM reports a dead socket or the end of a file:// log this way.
 constexpr int kMaxLcmErrors = 50;
+
+// Allocation failure at start-up: a daemon sizes its buffers from the configuration after
+// configure() (grids, particle sets, decode pools), so a size that passes validation but does
+// not fit in memory throws std::bad_alloc (or std::length_error) out of main(), which ends in
+// std::terminate. While a Daemon exists this handler turns that into a message naming the
+// daemon and exit code 2, as for any other configuration error; every other reason to
+// terminate goes to the previous handler. Process-wide because std::set_terminate is.
+char g_terminate_name[64] = "daemon";
+std::terminate_handler g_previous_terminate = nullptr;
+
+[[noreturn]] void on_terminate() {
+  const char* what = nullptr;
+  if (std::exception_ptr e = std::current_exception()) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::bad_alloc&) {
+      what = "std::bad_alloc";
+    } catch (const std::length_error&) {
+      what = "std::length_error";
+    } catch (...) {
+    }
+  }
+  if (what != nullptr) {
+    std::fprintf(stderr,
+                 "%s: out of memory at start-up (%s): the configured sizes need more memory than "
+                 "this process can allocate; reduce them (see --help)\n",
+                 g_terminate_name, what);
+    std::fflush(stderr);
+    std::_Exit(2);
+  }
+  if (g_previous_terminate != nullptr) g_previous_terminate();
+  std::abort();
+}
 
 }  // namespace
 
@@ -68,9 +104,13 @@ Daemon::Daemon(std::string name, ParamTable& params)
               &rt_.queue_capacity, 1, 100000);
   impl_->last_error.reserve(256);
   impl_->status.last_error.reserve(256);
+  std::snprintf(g_terminate_name, sizeof g_terminate_name, "%s", name_.c_str());
+  impl_->old_terminate = std::set_terminate(on_terminate);
+  if (impl_->old_terminate != on_terminate) g_previous_terminate = impl_->old_terminate;
 }
 
 Daemon::~Daemon() {
+  std::set_terminate(impl_->old_terminate);
   if (impl_->handlers_installed) {
     sigaction(SIGINT, &impl_->old_sigint, nullptr);
     sigaction(SIGTERM, &impl_->old_sigterm, nullptr);

@@ -1,5 +1,7 @@
 #include "sextant/runtime/params.hpp"
 
+#include <sys/stat.h>
+
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -296,12 +298,23 @@ std::string ParamTable::load_text(std::string_view text, std::string_view origin
 }
 
 std::string ParamTable::load_file(const std::string& path) {
+  // Only a regular file of bounded size: a directory, a device (/dev/zero) or a FIFO would
+  // otherwise be read as an empty or endless config.
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return path + ": cannot open config file";
+  if (!S_ISREG(st.st_mode)) return path + ": config file is not a regular file";
+  const std::string too_large =
+      path + ": config file larger than " + std::to_string(kMaxConfigFileBytes) + " bytes";
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxConfigFileBytes) return too_large;
   std::ifstream in(path, std::ios::binary);
   if (!in) return path + ": cannot open config file";
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  // Read at most one byte more than allowed (the size may change after stat()).
+  std::string text(kMaxConfigFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) return path + ": read error";
-  return load_text(ss.str(), path);
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxConfigFileBytes) return too_large;
+  return load_text(text, path);
 }
 
 std::string ParamTable::help() const {

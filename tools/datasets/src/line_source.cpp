@@ -194,6 +194,10 @@ LineSource::LineSource(std::string path) : path_(std::move(path)) {
     decoder_ = std::make_unique<PlainDecoder>(f);
   }
   buffer_.reserve(kChunk);
+  // A compressed stream that decodes to nothing is an empty file too (read one chunk now;
+  // next_line() starts from it).
+  if (compression_ != Compression::kNone && !fill() && error_.empty() && buffer_.empty())
+    error_.message = "empty file";
 }
 
 LineSource::~LineSource() = default;
@@ -218,20 +222,31 @@ bool LineSource::fill() {
   return n > 0;
 }
 
+bool LineSource::line_too_long() {
+  error_.line = line_number_ + 1;
+  error_.message = "line longer than " + std::to_string(kMaxLineBytes) + " bytes";
+  return false;
+}
+
 bool LineSource::next_line(std::string_view& line) {
   if (!error_.empty()) return false;
   std::size_t scan_from = begin_;
   for (;;) {
     std::size_t nl = buffer_.find('\n', scan_from);
     if (nl != std::string::npos) {
+      if (nl - begin_ > kMaxLineBytes) return line_too_long();
       line_.assign(buffer_, begin_, nl - begin_);
       begin_ = nl + 1;
       break;
     }
     std::size_t pending = buffer_.size() - begin_;
+    // A file without line breaks (a binary file, /dev/zero) would otherwise grow the buffer
+    // until memory runs out.
+    if (pending > kMaxLineBytes) return line_too_long();
     if (!fill()) {
       if (!error_.empty()) return false;
       if (buffer_.size() == begin_) return false;  // clean end
+      if (buffer_.size() - begin_ > kMaxLineBytes) return line_too_long();
       line_.assign(buffer_, begin_, std::string::npos);  // last line without '\n'
       begin_ = buffer_.size();
       break;

@@ -1,5 +1,6 @@
 #pragma once
 // Crash-safe file replacement: readers see either the old file or the complete new one.
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -10,7 +11,18 @@ namespace sextant::map_io {
 // one filesystem), fsyncs it, renames it over `path`, then fsyncs the directory.
 // Returns "" on success, else "<path>: <what failed>: <strerror>"; the temporary is removed
 // on failure. The directory must exist.
-[[nodiscard]] std::string write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
+[[nodiscard]] std::string write_file_atomically(const std::filesystem::path& path,
+                                                std::string_view bytes);
+
+// The name write_file_atomically() gives its temporary for `target_name`:
+// "." + target_name + ".tmp." + 6 characters from mkstemp ([A-Za-z0-9]).
+[[nodiscard]] bool is_atomic_temp_name(std::string_view name);
+
+// Removes the temporaries a killed writer left in `dir`: regular files whose name
+// is_atomic_temp_name() accepts; nothing else is touched (not other files, not subfolders).
+// For directories one process owns (a mapper's snapshot_dir), at its start. Returns the number
+// removed; `error` gets "<dir>: <reason>" when the folder cannot be listed or a file not removed.
+std::size_t remove_atomic_temp_files(const std::filesystem::path& dir, std::string& error);
 
 // Reads a whole file. Returns "" on success, else "<path>: <reason>".
 [[nodiscard]] std::string read_whole_file(const std::filesystem::path& path, std::string& out);

@@ -63,8 +63,11 @@ class ParamTable {
   [[nodiscard]] std::string set(std::string_view name, std::string_view value,
                                 std::string_view where);
 
+  // Largest config file accepted [bytes].
+  static constexpr std::uint64_t kMaxConfigFileBytes = 1 << 20;
   // Parses a config file. Returns "" or the first error ("path:line: ..."; an unreadable file
-  // gives "path: cannot open config file").
+  // gives "path: cannot open config file"; a directory, device or FIFO "path: config file is
+  // not a regular file"; a file over kMaxConfigFileBytes "path: config file larger than ...").
   [[nodiscard]] std::string load_file(const std::string& path);
   // Parses config text as if it came from a file called `origin` (used by load_file and tests).
   [[nodiscard]] std::string load_text(std::string_view text, std::string_view origin);

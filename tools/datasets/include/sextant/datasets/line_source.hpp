@@ -4,8 +4,10 @@
 // not from the extension. Nothing is decompressed to disk. Concatenated bzip2 streams
 // (pbzip2) are read through.
 //
-// Errors (see read_policy.hpp): open failure, a corrupt stream and a compressed stream that
-// ends early are fatal and reported by error(). A last line without '\n' is still delivered.
+// Errors (see read_policy.hpp): open failure, an empty file (also a compressed stream that
+// decodes to no bytes), a corrupt stream, a compressed stream that ends early and a line longer
+// than kMaxLineBytes are fatal and reported by error() (file, and line where there is one). A
+// last line without '\n' is still delivered.
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -19,6 +21,9 @@ enum class Compression { kNone, kGzip, kBzip2 };
 
 class LineSource {
  public:
+  // Longest line accepted [bytes, without '\n']; a CARMEN laser line of 1081 beams is ~10 KB.
+  static constexpr std::size_t kMaxLineBytes = 1 << 20;
+
   // Opens `path`; check ok() / error() afterwards.
   explicit LineSource(std::string path);
   ~LineSource();
@@ -39,6 +44,7 @@ class LineSource {
 
  private:
   bool fill();    // reads more bytes into buffer_; false at end or on error
+  bool line_too_long();  // sets the error for the line being read; returns false
 
   std::string path_;
   ReadError error_;
