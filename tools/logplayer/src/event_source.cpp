@@ -160,6 +160,13 @@ class ImageFolderSource final : public BufferedSource {
   ImageFolderSource(ds::ImageFolder folder, const SourceOptions& o)
       : BufferedSource(window_us(o)), folder_(std::move(folder)), opt_(o) {}
   std::size_t skipped() const override { return folder_.stats.skipped_lines + bad_images_; }
+  std::string notice() const override {
+    if (folder_.extrapolated_frames == 0) return "";
+    const std::size_t n = folder_.frames.size();
+    return "stamped the last " + std::to_string(folder_.extrapolated_frames) + " of " + std::to_string(n) +
+           " frames past the end of " + folder_.timestamp_file + " at its median interval of " +
+           std::to_string(folder_.frame_interval_us) + " us";
+  }
   bool fill() override {
     while (index_ < folder_.frames.size()) {
       const ds::ImageFrame& f = folder_.frames[index_++];

@@ -88,6 +88,7 @@ int run_player(const PlayerOptions& o, const std::atomic<bool>& stop, std::ostre
   bool paused = false, step = false, quit = false;
   std::map<std::string, std::size_t> per_channel;
   std::size_t published = 0, failed = 0, out_of_order = 0, skipped = 0, stamps_repaired = 0;
+  std::string notice;
   std::vector<std::int64_t> lateness;  // [ns] publish time - deadline, paced replays only
   const std::int64_t t_begin = monotonic_now_ns();
   std::int64_t next_progress = t_begin + (tty_progress ? kProgressPeriodNs : kProgressLineNs);
@@ -198,6 +199,7 @@ int run_player(const PlayerOptions& o, const std::atomic<bool>& stop, std::ostre
     }
     out_of_order += src->out_of_order();
     stamps_repaired += src->stamps_repaired();
+    notice = src->notice();
     skipped += src->skipped();
     if (!src->error().empty()) {
       if (tty_progress && !o.quiet) log << "\n";
@@ -224,6 +226,7 @@ int run_player(const PlayerOptions& o, const std::atomic<bool>& stop, std::ostre
                   o.write_path.empty() ? "published" : "wrote", published, wall,
                   wall > 0 ? static_cast<double>(published) / wall : 0.0, out_of_order, skipped);
     log << buf << "\n";
+    if (!notice.empty()) log << "  " << notice << "\n";
     if (stamps_repaired > 0) {
       log << "  repaired " << stamps_repaired
           << " CARMEN stamps that had lost their leading microsecond zeros (--stamp-repair off keeps them)\n";

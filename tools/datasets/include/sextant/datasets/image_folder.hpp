@@ -3,9 +3,17 @@
 //   <dir>/frames/NNN.png      frames, played in file-name order
 //   <dir>/times.csv           or ball.csv: a header line, then one row per frame whose first
 //                             column is t [s, Unix epoch, decimal]
-// Frame k gets row k's time. Policy when counts differ (training5: 56 frames, 23 rows):
-// kStrict -> error naming the csv; kLenient -> the first min(frames, rows) frames are kept and
-// the rest counted in ReadStats::skipped_lines. Bad csv rows follow read_policy.hpp.
+// Frame k gets row k's time. Policy when counts differ:
+// - fewer rows than frames (training5: 56 frames, 23 rows), in every ReadPolicy: the rows present
+//   stamp the first frames; every later frame k is stamped t[n-1] + (k - n + 1) dt, dt = the
+//   median interval between consecutive rows present (the upper one of an even count; training5:
+//   33,429 us, 29.9 Hz), which ignores a dropped frame's gap (training6 has one of 0.134 s).
+//   The folder is converted whole;
+//   ImageFolder::extrapolated_frames and frame_interval_us say what was done. At least 2 rows
+//   with a positive median interval are needed, else it is an error.
+// - more rows than frames: kStrict -> error naming the csv; kLenient -> the first `frames` rows
+//   are used and the rest counted in ReadStats::skipped_lines.
+// Bad csv rows follow read_policy.hpp.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -23,6 +31,9 @@ struct ImageFolder {
   std::string timestamp_file;  // the csv used
   std::vector<ImageFrame> frames;
   ReadStats stats;
+  // Frames past the last csv row, stamped at frame_interval_us (header comment); 0 = none.
+  std::size_t extrapolated_frames = 0;
+  std::int64_t frame_interval_us = 0;  // [us] median row interval used for them (0 if unused)
 };
 
 // Lists `dir`. Returns "" on success, else the error ("file:line: what").

@@ -40,6 +40,9 @@ class EventSource {
   [[nodiscard]] virtual std::size_t skipped() const = 0;
   // Stamps changed by the CARMEN stamp repair (0 for other sources or logs without the defect).
   [[nodiscard]] virtual std::size_t stamps_repaired() const { return 0; }
+  // What the source did to the input beyond reading it, for the user ("" = nothing): an image
+  // folder whose time file is shorter than its frames (datasets/image_folder.hpp).
+  [[nodiscard]] virtual std::string notice() const { return ""; }
 };
 
 // Directory -> image folder; file starting with the LCM log magic -> LCM log; else CARMEN.
