@@ -7,3 +7,14 @@ sextant_test(test_tracker_daemon
   TIMEOUT 300)
 add_dependencies(test_tracker_daemon tracker sextant-train-color sextant-log-convert sextant-logplayer
   sextant-track-render)
+# The daemon's detector + tracker configuration scored on training5 / training6 / testing against
+# the model-independent ball references in reference/ (figures in daemons/tracker/README.md).
+sextant_test(test_tracker_out_of_sample
+  SOURCES test_tracker_out_of_sample.cpp
+  DEPS sextant::tracker_daemon_lib sextant::color_model_file sextant::kalman opencv_core opencv_imgcodecs
+  TIMEOUT 120)
+add_dependencies(test_tracker_out_of_sample sextant-train-color)
+# The labels and references are found from the source tree (__FILE__ is relative under Ninja).
+target_compile_definitions(test_tracker_daemon PRIVATE SEXTANT_TRACKER_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(test_tracker_out_of_sample PRIVATE
+  SEXTANT_TRACKER_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -30,6 +30,7 @@
 #include "sextant/ball_detector/ball_detector.hpp"
 #include "sextant/color_training/color_model_file.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
+#include "sextant/tracker/tracker_config.hpp"
 
 namespace {
 const std::string kData = std::string(SEXTANT_SHARED_DATA_DIR) + "/course/w2/training6";
@@ -41,7 +42,8 @@ const std::string kPlayer = kBin + "/tools/logplayer/sextant-logplayer";
 const std::string kRender = kBin + "/tools/track_render/sextant-track-render";
 // The labelled circles of tools/color_training (its image paths assume ../shared/data beside the repo).
 const std::string kRegions =
-    (std::filesystem::path(__FILE__).parent_path() / "../../tools/color_training/labels/w2_training6_regions.csv").string();
+    (std::filesystem::path(SEXTANT_TRACKER_TEST_SOURCE_DIR) / "../../tools/color_training/labels/w2_training6_regions.csv")
+        .string();
 // The parameters the tests pass to the daemon and to the in-process cores alike.
 const std::string kArgs =
     " --min_area 4 --process_noise 20000 --measurement_sigma 2 --initial_velocity_sigma 100"
@@ -92,7 +94,7 @@ std::string out_dir() {
 // Trains the training6 colour model with the project's tool (RGB, as chosen in its README).
 std::string train_model(const std::string& dir) {
   const std::string model = dir + "/model.txt";
-  const std::string cmd = kTrain + " --regions " + kRegions + " --recall 0.99 --color-space rgb --out " + model +
+  const std::string cmd = kTrain + " --regions " + kRegions + " --recall 0.999 --color-space rgb --out " + model +
                           " > " + dir + "/train.txt 2>&1";
   return std::system(cmd.c_str()) == 0 ? model : "";
 }
@@ -165,10 +167,10 @@ TEST(TrackerDaemon, LockstepTwiceIsByteIdenticalAndEqualsTheCoresInProcess) {
   sextant::ball_detector::BallDetectorConfig dc;
   dc.min_area = 4;
   sextant::ball_detector::BallDetector det(dc, cm);
-  sextant::kalman::BallTrackerConfig tc;
+  // The daemon's defaults (TrackerConfig) with kArgs applied.
+  sextant::kalman::BallTrackerConfig tc = sextant::tracker::TrackerConfig().tracker;
   tc.process_noise = 20000;
   tc.measurement_sigma = 2;
-  tc.measurement_sigma_range_coeff = 0;
   tc.initial_velocity_sigma = 100;
   tc.max_position_sigma = 30;
   sextant::kalman::BallTracker trk(tc);
@@ -203,9 +205,12 @@ TEST(TrackerDaemon, LockstepTwiceIsByteIdenticalAndEqualsTheCoresInProcess) {
               s.status == sextant::kalman::TrackStatus::kNone) << i;
     if (s.status == sextant::kalman::TrackStatus::kConfirmed) {
       ++confirmed;
-      EXPECT_EQ(t.status, s.used_detection >= 0 ? sextant::track_state_t::STATUS_CONFIRMED
-                                                : sextant::track_state_t::STATUS_COASTING);
+      EXPECT_EQ(t.status, sextant::track_state_t::STATUS_CONFIRMED);
     }
+    if (s.status == sextant::kalman::TrackStatus::kCoasting) {
+      EXPECT_EQ(t.status, sextant::track_state_t::STATUS_COASTING);
+    }
+    EXPECT_EQ(t.reason, sextant::track_state_t::REASON_NONE);
     if (s.status == sextant::kalman::TrackStatus::kNone) continue;
     const auto& x = trk.filter().state();
     const auto& p = trk.filter().covariance();
@@ -213,12 +218,15 @@ TEST(TrackerDaemon, LockstepTwiceIsByteIdenticalAndEqualsTheCoresInProcess) {
       EXPECT_NEAR(t.state[a_], x(a_), 1e-9) << i;
       for (int b_ = 0; b_ < 4; ++b_) EXPECT_NEAR(t.cov[4 * a_ + b_], p(a_, b_), 1e-9) << i;
     }
-    // Look-ahead: x + 0.1 v, covariance F P F^T + Q(0.1) written out for position.
-    const double dt = 0.1, q = tc.process_noise;
-    EXPECT_NEAR(t.lookahead, dt, 0);
-    EXPECT_NEAR(t.predicted[0], x(0) + dt * x(2), 1e-9);
-    EXPECT_NEAR(t.predicted[1], x(1) + dt * x(3), 1e-9);
-    EXPECT_NEAR(t.predicted_cov[0], p(0, 0) + 2 * dt * p(0, 2) + dt * dt * p(2, 2) + q * dt * dt * dt / 3, 1e-6);
+    // Look-ahead 0.1 s: the in-process core's extrapolation (the IMM's moment-matched prior).
+    sextant::kalman::CvState xa;
+    sextant::kalman::CvMatrix pa;
+    trk.predict_ahead(0.1, xa, pa);
+    EXPECT_NEAR(t.lookahead, 0.1, 0);
+    EXPECT_NEAR(t.predicted[0], xa(0), 1e-9);
+    EXPECT_NEAR(t.predicted[1], xa(1), 1e-9);
+    EXPECT_NEAR(t.predicted_cov[0], pa(0, 0), 1e-6);
+    EXPECT_NEAR(t.predicted_cov[3], pa(1, 1), 1e-6);
     if (!s.started && s.used_detection >= 0) {
       EXPECT_NEAR(t.nis, s.nis, 1e-9);
       nis_sum += s.nis;

@@ -157,7 +157,7 @@ TEST(TrackerBallTrackerImm, RepeatedDetectionIsSkippedAsStale) {
   const auto r = tr.step(t += 33'333, same);
   EXPECT_TRUE(r.stale);
   EXPECT_EQ(r.used_detection, -1);
-  EXPECT_EQ(r.status, sk::TrackStatus::kConfirmed);
+  EXPECT_EQ(r.status, sk::TrackStatus::kCoasting);
   EXPECT_EQ(tr.stale_detections(), 1);
   EXPECT_LT((tr.filter().state() - xp).cwiseAbs().maxCoeff(), 1e-9);  // predicted, not updated
   // Off: the same repeat is an ordinary measurement.

@@ -37,7 +37,8 @@ const char* kHelp = R"(usage: sextant-track-render --model MODEL.txt --frames DI
 Detects the ball in every DIR/*.png (sorted by name) with the colour model, tracks it with the
 constant-velocity Kalman filter (pixel units) -- or, with --log, takes the detections
 (BALL_DETECTIONS) and track (BALL_TRACK) the tracker daemon published for those frames (the
-k-th message of each channel belongs to the k-th frame; counts must match) -- and writes
+k-th message of each channel belongs to the k-th frame; counts must match; a LOST track message
+followed by a new track's at the same utime counts once, as the new track) -- and writes
 DIR_OUT/<frame>.png with
   green circle + cross: the detection (equivalent radius, centroid)
   red dot:              the filtered track position
@@ -137,6 +138,7 @@ std::vector<FrameDraw> read_tracker_log(const std::string& path, const std::stri
   lcm::LogFile log(path, "r");
   if (!log.good()) fail(path + ": cannot open LCM log");
   std::vector<FrameDraw> dets, tracks;
+  std::int64_t last_track_utime = 0;
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     if (e->channel == det_ch) {
       sextant::ball_detections_t m;
@@ -162,7 +164,11 @@ std::vector<FrameDraw> read_tracker_log(const std::string& path, const std::stri
       f.p << m.cov[0], m.cov[1], m.cov[4], m.cov[5];
       f.ahead = {m.predicted[0], m.predicted[1]};
       f.nis = m.nis;
-      tracks.push_back(f);
+      if (!tracks.empty() && m.utime == last_track_utime)
+        tracks.back() = f;  // a lost track's last message, then the next track's
+      else
+        tracks.push_back(f);
+      last_track_utime = m.utime;
     }
   }
   if (dets.size() != frames || tracks.size() != frames)
@@ -272,7 +278,9 @@ int main(int argc, char** argv) {
       const double t = rows_per_frame ? rows[i].t - rows[0].t : static_cast<double>(i) / fps;
       const auto step = tracker.step(std::llround(t * 1e6), std::span<const Eigen::Vector2d>(z.data(), r.count));
       if (tracker.status() != sk::TrackStatus::kNone) {
-        f.status = tracker.status() == sk::TrackStatus::kConfirmed ? "confirmed" : "tentative";
+        f.status = tracker.status() == sk::TrackStatus::kConfirmed  ? "confirmed"
+                   : tracker.status() == sk::TrackStatus::kCoasting ? "coasting"
+                                                                    : "tentative";
         f.have_track = true;
         f.x = tracker.filter().state().head<2>();
         f.p = tracker.filter().covariance().topLeftCorner<2, 2>();

@@ -1,10 +1,24 @@
 #pragma once
 // Single-target ball tracker: a 2D constant-velocity Kalman filter (or a two-mode IMM of them)
-// plus the track lifecycle.
+// plus the track lifecycle:
 //   none --detection--> tentative --confirm_hits accepted updates--> confirmed
-//   tentative: a gated/missing frame drops it; confirmed: misses coast (predict only, the
-//   covariance grows) until max_coast_s since the last accepted update or the position sigma
-//   exceeds max_position_sigma, then the track is lost (back to none).
+//   confirmed --frame without a gated detection--> coasting (predict only, the covariance grows)
+//   coasting --gated detection--> confirmed (re-acquired: the same track, hits continue)
+//   tentative --frame without a gated detection--> lost (LossReason::kUnconfirmed)
+//   coasting --> lost when, after the prediction, the time since the last accepted update
+//     exceeds max_coast_s (kCoastTime), the position sigma exceeds max_position_sigma
+//     (kCovariance) or the position leaves the region set by set_region() (kLeftRegion).
+// A lost track is reported once (TrackStepResult::lost and loss_reason); a detection in the same
+// step starts the next track (started), so a caller sees both the end and the new start.
+//
+// Gate. The NIS of a detection z against the moment-matched prior N(H x, S) of the modes,
+// S = H P H^T + R, must be within the chi2(2) quantile of gate_probability. With gate_per_mode
+// (IMM), z is gated in when its NIS against some mode's predicted measurement,
+// (z - H x_j)^T S_j^-1 (z - H x_j) with S_j = H P_j H^T + R, is within it: the manoeuvre mode's
+// S_j is the largest, so a manoeuvre keeps its detections even while the mode is improbable.
+// Either way S grows with every missed update (P is predicted over the whole time since the last
+// update), so the gate widens while a track coasts. Among gated detections the one of largest
+// predictive density (the mode mixture; smallest NIS for the single filter) updates the track.
 // Time comes from the caller's utime [us]; dt = utime - last utime, so the rate may vary (frame
 // gaps are predicted over their true length). A non-increasing utime is skipped and counted,
 // never thrown. Units of position follow the detections (pixels from the detector, metres from
@@ -21,13 +35,14 @@
 // Per step (11.6.6-1 .. -21): mixing c_j = sum_i pi_ij mu_i, mu_{i|j} = pi_ij mu_i / c_j, mixed
 // x_0j, P_0j; mode-matched predict and Joseph update; mode likelihoods L_j = N(z; H x_j, S_j);
 // mu_j = L_j c_j / sum; output x = sum mu_j x_j, P = sum mu_j (P_j + (x_j - x)(x_j - x)^T).
-// Gating and the published NIS use the moment-matched prior of the modes (the same Gaussian
-// the filter reports as its prediction).
+// The reported NIS uses the moment-matched prior of the modes (the same Gaussian the filter
+// reports as its prediction); gating uses the modes (above).
 //
 // Measurement noise R = diag(sigma_x^2, sigma_y^2) at the predicted position p (the detection's
 // own position only when a track starts):
 //   sigma_x(p) = measurement_sigma (1 + c |p|^2),
-//   sigma_y(p) = measurement_sigma * lateral_sigma_ratio * (1 + c * lateral_range_coeff_ratio |p|^2),
+//   sigma_y(p) = measurement_sigma * lateral_sigma_ratio * (1 + c * lateral_range_coeff_ratio
+//   |p|^2),
 // with c = measurement_sigma_range_coeff. In ball.csv x is the camera's depth axis: a position
 // triangulated from a ground-plane camera has a depth error growing ~ with range squared and a
 // much smaller lateral error. Evaluating R at the prediction (not the detection) makes the
@@ -81,17 +96,23 @@ struct BallTrackerConfig {
   // default: a pixel centroid of a still ball can legitimately repeat; ball.csv's repeats (three
   // training6 rows bit-identical to 9 digits right after a 4-frame gap) are stale.
   bool skip_repeated_detections = false;
+  // Gate on each mode's predicted measurement instead of their moment-matched prior (IMM only;
+  // header comment). Off by default: w2_ball_csv_config() was fitted with the combined gate.
+  bool gate_per_mode = false;
   // Probability of the chi2(2) NIS gate: 0.9997 rejects ~1 in 3000 true detections
   // (gate = -2 ln(1 - p) = 16.2).
   double gate_probability = 0.9997;
   // Accepted updates (including the first detection) before a track is confirmed.
   int confirm_hits = 3;
-  // Longest coast since the last accepted update before the track is lost [s] (~10 frames at 30 Hz).
+  // Longest coast since the last accepted update before the track is lost [s] (~10 frames at 30
+  // Hz).
   double max_coast_s = 0.35;
   // Position standard deviation beyond which a coasting track is lost [unit].
   double max_position_sigma = 1.0;
 
-  [[nodiscard]] bool imm() const noexcept { return manoeuvre_process_noise > 0.0 || manoeuvre_position_psd > 0.0; }
+  [[nodiscard]] bool imm() const noexcept {
+    return manoeuvre_process_noise > 0.0 || manoeuvre_position_psd > 0.0;
+  }
 
   [[nodiscard]] std::string validate() const {
     auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
@@ -115,15 +136,35 @@ struct BallTrackerConfig {
   }
 };
 
-enum class TrackStatus { kNone, kTentative, kConfirmed };
+enum class TrackStatus { kNone, kTentative, kConfirmed, kCoasting };
+
+// Why a track ended (header comment).
+enum class LossReason { kNone, kUnconfirmed, kCoastTime, kCovariance, kLeftRegion };
+
+[[nodiscard]] constexpr const char* loss_reason_name(LossReason r) noexcept {
+  switch (r) {
+    case LossReason::kUnconfirmed:
+      return "unconfirmed";
+    case LossReason::kCoastTime:
+      return "coast_time";
+    case LossReason::kCovariance:
+      return "covariance";
+    case LossReason::kLeftRegion:
+      return "left_region";
+    default:
+      return "none";
+  }
+}
 
 struct TrackStepResult {
   TrackStatus status = TrackStatus::kNone;
-  int used_detection = -1;   // index of the detection that updated the track, -1 if none
+  int used_detection = -1;  // index of the detection that updated the track, -1 if none
   double nis = std::numeric_limits<double>::quiet_NaN();  // NIS of that detection
-  bool started = false;      // a new track began this step
-  bool lost = false;         // the previous track was lost this step
-  bool stale = false;        // the detections repeated the previous frame's: treated as none
+  bool started = false;                                   // a new track began this step
+  bool lost = false;                                      // the previous track was lost this step
+  LossReason loss_reason = LossReason::kNone;             // why (when lost)
+  bool reacquired = false;  // a coasting track was updated again this step
+  bool stale = false;       // the detections repeated the previous frame's: treated as none
 };
 
 // The filter's one-step predictive distribution of the next measurement: the per-mode Gaussians
@@ -160,7 +201,8 @@ struct MeasurementPrediction {
     return (Eigen::Matrix2d() << s(1, 1), -s(0, 1), -s(1, 0), s(0, 0)).finished() / det;
   }
   // log N(e; 0, S) for a 2x2 S.
-  [[nodiscard]] static double gaussian_log_pdf(const Eigen::Vector2d& e, const Eigen::Matrix2d& s) noexcept {
+  [[nodiscard]] static double gaussian_log_pdf(const Eigen::Vector2d& e,
+                                               const Eigen::Matrix2d& s) noexcept {
     const double det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
     return -0.5 * (std::log(det) + e.dot(inverse2(s) * e)) - std::log(2.0 * M_PI);
   }
@@ -172,7 +214,9 @@ class BallTracker {
 
   // cfg must validate() == "" (checked by the caller; an invalid config is misuse).
   explicit BallTracker(const BallTrackerConfig& cfg)
-      : cfg_(cfg), gate_(chi_square_quantile(cfg.gate_probability, 2.0)), h_(cv_observation()),
+      : cfg_(cfg),
+        gate_(chi_square_quantile(cfg.gate_probability, 2.0)),
+        h_(cv_observation()),
         modes_(cfg.imm() ? 2 : 1) {
     q_[0] = cfg.process_noise;
     q_[1] = cfg.manoeuvre_process_noise;
@@ -210,12 +254,19 @@ class BallTracker {
       Filter prior;
       prior.reset(xp, pp);
       int best = -1;
-      double best_nis = gate_;
+      double best_ll = -std::numeric_limits<double>::infinity(), best_nis = 0.0;
       for (std::size_t i = 0; i < detections.size(); ++i) {
+        if (!detections[i].allFinite()) continue;
         const auto inn = prior.innovate(detections[i], h_, r);
-        if (inn.status != UpdateStatus::kInvalid && inn.nis <= best_nis) {
-          best_nis = inn.nis;
+        const bool in = (cfg_.gate_per_mode && modes_ == 2)
+                            ? gated(detections[i], r)
+                            : inn.status != UpdateStatus::kInvalid && inn.nis <= gate_;
+        if (!in) continue;
+        const double ll = modes_ == 2 ? mixture_log_likelihood(detections[i], r, c) : -inn.nis;
+        if (ll > best_ll) {
+          best_ll = ll;
           best = static_cast<int>(i);
+          best_nis = inn.nis;
         }
       }
       bool accepted = false;
@@ -223,8 +274,11 @@ class BallTracker {
       if (accepted) {
         res.used_detection = best;
         res.nis = best_nis;
+        res.reacquired = status_ == TrackStatus::kCoasting;
         last_update_utime_ = utime;
-        if (++hits_ >= cfg_.confirm_hits) status_ = TrackStatus::kConfirmed;
+        ++hits_;
+        if (status_ == TrackStatus::kCoasting || hits_ >= cfg_.confirm_hits)
+          status_ = TrackStatus::kConfirmed;
       } else {
         mu_ = c;  // no measurement: the mode probabilities are the predicted ones
       }
@@ -233,10 +287,24 @@ class BallTracker {
       if (!accepted) {
         const double coast = 1e-6 * static_cast<double>(utime - last_update_utime_);
         const double sigma = std::sqrt(std::max(pp(0, 0), pp(1, 1)));
-        if (status_ == TrackStatus::kTentative || coast > cfg_.max_coast_s ||
-            sigma > cfg_.max_position_sigma) {
+        LossReason why = LossReason::kNone;
+        if (status_ == TrackStatus::kTentative) {
+          why = LossReason::kUnconfirmed;
+        } else if (have_region_ && !(xp(0) >= region_lo_(0) && xp(0) <= region_hi_(0) &&
+                                     xp(1) >= region_lo_(1) && xp(1) <= region_hi_(1))) {
+          why = LossReason::kLeftRegion;
+        } else if (coast > cfg_.max_coast_s) {
+          why = LossReason::kCoastTime;
+        } else if (sigma > cfg_.max_position_sigma) {
+          why = LossReason::kCovariance;
+        }
+        if (why != LossReason::kNone) {
+          lost_ = out_;
           status_ = TrackStatus::kNone;
           res.lost = true;
+          res.loss_reason = why;
+        } else {
+          status_ = TrackStatus::kCoasting;
         }
       }
     }
@@ -293,13 +361,26 @@ class BallTracker {
     const double rho2 = p.squaredNorm();
     const double c = cfg_.measurement_sigma_range_coeff;
     const double sx = cfg_.measurement_sigma * (1.0 + c * rho2);
-    const double sy = cfg_.measurement_sigma * cfg_.lateral_sigma_ratio * (1.0 + c * cfg_.lateral_range_coeff_ratio * rho2);
+    const double sy = cfg_.measurement_sigma * cfg_.lateral_sigma_ratio *
+                      (1.0 + c * cfg_.lateral_range_coeff_ratio * rho2);
     return Eigen::Vector2d(sx * sx, sy * sy).asDiagonal();
   }
+
+  // Positions outside [lo, hi] (per axis, inclusive) end a coasting track (kLeftRegion): the
+  // image for pixel tracks. Kept until changed; clear_region() turns the check off (default).
+  void set_region(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) noexcept {
+    region_lo_ = lo;
+    region_hi_ = hi;
+    have_region_ = true;
+  }
+  void clear_region() noexcept { have_region_ = false; }
 
   [[nodiscard]] TrackStatus status() const noexcept { return status_; }
   // The combined (moment-matched, IMM) posterior; the single filter without IMM.
   [[nodiscard]] const Filter& filter() const noexcept { return out_; }
+  // The last (coasted) state of the most recently lost track: valid after a step with lost, even
+  // when the same step started the next track.
+  [[nodiscard]] const Filter& lost_filter() const noexcept { return lost_; }
   // Posterior probability of the manoeuvre mode (0 without IMM).
   [[nodiscard]] double manoeuvre_probability() const noexcept { return modes_ == 2 ? mu_[1] : 0.0; }
   [[nodiscard]] double gate() const noexcept { return gate_; }
@@ -344,14 +425,42 @@ class BallTracker {
     }
   }
 
+  // True if z is within the gate of some mode's predicted measurement (header comment); mode_
+  // holds the predicted modes.
+  [[nodiscard]] bool gated(const Eigen::Vector2d& z, const Eigen::Matrix2d& r) const noexcept {
+    for (int j = 0; j < modes_; ++j) {
+      const Eigen::Matrix2d s = mode_[j].covariance().topLeftCorner<2, 2>() + r;
+      const double det = s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0);
+      if (!(s(0, 0) > 0.0 && det > 0.0)) continue;
+      const Eigen::Vector2d e = z - mode_[j].state().head<2>();
+      if (e.dot(MeasurementPrediction::inverse2(s) * e) <= gate_) return true;
+    }
+    return false;
+  }
+
+  // log sum_j c_j N(z; H x_j, S_j) over the predicted modes.
+  [[nodiscard]] double mixture_log_likelihood(const Eigen::Vector2d& z, const Eigen::Matrix2d& r,
+                                              const std::array<double, 2>& c) const noexcept {
+    MeasurementPrediction m;
+    m.modes = modes_;
+    for (int j = 0; j < modes_; ++j) {
+      m.weight[j] = modes_ == 1 ? 1.0 : c[j];
+      m.mode_mean[j] = mode_[j].state().head<2>();
+      m.mode_cov[j] = mode_[j].covariance().topLeftCorner<2, 2>() + r;
+    }
+    return m.log_likelihood(z);
+  }
+
   // Joseph update of every mode with z; mu_ from the mode likelihoods (log-sum-exp). False (modes
   // untouched) if an innovation covariance is not positive definite.
-  bool update_modes(const Eigen::Vector2d& z, const Eigen::Matrix2d& r, const std::array<double, 2>& c) noexcept {
+  bool update_modes(const Eigen::Vector2d& z, const Eigen::Matrix2d& r,
+                    const std::array<double, 2>& c) noexcept {
     std::array<double, 2> logl{};
     for (int j = 0; j < modes_; ++j) {
       const Eigen::Matrix2d s = mode_[j].covariance().topLeftCorner<2, 2>() + r;
       if (!(s(0, 0) > 0.0 && s(0, 0) * s(1, 1) - s(0, 1) * s(1, 0) > 0.0)) return false;
-      logl[j] = std::log(c[j]) + MeasurementPrediction::gaussian_log_pdf(z - mode_[j].state().head<2>(), s);
+      logl[j] = std::log(c[j]) +
+                MeasurementPrediction::gaussian_log_pdf(z - mode_[j].state().head<2>(), s);
     }
     std::array<Filter, 2> next = mode_;
     for (int j = 0; j < modes_; ++j)
@@ -368,7 +477,8 @@ class BallTracker {
   }
 
   // x = sum w_j x_j, P = sum w_j (P_j + (x_j - x)(x_j - x)^T) over the modes.
-  void combine(const std::array<Filter, 2>& m, const std::array<double, 2>& w, CvState& x, CvMatrix& p) const noexcept {
+  void combine(const std::array<Filter, 2>& m, const std::array<double, 2>& w, CvState& x,
+               CvMatrix& p) const noexcept {
     if (modes_ == 1) {
       x = m[0].state();
       p = m[0].covariance();
@@ -411,9 +521,13 @@ class BallTracker {
   std::array<Filter, 2> mode_{};
   std::array<double, 2> mu_{1.0, 0.0};
   Filter out_;
+  Filter lost_;
   TrackStatus status_ = TrackStatus::kNone;
   int hits_ = 0;
   bool have_time_ = false;
+  bool have_region_ = false;
+  Eigen::Vector2d region_lo_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d region_hi_ = Eigen::Vector2d::Zero();
   bool have_last_detection_ = false;
   Eigen::Vector2d last_detection_ = Eigen::Vector2d::Zero();
   std::int64_t last_utime_ = 0;

@@ -84,7 +84,7 @@ SEXTANT_WIRE_LAYOUT(pose3d_t, "i64 str str f64[3] f64[4] f64[36]");
 SEXTANT_WIRE_LAYOUT(scan_registration_t,
                     "i64 i64 str i8 f64[3] f64[4] f64[36] i8 bool i32 i32 f32 f32");
 SEXTANT_WIRE_LAYOUT(track_state_t,
-                    "i64 str str i32 i8 i32 i32 f64[4] f64[16] f64 f64 f64[2] f64[4]");
+                    "i64 str str i32 i8 i32 i32 f64[4] f64[16] f64 f64 f64[2] f64[4] i8");
 
 #undef SEXTANT_WIRE_LAYOUT
 

@@ -1,0 +1,244 @@
+// The tracker daemon's detector and tracker configuration (TrackerConfig, the shipped defaults)
+// scored on the three course image sets against a ball reference independent of the colour model
+// (tests/tracker_daemon/reference/w2_*_ball.csv: red-excess blobs checked by eye). The colour
+// model is trained on training6's labelled circles, the tracker's noise on training6: training6
+// is in-sample, training5 and testing are out-of-sample. Prints one line of figures per set
+// (daemons/tracker/README.md quotes them) and a per-frame table under the test output dir.
+//
+// Bars (training5): one track from the first frame with the ball to the last, track error <= 5 px
+// on every frame where the ball is visible; the ball found in every frame where it is visible but
+// the palest (at most one miss); no detection away from the ball. training6 and testing: one
+// track, every visible frame detected, track error <= 5 px.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sextant/ball_detector/ball_detector.hpp"
+#include "sextant/color_training/color_model_file.hpp"
+#include "sextant/kalman/ball_tracker.hpp"
+#include "sextant/tracker/tracker_config.hpp"
+
+namespace sb = sextant::ball_detector;
+namespace sk = sextant::kalman;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kW2 = std::string(SEXTANT_SHARED_DATA_DIR) + "/course/w2/";
+const std::string kTrain =
+    std::string(SEXTANT_BINARY_DIR) + "/tools/color_training/sextant-train-color";
+const fs::path kHere = SEXTANT_TRACKER_TEST_SOURCE_DIR;
+const std::string kRegions =
+    (kHere / "../../tools/color_training/labels/w2_training6_regions.csv").string();
+
+struct Ref {
+  double x = NAN, y = NAN, r = 0;
+  [[nodiscard]] bool visible() const { return std::isfinite(x); }
+};
+
+std::vector<Ref> read_reference(const std::string& set) {
+  std::ifstream in(kHere / "reference" / ("w2_" + set + "_ball.csv"));
+  std::vector<Ref> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#' || line[0] == 'f') continue;
+    Ref r;
+    int k = 0;
+    double area = 0;
+    char c;
+    std::istringstream s(line);
+    std::string xs, ys;
+    s >> k >> c;
+    std::getline(s, xs, ',');
+    std::getline(s, ys, ',');
+    s >> r.r >> c >> area;
+    r.x = std::strtod(xs.c_str(), nullptr);
+    r.y = std::strtod(ys.c_str(), nullptr);
+    EXPECT_EQ(k, static_cast<int>(out.size()) + 1) << set;
+    out.push_back(r);
+  }
+  return out;
+}
+
+// Frame times: the image folder's csv rows (training5's 23 rows extended at their median
+// interval, as datasets/image_folder.hpp does; only the spacing matters to the tracker here).
+std::vector<std::int64_t> frame_times(const std::string& set, std::size_t frames) {
+  std::ifstream in(kW2 + set + (set == "testing" ? "/times.csv" : "/ball.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::int64_t> t;
+  while (std::getline(in, line))
+    t.push_back(std::llround(std::stod(line.substr(0, line.find(','))) * 1e6));
+  std::vector<std::int64_t> d;
+  for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
+  std::sort(d.begin(), d.end());
+  while (t.size() < frames) t.push_back(t.back() + d[d.size() / 2]);
+  return t;
+}
+
+struct Score {
+  int frames = 0, visible = 0, detected = 0, false_detections = 0;
+  double det_err_mean = 0, det_err_max = 0;
+  int tracks_started = 0, track_breaks = 0, first_sight = -1, confirmed_at = -1, last_tracked = -1;
+  int visible_untracked = 0, coasting = 0, reacquired = 0;
+  double track_err_mean = 0, track_err_max = 0;
+  std::string table;
+};
+
+Score run(const std::string& set, const sb::ColorModel& model,
+          const sextant::tracker::TrackerConfig& cfg) {
+  Score s;
+  std::vector<fs::path> frames;
+  for (const auto& e : fs::directory_iterator(kW2 + set + "/frames")) frames.push_back(e.path());
+  std::sort(frames.begin(), frames.end());
+  const auto ref = read_reference(set);
+  EXPECT_EQ(ref.size(), frames.size()) << set;
+  const auto times = frame_times(set, frames.size());
+  sb::BallDetector det(cfg.detector, model);
+  sk::BallTracker trk(cfg.tracker);
+  s.frames = static_cast<int>(frames.size());
+  int det_n = 0, trk_n = 0;
+  char row[256];
+  for (std::size_t i = 0; i < frames.size() && i < ref.size(); ++i) {
+    const cv::Mat bgr = cv::imread(frames[i].string(), cv::IMREAD_COLOR);
+    std::array<sb::Detection, 4> d;
+    const auto r = det.detect(
+        {bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]), sb::PixelOrder::kBgr}, d);
+    std::array<Eigen::Vector2d, 4> z;
+    for (int k = 0; k < r.count; ++k) z[k] = {d[k].u, d[k].v};
+    const Ref& g = ref[i];
+    double err = NAN;
+    for (int k = 0; k < r.count; ++k) {
+      const double e = std::hypot(d[k].u - g.x, d[k].v - g.y);
+      if (!g.visible() || e > g.r + 3.0) {
+        ++s.false_detections;
+      } else if (!(err <= e)) {
+        err = e;
+      }
+    }
+    if (g.visible()) {
+      ++s.visible;
+      if (s.first_sight < 0) s.first_sight = static_cast<int>(i);
+      if (std::isfinite(err)) {
+        ++s.detected;
+        s.det_err_mean += err;
+        s.det_err_max = std::max(s.det_err_max, err);
+        ++det_n;
+      }
+    }
+    trk.set_region({0, 0}, {double(bgr.cols), double(bgr.rows)});
+    const auto st = trk.step(times[i], std::span<const Eigen::Vector2d>(z.data(), r.count));
+    s.tracks_started += st.started;
+    s.reacquired += st.reacquired;
+    if (st.lost && g.visible()) ++s.track_breaks;
+    const bool tracked =
+        st.status == sk::TrackStatus::kConfirmed || st.status == sk::TrackStatus::kCoasting;
+    s.coasting += st.status == sk::TrackStatus::kCoasting;
+    if (tracked && s.confirmed_at < 0) s.confirmed_at = static_cast<int>(i);
+    double terr = NAN;
+    if (st.status != sk::TrackStatus::kNone && g.visible()) {
+      terr = std::hypot(trk.filter().state()(0) - g.x, trk.filter().state()(1) - g.y);
+      s.track_err_mean += terr;
+      s.track_err_max = std::max(s.track_err_max, terr);
+      ++trk_n;
+      s.last_tracked = static_cast<int>(i);
+    } else if (g.visible()) {
+      ++s.visible_untracked;
+    }
+    std::snprintf(
+        row, sizeof row,
+        "%3zu ref %6.2f %6.2f det %d err %5.2f status %d%s%s mu_m %.3f x %7.2f %7.2f terr %6.2f\n",
+        i + 1, g.x, g.y, r.count, err, static_cast<int>(st.status), st.started ? " started" : "",
+        st.lost ? (std::string(" lost:") + sk::loss_reason_name(st.loss_reason)).c_str() : "",
+        trk.manoeuvre_probability(), trk.filter().state()(0), trk.filter().state()(1), terr);
+    s.table += row;
+  }
+  if (det_n > 0) s.det_err_mean /= det_n;
+  if (trk_n > 0) s.track_err_mean /= trk_n;
+  return s;
+}
+
+std::string train_model(const std::string& dir) {
+  const std::string model = dir + "/model.txt";
+  const std::string cmd = kTrain + " --regions " + kRegions +
+                          " --recall 0.999 --color-space rgb --out " + model + " > " + dir +
+                          "/train.txt 2>&1";
+  return std::system(cmd.c_str()) == 0 ? model : "";
+}
+
+class TrackerOutOfSample : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = std::string(SEXTANT_TEST_OUTPUT_DIR) + "/out_of_sample";
+    fs::create_directories(dir_);
+    if (fs::exists(kW2 + "training5/frames") && fs::exists(kTrain) && fs::exists(kRegions)) {
+      const std::string m = train_model(dir_);
+      if (!m.empty()) have_model_ = sextant::color_training::read_color_model(m, model_).empty();
+    }
+  }
+  Score score(const std::string& set, const char* tuned) {
+    sextant::tracker::TrackerConfig cfg;
+    Score s = run(set, model_, cfg);
+    std::ofstream(dir_ + "/" + set + "_frames.txt") << s.table;
+    std::printf(
+        "%s (%s): detected %d/%d visible frames (%d frames), false %d, detection error mean %.2f "
+        "max %.2f px; "
+        "tracks %d, breaks %d, confirmed at frame %d (ball from %d), tracked to frame %d, visible "
+        "untracked %d, "
+        "coasting %d, re-acquired %d, track error mean %.2f max %.2f px\n",
+        set.c_str(), tuned, s.detected, s.visible, s.frames, s.false_detections, s.det_err_mean,
+        s.det_err_max, s.tracks_started, s.track_breaks, s.confirmed_at + 1, s.first_sight + 1,
+        s.last_tracked + 1, s.visible_untracked, s.coasting, s.reacquired, s.track_err_mean,
+        s.track_err_max);
+    return s;
+  }
+  static inline std::string dir_;
+  static inline sb::ColorModel model_;
+  static inline bool have_model_ = false;
+};
+
+TEST_F(TrackerOutOfSample, Training5OneTrackFromFirstSightToTheEnd) {
+  if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
+  const Score s = score("training5", "out-of-sample");
+  EXPECT_EQ(s.visible, 53);  // frames 4-56 (frames 1-3: no ball)
+  EXPECT_GE(s.detected, s.visible - 1);
+  EXPECT_EQ(s.false_detections, 0);
+  EXPECT_LE(s.det_err_max, 2.0);
+  EXPECT_EQ(s.tracks_started, 1);
+  EXPECT_EQ(s.track_breaks, 0);
+  EXPECT_EQ(s.last_tracked, s.frames - 1);
+  EXPECT_EQ(s.visible_untracked, 0);
+  EXPECT_LE(s.track_err_max, 5.0);
+}
+
+TEST_F(TrackerOutOfSample, Training6InSample) {
+  if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
+  const Score s = score("training6", "in-sample");
+  EXPECT_EQ(s.detected, s.visible);
+  EXPECT_EQ(s.false_detections, 0);
+  EXPECT_EQ(s.tracks_started, 1);
+  EXPECT_EQ(s.track_breaks, 0);
+  EXPECT_LE(s.track_err_max, 5.0);
+}
+
+TEST_F(TrackerOutOfSample, TestingOutOfSample) {
+  if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
+  const Score s = score("testing", "out-of-sample");
+  EXPECT_EQ(s.detected, s.visible);
+  EXPECT_EQ(s.false_detections, 0);
+  EXPECT_EQ(s.tracks_started, 1);
+  EXPECT_EQ(s.track_breaks, 0);
+  EXPECT_LE(s.track_err_max, 5.0);
+}
+
+}  // namespace
