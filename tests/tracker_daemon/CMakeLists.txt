@@ -10,7 +10,7 @@ add_dependencies(test_tracker_daemon tracker sextant-train-color sextant-log-con
 # The daemon's detector + tracker configuration scored on training5 / training6 / testing against
 # the model-independent ball references in reference/ (figures in daemons/tracker/README.md).
 sextant_test(test_tracker_out_of_sample
-  SOURCES test_tracker_out_of_sample.cpp
+  SOURCES test_tracker_out_of_sample.cpp test_tracker_config.cpp
   DEPS sextant::tracker_daemon_lib sextant::color_model_file sextant::kalman opencv_core opencv_imgcodecs
   TIMEOUT 120)
 add_dependencies(test_tracker_out_of_sample sextant-train-color)

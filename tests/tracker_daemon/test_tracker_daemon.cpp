@@ -5,7 +5,9 @@
 //  * raw RGB8 and PNG logs of the same frames give the same tracks;
 //  * bad input (encoding, size, oversize, garbage PNG, backwards time, NaN detections, truncated
 //    payload) dropped and counted; zero steady-state allocations in the final status;
-//  * live: sextant-logplayer -> udpm -> tracker -> lcm-logger inside `unshare -n`.
+//  * live: sextant-logplayer -> udpm -> tracker -> lcm-logger inside `unshare -n`;
+//  * detections_in streams: a track coasting out of the image is published LOST once with
+//    REASON_LEFT_IMAGE; a missing, repeated or late frame keeps one track.
 #include <gtest/gtest.h>
 #include <lcm/lcm-cpp.hpp>
 
@@ -429,4 +431,117 @@ TEST(TrackerDaemon, LiveFromTheLogPlayerInAPrivateNetworkNamespace) {
   ASSERT_FALSE(statuses.empty());
   EXPECT_EQ(statuses.back().steady_state_allocations, 0);
   EXPECT_EQ(detail_value(statuses.back().detail, "frames"), 91);
+}
+
+namespace {
+// A detections_in stream (no camera): the ball moves at 3 px/frame; `positions[k]` NaN = a frame
+// with no detection. Events are written in the given order of (frame index) with utime 1 s + k/30.
+void write_detections(const std::string& path, const std::vector<int>& order, const std::vector<Eigen::Vector2d>& pos) {
+  lcm::LogFile log(path, "w");
+  ASSERT_TRUE(log.good());
+  std::int64_t ts = 0;
+  for (int k : order) {
+    sextant::ball_detections_t m{};
+    m.utime = 1'000'000 + 33'333 * static_cast<std::int64_t>(k);
+    m.frame = "camera";
+    m.image_width = 160;
+    m.image_height = 120;
+    const Eigen::Vector2d& p = pos[static_cast<std::size_t>(k)];
+    if (std::isfinite(p(0))) {
+      sextant::ball_detection_t d{};
+      d.u = static_cast<float>(p(0));
+      d.v = static_cast<float>(p(1));
+      d.radius = 4;
+      d.area = 50;
+      d.score = 1;
+      m.detections.push_back(d);
+    }
+    m.ndetections = static_cast<std::int32_t>(m.detections.size());
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
+    (void)m.encode(buf.data(), 0, static_cast<int>(buf.size()));
+    lcm::LogEvent e{};
+    e.timestamp = ++ts;  // log order = arrival order
+    e.channel = "DETS";
+    e.datalen = static_cast<std::int32_t>(buf.size());
+    e.data = buf.data();
+    ASSERT_EQ(log.writeEvent(&e), 0);
+  }
+}
+}  // namespace
+
+TEST(TrackerDaemon, TrackLeavingTheImageIsPublishedLostOnceWithTheReason) {
+  if (!std::filesystem::exists(kTracker)) GTEST_SKIP() << "missing " << kTracker;
+  const std::string dir = out_dir();
+  // 20 frames to the right at 3 px/frame from x = 28, 8 at 8 px/frame (to x = 151), then no
+  // detections: frame 28 coasts (x ~ 159), frame 29 leaves the 160 px image (x ~ 167), before the
+  // covariance limit. Frames 50-59: the ball reappears at (40, 60), a new track.
+  std::vector<Eigen::Vector2d> pos(60, Eigen::Vector2d(NAN, NAN));
+  for (int k = 0; k < 20; ++k) pos[static_cast<std::size_t>(k)] = {28.0 + 3.0 * k, 60.0};
+  for (int k = 20; k < 28; ++k) pos[static_cast<std::size_t>(k)] = {87.0 + 8.0 * (k - 19), 60.0};
+  for (int k = 50; k < 60; ++k) pos[static_cast<std::size_t>(k)] = {40.0, 60.0};
+  std::vector<int> order(60);
+  for (int k = 0; k < 60; ++k) order[static_cast<std::size_t>(k)] = k;
+  write_detections(dir + "/in.lcm", order, pos);
+  ASSERT_EQ(std::system((kTracker + " --camera_in '' --detections_in DETS --replay_in " + dir + "/in.lcm --replay_out " +
+                         dir + "/out.lcm > " + dir + "/run.txt 2>&1").c_str()), 0)
+      << read_text(dir + "/run.txt");
+  const auto tracks = decode_all<sextant::track_state_t>(read_log(dir + "/out.lcm"), "BALL_TRACK");
+  ASSERT_EQ(tracks.size(), 60u);
+  int lost = 0;
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    const auto& t = tracks[k];
+    if (t.status == sextant::track_state_t::STATUS_LOST) {
+      ++lost;
+      EXPECT_EQ(t.reason, sextant::track_state_t::REASON_LEFT_IMAGE);
+      EXPECT_EQ(t.track_id, 1);
+      EXPECT_GT(t.state[0], 160.0);  // the last coasted position, outside the image
+      EXPECT_EQ(k, 29u);
+    } else {
+      EXPECT_EQ(t.reason, sextant::track_state_t::REASON_NONE) << k;
+    }
+    if (k >= 3 && k < 28) {
+      EXPECT_EQ(t.status, sextant::track_state_t::STATUS_CONFIRMED) << k;
+    }
+    if (k == 28) {
+      EXPECT_EQ(t.status, sextant::track_state_t::STATUS_COASTING);
+    }
+    if (k >= 50) {
+      EXPECT_EQ(t.track_id, 2) << k;
+    }
+  }
+  EXPECT_EQ(lost, 1);
+  const auto st = last_status(read_log(dir + "/out.lcm"));
+  EXPECT_EQ(detail_value(st.detail, "lost_left_image"), 1);
+  EXPECT_EQ(detail_value(st.detail, "tracks_started"), 2);
+}
+
+TEST(TrackerDaemon, MissingDuplicatedOrOutOfOrderDetectionsKeepOneTrack) {
+  if (!std::filesystem::exists(kTracker)) GTEST_SKIP() << "missing " << kTracker;
+  const std::string dir = out_dir();
+  std::vector<Eigen::Vector2d> pos(40);
+  for (int k = 0; k < 40; ++k) pos[static_cast<std::size_t>(k)] = {20.0 + 3.0 * k, 30.0 + 1.0 * k};
+  // Frame 10 missing, 15 twice, 20 after 21.
+  std::vector<int> order;
+  for (int k = 0; k < 40; ++k) {
+    if (k == 10 || k == 20) continue;
+    order.push_back(k);
+    if (k == 15) order.push_back(15);
+    if (k == 21) order.push_back(20);
+  }
+  write_detections(dir + "/in.lcm", order, pos);
+  ASSERT_EQ(std::system((kTracker + " --camera_in '' --detections_in DETS --replay_in " + dir + "/in.lcm --replay_out " +
+                         dir + "/out.lcm > " + dir + "/run.txt 2>&1").c_str()), 0)
+      << read_text(dir + "/run.txt");
+  const auto out = read_log(dir + "/out.lcm");
+  const auto tracks = decode_all<sextant::track_state_t>(out, "BALL_TRACK");
+  ASSERT_EQ(tracks.size(), 38u);  // the repeat and the late frame are dropped
+  for (const auto& t : tracks) {
+    EXPECT_EQ(t.track_id, 1);
+    EXPECT_NE(t.status, sextant::track_state_t::STATUS_LOST);
+  }
+  EXPECT_EQ(tracks.back().status, sextant::track_state_t::STATUS_CONFIRMED);
+  EXPECT_NEAR(tracks.back().state[0], 20.0 + 3.0 * 39, 0.5);
+  const auto st = last_status(out);
+  EXPECT_EQ(detail_value(st.detail, "backwards"), 2);
+  EXPECT_EQ(detail_value(st.detail, "tracks_started"), 1);
 }

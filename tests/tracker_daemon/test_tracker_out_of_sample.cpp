@@ -241,4 +241,47 @@ TEST_F(TrackerOutOfSample, TestingOutOfSample) {
   EXPECT_LE(s.track_err_max, 5.0);
 }
 
+TEST(TrackerDefaultMinArea, W1SpecksDroppedBallsKept) {
+  // w1 (yellow ball, a different camera set-up; balls of 250-640 px) with the course's labelled
+  // pixels against its frames, as tools/color_training/README.md trains it. Every frame's largest
+  // blob is the ball (the ball masks of tests/tracker_detector). At the daemon's min_area the
+  // 6-16 px specks on frame edges and the robot are gone; what remains beside the ball are the
+  // second balls cut by the bottom edge (006: 51 px, 010: 41 px) and two robot blobs (017: 62 and
+  // 47 px), checked by eye; at min_area 4 eight frames have extra blobs.
+  const std::string w1 = std::string(SEXTANT_SHARED_DATA_DIR) + "/course/w1";
+  if (!fs::exists(w1 + "/ball_pixels_rgb.csv") || !fs::exists(kTrain))
+    GTEST_SKIP() << "missing w1 or the tool";
+  const std::string dir = std::string(SEXTANT_TEST_OUTPUT_DIR) + "/w1";
+  fs::create_directories(dir);
+  const std::string cmd = kTrain + " --pixels " + w1 + "/ball_pixels_rgb.csv --background-frames " +
+                          w1 + "/train --color-space rgb --out " + dir + "/model.txt > " + dir +
+                          "/train.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  sb::ColorModel model;
+  ASSERT_EQ(sextant::color_training::read_color_model(dir + "/model.txt", model), "");
+  for (int min_area : {sextant::tracker::TrackerConfig().detector.min_area, 4}) {
+    sextant::tracker::TrackerConfig cfg;
+    cfg.detector.min_area = min_area;
+    sb::BallDetector det(cfg.detector, model);
+    std::vector<int> extra;
+    for (int i = 1; i <= 19; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/train/%03d.png", i);
+      const cv::Mat bgr = cv::imread(w1 + name, cv::IMREAD_COLOR);
+      ASSERT_FALSE(bgr.empty()) << name;
+      std::array<sb::Detection, 4> d;
+      const auto r = det.detect(
+          {bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]), sb::PixelOrder::kBgr}, d);
+      ASSERT_GE(r.count, 1) << name;
+      EXPECT_GT(d[0].area, 200) << name;  // the ball first
+      if (r.count > 1) extra.push_back(i);
+    }
+    if (min_area == 4) {
+      EXPECT_EQ(extra.size(), 8u);
+    } else {
+      EXPECT_EQ(extra, (std::vector<int>{6, 10, 17}));
+    }
+  }
+}
+
 }  // namespace
