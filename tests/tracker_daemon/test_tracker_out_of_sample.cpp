@@ -95,8 +95,9 @@ struct Score {
   std::string table;
 };
 
+// Frames [blank_from, blank_to) (0-based) get no detections: a simulated occlusion.
 Score run(const std::string& set, const sb::ColorModel& model,
-          const sextant::tracker::TrackerConfig& cfg) {
+          const sextant::tracker::TrackerConfig& cfg, int blank_from = 0, int blank_to = 0) {
   Score s;
   std::vector<fs::path> frames;
   for (const auto& e : fs::directory_iterator(kW2 + set + "/frames")) frames.push_back(e.path());
@@ -116,6 +117,8 @@ Score run(const std::string& set, const sb::ColorModel& model,
         {bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]), sb::PixelOrder::kBgr}, d);
     std::array<Eigen::Vector2d, 4> z;
     for (int k = 0; k < r.count; ++k) z[k] = {d[k].u, d[k].v};
+    const int count =
+        (static_cast<int>(i) >= blank_from && static_cast<int>(i) < blank_to) ? 0 : r.count;
     const Ref& g = ref[i];
     double err = NAN;
     for (int k = 0; k < r.count; ++k) {
@@ -137,7 +140,7 @@ Score run(const std::string& set, const sb::ColorModel& model,
       }
     }
     trk.set_region({0, 0}, {double(bgr.cols), double(bgr.rows)});
-    const auto st = trk.step(times[i], std::span<const Eigen::Vector2d>(z.data(), r.count));
+    const auto st = trk.step(times[i], std::span<const Eigen::Vector2d>(z.data(), count));
     s.tracks_started += st.started;
     s.reacquired += st.reacquired;
     if (st.lost && g.visible()) ++s.track_breaks;
@@ -219,6 +222,32 @@ TEST_F(TrackerOutOfSample, Training5OneTrackFromFirstSightToTheEnd) {
   EXPECT_EQ(s.last_tracked, s.frames - 1);
   EXPECT_EQ(s.visible_untracked, 0);
   EXPECT_LE(s.track_err_max, 5.0);
+}
+
+TEST_F(TrackerOutOfSample, Training5ReacquiresAfterAnOcclusion) {
+  // Detections removed for n consecutive frames from frame 30 (1-based 31; the ball rolls at
+  // ~0.5 px/frame there): the coasting track takes the ball again on the next frame up to the
+  // longest gap the covariance limit allows; longer gaps end it (LOST, covariance) and a new
+  // track starts.
+  if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
+  int longest = 0;
+  for (int n = 1; n <= 8; ++n) {
+    const Score s = run("training5", model_, sextant::tracker::TrackerConfig(), 30, 30 + n);
+    std::printf(
+        "training5, %d frames without detections from frame 31: tracks %d, re-acquired %d, "
+        "coasting %d, "
+        "track error max %.2f px\n",
+        n, s.tracks_started, s.reacquired, s.coasting, s.track_err_max);
+    if (s.tracks_started == 1 && s.reacquired == 1 && s.coasting == n) {
+      EXPECT_EQ(longest, n - 1) << "re-acquired after a longer gap but not after a shorter one";
+      longest = n;
+      EXPECT_LE(s.track_err_max, 5.0);
+    } else {
+      EXPECT_EQ(s.tracks_started, 2) << n;  // lost once, then a new track
+    }
+  }
+  std::printf("training5: longest occlusion re-acquired by the same track: %d frames\n", longest);
+  EXPECT_EQ(longest, 4);
 }
 
 TEST_F(TrackerOutOfSample, Training6InSample) {

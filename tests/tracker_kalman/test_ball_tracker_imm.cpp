@@ -14,9 +14,9 @@
 #include <random>
 #include <vector>
 
+#include "pixel_tracker_config.hpp"
 #include "sextant/allocation_counter/allocation_counter.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
-#include "pixel_tracker_config.hpp"
 #include "sextant/kalman/chi_square.hpp"
 #include "sextant/kalman/w2_ball_csv_config.hpp"
 
@@ -40,18 +40,21 @@ TEST(TrackerBallTrackerImm, IdenticalModesEqualTheSingleFilter) {
   for (int k = 0; k < 400; ++k) {
     t += (k == 200) ? 133'333 : 33'333;  // a 4-frame gap
     pos += vel * 1e-6 * 33'333;
-    std::array<Eigen::Vector2d, 2> det{pos + Eigen::Vector2d(nd(rng), nd(rng)), Eigen::Vector2d(300 * nd(rng), 300 * nd(rng))};
+    std::array<Eigen::Vector2d, 2> det{pos + Eigen::Vector2d(nd(rng), nd(rng)),
+                                       Eigen::Vector2d(300 * nd(rng), 300 * nd(rng))};
     const std::size_t n = (k % 9 == 4) ? 0 : 2;
     const auto ra = a.step(t, std::span<const Eigen::Vector2d>(det.data(), n));
     const auto rb = b.step(t, std::span<const Eigen::Vector2d>(det.data(), n));
     ASSERT_EQ(ra.used_detection, rb.used_detection) << k;
     ASSERT_EQ(ra.status, rb.status) << k;
-    const sk::MeasurementPrediction pa = a.predict_measurement(t + 33'333), pb = b.predict_measurement(t + 33'333);
-    worst = std::max({worst, (a.filter().state() - b.filter().state()).cwiseAbs().maxCoeff() / 100.0,
-                      (a.filter().covariance() - b.filter().covariance()).cwiseAbs().maxCoeff() /
-                          a.filter().covariance().cwiseAbs().maxCoeff(),
-                      (pa.mean - pb.mean).cwiseAbs().maxCoeff() / 100.0,
-                      std::abs(pa.log_likelihood(pos) - pb.log_likelihood(pos))});
+    const sk::MeasurementPrediction pa = a.predict_measurement(t + 33'333),
+                                    pb = b.predict_measurement(t + 33'333);
+    worst =
+        std::max({worst, (a.filter().state() - b.filter().state()).cwiseAbs().maxCoeff() / 100.0,
+                  (a.filter().covariance() - b.filter().covariance()).cwiseAbs().maxCoeff() /
+                      a.filter().covariance().cwiseAbs().maxCoeff(),
+                  (pa.mean - pb.mean).cwiseAbs().maxCoeff() / 100.0,
+                  std::abs(pa.log_likelihood(pos) - pb.log_likelihood(pos))});
   }
   EXPECT_LT(worst, 1e-9);
 }
@@ -62,8 +65,8 @@ struct SimScore {
   int n = 0;
 };
 
-SimScore simulate_and_score(const sk::BallTrackerConfig& truth, const sk::BallTrackerConfig& filter, std::uint64_t seed,
-                            int steps) {
+SimScore simulate_and_score(const sk::BallTrackerConfig& truth, const sk::BallTrackerConfig& filter,
+                            std::uint64_t seed, int steps) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> nd;
   std::uniform_real_distribution<double> ud;
@@ -71,7 +74,8 @@ SimScore simulate_and_score(const sk::BallTrackerConfig& truth, const sk::BallTr
   Eigen::Vector4d x(0, 0, 1, 0.5);
   int mode = 0;
   sk::BallTracker tr(filter);
-  const double sx = truth.measurement_sigma, sy = truth.measurement_sigma * truth.lateral_sigma_ratio;
+  const double sx = truth.measurement_sigma,
+               sy = truth.measurement_sigma * truth.lateral_sigma_ratio;
   SimScore s;
   for (int k = 0; k < steps; ++k) {
     // Mode switch, then the exact discretisation of the mode's continuous model over dt.
@@ -83,7 +87,8 @@ SimScore simulate_and_score(const sk::BallTrackerConfig& truth, const sk::BallTr
       const double a = q * dt * dt * dt / 3, b = q * dt * dt / 2, c = q * dt;
       const double l11 = std::sqrt(a), l21 = b / l11, l22 = std::sqrt(c - l21 * l21);
       const double e1 = nd(rng), e2 = nd(rng);
-      x(ax) += dt * x(2 + ax) + l11 * e1 + (mode == 1 ? std::sqrt(truth.manoeuvre_position_psd * dt) * nd(rng) : 0.0);
+      x(ax) += dt * x(2 + ax) + l11 * e1 +
+               (mode == 1 ? std::sqrt(truth.manoeuvre_position_psd * dt) * nd(rng) : 0.0);
       x(2 + ax) += l21 * e1 + l22 * e2;
     }
     const Eigen::Vector2d z(x(0) + sx * nd(rng), x(1) + sy * nd(rng));
@@ -124,11 +129,15 @@ TEST(TrackerBallTrackerImm, NisIsConsistentOnItsOwnModelAndBeatsEachMode) {
   quiet.manoeuvre_process_noise = quiet.manoeuvre_position_psd = 0.0;  // single quiet filter
   loud.process_noise = truth.manoeuvre_process_noise;                  // single manoeuvre filter
   loud.manoeuvre_process_noise = loud.manoeuvre_position_psd = 0.0;
-  const SimScore sq = simulate_and_score(truth, quiet, 11, steps), sl = simulate_and_score(truth, loud, 11, steps);
-  const double lo = sk::chi_square_quantile(0.025, 2.0 * imm.n) / imm.n, hi = sk::chi_square_quantile(0.975, 2.0 * imm.n) / imm.n;
-  std::printf("simulated IMM data, %d one-step predictions: IMM RMSE %.3f px, mean NIS %.3f ([%.3f, %.3f]); quiet-only "
-              "RMSE %.3f (NIS %.2f), manoeuvre-only RMSE %.3f (NIS %.2f)\n",
-              imm.n, imm.rmse, imm.nis, lo, hi, sq.rmse, sq.nis, sl.rmse, sl.nis);
+  const SimScore sq = simulate_and_score(truth, quiet, 11, steps),
+                 sl = simulate_and_score(truth, loud, 11, steps);
+  const double lo = sk::chi_square_quantile(0.025, 2.0 * imm.n) / imm.n,
+               hi = sk::chi_square_quantile(0.975, 2.0 * imm.n) / imm.n;
+  std::printf(
+      "simulated IMM data, %d one-step predictions: IMM RMSE %.3f px, mean NIS %.3f ([%.3f, "
+      "%.3f]); quiet-only "
+      "RMSE %.3f (NIS %.2f), manoeuvre-only RMSE %.3f (NIS %.2f)\n",
+      imm.n, imm.rmse, imm.nis, lo, hi, sq.rmse, sq.nis, sl.rmse, sl.nis);
   // The IMM's moment-matched predictive is an approximation of the true mixture posterior: over
   // seeds 11-14 its mean NIS is 1.83-2.03 (chi2 interval for n = 2980: [1.93, 2.07]), so the check
   // allows 10%; the single filters are far outside it (quiet-only 4.5-10.5, manoeuvre-only
@@ -179,7 +188,8 @@ TEST(TrackerBallTrackerImm, AnisotropicRangeDependentMeasurementNoise) {
   const double rho2 = p.squaredNorm();
   const Eigen::Matrix2d r = tr.measurement_covariance(p);
   const double sx = c.measurement_sigma * (1 + c.measurement_sigma_range_coeff * rho2);
-  const double sy = c.measurement_sigma * c.lateral_sigma_ratio * (1 + c.measurement_sigma_range_coeff * c.lateral_range_coeff_ratio * rho2);
+  const double sy = c.measurement_sigma * c.lateral_sigma_ratio *
+                    (1 + c.measurement_sigma_range_coeff * c.lateral_range_coeff_ratio * rho2);
   EXPECT_DOUBLE_EQ(r(0, 0), sx * sx);
   EXPECT_DOUBLE_EQ(r(1, 1), sy * sy);
   EXPECT_EQ(r(0, 1), 0.0);
@@ -213,27 +223,34 @@ TEST(TrackerBallTrackerImm, ValidationNamesTheNewFields) {
 }
 
 TEST(TrackerBallTrackerImm, ImmStepAndPredictionAllocateNothing) {
-  sk::BallTracker tr(sk::w2_ball_csv_config());
-  std::mt19937_64 rng(3);
-  std::normal_distribution<double> nd;
-  std::array<Eigen::Vector2d, 3> det;
-  double sink = 0.0;
-  sextant::AllocationScope scope;
-  for (int k = 0; k < 2000; ++k) {
-    det[0] = Eigen::Vector2d(1.5 - 0.0005 * k + 0.01 * nd(rng), 0.2 + 0.005 * nd(rng));
-    det[1] = Eigen::Vector2d(nd(rng), nd(rng));
-    det[2] = (k % 5 == 0) ? det[0] : det[0] + Eigen::Vector2d(0.05, 0.0);
-    const std::size_t n = (k % 7 == 0) ? 0 : 3;
-    const std::int64_t t = k * 33'333;
-    (void)tr.step(t, std::span<const Eigen::Vector2d>(det.data(), n));
-    const sk::MeasurementPrediction pm = tr.predict_measurement(t + 33'333);
-    if (pm.modes > 0) sink += pm.nis(det[0]) + pm.log_likelihood(det[0]) + tr.manoeuvre_probability();
-    sk::CvState x;
-    sk::CvMatrix p;
-    tr.predict_ahead(0.1, x, p);
+  for (bool per_mode : {false, true}) {
+    sk::BallTrackerConfig c = sk::w2_ball_csv_config();
+    c.gate_per_mode = per_mode;
+    sk::BallTracker tr(c);
+    tr.set_region({-5.0, -5.0}, {5.0, 5.0});
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> nd;
+    std::array<Eigen::Vector2d, 3> det;
+    double sink = 0.0;
+    sextant::AllocationScope scope;
+    for (int k = 0; k < 2000; ++k) {
+      det[0] = Eigen::Vector2d(1.5 - 0.0005 * k + 0.01 * nd(rng), 0.2 + 0.005 * nd(rng));
+      det[1] = Eigen::Vector2d(nd(rng), nd(rng));
+      det[2] = (k % 5 == 0) ? det[0] : det[0] + Eigen::Vector2d(0.05, 0.0);
+      const std::size_t n = (k % 7 == 0 || k % 101 < 12) ? 0 : 3;  // single misses and long coasts
+      const std::int64_t t = k * 33'333;
+      const auto r = tr.step(t, std::span<const Eigen::Vector2d>(det.data(), n));
+      sink += r.lost ? tr.lost_filter().state()(0) : 0.0;
+      const sk::MeasurementPrediction pm = tr.predict_measurement(t + 33'333);
+      if (pm.modes > 0)
+        sink += pm.nis(det[0]) + pm.log_likelihood(det[0]) + tr.manoeuvre_probability();
+      sk::CvState x;
+      sk::CvMatrix p;
+      tr.predict_ahead(0.1, x, p);
+    }
+    EXPECT_EQ(scope.count(), 0u) << per_mode;
+    EXPECT_TRUE(std::isfinite(sink));
   }
-  EXPECT_EQ(scope.count(), 0u);
-  EXPECT_TRUE(std::isfinite(sink));
 }
 
 }  // namespace

@@ -44,7 +44,9 @@ struct TrackerConfig {
     // A new track's velocity is unknown up to the fastest ball seen: 30 px/frame at 30 Hz
     // (w2/training5 frames 4-7) = 900 px/s.
     tracker.initial_velocity_sigma = 900.0;
-    tracker.max_position_sigma = 30.0;  // [px] a fifth of the frame width
+    // [px] half the 160 px frame width: the IMM coasts 4 frames (0.13 s) before reaching it
+    // (tests/tracker_daemon: occlusions on training5); beyond it the gate spans the image.
+    tracker.max_position_sigma = 80.0;
     // Manoeuvre mode (IMM): a kick changes the velocity by up to ~900 px/s within one frame
     // (dt = 1/30 s): q_m dt = 900^2 -> q_m = 2.4e7 px^2/s^3; the detected centre of a ball cut
     // by the image edge or blurred steps by up to ~10 px: psd dt = 10^2 -> 3000 px^2/s. The mode
