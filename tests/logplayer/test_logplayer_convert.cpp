@@ -446,3 +446,47 @@ TEST(LogplayerConvert, DroppedLeadingZeroStampsAreRepaired) {
   for (std::size_t k = 0; k < truth.size(); ++k) worst_off = std::max(worst_off, std::abs(got_off[k] - truth[k]));
   EXPECT_GT(worst_off, 300'000);  // without the repair the stamps are off by up to 0.9 s
 }
+
+// A laser writing "no return" as 32.77 m: the converter detects the code from a first pass,
+// says so, and writes it as every scan's range_max (so the mapper, the localizer and the
+// offline tools treat exactly those beams as no return); --no-return-range overrides it.
+TEST(LogplayerConvert, NoReturnCodeIsDetectedAndWrittenAsRangeMax) {
+  const std::string in = out_path("code_32.77.clf");
+  std::size_t code_beams = 0;
+  {
+    std::ofstream f(in);
+    for (int k = 0; k < 100; ++k) {
+      f << "FLASER 90";
+      for (int i = 0; i < 90; ++i) {
+        const bool code = (i * 7 + k) % 10 == 0;
+        code_beams += code;
+        f << ' ' << (code ? std::string("32.77") : std::to_string(1.0 + 0.1 * ((i + k) % 100)));
+      }
+      f << " 1 2 0.5 1 2 0.5 " << 100 + k << ".250000 host 0.0\n";
+    }
+  }
+  for (const bool override_code : {false, true}) {
+    SCOPED_TRACE(override_code);
+    const std::string out = out_path(override_code ? "code_override.lcmlog" : "code_detected.lcmlog");
+    std::string messages;
+    std::vector<std::string> args = {in, out};
+    if (override_code) args = {"--no-return-range", "20", in, out};
+    ASSERT_EQ(convert(args, &messages), 0) << messages;
+    const float want = override_code ? 20.0f : 32.77f;
+    EXPECT_NE(messages.find(override_code ? "no-return code 20.00 m (--no-return-range)"
+                                          : "no-return code 32.77 m (peak"),
+              std::string::npos)
+        << messages;
+    std::size_t scans = 0, no_return = 0;
+    for (const auto& e : read_log(out)) {
+      if (e.channel != "LIDAR_FRONT") continue;
+      const auto s = decode<sextant::laser_scan_t>(e);
+      ASSERT_EQ(s.range_max, want);
+      for (const float r : s.ranges) no_return += r >= s.range_max;
+      ++scans;
+    }
+    EXPECT_EQ(scans, 100u);
+    // Detected: exactly the code beams. Overridden at 20 m: every reading is below 20 m but the code.
+    EXPECT_EQ(no_return, code_beams);
+  }
+}

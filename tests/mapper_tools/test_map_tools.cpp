@@ -197,3 +197,68 @@ TEST(MapperTools, ClisEndToEndOnSyntheticCarmenLog) {
   EXPECT_NE(run(kBin + "sextant-map-compare " + yaml), 0);
   EXPECT_EQ(run(kBin + "sextant-map-compare --help"), 0);
 }
+
+// sextant-map-from-carmen: the output folder is made before the work (or refused up front),
+// progress is one line per report when stderr is not a terminal, all-zero stamps are warned
+// about with file and line, and the no-return code used is printed.
+TEST(MapperTools, MapFromCarmenOutputFolderProgressStampsAndNoReturn) {
+  if (!std::filesystem::exists(kBin + "sextant-map-from-carmen")) GTEST_SKIP() << "missing tools in " << kBin;
+  std::filesystem::create_directories(kOut);
+  // 1,200 scans in a 6 m x 4 m room; every stamp 0; every 10th beam the no-return code 32.77 m.
+  const std::string log = kOut + "/zero_stamps.log";
+  {
+    std::ofstream f(log);
+    f << "# a comment line first\n";
+    for (int k = 0; k < 1200; ++k) {
+      const double x = 1.0 + 0.003 * k, y = 2.0, th = 0.005 * k;
+      f << "FLASER 180";
+      for (int i = 0; i < 180; ++i) {
+        const double a = th - std::numbers::pi / 2 + i * std::numbers::pi / 180;
+        const double dx = std::cos(a), dy = std::sin(a);
+        double t = 1e9;
+        if (dx > 1e-9) t = std::min(t, (6.0 - x) / dx);
+        if (dx < -1e-9) t = std::min(t, (0.0 - x) / dx);
+        if (dy > 1e-9) t = std::min(t, (4.0 - y) / dy);
+        if (dy < -1e-9) t = std::min(t, (0.0 - y) / dy);
+        if (i % 10 == 3) f << " 32.77";
+        else f << " " << t;
+      }
+      f << " " << x << " " << y << " " << th << " " << x << " " << y << " " << th << " 0 nohost 0\n";
+    }
+  }
+  const std::string dir = kOut + "/not/yet/there";
+  std::filesystem::remove_all(kOut + "/not");
+  const std::string opts = " --resolution 0.1 --no-return-free 0";
+  ASSERT_EQ(run(kBin + "sextant-map-from-carmen --log " + log + " --out " + dir + "/m.yaml" + opts), 0) << last_output();
+  EXPECT_TRUE(std::filesystem::exists(dir + "/m.yaml"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/m.pgm"));
+  const std::string out = last_output();
+  EXPECT_EQ(out.find('\r'), std::string::npos) << out;
+  EXPECT_NE(out.find("scan 500/1200\nscan 1000/1200\n1200 scans in "), std::string::npos) << out;
+  EXPECT_NE(out.find("warning: " + log + ":2: every scan stamp is 0"), std::string::npos) << out;
+  EXPECT_NE(out.find("no-return code 32.77 m (peak"), std::string::npos) << out;
+  // No-return beams are ignored (--no-return-free 0): cells outside the room stay unknown.
+  mio::GridMap m;
+  ASSERT_EQ(mio::read_ros_map(dir + "/m.yaml", m), "");
+  auto cell = [&](double x, double y) {
+    return m.at(static_cast<int>(std::floor((x - m.origin_x) / m.resolution)),
+                static_cast<int>(std::floor((y - m.origin_y) / m.resolution)));
+  };
+  EXPECT_EQ(cell(3.0, 2.0), 0);
+  EXPECT_EQ(cell(10.0, 2.0), -1);
+  // With the code overridden back to CARMEN's 81.8 m the 32.77 m beams, beyond the 30 m max
+  // range, are traced as free space through the walls.
+  ASSERT_EQ(run(kBin + "sextant-map-from-carmen --log " + log + " --out " + dir + "/o.yaml" + opts +
+                " --no-return-range 81.8"), 0)
+      << last_output();
+  EXPECT_NE(last_output().find("no-return code 81.80 m (--no-return-range)"), std::string::npos) << last_output();
+  mio::GridMap o;
+  ASSERT_EQ(mio::read_ros_map(dir + "/o.yaml", o), "");
+  EXPECT_EQ(o.at(static_cast<int>(std::floor((10.0 - o.origin_x) / o.resolution)),
+                 static_cast<int>(std::floor((2.0 - o.origin_y) / o.resolution))), 0);
+
+  // A folder that cannot be made (a file is in the way) is refused before the log is read.
+  std::ofstream(kOut + "/a_file") << "x";
+  EXPECT_EQ(run(kBin + "sextant-map-from-carmen --log /nonexistent.log --out " + kOut + "/a_file/m.yaml"), 1 << 8);
+  EXPECT_NE(last_output().find("cannot create the folder"), std::string::npos) << last_output();
+}

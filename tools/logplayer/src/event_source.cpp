@@ -61,10 +61,13 @@ class CarmenSource final : public BufferedSource {
  public:
   CarmenSource(const std::string& path, const SourceOptions& o)
       : BufferedSource(window_us(o)), reader_(path, o.policy), conv_(o.carmen) {
-    if (o.repair_carmen_stamps) collect_repaired_stamps(path, o.policy);
+    if (o.repair_carmen_stamps || !o.no_return_range) first_pass(path, o);
+    if (o.no_return_range) no_return_ = ds::NoReturnDetector().detect({}, o.no_return_range);
+    if (no_return_.changes_records()) reader_.set_no_return_range(no_return_.range);
   }
   std::size_t skipped() const override { return reader_.stats().skipped_lines; }
   std::size_t stamps_repaired() const override { return repair_.repaired; }
+  std::string no_return() const override { return no_return_.describe(); }
   bool fill() override {
     while (reader_.next(rec_)) {
       if (ds::CarmenStamp* s = stamp_of(rec_); s != nullptr && next_stamp_ < repaired_.size()) {
@@ -88,14 +91,21 @@ class CarmenSource final : public BufferedSource {
   // The repair resolves each run of ambiguous stamps against the certain stamps around it,
   // which needs the whole file: one pass reads every stamp in file order, the streaming pass
   // then substitutes them record by record (same reader, same policy, same record sequence).
-  void collect_repaired_stamps(const std::string& path, ds::ReadPolicy policy) {
-    ds::CarmenReader pass(path, policy);
+  // The no-return code is detected over the whole log in the same pass.
+  void first_pass(const std::string& path, const SourceOptions& o) {
+    ds::CarmenReader pass(path, o.policy);
     ds::CarmenRecord r;
+    ds::NoReturnDetector detector;
     while (pass.next(r)) {
+      if (r.type == ds::RecordType::kLaser) detector.add(r.laser);
+      if (!o.repair_carmen_stamps) continue;
       if (const ds::CarmenStamp* s = stamp_of(r); s != nullptr) repaired_.push_back(s->utime);
     }
     // On a read error the streaming pass reports it where it happens; nothing is repaired.
-    if (pass.error().empty()) repair_ = ds::repair_dropped_leading_zeros(repaired_);
+    if (pass.error().empty()) {
+      if (o.repair_carmen_stamps) repair_ = ds::repair_dropped_leading_zeros(repaired_);
+      no_return_ = detector.detect(pass.params());
+    }
     if (!repair_.applied) repaired_.clear();
   }
 
@@ -106,6 +116,7 @@ class CarmenSource final : public BufferedSource {
   std::vector<std::int64_t> repaired_;  // repaired utime of every laser/odometry record, file order
   std::size_t next_stamp_ = 0;
   ds::StampRepairStats repair_;
+  ds::NoReturnCode no_return_;
 };
 
 class LcmLogSource final : public BufferedSource {

@@ -93,6 +93,7 @@ int run_player(const PlayerOptions& o, const std::atomic<bool>& stop, std::ostre
   std::int64_t next_progress = t_begin + (tty_progress ? kProgressPeriodNs : kProgressLineNs);
   double log_time_s = 0.0;
   int exit_code = 0;
+  bool announced = false;  // the source's no-return code, printed once
 
   auto handle_key = [&](int key) {
     switch (key) {
@@ -125,6 +126,10 @@ int run_player(const PlayerOptions& o, const std::atomic<bool>& stop, std::ostre
       exit_code = 1;
       break;
     }
+    if (!o.quiet && !announced && !src->no_return().empty()) {
+      log << o.program << ": " << o.input << ": " << src->no_return() << "\n";
+    }
+    announced = true;
     clock.unanchor();
     bool have_first = false;
     std::int64_t first_utime = 0;

@@ -56,6 +56,11 @@ std::string player_usage(bool converter) {
        "                     CARMEN: repair stamps whose microseconds lost their leading zeros (intel.clf,\n"
        "                     found by its signature: no stamp with a fraction below 0.1 s; other logs are\n"
        "                     untouched; default on)\n"
+       "  --no-return-range M\n"
+       "                     CARMEN: readings >= M metres are \"no return\" and every scan's range_max is M\n"
+       "                     (default: detected per log: readings >= 81.8 m, else a peak of readings at\n"
+       "                     the top of the range, else PARAM laser_front_laser_max_range or\n"
+       "                     robot_front_laser_max, else 81.8; the code used is printed)\n"
        "  --image-raw        image folders: decode to RGB8 instead of passing PNG bytes through\n"
        "  --reorder-window S time-order messages within S seconds of log time (default 2)\n"
        "  --help             this text\n"
@@ -116,6 +121,11 @@ std::string parse_player_options(int argc, const char* const* argv, bool convert
       } else {
         err = a + ": expected on or off, got '" + v + "'";
       }
+    } else if (a == "--no-return-range") {
+      double r = 0.0;
+      err = number(r, 0.0);
+      if (err.empty() && !(r > 0.0)) err = a + ": must be > 0";
+      if (err.empty()) o.source.no_return_range = r;
     } else if (a == "--image-raw") {
       o.source.image_raw_rgb = true;
     } else if (a == "--start") {

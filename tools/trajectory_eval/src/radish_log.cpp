@@ -18,8 +18,10 @@ std::string read_raw_log(const std::string& path, datasets::CarmenLog& log, bool
   datasets::CarmenReader reader(path);
   datasets::CarmenRecord rec;
   std::vector<std::pair<bool, std::size_t>> order;  // (is_scan, index) in file order
+  datasets::NoReturnDetector no_return;
   while (reader.next(rec)) {
     if (rec.type == datasets::RecordType::kLaser) {
+      no_return.add(rec.laser);
       const bool rear = rec.laser.source == datasets::LaserSource::kRear ||
                         rec.laser.source == datasets::LaserSource::kRobotLaserRear;
       if (!rear) order.emplace_back(true, log.front_scans.size());
@@ -32,6 +34,13 @@ std::string read_raw_log(const std::string& path, datasets::CarmenLog& log, bool
   log.params = reader.params();
   log.stats = reader.stats();
   if (!reader.error().empty()) return reader.error().to_string();
+  // The same no-return code as read_carmen_log() (and the converter) would use.
+  log.no_return = no_return.detect(log.params);
+  if (log.no_return.changes_records()) {
+    for (auto* scans : {&log.front_scans, &log.rear_scans}) {
+      for (auto& s : *scans) datasets::apply_no_return_range(log.no_return.range, s);
+    }
+  }
   if (!repair_stamps) return "";
   auto stamp = [&](const std::pair<bool, std::size_t>& o) -> datasets::CarmenStamp& {
     return o.first ? log.front_scans[o.second].stamp : log.odometry[o.second].stamp;

@@ -59,7 +59,9 @@ struct LaserScanRecord {
   double angle_min = 0.0;        // [rad]
   double angle_increment = 0.0;  // [rad]
   double fov = 0.0;              // [rad] ROBOTLASER1 field; FLASER/RLASER: pi
-  double max_range = kCarmenNoReturnRange;  // [m] ROBOTLASER1 field; FLASER: kCarmenNoReturnRange
+  // [m] ROBOTLASER1 field; FLASER: kCarmenNoReturnRange; either replaced by the log's own
+  // no-return code when one is detected or given (carmen_reader.hpp, NoReturnDetector).
+  double max_range = kCarmenNoReturnRange;
   double accuracy = 0.0;         // [m] ROBOTLASER1 field; 0 for FLASER/RLASER
   int remission_mode = 0;        // ROBOTLASER1 field; 0 for FLASER/RLASER
   std::vector<float> ranges;     // [m] as written (float of the decimal text)

@@ -16,8 +16,9 @@
 // Scan fields: utime = CarmenStamp::utime (the ipc_timestamp, exact decimal -> us);
 // angle_min / angle_increment from the record (FLASER: -pi/2 and pi/n, see carmen_records.hpp);
 // range_min = 0 (CARMEN logs state none; a 0.00 reading is therefore a valid "0 m");
-// range_max = 81.8 m for FLASER/RLASER (MANIFEST "no return" convention: a range >= range_max is
-// not a hit, matching laser_scan_t's max-range rule) or ROBOTLASER's max_range field;
+// range_max = the record's max_range: 81.8 m for FLASER/RLASER (MANIFEST "no return" convention:
+// a range >= range_max is not a hit, matching laser_scan_t's max-range rule) or ROBOTLASER's
+// max_range field, unless the log's own no-return code was detected or given (event_source.hpp);
 // intensities = ROBOTLASER remissions when there is one per beam, else none.
 #include <cstdint>
 #include <string>

@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "sextant/datasets/read_policy.hpp"
@@ -26,6 +27,10 @@ struct SourceOptions {
   // rule are in datasets/stamp_repair.hpp) get their stamps repaired from a first pass over the
   // file. Logs without the signature (fr079.clf, every simulator log) are left bit-identical.
   bool repair_carmen_stamps = true;
+  // CARMEN: the range the laser writes for "no return" (--no-return-range) [m]. nullopt: detected
+  // from a first pass over the log (datasets::NoReturnDetector). A code other than CARMEN's
+  // default 81.8 m is written into every scan's range_max.
+  std::optional<double> no_return_range;
 };
 
 class EventSource {
@@ -40,6 +45,8 @@ class EventSource {
   [[nodiscard]] virtual std::size_t skipped() const = 0;
   // Stamps changed by the CARMEN stamp repair (0 for other sources or logs without the defect).
   [[nodiscard]] virtual std::size_t stamps_repaired() const { return 0; }
+  // CARMEN: the no-return code used, one line (NoReturnCode::describe); "" for other sources.
+  [[nodiscard]] virtual std::string no_return() const { return {}; }
 };
 
 // Directory -> image folder; file starting with the LCM log magic -> LCM log; else CARMEN.
