@@ -3,7 +3,8 @@
 add_library(sextant_localizer_daemon_lib STATIC
   src/localizer_config.cpp
   src/message_conversion.cpp
-  src/tile_assembler.cpp)
+  src/tile_assembler.cpp
+  src/odometry_gate.cpp)
 target_include_directories(sextant_localizer_daemon_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sextant_localizer_daemon_lib
   PUBLIC sextant::particle_filter sextant::daemon_runtime sextant::lcmtypes

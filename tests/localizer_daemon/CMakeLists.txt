@@ -20,3 +20,12 @@ foreach(t lockstep inputs live)
   add_dependencies(test_localizer_${t} localizer sextant-sim)
 endforeach()
 add_dependencies(test_localizer_live sextant-logplayer)
+sextant_test(test_localizer_gate
+  SOURCES test_localizer_gate.cpp
+  DEPS sextant::localizer_daemon_lib sextant::trajectory_eval sextant::allocation_counter
+  TIMEOUT 300)
+sextant_test(test_localizer_robustness
+  SOURCES test_localizer_robustness.cpp
+  DEPS sextant::particle_filter sextant::lcmtypes PkgConfig::LCM
+  TIMEOUT 300)
+add_dependencies(test_localizer_robustness localizer sextant-sim)

@@ -174,6 +174,7 @@ TEST(LocalizerInputs, BadInputIsCountedAndInitialPoseReinitialises) {
         sextant::laser_scan_t big = s;
         big.utime += 1000;
         big.nranges = 1200;
+        big.angle_increment = s.angle_increment * static_cast<float>(s.nranges) / 1200.0f;  // same field of view
         big.ranges.assign(1200, 3.0f);
         log.push_back(encode("LIDAR_FRONT", big, e.timestamp));
       }
@@ -268,6 +269,16 @@ TEST(LocalizerInputs, BadMapFileIsAConfigurationErrorNamingFileAndField) {
   err = read_file(log);
   EXPECT_NE(err.find("map.yaml"), std::string::npos) << err;
   EXPECT_NE(err.find("'resolution'"), std::string::npos) << err;
+  // Finite but absurd resolution / origin (a corrupt file, not a map).
+  const std::pair<const char*, const char*> absurd[] = {{"resolution: 5e-324\norigin: [0, 0, 0]\n", "'resolution'"},
+                                                        {"resolution: 0.05\norigin: [1e308, 0, 0]\n", "'origin'"}};
+  for (const auto& [bad, field] : absurd) {
+    std::ofstream(yaml) << "image: " << std::filesystem::path(pgm).filename().string() << "\n" << bad;
+    EXPECT_EQ(run(kLocalizer + " --map '" + yaml + "'", log), 2) << bad;
+    err = read_file(log);
+    EXPECT_NE(err.find("map.yaml:"), std::string::npos) << err;
+    EXPECT_NE(err.find(field), std::string::npos) << err;
+  }
   EXPECT_EQ(run(kLocalizer + " --map '" + path("absent.yaml") + "'", log), 2);
   EXPECT_NE(read_file(log).find("absent.yaml"), std::string::npos);
 }

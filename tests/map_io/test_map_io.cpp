@@ -232,6 +232,20 @@ TEST(MapIo, MalformedYamlErrorsNameFileAndField) {
             "map.yaml:2: field 'resolution': expected a positive number, got 'abc'");
   EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: -1\norigin: [0,0,0]\n", "map.yaml", meta),
             "map.yaml:2: field 'resolution': expected a positive number, got '-1'");
+  // Finite but absurd values are refused naming the field.
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 5e-324\norigin: [0,0,0]\n", "map.yaml", meta),
+            "map.yaml:2: field 'resolution': '5e-324' is outside [1e-06, 1000] m per cell");
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 2000\norigin: [0,0,0]\n", "map.yaml", meta),
+            "map.yaml:2: field 'resolution': '2000' is outside [1e-06, 1000] m per cell");
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [1e308, 0, 0]\n", "map.yaml", meta),
+            "map.yaml:3: field 'origin': element 0 '1e308' is outside [-1e+08, 1e+08] m");
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [0, -1e9, 0]\n", "map.yaml", meta),
+            "map.yaml:3: field 'origin': element 1 '-1e9' is outside [-1e+08, 1e+08] m");
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [0, 0, 1e300]\n", "map.yaml", meta),
+            "map.yaml:3: field 'origin': element 2 '1e300' is outside [-100, 100] rad");
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [-5000000.5, 9999999, 3.14]\n", "map.yaml",
+                               meta),
+            "");
   EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0, 0]\n", "map.yaml", meta),
             "map.yaml:3: field 'origin': expected 3 elements [x, y, yaw], got 2");
   EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0, x, 0]\n", "map.yaml", meta),

@@ -8,6 +8,9 @@ std::string LocalizerConfig::validate() const {
   if (odom_in == scan_in) return "scan_in: must differ from odom_in";
   if (pose_out == particles_out) return "particles_out: must differ from pose_out";
   if (init_sigma_xy <= 0.0 || init_sigma_theta <= 0.0) return "init_sigma_xy/init_sigma_theta: must be > 0";
+  if (map_to_odom_out == pose_out) return "map_to_odom_out: must differ from pose_out";
+  if (global_localization_in == initial_pose_in) return "global_localization_in: must differ from initial_pose_in";
+  if (std::string e = gate.validate(); !e.empty()) return e;
   return filter_config().validate();
 }
 
@@ -32,8 +35,14 @@ void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
   p.add_channel("map_in", "grid tiles (sextant::occupancy_grid_t) when --map is \"\"", &c.map_in);
   p.add_channel("pose_out", "pose estimate with covariance (sextant::pose2d_t), one per used scan", &c.pose_out);
   p.add_channel("particles_out", "subsampled particle set (sextant::particle_set_t)", &c.particles_out);
+  p.add_channel("map_to_odom_out",
+                "map -> odom correction (sextant::pose2d_t: odom_frame in map_frame) with each estimate",
+                &c.map_to_odom_out);
+  p.add_channel("global_localization_in", "any sextant::pose2d_t here re-initialises the filter globally",
+                &c.global_localization_in);
   p.add("map_frame", "frame of the published poses and of INITIAL_POSE", &c.map_frame);
   p.add("base_frame", "child_frame of the published poses", &c.base_frame);
+  p.add("odom_frame", "child_frame of the map -> odom correction", &c.odom_frame);
   p.add("map", "ROS map_server YAML (PGM/PNG); \"\" = assemble the map from map_in tiles", &c.map);
   p.add("map_max_cells", "largest map accepted [cells]; buffers are sized from it", &c.map_max_cells,
         1, std::int64_t{1} << 28);
@@ -86,6 +95,17 @@ void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
   p.add("laser_x", "laser position in base_link, forward [m]", &f.laser_pose.x, -100.0, 100.0);
   p.add("laser_y", "laser position in base_link, left [m]", &f.laser_pose.y, -100.0, 100.0);
   p.add("laser_yaw", "laser yaw in base_link [rad]", &f.laser_pose.theta, -10.0, 10.0);
+  OdometryGateConfig& g = c.gate;
+  p.add("gate_enabled", "drop odometry samples beyond the limits below (counted as odometry_implausible)",
+        &g.enabled);
+  p.add("gate_max_speed", "odometry plausibility: largest speed [m/s]", &g.max_speed, 1e-3, 1e3);
+  p.add("gate_max_accel", "odometry plausibility: largest acceleration [m/s^2]", &g.max_accel, 1e-3, 1e4);
+  p.add("gate_max_turn_rate", "odometry plausibility: largest turn rate [rad/s]", &g.max_turn_rate, 1e-3, 1e3);
+  p.add("gate_slack_xy", "odometry plausibility: distance allowed on top of the limits [m]", &g.slack_xy, 0.0, 100.0);
+  p.add("gate_slack_theta", "odometry plausibility: turn allowed on top of the limits [rad]", &g.slack_theta, 0.0,
+        10.0);
+  p.add("gate_max_abs_xy", "odometry plausibility: largest |x|, |y| [m]", &g.max_abs_xy, 1.0, 1e12);
+  p.add("gate_max_abs_theta", "odometry plausibility: largest |theta| [rad]", &g.max_abs_theta, 1.0, 1e12);
   p.add("max_odometry_hold_us", "a scan up to this after the newest odometry uses it [us]",
         &f.max_odometry_hold_us, 0, 60'000'000);
 }

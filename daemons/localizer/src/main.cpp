@@ -6,8 +6,12 @@
 // go into the filter's buffer, each scan calls update() (the filter interpolates the odometry at
 // the scan's utime and updates only after update_min_d / update_min_a of motion), and the pose
 // published for the scan is pose_at(scan.utime). Outputs: pose2d_t with covariance per used scan
-// (POSE_ESTIMATE), a subsampled particle_set_t every particles_period (PARTICLES), status
-// (RUNNING when localized, DEGRADED when not).
+// (POSE_ESTIMATE), the map -> odom correction with each estimate (MAP_TO_ODOM), a subsampled
+// particle_set_t every particles_period (PARTICLES), status (RUNNING when localized, DEGRADED
+// when not). Any pose2d_t on GLOBAL_LOCALIZATION re-initialises the filter globally.
+// Bad input is dropped and counted: non-finite or implausible odometry (odometry_gate.hpp; a
+// jump that persists re-bases the odometry), scans with unusable geometry, and an estimate that
+// is not finite is never published.
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/occupancy_grid_t.hpp>
 #include <sextant/odometry2d_t.hpp>
@@ -27,6 +31,7 @@
 #include "sextant/localizer/message_conversion.hpp"
 #include "sextant/localizer/tile_assembler.hpp"
 #include "sextant/map_io/ros_map.hpp"
+#include "sextant/particle_filter/odometry_buffer.hpp"
 
 namespace pf = sextant::particle_filter;
 namespace rt = sextant::runtime;
@@ -35,12 +40,14 @@ using Status = sextant::daemon_status_t;
 
 namespace {
 struct Counters {
-  long odometry = 0, odometry_nonfinite = 0, odometry_backwards = 0;
+  long odometry = 0, odometry_nonfinite = 0, odometry_backwards = 0, odometry_implausible = 0, odometry_rebased = 0;
   long scans = 0, scans_before_start = 0, scans_no_map = 0, scans_rejected = 0, scans_no_beams = 0, no_motion = 0;
+  long scans_bad_geometry = 0, estimates_nonfinite = 0, global_requests = 0;
   long initial_poses = 0, initial_poses_bad = 0, map_builds = 0, map_build_errors = 0;
   [[nodiscard]] long drops(const lz::TileAssemblerCounters& t) const {
-    return odometry_nonfinite + odometry_backwards + scans_no_map + scans_rejected + scans_no_beams +
-           initial_poses_bad + map_build_errors + static_cast<long>(t.tiles_rejected);
+    return odometry_nonfinite + odometry_backwards + odometry_implausible + scans_no_map + scans_rejected +
+           scans_no_beams + scans_bad_geometry + estimates_nonfinite + initial_poses_bad + map_build_errors +
+           static_cast<long>(t.tiles_rejected);
   }
 };
 
@@ -100,6 +107,12 @@ int main(int argc, char** argv) {
   OdometryRing recent_odometry;
   bool have_odometry = false;
   std::int64_t last_odometry_utime = 0;
+  lz::OdometryGate gate(cfg.gate);
+  // Accepted odometry as received (before the gate's re-basing), for the map -> odom correction.
+  pf::OdometryBuffer raw_odometry(cfg.filter.odometry_buffer);
+  bool estimate_finite = true;   // false after an estimate that could not be published
+  bool awaiting_update = false;  // re-initialised globally: not localized before the next update
+  bool pending_global = false;   // a GLOBAL_LOCALIZATION request that arrived before the map
   bool pending_initial = false;  // an INITIAL_POSE that arrived before the map
   pf::Pose2 pending_pose;
   Eigen::Matrix3d pending_cov = cfg.init_covariance();
@@ -108,13 +121,13 @@ int main(int argc, char** argv) {
 
   auto initialise = [&](pf::ParticleFilter& f) {
     if (pending_initial) f.init_gaussian(pending_pose, pending_cov);
-    else if (cfg.init == "global") f.init_global();
+    else if (pending_global || cfg.init == "global") f.init_global();
     else f.init_gaussian({cfg.init_x, cfg.init_y, pf::wrap_angle(cfg.init_theta)}, cfg.init_covariance());
     pending_initial = false;
+    pending_global = false;
   };
-  auto update_state = [&] {
-    daemon.set_state(filter && filter->estimate().localized ? Status::STATE_RUNNING : Status::STATE_DEGRADED);
-  };
+  auto localized = [&] { return filter && estimate_finite && !awaiting_update && filter->estimate().localized; };
+  auto update_state = [&] { daemon.set_state(localized() ? Status::STATE_RUNNING : Status::STATE_DEGRADED); };
   if (filter) initialise(*filter);
   update_state();
 
@@ -133,7 +146,7 @@ int main(int argc, char** argv) {
       const std::size_t k = (recent_odometry.head + i) % OdometryRing::kSize;
       next->add_odometry(recent_odometry.utime[k], recent_odometry.pose[k]);
     }
-    if (filter && filter->estimate().localized && !pending_initial) {
+    if (localized() && !pending_initial && !pending_global) {
       // Carried to the newest odometry; the covariance floor keeps the Cholesky factor defined.
       const pf::Pose2 p = filter->pose_at(last_odometry_utime);
       const Eigen::Matrix3d c = filter->estimate().covariance +
@@ -150,9 +163,13 @@ int main(int argc, char** argv) {
 
   auto pose_pub = daemon.publisher<sextant::pose2d_t>(cfg.pose_out);
   auto particles_pub = daemon.publisher<sextant::particle_set_t>(cfg.particles_out);
+  auto map_to_odom_pub = daemon.publisher<sextant::pose2d_t>(cfg.map_to_odom_out);
   sextant::pose2d_t pose_msg{};  // value-initialised: lockstep outputs must be byte-identical
   pose_msg.frame = cfg.map_frame;
   pose_msg.child_frame = cfg.base_frame;
+  sextant::pose2d_t map_to_odom_msg{};
+  map_to_odom_msg.frame = cfg.map_frame;
+  map_to_odom_msg.child_frame = cfg.odom_frame;
   sextant::particle_set_t particles_msg{};
   particles_msg.frame = cfg.map_frame;
   lz::reserve_particle_set(cfg.particles_max_published, particles_msg);
@@ -162,10 +179,18 @@ int main(int argc, char** argv) {
     const pf::Pose2 p{m.x, m.y, m.theta};
     if (!p.finite()) { ++n.odometry_nonfinite; return rt::Outcome::kDropped; }
     if (have_odometry && m.utime <= last_odometry_utime) { ++n.odometry_backwards; return rt::Outcome::kDropped; }
+    pf::Pose2 corrected;
+    const lz::GateResult g = gate.check(m.utime, p, corrected);
+    if (g == lz::GateResult::kRejected) { ++n.odometry_implausible; return rt::Outcome::kDropped; }
+    if (g == lz::GateResult::kRebased) {
+      ++n.odometry_rebased;
+      raw_odometry.clear();  // no interpolation across the jump
+    }
     have_odometry = true;
     last_odometry_utime = m.utime;
-    recent_odometry.push(m.utime, p);
-    if (filter) filter->add_odometry(m.utime, p);
+    raw_odometry.push(m.utime, p);
+    recent_odometry.push(m.utime, corrected);
+    if (filter) filter->add_odometry(m.utime, corrected);
     return rt::Outcome::kProcessed;
   });
 
@@ -173,9 +198,15 @@ int main(int argc, char** argv) {
     ++n.scans;
     if (m.utime < cfg.start_utime) { ++n.scans_before_start; return rt::Outcome::kProcessed; }
     if (!filter) { ++n.scans_no_map; return rt::Outcome::kDropped; }
+    if (const char* why = lz::scan_geometry_problem(m); why != nullptr) {
+      ++n.scans_bad_geometry;
+      daemon.report_error(why);
+      return rt::Outcome::kDropped;
+    }
     const double t0 = thread_cpu_seconds();
     const pf::UpdateResult r = filter->update(lz::scan_view(m));
     if (r == pf::UpdateResult::kUpdated) {
+      awaiting_update = false;
       const double dt = thread_cpu_seconds() - t0;
       cpu_total += dt;
       cpu_max = dt > cpu_max ? dt : cpu_max;
@@ -188,8 +219,22 @@ int main(int argc, char** argv) {
     if (r == pf::UpdateResult::kNoMotion) ++n.no_motion;
     // The estimate at the scan's time (motion since the last update by odometry), as the
     // offline evaluation records it.
-    lz::fill_pose(m.utime, filter->pose_at(m.utime), filter->estimate().covariance, pose_msg);
+    const pf::Pose2 pose = filter->pose_at(m.utime);
+    const Eigen::Matrix3d& cov = filter->estimate().covariance;
+    estimate_finite = pose.finite() && cov.allFinite();
+    if (!estimate_finite) {
+      ++n.estimates_nonfinite;
+      update_state();
+      return rt::Outcome::kDropped;
+    }
+    lz::fill_pose(m.utime, pose, cov, pose_msg);
     pose_pub.publish(pose_msg);
+    // The correction for controllers that run in the odometry frame: the raw odometry at the
+    // scan time (the covariance is the estimate's; the odometry pose is taken as exact).
+    if (const auto odom = raw_odometry.at(m.utime, cfg.filter.max_odometry_hold_us)) {
+      lz::fill_pose(m.utime, lz::map_to_odom(pose, *odom), cov, map_to_odom_msg);
+      map_to_odom_pub.publish(map_to_odom_msg);
+    }
     update_state();
     if (r == pf::UpdateResult::kMotionOnly) { ++n.scans_no_beams; return rt::Outcome::kDropped; }
     return rt::Outcome::kProcessed;
@@ -206,11 +251,27 @@ int main(int argc, char** argv) {
     ++n.initial_poses;
     if (filter) {
       filter->init_gaussian(p, c);
+      estimate_finite = true;
       update_state();
     } else {
+      pending_global = false;
       pending_initial = true;
       pending_pose = p;
       pending_cov = c;
+    }
+    return rt::Outcome::kProcessed;
+  });
+
+  daemon.subscribe<sextant::pose2d_t>(cfg.global_localization_in, [&](const sextant::pose2d_t&) -> rt::Outcome {
+    ++n.global_requests;
+    if (filter) {
+      filter->init_global();
+      estimate_finite = true;
+      awaiting_update = true;
+      update_state();
+    } else {
+      pending_global = true;
+      pending_initial = false;
     }
     return rt::Outcome::kProcessed;
   });
@@ -241,20 +302,23 @@ int main(int argc, char** argv) {
   daemon.set_detail([&](std::string& d) {
     const lz::TileAssemblerCounters& t = tiles ? tiles->counters() : no_tiles;
     const pf::Stats* s = filter ? &filter->stats() : nullptr;
-    char buf[640];
+    char buf[1024];
     std::snprintf(buf, sizeof buf,
                   "localized=%d particles=%d neff=%.1f updates=%llu drops=%ld scans=%ld no_motion=%ld "
                   "scans_rejected=%ld scans_no_beams=%ld scans_no_map=%ld odometry=%ld odometry_nonfinite=%ld "
                   "odometry_backwards=%ld initial_poses=%ld initial_poses_bad=%ld map_builds=%ld "
-                  "map_tiles_rejected=%llu map_versions_too_large=%llu map_versions_abandoned=%llu scans_before_start=%ld",
-                  filter && filter->estimate().localized ? 1 : 0, filter ? filter->particle_count() : 0,
+                  "map_tiles_rejected=%llu map_versions_too_large=%llu map_versions_abandoned=%llu scans_before_start=%ld "
+                  "odometry_implausible=%ld odometry_rebased=%ld scans_bad_geometry=%ld estimates_nonfinite=%ld "
+                  "global_requests=%ld",
+                  localized() ? 1 : 0, filter ? filter->particle_count() : 0,
                   filter ? filter->effective_sample_size() : 0.0,
                   static_cast<unsigned long long>(s ? s->updates : 0), n.drops(t), n.scans, n.no_motion,
                   n.scans_rejected, n.scans_no_beams, n.scans_no_map, n.odometry, n.odometry_nonfinite,
                   n.odometry_backwards, n.initial_poses, n.initial_poses_bad, n.map_builds,
                   static_cast<unsigned long long>(t.tiles_rejected),
                   static_cast<unsigned long long>(t.versions_too_large),
-                  static_cast<unsigned long long>(t.versions_abandoned), n.scans_before_start);
+                  static_cast<unsigned long long>(t.versions_abandoned), n.scans_before_start, n.odometry_implausible,
+                  n.odometry_rebased, n.scans_bad_geometry, n.estimates_nonfinite, n.global_requests);
     d.append(buf);
   });
   daemon.on_shutdown([&] {

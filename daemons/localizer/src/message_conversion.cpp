@@ -1,6 +1,7 @@
 #include "sextant/localizer/message_conversion.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <span>
 
@@ -15,6 +16,23 @@ particle_filter::ScanView scan_view(const sextant::laser_scan_t& s) noexcept {
   v.range_max = s.range_max;
   v.ranges = std::span<const float>(s.ranges.data(), s.ranges.size());
   return v;
+}
+
+const char* scan_geometry_problem(const sextant::laser_scan_t& s) noexcept {
+  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  if (!std::isfinite(s.angle_min) || !std::isfinite(s.angle_increment)) return "angle_min/angle_increment not finite";
+  if (s.nranges > 1 && s.angle_increment == 0.0f) return "angle_increment is 0";
+  if (std::abs(static_cast<double>(s.angle_min)) > kTwoPi) return "|angle_min| > 2 pi";
+  const double fov = std::abs(static_cast<double>(s.angle_increment)) * std::max(0, s.nranges - 1);
+  if (fov > kTwoPi + 1e-3) return "field of view |angle_increment| (n - 1) > 2 pi";
+  if (!std::isfinite(s.range_min) || s.range_min < 0.0f) return "range_min not finite or < 0";
+  if (std::isnan(s.range_max) || !(s.range_max > s.range_min)) return "range_max NaN or <= range_min";
+  return nullptr;
+}
+
+particle_filter::Pose2 map_to_odom(const particle_filter::Pose2& map_pose,
+                                   const particle_filter::Pose2& odometry_pose) noexcept {
+  return particle_filter::compose(map_pose, particle_filter::between(odometry_pose, particle_filter::Pose2{}));
 }
 
 void fill_pose(std::int64_t utime, const particle_filter::Pose2& pose, const Eigen::Matrix3d& cov,

@@ -176,6 +176,9 @@ std::string parse_ros_map_yaml(std::string_view text, std::string_view name, Ros
   {
     auto r = parse_double(found[1]->value);
     if (!r || *r <= 0.0) return at(1) + "expected a positive number, got '" + std::string(found[1]->value) + "'";
+    if (*r < kMinResolution || *r > kMaxResolution)
+      return at(1) + "'" + std::string(found[1]->value) + "' is outside [" + fmt_double(kMinResolution) + ", " +
+             fmt_double(kMaxResolution) + "] m per cell";
     meta.resolution = *r;
   }
   {
@@ -190,6 +193,10 @@ std::string parse_ros_map_yaml(std::string_view text, std::string_view name, Ros
       auto r = parse_double(item);
       if (!r) return at(2) + "element " + std::to_string(n) + " '" + std::string(trim(item)) + "' is not a number";
       if (n >= 3) return at(2) + "expected 3 elements [x, y, yaw], got more";
+      const double bound = n < 2 ? kMaxOriginXY : kMaxOriginYaw;
+      if (std::abs(*r) > bound)
+        return at(2) + "element " + std::to_string(n) + " '" + std::string(trim(item)) + "' is outside [-" +
+               fmt_double(bound) + ", " + fmt_double(bound) + "]" + (n < 2 ? " m" : " rad");
       meta.origin[n++] = *r;
       if (comma == std::string_view::npos) break;
       v = v.substr(comma + 1);

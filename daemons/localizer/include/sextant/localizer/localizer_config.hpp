@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "sextant/localizer/odometry_gate.hpp"
 #include "sextant/particle_filter/particle_filter.hpp"
 #include "sextant/runtime/params.hpp"
 
@@ -23,8 +24,15 @@ struct LocalizerConfig {
   std::string map_in = "MAP_GRID";         // used when `map` is ""
   std::string pose_out = "POSE_ESTIMATE";
   std::string particles_out = "PARTICLES";
+  // map -> odom correction published with each estimate (amcl's tf): pose of odom_frame in
+  // map_frame, so that map_pose = correction (+) odometry_pose.
+  std::string map_to_odom_out = "MAP_TO_ODOM";
+  // Any pose2d_t here (its fields are ignored) re-initialises the filter globally, uniform over
+  // the free cells (amcl's global_localization service).
+  std::string global_localization_in = "GLOBAL_LOCALIZATION";
   std::string map_frame = "map";           // frame of published poses; INITIAL_POSE must be in it (or "")
   std::string base_frame = "base_link";    // child_frame of published poses
+  std::string odom_frame = "odom";         // child_frame of map_to_odom_out
 
   std::string map;                         // ROS map_server YAML; "" = assemble from map_in tiles
   std::int64_t map_max_cells = std::int64_t{1} << 24;  // 4096^2 cells = 205 m square at 5 cm; buffers sized from it
@@ -48,6 +56,8 @@ struct LocalizerConfig {
   std::int64_t seed = 1;
   std::string model = "lf";        // lf = likelihood field (the core's default), mc = map correlation
   particle_filter::ParticleFilterConfig filter;
+  // Odometry plausibility limits (odometry_gate.hpp); implausible samples are dropped and counted.
+  OdometryGateConfig gate;
 
   // "" or the offending field.
   [[nodiscard]] std::string validate() const;

@@ -15,6 +15,17 @@ namespace sextant::localizer {
 // The filter's view of a scan (ranges not copied: valid while `scan` is).
 [[nodiscard]] particle_filter::ScanView scan_view(const sextant::laser_scan_t& scan) noexcept;
 
+// Why a scan's geometry cannot be used, or nullptr: angle_min / angle_increment not finite,
+// angle_increment 0 with more than one beam, |angle_min| > 2 pi, a field of view
+// |angle_increment| (n - 1) beyond 2 pi, range_min not finite or < 0, range_max NaN or
+// <= range_min. The caller drops and counts such scans.
+[[nodiscard]] const char* scan_geometry_problem(const sextant::laser_scan_t& scan) noexcept;
+
+// The map -> odom correction of an estimate: the pose of the odom frame in the map frame,
+// map_pose (+) odometry_pose^-1, so that map_pose = correction (+) odometry_pose.
+[[nodiscard]] particle_filter::Pose2 map_to_odom(const particle_filter::Pose2& map_pose,
+                                                 const particle_filter::Pose2& odometry_pose) noexcept;
+
 // Writes pose (map frame) and covariance (row-major, x [m], y [m], theta [rad]) into `out`;
 // frame/child_frame are the caller's (assign them once).
 void fill_pose(std::int64_t utime, const particle_filter::Pose2& pose, const Eigen::Matrix3d& covariance,

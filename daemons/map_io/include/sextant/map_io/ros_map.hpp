@@ -3,8 +3,9 @@
 //
 // YAML keys (map_server, wiki.ros.org/map_server#YAML_format):
 //   image            image path, relative to the YAML file's directory (required)
-//   resolution       [m/px] (required)
-//   origin           [x, y, yaw] of the lower-left pixel, [m, m, rad] (required)
+//   resolution       [m/px] (required), in [kMinResolution, kMaxResolution]
+//   origin           [x, y, yaw] of the lower-left pixel, [m, m, rad] (required); |x|, |y| <=
+//                    kMaxOriginXY, |yaw| <= kMaxOriginYaw
 //   negate           0/1 or false/true: swap black and white (default 0)
 //   occupied_thresh  occupancy above which a pixel is occupied (default 0.65, map_saver's)
 //   free_thresh      occupancy below which a pixel is free (default 0.196, map_saver's)
@@ -23,6 +24,14 @@
 #include "sextant/map_io/grid_map.hpp"
 
 namespace sextant::map_io {
+
+// Bounds of a plausible map: a 1 um .. 1 km cell; an origin within 10^8 m (UTM northings reach
+// 10^7 m) and a yaw within 100 rad. Outside them the YAML is refused naming the field (a
+// resolution of 5e-324 or an origin of 1e308 is a corrupt file, not a map).
+inline constexpr double kMinResolution = 1e-6;  // [m]
+inline constexpr double kMaxResolution = 1e3;   // [m]
+inline constexpr double kMaxOriginXY = 1e8;     // [m]
+inline constexpr double kMaxOriginYaw = 100.0;  // [rad]
 
 enum class PixelMode { kTrinary, kScale, kRaw };
 
