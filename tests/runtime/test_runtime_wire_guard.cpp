@@ -6,6 +6,7 @@
 #include <sextant/ball_detections_t.hpp>
 #include <sextant/daemon_status_t.hpp>
 #include <sextant/image_t.hpp>
+#include <sextant/imu_rates_t.hpp>
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/occupancy_grid_t.hpp>
 #include <sextant/octomap_t.hpp>
@@ -18,6 +19,7 @@
 #include <sextant/runtime/daemon.hpp>
 #include <sextant/runtime/wire_guard.hpp>
 #include <sextant/track_state_t.hpp>
+#include <sextant/wheel_ticks_t.hpp>
 
 #include <random>
 
@@ -106,6 +108,11 @@ void fill(sextant::pose3d_t& m, Rng& r) {
   m.child_frame = rand_string(r);
 }
 void fill(sextant::scan_registration_t& m, Rng& r) { m.frame = rand_string(r); }
+void fill(sextant::wheel_ticks_t& m, Rng& r) { m.frame = rand_string(r); }
+void fill(sextant::imu_rates_t& m, Rng& r) {
+  m.frame = rand_string(r);
+  m.has_accel = (r() & 1) != 0;
+}
 void fill(sextant::track_state_t& m, Rng& r) {
   m.frame = rand_string(r);
   m.units = rand_string(r);
@@ -145,6 +152,8 @@ TEST(RuntimeWireGuard, LayoutsMatchTheGeneratedEncodings) {
   check_layout<sextant::pose3d_t>();
   check_layout<sextant::scan_registration_t>();
   check_layout<sextant::track_state_t>();
+  check_layout<sextant::wheel_ticks_t>();
+  check_layout<sextant::imu_rates_t>();
 }
 
 TEST(RuntimeWireGuard, CorruptedCountsNeverReachTheDecoder) {

@@ -28,6 +28,7 @@ class ball_detections_t;
 class channel_stats_t;
 class daemon_status_t;
 class image_t;
+class imu_rates_t;
 class laser_scan_t;
 class occupancy_grid_t;
 class octomap_t;
@@ -38,6 +39,7 @@ class pose2d_t;
 class pose3d_t;
 class scan_registration_t;
 class track_state_t;
+class wheel_ticks_t;
 }  // namespace sextant
 
 namespace sextant::runtime {
@@ -72,6 +74,7 @@ SEXTANT_WIRE_LAYOUT(daemon_status_t,
                     "i64 str i32 f64 i8 i32:n {str bool i64 i64 i64 i64}[n] "
                     "i64 f64 f64 f64 i64 str str");
 SEXTANT_WIRE_LAYOUT(image_t, "i64 str i32 i32 i32 i8 i32:n byte[n]");
+SEXTANT_WIRE_LAYOUT(imu_rates_t, "i64 str f64[3] bool f64[3]");
 SEXTANT_WIRE_LAYOUT(laser_scan_t, "i64 str f32 f32 f32 f32 i32:n f32[n] i32:m f32[m]");
 SEXTANT_WIRE_LAYOUT(occupancy_grid_t,
                     "i64 i64 str f32 f64 f64 f64 i32 i32 i32 i32 i32 i32 i32 i32 i8 i32:n byte[n]");
@@ -85,6 +88,7 @@ SEXTANT_WIRE_LAYOUT(scan_registration_t,
                     "i64 i64 str i8 f64[3] f64[4] f64[36] i8 bool i32 i32 f32 f32");
 SEXTANT_WIRE_LAYOUT(track_state_t,
                     "i64 str str i32 i8 i32 i32 f64[4] f64[16] f64 f64 f64[2] f64[4]");
+SEXTANT_WIRE_LAYOUT(wheel_ticks_t, "i64 str i64 i64 i8");
 
 #undef SEXTANT_WIRE_LAYOUT
 
