@@ -1,0 +1,1 @@
+sextant_benchmark(bench_wheel_odometry SOURCES bench_wheel_odometry.cpp DEPS sextant::wheel_odometry)
