@@ -185,7 +185,7 @@ TEST(OdometryDaemon, OutputEqualsTheCoreDrivenDirectly) {
     }
     sextant::wheel_ticks_t m;
     if (!decode(e, m)) continue;
-    const auto r = core.step_ticks(m.utime, m.left, m.right, m.counter_bits);
+    const auto r = core.step_ticks(m.utime, m.left, m.right, m.counter_bits);  // kHeld: no output
     if (r != wo::TickResult::kIntegrated && r != wo::TickResult::kInitialized &&
         r != wo::TickResult::kReanchored)
       continue;

@@ -310,15 +310,51 @@ TEST(WheelOdometry, OneJumpIsRejectedAndChangesNothing) {
   EXPECT_EQ(dirty.counters().rejected_jump, 1);
   EXPECT_EQ(dirty.counters().rejected_time, 1);
   EXPECT_EQ(dirty.counters().reanchors, 0);
-  // Too fast from standstill (acceleration) is a jump too: 2 m/s^2 limit, 1 m/s in 20 ms.
+  // A speed change beyond the acceleration limit (2 m/s^2; 1 m/s within 20 ms) is held; the
+  // next sample (2 counts from the last good sample) supersedes it: the glitch went away.
   auto slow = cfg;
   slow.max_wheel_acceleration = 2.0;
   wo::WheelOdometry gated(slow);
   TickFeed c;
   c.start(gated);
   c.drive(gated, 1, 0, 0, 20'000);
-  EXPECT_EQ(gated.step_ticks(c.t + 20'000, 130, 130), wo::TickResult::kRejectedJump);  // 1 m/s
+  EXPECT_EQ(gated.step_ticks(c.t + 20'000, 130, 130), wo::TickResult::kHeld);  // 1 m/s
   EXPECT_EQ(gated.step_ticks(c.t + 40'000, 2, 2), wo::TickResult::kIntegrated);
+  EXPECT_EQ(gated.counters().held, 1);
+  EXPECT_EQ(gated.counters().rejected_jump, 0);
+  EXPECT_EQ(gated.counters().confirmed_accelerations, 0);
+  // Held, then a sample too fast from both the last good and the held one: a jump.
+  EXPECT_EQ(gated.step_ticks(c.t + 60'000, 132, 132), wo::TickResult::kHeld);
+  EXPECT_EQ(gated.step_ticks(c.t + 80'000, 100'000, 2), wo::TickResult::kRejectedJump);
+  EXPECT_EQ(gated.counters().rejected_jump, 2);
+  EXPECT_EQ(gated.step_ticks(c.t + 100'000, 3, 3), wo::TickResult::kIntegrated);
+  EXPECT_NEAR(gated.state().x, 3 * metres_per_count(cfg, true), 1e-12);
+}
+
+// A real hard start (a velocity-commanded base, the simulator's unicycle): the first fast
+// sample is held, the next confirms it, and no motion is lost.
+TEST(WheelOdometry, AConfirmedHardStartIsIntegratedWhole) {
+  auto cfg = base_config();
+  cfg.max_wheel_acceleration = 2.0;
+  const double ml = metres_per_count(cfg, true);
+  wo::WheelOdometry odo(cfg);
+  TickFeed f;
+  f.start(odo);
+  f.drive(odo, 5, 0, 0, 20'000);
+  f.t += 20'000;
+  f.l += 130;
+  f.r += 130;
+  EXPECT_EQ(odo.step_ticks(f.t, f.l, f.r), wo::TickResult::kHeld);
+  f.drive(odo, 10, 130, 130, 20'000);
+  EXPECT_NEAR(odo.state().x, 11 * 130 * ml, 1e-12);
+  EXPECT_EQ(odo.counters().confirmed_accelerations, 1);
+  EXPECT_EQ(odo.counters().rejected_jump, 0);
+  // A hard stop, likewise.
+  f.t += 20'000;
+  EXPECT_EQ(odo.step_ticks(f.t, f.l, f.r), wo::TickResult::kHeld);
+  f.drive(odo, 3, 0, 0, 20'000);
+  EXPECT_NEAR(odo.state().x, 11 * 130 * ml, 1e-12);
+  EXPECT_EQ(odo.counters().confirmed_accelerations, 2);
 }
 
 // A counter reset (the encoder re-plugged): the first sample after it is rejected, the second

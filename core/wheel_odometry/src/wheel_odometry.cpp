@@ -53,6 +53,7 @@ void WheelOdometry::reset() noexcept {
   state_ = OdometryState{};
   ref_ = TickRef{};
   pending_ = TickRef{};
+  held_ = TickRef{};
   v_l_ = v_r_ = 0.0;
   have_speed_ = false;
   gyro_valid_ = false;
@@ -74,22 +75,24 @@ bool WheelOdometry::gyro_fresh(std::int64_t utime) const noexcept {
   return age <= config_.gyro_timeout;
 }
 
-bool WheelOdometry::plausible(const TickRef& from, std::int64_t utime, std::int64_t left,
-                              std::int64_t right, int bits, double& d_l,
-                              double& d_r) const noexcept {
+WheelOdometry::Check WheelOdometry::check_step(const TickRef& from, std::int64_t utime,
+                                               std::int64_t left, std::int64_t right, int bits,
+                                               const double* prev_speed, double& d_l,
+                                               double& d_r) const noexcept {
   const double dt = static_cast<double>(utime - from.utime) * kUsToS;
   d_l = static_cast<double>(wrapped_delta(left, from.left, bits)) * metres_per_count_l_;
   d_r = static_cast<double>(wrapped_delta(right, from.right, bits)) * metres_per_count_r_;
   const double v_l = d_l / dt, v_r = d_r / dt;
   const double vmax = config_.max_wheel_speed;
-  if (!(std::abs(v_l) <= vmax && std::abs(v_r) <= vmax)) return false;
-  // Acceleration only against the speed of a step that ended at `from`.
-  if (have_speed_ && &from == &ref_) {
+  if (!(std::abs(v_l) <= vmax && std::abs(v_r) <= vmax)) return Check::kTooFast;
+  if (prev_speed != nullptr) {
+    // Speed change within a * dt, plus two counts' worth of speed (quantisation).
     const double a = config_.max_wheel_acceleration * dt;
-    if (!(std::abs(v_l - v_l_) <= a + 2.0 * metres_per_count_l_ / dt)) return false;
-    if (!(std::abs(v_r - v_r_) <= a + 2.0 * metres_per_count_r_ / dt)) return false;
+    if (!(std::abs(v_l - prev_speed[0]) <= a + 2.0 * metres_per_count_l_ / dt) ||
+        !(std::abs(v_r - prev_speed[1]) <= a + 2.0 * metres_per_count_r_ / dt))
+      return Check::kAcceleration;
   }
-  return true;
+  return Check::kOk;
 }
 
 TickResult WheelOdometry::step_ticks(std::int64_t utime, std::int64_t left, std::int64_t right,
@@ -106,27 +109,68 @@ TickResult WheelOdometry::step_ticks(std::int64_t utime, std::int64_t left, std:
     gyro_angle_at_ref_ = gyro_angle_at(utime);
     return TickResult::kInitialized;
   }
-  if (utime <= ref_.utime) {
+  const TickRef& last = held_.valid ? held_ : ref_;
+  if (utime <= last.utime) {
     ++counters_.rejected_time;
     return TickResult::kRejectedTime;
   }
+  const auto seconds = [](std::int64_t a, std::int64_t b) {
+    return static_cast<double>(b - a) * kUsToS;
+  };
   double d_l = 0.0, d_r = 0.0;
-  if (plausible(ref_, utime, left, right, counter_bits, d_l, d_r)) {
-    integrate(utime, static_cast<double>(utime - ref_.utime) * kUsToS, d_l, d_r);
+  // 1. A held sample (plausible speed, implausible speed change) is decided by this one.
+  //    If this sample is plausible from ref_ over the longer interval, the held one is
+  //    superseded (a glitch that went away; the cumulative counts lose no motion). Else, if
+  //    this sample's speed is plausible from the held one, both steps are integrated (a real
+  //    hard start or stop). Else the held sample was a jump and this one is judged from ref_.
+  if (held_.valid) {
+    const TickRef held = held_;
+    held_.valid = false;
+    const double prev_speed[2] = {v_l_, v_r_};
+    if (check_step(ref_, utime, left, right, counter_bits, have_speed_ ? prev_speed : nullptr, d_l,
+                   d_r) == Check::kOk) {
+      integrate(utime, seconds(ref_.utime, utime), d_l, d_r);
+      ref_ = TickRef{true, utime, left, right};
+      pending_.valid = false;
+      return TickResult::kIntegrated;
+    }
+    if (check_step(held, utime, left, right, counter_bits, nullptr, d_l, d_r) == Check::kOk) {
+      double h_l = 0.0, h_r = 0.0;
+      (void)check_step(ref_, held.utime, held.left, held.right, counter_bits, nullptr, h_l, h_r);
+      ++counters_.confirmed_accelerations;
+      integrate(held.utime, seconds(ref_.utime, held.utime), h_l, h_r);
+      integrate(utime, seconds(held.utime, utime), d_l, d_r);
+      ref_ = TickRef{true, utime, left, right};
+      pending_.valid = false;
+      return TickResult::kIntegrated;
+    }
+    ++counters_.rejected_jump;
+  }
+  // 2. From the last accepted sample.
+  const double prev[2] = {v_l_, v_r_};
+  const Check c =
+      check_step(ref_, utime, left, right, counter_bits, have_speed_ ? prev : nullptr, d_l, d_r);
+  if (c == Check::kOk) {
+    integrate(utime, seconds(ref_.utime, utime), d_l, d_r);
     ref_ = TickRef{true, utime, left, right};
     pending_.valid = false;
     return TickResult::kIntegrated;
   }
-  // Not plausible from the last accepted sample: does it confirm the last rejected one?
-  // (plausible() checks only the speed from a sample other than ref_.)
+  if (c == Check::kAcceleration) {
+    held_ = TickRef{true, utime, left, right};
+    ++counters_.held;
+    return TickResult::kHeld;
+  }
+  // 3. Too fast from ref_: does it confirm the last too-fast sample as a new reference (a
+  //    counter reset)? Only the speed is checked from there.
   if (pending_.valid && utime > pending_.utime &&
-      plausible(pending_, utime, left, right, counter_bits, d_l, d_r)) {
+      check_step(pending_, utime, left, right, counter_bits, nullptr, d_l, d_r) == Check::kOk) {
     ++counters_.reanchors;
     ref_ = pending_;
     have_speed_ = false;  // the speed before the jump says nothing about after it
     gyro_at_ref_valid_ = gyro_fresh(ref_.utime);
     gyro_angle_at_ref_ = gyro_angle_at(ref_.utime);
-    integrate(utime, static_cast<double>(utime - ref_.utime) * kUsToS, d_l, d_r);
+    integrate(utime, seconds(ref_.utime, utime), d_l, d_r);
     ref_ = TickRef{true, utime, left, right};
     pending_.valid = false;
     return TickResult::kReanchored;

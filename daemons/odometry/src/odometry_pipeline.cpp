@@ -37,6 +37,7 @@ void OdometryPipeline::attach(runtime::Daemon& daemon) {
 
 runtime::Outcome OdometryPipeline::on_ticks(const sextant::wheel_ticks_t& m) {
   const wo::TickResult r = core_.step_ticks(m.utime, m.left, m.right, m.counter_bits);
+  if (r == wo::TickResult::kHeld) return runtime::Outcome::kProcessed;  // decided by the next
   if (r != wo::TickResult::kInitialized && r != wo::TickResult::kIntegrated &&
       r != wo::TickResult::kReanchored)
     return runtime::Outcome::kDropped;
@@ -69,6 +70,8 @@ void OdometryPipeline::detail(std::string& out) const {
   kv("rejected_counter", n.rejected_counter);
   kv("rejected_jump", n.rejected_jump);
   kv("reanchors", n.reanchors);
+  kv("held", n.held);
+  kv("confirmed_accelerations", n.confirmed_accelerations);
   kv("gyro", n.gyro);
   kv("gyro_rejected_nonfinite", n.gyro_rejected_nonfinite);
   kv("gyro_rejected_spike", n.gyro_rejected_spike);

@@ -27,9 +27,16 @@
 // (without a gyro w = 0). P starts at zero: the odom frame is the first pose.
 //
 // Plausibility gate (WheelOdometryConfig): tick samples with a time not after the previous
-// accepted one, an invalid counter width, or a wheel speed / acceleration beyond the limits
-// are rejected and counted; gyro samples that are non-finite, beyond max_yaw_rate or a step
-// beyond max_yaw_acceleration are rejected and counted. A rejected sample changes nothing.
+// one, an invalid counter width or a wheel speed beyond max_wheel_speed are rejected and
+// counted. A sample whose wheel speeds change by more than max_wheel_acceleration * dt is
+// held (not integrated, not published) and decided by the next sample: if that one is
+// plausible from the last accepted sample, the held one is superseded (a glitch that went
+// away: the counts are cumulative, so no motion is lost); else, if its speed is plausible from
+// the held one, both steps are integrated (a real hard start or stop, e.g. a
+// velocity-commanded base); else the held sample counts as rejected_jump. A count jump below
+// the speed limit that persists is indistinguishable from motion and is integrated.
+// Gyro samples that are non-finite, beyond max_yaw_rate or a step beyond max_yaw_acceleration
+// are rejected and counted. A rejected sample changes nothing.
 //
 // Allocation: none (fixed-size state). step_ticks() costs well under 1 us
 // (tests/bench/wheel_odometry).
@@ -57,7 +64,8 @@ enum class TickResult {
   kReanchored,       // the previous rejected sample was confirmed as the new reference
   kRejectedTime,     // utime not after the last accepted sample
   kRejectedCounter,  // counter_bits outside [8, 64]
-  kRejectedJump,     // wheel speed or acceleration implausible
+  kHeld,             // speed change beyond max_wheel_acceleration: the next sample decides
+  kRejectedJump,     // wheel speed implausible (or a held sample refuted, counted then)
 };
 
 enum class GyroResult { kAccepted, kRejectedNonFinite, kRejectedSpike, kRejectedTime };
@@ -70,7 +78,9 @@ struct WheelOdometryCounters {
   std::int64_t rejected_counter = 0;
   std::int64_t rejected_jump = 0;
   std::int64_t reanchors = 0;
-  std::int64_t gyro = 0;  // gyro samples given
+  std::int64_t held = 0;                     // samples held for an implausible speed change
+  std::int64_t confirmed_accelerations = 0;  // of those, confirmed by the next sample
+  std::int64_t gyro = 0;                     // gyro samples given
   std::int64_t gyro_rejected_nonfinite = 0;
   std::int64_t gyro_rejected_spike = 0;
   std::int64_t gyro_rejected_time = 0;
@@ -111,10 +121,13 @@ class WheelOdometry {
     bool valid = false;
     std::int64_t utime = 0, left = 0, right = 0;
   };
-  // Wheel travel [m] of a step from `from` to (utime, left, right) if plausible.
-  [[nodiscard]] bool plausible(const TickRef& from, std::int64_t utime, std::int64_t left,
-                               std::int64_t right, int bits, double& d_l,
-                               double& d_r) const noexcept;
+  enum class Check { kOk, kTooFast, kAcceleration };
+  // Wheel travel d_l, d_r [m] of the step from `from` to (utime, left, right), and whether its
+  // wheel speeds are plausible; the speed change against prev_speed (left, right [m/s]) is
+  // checked unless it is nullptr.
+  [[nodiscard]] Check check_step(const TickRef& from, std::int64_t utime, std::int64_t left,
+                                 std::int64_t right, int bits, const double* prev_speed,
+                                 double& d_l, double& d_r) const noexcept;
   void integrate(std::int64_t utime, double dt, double d_l, double d_r) noexcept;
   // The gyro's raw integrated angle at `utime`, extrapolated from the last accepted sample.
   [[nodiscard]] double gyro_angle_at(std::int64_t utime) const noexcept;
@@ -124,8 +137,9 @@ class WheelOdometry {
   double metres_per_count_l_ = 0.0, metres_per_count_r_ = 0.0;
   OdometryState state_;
   WheelOdometryCounters counters_;
-  TickRef ref_;                   // last accepted tick sample
-  TickRef pending_;               // last rejected (jump) sample, a candidate reference
+  TickRef ref_;      // last accepted tick sample
+  TickRef pending_;  // last sample rejected as too fast, a candidate reference
+  TickRef held_;     // a sample with an implausible speed change, decided by the next one
   double v_l_ = 0.0, v_r_ = 0.0;  // [m/s] wheel speeds of the last step
   bool have_speed_ = false;
 

@@ -34,13 +34,13 @@ struct WheelOdometryConfig {
   // A gyro whose last accepted sample is older than this at a tick step is not used for it.
   double gyro_timeout = 0.1;  // [s]
 
-  // Plausibility gate. A wheel's speed over a step must not exceed max_wheel_speed and must not
-  // differ from the previous step's by more than max_wheel_acceleration * dt + two counts' worth
-  // of speed (quantisation); otherwise the sample is rejected (counted) and the next one is
-  // measured against the last accepted sample. A rejected sample that the following one
-  // confirms (plausible from it) becomes the new reference without its jump being integrated
-  // (a counter reset or a re-plugged encoder). 2 m/s and 10 m/s^2 are above what an indoor
-  // base does (a Pioneer 3-DX tops at 1.2 m/s) and far below a counter glitch.
+  // Plausibility gate (wheel_odometry.hpp). A wheel's speed over a step above max_wheel_speed
+  // rejects the sample; a change from the previous step's speed above max_wheel_acceleration *
+  // dt + two counts' worth of speed holds it until the next sample confirms or refutes it. A
+  // too-fast sample that the following one confirms (plausible from it) becomes the new
+  // reference without its jump being integrated (a counter reset or a re-plugged encoder).
+  // 2 m/s and 10 m/s^2 are above what an indoor base does (a Pioneer 3-DX tops at 1.2 m/s; 1 g
+  // exceeds tyre traction on a floor) and far below a counter glitch.
   double max_wheel_speed = 2.0;          // [m/s]
   double max_wheel_acceleration = 10.0;  // [m/s^2]
   // Gyro samples: |rate| <= max_yaw_rate and |rate - previous accepted rate| <=

@@ -4,7 +4,8 @@
 //  * Each tick sample the core accepts (first sample, integrated step, re-anchor) publishes one
 //    odometry2d_t stamped with the sample's utime: pose of base_frame in odom_frame, v, omega,
 //    and the propagated covariance. A rejected sample (time not increasing, counter width
-//    outside [8, 64], implausible speed or acceleration) is counted as dropped on ticks-in.
+//    outside [8, 64], implausible speed) is counted as dropped on ticks-in; a sample held for
+//    an implausible speed change publishes nothing until the next sample decides it.
 //  * IMU samples (use_imu): gyro[2] is the yaw rate; non-finite, spiking or out-of-order
 //    samples are counted as dropped on imu-in.
 //  * Status detail: the core's counters and the gyro bias estimate. State RUNNING once a tick
