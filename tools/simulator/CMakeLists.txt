@@ -9,7 +9,8 @@ add_library(sextant_simulator STATIC
   src/simulation.cpp
   src/tum_trajectory.cpp
   src/unicycle_driver.cpp
-  src/waypoint_file.cpp)
+  src/waypoint_file.cpp
+  src/wheel_sensors.cpp)
 target_include_directories(sextant_simulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sextant_simulator PUBLIC sextant::map_io sextant::grid_raycast sextant::lcmtypes Eigen3::Eigen)
 sextant_target_warnings(sextant_simulator)

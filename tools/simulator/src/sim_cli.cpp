@@ -144,13 +144,52 @@ std::vector<OptionSpec> option_table() {
                    [](SimCli& c) -> std::string& { return c.config.odom_channel; }));
   t.push_back(text("truth-channel", "NAME", "channel of the ground-truth pose",
                    [](SimCli& c) -> std::string& { return c.config.truth_channel; }));
-  t.push_back({"no-noise", nullptr, "exact sensors: alpha1..4, range-sigma, dropout, garbage, corrupt all 0",
+  t.push_back({"wheel-ticks", nullptr, "also write wheel encoder counts (sextant::wheel_ticks_t) on --ticks-channel",
+               [](SimCli& c, std::string_view) -> std::string {
+                 c.config.encoders.enabled = true;
+                 return "";
+               },
+               [](const SimCli&) { return std::string("off"); }});
+  t.push_back(real("ticks-rate", "HZ", "wheel tick message rate", [](SimCli& c) -> double& { return c.config.encoders.rate; }));
+  t.push_back(real("ticks-per-revolution", "N", "encoder counts per wheel revolution",
+                   [](SimCli& c) -> double& { return c.config.encoders.ticks_per_revolution; }));
+  t.push_back(real("left-wheel-radius", "M", "true left wheel radius",
+                   [](SimCli& c) -> double& { return c.config.encoders.left_wheel_radius; }));
+  t.push_back(real("right-wheel-radius", "M", "true right wheel radius",
+                   [](SimCli& c) -> double& { return c.config.encoders.right_wheel_radius; }));
+  t.push_back(real("track-width", "M", "true distance between the wheels",
+                   [](SimCli& c) -> double& { return c.config.encoders.track_width; }));
+  t.push_back({"counter-bits", "N", "encoder counter width; counts wrap modulo 2^N (8..64)",
+               [](SimCli& c, std::string_view s) -> std::string {
+                 return parse_int(s, c.config.encoders.counter_bits) ? "" : "expected an integer, got '" + std::string(s) + "'";
+               },
+               [](const SimCli& c) { return std::to_string(c.config.encoders.counter_bits); }});
+  t.push_back(real("wheel-variance-per-metre", "M2/M", "wheel slip noise: travel variance per metre, each wheel",
+                   [](SimCli& c) -> double& { return c.config.encoders.variance_per_metre; }));
+  t.push_back({"gyro", nullptr, "also write a gyro (sextant::imu_rates_t, yaw rate in gyro[2]) on --imu-channel",
+               [](SimCli& c, std::string_view) -> std::string {
+                 c.config.gyro.enabled = true;
+                 return "";
+               },
+               [](const SimCli&) { return std::string("off"); }});
+  t.push_back(real("imu-rate", "HZ", "gyro sample rate", [](SimCli& c) -> double& { return c.config.gyro.rate; }));
+  t.push_back(real("gyro-bias", "RAD/S", "constant gyro yaw-rate bias", [](SimCli& c) -> double& { return c.config.gyro.bias; }));
+  t.push_back(real("gyro-noise-density", "RAD/S/SQRT(HZ)", "gyro white noise density",
+                   [](SimCli& c) -> double& { return c.config.gyro.noise_density; }));
+  t.push_back(text("ticks-channel", "NAME", "channel of the wheel ticks",
+                   [](SimCli& c) -> std::string& { return c.config.ticks_channel; }));
+  t.push_back(text("imu-channel", "NAME", "channel of the gyro samples",
+                   [](SimCli& c) -> std::string& { return c.config.imu_channel; }));
+  t.push_back({"no-noise", nullptr, "exact sensors: alpha1..4, range-sigma, dropout, garbage, corrupt, wheel slip, gyro bias and noise all 0",
                [](SimCli& c, std::string_view) -> std::string {
                  c.config.odom_noise = OdometryNoise{0, 0, 0, 0};
                  c.config.lidar.sigma = 0;
                  c.config.lidar.dropout_prob = 0;
                  c.config.lidar.garbage_prob = 0;
                  c.config.corrupt_prob = 0;
+                 c.config.encoders.variance_per_metre = 0;
+                 c.config.gyro.bias = 0;
+                 c.config.gyro.noise_density = 0;
                  return "";
                },
                [](const SimCli&) { return std::string("off"); }});

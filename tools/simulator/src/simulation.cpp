@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sextant/imu_rates_t.hpp>
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/odometry2d_t.hpp>
 #include <sextant/pose2d_t.hpp>
+#include <sextant/wheel_ticks_t.hpp>
 
 #include "sextant/sim/normal_sampler.hpp"
 
@@ -14,6 +17,8 @@ namespace {
 
 constexpr std::uint64_t kOdometryStream = 1;
 constexpr std::uint64_t kCorruptionStream = 3;
+constexpr std::uint64_t kEncoderStream = 4;
+constexpr std::uint64_t kGyroStream = 5;
 constexpr double kMaxSubstep = 0.005;  // [s] driver integration sub-step
 
 std::string check_rate(double r, const char* field) {
@@ -76,7 +81,9 @@ std::string SimConfig::validate() const {
   if (std::string e = odom_noise.validate(); !e.empty()) return e;
   if (std::string e = lidar.validate(); !e.empty()) return e;
   if (std::string e = raycast.validate(); !e.empty()) return e;
-  for (const std::string* s : {&lidar_channel, &odom_channel, &truth_channel})
+  if (std::string e = encoders.validate(); !e.empty()) return e;
+  if (std::string e = gyro.validate(); !e.empty()) return e;
+  for (const std::string* s : {&lidar_channel, &odom_channel, &truth_channel, &ticks_channel, &imu_channel})
     if (s->empty()) return "channel names must not be empty";
   return "";
 }
@@ -108,6 +115,9 @@ std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map, con
   LidarModel lidar(cfg.lidar, cfg.raycast, cfg.seed);
   RandomStream odom_rng(cfg.seed, kOdometryStream);
   RandomStream corrupt_rng(cfg.seed, kCorruptionStream);
+  RandomStream encoder_rng(cfg.seed, kEncoderStream);
+  RandomStream gyro_rng(cfg.seed, kGyroStream);
+  WheelEncoderModel encoders(cfg.encoders);
 
   stats = SimStats{};
   const double lap_length = loop_length(waypoints);
@@ -135,11 +145,19 @@ std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map, con
   scan_msg.nranges = cfg.lidar.beams;
   scan_msg.ranges.assign(static_cast<std::size_t>(cfg.lidar.beams), 0.0f);
   scan_msg.nintensities = 0;
+  sextant::wheel_ticks_t ticks_msg{};
+  ticks_msg.frame = cfg.base_frame;
+  ticks_msg.counter_bits = static_cast<std::int8_t>(cfg.encoders.counter_bits);
+  sextant::imu_rates_t imu_msg{};
+  imu_msg.frame = cfg.imu_frame;
+  imu_msg.has_accel = false;
+  const double gyro_sigma = cfg.gyro.noise_density * std::sqrt(cfg.gyro.rate);
   std::vector<std::uint8_t> buf;
 
   Eigen::Vector3d odom_pose(0, 0, 0);
   Eigen::Vector3d last_odom_truth = driver.pose();
-  std::int64_t k_odom = 0, k_scan = 0;
+  std::int64_t k_odom = 0, k_scan = 0, k_ticks = 0, k_imu = 0;
+  constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
   std::int64_t now = cfg.start_utime;
   double last_report = -1.0;
 
@@ -154,27 +172,33 @@ std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map, con
   while (true) {
     const std::int64_t t_odom = event_time(cfg.start_utime, k_odom, cfg.odom_rate);
     const std::int64_t t_scan = event_time(cfg.start_utime, k_scan, cfg.scan_rate);
-    const std::int64_t next = std::min(t_odom, t_scan);
+    const std::int64_t t_ticks =
+        cfg.encoders.enabled ? event_time(cfg.start_utime, k_ticks, cfg.encoders.rate) : kNever;
+    const std::int64_t t_imu = cfg.gyro.enabled ? event_time(cfg.start_utime, k_imu, cfg.gyro.rate) : kNever;
+    const std::int64_t next = std::min({t_odom, t_scan, t_ticks, t_imu});
     // Integrate the robot up to the event time.
     double remaining = static_cast<double>(next - now) * 1e-6;
     while (remaining > 0.0) {
       const double dt = std::min(remaining, kMaxSubstep);
       driver.step(dt);
+      if (cfg.encoders.enabled) encoders.advance(driver.v(), driver.omega(), dt, encoder_rng);
       remaining -= dt;
     }
     now = next;
     const double t = static_cast<double>(now - cfg.start_utime) * 1e-6;
     const Eigen::Vector3d pose = driver.pose();
 
-    truth_msg.utime = now;
-    truth_msg.x = pose.x();
-    truth_msg.y = pose.y();
-    truth_msg.theta = pose.z();
-    encode(truth_msg, buf);
-    if (std::string e = emit(cfg.truth_channel, false); !e.empty()) return e;
-    ++stats.truth_messages;
-    if (truth) truth->push_back({now, pose});
-    if (occupied_at(pose)) ++stats.poses_in_obstacles;
+    if (now == t_odom || now == t_scan) {
+      truth_msg.utime = now;
+      truth_msg.x = pose.x();
+      truth_msg.y = pose.y();
+      truth_msg.theta = pose.z();
+      encode(truth_msg, buf);
+      if (std::string e = emit(cfg.truth_channel, false); !e.empty()) return e;
+      ++stats.truth_messages;
+      if (truth) truth->push_back({now, pose});
+      if (occupied_at(pose)) ++stats.poses_in_obstacles;
+    }
 
     if (now == t_odom) {
       const double dt = 1.0 / cfg.odom_rate;
@@ -202,6 +226,23 @@ std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map, con
       if (std::string e = emit(cfg.lidar_channel, true); !e.empty()) return e;
       ++stats.scan_messages;
       ++k_scan;
+    }
+    if (now == t_ticks) {
+      ticks_msg.utime = now;
+      ticks_msg.left = encoders.left_count();
+      ticks_msg.right = encoders.right_count();
+      encode(ticks_msg, buf);
+      if (std::string e = emit(cfg.ticks_channel, true); !e.empty()) return e;
+      ++stats.tick_messages;
+      ++k_ticks;
+    }
+    if (now == t_imu) {
+      imu_msg.utime = now;
+      imu_msg.gyro[2] = driver.omega() + cfg.gyro.bias + gyro_rng.normal(gyro_sigma);
+      encode(imu_msg, buf);
+      if (std::string e = emit(cfg.imu_channel, true); !e.empty()) return e;
+      ++stats.imu_messages;
+      ++k_imu;
     }
 
     stats.sim_seconds = t;

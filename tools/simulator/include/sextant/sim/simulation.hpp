@@ -5,9 +5,13 @@
 //     every distinct odometry or scan time (so every scan has a ground-truth pose with its utime);
 //   odom_channel (sextant::odometry2d_t, frame odom_frame): noisy wheel odometry at odom_rate,
 //     starting at (0, 0, 0) at start_utime (odom frame = the robot's start pose);
-//   lidar_channel (sextant::laser_scan_t, frame laser_frame): ray-cast scans at scan_rate.
+//   lidar_channel (sextant::laser_scan_t, frame laser_frame): ray-cast scans at scan_rate;
+//   ticks_channel (sextant::wheel_ticks_t, frame base_frame): wheel encoder counts at
+//     encoders.rate, when encoders.enabled (wheel_sensors.hpp);
+//   imu_channel (sextant::imu_rates_t, frame imu_frame, level in base_frame): gyro yaw rate in
+//     gyro[2] at gyro.rate, when gyro.enabled.
 // Event k of a stream is at start_utime + round(k * 1e6 / rate) us; at equal times the order is
-// truth, odometry, scan. The robot is integrated in sub-steps of at most 5 ms between events.
+// truth, odometry, scan, ticks, IMU. The robot is integrated in sub-steps of at most 5 ms between events.
 // Same config and seed -> the same events, byte for byte.
 #include <Eigen/Core>
 #include <cstdint>
@@ -20,6 +24,7 @@
 #include "sextant/sim/lidar_model.hpp"
 #include "sextant/sim/odometry_noise.hpp"
 #include "sextant/sim/unicycle_driver.hpp"
+#include "sextant/sim/wheel_sensors.hpp"
 
 namespace sextant::sim {
 
@@ -36,10 +41,15 @@ struct SimConfig {
   DriverConfig driver;
   OdometryNoise odom_noise;
   LidarConfig lidar;
+  WheelEncoderSim encoders;
+  GyroSim gyro;
   grid_raycast::RaycastConfig raycast;
   std::string lidar_channel = "LIDAR_FRONT";
   std::string odom_channel = "ODOMETRY";
   std::string truth_channel = "GROUND_TRUTH";
+  std::string ticks_channel = "WHEEL_TICKS";
+  std::string imu_channel = "IMU";
+  std::string imu_frame = "imu_link";
   std::string laser_frame = "laser_front";
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
@@ -63,6 +73,7 @@ struct TruthSample {
 
 struct SimStats {
   std::int64_t truth_messages = 0, odom_messages = 0, scan_messages = 0, corrupted_messages = 0;
+  std::int64_t tick_messages = 0, imu_messages = 0;
   std::int64_t poses_in_obstacles = 0;  // truth samples inside an occupied cell (bad waypoints)
   double sim_seconds = 0.0, distance = 0.0;
   int laps = 0;
