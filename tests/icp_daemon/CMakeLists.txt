@@ -17,3 +17,9 @@ sextant_test(test_icp_daemon_intel
   DEPS sextant::icp_odometry_daemon_lib sextant::lcmtypes sextant::datasets PkgConfig::LCM
   TIMEOUT 300)
 add_dependencies(test_icp_daemon_intel icp-odometry sextant-log-convert)
+# The odometry plausibility gate: units and a lockstep run with an absurd odometry sample.
+sextant_test(test_icp_daemon_gate
+  SOURCES test_icp_daemon_gate.cpp
+  DEPS sextant::icp_odometry_daemon_lib sextant::lcmtypes PkgConfig::LCM
+  TIMEOUT 300)
+add_dependencies(test_icp_daemon_gate icp-odometry sextant-sim)

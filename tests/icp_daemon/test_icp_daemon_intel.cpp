@@ -116,6 +116,9 @@ void expect_tracks(const Scored& s, double max_factor = 2.0, double rmse_factor 
   EXPECT_LT(s.icp.rmse, rmse_factor * s.wheel.rmse) << "wheel rmse " << s.wheel.rmse;
   EXPECT_LT(s.icp.max_heading, max_heading);  // rad
   EXPECT_EQ(s.status.steady_state_allocations, 0);
+  // The odometry plausibility gate (odometry_gate.hpp) passes every real sample.
+  EXPECT_EQ(s.status.detail.find("odom_implausible=0 "), s.status.detail.find("odom_implausible="))
+      << s.status.detail;
 }
 
 bool have_data() { return std::filesystem::exists(kRaw) && std::filesystem::exists(kCorrected); }

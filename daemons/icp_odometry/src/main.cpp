@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "sextant/icp_odometry/odometry_buffer.hpp"
+#include "sextant/icp_odometry/odometry_gate.hpp"
 #include "sextant/icp_odometry/registration_message.hpp"
 #include "sextant/icp_odometry/scan_points.hpp"
 #include "sextant/lidar_odometry/lidar_odometry.hpp"
@@ -51,6 +52,7 @@ struct Config {
   // 0.1 ms apart (README "Time association"); 0.05 s is half of a 10 Hz odometry period.
   double odom_min_baseline = 0.05;
   int odom_buffer = 256;                   // odometry samples kept (2.5 s at 100 Hz)
+  io::OdometryGateConfig odom_gate;        // plausibility of odometry samples (odometry_gate.hpp)
   // Core parameters; 0 = the mode's default: 2D the core's own defaults (tuned on intel.clf and
   // fr079.clf, core/lidar_odometry), 3D KISS-ICP-like values for a 16-ring indoor sweep (README).
   int max_points = 0;                      // 2D core default, 3D 32768
@@ -96,6 +98,7 @@ struct Counters {
   long scans = 0, registered = 0, fallbacks = 0, degenerate = 0, empty = 0, bad_scan = 0, time_backwards = 0;
   long rejected_jumps = 0;
   long invalid_points = 0, max_range = 0, downsampled = 0, odom = 0, bad_odom = 0, odom_guess = 0, no_odom_guess = 0;
+  long odom_implausible = 0, odom_reanchors = 0;
   long last_points = 0;
   double last_inlier_ratio = 0.0;
   const char* last = "none";
@@ -131,6 +134,13 @@ int main(int argc, char** argv) {
   p.add("odom_min_baseline", "extrapolate odometry with a velocity over at least this long [s]",
         &cfg.odom_min_baseline, 0.0, 10.0);
   p.add("odom_buffer", "odometry samples kept for interpolation", &cfg.odom_buffer, 2, 1 << 20);
+  p.add("odom-max-speed", "odometry samples moving faster from the last accepted one are dropped [m/s]",
+        &cfg.odom_gate.max_speed, 1e-3, 1e6);
+  p.add("odom-max-yaw-rate", "same for the yaw rate [rad/s]", &cfg.odom_gate.max_yaw_rate, 1e-3, 1e6);
+  p.add("odom-max-acceleration", "same for the change of speed between samples (0 = not tested) [m/s^2]",
+        &cfg.odom_gate.max_acceleration, 0.0, 1e9);
+  p.add("odom-gate-min-dt", "odometry rates are taken over at least this interval [s]", &cfg.odom_gate.min_dt,
+        0.0, 10.0);
   p.add("max_points", "points per scan kept after cropping (0 = the core default in 2D, 32768 in 3D)", &cfg.max_points, 0, 1 << 24);
   p.add("min_range", "beams/points nearer are dropped [m]", &cfg.core.min_range, 0.0, 1e4);
   p.add("max_range", "beams/points farther are dropped (0 = the core default in 2D, 30 m in 3D) [m]", &cfg.max_range,
@@ -174,6 +184,7 @@ int main(int argc, char** argv) {
   }
   io::OdometryBuffer odom(static_cast<std::size_t>(cfg.odom_buffer),
                           static_cast<std::int64_t>(std::llround(cfg.odom_min_baseline * 1e6)));
+  io::OdometryGate odom_gate(cfg.odom_gate);
   const std::int64_t max_extrap = static_cast<std::int64_t>(cfg.max_odom_extrapolation * 1e6);
   const Eigen::Isometry2d base_T_sensor = iso2(cfg.sensor_x, cfg.sensor_y, cfg.sensor_yaw);
   const Eigen::Isometry2d sensor_T_base = base_T_sensor.inverse();
@@ -257,8 +268,27 @@ int main(int argc, char** argv) {
   } else {
     if (cfg.use_odometry) {
       daemon.subscribe<sextant::odometry2d_t>(cfg.odom_in, [&](const sextant::odometry2d_t& m) -> rt::Outcome {
-        if (!odom.push({m.utime, m.x, m.y, m.theta})) {
+        const io::StampedPose2 sample{m.utime, m.x, m.y, m.theta};
+        if (!std::isfinite(m.x) || !std::isfinite(m.y) || !std::isfinite(m.theta) ||
+            (!odom.empty() && m.utime <= odom.newest_utime())) {
           ++n.bad_odom;  // non-finite, or time not increasing
+          return rt::Outcome::kDropped;
+        }
+        switch (odom_gate.check(sample)) {
+          case io::GateVerdict::kRejected:
+            ++n.odom_implausible;  // too fast, turning too fast or accelerating too hard
+            return rt::Outcome::kDropped;
+          case io::GateVerdict::kReanchored:
+            // The odometry jumped for good: no guess may span the jump.
+            ++n.odom_reanchors;
+            odom.clear();
+            prev_odom.reset();
+            break;
+          case io::GateVerdict::kAccepted:
+            break;
+        }
+        if (!odom.push(sample)) {
+          ++n.bad_odom;
           return rt::Outcome::kDropped;
         }
         ++n.odom;
@@ -333,6 +363,8 @@ int main(int argc, char** argv) {
       d += ' ';
       kv("odom", n.odom);
       kv("bad_odom", n.bad_odom);
+      kv("odom_implausible", n.odom_implausible);
+      kv("odom_reanchors", n.odom_reanchors);
       kv("odom_guess", n.odom_guess);
       kv("no_odom_guess", n.no_odom_guess);
       d.pop_back();

@@ -37,6 +37,11 @@ class OdometryBuffer {
 
   // false (and nothing stored) for a non-finite pose or a utime not after the newest one.
   [[nodiscard]] bool push(const StampedPose2& sample);
+  // Forgets every sample (after a jump in the odometry: no lookup may span it).
+  void clear() noexcept {
+    head_ = 0;
+    size_ = 0;
+  }
   [[nodiscard]] OdometryLookup at(std::int64_t utime, std::int64_t max_extrapolation, StampedPose2& out) const;
 
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
