@@ -28,4 +28,4 @@ sextant_test(test_localizer_robustness
   SOURCES test_localizer_robustness.cpp
   DEPS sextant::particle_filter sextant::lcmtypes PkgConfig::LCM
   TIMEOUT 300)
-add_dependencies(test_localizer_robustness localizer sextant-sim)
+add_dependencies(test_localizer_robustness sextant-localizer sextant-sim)
