@@ -19,7 +19,7 @@ include(CMakePackageConfigHelpers)
 set(SEXTANT_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/Sextant)
 
 # The daemons that get an example config and a systemd unit (executable sextant-<name>).
-set(SEXTANT_SERVICE_DAEMONS mapper localizer icp-odometry tracker)
+set(SEXTANT_SERVICE_DAEMONS mapper localizer icp-odometry tracker odometry)
 
 # Every executable target named sextant-* below `dir`, except under tests/.
 function(_sextant_collect_programs dir out)

@@ -21,7 +21,7 @@ stage=$out/stage
 echo "== cmake --install $build --prefix $stage"
 cmake --install "$build" --prefix "$stage" > "$out/install.log"
 
-daemons="mapper localizer icp-odometry tracker"
+daemons="mapper localizer icp-odometry tracker odometry"
 for d in $daemons; do
   [ -x "$stage/bin/sextant-$d" ] || fail "bin/sextant-$d missing"
   [ -f "$stage/etc/sextant/$d.conf" ] || fail "etc/sextant/$d.conf missing"

@@ -5,17 +5,17 @@ sextant_test(test_io_lcm_log
   TIMEOUT 120)
 
 # Every executable that reads LCM logs, run on a log with a hostile length field.
-set(_readers mapper localizer icp-odometry tracker sextant-log-convert sextant-logplayer
+set(_readers sextant-mapper sextant-localizer sextant-icp-odometry sextant-tracker sextant-log-convert sextant-logplayer
              sextant-lcmlog-diff sextant-localizer-tum)
 sextant_test(test_io_lcm_log_readers
   SOURCES test_log_readers_hostile.cpp
   DEPS PkgConfig::LCM
   TIMEOUT 300)
 target_compile_definitions(test_io_lcm_log_readers PRIVATE
-  SEXTANT_MAPPER_EXE="$<TARGET_FILE:mapper>"
-  SEXTANT_LOCALIZER_EXE="$<TARGET_FILE:localizer>"
-  SEXTANT_ICP_ODOMETRY_EXE="$<TARGET_FILE:icp-odometry>"
-  SEXTANT_TRACKER_EXE="$<TARGET_FILE:tracker>"
+  SEXTANT_MAPPER_EXE="$<TARGET_FILE:sextant-mapper>"
+  SEXTANT_LOCALIZER_EXE="$<TARGET_FILE:sextant-localizer>"
+  SEXTANT_ICP_ODOMETRY_EXE="$<TARGET_FILE:sextant-icp-odometry>"
+  SEXTANT_TRACKER_EXE="$<TARGET_FILE:sextant-tracker>"
   SEXTANT_LOG_CONVERT_EXE="$<TARGET_FILE:sextant-log-convert>"
   SEXTANT_LOGPLAYER_EXE="$<TARGET_FILE:sextant-logplayer>"
   SEXTANT_LCMLOG_DIFF_EXE="$<TARGET_FILE:sextant-lcmlog-diff>"

@@ -184,7 +184,7 @@ errors)
     grep -qF -- "$msg" "$log" || fail "'$*': no message '$msg'"
   }
   printf 'lcm-url = memq://\n\n[mapr]\n' > unknown.conf
-  expect_error 2 "sextant-launch: unknown.conf:3: unknown daemon 'mapr' (known: mapper, localizer, icp-odometry, tracker)" unknown.conf
+  expect_error 2 "sextant-launch: unknown.conf:3: unknown daemon 'mapr' (known: mapper, localizer, icp-odometry, tracker, odometry)" unknown.conf
   printf '[localizer]\n# the mapper\n[mapper]\nconfig = nothere.conf\n' > missing.conf
   expect_error 2 "sextant-launch: missing.conf:4: mapper: config file '$out/nothere.conf' not found" missing.conf
   printf '[mapper]\nconifg = mapper.conf\n' > key.conf

@@ -44,7 +44,8 @@ const std::vector<KnownDaemon>& known_daemons() {
   static const std::vector<KnownDaemon> k = {{"mapper", "mapper"},
                                              {"localizer", "localizer"},
                                              {"icp-odometry", "icp_odometry"},
-                                             {"tracker", "tracker"}};
+                                             {"tracker", "tracker"},
+                                             {"odometry", "odometry"}};
   return k;
 }
 
