@@ -171,11 +171,12 @@ Score run(const std::string& set, const sb::ColorModel& model,
   return s;
 }
 
-std::string train_model(const std::string& dir) {
-  const std::string model = dir + "/model.txt";
-  const std::string cmd = kTrain + " --regions " + kRegions +
-                          " --recall 0.999 --color-space rgb --out " + model + " > " + dir +
-                          "/train.txt 2>&1";
+std::string train_model(const std::string& dir, const std::string& space = "rgb",
+                        const std::string& recall = "0.999") {
+  const std::string model = dir + "/model_" + space + "_" + recall + ".txt";
+  const std::string cmd = kTrain + " --regions " + kRegions + " --recall " + recall +
+                          " --color-space " + space + " --out " + model + " > " + dir + "/train_" +
+                          space + "_" + recall + ".txt 2>&1";
   return std::system(cmd.c_str()) == 0 ? model : "";
 }
 
@@ -268,6 +269,68 @@ TEST_F(TrackerOutOfSample, TestingOutOfSample) {
   EXPECT_EQ(s.tracks_started, 1);
   EXPECT_EQ(s.track_breaks, 0);
   EXPECT_LE(s.track_err_max, 5.0);
+}
+
+TEST_F(TrackerOutOfSample, ColourModelVariantsUnderChangingLight) {
+  // training5 frames 54-56: a small, paler ball. Colour space and recall (the threshold) of the
+  // training6 model, each scored with the daemon's detector defaults on the three sets and on w1
+  // (where every blob of a red-ball model must lie on one of the red balls of frames 11-18: the
+  // blobs of the recall-0.99 RGB model, checked by eye). RGB and YCrCb at recall 0.999 find the
+  // ball in every visible frame; every variant at 0.99, and HSV at 0.999, miss some.
+  if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
+  const std::string w1 = std::string(SEXTANT_SHARED_DATA_DIR) + "/course/w1/train";
+  auto w1_blobs = [&](const sb::ColorModel& m) {
+    sextant::tracker::TrackerConfig cfg;
+    sb::BallDetector det(cfg.detector, m);
+    std::vector<std::pair<int, Eigen::Vector2d>> out;
+    for (int i = 1; i <= 19; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "/%03d.png", i);
+      const cv::Mat bgr = cv::imread(w1 + name, cv::IMREAD_COLOR);
+      std::array<sb::Detection, 4> d;
+      const auto r = det.detect(
+          {bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]), sb::PixelOrder::kBgr}, d);
+      for (int k = 0; k < r.count; ++k) out.push_back({i, {d[k].u, d[k].v}});
+    }
+    return out;
+  };
+  std::vector<std::pair<int, Eigen::Vector2d>> w1_ref;
+  for (const char* recall : {"0.99", "0.999"}) {
+    for (const char* space : {"rgb", "ycrcb", "hsv"}) {
+      sb::ColorModel m;
+      ASSERT_EQ(sextant::color_training::read_color_model(train_model(dir_, space, recall), m), "")
+          << space;
+      sextant::tracker::TrackerConfig cfg;
+      const Score s5 = run("training5", m, cfg), s6 = run("training6", m, cfg),
+                  st = run("testing", m, cfg);
+      const auto b = w1_blobs(m);
+      if (w1_ref.empty()) w1_ref = b;
+      bool same_w1 = b.size() == w1_ref.size();
+      for (std::size_t k = 0; same_w1 && k < b.size(); ++k)
+        same_w1 = b[k].first == w1_ref[k].first && (b[k].second - w1_ref[k].second).norm() < 2.0;
+      std::printf(
+          "%s recall %s: training5 %d/%d, training6 %d/%d, testing %d/%d, false %d; w1 %zu "
+          "blobs%s\n",
+          space, recall, s5.detected, s5.visible, s6.detected, s6.visible, st.detected, st.visible,
+          s5.false_detections + s6.false_detections + st.false_detections, b.size(),
+          same_w1 ? " (the same as rgb 0.99)" : "");
+      EXPECT_EQ(s5.false_detections + s6.false_detections + st.false_detections, 0)
+          << space << recall;
+      EXPECT_EQ(st.detected, 81);
+      EXPECT_TRUE(same_w1) << space << recall;
+      const bool used = std::string(recall) == "0.999" && std::string(space) != "hsv";
+      if (used) {  // the threshold recovers the pale frames and training6's smallest balls
+        EXPECT_EQ(s5.detected, 53) << space;
+        EXPECT_EQ(s6.detected, 91) << space;
+      } else {
+        EXPECT_LT(s5.detected, 53) << space << recall;
+      }
+    }
+  }
+  for (const auto& [frame, p] : w1_ref) {
+    EXPECT_GE(frame, 11);
+    EXPECT_LE(frame, 18);
+  }
 }
 
 TEST(TrackerDefaultMinArea, W1SpecksDroppedBallsKept) {

@@ -31,9 +31,10 @@ struct TrackerConfig {
 
   TrackerConfig() {
     // Smallest blob [px]: the smallest w2/training6 ball is 26 px after the opening (frames 1-9,
-    // the colour model's training set); 20 keeps it with a margin and drops the 6-16 px specks the
-    // w1 model marks on frame edges and the robot. 100 (one ball per w1 frame, where balls are
-    // 250-640 px) would drop 32 of 91 training6 frames and every testing frame (49-100 px).
+    // the colour model's training set, with the model trained at recall 0.999 as in README.md);
+    // 20 keeps it with a margin and drops the 6-16 px specks the w1 model marks on frame edges and
+    // the robot. 100 (one ball per w1 frame, where balls are 250-640 px) would drop 34 of 91
+    // training6 frames and every testing frame (49-100 px).
     detector.min_area = 20;
     // Pixel-space noise (the core's defaults are metric). Quiet mode: q = 20000 px^2/s^3 and
     // sigma = 2 px give mean NIS 1.6 with 90/90 updates gated in on w2/training6 as a single
