@@ -2,10 +2,12 @@
 // Subscribes sextant::image_t on camera_in (RGB8/BGR8 raw, PNG, JPEG) and, optionally,
 // sextant::ball_detections_t on detections_in (detectors running elsewhere); runs
 // sextant::ball_detector (LUT colour model, morphology, blobs) and sextant::kalman::BallTracker
-// (Joseph-form update, NIS gate, track lifecycle); publishes ball_detections_t on detections_out
-// and track_state_t on track_out for every accepted frame, and its status (detail: counters,
-// track, NIS, drops). Bad input (encoding, size, oversize, NaN detections, time going
-// backwards) is dropped and counted, never fatal.
+// (two-mode IMM, per-mode NIS gate, track lifecycle with coasting, re-acquisition and loss);
+// publishes ball_detections_t on detections_out and track_state_t on track_out for every accepted
+// frame (plus a LOST message, with its reason, for the frame a track ends in), and its status
+// (detail: counters, track, NIS, losses by reason, drops). Defaults: tracker_config.hpp. Bad input
+// (encoding, size, oversize, NaN detections, time going backwards) is dropped and counted, never
+// fatal.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -112,8 +114,7 @@ int main(int argc, char** argv) {
   rt::Daemon daemon("tracker", p);
   daemon.set_description(
       "Ball tracker: colour-LUT ball detection on camera images and a constant-velocity Kalman "
-      "track "
-      "(pixel units). Raw RGB8/BGR8 and PNG input are processed without heap allocation after "
+      "track (pixel units; a two-mode IMM of a quiet and a manoeuvre mode). Raw RGB8/BGR8 and PNG input are processed without heap allocation after "
       "warm-up; "
       "JPEG goes through cv::imdecode, which allocates on every frame (counted in "
       "steady_state_allocations). MONO8 and other encodings are dropped and counted.");

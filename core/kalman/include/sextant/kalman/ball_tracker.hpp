@@ -5,7 +5,8 @@
 //   confirmed --frame without a gated detection--> coasting (predict only, the covariance grows)
 //   coasting --gated detection--> confirmed (re-acquired: the same track, hits continue)
 //   tentative --frame without a gated detection--> lost (LossReason::kUnconfirmed)
-//   coasting --> lost when, after the prediction, the time since the last accepted update
+//   a frame without a gated detection ends a confirmed/coasting track (lost instead of
+//     coasting) when, after the prediction, the time since the last accepted update
 //     exceeds max_coast_s (kCoastTime), the position sigma exceeds max_position_sigma
 //     (kCovariance) or the position leaves the region set by set_region() (kLeftRegion).
 // A lost track is reported once (TrackStepResult::lost and loss_reason); a detection in the same
@@ -19,6 +20,7 @@
 // Either way S grows with every missed update (P is predicted over the whole time since the last
 // update), so the gate widens while a track coasts. Among gated detections the one of largest
 // predictive density (the mode mixture; smallest NIS for the single filter) updates the track.
+//
 // Time comes from the caller's utime [us]; dt = utime - last utime, so the rate may vary (frame
 // gaps are predicted over their true length). A non-increasing utime is skipped and counted,
 // never thrown. Units of position follow the detections (pixels from the detector, metres from
@@ -36,7 +38,7 @@
 // x_0j, P_0j; mode-matched predict and Joseph update; mode likelihoods L_j = N(z; H x_j, S_j);
 // mu_j = L_j c_j / sum; output x = sum mu_j x_j, P = sum mu_j (P_j + (x_j - x)(x_j - x)^T).
 // The reported NIS uses the moment-matched prior of the modes (the same Gaussian the filter
-// reports as its prediction); gating uses the modes (above).
+// reports as its prediction); the gate is described above.
 //
 // Measurement noise R = diag(sigma_x^2, sigma_y^2) at the predicted position p (the detection's
 // own position only when a track starts):
