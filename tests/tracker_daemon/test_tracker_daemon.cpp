@@ -9,12 +9,6 @@
 //  * detections_in streams: a track coasting out of the image is published LOST once with
 //    REASON_LEFT_IMAGE; a missing, repeated or late frame keeps one track.
 #include <gtest/gtest.h>
-#include <lcm/lcm-cpp.hpp>
-
-#include <sextant/ball_detections_t.hpp>
-#include <sextant/daemon_status_t.hpp>
-#include <sextant/image_t.hpp>
-#include <sextant/track_state_t.hpp>
 
 #include <algorithm>
 #include <array>
@@ -23,9 +17,14 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <lcm/lcm-cpp.hpp>
 #include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sextant/ball_detections_t.hpp>
+#include <sextant/daemon_status_t.hpp>
+#include <sextant/image_t.hpp>
+#include <sextant/track_state_t.hpp>
 #include <string>
 #include <vector>
 
@@ -42,10 +41,11 @@ const std::string kTrain = kBin + "/tools/color_training/sextant-train-color";
 const std::string kConvert = kBin + "/tools/logplayer/sextant-log-convert";
 const std::string kPlayer = kBin + "/tools/logplayer/sextant-logplayer";
 const std::string kRender = kBin + "/tools/track_render/sextant-track-render";
-// The labelled circles of tools/color_training (its image paths assume ../shared/data beside the repo).
-const std::string kRegions =
-    (std::filesystem::path(SEXTANT_TRACKER_TEST_SOURCE_DIR) / "../../tools/color_training/labels/w2_training6_regions.csv")
-        .string();
+// The labelled circles of tools/color_training (its image paths assume ../shared/data beside the
+// repo).
+const std::string kRegions = (std::filesystem::path(SEXTANT_TRACKER_TEST_SOURCE_DIR) /
+                              "../../tools/color_training/labels/w2_training6_regions.csv")
+                                 .string();
 // The parameters the tests pass to the daemon and to the in-process cores alike.
 const std::string kArgs =
     " --min_area 4 --process_noise 20000 --measurement_sigma 2 --initial_velocity_sigma 100"
@@ -74,8 +74,11 @@ std::vector<Msg> decode_all(const std::vector<Event>& ev, const std::string& cha
   for (const auto& e : ev) {
     if (e.channel != channel) continue;
     Msg m;
-    if (m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) == static_cast<int>(e.data.size())) out.push_back(m);
-    else ADD_FAILURE() << "undecodable " << channel;
+    if (m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) ==
+        static_cast<int>(e.data.size()))
+      out.push_back(m);
+    else
+      ADD_FAILURE() << "undecodable " << channel;
   }
   return out;
 }
@@ -96,8 +99,9 @@ std::string out_dir() {
 // Trains the training6 colour model with the project's tool (RGB, as chosen in its README).
 std::string train_model(const std::string& dir) {
   const std::string model = dir + "/model.txt";
-  const std::string cmd = kTrain + " --regions " + kRegions + " --recall 0.999 --color-space rgb --out " + model +
-                          " > " + dir + "/train.txt 2>&1";
+  const std::string cmd = kTrain + " --regions " + kRegions +
+                          " --recall 0.999 --color-space rgb --out " + model + " > " + dir +
+                          "/train.txt 2>&1";
   return std::system(cmd.c_str()) == 0 ? model : "";
 }
 
@@ -122,7 +126,8 @@ long detail_value(const std::string& detail, const std::string& key) {
   return std::strtol(detail.c_str() + p + key.size() + 1, nullptr, 10);
 }
 
-const sextant::channel_stats_t* channel(const sextant::daemon_status_t& s, const std::string& name) {
+const sextant::channel_stats_t* channel(const sextant::daemon_status_t& s,
+                                        const std::string& name) {
   for (const auto& c : s.channels)
     if (c.channel == name) return &c;
   return nullptr;
@@ -135,18 +140,27 @@ TEST(TrackerDaemon, LockstepTwiceIsByteIdenticalAndEqualsTheCoresInProcess) {
   const std::string model = train_model(dir);
   ASSERT_FALSE(model.empty()) << read_text(dir + "/train.txt");
   const std::string png_log = dir + "/t6.lcm", raw_log = dir + "/t6raw.lcm";
-  ASSERT_EQ(std::system((kConvert + " " + kData + " " + png_log + " > " + dir + "/conv.txt 2>&1").c_str()), 0);
-  ASSERT_EQ(std::system((kConvert + " --image-raw " + kData + " " + raw_log + " >> " + dir + "/conv.txt 2>&1").c_str()), 0);
+  ASSERT_EQ(std::system(
+                (kConvert + " " + kData + " " + png_log + " > " + dir + "/conv.txt 2>&1").c_str()),
+            0);
+  ASSERT_EQ(std::system((kConvert + " --image-raw " + kData + " " + raw_log + " >> " + dir +
+                         "/conv.txt 2>&1")
+                            .c_str()),
+            0);
   for (const char* run : {"a", "b"}) {
-    ASSERT_EQ(run_tracker("--model " + model + " --replay_in " + png_log + " --replay_out " + dir + "/out_" + run + ".lcm",
-                          dir + "/run_" + run + ".txt"), 0)
+    ASSERT_EQ(run_tracker("--model " + model + " --replay_in " + png_log + " --replay_out " + dir +
+                              "/out_" + run + ".lcm",
+                          dir + "/run_" + run + ".txt"),
+              0)
         << read_text(dir + "/run_" + run + ".txt");
   }
   const std::string a = read_text(dir + "/out_a.lcm");
   EXPECT_GT(a.size(), 91u * 200u);
   EXPECT_EQ(a, read_text(dir + "/out_b.lcm")) << "two lockstep runs differ";
-  ASSERT_EQ(run_tracker("--model " + model + " --replay_in " + raw_log + " --replay_out " + dir + "/out_raw.lcm",
-                        dir + "/run_raw.txt"), 0);
+  ASSERT_EQ(run_tracker("--model " + model + " --replay_in " + raw_log + " --replay_out " + dir +
+                            "/out_raw.lcm",
+                        dir + "/run_raw.txt"),
+            0);
 
   const auto out = read_log(dir + "/out_a.lcm");
   const auto dets = decode_all<sextant::ball_detections_t>(out, "BALL_DETECTIONS");
@@ -158,8 +172,10 @@ TEST(TrackerDaemon, LockstepTwiceIsByteIdenticalAndEqualsTheCoresInProcess) {
   // Raw RGB8 input: identical track payloads to the PNG input.
   const auto raw_out = read_log(dir + "/out_raw.lcm");
   std::vector<const Event*> t_png, t_raw;
-  for (const auto& e : out) if (e.channel == "BALL_TRACK") t_png.push_back(&e);
-  for (const auto& e : raw_out) if (e.channel == "BALL_TRACK") t_raw.push_back(&e);
+  for (const auto& e : out)
+    if (e.channel == "BALL_TRACK") t_png.push_back(&e);
+  for (const auto& e : raw_out)
+    if (e.channel == "BALL_TRACK") t_raw.push_back(&e);
   ASSERT_EQ(t_png.size(), t_raw.size());
   for (std::size_t i = 0; i < t_png.size(); ++i) EXPECT_EQ(t_png[i]->data, t_raw[i]->data) << i;
 
@@ -177,7 +193,8 @@ TEST(TrackerDaemon, LockstepTwiceIsByteIdenticalAndEqualsTheCoresInProcess) {
   tc.max_position_sigma = 30;
   sextant::kalman::BallTracker trk(tc);
   std::vector<std::filesystem::path> frames;
-  for (const auto& e : std::filesystem::directory_iterator(kData + "/frames")) frames.push_back(e.path());
+  for (const auto& e : std::filesystem::directory_iterator(kData + "/frames"))
+    frames.push_back(e.path());
   std::sort(frames.begin(), frames.end());
   ASSERT_EQ(frames.size(), images.size());
   int detected = 0, confirmed = 0, nis_n = 0;
@@ -187,7 +204,8 @@ TEST(TrackerDaemon, LockstepTwiceIsByteIdenticalAndEqualsTheCoresInProcess) {
     ASSERT_FALSE(bgr.empty());
     std::array<sextant::ball_detector::Detection, 4> d;
     const auto r = det.detect({bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]),
-                               sextant::ball_detector::PixelOrder::kBgr}, d);
+                               sextant::ball_detector::PixelOrder::kBgr},
+                              d);
     ASSERT_EQ(r.status, sextant::ball_detector::DetectStatus::kOk);
     ASSERT_EQ(dets[i].utime, images[i].utime);
     ASSERT_EQ(dets[i].ndetections, r.count) << i;
@@ -203,8 +221,10 @@ TEST(TrackerDaemon, LockstepTwiceIsByteIdenticalAndEqualsTheCoresInProcess) {
     const auto& t = tracks[i];
     EXPECT_EQ(t.utime, images[i].utime);
     EXPECT_EQ(t.units, "px");
-    ASSERT_EQ(t.status == sextant::track_state_t::STATUS_NONE || t.status == sextant::track_state_t::STATUS_LOST,
-              s.status == sextant::kalman::TrackStatus::kNone) << i;
+    ASSERT_EQ(t.status == sextant::track_state_t::STATUS_NONE ||
+                  t.status == sextant::track_state_t::STATUS_LOST,
+              s.status == sextant::kalman::TrackStatus::kNone)
+        << i;
     if (s.status == sextant::kalman::TrackStatus::kConfirmed) {
       ++confirmed;
       EXPECT_EQ(t.status, sextant::track_state_t::STATUS_CONFIRMED);
@@ -255,14 +275,18 @@ TEST(TrackerDaemon, LockstepTwiceIsByteIdenticalAndEqualsTheCoresInProcess) {
 
   // The render tool draws the daemon's output log on the frames: one PNG per frame.
   if (!std::filesystem::exists(kRender)) GTEST_SKIP() << "missing " << kRender;
-  const std::string render = kRender + " --log " + dir + "/out_a.lcm --frames " + kData + "/frames --ball-csv " + kData +
-                             "/ball.csv --out " + dir + "/overlay --scale 2 > " + dir + "/render.txt 2>&1";
+  const std::string render = kRender + " --log " + dir + "/out_a.lcm --frames " + kData +
+                             "/frames --ball-csv " + kData + "/ball.csv --out " + dir +
+                             "/overlay --scale 2 > " + dir + "/render.txt 2>&1";
   ASSERT_EQ(std::system(render.c_str()), 0) << read_text(dir + "/render.txt");
   int pngs = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir + "/overlay")) pngs += e.path().extension() == ".png";
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/overlay"))
+    pngs += e.path().extension() == ".png";
   EXPECT_EQ(pngs, 91);
-  const std::string summary = "summary: " + std::to_string(detected) + " of 91 frames with a detection";
-  EXPECT_NE(read_text(dir + "/render.txt").find(summary), std::string::npos) << read_text(dir + "/render.txt");
+  const std::string summary =
+      "summary: " + std::to_string(detected) + " of 91 frames with a detection";
+  EXPECT_NE(read_text(dir + "/render.txt").find(summary), std::string::npos)
+      << read_text(dir + "/render.txt");
   const cv::Mat first = cv::imread(dir + "/overlay/001.png");
   EXPECT_EQ(first.cols, 320);
   EXPECT_EQ(first.rows, 240);
@@ -274,7 +298,8 @@ TEST(TrackerDaemon, BadInputIsDroppedAndCountedNeverFatal) {
   const std::string model = train_model(dir);
   ASSERT_FALSE(model.empty());
   std::vector<std::filesystem::path> frames;
-  for (const auto& e : std::filesystem::directory_iterator(kData + "/frames")) frames.push_back(e.path());
+  for (const auto& e : std::filesystem::directory_iterator(kData + "/frames"))
+    frames.push_back(e.path());
   std::sort(frames.begin(), frames.end());
   const std::string in = dir + "/bad_in.lcm";
   {
@@ -292,7 +317,8 @@ TEST(TrackerDaemon, BadInputIsDroppedAndCountedNeverFatal) {
       ASSERT_EQ(log.writeEvent(&e), 0);
     };
     for (int i = 0; i < 60; ++i) {
-      const cv::Mat bgr = cv::imread(frames[static_cast<std::size_t>(i)].string(), cv::IMREAD_COLOR);
+      const cv::Mat bgr =
+          cv::imread(frames[static_cast<std::size_t>(i)].string(), cv::IMREAD_COLOR);
       sextant::image_t m{};
       m.utime = t;
       m.frame = "camera";
@@ -301,31 +327,55 @@ TEST(TrackerDaemon, BadInputIsDroppedAndCountedNeverFatal) {
       m.row_stride = 3 * bgr.cols;
       m.encoding = i % 2 ? sextant::image_t::ENCODING_BGR8 : sextant::image_t::ENCODING_RGB8;
       cv::Mat px;
-      if (i % 2) px = bgr; else cv::cvtColor(bgr, px, cv::COLOR_BGR2RGB);
+      if (i % 2)
+        px = bgr;
+      else
+        cv::cvtColor(bgr, px, cv::COLOR_BGR2RGB);
       m.size = m.row_stride * m.height;
       m.data.assign(px.data, px.data + m.size);
       put("CAMERA", m);
       t += 33'000;
       if (i == 25) {
         sextant::image_t bad = m;
-        bad.utime = t; bad.encoding = sextant::image_t::ENCODING_MONO8;
+        bad.utime = t;
+        bad.encoding = sextant::image_t::ENCODING_MONO8;
         put("CAMERA", bad);  // wrong encoding
-        bad = m; bad.utime = t + 1; bad.size -= 3; bad.data.resize(static_cast<std::size_t>(bad.size));
+        bad = m;
+        bad.utime = t + 1;
+        bad.size -= 3;
+        bad.data.resize(static_cast<std::size_t>(bad.size));
         put("CAMERA", bad);  // size != stride * height
-        bad = m; bad.utime = t + 2; bad.width = 200; bad.height = 96; bad.row_stride = 600;
-        put("CAMERA", bad);  // wider than max_width (same byte count: decoding it needs no new memory)
-        bad = m; bad.utime = t + 3; bad.encoding = sextant::image_t::ENCODING_PNG; bad.size = 100;
+        bad = m;
+        bad.utime = t + 2;
+        bad.width = 200;
+        bad.height = 96;
+        bad.row_stride = 600;
+        put("CAMERA",
+            bad);  // wider than max_width (same byte count: decoding it needs no new memory)
+        bad = m;
+        bad.utime = t + 3;
+        bad.encoding = sextant::image_t::ENCODING_PNG;
+        bad.size = 100;
         bad.data.assign(100, 0x89);
         put("CAMERA", bad);  // not a PNG
-        bad = m; bad.utime = m.utime - 1000;
+        bad = m;
+        bad.utime = m.utime - 1000;
         put("CAMERA", bad);  // time going backwards
         sextant::ball_detections_t d{};
-        d.utime = t + 4; d.frame = "camera"; d.image_width = 160; d.image_height = 120; d.ndetections = 1;
+        d.utime = t + 4;
+        d.frame = "camera";
+        d.image_width = 160;
+        d.image_height = 120;
+        d.ndetections = 1;
         d.detections.resize(1);
-        d.detections[0].u = std::numeric_limits<float>::quiet_NaN(); d.detections[0].v = 5;
-        d.detections[0].radius = 1; d.detections[0].area = 3; d.detections[0].score = 0;
+        d.detections[0].u = std::numeric_limits<float>::quiet_NaN();
+        d.detections[0].v = 5;
+        d.detections[0].radius = 1;
+        d.detections[0].area = 3;
+        d.detections[0].score = 0;
         put("EXT_DETECTIONS", d);  // NaN detection
-        d.utime = t + 5; d.detections[0].u = static_cast<float>(m.width) / 2;
+        d.utime = t + 5;
+        d.detections[0].u = static_cast<float>(m.width) / 2;
         put("EXT_DETECTIONS", d);  // a valid external detection (far from the ball: gated or new)
         // A truncated payload: the runtime's decode check.
         std::vector<std::uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
@@ -340,8 +390,12 @@ TEST(TrackerDaemon, BadInputIsDroppedAndCountedNeverFatal) {
       }
     }
   }
-  ASSERT_EQ(run_tracker("--model " + model + " --max_width 160 --max_height 120 --detections_in EXT_DETECTIONS"
-                        " --replay_in " + in + " --replay_out " + dir + "/bad_out.lcm", dir + "/bad.txt"), 0)
+  ASSERT_EQ(run_tracker("--model " + model +
+                            " --max_width 160 --max_height 120 --detections_in EXT_DETECTIONS"
+                            " --replay_in " +
+                            in + " --replay_out " + dir + "/bad_out.lcm",
+                        dir + "/bad.txt"),
+            0)
       << read_text(dir + "/bad.txt");
   const auto out = read_log(dir + "/bad_out.lcm");
   const auto st = last_status(out);
@@ -363,7 +417,8 @@ TEST(TrackerDaemon, BadInputIsDroppedAndCountedNeverFatal) {
   const auto* ext = channel(st, "EXT_DETECTIONS");
   ASSERT_NE(ext, nullptr);
   EXPECT_EQ(ext->dropped, 1);
-  EXPECT_EQ(decode_all<sextant::track_state_t>(out, "BALL_TRACK").size(), 61u);  // 60 frames + 1 external
+  EXPECT_EQ(decode_all<sextant::track_state_t>(out, "BALL_TRACK").size(),
+            61u);  // 60 frames + 1 external
   EXPECT_EQ(decode_all<sextant::ball_detections_t>(out, "BALL_DETECTIONS").size(), 60u);
   // Raw RGB8/BGR8 frames, bad messages and all: no heap allocation after warm-up.
   EXPECT_EQ(st.steady_state_allocations, 0);
@@ -374,46 +429,68 @@ TEST(TrackerDaemon, ConfigurationErrorsNameTheFileAndField) {
   if (!std::filesystem::exists(kTracker)) GTEST_SKIP() << "missing " << kTracker;
   const std::string dir = out_dir();
   EXPECT_NE(run_tracker("--replay_in /dev/null", dir + "/e1.txt"), 0);
-  EXPECT_NE(read_text(dir + "/e1.txt").find("model: required"), std::string::npos) << read_text(dir + "/e1.txt");
-  EXPECT_NE(run_tracker("--model " + dir + "/absent.txt --replay_in /dev/null", dir + "/e2.txt"), 0);
-  EXPECT_NE(read_text(dir + "/e2.txt").find(dir + "/absent.txt"), std::string::npos) << read_text(dir + "/e2.txt");
+  EXPECT_NE(read_text(dir + "/e1.txt").find("model: required"), std::string::npos)
+      << read_text(dir + "/e1.txt");
+  EXPECT_NE(run_tracker("--model " + dir + "/absent.txt --replay_in /dev/null", dir + "/e2.txt"),
+            0);
+  EXPECT_NE(read_text(dir + "/e2.txt").find(dir + "/absent.txt"), std::string::npos)
+      << read_text(dir + "/e2.txt");
   std::ofstream(dir + "/nan.txt") << "sextant_color_model 1\ncolor_space rgb\nthreshold nan\n";
   EXPECT_NE(run_tracker("--model " + dir + "/nan.txt --replay_in /dev/null", dir + "/e3.txt"), 0);
-  EXPECT_NE(read_text(dir + "/e3.txt").find("nan.txt:3"), std::string::npos) << read_text(dir + "/e3.txt");
-  EXPECT_NE(run_tracker("--detections_in BALL_DETECTIONS --camera_in '' --replay_in /dev/null", dir + "/e4.txt"), 0);
-  EXPECT_NE(read_text(dir + "/e4.txt").find("detections_in"), std::string::npos) << read_text(dir + "/e4.txt");
+  EXPECT_NE(read_text(dir + "/e3.txt").find("nan.txt:3"), std::string::npos)
+      << read_text(dir + "/e3.txt");
+  EXPECT_NE(run_tracker("--detections_in BALL_DETECTIONS --camera_in '' --replay_in /dev/null",
+                        dir + "/e4.txt"),
+            0);
+  EXPECT_NE(read_text(dir + "/e4.txt").find("detections_in"), std::string::npos)
+      << read_text(dir + "/e4.txt");
   EXPECT_NE(run_tracker("--model x --measurement_sigma -1", dir + "/e5.txt"), 0);
-  EXPECT_NE(read_text(dir + "/e5.txt").find("measurement_sigma"), std::string::npos) << read_text(dir + "/e5.txt");
+  EXPECT_NE(read_text(dir + "/e5.txt").find("measurement_sigma"), std::string::npos)
+      << read_text(dir + "/e5.txt");
 }
 
 TEST(TrackerDaemon, LiveFromTheLogPlayerInAPrivateNetworkNamespace) {
   if (auto m = missing_inputs(); !m.empty()) GTEST_SKIP() << "missing " << m;
   if (!std::filesystem::exists(kPlayer)) GTEST_SKIP() << "missing " << kPlayer;
-  if (std::system("unshare -n true >/dev/null 2>&1") != 0) GTEST_SKIP() << "unshare -n not permitted here";
+  if (std::system("unshare -n true >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "unshare -n not permitted here";
   if (std::system("command -v lcm-logger >/dev/null") != 0) GTEST_SKIP() << "missing lcm-logger";
   const std::string dir = out_dir();
   const std::string model = train_model(dir);
   ASSERT_FALSE(model.empty());
   // Lockstep reference on the same frames.
   const std::string png_log = dir + "/t6.lcm";
-  ASSERT_EQ(std::system((kConvert + " " + kData + " " + png_log + " > " + dir + "/conv.txt 2>&1").c_str()), 0);
-  ASSERT_EQ(run_tracker("--model " + model + " --replay_in " + png_log + " --replay_out " + dir + "/ref.lcm",
-                        dir + "/ref.txt"), 0);
+  ASSERT_EQ(std::system(
+                (kConvert + " " + kData + " " + png_log + " > " + dir + "/conv.txt 2>&1").c_str()),
+            0);
+  ASSERT_EQ(run_tracker("--model " + model + " --replay_in " + png_log + " --replay_out " + dir +
+                            "/ref.lcm",
+                        dir + "/ref.txt"),
+            0);
   const std::string rec = dir + "/live.lcm", script = dir + "/live.sh", rc_file = dir + "/rc";
-  std::ofstream(script) << "set -u\n"
-                           "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || exit 90\n"
-                           "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'\n"
-                           "lcm-logger -q -f '" << rec << "' & L=$!\n"
-                        << "'" << kTracker << "'" << kArgs << " --status_period 0.1 --model '" << model << "' 2>'"
-                        << dir << "/tracker.txt' & D=$!\n"
-                           // Start once the logger has recorded the tracker's status: both are up.
-                           "for i in $(seq 200); do [ -s '" << rec << "' ] && break; sleep 0.05; done\n"
-                        << "'" << kPlayer << "' --quiet --no-keyboard --speed 2 '" << kData << "' || exit 91\n"
-                           "sleep 0.5\n"
-                           "kill -TERM $D; wait $D; echo $? > '" << rc_file << "'\n"
-                           "sleep 0.3; kill -INT $L; wait $L\n"
-                           "exit 0\n";
-  ASSERT_EQ(std::system(("unshare -n sh '" + script + "'").c_str()), 0) << read_text(dir + "/tracker.txt");
+  std::ofstream(script)
+      << "set -u\n"
+         "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || "
+         "exit 90\n"
+         "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'\n"
+         "lcm-logger -q -f '"
+      << rec << "' & L=$!\n"
+      << "'" << kTracker << "'" << kArgs << " --status_period 0.1 --model '" << model << "' 2>'"
+      << dir
+      << "/tracker.txt' & D=$!\n"
+         // Start once the logger has recorded the tracker's status: both are up.
+         "for i in $(seq 200); do [ -s '"
+      << rec << "' ] && break; sleep 0.05; done\n"
+      << "'" << kPlayer << "' --quiet --no-keyboard --speed 2 '" << kData
+      << "' || exit 91\n"
+         "sleep 0.5\n"
+         "kill -TERM $D; wait $D; echo $? > '"
+      << rc_file
+      << "'\n"
+         "sleep 0.3; kill -INT $L; wait $L\n"
+         "exit 0\n";
+  ASSERT_EQ(std::system(("unshare -n sh '" + script + "'").c_str()), 0)
+      << read_text(dir + "/tracker.txt");
   EXPECT_EQ(read_text(rc_file), "0\n") << read_text(dir + "/tracker.txt");
   const auto live = read_log(rec);
   std::vector<const Event*> cam, live_tracks, ref_tracks;
@@ -422,11 +499,13 @@ TEST(TrackerDaemon, LiveFromTheLogPlayerInAPrivateNetworkNamespace) {
     if (e.channel == "BALL_TRACK") live_tracks.push_back(&e);
   }
   const auto ref = read_log(dir + "/ref.lcm");
-  for (const auto& e : ref) if (e.channel == "BALL_TRACK") ref_tracks.push_back(&e);
+  for (const auto& e : ref)
+    if (e.channel == "BALL_TRACK") ref_tracks.push_back(&e);
   EXPECT_EQ(cam.size(), 91u);
   // Same frames in the same order through udpm: the same tracks as in lockstep, byte for byte.
   ASSERT_EQ(live_tracks.size(), ref_tracks.size());
-  for (std::size_t i = 0; i < ref_tracks.size(); ++i) EXPECT_EQ(live_tracks[i]->data, ref_tracks[i]->data) << i;
+  for (std::size_t i = 0; i < ref_tracks.size(); ++i)
+    EXPECT_EQ(live_tracks[i]->data, ref_tracks[i]->data) << i;
   const auto statuses = decode_all<sextant::daemon_status_t>(live, "SEXTANT_STATUS");
   ASSERT_FALSE(statuses.empty());
   EXPECT_EQ(statuses.back().steady_state_allocations, 0);
@@ -436,7 +515,8 @@ TEST(TrackerDaemon, LiveFromTheLogPlayerInAPrivateNetworkNamespace) {
 namespace {
 // A detections_in stream (no camera): the ball moves at 3 px/frame; `positions[k]` NaN = a frame
 // with no detection. Events are written in the given order of (frame index) with utime 1 s + k/30.
-void write_detections(const std::string& path, const std::vector<int>& order, const std::vector<Eigen::Vector2d>& pos) {
+void write_detections(const std::string& path, const std::vector<int>& order,
+                      const std::vector<Eigen::Vector2d>& pos) {
   lcm::LogFile log(path, "w");
   ASSERT_TRUE(log.good());
   std::int64_t ts = 0;
@@ -482,8 +562,10 @@ TEST(TrackerDaemon, TrackLeavingTheImageIsPublishedLostOnceWithTheReason) {
   std::vector<int> order(60);
   for (int k = 0; k < 60; ++k) order[static_cast<std::size_t>(k)] = k;
   write_detections(dir + "/in.lcm", order, pos);
-  ASSERT_EQ(std::system((kTracker + " --camera_in '' --detections_in DETS --replay_in " + dir + "/in.lcm --replay_out " +
-                         dir + "/out.lcm > " + dir + "/run.txt 2>&1").c_str()), 0)
+  ASSERT_EQ(std::system((kTracker + " --camera_in '' --detections_in DETS --replay_in " + dir +
+                         "/in.lcm --replay_out " + dir + "/out.lcm > " + dir + "/run.txt 2>&1")
+                            .c_str()),
+            0)
       << read_text(dir + "/run.txt");
   const auto tracks = decode_all<sextant::track_state_t>(read_log(dir + "/out.lcm"), "BALL_TRACK");
   ASSERT_EQ(tracks.size(), 60u);
@@ -529,8 +611,10 @@ TEST(TrackerDaemon, MissingDuplicatedOrOutOfOrderDetectionsKeepOneTrack) {
     if (k == 21) order.push_back(20);
   }
   write_detections(dir + "/in.lcm", order, pos);
-  ASSERT_EQ(std::system((kTracker + " --camera_in '' --detections_in DETS --replay_in " + dir + "/in.lcm --replay_out " +
-                         dir + "/out.lcm > " + dir + "/run.txt 2>&1").c_str()), 0)
+  ASSERT_EQ(std::system((kTracker + " --camera_in '' --detections_in DETS --replay_in " + dir +
+                         "/in.lcm --replay_out " + dir + "/out.lcm > " + dir + "/run.txt 2>&1")
+                            .c_str()),
+            0)
       << read_text(dir + "/run.txt");
   const auto out = read_log(dir + "/out.lcm");
   const auto tracks = decode_all<sextant::track_state_t>(out, "BALL_TRACK");
