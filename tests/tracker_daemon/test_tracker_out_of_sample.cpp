@@ -1,8 +1,9 @@
 // The tracker daemon's detector and tracker configuration (TrackerConfig, the shipped defaults)
 // scored on the three course image sets against a ball reference independent of the colour model
 // (tests/tracker_daemon/reference/w2_*_ball.csv: red-excess blobs checked by eye). The colour
-// model is trained on training6's labelled circles, the tracker's noise on training6: training6
-// is in-sample, training5 and testing are out-of-sample. Prints one line of figures per set
+// model is trained on training6's labelled circles, the quiet-mode noise on training6: training6
+// is in-sample, testing out-of-sample; training5 is out-of-sample for the colour model, while the
+// manoeuvre noise, the recall and max_position_sigma were sized on it (README.md). Prints one line of figures per set
 // (daemons/tracker/README.md quotes them) and a per-frame table under the test output dir.
 //
 // Bars (training5): one track from the first frame with the ball to the last, track error <= 5 px
