@@ -214,7 +214,7 @@ class TrackerOutOfSample : public ::testing::Test {
 
 TEST_F(TrackerOutOfSample, Training5OneTrackFromFirstSightToTheEnd) {
   if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
-  const Score s = score("training5", "out-of-sample");
+  const Score s = score("training5", "colour model out-of-sample");
   EXPECT_EQ(s.visible, 53);  // frames 4-56 (frames 1-3: no ball)
   EXPECT_GE(s.detected, s.visible - 1);
   EXPECT_EQ(s.false_detections, 0);
