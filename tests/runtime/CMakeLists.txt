@@ -20,7 +20,7 @@ sextant_target_warnings(runtime_make_scan_log)
 
 sextant_test(test_runtime_params SOURCES test_runtime_params.cpp DEPS sextant::daemon_runtime TIMEOUT 60)
 sextant_test(test_runtime_wire_guard SOURCES test_runtime_wire_guard.cpp DEPS sextant::daemon_runtime TIMEOUT 60)
-foreach(t daemon lockstep process)
+foreach(t daemon lockstep process time_jumps)
   sextant_test(test_runtime_${t} SOURCES test_runtime_${t}.cpp DEPS sextant_runtime_echo TIMEOUT 120)
   target_compile_definitions(test_runtime_${t} PRIVATE
     RUNTIME_ECHO_DAEMON="$<TARGET_FILE:runtime_echo_daemon>"

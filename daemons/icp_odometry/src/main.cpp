@@ -221,6 +221,11 @@ int main(int argc, char** argv) {
       daemon.set_state(sextant::daemon_status_t::STATE_RUNNING);
     }
   };
+  // A time jump the runtime confirmed on the scan or cloud input: the next scan is compared
+  // with the new time base, not with the last stamp of the old one.
+  daemon.on_time_jump([&](const rt::TimeJump& j) {
+    if (j.channel == cfg.scan_in || j.channel == cfg.cloud_in) any_scan = false;
+  });
   auto time_ok = [&](std::int64_t utime) {
     if (any_scan && utime <= last_utime) {
       ++n.time_backwards;
@@ -265,6 +270,11 @@ int main(int argc, char** argv) {
         return rt::Outcome::kProcessed;
       });
     }
+    // A time jump the runtime confirmed (runtime/time_guard.hpp): odometry of the old time base
+    // cannot bracket scans of the new one.
+    daemon.on_time_jump([&](const rt::TimeJump& j) {
+      if (j.channel == cfg.odom_in) odom.clear();
+    });
     daemon.subscribe<sextant::laser_scan_t>(cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
       ++n.scans;
       if (!io::laser_scan_header_ok(m)) {

@@ -390,6 +390,19 @@ int main(int argc, char** argv) {
   };
   daemon.every(cfg.snapshot_period, [&](std::int64_t) { save(); });
   daemon.on_shutdown([&] { flush(true); flush_clouds(true); save(); });
+  // A time jump the runtime confirmed on an input (runtime/time_guard.hpp): the buffered poses
+  // and the waiting scans or clouds belong to the old time base. Waiting data that still has a
+  // pose is integrated first, then the buffers start again from the new time.
+  daemon.on_time_jump([&](const rt::TimeJump& j) {
+    if (j.channel == cfg.scan_in || j.channel == cfg.pose_in) {
+      flush(true);
+      poses.clear();
+    }
+    if (j.channel == cfg.points_in || j.channel == cfg.pose3d_in) {
+      flush_clouds(true);
+      poses3.clear();
+    }
+  });
   daemon.set_detail([&](std::string& d) {
     d += "scans=" + std::to_string(n.scans) + " inserted=" + std::to_string(n.inserted) +
          " no_pose=" + std::to_string(n.no_pose) + " bad_pose=" + std::to_string(n.bad_pose) +

@@ -39,17 +39,99 @@ void Daemon::Impl::dispatch(Input& in, const void* data, int size, std::int64_t 
     ++c.messages;
     c.bytes += size;
   }
-  const Event event{in.channel, recv_utime, static_cast<std::size_t>(size)};
-
   const std::uint64_t alloc0 = sextant::thread_allocation_count();
   const std::uint64_t transport0 = transport_allocations;
-  const auto result = in.sub->dispatch(data, size, event, handler_error);
-  const std::uint64_t made = sextant::thread_allocation_count() - alloc0;
+  std::uint64_t held_copies = 0;  // allocations of the held-back copy (rare, not the handler's)
+  auto result = detail::SubscriptionBase::Result::kDecodeError;
+  bool handled = true;
+  if (in.sub->decode(data, size)) {
+    const std::uint64_t before = sextant::thread_allocation_count();
+    handled = handle_guarded(in, data, size, recv_utime, result);
+    if (!handled) held_copies = sextant::thread_allocation_count() - before;
+  }
+  const std::uint64_t made = sextant::thread_allocation_count() - alloc0 - held_copies;
   const std::uint64_t by_transport = transport_allocations - transport0;
   if (in.seen >= daemon.rt_.alloc_warmup && made > by_transport)
     daemon.steady_allocations_ += static_cast<std::int64_t>(made - by_transport);
   ++in.seen;
+  if (handled) account(in, result, recv_utime, size);
+}
 
+bool Daemon::Impl::handle_guarded(Input& in, const void* data, int size, std::int64_t recv_utime,
+                                  detail::SubscriptionBase::Result& result) {
+  const Event event{in.channel, recv_utime, static_cast<std::size_t>(size)};
+  std::int64_t stamp = 0;
+  const double window_s = daemon.rt_.time_jump_window;
+  if (window_s <= 0.0 || !in.sub->stamp(stamp)) {
+    result = in.sub->handle(event, handler_error);
+    return true;
+  }
+  const auto window_us = static_cast<std::int64_t>(window_s * 1e6);
+  const std::int64_t base = in.guard.base();
+  const bool was_holding = in.guard.holding();
+  switch (in.guard.admit(stamp, window_us)) {
+    case TimeGuard::Verdict::kPass:
+      result = in.sub->handle(event, handler_error);
+      return true;
+    case TimeGuard::Verdict::kHold: {
+      ChannelCounters& c = daemon.counters_[in.counter];
+      if (was_holding) ++c.dropped;  // the jump it replaces was never confirmed
+      ++c.time_jumps;
+      ++time_jumps;
+      in.held.assign(static_cast<const std::uint8_t*>(data),
+                     static_cast<const std::uint8_t*>(data) + size);
+      in.held_recv_utime = recv_utime;
+      set_error(
+          "%s: stamp %lld us is %.6g s from the input's time %lld us (time_jump_window %g s): "
+          "held until the next message",
+          in.channel.c_str(), static_cast<long long>(stamp),
+          static_cast<double>(stamp) * 1e-6 - static_cast<double>(base) * 1e-6,
+          static_cast<long long>(base), window_s);
+      return false;
+    }
+    case TimeGuard::Verdict::kOutlier: {
+      ++daemon.counters_[in.counter].dropped;
+      set_error("%s: stamp %lld us was a single jump: discarded", in.channel.c_str(),
+                static_cast<long long>(in.guard.held_utime()));
+      result = in.sub->handle(event, handler_error);
+      return true;
+    }
+    case TimeGuard::Verdict::kConfirmed: {
+      run_time_jump_hooks(in);
+      set_error(
+          "%s: time jump from %lld us to %lld us confirmed by the next message: input time "
+          "base reset",
+          in.channel.c_str(), static_cast<long long>(in.guard.previous_base()),
+          static_cast<long long>(in.guard.held_utime()));
+      // The held message first (it came first), then this one: decoded again, in order.
+      const Event held_event{in.channel, in.held_recv_utime, in.held.size()};
+      const auto held_result = in.sub->decode(in.held.data(), static_cast<int>(in.held.size()))
+                                   ? in.sub->handle(held_event, handler_error)
+                                   : detail::SubscriptionBase::Result::kDecodeError;
+      account(in, held_result, in.held_recv_utime, static_cast<int>(in.held.size()));
+      result = in.sub->decode(data, size) ? in.sub->handle(event, handler_error)
+                                          : detail::SubscriptionBase::Result::kDecodeError;
+      return true;
+    }
+  }
+  return true;
+}
+
+void Daemon::Impl::run_time_jump_hooks(Input& in) {
+  const TimeJump jump{in.channel, in.guard.previous_base(), in.guard.held_utime()};
+  for (auto& hook : time_jump_hooks) {
+    try {
+      hook(jump);
+    } catch (const std::exception& e) {
+      set_error("time jump hook failed: %s", e.what());
+    } catch (...) {
+      set_error("time jump hook failed");
+    }
+  }
+}
+
+void Daemon::Impl::account(Input& in, detail::SubscriptionBase::Result result,
+                           std::int64_t recv_utime, int size) {
   // Looked up again: a handler may have added channels (and moved the counters).
   ChannelCounters& c = daemon.counters_[in.counter];
   switch (result) {
@@ -73,6 +155,10 @@ void Daemon::Impl::dispatch(Input& in, const void* data, int size, std::int64_t 
                 in.channel.c_str(), size);
       break;
   }
+}
+
+void Daemon::on_time_jump(std::function<void(const TimeJump&)> hook) {
+  impl_->time_jump_hooks.push_back(std::move(hook));
 }
 
 std::size_t Daemon::add_output(std::string_view channel) {

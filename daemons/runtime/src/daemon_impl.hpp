@@ -28,6 +28,9 @@ struct Daemon::Impl {
     std::unique_ptr<detail::SubscriptionBase> sub;
     lcm_subscription_t* lcm_sub = nullptr;
     std::int64_t seen = 0;  // payloads dispatched (for the allocation warm-up)
+    TimeGuard guard;
+    std::vector<std::uint8_t> held;  // payload held back by `guard` (TimeGuard::kHold)
+    std::int64_t held_recv_utime = 0;
   };
   struct Output {
     std::string channel;
@@ -45,6 +48,14 @@ struct Daemon::Impl {
   // --- channels.cpp ---
   // Decodes and handles one payload for one subscription; counts everything; never throws.
   void dispatch(Input& in, const void* data, int size, std::int64_t recv_utime);
+  // Counts the result of one handled (or undecodable) message.
+  void account(Input& in, detail::SubscriptionBase::Result result, std::int64_t recv_utime,
+               int size);
+  // TimeGuard bookkeeping of a decoded message; returns the result to account, or false when
+  // the message was held back.
+  bool handle_guarded(Input& in, const void* data, int size, std::int64_t recv_utime,
+                      detail::SubscriptionBase::Result& result);
+  void run_time_jump_hooks(Input& in);
   void subscribe_lcm(Input& in);
   static void on_lcm_message(const lcm_recv_buf_t* rbuf, const char* channel, void* user);
 
@@ -79,6 +90,8 @@ struct Daemon::Impl {
   std::vector<Output> outputs;                 // index = Publisher channel index
   std::vector<Timer> timers;
   std::vector<std::function<void()>> shutdown_hooks;
+  std::vector<std::function<void(const TimeJump&)>> time_jump_hooks;
+  std::int64_t time_jumps = 0;  // over all inputs
   std::function<void(std::string&)> detail_fn;
   std::size_t status_output = 0;
 

@@ -102,6 +102,10 @@ Daemon::Daemon(std::string name, ParamTable& params)
               &rt_.alloc_warmup, 0, 1000000000);
   params_.add("queue_capacity", "LCM subscription queue bound [messages] (live mode)",
               &rt_.queue_capacity, 1, 100000);
+  params_.add("time_jump_window",
+              "[s] a stamp farther than this from its input's previous one is held until the "
+              "next message confirms the jump or shows it was a single bad stamp (0 = off)",
+              &rt_.time_jump_window, 0.0, 1e9);
   impl_->last_error.reserve(256);
   impl_->status.last_error.reserve(256);
   std::snprintf(g_terminate_name, sizeof g_terminate_name, "%s", name_.c_str());
@@ -242,10 +246,21 @@ void Daemon::Impl::run_due_timers(std::int64_t now) {
       t.armed = true;
       continue;
     }
-    if (now < t.next_due) continue;
+    if (now < t.next_due) {
+      // The clock went back by more than a period (lockstep: an event stamped far ahead, then
+      // normal ones again): re-arm on the current time so the timer keeps running.
+      if (TimeGuard::distance(t.next_due, now) > static_cast<std::uint64_t>(t.period_us))
+        t.next_due = now + t.period_us;  // now < next_due <= INT64_MAX: no overflow
+      continue;
+    }
     // Fire once, then the next point of the period grid strictly after now (no burst of
-    // catch-up calls after a stall or a gap in the log).
-    t.next_due += ((now - t.next_due) / t.period_us + 1) * t.period_us;
+    // catch-up calls after a stall or a gap in the log); saturated at the end of int64 time.
+    const std::uint64_t late = TimeGuard::distance(now, t.next_due);
+    const auto step = static_cast<std::int64_t>(static_cast<std::uint64_t>(t.period_us) -
+                                                late % static_cast<std::uint64_t>(t.period_us));
+    t.next_due = now > std::numeric_limits<std::int64_t>::max() - step
+                     ? std::numeric_limits<std::int64_t>::max()
+                     : now + step;
     try {
       timers[i].fn(daemon.now_utime());  // by index: fn may register new timers
     } catch (const std::exception& e) {
@@ -315,6 +330,9 @@ int Daemon::run() {
 void Daemon::shutdown() {
   if (impl_->shut_down || !impl_->configured) return;
   impl_->shut_down = true;
+  // A message still held back by its TimeGuard was a jump nothing confirmed.
+  for (const auto& in : impl_->inputs)
+    if (in->guard.holding()) ++counters_[in->counter].dropped;
   for (auto& hook : impl_->shutdown_hooks) {
     try {
       hook();

@@ -2,6 +2,8 @@
 // reuses the same strings and vectors every time.
 #include <unistd.h>
 
+#include <cstdio>
+
 #include "daemon_impl.hpp"
 
 namespace sextant::runtime {
@@ -13,7 +15,8 @@ const sextant::daemon_status_t& Daemon::status() {
     // Nothing that depends on the wall clock or the process: byte-identical replays.
     s.utime = impl_->log_now;
     s.pid = 0;
-    s.uptime = static_cast<double>(impl_->log_now - impl_->log_start) * 1e-6;
+    // In double: a hostile log's timestamps may be any int64 values.
+    s.uptime = (static_cast<double>(impl_->log_now) - static_cast<double>(impl_->log_start)) * 1e-6;
   } else {
     s.utime = wall_utime();
     s.pid = static_cast<std::int32_t>(getpid());
@@ -55,6 +58,12 @@ const sextant::daemon_status_t& Daemon::status() {
     } catch (...) {
       s.detail.clear();
     }
+  }
+  if (impl_->time_jumps > 0) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%stime_jumps=%lld", s.detail.empty() ? "" : " ",
+                  static_cast<long long>(impl_->time_jumps));
+    s.detail += buf;
   }
   return s;
 }

@@ -41,6 +41,7 @@ class OdometryBuffer {
 
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
+  void clear() noexcept { head_ = size_ = 0; }  // after a time jump: a new time base
   [[nodiscard]] std::int64_t newest_utime() const noexcept;
 
  private:

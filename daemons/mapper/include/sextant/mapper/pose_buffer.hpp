@@ -25,6 +25,7 @@ class PoseBuffer {
   [[nodiscard]] PoseLookup at(std::int64_t utime, std::int64_t max_gap_us, StampedPose2& out) const noexcept;
   [[nodiscard]] std::size_t size() const noexcept { return ring_.size(); }
   [[nodiscard]] bool empty() const noexcept { return ring_.empty(); }
+  void clear() noexcept { ring_.clear(); }
   [[nodiscard]] std::int64_t newest_utime() const noexcept { return ring_.newest_utime(); }
 
  private:

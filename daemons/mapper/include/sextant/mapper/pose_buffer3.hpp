@@ -27,6 +27,7 @@ class PoseBuffer3 {
   // s = (t - t_a) / (t_b - t_a); outside the span, the end pose if within `max_gap_us`.
   [[nodiscard]] PoseLookup at(std::int64_t utime, std::int64_t max_gap_us, StampedPose3& out) const noexcept;
   [[nodiscard]] bool empty() const noexcept { return ring_.empty(); }
+  void clear() noexcept { ring_.clear(); }
   [[nodiscard]] std::size_t size() const noexcept { return ring_.size(); }
   [[nodiscard]] std::int64_t newest_utime() const noexcept { return ring_.newest_utime(); }
 

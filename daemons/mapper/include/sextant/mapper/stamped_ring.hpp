@@ -63,6 +63,7 @@ class StampedRing {
 
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
+  void clear() noexcept { head_ = size_ = 0; }  // after a time jump: a new time base
   [[nodiscard]] std::int64_t newest_utime() const noexcept {
     return size_ == 0 ? INT64_MIN : get(size_ - 1).utime;
   }

@@ -37,15 +37,20 @@
 // decode_error on its channel; a handler exception is counted as a drop and becomes last_error.
 // For the sextant lcmtypes every payload is checked structurally before decoding
 // (wire_guard.hpp), so a corrupted array count can neither crash nor bloat the daemon.
-#include <sextant/daemon_status_t.hpp>
-
+// Time: a message whose utime is more than `time_jump_window` from its input's previous stamp
+// is held back until the next message shows whether the clock jumped or the stamp was absurd
+// (time_guard.hpp); jumps are counted per input (ChannelCounters::time_jumps, "time_jumps=" in
+// the status detail) and reported in last_error. An allocation failure escaping start-up is a
+// message and exit code 2.
 #include <atomic>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <sextant/daemon_status_t.hpp>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -55,6 +60,7 @@
 
 #include "sextant/runtime/array_sizes.hpp"
 #include "sextant/runtime/params.hpp"
+#include "sextant/runtime/time_guard.hpp"
 #include "sextant/runtime/wire_guard.hpp"
 
 typedef struct _lcm_t lcm_t;  // from <lcm/lcm.h>
@@ -80,6 +86,19 @@ struct RuntimeConfig {
   int alloc_warmup = 20;
   // LCM per-subscription queue bound in messages (live mode); LCM 1.3's own default is 30.
   int queue_capacity = 30;
+  // [s] largest stamp step of one input treated as continuous time (TimeGuard, time_guard.hpp);
+  // 0 = off. 30 s: above the longest gap in the recorded data the daemons replay (13.8 s
+  // between two scans of intel-corrected.log; fr079 2.3 s, intel.clf 2.7 s), so real logs pass
+  // untouched, and it bounds how long a clock step back can block an input's own "newer than
+  // the last stamp" checks.
+  double time_jump_window = 30.0;
+};
+
+// A confirmed time jump on one input (Daemon::on_time_jump).
+struct TimeJump {
+  std::string_view channel;  // valid during the call only
+  std::int64_t from_utime;   // [us] the input's time base before the jump
+  std::int64_t to_utime;     // [us] the first stamp of the new time base
 };
 
 // What a handler reports about one message.
@@ -103,6 +122,7 @@ struct ChannelCounters {
   std::int64_t dropped = 0;       // inputs: not processed; outputs: publish failures
   std::int64_t decode_errors = 0; // inputs: of `dropped`, those that failed to decode
   std::int64_t bytes = 0;         // payload bytes received / published
+  std::int64_t time_jumps = 0;    // inputs: stamps beyond time_jump_window held back (TimeGuard)
 };
 
 class Daemon;
@@ -113,8 +133,23 @@ class SubscriptionBase {
  public:
   enum class Result { kProcessed, kDropped, kDecodeError };
   virtual ~SubscriptionBase() = default;
-  // data/size: the raw payload. Never throws (handler exceptions become kDropped + `error`).
-  virtual Result dispatch(const void* data, int size, const Event& event, std::string& error) = 0;
+  // Decodes the raw payload data/size into the subscription's message. Never throws.
+  [[nodiscard]] virtual bool decode(const void* data, int size) = 0;
+  // The decoded message's `utime` [us]; false when its type has none.
+  [[nodiscard]] virtual bool stamp(std::int64_t& utime) const = 0;
+  // Calls the handler on the decoded message. Never throws (handler exceptions become
+  // kDropped + `error`).
+  [[nodiscard]] virtual Result handle(const Event& event, std::string& error) = 0;
+  // decode() then handle().
+  [[nodiscard]] Result dispatch(const void* data, int size, const Event& event,
+                                std::string& error) {
+    return decode(data, size) ? handle(event, error) : Result::kDecodeError;
+  }
+};
+
+template <class Msg>
+concept HasUtime = requires(const Msg& m) {
+  { m.utime } -> std::convertible_to<std::int64_t>;
 };
 
 template <class Msg, class F>
@@ -125,22 +160,35 @@ class TypedSubscription final : public SubscriptionBase {
   // The reused message, for Daemon::subscribe()'s preallocation hook only.
   Msg& message() noexcept { return msg_; }
 
-  Result dispatch(const void* data, int size, const Event& event, std::string& error) override {
+  bool decode(const void* data, int size) override {
     // Structural pre-check (wire_guard.hpp): the generated decoder trusts array counts.
     if constexpr (WireLayout<Msg>::value != nullptr) {
-      if (!wire_ok(WireLayout<Msg>::value, data, size)) return Result::kDecodeError;
+      if (!wire_ok(WireLayout<Msg>::value, data, size)) return false;
     }
     pool_.before_decode(msg_, data, size);
     try {
       // Decoding into the same object every time keeps vector/string capacity: once the
       // largest message has been seen, decode allocates nothing. A payload must be consumed
       // exactly: trailing bytes mean a garbled or mis-typed message.
-      if (msg_.decode(data, 0, size) != size) return Result::kDecodeError;
+      if (msg_.decode(data, 0, size) != size) return false;
       fit_array_sizes(msg_);  // an empty array must not leave the previous message's elements
     } catch (...) {
       // LCM 1.3's generated decoders throw std::length_error on negative lengths.
-      return Result::kDecodeError;
+      return false;
     }
+    return true;
+  }
+
+  bool stamp(std::int64_t& utime) const override {
+    if constexpr (HasUtime<Msg>) {
+      utime = static_cast<std::int64_t>(msg_.utime);
+      return true;
+    } else {
+      return false;
+    }
+  }
+
+  Result handle(const Event& event, std::string& error) override {
     try {
       if constexpr (std::is_invocable_v<F&, const Msg&, const Event&>) {
         return invoke([&]() -> decltype(auto) { return handler_(std::as_const(msg_), event); });
@@ -263,6 +311,12 @@ class Daemon {
   // first input event at or past its due time). A timer that fell behind fires once, then is
   // rescheduled on its period grid (no burst of catch-up calls).
   void every(double period_s, std::function<void(std::int64_t now_utime)> fn);
+
+  // Hooks run in registration order when the runtime confirms a time jump on an input
+  // (time_guard.hpp), before the first message of the new time base is handled: reset what
+  // depends on that input's time (pose buffers, "newest stamp" checks). Exceptions become
+  // last_error.
+  void on_time_jump(std::function<void(const TimeJump&)> hook);
 
   // Hooks run in registration order when the loop ends (signal, end of replay, request_stop),
   // before the final status (e.g. the mapper's final map save). Exceptions become last_error.
