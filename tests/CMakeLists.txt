@@ -6,10 +6,11 @@ include(GoogleTest)
 function(sextant_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE GTest::gtest_main ${ARG_DEPS})
+  target_link_libraries(${name} PRIVATE sextant_test_main ${ARG_DEPS})
   sextant_target_pch(${name} TEST)
   target_compile_definitions(${name} PRIVATE
     SEXTANT_SHARED_DATA_DIR="${SEXTANT_SHARED_DATA_DIR}"
+    SEXTANT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     SEXTANT_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output/${name}"
     SEXTANT_BINARY_DIR="${CMAKE_BINARY_DIR}")
   sextant_target_warnings(${name})
@@ -35,5 +36,13 @@ endfunction()
 if(SEXTANT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
+
+# The main() of every sextant_test(): GoogleTest's, plus the rule that with CI=true in the
+# environment a test skipped for a missing file of SEXTANT_SHARED_DATA_DIR fails (common/).
+add_library(sextant_test_main STATIC common/test_main.cpp)
+target_link_libraries(sextant_test_main PUBLIC GTest::gtest)
+target_compile_definitions(sextant_test_main PRIVATE
+  SEXTANT_SHARED_DATA_DIR="${SEXTANT_SHARED_DATA_DIR}")
+sextant_target_warnings(sextant_test_main)
 
 sextant_add_component_dirs()

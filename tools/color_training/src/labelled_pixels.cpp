@@ -25,10 +25,12 @@ void push(std::vector<double>& v, const cv::Vec3b& p) { v.insert(v.end(), {doubl
 
 }  // namespace
 
-std::string read_regions(const std::string& path, std::vector<RegionLabel>& out) {
+std::string read_regions(const std::string& path, std::vector<RegionLabel>& out,
+                         const std::string& image_root) {
   std::ifstream in(path);
   if (!in) return path + ": cannot open";
-  const std::filesystem::path base = std::filesystem::path(path).parent_path();
+  const std::filesystem::path base =
+      image_root.empty() ? std::filesystem::path(path).parent_path() : std::filesystem::path(image_root);
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {

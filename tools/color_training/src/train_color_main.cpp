@@ -26,6 +26,8 @@ Ball pixels (at least one source):
   --pixels FILE.csv        labelled pixels "r,g,b" with a header (course w1/ball_pixels_rgb.csv)
   --regions FILE.csv       shapes per image: "image,circle,cx,cy,r" or "image,rect,x0,y0,w,h"
                            (pixels outside every shape by --margin are background samples)
+  --data-dir DIR           folder the regions file's relative image paths start from
+                           (default: the regions file's folder)
   --mask IMAGE:MASK.png    mask image, non-zero = ball (repeatable; the rest is background)
 Background pixels:
   --background-frames DIR  every --bg-stride-th pixel of each *.png in DIR (with --pixels; the
@@ -45,7 +47,7 @@ Exit status: 0 ok, 1 bad input or training failure, 2 usage error.
 )";
 
 struct Options {
-  std::string out, pixels, regions, bg_dir, space = "auto";
+  std::string out, pixels, regions, data_dir, bg_dir, space = "auto";
   std::vector<std::string> masks;
   bool one_class = false;
   int components = 3;  // 0 = auto
@@ -81,6 +83,7 @@ Options parse(int argc, char** argv) {
     } else if (a == "--out") o.out = val();
     else if (a == "--pixels") o.pixels = val();
     else if (a == "--regions") o.regions = val();
+    else if (a == "--data-dir") o.data_dir = val();
     else if (a == "--mask") o.masks.push_back(val());
     else if (a == "--background-frames") o.bg_dir = val();
     else if (a == "--one-class") o.one_class = true;
@@ -188,7 +191,7 @@ int main(int argc, char** argv) {
   }
   if (!o.regions.empty()) {
     std::vector<ct::RegionLabel> labels;
-    if (auto e = ct::read_regions(o.regions, labels); !e.empty()) fail(e);
+    if (auto e = ct::read_regions(o.regions, labels, o.data_dir); !e.empty()) fail(e);
     if (auto e = ct::collect_region_pixels(labels, o.margin, o.bg_stride, pos_v, neg_v); !e.empty()) fail(e);
   }
   for (const auto& m : o.masks) {

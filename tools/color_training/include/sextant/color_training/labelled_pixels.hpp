@@ -2,8 +2,9 @@
 // Gathering labelled RGB pixels for colour training from images: a regions file (circles or
 // rectangles per image), mask images, or whole frames (background samples).
 //
-// Regions file: CSV, one shape per line, '#' comments; image paths relative to the regions file's
-// directory unless absolute. Pixel coordinates as in image_t (pixel (i, j) has centre (i+.5, j+.5)):
+// Regions file: CSV, one shape per line, '#' comments; image paths relative to `image_root`
+// (the data folder, sextant-train-color --data-dir), or to the regions file's directory when
+// `image_root` is "", unless absolute. Pixel coordinates as in image_t (pixel (i, j) has centre (i+.5, j+.5)):
 //   image,circle,cx,cy,r        [px]
 //   image,rect,x0,y0,width,height   [px]
 // Positives: pixels whose centre lies inside a shape. Negatives: pixels farther than `margin` px
@@ -22,7 +23,8 @@ struct RegionLabel {
   double a = 0, b = 0, c = 0, d = 0;  // circle: cx, cy, r; rect: x0, y0, width, height
 };
 
-[[nodiscard]] std::string read_regions(const std::string& path, std::vector<RegionLabel>& out);
+[[nodiscard]] std::string read_regions(const std::string& path, std::vector<RegionLabel>& out,
+                                       const std::string& image_root = "");
 
 // Appends to pos/neg (as std::vector of r,g,b triples). Errors name the image.
 [[nodiscard]] std::string collect_region_pixels(const std::vector<RegionLabel>& labels, double margin, int stride,
