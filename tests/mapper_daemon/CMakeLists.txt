@@ -5,10 +5,11 @@ sextant_test(test_mapper_daemon
 # The daemon, and for the Intel comparison the log converter and the offline mapping tool.
 add_dependencies(test_mapper_daemon mapper sextant-log-convert sextant-map-from-carmen)
 
-# Time jumps on the mapper's inputs (the runtime's TimeGuard and the mapper's on_time_jump hook).
-sextant_test(test_mapper_time_jumps
-  SOURCES test_mapper_time_jumps.cpp
+# Hostile inputs of the mapper: time jumps (the runtime's TimeGuard and the mapper's on_time_jump
+# hook), repeated scans, impossible scan geometry and headings.
+sextant_test(test_mapper_hostile_inputs
+  SOURCES test_mapper_hostile_inputs.cpp
   DEPS sextant::lcmtypes PkgConfig::LCM
   TIMEOUT 300)
-target_compile_definitions(test_mapper_time_jumps PRIVATE SEXTANT_MAPPER_EXE="$<TARGET_FILE:mapper>")
-add_dependencies(test_mapper_time_jumps mapper)
+target_compile_definitions(test_mapper_hostile_inputs PRIVATE SEXTANT_MAPPER_EXE="$<TARGET_FILE:mapper>")
+add_dependencies(test_mapper_hostile_inputs mapper)

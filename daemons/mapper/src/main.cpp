@@ -15,20 +15,21 @@
 // Restart after a crash: resume.txt (written after the map files) holds the newest scan and
 // cloud time in the snapshot; older inputs are skipped, so replaying a log after kill -9
 // continues the map instead of counting the snapshotted scans twice.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <numbers>
 #include <sextant/laser_scan_t.hpp>
+#include <sextant/map_io/atomic_file.hpp>
 #include <sextant/occupancy_grid_t.hpp>
 #include <sextant/octomap_t.hpp>
 #include <sextant/point_cloud_t.hpp>
 #include <sextant/pose2d_t.hpp>
 #include <sextant/pose3d_t.hpp>
-#include <sextant/map_io/atomic_file.hpp>
 #include <sextant/runtime/daemon.hpp>
-
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -87,8 +88,16 @@ struct Config {
   }
 };
 
+// [rad] Largest |heading| of a pose and |angle_min| of a scan accepted: 1e4 rad is ~1,600 turns;
+// beyond it a heading is a corrupt value (and far beyond, at 1e10, float/double trig of it is
+// noise).
+constexpr double kMaxAbsAngle = 1e4;
+// [rad] Largest |angle_increment|: two beams more than a turn apart are no scanner's.
+constexpr double kMaxAngleIncrement = 2.0 * std::numbers::pi;
+
 struct Counters {
   long scans = 0, inserted = 0, no_pose = 0, bad_pose = 0, bad_scan = 0, saves = 0, save_errors = 0;
+  long duplicate_scans = 0;  // same stamp and ranges as the scan before: not inserted again
   long clouds = 0, clouds_inserted = 0, clouds_no_pose = 0, bad_pose3d = 0, bad_cloud = 0;
   long skipped_resumed = 0, octomaps_sent = 0, octomaps_too_big = 0;
 };
@@ -236,7 +245,18 @@ int main(int argc, char** argv) {
     }
   };
 
+  // The previous scan's stamp and ranges: a repeated message (same stamp, same ranges) is
+  // rejected rather than inserted twice.
+  bool have_last_scan = false;
+  std::int64_t last_scan_utime = 0;
+  std::vector<float> last_scan_ranges;
+  last_scan_ranges.reserve(static_cast<std::size_t>(cfg.grid.max_beams));
+
   daemon.subscribe<sextant::pose2d_t>(cfg.pose_in, [&](const sextant::pose2d_t& m) -> rt::Outcome {
+    if (!(std::abs(m.theta) <= kMaxAbsAngle)) {
+      ++n.bad_pose;  // a heading no pose has (1e10 rad: sin/cos of it are noise)
+      return rt::Outcome::kDropped;
+    }
     if (!poses.push({m.utime, m.x, m.y, m.theta})) {
       ++n.bad_pose;  // NaN, or time not increasing
       return rt::Outcome::kDropped;
@@ -250,6 +270,22 @@ int main(int argc, char** argv) {
       ++n.bad_scan;
       return rt::Outcome::kDropped;
     }
+    // Geometry no sensor has: every beam at one angle, or angles beyond any heading.
+    if (m.angle_increment == 0.0f || !(std::abs(m.angle_increment) <= kMaxAngleIncrement) ||
+        !(std::abs(m.angle_min) <= kMaxAbsAngle)) {
+      ++n.bad_scan;
+      return rt::Outcome::kDropped;
+    }
+    if (have_last_scan && m.utime == last_scan_utime &&
+        m.ranges.size() == last_scan_ranges.size() &&
+        std::memcmp(m.ranges.data(), last_scan_ranges.data(), m.ranges.size() * sizeof(float)) ==
+            0) {
+      ++n.duplicate_scans;
+      return rt::Outcome::kDropped;
+    }
+    have_last_scan = true;
+    last_scan_utime = m.utime;
+    last_scan_ranges.assign(m.ranges.begin(), m.ranges.end());  // within the reserved capacity
     if (m.utime <= skip_until.grid_utime) {
       ++n.skipped_resumed;  // already in the restored snapshot
       return rt::Outcome::kProcessed;
@@ -412,6 +448,8 @@ int main(int argc, char** argv) {
          " clouds_no_pose=" + std::to_string(n.clouds_no_pose) + " bad_pose3d=" + std::to_string(n.bad_pose3d) +
          " bad_cloud=" + std::to_string(n.bad_cloud) + " skipped_resumed=" + std::to_string(n.skipped_resumed) +
          " octomaps_sent=" + std::to_string(n.octomaps_sent) + " octomaps_too_big=" + std::to_string(n.octomaps_too_big);
+    // Listed only when it happened, so logs without repeated scans keep their status text.
+    if (n.duplicate_scans > 0) d += " duplicate_scans=" + std::to_string(n.duplicate_scans);
   });
   return daemon.run();
 }

@@ -1,8 +1,10 @@
-// The mapper in lockstep on a drive through the room of room_log.hpp with time faults on its
-// inputs: a clock step back of 3 h, one pose stamped 3 h ahead, one pose and one scan stamped
-// INT64_MAX. With the runtime's time guard every later scan is still inserted; with it off
-// (--time_jump_window 0, the behaviour without the guard) the step and the future pose block
-// the rest of the run, which shows each case exercises the guard.
+// The mapper in lockstep on a drive through the room of room_log.hpp with hostile inputs.
+// Time faults: a clock step back of 3 h, one pose stamped 3 h ahead, one pose and one scan
+// stamped INT64_MAX. With the runtime's time guard every later scan is still inserted; with it
+// off (--time_jump_window 0, the behaviour without the guard) the step and the future pose
+// block the rest of the run, which shows each case exercises the guard.
+// Content faults: a scan sent twice, a scan with angle_increment 0, a scan and a pose with a
+// heading of 1e10 rad: each is rejected and counted, the rest of the drive is inserted.
 #include <gtest/gtest.h>
 #include <lcm/eventlog.h>
 
@@ -38,6 +40,10 @@ struct Faults {
   std::int64_t extra_pose_utime = 0;
   int scan_stamp_at = -1;  // scan k stamped `scan_stamp` instead
   std::int64_t scan_stamp = 0;
+  int duplicate_scan_at = -1;  // scan k sent twice
+  int zero_increment_at = -1;  // scan k with angle_increment 0
+  int scan_heading_at = -1;    // scan k with angle_min 1e10
+  int pose_heading_at = -1;    // pose k with theta 1e10
 };
 
 // Scan k then its pose, 5 Hz, as room_log.hpp's make_log (without its bad poses).
@@ -53,19 +59,22 @@ void make_faulty_log(const std::string& path, const Faults& f) {
     s.frame = "laser_front";
     s.angle_min = static_cast<float>(-std::numbers::pi / 2);
     s.angle_increment = static_cast<float>(std::numbers::pi / 180);
+    if (k == f.zero_increment_at) s.angle_increment = 0.0f;
     s.range_max = 81.8f;
     s.nranges = 180;
     for (int i = 0; i < 180; ++i)
       s.ranges.push_back(static_cast<float>(
           mapper_test::room_cast(x, y, th + s.angle_min + i * s.angle_increment)));
+    if (k == f.scan_heading_at) s.angle_min = 1e10f;
     mapper_test::write(log, "LIDAR_FRONT", s);
+    if (k == f.duplicate_scan_at) mapper_test::write(log, "LIDAR_FRONT", s);
     sextant::pose2d_t p{};
     p.utime = t;
     p.frame = "map";
     p.child_frame = "laser_front";
     p.x = x;
     p.y = y;
-    p.theta = th;
+    p.theta = k == f.pose_heading_at ? 1e10 : th;
     mapper_test::write(log, "POSE_RECORDED", p);
     if (k == f.extra_pose_at) {
       p.utime = f.extra_pose_utime;
@@ -75,8 +84,9 @@ void make_faulty_log(const std::string& path, const Faults& f) {
   lcm_eventlog_destroy(log);
 }
 
-// Runs the mapper on `log`; returns `inserted=` of its final status (-1 on failure).
-long inserted(const std::string& log, const std::string& tag, const std::string& window) {
+// Runs the mapper on `log`; returns the detail text of its final status ("" on failure).
+std::string final_detail(const std::string& log, const std::string& tag,
+                         const std::string& window = "30") {
   const std::string out = out_path(tag + "_out.lcmlog");
   const auto r = sextant::testing::run_child_process(
       {SEXTANT_MAPPER_EXE, "--replay_in", log, "--replay_out", out, "--origin_x", "-2",
@@ -86,16 +96,26 @@ long inserted(const std::string& log, const std::string& tag, const std::string&
   sextant::daemon_status_t last;
   bool found = false;
   lcm_eventlog_t* in = lcm_eventlog_create(out.c_str(), "r");
-  if (in == nullptr) return -1;
+  if (in == nullptr) return "";
   while (lcm_eventlog_event_t* ev = lcm_eventlog_read_next_event(in)) {
     if (std::string(ev->channel) == "SEXTANT_STATUS")
       found = last.decode(ev->data, 0, ev->datalen) == ev->datalen;
     lcm_eventlog_free_event(ev);
   }
   lcm_eventlog_destroy(in);
-  if (!found) return -1;
-  const auto at = last.detail.find("inserted=");
-  return at == std::string::npos ? -1 : std::stol(last.detail.substr(at + 9));
+  return found ? last.detail : "";
+}
+
+// `key=` of a status detail (-1 when absent).
+long counter(const std::string& detail, const std::string& key) {
+  const std::string padded = " " + detail;
+  const auto at = padded.find(" " + key + "=");
+  if (at == std::string::npos) return -1;
+  return std::stol(padded.substr(at + key.size() + 2));
+}
+
+long inserted(const std::string& log, const std::string& tag, const std::string& window) {
+  return counter(final_detail(log, tag, window), "inserted");
 }
 
 TEST(MapperTimeJumps, LaterScansAreInsertedAfterEachFault) {
@@ -140,6 +160,47 @@ TEST(MapperTimeJumps, LaterScansAreInsertedAfterEachFault) {
       EXPECT_LE(off, c.unguarded_at_most);
     }
   }
+}
+
+TEST(MapperHostileInputs, RepeatedScansAndImpossibleGeometryAreRejectedAndCounted) {
+  const std::string clean = out_path("clean_content.lcmlog");
+  make_faulty_log(clean, {});
+  const std::string base = final_detail(clean, "clean_content");
+  const long all = counter(base, "inserted");
+  ASSERT_GE(all, kScans - 1);
+  EXPECT_EQ(counter(base, "duplicate_scans"), -1);  // not listed while zero
+  EXPECT_EQ(counter(base, "bad_scan"), 0);
+
+  Faults dup;
+  dup.duplicate_scan_at = 40;
+  make_faulty_log(out_path("dup.lcmlog"), dup);
+  const std::string dd = final_detail(out_path("dup.lcmlog"), "dup");
+  EXPECT_EQ(counter(dd, "scans"), kScans + 1);
+  EXPECT_EQ(counter(dd, "inserted"), all);  // not inserted twice
+  EXPECT_EQ(counter(dd, "duplicate_scans"), 1);
+
+  Faults zero;
+  zero.zero_increment_at = 40;
+  make_faulty_log(out_path("zero_inc.lcmlog"), zero);
+  const std::string dz = final_detail(out_path("zero_inc.lcmlog"), "zero_inc");
+  EXPECT_EQ(counter(dz, "inserted"), all - 1);
+  EXPECT_EQ(counter(dz, "bad_scan"), 1);
+
+  Faults scan_heading;
+  scan_heading.scan_heading_at = 40;
+  make_faulty_log(out_path("scan_heading.lcmlog"), scan_heading);
+  const std::string ds = final_detail(out_path("scan_heading.lcmlog"), "scan_heading");
+  EXPECT_EQ(counter(ds, "inserted"), all - 1);
+  EXPECT_EQ(counter(ds, "bad_scan"), 1);
+
+  Faults pose_heading;
+  pose_heading.pose_heading_at = 40;
+  make_faulty_log(out_path("pose_heading.lcmlog"), pose_heading);
+  const std::string dp = final_detail(out_path("pose_heading.lcmlog"), "pose_heading");
+  EXPECT_EQ(counter(dp, "bad_pose"), 1);
+  // Scan 40 takes the pose interpolated between poses 39 and 41 (0.4 s apart, within twice
+  // max_pose_gap), so every scan is still inserted.
+  EXPECT_EQ(counter(dp, "inserted"), all);
 }
 
 }  // namespace
