@@ -14,7 +14,3 @@ sextant_test(test_tracker_out_of_sample
   DEPS sextant::tracker_daemon_lib sextant::color_model_file sextant::kalman opencv_core opencv_imgcodecs
   TIMEOUT 120)
 add_dependencies(test_tracker_out_of_sample sextant-train-color)
-# The labels and references are found from the source tree (__FILE__ is relative under Ninja).
-target_compile_definitions(test_tracker_daemon PRIVATE SEXTANT_TRACKER_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_compile_definitions(test_tracker_out_of_sample PRIVATE
-  SEXTANT_TRACKER_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

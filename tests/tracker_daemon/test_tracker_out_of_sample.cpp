@@ -38,9 +38,8 @@ namespace {
 const std::string kW2 = std::string(SEXTANT_SHARED_DATA_DIR) + "/course/w2/";
 const std::string kTrain =
     std::string(SEXTANT_BINARY_DIR) + "/tools/color_training/sextant-train-color";
-const fs::path kHere = SEXTANT_TRACKER_TEST_SOURCE_DIR;
 const std::string kRegions =
-    (kHere / "../../tools/color_training/labels/w2_training6_regions.csv").string();
+    std::string(SEXTANT_SOURCE_DIR) + "/tools/color_training/labels/w2_training6_regions.csv";
 
 struct Ref {
   double x = NAN, y = NAN, r = 0;
@@ -48,7 +47,8 @@ struct Ref {
 };
 
 std::vector<Ref> read_reference(const std::string& set) {
-  std::ifstream in(kHere / "reference" / ("w2_" + set + "_ball.csv"));
+  std::ifstream in(std::string(SEXTANT_SOURCE_DIR) + "/tests/tracker_daemon/reference/w2_" + set +
+                   "_ball.csv");
   std::vector<Ref> out;
   std::string line;
   while (std::getline(in, line)) {
@@ -175,7 +175,8 @@ Score run(const std::string& set, const sb::ColorModel& model,
 std::string train_model(const std::string& dir, const std::string& space = "rgb",
                         const std::string& recall = "0.999") {
   const std::string model = dir + "/model_" + space + "_" + recall + ".txt";
-  const std::string cmd = kTrain + " --regions " + kRegions + " --recall " + recall +
+  const std::string cmd = kTrain + " --regions " + kRegions + " --data-dir " +
+                          SEXTANT_SHARED_DATA_DIR + " --recall " + recall +
                           " --color-space " + space + " --out " + model + " > " + dir + "/train_" +
                           space + "_" + recall + ".txt 2>&1";
   return std::system(cmd.c_str()) == 0 ? model : "";
@@ -186,10 +187,11 @@ class TrackerOutOfSample : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = std::string(SEXTANT_TEST_OUTPUT_DIR) + "/out_of_sample";
     fs::create_directories(dir_);
-    if (fs::exists(kW2 + "training5/frames") && fs::exists(kTrain) && fs::exists(kRegions)) {
-      const std::string m = train_model(dir_);
-      if (!m.empty()) have_model_ = sextant::color_training::read_color_model(m, model_).empty();
-    }
+    if (!fs::exists(kW2 + "training5/frames")) return;  // each test skips naming the folder
+    const std::string m = train_model(dir_);
+    train_error_ = m.empty() ? "sextant-train-color failed (see " + dir_ + "/train_*.txt)"
+                             : sextant::color_training::read_color_model(m, model_);
+    have_model_ = train_error_.empty();
   }
   Score score(const std::string& set, const char* tuned) {
     sextant::tracker::TrackerConfig cfg;
@@ -210,10 +212,12 @@ class TrackerOutOfSample : public ::testing::Test {
   static inline std::string dir_;
   static inline sb::ColorModel model_;
   static inline bool have_model_ = false;
+  static inline std::string train_error_;
 };
 
 TEST_F(TrackerOutOfSample, Training5OneTrackFromFirstSightToTheEnd) {
-  if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
+  if (!fs::exists(kW2 + "training5/frames")) GTEST_SKIP() << "missing " << kW2 << "training5/frames";
+  ASSERT_TRUE(have_model_) << train_error_;
   const Score s = score("training5", "colour model out-of-sample");
   EXPECT_EQ(s.visible, 53);  // frames 4-56 (frames 1-3: no ball)
   EXPECT_GE(s.detected, s.visible - 1);
@@ -231,7 +235,8 @@ TEST_F(TrackerOutOfSample, Training5ReacquiresAfterAnOcclusion) {
   // ~0.5 px/frame there): the coasting track takes the ball again on the next frame up to the
   // longest gap the covariance limit allows; longer gaps end it (LOST, covariance) and a new
   // track starts.
-  if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
+  if (!fs::exists(kW2 + "training5/frames")) GTEST_SKIP() << "missing " << kW2 << "training5/frames";
+  ASSERT_TRUE(have_model_) << train_error_;
   int longest = 0;
   for (int n = 1; n <= 8; ++n) {
     const Score s = run("training5", model_, sextant::tracker::TrackerConfig(), 30, 30 + n);
@@ -253,7 +258,8 @@ TEST_F(TrackerOutOfSample, Training5ReacquiresAfterAnOcclusion) {
 }
 
 TEST_F(TrackerOutOfSample, Training6InSample) {
-  if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
+  if (!fs::exists(kW2 + "training5/frames")) GTEST_SKIP() << "missing " << kW2 << "training5/frames";
+  ASSERT_TRUE(have_model_) << train_error_;
   const Score s = score("training6", "in-sample");
   EXPECT_EQ(s.detected, s.visible);
   EXPECT_EQ(s.false_detections, 0);
@@ -263,7 +269,8 @@ TEST_F(TrackerOutOfSample, Training6InSample) {
 }
 
 TEST_F(TrackerOutOfSample, TestingOutOfSample) {
-  if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
+  if (!fs::exists(kW2 + "training5/frames")) GTEST_SKIP() << "missing " << kW2 << "training5/frames";
+  ASSERT_TRUE(have_model_) << train_error_;
   const Score s = score("testing", "out-of-sample");
   EXPECT_EQ(s.detected, s.visible);
   EXPECT_EQ(s.false_detections, 0);
@@ -278,7 +285,8 @@ TEST_F(TrackerOutOfSample, ColourModelVariantsUnderChangingLight) {
   // (where every blob of a red-ball model must lie on one of the red balls of frames 11-18: the
   // blobs of the recall-0.99 RGB model, checked by eye). RGB and YCrCb at recall 0.999 find the
   // ball in every visible frame; every variant at 0.99, and HSV at 0.999, miss some.
-  if (!have_model_) GTEST_SKIP() << "missing data or sextant-train-color";
+  if (!fs::exists(kW2 + "training5/frames")) GTEST_SKIP() << "missing " << kW2 << "training5/frames";
+  ASSERT_TRUE(have_model_) << train_error_;
   const std::string w1 = std::string(SEXTANT_SHARED_DATA_DIR) + "/course/w1/train";
   auto w1_blobs = [&](const sb::ColorModel& m) {
     sextant::tracker::TrackerConfig cfg;
