@@ -186,8 +186,12 @@ TEST(LocalizerFilter, RecoversFromKidnapping) {
   const SimRun& r = run();
   pf::ParticleFilterConfig c = small_config();
   c.max_particles = 10000;
-  c.alpha_slow = 0.001;  // recovery is off by default
+  // Uniform injection alone (table 8.3, recovery_ratio 0.7, no sensor reset); the defaults'
+  // sensor reset is covered in test_global_search.
+  c.alpha_slow = 0.001;
   c.alpha_fast = 0.1;
+  c.recovery_ratio = 0.7;
+  c.sensor_reset_ratio = 0.0;
   pf::ParticleFilter f(c, world().view());
   f.init_gaussian(r.truth[0], Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal());
   const std::size_t cut = 40, resume = 150;  // the robot is carried from step 40 to step 150
@@ -214,6 +218,46 @@ TEST(LocalizerFilter, RecoversFromKidnapping) {
   EXPECT_GE(recovered_at, 0) << "never recovered";
   EXPECT_LE(recovered_at, 50);
   EXPECT_GT(f.stats().injected_particles, 0u);
+}
+
+// The same carry with the defaults (alpha_slow 0.001, recovery_ratio 0.01, sensor_reset_ratio
+// 0.7): recovered through the sensor reset; with recovery off (alpha_slow 0) it is not.
+TEST(LocalizerFilter, DefaultsRecoverFromKidnappingAndRecoveryOffDoesNot) {
+  const SimRun& r = run();
+  for (const bool recovery : {true, false}) {
+    SCOPED_TRACE(recovery);
+    pf::ParticleFilterConfig c = small_config();
+    c.max_particles = 10000;
+    if (!recovery) c.alpha_slow = 0.0;
+    pf::ParticleFilter f(c, world().view());
+    f.init_gaussian(r.truth[0], Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal());
+    const std::size_t cut = 40, resume = 150;
+    std::int64_t t = 0;
+    for (std::size_t k = 0; k < cut; ++k) {
+      f.add_odometry(step_utime(k), r.odom[k]);
+      (void)f.update(view(r.scans[k], step_utime(k)));
+      t = step_utime(k);
+    }
+    ASSERT_LT(position_error(f.estimate(), r.truth[cut - 1]), 0.2);
+    const pf::Pose2 last_odom = r.odom[cut - 1];
+    int recovered_at = -1;
+    for (std::size_t k = resume; k < r.truth.size(); ++k) {
+      t += 200'000;
+      f.add_odometry(t, pf::compose(last_odom, pf::between(r.odom[resume], r.odom[k])));
+      (void)f.update(view(r.scans[k], t));
+      const bool ok = position_error(f.estimate(), r.truth[k]) < 0.3;
+      if (ok && recovered_at < 0) recovered_at = static_cast<int>(k - resume);
+      if (!ok) recovered_at = -1;
+    }
+    if (recovery) {
+      EXPECT_GE(recovered_at, 0) << "never recovered";
+      EXPECT_LE(recovered_at, 50);
+      EXPECT_GE(f.stats().global_candidate_searches, 1u);  // sensor resets (init_gaussian runs none)
+    } else {
+      EXPECT_LT(recovered_at, 0) << "recovered without recovery at " << recovered_at;
+      EXPECT_EQ(f.stats().global_candidate_searches, 0u);
+    }
+  }
 }
 
 TEST(LocalizerFilter, ZeroAllocationsPerUpdateAtFullCapacity) {

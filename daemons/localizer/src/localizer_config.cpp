@@ -92,6 +92,8 @@ void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
   p.add("alpha_slow", "augmented MCL long-term rate; 0 = no random-particle injection", &f.alpha_slow, 0.0, 1.0);
   p.add("alpha_fast", "augmented MCL short-term rate", &f.alpha_fast, 0.0, 1.0);
   p.add("recovery_ratio", "inject when w_fast < ratio * w_slow", &f.recovery_ratio, 0.0, 10.0);
+  p.add("sensor_reset_ratio", "re-run the global search when w_fast < ratio * w_slow (needs alpha_slow > 0); 0 = off",
+        &f.sensor_reset_ratio, 0.0, 0.999);
   p.add("laser_x", "laser position in base_link, forward [m]", &f.laser_pose.x, -100.0, 100.0);
   p.add("laser_y", "laser position in base_link, left [m]", &f.laser_pose.y, -100.0, 100.0);
   p.add("laser_yaw", "laser yaw in base_link [rad]", &f.laser_pose.theta, -10.0, 10.0);

@@ -57,8 +57,8 @@ void usage(FILE* out) {
                "  --update-max-interval S          update after S seconds even without motion (default: the core's)\n"
                "  --noise-floor R,T                motion noise floors: rotation std [rad], translation std [m]\n"
                "                                   per update (default: the core's)\n"
-               "  --recovery as,af,ratio           augmented-MCL alpha_slow, alpha_fast, recovery_ratio (default 0,0.1,0.7 =\n"
-               "                                   off as in the core; kidnap mode: 0.001,0.1,0.7)\n"
+               "  --recovery as,af,ratio           augmented-MCL alpha_slow, alpha_fast, recovery_ratio (default: the\n"
+               "                                   core's, 0.001,0.1,0.01; 0,0.1,0.01 = off)\n"
                "  --recovery-signal inlier|likelihood  what w_slow/w_fast average (default inlier)\n"
                "  --ess F                          resample when ESS < F * N (default 0.5)\n"
                "  --odometry odom|flaser           ODOM records interpolated to scan time, or the\n"
@@ -99,7 +99,6 @@ struct Args {
   int candidates = kDefaults.global_candidates_per_particle;
   double temper = kDefaults.unlocalized_likelihood_exponent, sensor_reset = kDefaults.sensor_reset_ratio;
   double min_obstacle_distance = kDefaults.uniform_min_obstacle_distance;
-  bool recovery_set = false;
   double map_resolution = 0.05;
   double map_no_return = -1.0;  // < 0: MapBuildOptions' default
   double map_prob_miss = te::MapBuildOptions{}.prob_miss;
@@ -216,7 +215,6 @@ int parse_args(int argc, char** argv, Args& a) {
     else if (k == "--sensor-reset") { if (!num("--sensor-reset")) return 2; a.sensor_reset = d; }
     else if (k == "--min-obstacle-distance") { if (!num("--min-obstacle-distance")) return 2; a.min_obstacle_distance = d; }
     else if (k == "--recovery") {
-      a.recovery_set = true;
       if (std::sscanf(v, "%lf,%lf,%lf", &a.recovery[0], &a.recovery[1], &a.recovery[2]) != 3) {
         std::fprintf(stderr, "error: --recovery: expected alpha_slow,alpha_fast,ratio, got '%s'\n", v);
         return 2;
@@ -465,7 +463,6 @@ int run_kidnap(const Args& a, const te::RadishRun& run, const pf::GridView& view
   std::vector<int> settled;
   for (std::size_t k = 0; const std::size_t start : start_scans(run.raw.front_scans.size(), trials, 1500, a.seed + 7)) {
     te::OfflineOptions o = base_options(a, 20000);
-    if (!a.recovery_set) o.filter.alpha_slow = 0.001;  // kidnapping needs the injection
     o.filter.seed = a.seed * 2000 + k++;
     o.start_scan = start;
     o.init_pose = run.dense_reference[start];

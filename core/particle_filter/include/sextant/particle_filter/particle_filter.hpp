@@ -52,14 +52,19 @@ struct ParticleFilterConfig {
   int max_scan_ranges = 1100; // largest scan accepted (beam buffers are sized from it)
   Pose2 laser_pose;           // laser in base_link [m, m, rad]
   double resample_ess_fraction = 0.5;  // resample when ESS < this * N (Doucet's common choice)
-  // Augmented MCL (table 8.3). OFF by default (alpha_slow = 0, as amcl's recovery_alpha_slow
-  // default): on Intel any injection made the sharp (sigma_hit 0.07) track jump to look-alike
-  // places — RMSE 4.7 cm without, 3.6-11 m with (README). Enable it for kidnapping recovery.
-  double alpha_slow = 0.0;    // long-term rate; PR section 8.3.5 suggests e.g. 0.001 (alpha_slow << alpha_fast)
+  // Augmented MCL (table 8.3), on by default together with the sensor reset below: with
+  // alpha_slow 0.001, recovery_ratio 0.01, sensor_reset_ratio 0.7 (against recovery off)
+  // sextant-localize-eval gives kidnap recovery within 50 updates 18/20 (was 2/20) on Intel and
+  // 19/20 (2/20) on FR-079, chosen there (in-sample), and 11/20 (0/20) on MIT CSAIL
+  // (out-of-sample); tracking ATE unchanged on all three (Intel 3.03 cm, FR-079 4.78 cm,
+  // CSAIL 2.48 cm) and global within 80 updates 50/50, 50/50, 47/50 (was 49, 50, 46).
+  // recovery_ratio 0.01 keeps uniform injection practically off (the sensor reset does the work):
+  // with 0.7 injection made the sharp (sigma_hit 0.07) Intel track jump to look-alike places.
+  double alpha_slow = 0.001;  // long-term rate; PR section 8.3.5 suggests e.g. 0.001 (alpha_slow << alpha_fast)
   double alpha_fast = 0.1;    // short-term rate (amcl recovery_alpha_fast example value)
   // Injection probability max(0, 1 - w_fast / (recovery_ratio * w_slow)); 1.0 is table 8.3.
   RecoverySignal recovery_signal = RecoverySignal::kInlierFraction;
-  double recovery_ratio = 0.7;   // inject once the signal falls below 70 % of its long-term level
+  double recovery_ratio = 0.01;  // inject only once the signal falls below 1 % of its long-term level
   double inlier_distance = 0.2;  // [m] ~3 sigma_hit
   bool kld_sampling = true;
   double kld_epsilon = 0.05;  // KLD error bound (Fox 2003 evaluates 0.015..0.3; amcl uses 0.01)
@@ -96,8 +101,8 @@ struct ParticleFilterConfig {
   double uniform_min_obstacle_distance = 0.15;  // [m]
   // Sensor reset for kidnapping: if w_fast < sensor_reset_ratio * w_slow (the augmented-MCL
   // averages, needs alpha_slow > 0) the next update re-runs the scan-driven global
-  // initialisation instead of injecting uniform particles. 0 = off.
-  double sensor_reset_ratio = 0.0;
+  // initialisation instead of injecting uniform particles. 0 = off. 0.7: see alpha_slow.
+  double sensor_reset_ratio = 0.7;
   // Tempered measurement while not localized: log w += exponent * log p(z | x) when the last
   // estimate was not `localized` (Estimate::localized), 1 otherwise. Beams are not independent,
   // so the product of 30 sharp beam likelihoods is overconfident; in global localization that
