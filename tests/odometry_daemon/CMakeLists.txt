@@ -3,5 +3,6 @@
 sextant_test(test_odometry_daemon SOURCES test_odometry_daemon.cpp
   DEPS sextant::odometry_daemon_lib sextant::lcmtypes PkgConfig::LCM TIMEOUT 120)
 target_compile_definitions(test_odometry_daemon PRIVATE
-  SEXTANT_ODOMETRY_DAEMON="$<TARGET_FILE:sextant-odometry>")
-add_dependencies(test_odometry_daemon sextant-odometry)
+  SEXTANT_ODOMETRY_DAEMON="$<TARGET_FILE:sextant-odometry>"
+  SEXTANT_SIM_EXE="$<TARGET_FILE:sextant-sim>")
+add_dependencies(test_odometry_daemon sextant-odometry sextant-sim)

@@ -2,10 +2,13 @@
 // the analytic circle of constant wheel speeds; hostile inputs (a counter jump, a bad counter
 // width, time going backwards, a garbled payload, NaN and spiking gyro samples) are counted as
 // drops and leave every later output as the clean log's; no steady-state allocation;
-// configuration errors name the parameter.
+// configuration errors name the parameter; on the simulator (wheel slip, a biased noisy gyro,
+// 10 s standing still first) the gyro-fused odometry follows GROUND_TRUTH far closer than the
+// wheels alone, also with a 3 % wrong track width.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <sextant/imu_rates_t.hpp>
@@ -209,4 +212,70 @@ TEST(OdometryDaemon, ConfigurationErrorsNameTheParameter) {
   EXPECT_NE(read_file(out).find("odom-out"), std::string::npos) << read_file(out);
   EXPECT_EQ(run(kOdometry + " --help > " + out + " 2>&1"), 0);
   EXPECT_NE(read_file(out).find("--ticks-per-revolution"), std::string::npos);
+}
+
+namespace {
+
+struct Drift {
+  double max_error = 0.0, end_error = 0.0, end_heading = 0.0;
+  std::size_t poses = 0;
+};
+
+// ODOMETRY of `out` against GROUND_TRUTH of `in` at the same utimes, both relative to their
+// first common pose.
+Drift drift(const std::string& in, const std::string& out) {
+  std::map<std::int64_t, Eigen::Isometry2d> truth;
+  for (const auto& p : messages<sextant::pose2d_t>(read_log(in), "GROUND_TRUTH"))
+    truth[p.utime] = iso2(p.x, p.y, p.theta);
+  Drift d;
+  bool first = true;
+  Eigen::Isometry2d t0inv, e0inv;
+  for (const auto& o : messages<sextant::odometry2d_t>(read_log(out), "ODOMETRY")) {
+    const auto t = truth.find(o.utime);
+    if (t == truth.end()) continue;
+    const Eigen::Isometry2d e = iso2(o.x, o.y, o.theta);
+    if (first) {
+      t0inv = t->second.inverse();
+      e0inv = e.inverse();
+      first = false;
+    }
+    const Eigen::Isometry2d err = (t0inv * t->second).inverse() * (e0inv * e);
+    d.max_error = std::max(d.max_error, err.translation().norm());
+    d.end_error = err.translation().norm();
+    d.end_heading = std::abs(yaw_of(err));
+    ++d.poses;
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(OdometryDaemon, GyroFusionOnTheSimulatorBeatsTheWheelsAlone) {
+  const std::string sim = std::string(SEXTANT_SIM_EXE);
+  const std::string in = out_path("sim.lcm");
+  ASSERT_EQ(run(sim + " --out " + in +
+                " --wheel-ticks --gyro --start-still 10 --beams 8 --quiet > " + in + ".txt 2>&1"),
+            0)
+      << read_file(in + ".txt");
+  struct Case {
+    const char* name;
+    std::string options;
+    Drift d;
+  } cases[] = {{"fused", "", {}},
+               {"wheels", "--use-imu false", {}},
+               {"fused, track 0.34", "--track-width 0.34", {}},
+               {"wheels, track 0.34", "--use-imu false --track-width 0.34", {}}};
+  for (auto& c : cases) {
+    const std::string out = out_path(std::string("out_") + std::to_string(&c - cases) + ".lcm");
+    ASSERT_EQ(run_odometry(in, out, c.options), 0) << read_file(out + ".txt");
+    c.d = drift(in, out);
+    std::printf("sim lap, %s: max %.3f m, end %.3f m, heading %.4f rad (%zu poses)\n", c.name,
+                c.d.max_error, c.d.end_error, c.d.end_heading, c.d.poses);
+    EXPECT_GT(c.d.poses, 12000u);
+  }
+  // Stated in daemons/odometry/README.md (measured: 0.37 vs 4.30 m, 0.55 vs 5.79 m).
+  EXPECT_LT(cases[0].d.max_error, 0.25 * cases[1].d.max_error);
+  EXPECT_LT(cases[2].d.max_error, 0.25 * cases[3].d.max_error);
+  EXPECT_LT(cases[0].d.max_error, 0.6);
+  EXPECT_LT(cases[2].d.max_error, 0.8);
 }

@@ -250,7 +250,6 @@ TEST(WheelOdometry, GyroFusionIsInverseVarianceWeighted) {
 TEST(WheelOdometry, StandstillEstimatesTheGyroBiasAndTheGyroCorrectsWheelHeading) {
   auto cfg = base_config();
   cfg.gyro_noise_density = 1e-3;
-  cfg.max_yaw_acceleration = 200.0;  // the spin starts within one 10 ms sample
   const double bias = 0.05, true_rate = 0.8;
   std::mt19937_64 rng(5);
   std::normal_distribution<double> n01;

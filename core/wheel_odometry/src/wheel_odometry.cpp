@@ -197,16 +197,17 @@ void WheelOdometry::integrate(std::int64_t utime, double dt, double d_l, double 
   const double g_now = gyro_angle_at(utime);
   if (fresh && gyro_at_ref_valid_) {
     const double raw = g_now - gyro_angle_at_ref_;
+    const double sg2 = config_.gyro_noise_density * config_.gyro_noise_density;
     if (stationary) {
       // Zero-velocity update of the bias: z = mean raw rate, R = sigma_g^2 / dt.
-      const double r = config_.gyro_noise_density * config_.gyro_noise_density / dt;
+      const double r = sg2 / dt;
       const double k = bias_var_ / (bias_var_ + r);
       bias_ += k * (raw / dt - bias_);
       bias_var_ *= 1.0 - k;
       ++counters_.bias_updates;
     }
-    const double sg = config_.gyro_noise_density;
-    var_g = sg * sg * dt + bias_var_ * dt * dt;
+    // The bias error is the same in every step: weighted as correlated over the horizon.
+    var_g = sg2 * dt + bias_var_ * config_.gyro_bias_horizon * dt;
     w = var_w / (var_w + var_g);
     dth = (1.0 - w) * dth_w + w * (raw - bias_ * dt);
     ++counters_.steps_with_gyro;

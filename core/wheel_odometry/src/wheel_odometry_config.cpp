@@ -18,6 +18,7 @@ std::string WheelOdometryConfig::validate() const {
   if (!pos(gyro_noise_density)) return "gyro_noise_density must be finite and > 0";
   if (!nonneg(gyro_bias_random_walk)) return "gyro_bias_random_walk must be finite and >= 0";
   if (!nonneg(gyro_initial_bias_sigma)) return "gyro_initial_bias_sigma must be finite and >= 0";
+  if (!nonneg(gyro_bias_horizon)) return "gyro_bias_horizon must be finite and >= 0";
   if (!pos(gyro_timeout)) return "gyro_timeout must be finite and > 0";
   if (!pos(max_wheel_speed)) return "max_wheel_speed must be finite and > 0";
   if (!pos(max_wheel_acceleration)) return "max_wheel_acceleration must be finite and > 0";

@@ -40,6 +40,8 @@ void add_odometry_params(runtime::ParamTable& p, OdometryConfig& c) {
         &k.gyro_bias_random_walk, 0.0, kBig);
   p.add("gyro-initial-bias-sigma", "std dev of the gyro bias at start [rad/s]",
         &k.gyro_initial_bias_sigma, 0.0, kBig);
+  p.add("gyro-bias-horizon", "the gyro bias error is weighted as correlated over this [s]",
+        &k.gyro_bias_horizon, 0.0, kBig);
   p.add("gyro-timeout", "a gyro sample older than this is not used [s]", &k.gyro_timeout, 0.0,
         kBig);
   p.add("max-wheel-speed", "gate: largest plausible wheel speed [m/s]", &k.max_wheel_speed, 0.0,

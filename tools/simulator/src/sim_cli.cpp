@@ -104,6 +104,8 @@ std::vector<OptionSpec> option_table() {
   t.push_back(real("speed", "M/S", "cruise speed", [](SimCli& c) -> double& { return c.config.driver.speed; }));
   t.push_back(real("max-turn-rate", "RAD/S", "maximum yaw rate",
                    [](SimCli& c) -> double& { return c.config.driver.max_turn_rate; }));
+  t.push_back(real("start-still", "S", "stand still this long before driving (e.g. for a gyro bias estimate)",
+                   [](SimCli& c) -> double& { return c.config.start_still; }));
   t.push_back(real("odom-rate", "HZ", "odometry message rate", [](SimCli& c) -> double& { return c.config.odom_rate; }));
   t.push_back(real("scan-rate", "HZ", "lidar scan rate", [](SimCli& c) -> double& { return c.config.scan_rate; }));
   t.push_back(real("alpha1", "A", "odometry noise: rotation variance per rotation^2 (Thrun Table 5.6)",

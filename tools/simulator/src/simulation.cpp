@@ -22,7 +22,8 @@ constexpr std::uint64_t kGyroStream = 5;
 constexpr double kMaxSubstep = 0.005;  // [s] driver integration sub-step
 
 std::string check_rate(double r, const char* field) {
-  if (!(std::isfinite(r) && r > 0.0 && r <= 10000.0)) return std::string("field '") + field + "' must be in (0, 10000] Hz";
+  if (!(std::isfinite(r) && r > 0.0 && r <= 10000.0))
+    return std::string("field '") + field + "' must be in (0, 10000] Hz";
   return "";
 }
 
@@ -41,7 +42,9 @@ void corrupt(std::vector<std::uint8_t>& buf, RandomStream& rng) {
       buf.resize(static_cast<std::size_t>(rng.below(buf.size())));
       break;
     case 1:
-      for (int k = 0; k < 8; ++k) buf[static_cast<std::size_t>(rng.below(buf.size()))] ^= static_cast<std::uint8_t>(1 + rng.below(255));
+      for (int k = 0; k < 8; ++k)
+        buf[static_cast<std::size_t>(rng.below(buf.size()))] ^=
+            static_cast<std::uint8_t>(1 + rng.below(255));
       break;
     default: {
       buf.resize(static_cast<std::size_t>(1 + rng.below(2 * buf.size())));
@@ -65,39 +68,53 @@ double loop_length(const std::vector<Eigen::Vector2d>& w) {
 
 std::string SimConfig::validate() const {
   if (start_utime < 0) return "field 'start_utime' must be >= 0";
-  if (!(std::isfinite(duration) && duration >= 0.0)) return "field 'duration' must be finite and >= 0";
+  if (!(std::isfinite(duration) && duration >= 0.0))
+    return "field 'duration' must be finite and >= 0";
   if (laps < 0) return "field 'laps' must be >= 0";
-  if (!(std::isfinite(distance) && distance >= 0.0)) return "field 'distance' must be finite and >= 0";
-  if (duration == 0.0 && laps == 0 && distance == 0.0) return "fields 'duration', 'laps', 'distance' are all 0: nothing stops the run";
+  if (!(std::isfinite(distance) && distance >= 0.0))
+    return "field 'distance' must be finite and >= 0";
+  if (duration == 0.0 && laps == 0 && distance == 0.0)
+    return "fields 'duration', 'laps', 'distance' are all 0: nothing stops the run";
   if (duration > 1e7) return "field 'duration' must be <= 1e7 s";
   if (std::string e = check_rate(odom_rate, "odom_rate"); !e.empty()) return e;
   if (std::string e = check_rate(scan_rate, "scan_rate"); !e.empty()) return e;
-  if (!(corrupt_prob >= 0.0 && corrupt_prob <= 1.0)) return "field 'corrupt_prob' must be in [0, 1]";
-  if (!(std::isfinite(driver.speed) && driver.speed > 0.0 && driver.speed <= 10.0)) return "field 'speed' must be in (0, 10] m/s";
-  if (!(std::isfinite(driver.max_turn_rate) && driver.max_turn_rate > 0.0 && driver.max_turn_rate <= 20.0))
+  if (!(std::isfinite(start_still) && start_still >= 0.0))
+    return "field 'start_still' must be finite and >= 0";
+  if (!(corrupt_prob >= 0.0 && corrupt_prob <= 1.0))
+    return "field 'corrupt_prob' must be in [0, 1]";
+  if (!(std::isfinite(driver.speed) && driver.speed > 0.0 && driver.speed <= 10.0))
+    return "field 'speed' must be in (0, 10] m/s";
+  if (!(std::isfinite(driver.max_turn_rate) && driver.max_turn_rate > 0.0 &&
+        driver.max_turn_rate <= 20.0))
     return "field 'max_turn_rate' must be in (0, 20] rad/s";
-  if (!(std::isfinite(driver.k_heading) && driver.k_heading > 0.0)) return "field 'k_heading' must be > 0";
-  if (!(std::isfinite(driver.tolerance) && driver.tolerance > 0.0)) return "field 'tolerance' must be > 0";
+  if (!(std::isfinite(driver.k_heading) && driver.k_heading > 0.0))
+    return "field 'k_heading' must be > 0";
+  if (!(std::isfinite(driver.tolerance) && driver.tolerance > 0.0))
+    return "field 'tolerance' must be > 0";
   if (std::string e = odom_noise.validate(); !e.empty()) return e;
   if (std::string e = lidar.validate(); !e.empty()) return e;
   if (std::string e = raycast.validate(); !e.empty()) return e;
   if (std::string e = encoders.validate(); !e.empty()) return e;
   if (std::string e = gyro.validate(); !e.empty()) return e;
-  for (const std::string* s : {&lidar_channel, &odom_channel, &truth_channel, &ticks_channel, &imu_channel})
+  for (const std::string* s :
+       {&lidar_channel, &odom_channel, &truth_channel, &ticks_channel, &imu_channel})
     if (s->empty()) return "channel names must not be empty";
   return "";
 }
 
-std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map, const std::vector<Eigen::Vector2d>& waypoints,
-                           EventSink& sink, SimStats& stats, std::vector<TruthSample>* truth, const ProgressFn& progress) {
+std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map,
+                           const std::vector<Eigen::Vector2d>& waypoints, EventSink& sink,
+                           SimStats& stats, std::vector<TruthSample>* truth,
+                           const ProgressFn& progress) {
   if (std::string e = cfg.validate(); !e.empty()) return e;
   if (std::string e = map.validate(); !e.empty()) return "map: " + e;
   if (waypoints.size() < 2) return "waypoints: need at least 2";
   for (std::size_t i = 0; i < waypoints.size(); ++i)
     if ((waypoints[(i + 1) % waypoints.size()] - waypoints[i]).norm() < 1e-6)
-      return "waypoints " + std::to_string(i) + " and " + std::to_string((i + 1) % waypoints.size()) + " coincide";
+      return "waypoints " + std::to_string(i) + " and " +
+             std::to_string((i + 1) % waypoints.size()) + " coincide";
 
-  const grid_raycast::GridView view{map.cells.data(), map.width, map.height, map.resolution,
+  const grid_raycast::GridView view{map.cells.data(), map.width,    map.height,    map.resolution,
                                     map.origin_x,     map.origin_y, map.origin_yaw};
   auto occupied_at = [&](const Eigen::Vector3d& p) {
     const double c = std::cos(map.origin_yaw), s = std::sin(map.origin_yaw);
@@ -157,6 +174,8 @@ std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map, con
   Eigen::Vector3d odom_pose(0, 0, 0);
   Eigen::Vector3d last_odom_truth = driver.pose();
   std::int64_t k_odom = 0, k_scan = 0, k_ticks = 0, k_imu = 0;
+  double gyro_turned = 0.0;  // [rad] true heading change since the previous gyro sample
+  std::int64_t last_imu = cfg.start_utime;
   constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
   std::int64_t now = cfg.start_utime;
   double last_report = -1.0;
@@ -174,14 +193,20 @@ std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map, con
     const std::int64_t t_scan = event_time(cfg.start_utime, k_scan, cfg.scan_rate);
     const std::int64_t t_ticks =
         cfg.encoders.enabled ? event_time(cfg.start_utime, k_ticks, cfg.encoders.rate) : kNever;
-    const std::int64_t t_imu = cfg.gyro.enabled ? event_time(cfg.start_utime, k_imu, cfg.gyro.rate) : kNever;
+    const std::int64_t t_imu =
+        cfg.gyro.enabled ? event_time(cfg.start_utime, k_imu, cfg.gyro.rate) : kNever;
     const std::int64_t next = std::min({t_odom, t_scan, t_ticks, t_imu});
     // Integrate the robot up to the event time.
     double remaining = static_cast<double>(next - now) * 1e-6;
     while (remaining > 0.0) {
       const double dt = std::min(remaining, kMaxSubstep);
-      driver.step(dt);
-      if (cfg.encoders.enabled) encoders.advance(driver.v(), driver.omega(), dt, encoder_rng);
+      // Standing still for the first start_still seconds (sensors see no motion).
+      const bool still =
+          static_cast<double>(next - cfg.start_utime) * 1e-6 - remaining < cfg.start_still;
+      if (!still) driver.step(dt);
+      const double v = still ? 0.0 : driver.v(), omega = still ? 0.0 : driver.omega();
+      if (cfg.encoders.enabled) encoders.advance(v, omega, dt, encoder_rng);
+      gyro_turned += omega * dt;
       remaining -= dt;
     }
     now = next;
@@ -204,7 +229,8 @@ std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map, con
       const double dt = 1.0 / cfg.odom_rate;
       RtrMotion noisy;
       if (k_odom > 0) {
-        noisy = sample_noisy_motion(cfg.odom_noise, decompose_motion(last_odom_truth, pose), odom_rng);
+        noisy =
+            sample_noisy_motion(cfg.odom_noise, decompose_motion(last_odom_truth, pose), odom_rng);
         odom_pose = compose_motion(odom_pose, noisy);
       }
       last_odom_truth = pose;
@@ -238,7 +264,12 @@ std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map, con
     }
     if (now == t_imu) {
       imu_msg.utime = now;
-      imu_msg.gyro[2] = driver.omega() + cfg.gyro.bias + gyro_rng.normal(gyro_sigma);
+      // The mean rate over the sample interval (a gyro's output is band-limited to it).
+      const double interval = static_cast<double>(now - last_imu) * 1e-6;
+      const double rate = interval > 0.0 ? gyro_turned / interval : driver.omega();
+      imu_msg.gyro[2] = rate + cfg.gyro.bias + gyro_rng.normal(gyro_sigma);
+      gyro_turned = 0.0;
+      last_imu = now;
       encode(imu_msg, buf);
       if (std::string e = emit(cfg.imu_channel, true); !e.empty()) return e;
       ++stats.imu_messages;
@@ -256,7 +287,8 @@ std::string run_simulation(const SimConfig& cfg, const map_io::GridMap& map, con
       progress(f, stats);
       last_report = f;
     }
-    const bool done = (cfg.duration > 0 && t >= cfg.duration) || (cfg.distance > 0 && driver.distance() >= cfg.distance) ||
+    const bool done = (cfg.duration > 0 && t >= cfg.duration) ||
+                      (cfg.distance > 0 && driver.distance() >= cfg.distance) ||
                       (cfg.laps > 0 && driver.laps() >= cfg.laps);
     if (done) break;
   }

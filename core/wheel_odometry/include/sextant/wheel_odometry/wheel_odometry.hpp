@@ -15,11 +15,16 @@
 // Gyro fusion: the gyro's integrated angle over the step (trapezoid over its samples, minus the
 // estimated bias * dt) and the wheels' dth are combined with inverse-variance weights
 //   dth_f = (1 - w) dth_wheels + w dth_gyro,  w = var_wheels / (var_wheels + var_gyro),
-//   var_wheels = (k_r |d_r| + k_l |d_l|) / b^2,  var_gyro = sigma_g^2 dt + P_bias dt^2,
-// the minimum-variance combination of two independent unbiased estimates. With the wheels
-// standing still var_wheels = 0 and the heading follows the wheels (no gyro drift at rest);
-// those intervals update the bias (scalar Kalman filter, measurement = mean gyro rate, noise
-// sigma_g^2 / dt, random-walk process noise q^2 dt).
+//   var_wheels = (k_r |d_r| + k_l |d_l|) / b^2,  var_gyro = sigma_g^2 dt + P_bias H dt,
+// the minimum-variance combination of two independent estimates. The bias error is the same in
+// every step, so it is weighted as if correlated over the horizon H (gyro_bias_horizon): over
+// H its heading error P_bias H^2 is what the per-step terms add up to. The bias is estimated
+// only while both wheels stand still (zero-velocity update: scalar Kalman filter, measurement
+// = mean raw gyro rate, noise sigma_g^2 / dt, random-walk process noise q^2 dt); with the
+// wheels still, var_wheels = 0 and the heading follows them (no gyro drift at rest). Learning
+// the bias against the wheels while driving cannot beat the wheels' own heading in the long
+// run (the same wheel data would both calibrate and be corrected), so it is not done: a robot
+// that never stops keeps the initial bias uncertainty, and its heading leans on the wheels.
 //
 // Covariance (first-order propagation, Siegwart et al. eq. 5.6-5.13 with the exact arc):
 //   P' = F_p P F_p^T + F_u Q F_u^T,  u = (ds, dth_f),  noise (e_r, e_l, e_g) with

@@ -31,6 +31,9 @@ struct WheelOdometryConfig {
   // Kalman filter; zero-velocity update). The initial bias is 0 with this standard deviation.
   double gyro_bias_random_walk = 1e-4;    // [rad/s^2/sqrt(Hz)]
   double gyro_initial_bias_sigma = 0.02;  // [rad/s] ~1 deg/s, a MEMS gyro's turn-on bias
+  // [s] the bias error is weighted as correlated over this horizon (wheel_odometry.hpp); 10 s:
+  // the longer of the two relative-pose-error segments the project scores (1 m, 10 m at ~1 m/s).
+  double gyro_bias_horizon = 10.0;
   // A gyro whose last accepted sample is older than this at a tick step is not used for it.
   double gyro_timeout = 0.1;  // [s]
 
@@ -45,9 +48,11 @@ struct WheelOdometryConfig {
   double max_wheel_acceleration = 10.0;  // [m/s^2]
   // Gyro samples: |rate| <= max_yaw_rate and |rate - previous accepted rate| <=
   // max_yaw_acceleration * dt + yaw_rate_noise_step, else rejected as a spike (counted).
-  double max_yaw_rate = 10.0;          // [rad/s] a planar base spins far slower
-  double max_yaw_acceleration = 50.0;  // [rad/s^2]
-  double yaw_rate_noise_step = 0.1;    // [rad/s] allowance for sample noise
+  double max_yaw_rate = 10.0;  // [rad/s] a planar base spins far slower
+  // [rad/s^2] 200: a velocity-commanded base (and sextant-sim's unicycle) steps its yaw rate
+  // by 1 rad/s within one 100 Hz sample; a glitch is orders of magnitude larger.
+  double max_yaw_acceleration = 200.0;
+  double yaw_rate_noise_step = 0.1;  // [rad/s] allowance for sample noise
 
   // "" when valid, else an error naming the first bad field.
   [[nodiscard]] std::string validate() const;

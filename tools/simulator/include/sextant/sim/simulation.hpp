@@ -37,6 +37,7 @@ struct SimConfig {
   double distance = 0.0;  // [m] driven
   double odom_rate = 50.0;  // [Hz] typical wheel odometry
   double scan_rate = 10.0;  // [Hz] typical 2D lidar
+  double start_still = 0.0;   // [s] the robot stands still this long before it drives
   double corrupt_prob = 0.0;  // probability that an odometry or scan payload is garbled on the wire
   DriverConfig driver;
   OdometryNoise odom_noise;

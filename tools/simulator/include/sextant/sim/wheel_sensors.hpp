@@ -6,8 +6,9 @@
 //    that core/wheel_odometry assumes). The reported count is floor(travel / (2 pi r) * N) of
 //    the cumulative travel, i.e. exact quantisation, as the low counter_bits bits of the count
 //    (unsigned for counter_bits < 64), so narrow counters wrap as hardware ones do.
-//  * Gyro: yaw rate = omega of the sub-step that ends at the sample time + bias + white noise
-//    of standard deviation noise_density * sqrt(rate) per sample (rate = sample rate [Hz]).
+//  * Gyro: yaw rate = the true mean yaw rate over the interval since the previous sample (the
+//    first sample: the current omega) + bias + white noise of standard deviation
+//    noise_density * sqrt(rate) per sample (rate = sample rate [Hz]).
 // Both are off unless enabled (the default log holds neither).
 #include <cstdint>
 #include <string>
