@@ -62,6 +62,10 @@ TEST(WheelOdometry, WrappedDeltaIsTheShortestSignedDifference) {
   EXPECT_EQ(wo::wrapped_delta(-2147483648LL, 2147483647LL, 32), 1);
   EXPECT_EQ(wo::wrapped_delta(100, 40, 32), 60);
   EXPECT_EQ(wo::wrapped_delta(40, 100, 64), -60);
+  // 63 bits: the widest narrow counter, deltas at the edge of the signed range.
+  EXPECT_EQ(wo::wrapped_delta(0, INT64_C(1) << 62, 63), -(INT64_C(1) << 62));
+  EXPECT_EQ(wo::wrapped_delta((INT64_C(1) << 62) - 1, 0, 63), (INT64_C(1) << 62) - 1);
+  EXPECT_EQ(wo::wrapped_delta(1, INT64_MAX, 63), 2);  // 2^63 - 1 wraps to 0 at 63 bits
 }
 
 // Constant wheel speeds trace a circle of radius R = (b/2)(d_r + d_l)/(d_r - d_l) through

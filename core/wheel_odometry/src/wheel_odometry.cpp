@@ -35,8 +35,9 @@ std::int64_t wrapped_delta(std::int64_t cur, std::int64_t prev, int bits) noexce
   const std::uint64_t modulus = std::uint64_t{1} << bits;
   const std::uint64_t d = diff & (modulus - 1);
   const std::uint64_t half = modulus >> 1;
-  return d >= half ? static_cast<std::int64_t>(d) - static_cast<std::int64_t>(modulus)
-                   : static_cast<std::int64_t>(d);
+  // d - modulus in unsigned arithmetic: the two's-complement value of a negative delta (no
+  // signed overflow for any width, C++20 conversion rules).
+  return d >= half ? static_cast<std::int64_t>(d - modulus) : static_cast<std::int64_t>(d);
 }
 
 WheelOdometry::WheelOdometry(const WheelOdometryConfig& config) : config_(config) {
