@@ -35,8 +35,9 @@ std::int64_t wrapped_delta(std::int64_t cur, std::int64_t prev, int bits) noexce
   const std::uint64_t modulus = std::uint64_t{1} << bits;
   const std::uint64_t d = diff & (modulus - 1);
   const std::uint64_t half = modulus >> 1;
-  return d >= half ? static_cast<std::int64_t>(d) - static_cast<std::int64_t>(modulus)
-                   : static_cast<std::int64_t>(d);
+  // d - modulus in unsigned arithmetic: the two's-complement value of a negative delta (no
+  // signed overflow for any width, C++20 conversion rules).
+  return d >= half ? static_cast<std::int64_t>(d - modulus) : static_cast<std::int64_t>(d);
 }
 
 WheelOdometry::WheelOdometry(const WheelOdometryConfig& config) : config_(config) {
@@ -197,16 +198,17 @@ void WheelOdometry::integrate(std::int64_t utime, double dt, double d_l, double 
   const double g_now = gyro_angle_at(utime);
   if (fresh && gyro_at_ref_valid_) {
     const double raw = g_now - gyro_angle_at_ref_;
+    const double sg2 = config_.gyro_noise_density * config_.gyro_noise_density;
     if (stationary) {
       // Zero-velocity update of the bias: z = mean raw rate, R = sigma_g^2 / dt.
-      const double r = config_.gyro_noise_density * config_.gyro_noise_density / dt;
+      const double r = sg2 / dt;
       const double k = bias_var_ / (bias_var_ + r);
       bias_ += k * (raw / dt - bias_);
       bias_var_ *= 1.0 - k;
       ++counters_.bias_updates;
     }
-    const double sg = config_.gyro_noise_density;
-    var_g = sg * sg * dt + bias_var_ * dt * dt;
+    // The bias error is the same in every step: weighted as correlated over the horizon.
+    var_g = sg2 * dt + bias_var_ * config_.gyro_bias_horizon * dt;
     w = var_w / (var_w + var_g);
     dth = (1.0 - w) * dth_w + w * (raw - bias_ * dt);
     ++counters_.steps_with_gyro;
