@@ -11,5 +11,5 @@ sextant_test(test_mapper_hostile_inputs
   SOURCES test_mapper_hostile_inputs.cpp
   DEPS sextant::lcmtypes PkgConfig::LCM
   TIMEOUT 300)
-target_compile_definitions(test_mapper_hostile_inputs PRIVATE SEXTANT_MAPPER_EXE="$<TARGET_FILE:mapper>")
-add_dependencies(test_mapper_hostile_inputs mapper)
+target_compile_definitions(test_mapper_hostile_inputs PRIVATE SEXTANT_MAPPER_EXE="$<TARGET_FILE:sextant-mapper>")
+add_dependencies(test_mapper_hostile_inputs sextant-mapper)
