@@ -303,7 +303,10 @@ int main(int argc, char** argv) {
     // A time jump the runtime confirmed (runtime/time_guard.hpp): odometry of the old time base
     // cannot bracket scans of the new one.
     daemon.on_time_jump([&](const rt::TimeJump& j) {
-      if (j.channel == cfg.odom_in) odom.clear();
+      if (j.channel != cfg.odom_in) return;
+      odom.clear();
+      odom_gate.reset();
+      prev_odom.reset();
     });
     daemon.subscribe<sextant::laser_scan_t>(cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
       ++n.scans;

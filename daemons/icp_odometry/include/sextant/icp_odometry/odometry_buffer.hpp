@@ -37,7 +37,7 @@ class OdometryBuffer {
 
   // false (and nothing stored) for a non-finite pose or a utime not after the newest one.
   [[nodiscard]] bool push(const StampedPose2& sample);
-  // Forgets every sample (after a jump in the odometry: no lookup may span it).
+  // Forgets every sample (after a jump in the odometry or in time: no lookup may span it).
   void clear() noexcept {
     head_ = 0;
     size_ = 0;
@@ -46,7 +46,6 @@ class OdometryBuffer {
 
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
-  void clear() noexcept { head_ = size_ = 0; }  // after a time jump: a new time base
   [[nodiscard]] std::int64_t newest_utime() const noexcept;
 
  private:

@@ -43,6 +43,8 @@ class OdometryGate {
   explicit OdometryGate(const OdometryGateConfig& config) : config_(config) {}
   // `s` must be finite and after the last sample given.
   [[nodiscard]] GateVerdict check(const StampedPose2& s) noexcept;
+  // Forgets the reference (after a time jump: the next sample starts a new time base).
+  void reset() noexcept { have_last_ = have_speed_ = have_pending_ = false; }
 
  private:
   // Speed [m/s] and yaw rate [rad/s] from a to b over max(dt, min_dt).
