@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/odometry2d_t.hpp>
 
@@ -258,4 +259,73 @@ TEST(LocalizerRobustness, GlobalLocalizationRequestRelocalizesAtRunTime) {
   EXPECT_EQ(detail_value(r.status.detail, "localized"), 1) << r.status.detail;
   EXPECT_GT(r.error.matched, 100u);
   EXPECT_LT(r.error.rmse, 0.10);
+}
+
+// A clock step back of 3 h half way through (every message and log stamp after 10 s moved back
+// by 3 h): the runtime confirms the jump, the localizer forgets its odometry and scan time base
+// and keeps tracking in the new time base; with the guard off (time_jump_window 0) every later
+// scan is rejected as going backwards.
+TEST(LocalizerRobustness, ClockStepBackKeepsTracking) {
+  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim))
+    GTEST_SKIP() << "missing " << kLocalizer;
+  const std::string sim = path("sim.lcm"), map = path("map.yaml");
+  ASSERT_TRUE(make_sim(sim, map, 20.0)) << read_file(sim + ".txt");
+  const auto in = read_log(sim);
+  constexpr std::int64_t kStep = -3LL * 3600 * 1'000'000;
+  const std::int64_t cut = in.front().timestamp + 10'000'000;
+  std::vector<Event> log;
+  for (const Event& e : in) {
+    if (e.timestamp < cut) {
+      log.push_back(e);
+      continue;
+    }
+    sextant::odometry2d_t o;
+    sextant::laser_scan_t s;
+    sextant::pose2d_t p;
+    if (e.channel == "ODOMETRY" && decode(e, o)) {
+      o.utime += kStep;
+      log.push_back(encode("ODOMETRY", o, e.timestamp + kStep));
+    } else if (e.channel == "LIDAR_FRONT" && decode(e, s)) {
+      s.utime += kStep;
+      log.push_back(encode("LIDAR_FRONT", s, e.timestamp + kStep));
+    } else if (e.channel == "GROUND_TRUTH" && decode(e, p)) {
+      p.utime += kStep;
+      log.push_back(encode("GROUND_TRUTH", p, e.timestamp + kStep));
+    }
+  }
+  const std::string args = " --map '" + map + "'" + kFilterArgs + init_args(in);
+  // Estimates after the step, and their error against the (stepped) truth of the same stamp.
+  std::map<std::int64_t, sextant::pose2d_t> truth;
+  for (const Event& e : log) {
+    sextant::pose2d_t p;
+    if (e.channel == "GROUND_TRUTH" && decode(e, p)) truth[p.utime] = p;
+  }
+  struct After {
+    std::size_t before = 0, after = 0;
+    double max_error = 0.0;
+  };
+  const auto after_step = [&](const DaemonRun& r) {
+    After a;
+    for (const auto& q : poses(r.out, "POSE_ESTIMATE")) {
+      if (q.utime >= cut + kStep / 2) {
+        ++a.before;
+        continue;
+      }
+      ++a.after;
+      const auto t = truth.find(q.utime);
+      if (t != truth.end())
+        a.max_error = std::max(a.max_error, std::hypot(q.x - t->second.x, q.y - t->second.y));
+    }
+    return a;
+  };
+  const DaemonRun guarded = run_localizer(in, log, args, "guarded");
+  const After g = after_step(guarded);
+  std::printf("clock step back: %zu estimates before the step, %zu after (max error %.3f m)\n",
+              g.before, g.after, g.max_error);
+  EXPECT_GT(g.before, 50u);
+  EXPECT_GT(g.after, g.before * 8 / 10) << guarded.status.detail;
+  EXPECT_LT(g.max_error, 0.30);
+
+  const DaemonRun unguarded = run_localizer(in, log, args + " --time_jump_window 0", "unguarded");
+  EXPECT_LT(after_step(unguarded).after, 5u) << unguarded.status.detail;
 }

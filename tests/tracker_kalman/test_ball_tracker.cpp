@@ -123,6 +123,26 @@ std::int64_t confirm_on_line(sk::BallTracker& tr, Eigen::Vector2d& pos, const Ei
   return t;
 }
 
+// After a clock step back (restart_time, called by the daemon on a confirmed time jump) the
+// next, older frame starts a new track at its detection instead of being skipped.
+TEST(TrackerBallTracker, RestartTimeAcceptsAnOlderFrameAsANewTrack) {
+  sk::BallTracker tr(tracker_test::pixel_tracker_config());
+  Eigen::Vector2d pos(20, 30);
+  const std::int64_t t = confirm_on_line(tr, pos, Eigen::Vector2d(60, 0), 10);
+  ASSERT_EQ(tr.status(), sk::TrackStatus::kConfirmed);
+  const std::array<Eigen::Vector2d, 1> det{Eigen::Vector2d(100, 80)};
+  (void)tr.step(t - 500'000, det);  // older than the last frame: skipped
+  EXPECT_EQ(tr.skipped_steps(), 1);
+  EXPECT_EQ(tr.status(), sk::TrackStatus::kConfirmed);
+  tr.restart_time();
+  const auto r = tr.step(t - 500'000, det);
+  EXPECT_EQ(tr.skipped_steps(), 1);
+  EXPECT_TRUE(r.started);
+  EXPECT_EQ(r.status, sk::TrackStatus::kTentative);
+  EXPECT_NEAR(tr.filter().state()(0), 100.0, 1e-9);
+  EXPECT_NEAR(tr.filter().state()(1), 80.0, 1e-9);
+}
+
 TEST(TrackerBallTracker, CoastingTrackReacquiresAConsistentDetection) {
   sk::BallTracker tr(tracker_test::pixel_tracker_config());
   Eigen::Vector2d pos(20, 60);

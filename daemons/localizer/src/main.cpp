@@ -194,6 +194,17 @@ int main(int argc, char** argv) {
     return rt::Outcome::kProcessed;
   });
 
+  // A clock step the runtime confirmed (runtime/time_guard.hpp) on the odometry or the scans:
+  // nothing of the old time base may be interpolated into the new one.
+  daemon.on_time_jump([&](const rt::TimeJump& j) {
+    if (j.channel != cfg.odom_in && j.channel != cfg.scan_in) return;
+    have_odometry = false;
+    gate = lz::OdometryGate(cfg.gate);
+    raw_odometry.clear();
+    recent_odometry = OdometryRing{};
+    if (filter) filter->reset_time_base();
+  });
+
   daemon.subscribe<sextant::laser_scan_t>(cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
     ++n.scans;
     if (m.utime < cfg.start_utime) { ++n.scans_before_start; return rt::Outcome::kProcessed; }

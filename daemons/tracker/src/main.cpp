@@ -257,6 +257,14 @@ int main(int argc, char** argv) {
                   track_status != sextant::track_state_t::STATUS_NONE);
   };
 
+  // A clock step the runtime confirmed on the image or detection input (runtime/time_guard.hpp):
+  // the track cannot be predicted across it; the next frame starts a new one.
+  daemon.on_time_jump([&](const rt::TimeJump& j) {
+    if (j.channel != cfg.camera_in && j.channel != cfg.detections_in) return;
+    last_utime = std::numeric_limits<std::int64_t>::min();
+    tracker.restart_time();
+  });
+
   if (!cfg.camera_in.empty()) {
     daemon.subscribe<sextant::image_t>(
         cfg.camera_in, [&](const sextant::image_t& img) -> rt::Outcome {

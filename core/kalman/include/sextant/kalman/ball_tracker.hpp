@@ -224,6 +224,14 @@ class BallTracker {
     q_[1] = cfg.manoeuvre_process_noise;
   }
 
+  // After a clock step (the daemon runtime confirmed a time jump): no prediction can span it, so
+  // the track ends without a loss report and the next frame may be older than the last one.
+  void restart_time() noexcept {
+    have_time_ = false;
+    have_last_detection_ = false;
+    status_ = TrackStatus::kNone;
+  }
+
   // One frame at utime [us] with zero or more detections (positions). Picks the gated detection
   // of smallest NIS.
   TrackStepResult step(std::int64_t utime, std::span<const Eigen::Vector2d> detections) noexcept {

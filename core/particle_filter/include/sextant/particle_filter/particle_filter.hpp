@@ -210,6 +210,14 @@ class ParticleFilter {
   // Forgets the odometry reference (e.g. after a log cut): the next scan's odometry becomes the
   // reference with zero increment.
   void reset_odometry() noexcept;
+  // After a clock step (the daemon runtime confirmed a time jump): forgets the odometry
+  // reference and the scan time base, so the next scan may be older than the last one, and
+  // updates on it. The particles and the estimate are kept.
+  void reset_time_base() noexcept {
+    reset_odometry();
+    any_scan_ = false;
+    force_update_ = true;
+  }
 
   [[nodiscard]] const Estimate& estimate() const noexcept { return estimate_; }
   // The estimate carried forward to `utime` by the odometry since the last update (what a
