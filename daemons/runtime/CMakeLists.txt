@@ -4,6 +4,7 @@ add_library(sextant_daemon_runtime STATIC
   src/params.cpp
   src/latency_window.cpp
   src/channels.cpp
+  src/queue_admission.cpp
   src/daemon_loop.cpp
   src/status.cpp
   src/lockstep_replay.cpp

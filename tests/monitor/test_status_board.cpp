@@ -17,7 +17,8 @@ using sextant::daemon_status_t;
 using sextant::monitor::StatusBoard;
 
 sextant::channel_stats_t channel(const std::string& name, bool in, std::int64_t messages,
-                                 std::int64_t dropped = 0, std::int64_t decode_errors = 0) {
+                                 std::int64_t dropped = 0, std::int64_t decode_errors = 0,
+                                 std::int64_t queue_lost = 0, std::int64_t stamp_gaps = 0) {
   sextant::channel_stats_t c;
   c.channel = name;
   c.subscribed = in;
@@ -25,6 +26,8 @@ sextant::channel_stats_t channel(const std::string& name, bool in, std::int64_t 
   c.dropped = dropped;
   c.decode_errors = decode_errors;
   c.bytes = messages * 100;
+  c.queue_lost = queue_lost;
+  c.stamp_gaps = stamp_gaps;
   return c;
 }
 
@@ -69,7 +72,8 @@ TEST(StatusBoard, RatesAreDifferenceQuotientsOnTheDaemonClock) {
   // Received 3 s later (network delay) but 0.5 s later on the daemon's clock.
   ASSERT_TRUE(
       feed(board,
-           status("mapper", 10, 10.5, {channel("SCAN", true, 150, 7, 3), channel("MAP", false, 7)}),
+           status("mapper", 10, 10.5, {channel("SCAN", true, 150, 7, 3, 11, 2),
+                                              channel("MAP", false, 7, 0, 0, 5, 6)}),
            3.0));
   rows = board.rows(3.0);
   ASSERT_EQ(rows[0].channels.size(), 2u);
@@ -77,6 +81,9 @@ TEST(StatusBoard, RatesAreDifferenceQuotientsOnTheDaemonClock) {
   EXPECT_DOUBLE_EQ(*rows[0].channels[1].rate, (7.0 - 5.0) / 0.5);
   EXPECT_EQ(rows[0].drops, 7);  // inputs only
   EXPECT_EQ(rows[0].decode_errors, 3);
+  EXPECT_EQ(rows[0].lost, 11 + 2);  // inputs only
+  EXPECT_EQ(rows[0].channels[0].queue_lost, 11);
+  EXPECT_EQ(rows[0].channels[0].stamp_gaps, 2);
   EXPECT_EQ(rows[0].restarts, 0);
   EXPECT_EQ(rows[0].state, "running");
 }
@@ -172,7 +179,7 @@ TEST(StatusBoard, ChannelCountGuardReadsTheCountOnTheWire) {
 
 TEST(StatusBoard, TableAndJsonShowEveryDaemon) {
   StatusBoard board;
-  auto m = status("mapper", 4242, 3723.0, {channel("LIDAR_FRONT", true, 10, 4)});
+  auto m = status("mapper", 4242, 3723.0, {channel("LIDAR_FRONT", true, 10, 4, 0, 31, 7)});
   m.last_error = "scan: time went \"backwards\"\n";
   m.steady_state_allocations = 9;
   ASSERT_TRUE(feed(board, m, 0.0));
@@ -198,6 +205,9 @@ TEST(StatusBoard, TableAndJsonShowEveryDaemon) {
             std::string::npos)
       << j;
   EXPECT_NE(j.find("\"drops\":4,"), std::string::npos);
+  EXPECT_NE(j.find("\"lost\":38,"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"queue_lost\":31,\"stamp_gaps\":7,"), std::string::npos) << j;
+  EXPECT_NE(t.find(" 38 "), std::string::npos) << t;  // the LOST column
   EXPECT_NE(j.find("\"steady_state_allocations\":9,"), std::string::npos);
   EXPECT_NE(j.find("\"rate_hz\":null"), std::string::npos);
   EXPECT_LT(j.find("localizer"), j.find("mapper"));

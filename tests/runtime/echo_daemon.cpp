@@ -1,5 +1,6 @@
 #include "echo_daemon.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -17,6 +18,8 @@ std::optional<int> EchoDaemon::configure(int argc, const char* const* argv) {
   params_.add("max_beams", "largest scan accepted [beams]", &cfg_.max_beams, 1, 1 << 20);
   params_.add("shutdown_marker", "file written by the shutdown hook", &cfg_.shutdown_marker);
   params_.add("throw_on_empty", "handler throws on an empty scan", &cfg_.throw_on_empty);
+  params_.add("work_us", "[us] busy-wait per scan (simulated processing cost)", &cfg_.work_us, 0,
+              1000000);
   daemon_.set_description(
       "Test daemon: republishes laser scans with finite ranges multiplied by 'scale'.");
   if (auto rc = daemon_.configure(argc, argv, [&]() -> std::string {
@@ -38,6 +41,12 @@ std::optional<int> EchoDaemon::configure(int argc, const char* const* argv) {
         if (scan.nranges > cfg_.max_beams) return Outcome::kDropped;
         for (float r : scan.ranges)
           if (std::isnan(r)) return Outcome::kDropped;
+        if (cfg_.work_us > 0) {
+          const auto until =
+              std::chrono::steady_clock::now() + std::chrono::microseconds(cfg_.work_us);
+          while (std::chrono::steady_clock::now() < until) {
+          }
+        }
         out_ = scan;  // copy-assignment reuses out_'s capacity
         const float k = static_cast<float>(cfg_.scale);
         for (float& r : out_.ranges)

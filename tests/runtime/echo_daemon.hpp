@@ -22,6 +22,7 @@ struct EchoConfig {
   int max_beams = 4096;        // preallocation bound
   std::string shutdown_marker; // file written by the shutdown hook ("" = none)
   bool throw_on_empty = false; // a scan with nranges == 0 makes the handler throw
+  int work_us = 0;             // [us] busy-wait per scan: a daemon slower than its input
 };
 
 class EchoDaemon {

@@ -172,6 +172,107 @@ TEST(RuntimeProcess, LiveUdpmBetweenProcessesInAPrivateNetworkNamespace) {
               last.latency_p99, last.latency_max);
 }
 
+// The last status a daemon published on `channel`, from a recorded log.
+sextant::daemon_status_t last_status(const std::vector<LoggedEvent>& log,
+                                     const std::string& channel) {
+  sextant::daemon_status_t s{};
+  for (const auto& e : log)
+    if (e.channel == channel) {
+      EXPECT_GT(s.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
+    }
+  return s;
+}
+
+TEST(RuntimeProcess, LossBeforeTheHandlerIsCountedInAPrivateNetworkNamespace) {
+  // Two live runs over udpm inside `unshare -n`. Flood: 400 scans at 1 kHz into a daemon that
+  // needs 5 ms per scan with a queue of 5, so LCM must discard most of them; every one it
+  // discards is counted as queue_lost: sent = processed + queue_lost. Gaps: a 100 Hz stream
+  // with every tenth scan left out of the log, so 10 scans never reach the process at all; LCM
+  // sees nothing of them, the stamp-gap count does.
+  if (std::system("unshare -n true >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "unshare -n not permitted here";
+  if (std::system("command -v lcm-logger >/dev/null && command -v lcm-logplayer >/dev/null") != 0)
+    GTEST_SKIP() << "missing lcm-logger / lcm-logplayer";
+  const std::string flood = output_path("loss_flood.lcm"), gaps = output_path("loss_gaps.lcm"),
+                    rec = output_path("loss_rec.lcm"), script = output_path("loss.sh"),
+                    err = output_path("loss_daemon.stderr");
+  constexpr int kFlood = 400, kGapScans = 100;
+  std::vector<LoggedEvent> flood_events, gap_events;
+  for (int i = 0; i < kFlood; ++i) {
+    LoggedEvent e;
+    e.timestamp = 1'000'000 + i * 1'000;  // 1 kHz
+    e.channel = "LASER_SCAN";
+    e.data = encode(make_scan(32, static_cast<std::uint64_t>(i), e.timestamp));
+    flood_events.push_back(std::move(e));
+  }
+  for (int i = 0; i < kGapScans; ++i) {
+    if (i % 10 == 5) continue;
+    LoggedEvent e;
+    e.timestamp = 1'000'000 + i * 10'000;  // 100 Hz
+    e.channel = "LASER_SCAN";
+    e.data = encode(make_scan(32, static_cast<std::uint64_t>(i), e.timestamp));
+    gap_events.push_back(std::move(e));
+  }
+  write_log(flood, flood_events);
+  write_log(gaps, gap_events);
+  std::filesystem::remove(rec);
+  const std::string daemon = "'" + echo_daemon_path() + "' --status_period=0.1 ";
+  std::ofstream(script) << "set -u\n"
+                           "ip link set lo up && ip link set lo multicast on && ip route add "
+                           "224.0.0.0/4 dev lo || exit 90\n"
+                           "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0'\n"
+                           "lcm-logger -q -f -c '.*_STATUS' '"
+                        << rec
+                        << "' & L=$!\n"
+                           "run() {  # status channel, log, daemon options\n"
+                           "  "
+                        << daemon << "--status_channel=$1 $3 2>>'" << err
+                        << "' & D=$!\n"
+                           "  for i in $(seq 200); do [ -s '"
+                        << rec
+                        << "' ] && break; sleep 0.05; done\n"
+                           "  sleep 0.3\n"
+                           "  lcm-logplayer \"$2\"\n"
+                           "  sleep 0.5\n"
+                           "  kill -TERM $D; wait $D || exit 91\n"
+                           "}\n"
+                           "run FLOOD_STATUS '"
+                        << flood
+                        << "' '--queue_capacity=5 --work_us=5000'\n"
+                           "run GAP_STATUS '"
+                        << gaps
+                        << "' ''\n"
+                           "sleep 0.3; kill -INT $L; wait $L\n"
+                           "exit 0\n";
+  ASSERT_EQ(std::system(("unshare -n sh '" + script + "'").c_str()), 0) << read_bytes(err);
+  const auto recorded = read_log(rec);
+
+  const auto f = last_status(recorded, "FLOOD_STATUS");
+  ASSERT_EQ(f.state, sextant::daemon_status_t::STATE_STOPPING) << read_bytes(err);
+  ASSERT_FALSE(f.channels.empty());
+  const auto& fc = f.channels[0];
+  EXPECT_EQ(fc.channel, "LASER_SCAN");
+  EXPECT_EQ(fc.messages, f.processed);   // every scan the handler got was processed
+  EXPECT_GT(fc.queue_lost, kFlood / 4);  // the flood really overflowed the queue
+  EXPECT_EQ(fc.queue_lost, kFlood - f.processed);
+  EXPECT_EQ(fc.stamp_gaps, 0);  // every scan reached LCM
+  EXPECT_EQ(fc.dropped, 0);     // `dropped` is content/decode only
+  std::printf("flood: sent %d, processed %lld, queue_lost %lld\n", kFlood,
+              static_cast<long long>(f.processed), static_cast<long long>(fc.queue_lost));
+
+  const auto g = last_status(recorded, "GAP_STATUS");
+  ASSERT_EQ(g.state, sextant::daemon_status_t::STATE_STOPPING) << read_bytes(err);
+  ASSERT_FALSE(g.channels.empty());
+  EXPECT_EQ(g.channels[0].messages, static_cast<std::int64_t>(gap_events.size()));
+  EXPECT_EQ(g.channels[0].queue_lost, 0);
+  EXPECT_EQ(g.channels[0].stamp_gaps, kGapScans - static_cast<std::int64_t>(gap_events.size()));
+  // The status channel itself is an output: nothing counted there.
+  for (const auto& c : g.channels)
+    if (!c.subscribed) {
+      EXPECT_EQ(c.queue_lost + c.stamp_gaps, 0) << c.channel;
+    }
+}
+
 TEST(RuntimeProcess, ReadmeExampleDaemonRuns) {
   auto r = run_child(RUNTIME_README_EXAMPLE, {"--help"}, "readme_help");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -26,10 +26,12 @@ void Daemon::Impl::subscribe_lcm(Input& in) {
   in.lcm_sub = lcm_subscribe(lcm, in.channel.c_str(), &Impl::on_lcm_message, &in);
   if (in.lcm_sub != nullptr)
     lcm_subscription_set_queue_capacity(in.lcm_sub, daemon.rt_.queue_capacity);
+  init_admission(in);
 }
 
 void Daemon::Impl::on_lcm_message(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* user) {
   auto* in = static_cast<Input*>(user);
+  if (!in->impl->admit(*in, *rbuf)) return;
   in->impl->dispatch(*in, rbuf->data, static_cast<int>(rbuf->data_size), rbuf->recv_utime);
 }
 

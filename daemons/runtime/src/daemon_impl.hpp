@@ -14,6 +14,7 @@
 #include "sextant/runtime/daemon.hpp"
 #include "sextant/runtime/latency_window.hpp"
 #include "service_notify.hpp"
+#include "stamp_gaps.hpp"
 
 namespace sextant::runtime {
 
@@ -27,6 +28,11 @@ struct Daemon::Impl {
     std::unique_ptr<detail::SubscriptionBase> sub;
     lcm_subscription_t* lcm_sub = nullptr;
     std::int64_t seen = 0;  // payloads dispatched (for the allocation warm-up)
+    // queue_admission.cpp: wall-clock start times [us] of the last queue_capacity + 1 admitted
+    // payloads (a ring; `started` counts them all), and the stamp-gap count of every arrival.
+    std::vector<std::int64_t> start_ring;
+    std::int64_t started = 0;
+    StampGaps gaps;
   };
   struct Output {
     std::string channel;
@@ -46,6 +52,13 @@ struct Daemon::Impl {
   void dispatch(Input& in, const void* data, int size, std::int64_t recv_utime);
   void subscribe_lcm(Input& in);
   static void on_lcm_message(const lcm_recv_buf_t* rbuf, const char* channel, void* user);
+
+  // --- queue_admission.cpp ---
+  // Widens LCM's queue for `in` and sizes its admission ring (after lcm_subscribe).
+  void init_admission(Input& in);
+  // The daemon's own bounded-queue decision for one arriving payload; false = discarded and
+  // counted as queue_lost. Also counts stamp gaps.
+  [[nodiscard]] bool admit(Input& in, const lcm_recv_buf_t& rbuf);
 
   // --- daemon_loop.cpp ---
   [[nodiscard]] std::int64_t schedule_now() const;  // [us] clock the timers run on

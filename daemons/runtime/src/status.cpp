@@ -35,6 +35,8 @@ const sextant::daemon_status_t& Daemon::status() {
       out.dropped = c.dropped;
       out.decode_errors = c.decode_errors;
       out.bytes = c.bytes;
+      out.queue_lost = c.queue_lost;
+      out.stamp_gaps = c.stamp_gaps;
     }
   }
   s.processed = processed_;

@@ -66,8 +66,8 @@ std::string json_number(double v) { return std::isfinite(v) ? fmt("%.6g", v) : "
 
 // The prefix of daemon_status_t (lcmtypes/daemon_status_t.lcm) is hash
 // (8), utime (8), name (int32 length incl. NUL + bytes), pid (4), uptime (8), state (1), then
-// nchannels (4); each channel_stats_t takes at least 38 bytes (an empty string is 5, boolean 1,
-// four int64 32).
+// nchannels (4); each channel_stats_t takes at least 54 bytes (an empty string is 5, boolean 1,
+// six int64 48).
 bool channel_count_fits(const void* data, std::size_t n) {
   const auto* p = static_cast<const unsigned char*>(data);
   if (n < 20) return false;
@@ -76,7 +76,7 @@ bool channel_count_fits(const void* data, std::size_t n) {
   const std::size_t at = 20 + static_cast<std::size_t>(name_len) + 4 + 8 + 1;
   if (n < at + 4) return false;
   const std::int32_t count = be32(p + at);
-  return count >= 0 && static_cast<std::size_t>(count) <= (n - at - 4) / 38;
+  return count >= 0 && static_cast<std::size_t>(count) <= (n - at - 4) / 54;
 }
 
 std::string json_string(const std::string& s) {
@@ -165,11 +165,14 @@ std::vector<DaemonRow> StatusBoard::rows(double now) const {
       cr.dropped = c.dropped;
       cr.decode_errors = c.decode_errors;
       cr.bytes = c.bytes;
+      cr.queue_lost = c.queue_lost;
+      cr.stamp_gaps = c.stamp_gaps;
       if (auto f = e.rate.find((c.subscribed ? "i:" : "o:") + c.channel); f != e.rate.end())
         cr.rate = f->second;
       if (c.subscribed) {
         r.drops += c.dropped;
         r.decode_errors += c.decode_errors;
+        r.lost += c.queue_lost + c.stamp_gaps;
       }
       r.channels.push_back(std::move(cr));
     }
@@ -181,7 +184,7 @@ std::vector<DaemonRow> StatusBoard::rows(double now) const {
 std::string StatusBoard::table(double now, std::size_t width) const {
   std::string t = cut(pad("DAEMON", 13) + pad("PID", 8, true) + pad("STATE", 9) +
                           pad("UPTIME", 10, true) + pad("P50 ms", 8, true) +
-                          pad("P99 ms", 8, true) + pad("DROPS", 7, true) + pad("ALLOC", 6, true) +
+                          pad("P99 ms", 8, true) + pad("DROPS", 7, true) + pad("LOST", 7, true) + pad("ALLOC", 6, true) +
                           pad("RESTARTS", 8, true) + pad("LAST ERROR", 32) + "INPUTS msg/s",
                       width) +
                   "\n";
@@ -198,6 +201,7 @@ std::string StatusBoard::table(double now, std::size_t width) const {
         pad(r.name, 13) + pad(std::to_string(m.pid), 8, true) + pad(r.state, 9) +
         pad(hms(m.uptime), 10, true) + pad(fmt("%.2f", m.latency_p50 / 1e3), 8, true) +
         pad(fmt("%.2f", m.latency_p99 / 1e3), 8, true) + pad(std::to_string(r.drops), 7, true) +
+        pad(std::to_string(r.lost), 7, true) +
         pad(std::to_string(m.steady_state_allocations), 6, true) +
         pad(std::to_string(r.restarts), 8, true) +
         pad(m.last_error.empty() ? "-" : cut(m.last_error, 32), 32) + inputs;
@@ -225,6 +229,7 @@ std::string StatusBoard::json(double now) const {
          ",\"latency_max_us\":" + json_number(m.latency_max) +
          ",\"drops\":" + std::to_string(r.drops) +
          ",\"decode_errors\":" + std::to_string(r.decode_errors) +
+         ",\"lost\":" + std::to_string(r.lost) +
          ",\"steady_state_allocations\":" + std::to_string(m.steady_state_allocations) +
          ",\"restarts\":" + std::to_string(r.restarts) +
          ",\"last_error\":" + json_string(m.last_error) + ",\"detail\":" + json_string(m.detail) +
@@ -237,6 +242,8 @@ std::string StatusBoard::json(double now) const {
            ",\"messages\":" + std::to_string(c.messages) +
            ",\"dropped\":" + std::to_string(c.dropped) +
            ",\"decode_errors\":" + std::to_string(c.decode_errors) +
+           ",\"queue_lost\":" + std::to_string(c.queue_lost) +
+           ",\"stamp_gaps\":" + std::to_string(c.stamp_gaps) +
            ",\"bytes\":" + std::to_string(c.bytes) + "}";
     }
     j += "]}";

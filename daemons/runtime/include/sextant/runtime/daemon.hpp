@@ -103,6 +103,11 @@ struct ChannelCounters {
   std::int64_t dropped = 0;       // inputs: not processed; outputs: publish failures
   std::int64_t decode_errors = 0; // inputs: of `dropped`, those that failed to decode
   std::int64_t bytes = 0;         // payload bytes received / published
+  // Inputs, live mode only (queue_admission.cpp): payloads discarded because this
+  // subscription's queue was full, and payloads missing before LCM, from gaps in a periodic
+  // leading utime.
+  std::int64_t queue_lost = 0;
+  std::int64_t stamp_gaps = 0;
 };
 
 class Daemon;
@@ -115,12 +120,25 @@ class SubscriptionBase {
   virtual ~SubscriptionBase() = default;
   // data/size: the raw payload. Never throws (handler exceptions become kDropped + `error`).
   virtual Result dispatch(const void* data, int size, const Event& event, std::string& error) = 0;
+  // True if the type's first field is an int64 (the lcmtypes' `utime`), read raw for the
+  // stamp-gap count.
+  [[nodiscard]] virtual bool leading_utime() const noexcept { return false; }
 };
+
+// True if a wire layout (wire_guard.hpp) starts with an i64 field.
+constexpr bool layout_leads_with_i64(const char* layout) noexcept {
+  return layout != nullptr && layout[0] == 'i' && layout[1] == '6' && layout[2] == '4' &&
+         (layout[3] == ' ' || layout[3] == '\0');
+}
 
 template <class Msg, class F>
 class TypedSubscription final : public SubscriptionBase {
  public:
   explicit TypedSubscription(F handler) : handler_(std::move(handler)) {}
+
+  [[nodiscard]] bool leading_utime() const noexcept override {
+    return layout_leads_with_i64(WireLayout<Msg>::value);
+  }
 
   // The reused message, for Daemon::subscribe()'s preallocation hook only.
   Msg& message() noexcept { return msg_; }

@@ -67,9 +67,9 @@ struct WireLayout {
 // Transcribed from lcmtypes/*.lcm (field order and types).
 SEXTANT_WIRE_LAYOUT(ball_detection_t, "f32 f32 f32 f32 f32");
 SEXTANT_WIRE_LAYOUT(ball_detections_t, "i64 str i32 i32 i32:n {f32 f32 f32 f32 f32}[n]");
-SEXTANT_WIRE_LAYOUT(channel_stats_t, "str bool i64 i64 i64 i64");
+SEXTANT_WIRE_LAYOUT(channel_stats_t, "str bool i64 i64 i64 i64 i64 i64");
 SEXTANT_WIRE_LAYOUT(daemon_status_t,
-                    "i64 str i32 f64 i8 i32:n {str bool i64 i64 i64 i64}[n] "
+                    "i64 str i32 f64 i8 i32:n {str bool i64 i64 i64 i64 i64 i64}[n] "
                     "i64 f64 f64 f64 i64 str str");
 SEXTANT_WIRE_LAYOUT(image_t, "i64 str i32 i32 i32 i8 i32:n byte[n]");
 SEXTANT_WIRE_LAYOUT(laser_scan_t, "i64 str f32 f32 f32 f32 i32:n f32[n] i32:m f32[m]");

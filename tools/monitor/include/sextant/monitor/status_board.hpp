@@ -22,6 +22,7 @@ struct ChannelRow {
   bool input = true;
   std::optional<double> rate;  // [msg/s]; empty until two reports of one process
   std::int64_t messages = 0, dropped = 0, decode_errors = 0, bytes = 0;
+  std::int64_t queue_lost = 0, stamp_gaps = 0;  // inputs: lost before the handler
 };
 
 struct DaemonRow {
@@ -33,6 +34,7 @@ struct DaemonRow {
   int restarts = 0;        // restarts seen while watching
   std::int64_t drops = 0;  // sum of `dropped` over inputs
   std::int64_t decode_errors = 0;
+  std::int64_t lost = 0;  // sum of queue_lost + stamp_gaps over inputs
   std::vector<ChannelRow> channels;
 };
 

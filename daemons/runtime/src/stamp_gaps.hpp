@@ -1,0 +1,74 @@
+#pragma once
+// Counts messages missing from a periodic stream, from the gaps in their own timestamps (LCM
+// carries no sequence numbers). Allocation-free, O(1) per stamp after the warm-up.
+//
+// The first kWarmup intervals decide whether the stream is periodic: sorted, their first and
+// third quartiles must lie within ±kTolerance of their median, which becomes the period P.
+// Then every interval d > 1.5 P, the warm-up's included, counts round(d / P) - 1 missing messages.
+// An interval of more than kMaxGapPeriods periods, or a stamp that does not increase, is a restart
+// of the stream (a new log, a paused sensor): it counts nothing and keeps P. A stream that is not
+// periodic (the Intel log's laser, for instance) is never counted.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+namespace sextant::runtime {
+
+class StampGaps {
+ public:
+  static constexpr int kWarmup = 32;
+  static constexpr double kTolerance = 0.25;
+  static constexpr std::int64_t kMaxGapPeriods = 100;
+
+  void add(std::int64_t utime) noexcept {
+    if (!started_) {
+      started_ = true;
+      last_ = utime;
+      return;
+    }
+    const std::int64_t d = utime - last_;
+    last_ = utime;
+    if (d <= 0) return;
+    if (period_ == 0) {
+      if (aperiodic_) return;
+      warm_[static_cast<std::size_t>(n_++)] = d;
+      if (n_ == kWarmup) decide();
+      return;
+    }
+    count(d);
+  }
+
+  [[nodiscard]] std::int64_t gaps() const noexcept { return gaps_; }
+  [[nodiscard]] std::int64_t period() const noexcept { return period_; }  // [us]; 0 = none
+  [[nodiscard]] bool aperiodic() const noexcept { return aperiodic_; }
+
+ private:
+  void decide() noexcept {
+    std::sort(warm_.begin(), warm_.end());
+    const double median = 0.5 * static_cast<double>(warm_[kWarmup / 2 - 1] + warm_[kWarmup / 2]);
+    const auto lo = static_cast<double>(warm_[kWarmup / 4]);
+    const auto hi = static_cast<double>(warm_[kWarmup - 1 - kWarmup / 4]);
+    if (lo >= (1.0 - kTolerance) * median && hi <= (1.0 + kTolerance) * median) {
+      period_ = std::llround(median);
+      for (std::int64_t d : warm_) count(d);  // the warm-up's own gaps
+    } else {
+      aperiodic_ = true;
+    }
+  }
+
+  void count(std::int64_t d) noexcept {
+    if (2 * d <= 3 * period_ || d > kMaxGapPeriods * period_) return;
+    gaps_ += std::llround(static_cast<double>(d) / static_cast<double>(period_)) - 1;
+  }
+
+  std::array<std::int64_t, kWarmup> warm_{};
+  int n_ = 0;
+  bool started_ = false;
+  bool aperiodic_ = false;
+  std::int64_t last_ = 0;
+  std::int64_t period_ = 0;
+  std::int64_t gaps_ = 0;
+};
+
+}  // namespace sextant::runtime
