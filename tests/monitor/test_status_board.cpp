@@ -3,6 +3,7 @@
 // (every truncation, random bytes, a corrupted channel count) and JSON string escaping.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
@@ -241,3 +242,32 @@ TEST(StatusBoard, JsonStringsFollowRfc8259) {
 }
 
 }  // namespace
+
+double cpu_of_4242(int pid) { return pid == 4242 ? 1.5 : std::nan(""); }
+
+TEST(StatusBoard, ReportListsEveryChannelAndTheCpuShare) {
+  StatusBoard board;
+  auto m =
+      status("mapper", 4242, 60.0,
+             {channel("LIDAR_FRONT", true, 1000, 4, 1, 31, 7), channel("MAP_GRID", false, 12)});
+  m.processed = 996;
+  ASSERT_TRUE(feed(board, m, 0.0));
+  ASSERT_TRUE(feed(board, status("localizer", 77, 2.0, {}), 0.0));
+  const std::string r = board.report(0.0, &cpu_of_4242);
+  EXPECT_NE(r.find("== mapper  pid 4242  running  uptime 60.0 s  processed 996\n"),
+            std::string::npos)
+      << r;
+  // messages, dropped, decode errors, queue_lost, stamp_gaps in that order.
+  EXPECT_NE(r.find("  LIDAR_FRONT          in         1000        4       1       31      7 \n"),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("  MAP_GRID             out          12        0       0        0      0 \n"),
+            std::string::npos)
+      << r;
+  EXPECT_NE(r.find("latency p50 0.250 ms  p99 1.250 ms  max 2.000 ms"), std::string::npos) << r;
+  EXPECT_NE(r.find("cpu 1.50 s = 2.50 % of one core"), std::string::npos) << r;  // 1.5 s / 60 s
+  // No CPU figure for a process this host cannot see.
+  const auto loc = r.find("== localizer"), map = r.find("== mapper");
+  ASSERT_LT(loc, map);  // sorted by name
+  EXPECT_EQ(r.substr(loc, map - loc).find("cpu"), std::string::npos) << r;
+}

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <lcm/lcm-cpp.hpp>
 #include <string>
 #include <string_view>
@@ -26,10 +27,28 @@ struct Options {
   std::string lcm_url;  // "" = $LCM_DEFAULT_URL, else LCM's default
   bool once = false;
   bool json = false;
+  bool report = false;
   double window = 2.5;       // [s] --once listens this long: two reports of a 1 Hz daemon
   double period = 0.5;       // [s] redraw period
   double stale_after = 2.5;  // [s] 1 Hz reports: stale at most 2.5 s + one period after the last
 };
+
+// utime + stime of a process on this host [s] (/proc/PID/stat fields 14, 15); NaN if unknown.
+double cpu_seconds_of(int pid) {
+  if (pid <= 0) return std::nan("");
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
+  if (f == nullptr) return std::nan("");
+  char buf[1024];
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  buf[n] = '\0';
+  const char* p = std::strrchr(buf, ')');  // the command name may contain spaces
+  unsigned long long ut = 0, st = 0;
+  if (p == nullptr ||
+      std::sscanf(p + 1, " %*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %llu %llu", &ut, &st) != 2)
+    return std::nan("");
+  return static_cast<double>(ut + st) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
 
 std::string format_number(double v) {
   char b[32];
@@ -56,6 +75,8 @@ std::vector<Flag> flags(Options& o) {
       {"--json", "",
        "JSON instead of the table (without --once: one object per line every --period)", nullptr,
        nullptr, &o.json},
+      {"--report", "", "with --once: one block per daemon (every channel, latency, CPU)", nullptr,
+       nullptr, &o.report},
       {"--window", "S", "listening time of --once, seconds", nullptr, &o.window},
       {"--period", "S", "redraw period, seconds", nullptr, &o.period},
       {"--stale-after", "S", "seconds without a report before a daemon is stale", nullptr,
@@ -255,6 +276,8 @@ int main(int argc, char** argv) {
   const double t = now_s();
   if (opt.json)
     std::printf("%s\n", board.json(t).c_str());
+  else if (opt.report)
+    std::fputs(board.report(t, &cpu_seconds_of).c_str(), stdout);
   else
     std::fputs(board.table(t, 0).c_str(), stdout);
   if (board.daemons() == 0) {

@@ -213,6 +213,33 @@ std::string StatusBoard::table(double now, std::size_t width) const {
   return t;
 }
 
+std::string StatusBoard::report(double now, double (*cpu_seconds)(int pid)) const {
+  std::string t;
+  for (const auto& r : rows(now)) {
+    const auto& m = *r.last;
+    t += "== " + r.name + "  pid " + std::to_string(m.pid) + "  " + r.state + "  uptime " +
+         fmt("%.1f", m.uptime) + " s  processed " + std::to_string(m.processed) + "\n";
+    t += pad("  channel", 22) + pad("dir", 4) + pad("messages", 10, true) +
+         pad("dropped", 8, true) + pad("decode", 7, true) + pad("q_lost", 8, true) +
+         pad("gaps", 6, true) + "\n";
+    for (const auto& c : r.channels)
+      t += pad("  " + c.channel, 22) + pad(c.input ? "in" : "out", 4) +
+           pad(std::to_string(c.messages), 10, true) + pad(std::to_string(c.dropped), 8, true) +
+           pad(std::to_string(c.decode_errors), 7, true) +
+           pad(std::to_string(c.queue_lost), 8, true) + pad(std::to_string(c.stamp_gaps), 6, true) +
+           "\n";
+    t += "  latency p50 " + fmt("%.3f", m.latency_p50 / 1e3) + " ms  p99 " +
+         fmt("%.3f", m.latency_p99 / 1e3) + " ms  max " + fmt("%.3f", m.latency_max / 1e3) +
+         " ms  steady-state allocations " + std::to_string(m.steady_state_allocations);
+    const double cpu = cpu_seconds != nullptr ? cpu_seconds(m.pid) : std::nan("");
+    if (std::isfinite(cpu) && m.uptime > 0.0)
+      t += "  cpu " + fmt("%.2f", cpu) + " s = " + fmt("%.2f", 100.0 * cpu / m.uptime) +
+           " % of one core";
+    t += "\n";
+  }
+  return t;
+}
+
 std::string StatusBoard::json(double now) const {
   std::string j = "{\"bad_messages\":" + std::to_string(bad_) + ",\"daemons\":[";
   bool first = true;

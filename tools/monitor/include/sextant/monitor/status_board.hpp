@@ -55,6 +55,11 @@ class StatusBoard {
   [[nodiscard]] std::string table(double now, std::size_t width) const;
   // One JSON object (no newline): {"bad_messages":N,"daemons":[{...}, ...]}.
   [[nodiscard]] std::string json(double now) const;
+  // One block per daemon: a header line, one line per channel (messages, dropped, decode
+  // errors, queue_lost, stamp_gaps) and a line with latency p50/p99/max, steady-state
+  // allocations and, when `cpu_seconds(pid)` is finite (a daemon on this host), its CPU time
+  // as a share of one core over its uptime.
+  [[nodiscard]] std::string report(double now, double (*cpu_seconds)(int pid)) const;
 
  private:
   struct Entry {
