@@ -9,3 +9,11 @@ foreach(case restart signals errors orphans)
 endforeach()
 
 sextant_test(test_stack_file SOURCES test_stack_file.cpp DEPS sextant::launch TIMEOUT 60)
+
+# tools/two-host-stack on a short simulated log: robot and base network namespaces joined by
+# a veth pair, a clean link and (with nft) 5 % packet loss.
+add_test(NAME two_host_stack
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/two_host_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}
+          ${CMAKE_BINARY_DIR}/test-output/two_host)
+set_tests_properties(two_host_stack PROPERTIES TIMEOUT 240 LABELS system SKIP_RETURN_CODE 77
+                     RUN_SERIAL TRUE)
