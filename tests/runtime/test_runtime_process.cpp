@@ -187,7 +187,7 @@ TEST(RuntimeProcess, LossBeforeTheHandlerIsCountedInAPrivateNetworkNamespace) {
   // Two live runs over udpm inside `unshare -n`. Flood: 400 scans at 1 kHz into a daemon that
   // needs 5 ms per scan with a queue of 5, so LCM must discard most of them; every one it
   // discards is counted as queue_lost: sent = processed + queue_lost. Gaps: a 100 Hz stream
-  // with every tenth scan left out of the log, so 10 scans never reach the process at all; LCM
+  // with every tenth scan left out of the log, so 11 scans never reach the process at all; LCM
   // sees nothing of them, the stamp-gap count does.
   if (std::system("unshare -n true >/dev/null 2>&1") != 0)
     GTEST_SKIP() << "unshare -n not permitted here";
@@ -196,7 +196,7 @@ TEST(RuntimeProcess, LossBeforeTheHandlerIsCountedInAPrivateNetworkNamespace) {
   const std::string flood = output_path("loss_flood.lcm"), gaps = output_path("loss_gaps.lcm"),
                     rec = output_path("loss_rec.lcm"), script = output_path("loss.sh"),
                     err = output_path("loss_daemon.stderr");
-  constexpr int kFlood = 400, kGapScans = 100;
+  constexpr int kFlood = 400, kGapScans = 109;
   std::vector<LoggedEvent> flood_events, gap_events;
   for (int i = 0; i < kFlood; ++i) {
     LoggedEvent e;

@@ -4,10 +4,15 @@
 //
 // The first kWarmup intervals decide whether the stream is periodic: sorted, their first and
 // third quartiles must lie within ±kTolerance of their median, which becomes the period P.
-// Then every interval d > 1.5 P, the warm-up's included, counts round(d / P) - 1 missing messages.
-// An interval of more than kMaxGapPeriods periods, or a stamp that does not increase, is a restart
-// of the stream (a new log, a paused sensor): it counts nothing and keeps P. A stream that is not
-// periodic (the Intel log's laser, for instance) is never counted.
+// Then every interval d > 1.5 P, the warm-up's included, counts round(d / P) - 1 missing
+// messages. An interval of more than kMaxGapPeriods periods, or a stamp that does not increase,
+// is a restart of the stream (a new log, a paused sensor): it counts nothing and keeps P.
+// After the warm-up the stream must stay periodic: intervals are taken in blocks of kBlock, and
+// a block's gaps are added only once the block is complete with at least kOnPeriod of its
+// intervals within ±kTolerance of P (so a count lags by at most kBlock - 1 messages); a block
+// below that makes the stream aperiodic for good, its gaps not counted. A stream that is not
+// periodic (the Intel log's laser and odometry come in bursts) therefore counts nothing after
+// its first irregular block.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -20,6 +25,8 @@ class StampGaps {
   static constexpr int kWarmup = 32;
   static constexpr double kTolerance = 0.25;
   static constexpr std::int64_t kMaxGapPeriods = 100;
+  static constexpr int kBlock = 16;
+  static constexpr double kOnPeriod = 0.75;
 
   void add(std::int64_t utime) noexcept {
     if (!started_) {
@@ -36,7 +43,17 @@ class StampGaps {
       if (n_ == kWarmup) decide();
       return;
     }
-    count(d);
+    if (aperiodic_) return;
+    pending_ += missing(d);
+    if (std::abs(static_cast<double>(d - period_)) <= kTolerance * static_cast<double>(period_))
+      ++block_on_;
+    if (++block_n_ < kBlock) return;
+    if (block_on_ >= kOnPeriod * kBlock)
+      gaps_ += pending_;
+    else
+      aperiodic_ = true;
+    pending_ = 0;
+    block_n_ = block_on_ = 0;
   }
 
   [[nodiscard]] std::int64_t gaps() const noexcept { return gaps_; }
@@ -51,15 +68,15 @@ class StampGaps {
     const auto hi = static_cast<double>(warm_[kWarmup - 1 - kWarmup / 4]);
     if (lo >= (1.0 - kTolerance) * median && hi <= (1.0 + kTolerance) * median) {
       period_ = std::llround(median);
-      for (std::int64_t d : warm_) count(d);  // the warm-up's own gaps
+      for (std::int64_t d : warm_) gaps_ += missing(d);  // the warm-up's own gaps
     } else {
       aperiodic_ = true;
     }
   }
 
-  void count(std::int64_t d) noexcept {
-    if (2 * d <= 3 * period_ || d > kMaxGapPeriods * period_) return;
-    gaps_ += std::llround(static_cast<double>(d) / static_cast<double>(period_)) - 1;
+  [[nodiscard]] std::int64_t missing(std::int64_t d) const noexcept {
+    if (2 * d <= 3 * period_ || d > kMaxGapPeriods * period_) return 0;
+    return std::llround(static_cast<double>(d) / static_cast<double>(period_)) - 1;
   }
 
   std::array<std::int64_t, kWarmup> warm_{};
@@ -69,6 +86,9 @@ class StampGaps {
   std::int64_t last_ = 0;
   std::int64_t period_ = 0;
   std::int64_t gaps_ = 0;
+  std::int64_t pending_ = 0;  // gaps of the current, incomplete block
+  int block_n_ = 0;
+  int block_on_ = 0;
 };
 
 }  // namespace sextant::runtime
