@@ -192,12 +192,13 @@ tmux)
   grep -qE "^localizer +[0-9]+ +(running|degraded)" pane.txt || fail "localizer turned stale too"
   grep -qE "^icp_odometry +[0-9]+ +running" pane.txt || fail "icp_odometry turned stale too"
   cp pane.txt pane_stale.txt
-  # A crash (SIGKILL): the launcher restarts icp-odometry; the row shows the new pid, 1 restart.
+  # A crash (SIGKILL): the launcher restarts icp-odometry; the row shows the new pid, no drops,
+  # nothing lost, no allocations, 1 restart.
   c=$(started icp-odometry)
   kill -KILL "$c"
   wait_for "$log" "restart icp-odometry \(restart 1\) pid" 10
   c2=$(started icp-odometry)
-  until_pane "^icp_odometry +$c2 +running +[0-9:]+ +[0-9.]+ +[0-9.]+ +0 +0 +1 " 10
+  until_pane "^icp_odometry +$c2 +running +[0-9:]+ +[0-9.]+ +[0-9.]+ +0 +0 +0 +1 " 10
   $T send-keys -t mon q
   until_pane "monitor-exit-0" 5
   $T kill-server
