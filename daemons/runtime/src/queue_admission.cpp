@@ -18,11 +18,15 @@
 // What queue_lost cannot see: payloads LCM discarded because even the wide queue was full, and
 // everything lost before LCM (the kernel's socket buffer, the network, the sender). For inputs
 // whose type starts with an int64 utime the stamp-gap count (stamp_gaps.hpp) sees those on
-// periodic streams, from every payload that reached the process. Neither counter runs in
-// lockstep (no queue, no loss) or when LCM's receive time is not on the wall clock (file://
-// playback stamps payloads with log time): there every payload is dispatched.
+// periodic streams, from every payload that reached the process. The runtime takes the queue
+// decision only for udpm (LCM's multicast provider, which receives on its own thread); other
+// providers keep LCM's own bound and count no queue_lost (memq:// admits each message as it
+// dispatches it), and so does a udpm payload whose receive time is not on the wall clock.
+// Lockstep has no queue.
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
+#include <string_view>
 
 #include "daemon_impl.hpp"
 
@@ -44,11 +48,18 @@ std::int64_t be64(const std::uint8_t* p) {
 }  // namespace
 
 void Daemon::Impl::init_admission(Input& in) {
+  // The provider: the URL, else $LCM_DEFAULT_URL, else LCM's default (udpm).
+  const char* env = std::getenv("LCM_DEFAULT_URL");
+  const std::string_view url = !daemon.rt_.lcm_url.empty() ? std::string_view(daemon.rt_.lcm_url)
+                               : env != nullptr && *env != '\0' ? std::string_view(env)
+                                                                : std::string_view("udpm://");
+  in.start_ring.clear();
+  in.started = 0;
+  if (url.substr(0, 4) != "udpm") return;  // no receive queue: every payload is dispatched
   const int capacity = daemon.rt_.queue_capacity;
   if (in.lcm_sub != nullptr)
     lcm_subscription_set_queue_capacity(in.lcm_sub, std::max(kWideMin, kWideFactor * capacity));
   in.start_ring.assign(static_cast<std::size_t>(capacity) + 1, 0);
-  in.started = 0;
 }
 
 bool Daemon::Impl::admit(Input& in, const lcm_recv_buf_t& rbuf) {
@@ -58,6 +69,7 @@ bool Daemon::Impl::admit(Input& in, const lcm_recv_buf_t& rbuf) {
     in.gaps.add(be64(static_cast<const std::uint8_t*>(rbuf.data) + 8));
     c.stamp_gaps = in.gaps.gaps();
   }
+  if (in.start_ring.empty()) return true;
   const std::int64_t now = wall_utime();
   const std::int64_t arrival = rbuf.recv_utime;
   if (arrival > now + kClockAhead || arrival < now - kClockBehind) return true;
