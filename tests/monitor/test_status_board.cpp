@@ -73,8 +73,8 @@ TEST(StatusBoard, RatesAreDifferenceQuotientsOnTheDaemonClock) {
   // Received 3 s later (network delay) but 0.5 s later on the daemon's clock.
   ASSERT_TRUE(
       feed(board,
-           status("mapper", 10, 10.5, {channel("SCAN", true, 150, 7, 3, 11, 2),
-                                              channel("MAP", false, 7, 0, 0, 5, 6)}),
+           status("mapper", 10, 10.5,
+                  {channel("SCAN", true, 150, 7, 3, 11, 2), channel("MAP", false, 7, 0, 0, 5, 6)}),
            3.0));
   rows = board.rows(3.0);
   ASSERT_EQ(rows[0].channels.size(), 2u);

@@ -182,12 +182,13 @@ std::vector<DaemonRow> StatusBoard::rows(double now) const {
 }
 
 std::string StatusBoard::table(double now, std::size_t width) const {
-  std::string t = cut(pad("DAEMON", 13) + pad("PID", 8, true) + pad("STATE", 9) +
-                          pad("UPTIME", 10, true) + pad("P50 ms", 8, true) +
-                          pad("P99 ms", 8, true) + pad("DROPS", 7, true) + pad("LOST", 7, true) + pad("ALLOC", 6, true) +
-                          pad("RESTARTS", 8, true) + pad("LAST ERROR", 32) + "INPUTS msg/s",
-                      width) +
-                  "\n";
+  std::string t =
+      cut(pad("DAEMON", 13) + pad("PID", 8, true) + pad("STATE", 9) + pad("UPTIME", 10, true) +
+              pad("P50 ms", 8, true) + pad("P99 ms", 8, true) + pad("DROPS", 7, true) +
+              pad("LOST", 7, true) + pad("ALLOC", 6, true) + pad("RESTARTS", 8, true) +
+              pad("LAST ERROR", 32) + "INPUTS msg/s",
+          width) +
+      "\n";
   for (const auto& r : rows(now)) {
     const auto& m = *r.last;
     std::string inputs;
