@@ -123,6 +123,11 @@ struct ChannelCounters {
   std::int64_t decode_errors = 0; // inputs: of `dropped`, those that failed to decode
   std::int64_t bytes = 0;         // payload bytes received / published
   std::int64_t time_jumps = 0;    // inputs: stamps beyond time_jump_window held back (TimeGuard)
+  // Inputs, live mode only (queue_admission.cpp): payloads discarded because this
+  // subscription's queue was full, and payloads missing before LCM, from gaps in a periodic
+  // leading utime.
+  std::int64_t queue_lost = 0;
+  std::int64_t stamp_gaps = 0;
 };
 
 class Daemon;
@@ -145,6 +150,9 @@ class SubscriptionBase {
                                 std::string& error) {
     return decode(data, size) ? handle(event, error) : Result::kDecodeError;
   }
+  // True if the type's first field is an int64 (the lcmtypes' `utime`), read raw for the
+  // stamp-gap count.
+  [[nodiscard]] virtual bool leading_utime() const noexcept { return false; }
 };
 
 template <class Msg>
@@ -152,10 +160,20 @@ concept HasUtime = requires(const Msg& m) {
   { m.utime } -> std::convertible_to<std::int64_t>;
 };
 
+// True if a wire layout (wire_guard.hpp) starts with an i64 field.
+constexpr bool layout_leads_with_i64(const char* layout) noexcept {
+  return layout != nullptr && layout[0] == 'i' && layout[1] == '6' && layout[2] == '4' &&
+         (layout[3] == ' ' || layout[3] == '\0');
+}
+
 template <class Msg, class F>
 class TypedSubscription final : public SubscriptionBase {
  public:
   explicit TypedSubscription(F handler) : handler_(std::move(handler)) {}
+
+  [[nodiscard]] bool leading_utime() const noexcept override {
+    return layout_leads_with_i64(WireLayout<Msg>::value);
+  }
 
   // The reused message, for Daemon::subscribe()'s preallocation hook only.
   Msg& message() noexcept { return msg_; }
