@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-#include <regex>
+#include <sstream>
 #include <sextant/daemon_status_t.hpp>
 #include <vector>
 
@@ -223,7 +223,14 @@ TEST(StatusBoard, NonFiniteNumbersPrintAsDashAndNull) {
   m.uptime = 1e300;
   ASSERT_TRUE(feed(board, m, 0.5));
   const auto t = board.table(0.5, 0);
-  EXPECT_TRUE(std::regex_search(t, std::regex("\nbad +1 +running +- +inf +1\\.25 +0 +0 +0 "))) << t;
+  // The row of "bad", column by column (no <regex>: GCC 12 warns inside it under -O1 ASan).
+  const auto row_at = t.find("\nbad ");
+  ASSERT_NE(row_at, std::string::npos) << t;
+  std::istringstream row(t.substr(row_at + 1, t.find('\n', row_at + 1) - row_at - 1));
+  std::vector<std::string> cols;
+  for (std::string w; row >> w && cols.size() < 9;) cols.push_back(w);
+  EXPECT_EQ(cols, (std::vector<std::string>{"bad", "1", "running", "-", "inf", "1.25", "0", "0", "0"}))
+      << t;
   const auto j = board.json(0.5);
   EXPECT_NE(j.find("\"uptime_s\":1e+300,"), std::string::npos) << j;
   EXPECT_NE(j.find("\"latency_p50_us\":null,"), std::string::npos) << j;
