@@ -29,12 +29,14 @@ inline double room_cast(double x, double y, double a) {  // 6 m x 4 m box
   return t;
 }
 
+// One event; its log time is the message's utime unless `log_utime` is given (a recording made
+// by lcm-logger stamps the receive time, not the message's).
 template <class Msg>
-void write(lcm_eventlog_t* log, const char* ch, const Msg& m) {
+void write(lcm_eventlog_t* log, const char* ch, const Msg& m, std::int64_t log_utime = -1) {
   std::vector<std::uint8_t> buf(static_cast<std::size_t>(m.getEncodedSize()));
   (void)m.encode(buf.data(), 0, static_cast<int>(buf.size()));
   lcm_eventlog_event_t ev{};
-  ev.timestamp = m.utime;
+  ev.timestamp = log_utime >= 0 ? log_utime : m.utime;
   ev.channellen = static_cast<std::int32_t>(std::strlen(ch));
   ev.channel = const_cast<char*>(ch);
   ev.datalen = static_cast<std::int32_t>(buf.size());

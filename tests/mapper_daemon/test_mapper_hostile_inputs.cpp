@@ -66,7 +66,7 @@ void make_faulty_log(const std::string& path, const Faults& f) {
       s.ranges.push_back(static_cast<float>(
           mapper_test::room_cast(x, y, th + s.angle_min + i * s.angle_increment)));
     if (k == f.scan_heading_at) s.angle_min = 1e10f;
-    mapper_test::write(log, "LIDAR_FRONT", s);
+    mapper_test::write(log, "LIDAR_FRONT", s, t);  // received at t, whatever its stamp says
     if (k == f.duplicate_scan_at) mapper_test::write(log, "LIDAR_FRONT", s);
     sextant::pose2d_t p{};
     p.utime = t;
@@ -78,7 +78,7 @@ void make_faulty_log(const std::string& path, const Faults& f) {
     mapper_test::write(log, "POSE_RECORDED", p);
     if (k == f.extra_pose_at) {
       p.utime = f.extra_pose_utime;
-      mapper_test::write(log, "POSE_RECORDED", p);
+      mapper_test::write(log, "POSE_RECORDED", p, t);
     }
   }
   lcm_eventlog_destroy(log);

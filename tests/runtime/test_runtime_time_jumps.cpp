@@ -140,6 +140,25 @@ TEST(RuntimeTimeJumps, ClockStepsAreConfirmedHookedAndLoseNothing) {
   EXPECT_EQ(r.echoed_stamps.size(), static_cast<std::size_t>(kScans));
 }
 
+// A quiet channel is not a jump: messages 60 s apart (twice the window), each received 60 s
+// after the last (an operator request, odometry sent only while moving), all pass at once.
+// The same stamps with the log time advancing normally are jumps (control).
+TEST(RuntimeTimeJumps, AQuietChannelIsNotAJump) {
+  constexpr std::int64_t kQuiet = 60 * 1000000;
+  auto sparse = [](int i) { return kT0 + i * kQuiet; };
+  const ReplayRun quiet = replay(make_log("quiet.lcm", sparse, sparse), "quiet");
+  EXPECT_EQ(quiet.rc, 0);
+  std::vector<std::int64_t> expected;
+  for (int i = 0; i < kScans; ++i) expected.push_back(sparse(i));
+  EXPECT_EQ(quiet.echoed_stamps, expected);
+  EXPECT_EQ(quiet.scan_counters.time_jumps, 0);
+  EXPECT_EQ(quiet.scan_counters.dropped, 0);
+  EXPECT_TRUE(quiet.jumps.empty());
+
+  const ReplayRun stamped = replay(make_log("quiet_stamps.lcm", sparse, normal), "quiet_stamps");
+  EXPECT_GT(stamped.scan_counters.time_jumps, 0);
+}
+
 TEST(RuntimeTimeJumps, WindowZeroPassesEverything) {
   const std::string log = make_log(
       "off.lcm",

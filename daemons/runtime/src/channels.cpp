@@ -71,7 +71,7 @@ bool Daemon::Impl::handle_guarded(Input& in, const void* data, int size, std::in
   const auto window_us = static_cast<std::int64_t>(window_s * 1e6);
   const std::int64_t base = in.guard.base();
   const bool was_holding = in.guard.holding();
-  switch (in.guard.admit(stamp, window_us)) {
+  switch (in.guard.admit(stamp, recv_utime, window_us)) {
     case TimeGuard::Verdict::kPass:
       result = in.sub->handle(event, handler_error);
       return true;
