@@ -23,8 +23,9 @@ if(DAEMON STREQUAL "tracker")
   string(REGEX REPLACE "(^|\n)detections_in = [^\n]*" "\\1detections_in = \"\"" text "${text}")
   string(REGEX REPLACE "(^|\n)model = [^\n]*" "\\1model = /etc/sextant/ball_model.txt" text
          "${text}")
-  string(CONCAT note "# The tracker starts once /etc/sextant/ball_model.txt exists: train it with\n"
-                "# sextant-train-color (tools/color_training/README.md).\n")
+  string(CONCAT note "# The tracker needs a colour model: until /etc/sextant/ball_model.txt exists it\n"
+                "# exits with code 2 (not restarted). Train one with sextant-train-color\n"
+                "# (tools/color_training/README.md), then: systemctl restart sextant-tracker\n")
 endif()
 file(WRITE ${OUT} "# sextant-${DAEMON} example configuration (from sextant-${DAEMON} --print-config).\n"
                   "# key = value; the command line overrides this file. sextant-${DAEMON} --help\n"

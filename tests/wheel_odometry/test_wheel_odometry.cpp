@@ -382,6 +382,26 @@ TEST(WheelOdometry, ACounterResetReanchorsAfterOneSample) {
   EXPECT_EQ(odo.counters().reanchors, 1);
 }
 
+// A clock step back: without restart_time every later sample is rejected as going back in time;
+// after it (the daemon calls it on a confirmed time jump) the odometry goes on from its pose.
+TEST(WheelOdometry, RestartTimeContinuesAfterAClockStepBack) {
+  const auto cfg = base_config();
+  const double ml = metres_per_count(cfg, true);
+  wo::WheelOdometry odo(cfg);
+  TickFeed run;
+  run.start(odo);
+  run.drive(odo, 10, 200, 200, 20'000);
+  run.t -= 3LL * 3600 * 1'000'000;
+  run.l += 200;
+  run.r += 200;
+  EXPECT_EQ(odo.step_ticks(run.t, run.l, run.r), wo::TickResult::kRejectedTime);
+  odo.restart_time();
+  EXPECT_EQ(odo.step_ticks(run.t, run.l, run.r), wo::TickResult::kInitialized);
+  run.drive(odo, 10, 200, 200, 20'000);
+  EXPECT_NEAR(odo.state().x, 20 * 200 * ml, 1e-9);  // 10 + 10 steps, the one over the step lost
+  EXPECT_NEAR(odo.state().y, 0.0, 1e-12);
+}
+
 // Gyro NaN, +-inf, a 1e6 rad/s spike, a step beyond the acceleration limit and a time going
 // backwards are rejected; with a constant true rate the result equals the clean run exactly.
 TEST(WheelOdometry, GyroSpikesAndNonFiniteSamplesNeverPoisonTheHeading) {

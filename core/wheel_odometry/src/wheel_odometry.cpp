@@ -66,6 +66,19 @@ void WheelOdometry::reset() noexcept {
   bias_var_ = config_.gyro_initial_bias_sigma * config_.gyro_initial_bias_sigma;
 }
 
+void WheelOdometry::restart_time() noexcept {
+  ref_ = TickRef{};
+  pending_ = TickRef{};
+  held_ = TickRef{};
+  v_l_ = v_r_ = 0.0;
+  have_speed_ = false;
+  gyro_valid_ = false;
+  gyro_utime_ = 0;
+  gyro_rate_ = gyro_angle_ = 0.0;
+  gyro_at_ref_valid_ = false;
+  gyro_angle_at_ref_ = 0.0;
+}
+
 double WheelOdometry::gyro_angle_at(std::int64_t utime) const noexcept {
   return gyro_angle_ + gyro_rate_ * static_cast<double>(utime - gyro_utime_) * kUsToS;
 }

@@ -203,7 +203,7 @@ int main(int argc, char** argv) {
     e = sextant::mapper::load_resume_state(cfg.snapshot_dir, resume);
     if (!e.empty() && e != "absent") daemon.report_error(e);
   }
-  const sextant::mapper::ResumeState skip_until =
+  sextant::mapper::ResumeState skip_until =
       cfg.resume ? resume : sextant::mapper::ResumeState{};
   bool grid_dirty = false, octree_dirty = false;  // changed since the last snapshot
   bool octree_changed_since_publish = false;
@@ -430,13 +430,16 @@ int main(int argc, char** argv) {
   // and the waiting scans or clouds belong to the old time base. Waiting data that still has a
   // pose is integrated first, then the buffers start again from the new time.
   daemon.on_time_jump([&](const rt::TimeJump& j) {
+    // The resume point of a restored snapshot is a time of the old base too: no longer skip.
     if (j.channel == cfg.scan_in || j.channel == cfg.pose_in) {
       flush(true);
       poses.clear();
+      skip_until.grid_utime = INT64_MIN;
     }
     if (j.channel == cfg.points_in || j.channel == cfg.pose3d_in) {
       flush_clouds(true);
       poses3.clear();
+      skip_until.octree_utime = INT64_MIN;
     }
   });
   daemon.set_detail([&](std::string& d) {

@@ -33,6 +33,11 @@ void OdometryPipeline::attach(runtime::Daemon& daemon) {
     daemon.subscribe<sextant::imu_rates_t>(
         config_.imu_in, [this](const sextant::imu_rates_t& m) { return on_imu(m); });
   daemon.set_detail([this](std::string& out) { detail(out); });
+  // A clock step the runtime confirmed on the ticks or the gyro (runtime/time_guard.hpp).
+  daemon.on_time_jump([this](const runtime::TimeJump& j) {
+    if (j.channel == config_.ticks_in || (config_.use_imu && j.channel == config_.imu_in))
+      core_.restart_time();
+  });
 }
 
 runtime::Outcome OdometryPipeline::on_ticks(const sextant::wheel_ticks_t& m) {

@@ -43,6 +43,9 @@ constexpr int kMaxLcmErrors = 50;
 // terminate goes to the previous handler. Process-wide because std::set_terminate is.
 char g_terminate_name[64] = "daemon";
 std::terminate_handler g_previous_terminate = nullptr;
+// Set once the loop runs: from then on an allocation failure is a crash (systemd restarts it),
+// not a configuration error (exit code 2, which the units do not restart).
+std::atomic<bool> g_loop_running{false};
 
 [[noreturn]] void on_terminate() {
   const char* what = nullptr;
@@ -56,7 +59,7 @@ std::terminate_handler g_previous_terminate = nullptr;
     } catch (...) {
     }
   }
-  if (what != nullptr) {
+  if (what != nullptr && !g_loop_running.load()) {
     std::fprintf(stderr,
                  "%s: out of memory at start-up (%s): the configured sizes need more memory than "
                  "this process can allocate; reduce them (see --help)\n",
@@ -285,6 +288,7 @@ bool Daemon::poll(int timeout_ms) {
   if (stop_requested()) return false;
   if (!impl_->loop_started) {
     impl_->loop_started = true;
+    g_loop_running.store(true, std::memory_order_relaxed);
     if (state_ == sextant::daemon_status_t::STATE_STARTING)
       state_ = sextant::daemon_status_t::STATE_RUNNING;
   }

@@ -69,7 +69,7 @@ LcmLogStatus LcmLogReader::next(LcmLogEvent& ev) {
   // Find the sync word, byte by byte (liblcm's lcm_eventlog_read_next_event does the same).
   std::uint32_t word = 0;
   for (;;) {
-    const int c = getc(file_);
+    const int c = pos_ < size_ ? getc(file_) : EOF;
     if (c == EOF) {
       close();
       // Bytes after the last complete event that hold no event: a truncated or garbled tail.
@@ -100,7 +100,9 @@ LcmLogStatus LcmLogReader::next(LcmLogEvent& ev) {
   ev.skipped = offset - good_end_;
 
   unsigned char h[kHeaderBytes - 4];
-  const std::uint64_t left_after_sync = size_ - pos_;
+  // The size is the one at open(): a file still being written is read up to that size only, so
+  // no length is trusted beyond bytes known to exist (pos_ can pass size_ while searching).
+  const std::uint64_t left_after_sync = pos_ < size_ ? size_ - pos_ : 0;
   if (left_after_sync < sizeof h || std::fread(h, 1, sizeof h, file_) != sizeof h) {
     return corrupt(offset, "header needs " + std::to_string(kHeaderBytes) + " bytes, " +
                                std::to_string(left_after_sync + 4) + " left in the file");
@@ -113,7 +115,7 @@ LcmLogStatus LcmLogReader::next(LcmLogEvent& ev) {
                                std::to_string(kMaxChannelLength) + "]");
   }
   if (data_len < 0) return corrupt(offset, "negative data length " + std::to_string(data_len));
-  const std::uint64_t left = size_ - pos_;
+  const std::uint64_t left = pos_ < size_ ? size_ - pos_ : 0;
   const std::uint64_t body =
       static_cast<std::uint64_t>(channel_len) + static_cast<std::uint64_t>(data_len);
   if (body > left) {

@@ -113,6 +113,10 @@ class WheelOdometry {
 
   // Forgets everything (pose, covariance, references, bias estimate); counters are kept.
   void reset() noexcept;
+  // After a clock step (the daemon runtime confirmed a time jump): forgets the tick and gyro
+  // references, so the next samples start a new time base; the pose, its covariance and the
+  // bias estimate are kept (the motion over the step itself is lost).
+  void restart_time() noexcept;
 
   [[nodiscard]] const OdometryState& state() const noexcept { return state_; }
   [[nodiscard]] const WheelOdometryCounters& counters() const noexcept { return counters_; }
