@@ -29,7 +29,9 @@ std::string bytes_of(const std::string& path) {
 
 sextant::testing::ChildExit run(const std::vector<std::string>& argv, const std::string& tag,
                                 const sextant::testing::ChildOptions& opt = {}) {
-  return sextant::testing::run_child_process(argv, out_path(tag + ".stderr"), opt);
+  // Named after the test too: ctest runs the test cases of this file in parallel.
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  return sextant::testing::run_child_process(argv, out_path(test + "_" + tag + ".stderr"), opt);
 }
 
 // A valid log of two events on a channel no daemon reads.
@@ -62,7 +64,8 @@ const std::vector<DaemonExe>& daemons() {
       {SEXTANT_MAPPER_EXE, "mapper", {}},
       {SEXTANT_LOCALIZER_EXE, "localizer", {}},
       {SEXTANT_ICP_ODOMETRY_EXE, "icp_odometry", {}},
-      {SEXTANT_TRACKER_EXE, "tracker", {"--camera_in=", "--detections_in=REMOTE_DETECTIONS"}}};
+      {SEXTANT_TRACKER_EXE, "tracker", {"--camera_in=", "--detections_in=REMOTE_DETECTIONS"}},
+      {SEXTANT_ODOMETRY_EXE, "odometry", {}}};
   return d;
 }
 

@@ -1,5 +1,6 @@
 // sextant-monitor: every daemon's sextant::daemon_status_t on the status channel, one row per
 // daemon, redrawn in place on a terminal; --once and --json for scripts (README.md).
+#include <lcm/lcm.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/ioctl.h>
@@ -206,12 +207,11 @@ std::size_t terminal_width() {
   return 0;
 }
 
-struct Receiver {
-  sextant::monitor::StatusBoard* board;
-  void on_message(const lcm::ReceiveBuffer* rbuf, const std::string&) {
-    board->ingest(rbuf->data, rbuf->data_size, now_s());
-  }
-};
+// Through liblcm's C API: the C++ wrapper's untyped subscription is a template whose vptr
+// UBSan (-fsanitize=vptr) rejects inside liblcm's callback.
+void on_status(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* board) {
+  static_cast<sextant::monitor::StatusBoard*>(board)->ingest(rbuf->data, rbuf->data_size, now_s());
+}
 
 }  // namespace
 
@@ -228,8 +228,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   sextant::monitor::StatusBoard board(opt.stale_after);
-  Receiver rx{&board};
-  lcm.subscribe(opt.channel, &Receiver::on_message, &rx);
+  if (lcm_subscribe(lcm.getUnderlyingLCM(), opt.channel.c_str(), on_status, &board) == nullptr) {
+    std::fprintf(stderr, "sextant-monitor: cannot subscribe to '%s'\n", opt.channel.c_str());
+    return 2;
+  }
 
   struct sigaction sa {};
   sa.sa_handler = on_signal;
