@@ -34,9 +34,16 @@ class StampGaps {
       last_ = utime;
       return;
     }
-    const std::int64_t d = utime - last_;
+    // Stamps come from the wire and may be anything: the interval without signed overflow,
+    // saturated at INT64_MAX (a restart below, like any interval beyond kMaxGapPeriods).
+    const bool increasing = utime > last_;
+    const std::uint64_t span =
+        static_cast<std::uint64_t>(utime) - static_cast<std::uint64_t>(last_);
     last_ = utime;
-    if (d <= 0) return;
+    if (!increasing) return;
+    const std::int64_t d = span > static_cast<std::uint64_t>(INT64_MAX)
+                               ? INT64_MAX
+                               : static_cast<std::int64_t>(span);
     if (period_ == 0) {
       if (aperiodic_) return;
       warm_[static_cast<std::size_t>(n_++)] = d;
@@ -45,7 +52,8 @@ class StampGaps {
     }
     if (aperiodic_) return;
     pending_ += missing(d);
-    if (std::abs(static_cast<double>(d - period_)) <= kTolerance * static_cast<double>(period_))
+    if (std::abs(static_cast<double>(d) - static_cast<double>(period_)) <=
+        kTolerance * static_cast<double>(period_))
       ++block_on_;
     if (++block_n_ < kBlock) return;
     if (block_on_ >= kOnPeriod * kBlock)
@@ -63,7 +71,8 @@ class StampGaps {
  private:
   void decide() noexcept {
     std::sort(warm_.begin(), warm_.end());
-    const double median = 0.5 * static_cast<double>(warm_[kWarmup / 2 - 1] + warm_[kWarmup / 2]);
+    const double median = 0.5 * (static_cast<double>(warm_[kWarmup / 2 - 1]) +
+                                  static_cast<double>(warm_[kWarmup / 2]));
     const auto lo = static_cast<double>(warm_[kWarmup / 4]);
     const auto hi = static_cast<double>(warm_[kWarmup - 1 - kWarmup / 4]);
     if (lo >= (1.0 - kTolerance) * median && hi <= (1.0 + kTolerance) * median) {
@@ -75,8 +84,9 @@ class StampGaps {
   }
 
   [[nodiscard]] std::int64_t missing(std::int64_t d) const noexcept {
-    if (2 * d <= 3 * period_ || d > kMaxGapPeriods * period_) return 0;
-    return std::llround(static_cast<double>(d) / static_cast<double>(period_)) - 1;
+    const auto dd = static_cast<double>(d), p = static_cast<double>(period_);
+    if (2.0 * dd <= 3.0 * p || dd > static_cast<double>(kMaxGapPeriods) * p) return 0;
+    return std::llround(dd / p) - 1;
   }
 
   std::array<std::int64_t, kWarmup> warm_{};
