@@ -1,5 +1,5 @@
 # icp-odometry daemon: units, lockstep runs on simulator logs, robustness, 3D and live processes,
-# and a real-log slice (intel.clf, skipped without ../shared/data).
+# and a real-log slice (intel.clf, skipped without the data folder).
 sextant_test(test_icp_daemon_units
   SOURCES test_icp_daemon_units.cpp
   DEPS sextant::icp_odometry_daemon_lib sextant::allocation_counter
