@@ -67,32 +67,34 @@ TEST(MapperDaemonPoseBuffer, InterpolatesAndRejects) {
 
 TEST(MapperDaemon, LockstepIsByteIdenticalAndRestartKeepsTheMap) {
   if (!std::filesystem::exists(kExe)) GTEST_SKIP() << "missing " << kExe;
-  std::filesystem::remove_all(kOut);
-  std::filesystem::create_directories(kOut);
-  const std::string full = kOut + "/full.lcm", first = kOut + "/first.lcm", second = kOut + "/second.lcm";
+  // Its own folder: the other test cases of this executable run in parallel in kOut.
+  const std::string dir = kOut + "/lockstep";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string full = dir + "/full.lcm", first = dir + "/first.lcm", second = dir + "/second.lcm";
   make_log(full, 0, 60);
   make_log(first, 0, 25);
   make_log(second, 25, 60);
-  ASSERT_EQ(run_mapper(full, kOut + "/a1.lcm", kOut + "/snap_a1"), 0) << read_all(kOut + "/a1.lcm.txt");
-  ASSERT_EQ(run_mapper(full, kOut + "/a2.lcm", kOut + "/snap_a2"), 0);
-  const std::string a1 = read_all(kOut + "/a1.lcm");
+  ASSERT_EQ(run_mapper(full, dir + "/a1.lcm", dir + "/snap_a1"), 0) << read_all(dir + "/a1.lcm.txt");
+  ASSERT_EQ(run_mapper(full, dir + "/a2.lcm", dir + "/snap_a2"), 0);
+  const std::string a1 = read_all(dir + "/a1.lcm");
   EXPECT_GT(a1.size(), 1000u);  // grid tiles were published
-  EXPECT_EQ(a1, read_all(kOut + "/a2.lcm")) << "lockstep outputs differ";
+  EXPECT_EQ(a1, read_all(dir + "/a2.lcm")) << "lockstep outputs differ";
   // "Killed" after the first part: the snapshot written at shutdown is reloaded by the restart.
-  ASSERT_EQ(run_mapper(first, kOut + "/b1.lcm", kOut + "/snap_b"), 0);
-  ASSERT_EQ(run_mapper(second, kOut + "/b2.lcm", kOut + "/snap_b"), 0);
+  ASSERT_EQ(run_mapper(first, dir + "/b1.lcm", dir + "/snap_b"), 0);
+  ASSERT_EQ(run_mapper(second, dir + "/b2.lcm", dir + "/snap_b"), 0);
   sextant::map_io::GridMap ma, mb, m1;
-  ASSERT_EQ(sextant::map_io::read_ros_map(kOut + "/snap_a1/map.yaml", ma), "");
-  ASSERT_EQ(sextant::map_io::read_ros_map(kOut + "/snap_b/map.yaml", mb), "");
+  ASSERT_EQ(sextant::map_io::read_ros_map(dir + "/snap_a1/map.yaml", ma), "");
+  ASSERT_EQ(sextant::map_io::read_ros_map(dir + "/snap_b/map.yaml", mb), "");
   sextant::map_tools::GridComparison c;
   ASSERT_EQ(sextant::map_tools::compare_grids(ma, mb, c), "");
   EXPECT_GT(c.known_either(), 5000u);
   EXPECT_GE(c.agreement(), 0.99) << "restarted map differs";
   // Without the restore (a fresh snapshot dir for part two) the map would miss part one.
-  ASSERT_EQ(run_mapper(second, kOut + "/c2.lcm", kOut + "/snap_c"), 0);
-  ASSERT_EQ(sextant::map_io::read_ros_map(kOut + "/snap_c/map.yaml", m1), "");
+  ASSERT_EQ(run_mapper(second, dir + "/c2.lcm", dir + "/snap_c"), 0);
+  ASSERT_EQ(sextant::map_io::read_ros_map(dir + "/snap_c/map.yaml", m1), "");
   ASSERT_EQ(sextant::map_tools::compare_grids(ma, m1, c), "");
   EXPECT_LT(c.agreement(), 0.999);
   // The bad poses were counted, not fatal: the status detail says so.
-  EXPECT_NE(read_all(kOut + "/a1.lcm").find("bad_pose=2"), std::string::npos);
+  EXPECT_NE(read_all(dir + "/a1.lcm").find("bad_pose=2"), std::string::npos);
 }
