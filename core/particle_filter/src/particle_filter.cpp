@@ -569,7 +569,7 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
     update_recovery_averages(inlier_fraction(estimate_.pose, nb));
   }
   // After the recovery signal: judged at the refined pose, a wrong place fits the scan better
-  // and the sensor reset fired later (FR-079 kidnap: 2 failures in the first 17 trials, session 4b).
+  // and the sensor reset fired later (FR-079 kidnap: 2 failures in the first 17 trials).
   refine_estimate(scan, Pose2{});
   if (ess_ < config_.resample_ess_fraction * n_) {
     resample();

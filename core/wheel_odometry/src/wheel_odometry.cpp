@@ -51,17 +51,8 @@ WheelOdometry::WheelOdometry(const WheelOdometryConfig& config) : config_(config
 }
 
 void WheelOdometry::reset() noexcept {
+  restart_time();
   state_ = OdometryState{};
-  ref_ = TickRef{};
-  pending_ = TickRef{};
-  held_ = TickRef{};
-  v_l_ = v_r_ = 0.0;
-  have_speed_ = false;
-  gyro_valid_ = false;
-  gyro_utime_ = 0;
-  gyro_rate_ = gyro_angle_ = 0.0;
-  gyro_at_ref_valid_ = false;
-  gyro_angle_at_ref_ = 0.0;
   bias_ = 0.0;
   bias_var_ = config_.gyro_initial_bias_sigma * config_.gyro_initial_bias_sigma;
 }

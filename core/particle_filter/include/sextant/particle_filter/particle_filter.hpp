@@ -54,10 +54,10 @@ struct ParticleFilterConfig {
   double resample_ess_fraction = 0.5;  // resample when ESS < this * N (Doucet's common choice)
   // Augmented MCL (table 8.3), on by default together with the sensor reset below: with
   // alpha_slow 0.001, recovery_ratio 0.01, sensor_reset_ratio 0.7 (against recovery off)
-  // sextant-localize-eval gives kidnap recovery within 50 updates 18/20 (was 2/20) on Intel and
+  // sextant-localize-eval gives kidnap recovery within 50 updates 18/20 (2/20 with recovery off) on Intel and
   // 19/20 (2/20) on FR-079, chosen there (in-sample), and 11/20 (0/20) on MIT CSAIL
   // (out-of-sample); tracking ATE unchanged on all three (Intel 3.03 cm, FR-079 4.78 cm,
-  // CSAIL 2.48 cm) and global within 80 updates 50/50, 50/50, 47/50 (was 49, 50, 46).
+  // CSAIL 2.48 cm) and global within 80 updates 50/50, 50/50, 47/50 (49, 50, 46 with recovery off).
   // recovery_ratio 0.01 keeps uniform injection practically off (the sensor reset does the work):
   // with 0.7 injection made the sharp (sigma_hit 0.07) Intel track jump to look-alike places.
   double alpha_slow = 0.001;  // long-term rate; PR section 8.3.5 suggests e.g. 0.001 (alpha_slow << alpha_fast)
@@ -131,7 +131,7 @@ struct ParticleFilterConfig {
   // was 5-13 deg off for those scans. The particles are not changed: only estimate().pose and
   // pose_at(); the recovery signal is taken at the unrefined mean. Why the mean needs it beyond
   // the turns: 30 beams (max_beams) pick the right cluster but leave its mean ~1 deg off; the fit
-  // with all beams of the scan is closer. Measured (README, session 4b; seeds 1/2/3): FR-079
+  // with all beams of the scan is closer. Measured (README; seeds 1/2/3): FR-079
   // heading RMSE 1.46 -> 0.98 deg, ATE 6.7 -> 5.8 cm; Intel 5.0 -> 3.3 cm, 0.76 -> 0.55 deg;
   // eval update CPU 1.5 -> 1.8-2.4 ms. 360 = every beam of the logs' scans (90: FR-079 1.07 deg).
   // 0 = off (the cluster mean).
@@ -148,7 +148,7 @@ struct ParticleFilterConfig {
   // 1.02 vs 0.98 deg, Intel 3.7 vs 3.3 cm, seed 1; the 360-beam likelihood is far sharper than
   // the prior wherever the scan constrains the pose, and after an unseen turn the cluster
   // covariance is too small); in the drawn world (sigma_hit 0.2) it keeps translation at the
-  // mean's (README, session 4b).
+  // mean's (README).
   bool refine_prior = false;
   double refine_prior_min_std_xy = 0.01;      // [m]
   double refine_prior_min_std_theta = 0.005;  // [rad]
