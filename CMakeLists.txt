@@ -15,9 +15,14 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(SextantWarnings)
 include(SextantPch)
 include(SextantSanitizers)
+include(SextantFuzz)
 include(SextantComponents)
 include(SextantInstall)
+include(SextantLayers)
+include(SextantLcmGen)
 
+option(SEXTANT_CORE_ONLY
+  "Build and install only the core libraries (core/): needs Eigen and OctoMap alone, no LCM, OpenCV or tests" OFF)
 option(SEXTANT_BUILD_BENCHMARKS "Build Google Benchmarks under tests/bench" ON)
 option(SEXTANT_WITH_PCL "Build the PCL peer benchmarks (needs libpcl-dev)" OFF)
 include(CTest)
@@ -27,14 +32,8 @@ set(SEXTANT_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE P
     "Directory holding the shared datasets (MANIFEST.md)")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs ml video)
 find_package(octomap REQUIRED)
 find_package(Threads REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
-pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)  # sd_notify for systemd units
-find_package(ZLIB REQUIRED)
-find_package(BZip2 REQUIRED)
 
 # OctoMap 1.9's config exports variables, not targets: wrap them once.
 if(NOT TARGET sextant_octomap)
@@ -45,6 +44,21 @@ if(NOT TARGET sextant_octomap)
   set_target_properties(sextant_octomap PROPERTIES EXPORT_NAME octomap)
 endif()
 
+if(SEXTANT_CORE_ONLY)
+  add_subdirectory(core)
+  sextant_install_cores()
+  sextant_check_layers()
+  return()
+endif()
+
+include(SextantBindings)
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs ml video)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)  # sd_notify for systemd units
+find_package(ZLIB REQUIRED)
+find_package(BZip2 REQUIRED)
 add_subdirectory(lcmtypes)
 add_subdirectory(core)
 add_subdirectory(io)
@@ -56,3 +70,4 @@ if(BUILD_TESTING)
 endif()
 
 sextant_install()
+sextant_check_layers()

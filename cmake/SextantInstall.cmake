@@ -40,21 +40,19 @@ function(_sextant_collect_programs dir out)
   set(${out} ${found} PARENT_SCOPE)
 endfunction()
 
-# Called once at the end of the top-level CMakeLists.txt, when every target exists.
-function(sextant_install)
-  set(programs "")
-  _sextant_collect_programs(${CMAKE_SOURCE_DIR} programs)
-  install(TARGETS ${programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-
-  # Core libraries (sextant_core_library) and the OctoMap wrapper they may link, exported as
-  # Sextant::<name>.
+# The core libraries (sextant_core_library), the OctoMap wrapper they may link and, unless
+# SEXTANT_CORE_ONLY, the lcmtypes headers target, exported as Sextant::<name>; the CMake package.
+function(sextant_install_cores)
   set(libs "")
   foreach(t IN LISTS SEXTANT_CORE_TARGETS)
     if(t)
       list(APPEND libs ${t})
     endif()
   endforeach()
-  list(APPEND libs sextant_octomap sextant_lcmtypes)
+  list(APPEND libs sextant_octomap)
+  if(TARGET sextant_lcmtypes)
+    list(APPEND libs sextant_lcmtypes)
+  endif()
   install(TARGETS ${libs} EXPORT SextantTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
@@ -65,6 +63,14 @@ function(sextant_install)
     COMPATIBILITY SameMinorVersion)
   install(FILES ${CMAKE_BINARY_DIR}/SextantConfig.cmake ${CMAKE_BINARY_DIR}/SextantConfigVersion.cmake
           DESTINATION ${SEXTANT_INSTALL_CMAKEDIR})
+endfunction()
+
+# Called once at the end of the top-level CMakeLists.txt, when every target exists.
+function(sextant_install)
+  set(programs "")
+  _sextant_collect_programs(${CMAKE_SOURCE_DIR} programs)
+  install(TARGETS ${programs} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  sextant_install_cores()
 
   # Message definitions and the generated C++ headers (<sextant/xxx_t.hpp>).
   install(FILES ${SEXTANT_LCM_FILES_ABS} DESTINATION ${CMAKE_INSTALL_DATADIR}/sextant/lcmtypes)
@@ -116,6 +122,9 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 # and friends, which the README's workflows use.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "liblcm-bin")
+# sextant-spy (lcm-spy with the message jar) needs a Java runtime and LCM's Java libraries; the
+# daemons do not, so these are recommended, not required.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "default-jre-headless | java-runtime-headless, liblcm-java, libjchart2d-java")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_BINARY_DIR}/packaging/conffiles)
 # Install with DESTDIR and the real prefix, so install_units.cmake sees /usr and writes /etc.
 set(CPACK_SET_DESTDIR ON)

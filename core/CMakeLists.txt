@@ -25,7 +25,9 @@ function(sextant_core_library name)
   set(SEXTANT_CORE_TARGETS "${SEXTANT_CORE_TARGETS};sextant_${name}" CACHE INTERNAL "")
 endfunction()
 
-sextant_add_component_dirs()
+sextant_add_components(
+  allocation_counter worker_pool gaussian gmm ball_detector kalman grid_raycast occupancy_grid
+  octree_mapping particle_filter icp lidar_odometry wheel_odometry)
 
 # The layering rule: a core target must not see LCM.
 foreach(t IN LISTS SEXTANT_CORE_TARGETS)

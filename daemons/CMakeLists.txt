@@ -1,2 +1,3 @@
-# Each subfolder with a CMakeLists.txt is one component.
-sextant_add_component_dirs()
+# The components, in dependency order.
+sextant_add_components(
+  runtime mapper localizer icp_odometry odometry tracker)

@@ -5,6 +5,7 @@ sextant_core_library(particle_filter
     src/bin_table.cpp
     src/distance_transform.cpp
     src/measurement_model.cpp
+    src/mode_finder.cpp
     src/motion_model.cpp
     src/odometry_buffer.cpp
     src/particle_estimate.cpp

@@ -1,4 +1,4 @@
-# localizer daemon: LCM <-> sextant::particle_filter; maps from sextant::map_io files or
+# localizer daemon: LCM <-> sextant::particle_filter; maps from sextant::io_map files or
 # MAP_GRID tiles. The library holds everything but main() so the tests can use the pieces.
 add_library(sextant_localizer_daemon_lib STATIC
   src/localizer_config.cpp
@@ -13,9 +13,5 @@ sextant_target_warnings(sextant_localizer_daemon_lib)
 add_library(sextant::localizer_daemon_lib ALIAS sextant_localizer_daemon_lib)
 
 add_executable(sextant-localizer src/main.cpp)
-target_link_libraries(sextant-localizer PRIVATE sextant::localizer_daemon_lib sextant::map_io)
+target_link_libraries(sextant-localizer PRIVATE sextant::localizer_daemon_lib sextant::io_map)
 sextant_target_warnings(sextant-localizer)
-
-add_executable(sextant-localizer-tum src/poses_to_tum_main.cpp)
-target_link_libraries(sextant-localizer-tum PRIVATE sextant::lcmtypes sextant::io_lcm_log)
-sextant_target_warnings(sextant-localizer-tum)

@@ -14,5 +14,6 @@ add_library(sextant_daemon_runtime STATIC
 target_include_directories(sextant_daemon_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sextant_daemon_runtime PUBLIC PkgConfig::LCM sextant::lcmtypes
                       sextant::allocation_counter PRIVATE PkgConfig::SYSTEMD sextant::io_lcm_log)
+sextant_lcm_wire_tables(sextant_daemon_runtime)
 sextant_target_warnings(sextant_daemon_runtime)
 add_library(sextant::daemon_runtime ALIAS sextant_daemon_runtime)

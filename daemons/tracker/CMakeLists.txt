@@ -7,6 +7,6 @@ sextant_target_warnings(sextant_tracker_daemon_lib)
 add_library(sextant::tracker_daemon_lib ALIAS sextant_tracker_daemon_lib)
 
 add_executable(sextant-tracker src/main.cpp)
-target_link_libraries(sextant-tracker PRIVATE sextant::tracker_daemon_lib sextant::color_model_file sextant::kalman
+target_link_libraries(sextant-tracker PRIVATE sextant::tracker_daemon_lib sextant::io_color_model sextant::kalman
   sextant::daemon_runtime)
 sextant_target_warnings(sextant-tracker)

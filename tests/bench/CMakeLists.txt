@@ -1,2 +1,2 @@
-# Each subfolder with a CMakeLists.txt is one component.
-sextant_add_component_dirs()
+# The benchmark folders.
+sextant_add_components(icp localizer mapper tracker wheel_odometry)

@@ -29,9 +29,11 @@ struct ChildOptions {
   int timeout_s = 60;
 };
 
-// argv[0] is the executable's path; stderr goes to `err_path` (and into the result).
-inline ChildExit run_child_process(const std::vector<std::string>& argv,
-                                   const std::string& err_path, const ChildOptions& opt = {}) {
+// Starts argv (argv[0] the executable's path) with stdin and stdout on /dev/null and stderr
+// into `err_path`, under an address-space limit when `address_space_bytes` > 0; returns the pid
+// without waiting (for tests that kill the child at a chosen moment).
+inline pid_t spawn_child_process(const std::vector<std::string>& argv, const std::string& err_path,
+                                 std::uint64_t address_space_bytes = 0) {
   const pid_t pid = fork();
   if (pid == 0) {
     const int fe = open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -40,9 +42,9 @@ inline ChildExit run_child_process(const std::vector<std::string>& argv,
     dup2(fe, 2);
     dup2(fo, 1);
     dup2(fi, 0);
-    if (opt.address_space_bytes > 0) {
-      const rlimit lim{static_cast<rlim_t>(opt.address_space_bytes),
-                       static_cast<rlim_t>(opt.address_space_bytes)};
+    if (address_space_bytes > 0) {
+      const rlimit lim{static_cast<rlim_t>(address_space_bytes),
+                       static_cast<rlim_t>(address_space_bytes)};
       setrlimit(RLIMIT_AS, &lim);
     }
     std::vector<char*> args;
@@ -51,6 +53,13 @@ inline ChildExit run_child_process(const std::vector<std::string>& argv,
     execv(args[0], args.data());
     _exit(127);
   }
+  return pid;
+}
+
+// argv[0] is the executable's path; stderr goes to `err_path` (and into the result).
+inline ChildExit run_child_process(const std::vector<std::string>& argv,
+                                   const std::string& err_path, const ChildOptions& opt = {}) {
+  const pid_t pid = spawn_child_process(argv, err_path, opt.address_space_bytes);
   int status = 0;
   const auto start = std::chrono::steady_clock::now();
   bool timed_out = false;

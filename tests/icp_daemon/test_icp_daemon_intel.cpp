@@ -1,12 +1,13 @@
 // icp-odometry on a real-log slice: the first 100 s of intel.clf (Radish, CC-BY) converted by
 // sextant-log-convert and replayed in lockstep, scored against the corrected log's poses of the
-// same scans (matched by identical ranges, MANIFEST.md). The session-2 daemon failed here: its
-// odometry extrapolation multiplied bunched ODOM stamps (0.1 ms apart) into guesses 20 m away,
-// and the ICP result was accepted whatever its distance from the guess (ICP_POSE 12 m away
-// after 30 s). Relative errors between consecutive reference poses (about 1 m apart) must stay
-// at the wheel odometry's level, with both odometry sources of the converter.
+// same scans (matched by identical ranges, MANIFEST.md). Naive extrapolation of the odometry
+// fails here: it multiplies bunched ODOM stamps (0.1 ms apart) into guesses 20 m away, and an ICP
+// result accepted whatever its distance from the guess puts ICP_POSE 12 m away after 30 s.
+// Relative errors between consecutive reference poses (about 1 m apart) must stay at the wheel
+// odometry's level, with both odometry sources of the converter.
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/odometry2d_t.hpp>
 #include <sextant/pose2d_t.hpp>
+#include <sextant/scan_registration_t.hpp>
 #include <string>
 #include <vector>
 
@@ -41,7 +43,8 @@ Rpe rpe(const std::vector<Eigen::Isometry2d>& ref, const std::vector<Eigen::Isom
   Rpe r;
   double sum = 0.0;
   for (std::size_t i = 0; i + 1 < ref.size(); ++i) {
-    const Eigen::Isometry2d e = (ref[i].inverse() * ref[i + 1]).inverse() * (est[i].inverse() * est[i + 1]);
+    const Eigen::Isometry2d e =
+        (ref[i].inverse() * ref[i + 1]).inverse() * (est[i].inverse() * est[i + 1]);
     const double t = e.translation().norm();
     sum += t * t;
     r.max = std::max(r.max, t);
@@ -55,6 +58,10 @@ Rpe rpe(const std::vector<Eigen::Isometry2d>& ref, const std::vector<Eigen::Isom
 struct Scored {
   Rpe icp, wheel;
   std::size_t scans = 0, poses = 0;
+  // ICP_MOTION after the first scan: how many, how many with a positive-definite (x, y, yaw)
+  // covariance and nothing outside those rows/columns.
+  // A constant-velocity fallback has no model of its error: its covariance is all zero (unknown).
+  std::size_t motions = 0, motions_with_covariance = 0, unknown_constant_velocity = 0;
   sextant::daemon_status_t status;
 };
 
@@ -64,12 +71,16 @@ Scored run_slice(const std::string& convert_options, const std::string& daemon_o
   Scored s;
   const std::string in = out_path("intel.lcmlog");
   const std::string out = out_path("icp.lcmlog");
-  EXPECT_EQ(run(kConvert + " --end 100 " + convert_options + " " + kRaw + " " + in + " > " + in + ".txt 2>&1"), 0)
+  EXPECT_EQ(run(kConvert + " --end 100 " + convert_options + " " + kRaw + " " + in + " > " + in +
+                ".txt 2>&1"),
+            0)
       << read_file(in + ".txt");
   // SEXTANT_ICP_DAEMON=<path> runs another build of the daemon (e.g. an older one) on the slice.
   const char* other = std::getenv("SEXTANT_ICP_DAEMON");
   const std::string daemon = other != nullptr ? other : kDaemon;
-  EXPECT_EQ(run(daemon + " --replay_in " + in + " --replay_out " + out + " " + daemon_options + " > " + out + ".txt 2>&1"), 0)
+  EXPECT_EQ(run(daemon + " --replay_in " + in + " --replay_out " + out + " " + daemon_options +
+                " > " + out + ".txt 2>&1"),
+            0)
       << read_file(out + ".txt");
   const auto input = read_log(in);
   const auto output = read_log(out);
@@ -83,8 +94,36 @@ Scored run_slice(const std::string& convert_options, const std::string& daemon_o
     r.stamp.utime = m.utime;
     raw.push_back(std::move(r));
   }
-  for (const auto& p : messages<sextant::pose2d_t>(input, "POSE_RECORDED")) wheel_at[p.utime] = iso2(p.x, p.y, p.theta);
-  for (const auto& p : messages<sextant::pose2d_t>(output, "ICP_POSE")) icp_at[p.utime] = iso2(p.x, p.y, p.theta);
+  for (const auto& p : messages<sextant::pose2d_t>(input, "POSE_RECORDED"))
+    wheel_at[p.utime] = iso2(p.x, p.y, p.theta);
+  for (const auto& p : messages<sextant::pose2d_t>(output, "ICP_POSE"))
+    icp_at[p.utime] = iso2(p.x, p.y, p.theta);
+  bool first = true;
+  for (const auto& m : messages<sextant::scan_registration_t>(output, "ICP_MOTION")) {
+    if (first || m.source == sextant::scan_registration_t::SOURCE_NONE) {
+      first = false;
+      continue;
+    }
+    ++s.motions;
+    if (m.source == sextant::scan_registration_t::SOURCE_CONSTANT_VELOCITY &&
+        std::all_of(std::begin(m.cov), std::end(m.cov), [](double v) { return v == 0.0; })) {
+      ++s.unknown_constant_velocity;
+      continue;
+    }
+    constexpr int idx[3] = {0, 1, 5};
+    Eigen::Matrix3d c;
+    auto used = [&](int i) { return i == 0 || i == 1 || i == 5; };
+    double outside = 0.0;
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j)
+        if (!used(i) || !used(j)) outside += std::abs(m.cov[i * 6 + j]);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) c(i, j) = m.cov[idx[i] * 6 + idx[j]];
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(c);
+    if (outside == 0.0 && ldlt.info() == Eigen::Success && ldlt.vectorD().minCoeff() > 0.0 &&
+        (c - c.transpose()).cwiseAbs().maxCoeff() <= 1e-12 * c.cwiseAbs().maxCoeff())
+      ++s.motions_with_covariance;
+  }
   s.scans = raw.size();
   s.poses = icp_at.size();
   s.status = last_status(output);
@@ -106,9 +145,10 @@ Scored run_slice(const std::string& convert_options, const std::string& daemon_o
 }
 
 // With an odometry guess: no jump (the largest relative error over ~1 m stays at the wheel
-// odometry's level; the session-2 daemon: 5 m within the first 30 s), the RMSE no worse than the
+// odometry's level; an extrapolating daemon: 5 m within the first 30 s), the RMSE no worse than the
 // wheels', the heading within 0.1 rad. Without: see ConstantVelocity below.
-void expect_tracks(const Scored& s, double max_factor = 2.0, double rmse_factor = 1.2, double max_heading = 0.1) {
+void expect_tracks(const Scored& s, double max_factor = 2.0, double rmse_factor = 1.2,
+                   double max_heading = 0.1) {
   ASSERT_GT(s.scans, 400u);  // about 5 scans per second
   EXPECT_EQ(s.poses, s.scans);
   ASSERT_GE(s.icp.pairs, 20u);  // intel-corrected keeps one scan in ~15
@@ -116,6 +156,11 @@ void expect_tracks(const Scored& s, double max_factor = 2.0, double rmse_factor 
   EXPECT_LT(s.icp.rmse, rmse_factor * s.wheel.rmse) << "wheel rmse " << s.wheel.rmse;
   EXPECT_LT(s.icp.max_heading, max_heading);  // rad
   EXPECT_EQ(s.status.steady_state_allocations, 0);
+  // Every motion after the first carries a usable covariance (fused, the registration's, or the
+  // wheel model's for a fallback): symmetric, positive definite, only in the (x, y, yaw) rows and
+  // columns; only a constant-velocity fallback says "unknown".
+  EXPECT_EQ(s.motions, s.scans - 1);
+  EXPECT_EQ(s.motions_with_covariance + s.unknown_constant_velocity, s.motions);
   // The odometry plausibility gate (odometry_gate.hpp) passes every real sample.
   EXPECT_EQ(s.status.detail.find("odom_implausible=0 "), s.status.detail.find("odom_implausible="))
       << s.status.detail;
@@ -131,8 +176,9 @@ TEST(IcpDaemonIntel, LaserOdometrySourceTracksTheReference) {
   if (!have_data()) GTEST_SKIP() << "missing " << kRaw << " or " << kCorrected;
   const Scored s = run_slice("--odometry-source laser", "");
   RecordProperty("icp_rpe_rmse_mm", static_cast<int>(s.icp.rmse * 1e3));
-  std::printf("laser odometry: ICP RPE rmse %.4f max %.4f m (%zu pairs) | wheel rmse %.4f max %.4f m\n", s.icp.rmse,
-              s.icp.max, s.icp.pairs, s.wheel.rmse, s.wheel.max);
+  std::printf(
+      "laser odometry: ICP RPE rmse %.4f max %.4f m (%zu pairs) | wheel rmse %.4f max %.4f m\n",
+      s.icp.rmse, s.icp.max, s.icp.pairs, s.wheel.rmse, s.wheel.max);
   expect_tracks(s);
 }
 
@@ -140,8 +186,9 @@ TEST(IcpDaemonIntel, LaserOdometrySourceTracksTheReference) {
 TEST(IcpDaemonIntel, OdomRecordsSourceTracksTheReference) {
   if (!have_data()) GTEST_SKIP() << "missing " << kRaw << " or " << kCorrected;
   const Scored s = run_slice("--odometry-source odom", "");
-  std::printf("ODOM records: ICP RPE rmse %.4f max %.4f m (%zu pairs) | wheel rmse %.4f max %.4f m\n", s.icp.rmse,
-              s.icp.max, s.icp.pairs, s.wheel.rmse, s.wheel.max);
+  std::printf(
+      "ODOM records: ICP RPE rmse %.4f max %.4f m (%zu pairs) | wheel rmse %.4f max %.4f m\n",
+      s.icp.rmse, s.icp.max, s.icp.pairs, s.wheel.rmse, s.wheel.max);
   expect_tracks(s);
 }
 
@@ -153,7 +200,8 @@ TEST(IcpDaemonIntel, OdomRecordsSourceTracksTheReference) {
 TEST(IcpDaemonIntel, ConstantVelocityHasNoJumps) {
   if (!have_data()) GTEST_SKIP() << "missing " << kRaw << " or " << kCorrected;
   const Scored s = run_slice("", "--use_odometry false");
-  std::printf("constant velocity: ICP RPE rmse %.4f max %.4f m (%zu pairs) | wheel rmse %.4f max %.4f m\n", s.icp.rmse,
-              s.icp.max, s.icp.pairs, s.wheel.rmse, s.wheel.max);
+  std::printf(
+      "constant velocity: ICP RPE rmse %.4f max %.4f m (%zu pairs) | wheel rmse %.4f max %.4f m\n",
+      s.icp.rmse, s.icp.max, s.icp.pairs, s.wheel.rmse, s.wheel.max);
   expect_tracks(s, 5.0, 2.5, 0.6);
 }

@@ -45,7 +45,7 @@ Drift drift_against_truth(const std::vector<std::pair<std::int64_t, Eigen::Isome
 
 TEST(IcpDaemon, LockstepTwiceIsByteIdenticalAndFollowsGroundTruth) {
   if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
-  // 25 s = 251 scans, 10.5 m (40 s before session 3b: two ASan daemon runs dominated the test time).
+  // 25 s = 251 scans, 10.5 m.
   const std::string in = make_sim_log(25.0);
   const std::string a = out_path("a.lcm"), b = out_path("b.lcm");
   ASSERT_EQ(run_daemon(in, a), 0) << read_file(a + ".txt");

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "icp_daemon_test_support.hpp"
+#include "sextant/lidar_odometry/odometry_fusion.hpp"
 
 using namespace icp_daemon_test;
 
@@ -27,7 +28,8 @@ std::vector<Event> blind_scans(const std::vector<Event>& log, std::size_t k0, st
       if (k >= k0 && k < k1) {
         sextant::laser_scan_t s;
         EXPECT_TRUE(decode(e, s));
-        for (std::size_t i = 3; i < s.ranges.size(); ++i) s.ranges[i] = std::numeric_limits<float>::quiet_NaN();
+        for (std::size_t i = 3; i < s.ranges.size(); ++i)
+          s.ranges[i] = std::numeric_limits<float>::quiet_NaN();
         c.data = encode(s);
       }
       ++k;
@@ -39,7 +41,8 @@ std::vector<Event> blind_scans(const std::vector<Event>& log, std::size_t k0, st
 }  // namespace
 
 TEST(IcpDaemonRobustness, ScansWithAlmostNoValidBeamsFallBackToWheelOdometry) {
-  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
+  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim))
+    GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
   const auto sim = read_log(make_sim_log(20.0));
   const std::string in = out_path("blind.lcm"), out = out_path("out.lcm"), cv = out_path("cv.lcm");
   write_log(in, blind_scans(sim, 100, 110));
@@ -47,21 +50,29 @@ TEST(IcpDaemonRobustness, ScansWithAlmostNoValidBeamsFallBackToWheelOdometry) {
   const auto output = read_log(out);
   const auto motions = messages<sextant::scan_registration_t>(output, "ICP_MOTION");
   std::map<std::int64_t, Eigen::Isometry2d> odom_at;
-  for (const auto& o : messages<sextant::odometry2d_t>(sim, "ODOMETRY")) odom_at[o.utime] = iso2(o.x, o.y, o.theta);
+  for (const auto& o : messages<sextant::odometry2d_t>(sim, "ODOMETRY"))
+    odom_at[o.utime] = iso2(o.x, o.y, o.theta);
   const std::size_t n_scans = messages<sextant::laser_scan_t>(sim, "LIDAR_FRONT").size();
   ASSERT_GT(n_scans, 150u);
   ASSERT_EQ(motions.size(), n_scans);
   for (std::size_t k = 1; k < motions.size(); ++k) {
     const bool blind = k >= 100 && k < 110;
     ASSERT_EQ(motions[k].source, blind ? sextant::scan_registration_t::SOURCE_WHEEL_ODOMETRY
-                                       : sextant::scan_registration_t::SOURCE_ICP) << k;
+                                       : sextant::scan_registration_t::SOURCE_ICP)
+        << k;
     if (!blind) continue;
     // The fallback motion is the wheel-odometry delta between the two scan times.
-    const Eigen::Isometry2d d = odom_at[motions[k].reference_utime].inverse() * odom_at[motions[k].utime];
+    const Eigen::Isometry2d d =
+        odom_at[motions[k].reference_utime].inverse() * odom_at[motions[k].utime];
     EXPECT_NEAR(motions[k].translation[0], d.translation().x(), 1e-9);
     EXPECT_NEAR(motions[k].translation[1], d.translation().y(), 1e-9);
     EXPECT_EQ(motions[k].iterations, 0);
-    EXPECT_EQ(motions[k].cov[0], 0.0);  // unknown
+    // Its covariance is the wheel model's (the core's defaults, sensor at the base origin).
+    const sextant::lidar_odometry::LidarOdometryConfig core;
+    const Eigen::Matrix3d w =
+        core.covariance_scale * sextant::lidar_odometry::wheel_covariance<2>(d, core);
+    EXPECT_NEAR(motions[k].cov[0], w(0, 0), 1e-12 * w(0, 0));
+    EXPECT_NEAR(motions[k].cov[35], w(2, 2), 1e-12 * w(2, 2));
   }
   // The status said DEGRADED while falling back, and RUNNING again afterwards.
   bool degraded = false;
@@ -81,7 +92,8 @@ TEST(IcpDaemonRobustness, ScansWithAlmostNoValidBeamsFallBackToWheelOdometry) {
   ASSERT_EQ(run_daemon(in, cv, "--use_odometry=false"), 0) << read_file(cv + ".txt");
   const auto cvm = messages<sextant::scan_registration_t>(read_log(cv), "ICP_MOTION");
   ASSERT_EQ(cvm.size(), n_scans);
-  for (std::size_t k = 100; k < 110; ++k) EXPECT_EQ(cvm[k].source, sextant::scan_registration_t::SOURCE_CONSTANT_VELOCITY) << k;
+  for (std::size_t k = 100; k < 110; ++k)
+    EXPECT_EQ(cvm[k].source, sextant::scan_registration_t::SOURCE_CONSTANT_VELOCITY) << k;
 }
 
 TEST(IcpDaemonRobustness, BadInputIsCountedNeverACrash) {
@@ -96,7 +108,8 @@ TEST(IcpDaemonRobustness, BadInputIsCountedNeverACrash) {
     s.range_min = 0.05f;
     s.range_max = 30.0f;
     for (int i = 0; i < 360; ++i) {
-      const double a = s.angle_min + i * static_cast<double>(s.angle_increment), dx = std::cos(a), dy = std::sin(a);
+      const double a = s.angle_min + i * static_cast<double>(s.angle_increment), dx = std::cos(a),
+                   dy = std::sin(a);
       double r = 1e9;
       if (dx > 1e-9) r = std::min(r, (6.0 - x) / dx);
       if (dx < -1e-9) r = std::min(r, (0.0 - x) / dx);
@@ -111,7 +124,8 @@ TEST(IcpDaemonRobustness, BadInputIsCountedNeverACrash) {
   std::vector<Event> ev;
   std::mt19937_64 rng(5);
   std::int64_t t = 1'000'000;
-  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN(),
+              inf = std::numeric_limits<float>::infinity();
   for (int k = 0; k < 60; ++k, t += 100'000) {
     sextant::odometry2d_t o{};
     o.utime = t;

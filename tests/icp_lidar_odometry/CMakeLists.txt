@@ -1,2 +1,5 @@
 sextant_test(test_icp_lidar_odometry SOURCES test_lidar_odometry.cpp
   DEPS sextant::lidar_odometry sextant_icp_tools_common sextant::allocation_counter TIMEOUT 120)
+# Real data: the fused odometry on the first 1500 scans of fr079.clf against the corrected log.
+sextant_test(test_icp_lidar_odometry_real_data SOURCES test_lidar_odometry_real_data.cpp
+  DEPS sextant::lidar_odometry sextant::datasets sextant_icp_tools_common TIMEOUT 240)

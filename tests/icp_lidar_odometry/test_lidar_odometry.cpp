@@ -1,6 +1,7 @@
 // 2D lidar odometry on scans ray-cast in a synthetic polygon world along a known trajectory:
 // drift against ground truth, use of the odometry prediction, zero allocations per step,
-// empty scans and a featureless corridor falling back to the prediction. Segment errors of
+// empty scans; the fusion with the odometry against its closed form and in a corridor (the
+// odometry along the axis, the scan across it); KISS-ICP's adaptive threshold. Segment errors of
 // the evaluation tool against an analytic case.
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 #include "segment_errors.hpp"
 #include "sextant/allocation_counter/allocation_counter.hpp"
 #include "sextant/lidar_odometry/lidar_odometry.hpp"
+#include "sextant/lidar_odometry/odometry_fusion.hpp"
 
 namespace sextant::lidar_odometry {
 namespace {
@@ -36,8 +38,8 @@ std::vector<Segment> room_world() {
 }
 
 // Ray-cast a 360-beam scan (1 deg) from pose; range noise sigma [m].
-std::vector<V2> cast(const std::vector<Segment>& world, const Eigen::Isometry2d& pose, std::mt19937_64& rng,
-                     double sigma) {
+std::vector<V2> cast(const std::vector<Segment>& world, const Eigen::Isometry2d& pose,
+                     std::mt19937_64& rng, double sigma) {
   std::normal_distribution<double> noise(0.0, sigma);
   std::vector<V2> pts;
   const V2 o = pose.translation();
@@ -146,8 +148,30 @@ TEST(IcpLidarOdometry, StepDoesNotAllocate) {
   EXPECT_EQ(scope.count(), 0u);
 }
 
-TEST(IcpLidarOdometry, EmptyScanAndCorridorFallBack) {
+TEST(IcpLidarOdometry, FusedStepDoesNotAllocate) {
+  const auto world = room_world();
+  const auto truth = trajectory();
+  std::mt19937_64 rng(29);
+  LidarOdometry<2> lo(LidarOdometryConfig{});
+  std::vector<std::vector<V2>> scans;
+  std::vector<Eigen::Isometry2d> deltas;
+  for (std::size_t k = 0; k < 40; ++k) {
+    scans.push_back(cast(world, truth[k], rng, 0.01));
+    deltas.push_back(
+        k > 0 ? Eigen::Isometry2d(truth[k - 1].inverse() * truth[k] * pose2(0.01, 0.0, 0.005))
+              : Eigen::Isometry2d::Identity());
+  }
+  for (std::size_t k = 0; k < 20; ++k) (void)lo.step(scans[k], k > 0 ? &deltas[k] : nullptr);
+  std::size_t fused = 0;
+  AllocationScope scope;
+  for (std::size_t k = 20; k < 40; ++k) fused += lo.step(scans[k], &deltas[k]).fused ? 1 : 0;
+  EXPECT_EQ(scope.count(), 0u);
+  EXPECT_EQ(fused, 20u);
+}
+
+TEST(IcpLidarOdometry, EmptyScanAndCorridorFallBackWithoutFusion) {
   LidarOdometryConfig cfg;
+  cfg.fuse_odometry = false;
   LidarOdometry<2> lo(cfg);
   const std::vector<V2> empty;
   auto r = lo.step(empty);
@@ -161,8 +185,10 @@ TEST(IcpLidarOdometry, EmptyScanAndCorridorFallBack) {
   r = lo.step(cast(corridor, pose2(0.5, 0, 0), rng, 0.0), &delta);
   EXPECT_EQ(r.status, OdometryStatus::kFallback);
   EXPECT_TRUE(r.degenerate);
-  // The prediction is kept along the corridor.
+  EXPECT_FALSE(r.fused);
+  // The prediction is kept along the corridor, with the wheel model's covariance.
   EXPECT_NEAR(r.pose.translation().x(), 0.3, 1e-9);
+  EXPECT_TRUE(r.covariance.isApprox(cfg.covariance_scale * wheel_covariance<2>(delta, cfg)));
   EXPECT_EQ(lo.counters().fallbacks, 1u);
   EXPECT_EQ(lo.counters().empty_scans, 1u);
   // NaN points are skipped, not propagated.
@@ -170,6 +196,130 @@ TEST(IcpLidarOdometry, EmptyScanAndCorridorFallBack) {
   with_nan.push_back(V2(std::nan(""), 1.0));
   r = lo.step(with_nan);
   EXPECT_TRUE(r.pose.matrix().allFinite());
+}
+
+// The information-weighted combination against its closed form: prior P = diag(p), scan
+// information S = diag(s) with s_x = 0 (unobservable axis), scan increment z. Per axis
+// x* = s z / (1/p + s), Var = 1 / (1/p + s); along x the prior (0, variance p_x) is kept.
+TEST(IcpOdometryFusion, DiagonalCaseMatchesClosedForm) {
+  const Eigen::Vector3d p(0.04, 0.01, 0.002), sd(0.0, 1e4, 2e3), z(0.5, -0.03, 0.01);
+  const auto f =
+      fuse_increment<2>(Eigen::Matrix3d(p.asDiagonal()), z, Eigen::Matrix3d(sd.asDiagonal()));
+  for (int i = 0; i < 3; ++i) {
+    const double info = 1.0 / p(i) + sd(i);
+    EXPECT_NEAR(f.x(i), sd(i) * z(i) / info, 1e-12) << i;
+    EXPECT_NEAR(f.covariance(i, i), 1.0 / info, 1e-12) << i;
+  }
+  EXPECT_EQ(f.x(0), 0.0);
+  EXPECT_NEAR(f.covariance(0, 0), p(0), 1e-15);
+  // A rotated rank-one scan information constrains only its direction u: x* is the projection
+  // of z on u shrunk by s / (1/p + s) (isotropic prior p), nothing along the other direction.
+  const Eigen::Vector3d u = Eigen::Vector3d(1.0, 2.0, 0.0).normalized();
+  const double s = 500.0, iso = 0.01;
+  const auto g = fuse_increment<2>(Eigen::Matrix3d::Identity() * iso, z,
+                                   Eigen::Matrix3d(s * u * u.transpose()));
+  const Eigen::Vector3d expect = u * (s * u.dot(z) / (1.0 / iso + s));
+  EXPECT_LT((g.x - expect).norm(), 1e-12);
+}
+
+// A corridor (two parallel walls, nothing else within max_range): the registration's Hessian is
+// rank-deficient along the axis. The odometry says 0.3 m along and 0 across with a 0.02 rad
+// heading error; the truth is 0.5 m along, 0.05 m across, heading 0. The fused motion keeps the
+// odometry along the axis (0.3 m, variance that of the wheel model) and takes the scan across it
+// and in heading (0.05 m, 0 rad, variances far below the wheel model's). Noise-free ranges, so
+// the line normals are exact and the Hessian's axis row is zero.
+TEST(IcpOdometryFusion, CorridorAxisFollowsOdometryCrossAxisFollowsScan) {
+  LidarOdometryConfig cfg;
+  // Beyond ~5 m the 1-degree beams hit the walls metres apart, and a 6-neighbour normal fit
+  // there mixes both walls (a tilted normal that constrains the axis): keep the walls dense.
+  cfg.max_range = 4.0;
+  LidarOdometry<2> lo(cfg);
+  const std::vector<Segment> corridor = {{{-100, 1}, {100, 1}}, {{-100, -1}, {100, -1}}};
+  std::mt19937_64 rng(27);
+  (void)lo.step(cast(corridor, pose2(0, 0, 0), rng, 0.0));
+  const Eigen::Isometry2d delta = pose2(0.3, 0.0, 0.02);
+  const auto r = lo.step(cast(corridor, pose2(0.5, 0.05, 0.0), rng, 0.0), &delta);
+  ASSERT_EQ(r.status, OdometryStatus::kRegistered) << icp::to_string(r.registration) << " inliers "
+                                                   << r.inlier_ratio << " jump " << r.jump_rejected;
+  EXPECT_TRUE(r.fused);
+  EXPECT_TRUE(r.degenerate);
+  EXPECT_NEAR(r.delta.translation().x(), 0.3, 0.01);    // odometry along the axis
+  EXPECT_NEAR(r.delta.translation().y(), 0.05, 0.005);  // scan across it
+  EXPECT_NEAR(std::atan2(r.delta.linear()(1, 0), r.delta.linear()(0, 0)), 0.0,
+              0.003);  // scan heading
+  const Eigen::Matrix3d w = cfg.covariance_scale * wheel_covariance<2>(delta, cfg);
+  EXPECT_NEAR(r.covariance(0, 0), w(0, 0), 0.05 * w(0, 0));
+  EXPECT_LT(r.covariance(1, 1), 0.01 * w(1, 1));
+  EXPECT_LT(r.covariance(2, 2), 0.01 * w(2, 2));
+  // Without fusion the same registration is degenerate and falls back to the odometry entirely
+  // (across the axis too).
+  LidarOdometryConfig off = cfg;
+  off.fuse_odometry = false;
+  LidarOdometry<2> plain(off);
+  std::mt19937_64 rng2(27);
+  (void)plain.step(cast(corridor, pose2(0, 0, 0), rng2, 0.0));
+  const auto q = plain.step(cast(corridor, pose2(0.5, 0.05, 0.0), rng2, 0.0), &delta);
+  EXPECT_EQ(q.status, OdometryStatus::kFallback);
+  EXPECT_NEAR(q.delta.translation().y(), 0.0, 1e-9);
+}
+
+// The wheel model's diagonal: translation variance (a |t|)^2 + f_t^2 per axis, heading
+// (b theta)^2 + (c |t|)^2 + f_r^2.
+TEST(IcpOdometryFusion, WheelCovarianceModel) {
+  LidarOdometryConfig c;
+  c.odometry_translation_noise = 0.1;
+  c.odometry_rotation_noise = 0.2;
+  c.odometry_rotation_per_metre = 0.05;
+  c.odometry_translation_floor = 0.01;
+  c.odometry_rotation_floor = 0.002;
+  const auto w = wheel_covariance<2>(pose2(0.3, 0.4, -0.1), c);
+  EXPECT_NEAR(w(0, 0), 0.05 * 0.05 + 1e-4, 1e-15);
+  EXPECT_NEAR(w(1, 1), w(0, 0), 0.0);
+  EXPECT_NEAR(w(2, 2), 0.02 * 0.02 + 0.025 * 0.025 + 4e-6, 1e-15);
+  EXPECT_EQ(w(0, 1), 0.0);
+  EXPECT_EQ(w(0, 2), 0.0);
+}
+
+// KISS-ICP's adaptive threshold: delta = 2 r_max sin(theta / 2) + |t| of each model deviation,
+// sigma = RMS of delta over the samples whose predicted motion reached min_motion.
+TEST(IcpAdaptiveThreshold, SigmaIsTheRmsOfTheModelDeviation) {
+  AdaptiveThreshold th(2.0, 0.1, 10.0);
+  EXPECT_NEAR(th.sigma(), 2.0 / 3.0, 1e-15);  // gate at the initial threshold before samples
+  const Eigen::Isometry2d moving = pose2(0.2, 0.0, 0.0), parked = pose2(0.05, 0.0, 0.0);
+  th.update<2>(parked, pose2(1.0, 0.0, 0.5));  // below min_motion: ignored
+  EXPECT_EQ(th.samples(), 0u);
+  th.update<2>(moving, pose2(0.03, 0.04, 0.0));   // delta = 0.05
+  th.update<2>(moving, pose2(0.0, 0.0, 0.01));    // delta = 20 sin(0.005)
+  th.update<2>(moving, pose2(0.0, -0.1, -0.02));  // delta = 20 sin(0.01) + 0.1
+  EXPECT_EQ(th.samples(), 3u);
+  const double d1 = 0.05, d2 = 20.0 * std::sin(0.005), d3 = 20.0 * std::sin(0.01) + 0.1;
+  EXPECT_NEAR(th.sigma(), std::sqrt((d1 * d1 + d2 * d2 + d3 * d3) / 3.0), 1e-12);
+}
+
+// The gate used by step() is 3 sigma of the adaptive threshold (floored at min_threshold): a
+// prediction that is consistently 0.15 m short makes it grow to 3 * 0.15 m.
+TEST(IcpAdaptiveThreshold, StepGatesAtThreeSigmaOfTheModelDeviation) {
+  const auto world = room_world();
+  const auto truth = trajectory();
+  std::mt19937_64 rng(28);
+  LidarOdometryConfig cfg;
+  cfg.voxel_size = 0.05;
+  cfg.fuse_odometry = false;
+  LidarOdometry<2> lo(cfg);
+  AdaptiveThreshold expect(cfg.initial_threshold, cfg.min_motion, cfg.max_range);
+  OdometryResult<2> r;
+  for (std::size_t k = 0; k < 30; ++k) {
+    const Eigen::Isometry2d d = k > 0 ? Eigen::Isometry2d(truth[k - 1].inverse() * truth[k])
+                                      : Eigen::Isometry2d::Identity();
+    const Eigen::Isometry2d predicted = d * pose2(-0.15, 0.0, 0.0);
+    r = lo.step(cast(world, truth[k], rng, 0.0), k > 0 ? &predicted : nullptr);
+    if (k > 1) {
+      EXPECT_NEAR(r.threshold, std::max(3.0 * expect.sigma(), cfg.min_threshold), 1e-12) << k;
+    }
+    if (r.status == OdometryStatus::kRegistered)
+      expect.update<2>(predicted, Eigen::Isometry2d(predicted.inverse() * r.delta));
+  }
+  EXPECT_NEAR(r.threshold, 3.0 * 0.15, 0.05);
 }
 
 // The sanity gate: a prediction 0.6 m off that ICP corrects (the initial gate of 2 m reaches the
@@ -192,7 +342,8 @@ TEST(IcpLidarOdometry, CorrectionGateRejectsJumpsFromThePrediction) {
     const auto r = lo.step(cast(world, p1, rng, 0.0), &predicted);
     const Eigen::Isometry2d truth = p0.inverse() * p1;
     corrections[gated] = r.correction;
-    EXPECT_NEAR(r.correction, 0.6, 0.05);  // ICP stops within a few cm of the truth (epsilon 1e-4 per step)
+    EXPECT_NEAR(r.correction, 0.6,
+                0.05);  // ICP stops within a few cm of the truth (epsilon 1e-4 per step)
     EXPECT_EQ(r.jump_rejected, gated == 1);
     if (gated) {
       EXPECT_EQ(r.status, OdometryStatus::kFallback);
@@ -260,8 +411,10 @@ TEST(IcpLidarOdometry, MethodDefaultsPerDimension) {
   double max_line_diff = 0.0, max_point_diff = 0.0;
   for (const auto& scan : scans) {
     const auto d = by_default.step(scan), l = by_line.step(scan), t = by_point.step(scan);
-    max_line_diff = std::max(max_line_diff, (d.pose.matrix() - l.pose.matrix()).cwiseAbs().maxCoeff());
-    max_point_diff = std::max(max_point_diff, (d.pose.matrix() - t.pose.matrix()).cwiseAbs().maxCoeff());
+    max_line_diff =
+        std::max(max_line_diff, (d.pose.matrix() - l.pose.matrix()).cwiseAbs().maxCoeff());
+    max_point_diff =
+        std::max(max_point_diff, (d.pose.matrix() - t.pose.matrix()).cwiseAbs().maxCoeff());
   }
   EXPECT_EQ(max_line_diff, 0.0);
   EXPECT_GT(max_point_diff, 1e-9);

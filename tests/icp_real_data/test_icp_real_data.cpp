@@ -46,7 +46,7 @@ TEST(IcpRealData, Bun0ToBun4MatchesPclExpectation) {
   EXPECT_EQ(r.correspondences, source.points.size());
 }
 
-// velodyne_pair from identity at the settings of issue 6's accuracy lines and of bench_icp
+// velodyne_pair from identity at the settings of the README's accuracy lines and of bench_icp
 // (0.25 m voxels, point-to-plane, 1 m gate, 50 iterations, coarse-to-fine on every 4th point);
 // `normal_neighbors` and `coarse_stride` are the settings that vary.
 struct VelodyneRun {

@@ -52,6 +52,12 @@ ls "$stage/bin" | grep -v '^sextant-' && fail "bin/ holds executables not named 
 [ -f "$stage/include/sextant/laser_scan_t.hpp" ] || fail "generated message headers missing"
 [ -f "$stage/include/sextant/occupancy_grid/occupancy_grid.hpp" ] || fail "core headers missing"
 [ -f "$stage/share/sextant/lcmtypes/laser_scan_t.lcm" ] || fail ".lcm files missing"
+# The Java message types and sextant-spy, when the build has them (cmake/SextantBindings.cmake).
+if [ -f "$build/lcmtypes/sextant_lcmtypes.jar" ]; then
+  [ -f "$stage/share/java/sextant_lcmtypes.jar" ] || fail "share/java/sextant_lcmtypes.jar missing"
+  [ -x "$stage/bin/sextant-spy" ] || fail "bin/sextant-spy missing"
+  "$stage/bin/sextant-spy" --help > /dev/null || fail "sextant-spy --help"
+fi
 grep -q '^snapshot_dir = /var/lib/sextant/mapper$' "$stage/etc/sextant/mapper.conf" ||
   fail "mapper.conf does not keep maps in the unit's StateDirectory"
 echo "install: $(find "$stage" -type f | wc -l) files"
@@ -89,6 +95,10 @@ depends=$(dpkg-deb -f "$deb" Depends)
 echo "Depends: $depends"
 for p in liblcm1 libopencv-core libsystemd0 liboctomap libstdc++6 liblcm-bin; do
   echo "$depends" | grep -q "$p" || fail "Depends lacks $p"
+done
+recommends=$(dpkg-deb -f "$deb" Recommends)
+for p in liblcm-java libjchart2d-java java-runtime-headless; do
+  echo "$recommends" | grep -q "$p" || fail "Recommends lacks $p (sextant-spy needs it)"
 done
 dpkg-deb -e "$deb" "$out/deb-control"
 grep -qx /etc/sextant/mapper.conf "$out/deb-control/conffiles" || fail "configs are not conffiles"

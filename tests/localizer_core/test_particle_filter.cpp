@@ -43,15 +43,15 @@ pf::ParticleFilterConfig small_config() {
   c.update_min_d = 0.0;  // every 0.25 m step updates
   // The drawn world's odometry is noisier than Intel's (3 % of distance per 0.25 m step), so the
   // amcl-like wider settings, not the Intel-tuned defaults.
-  // Floors and the time-triggered update off (on by default since session 4): the drawn
+  // Floors and the time-triggered update off (on by default): the drawn
   // world's odometry sees every motion, so here they only add noise (TracksFromKnownStart,
-  // seed 9: RMSE 0.065 m with them, over its 0.05 m bound). Seeds 9, 1-5 (session 4): the
+  // seed 9: RMSE 0.065 m with them, over its 0.05 m bound). Seeds 9, 1-5: the
   // beam-skipping run diverges for 2 of the 6 with or without them (1, 4 without; 9, 5 with).
   c.motion = {0.2, 0.2, 0.2, 0.2, 0.0, 0.0};
   c.update_max_interval = 0.0;
   c.measurement.sigma_hit = 0.2;
   c.max_beams = 60;
-  // The estimate refinement (on by default since session 4b) off: these tests check the filter's
+  // The estimate refinement (on by default) off: these tests check the filter's
   // own cluster mean; RefinedEstimate* below check the refinement.
   c.refine_beams = 0;
   return c;
@@ -489,7 +489,7 @@ TEST(LocalizerFilter, RefinedEstimateFollowsAnUnseenTurnBeforeTheNextUpdate) {
 // its walls are 3 cells thick and the likelihood field is flat inside an obstacle (an endpoint
 // pushed into a wall scores as well as one on its face), so the best fit of the noisy scan sits
 // ~7 cm off; that is the model's, not the search's (the drawn run does not improve its RMSE
-// with the refinement either: README, session 4b).
+// with the refinement either: README).
 TEST(LocalizerFilter, RefinedEstimateIsTheScansBestFit) {
   const pf::Pose2 truth{9.0, 6.0, 0.4};
   const pf::Pose2 start{9.08, 5.94, 0.4 + 3.0 * M_PI / 180.0};
@@ -510,7 +510,7 @@ TEST(LocalizerFilter, RefinedEstimateIsTheScansBestFit) {
     sextant::AllocationScope scope;
     ASSERT_EQ(f.update(view(scan, step_utime(0))), pf::UpdateResult::kUpdated);
     EXPECT_EQ(scope.count(), 0u);
-    ASSERT_TRUE(f.estimate().localized);
+    ASSERT_TRUE(f.estimate().concentrated);  // the refinement runs while concentrated
     const pf::Pose2 est = f.estimate().pose;
     const std::vector<double> xs{truth.x, est.x}, ys{truth.y, est.y}, ts{truth.theta, est.theta};
     std::vector<double> score(2);

@@ -6,11 +6,11 @@ sextant_test(test_localizer_tiles
   TIMEOUT 60)
 sextant_test(test_localizer_lockstep
   SOURCES test_localizer_lockstep.cpp
-  DEPS sextant::particle_filter sextant::map_io sextant::lcmtypes PkgConfig::LCM
+  DEPS sextant::particle_filter sextant::io_map sextant::lcmtypes PkgConfig::LCM
   TIMEOUT 300)
 sextant_test(test_localizer_inputs
   SOURCES test_localizer_inputs.cpp
-  DEPS sextant::map_io sextant::lcmtypes PkgConfig::LCM ZLIB::ZLIB
+  DEPS sextant::io_map sextant::lcmtypes PkgConfig::LCM ZLIB::ZLIB
   TIMEOUT 300)
 sextant_test(test_localizer_live
   SOURCES test_localizer_live.cpp

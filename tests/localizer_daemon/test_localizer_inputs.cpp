@@ -12,7 +12,7 @@
 #include <sextant/odometry2d_t.hpp>
 
 #include "localizer_test_support.hpp"
-#include "sextant/map_io/ros_map.hpp"
+#include "sextant/io/ros_map.hpp"
 
 using namespace loctest;
 

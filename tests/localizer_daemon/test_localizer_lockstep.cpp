@@ -8,7 +8,7 @@
 #include <sextant/particle_set_t.hpp>
 
 #include "localizer_test_support.hpp"
-#include "sextant/map_io/ros_map.hpp"
+#include "sextant/io/ros_map.hpp"
 #include "sextant/particle_filter/particle_filter.hpp"
 
 using namespace loctest;
@@ -33,6 +33,7 @@ TEST(LocalizerLockstep, TwoRunsAreByteIdenticalAndTrackGroundTruth) {
 
   const auto out = read_log(out1);
   std::size_t scans = 0, particle_sets = 0;
+  int localized_sets = 0;
   for (const Event& e : in) scans += e.channel == "LIDAR_FRONT";
   sextant::pose2d_t last_pose{};
   bool have_pose = false;
@@ -56,6 +57,16 @@ TEST(LocalizerLockstep, TwoRunsAreByteIdenticalAndTrackGroundTruth) {
     if (have_pose) {
       EXPECT_LT(std::hypot(mx / w - last_pose.x, my / w - last_pose.y), 0.15) << ps.utime;
     }
+    // The modes of the full set: tracking from a known start holds one dominant mode, at the
+    // estimate, and the set says localized as the status does.
+    EXPECT_GE(ps.modes, 1);
+    EXPECT_GE(ps.mode_weight[0], 0.6) << ps.utime;
+    EXPECT_LE(ps.mode_weight[1], 0.1 * ps.mode_weight[0]) << ps.utime;
+    if (have_pose) {
+      EXPECT_LT(std::hypot(ps.mode_x[0] - last_pose.x, ps.mode_y[0] - last_pose.y), 0.15)
+          << ps.utime;
+      localized_sets += ps.localized;
+    }
   }
   EXPECT_NEAR(static_cast<double>(particle_sets), kSimSeconds / 2.0, 2.0);  // every particles_period = 2 s
   const TrackError err = track_error(in, out);
@@ -72,6 +83,8 @@ TEST(LocalizerLockstep, TwoRunsAreByteIdenticalAndTrackGroundTruth) {
   ASSERT_TRUE(last_status(out, st));
   EXPECT_EQ(st.steady_state_allocations, 0) << st.detail;
   EXPECT_EQ(detail_value(st.detail, "localized"), 1) << st.detail;
+  EXPECT_EQ(detail_value(st.detail, "modes"), 1) << st.detail;
+  EXPECT_GT(localized_sets, 0);
   EXPECT_EQ(detail_value(st.detail, "drops"), 0) << st.detail;
   EXPECT_GT(detail_value(st.detail, "updates"), 100) << st.detail;
   // The status before the final one carries the daemon's state (the final one says STOPPING).

@@ -184,8 +184,8 @@ double endpoints_explained(const std::vector<sextant::datasets::LaserScanRecord>
 // The map of those very scans must explain them; with no-return readings traced free for 30 m
 // (the SICK also reports "no return" on glass and dark surfaces) the hall's furniture and walls
 // were erased: 14.9 % of the endpoints within 0.1 m of an obstacle there, against 93.9 % with
-// the default, which ignores no-return readings as the main job's mapper run does (session 4,
-// miss probability 0.4). With the eval map's miss probability since session 5 (0.46) each miss
+// the default, which ignores no-return readings as the main job's mapper run does (miss
+// probability 0.4). With the eval map's miss probability 0.46 each miss
 // erases less: 61.1 % traced, 97.9 % ignored.
 TEST(LocalizerMapFromLog, Fr079HallScansAreExplainedByTheirMap) {
   const std::string path = SEXTANT_SHARED_DATA_DIR "/radish/freiburg-079-corrected.log.gz";
@@ -214,7 +214,7 @@ TEST(LocalizerMapFromLog, Fr079HallScansAreExplainedByTheirMap) {
 // passes, so with 0.4 cells where other beams of the same surface ended (range noise, other
 // viewpoints) are erased and the surfaces in the map lie behind where the scans saw them:
 // FR-079's reference scans fit the map best 2.3 cm ahead of their own poses (laser frame), and
-// the filter tracks 3 cm ahead (core/particle_filter/README.md, session 5). Measured here on the
+// the filter tracks 3 cm ahead (core/particle_filter/README.md). Measured here on the
 // reference scans themselves: the share of endpoints whose own cell is an obstacle.
 TEST(LocalizerMapFromLog, Fr079MissProbabilityKeepsSurfacesWhereTheScansSawThem) {
   const std::string path = SEXTANT_SHARED_DATA_DIR "/radish/freiburg-079-corrected.log.gz";

@@ -450,6 +450,50 @@ TEST(LogplayerConvert, DroppedLeadingZeroStampsAreRepaired) {
   EXPECT_GT(worst_off, 300'000);  // without the repair the stamps are off by up to 0.9 s
 }
 
+// Lines stamped earlier than the reorder window reaches are sent late and counted as
+// out-of-order, as the README says: one 3.4 s older than the line before it (window 2 s), one
+// stamped before the log's first message. Nothing is lost; --start still skips by stamp.
+TEST(LogplayerConvert, LinesOlderThanTheReorderWindowAreSentLateAndCounted) {
+  const std::string in = out_path("late_lines.clf");
+  std::vector<double> stamps;
+  for (int k = 0; k < 50; ++k) stamps.push_back(1000.0 + 0.1 * k);
+  stamps[40] = 1000.5;  // 3.4 s older than line 39
+  stamps[45] = 995.0;   // 5 s before the first line, which has been sent by then
+  {
+    std::ofstream f(in);
+    for (std::size_t k = 0; k < stamps.size(); ++k) {
+      char s[32];
+      std::snprintf(s, sizeof s, "%.6f", stamps[k]);
+      f << "ODOM " << 0.01 * static_cast<double>(k)
+        << " 0.000000 0.000000 0.100000 0.000000 0.000000 " << s << " nohost " << s << "\n";
+    }
+  }
+  const std::string out = out_path("late_lines.lcmlog");
+  std::string msg;
+  ASSERT_EQ(convert({"--stamp-repair", "off", in, out}, &msg), 0) << msg;
+  EXPECT_NE(msg.find("wrote 50 messages"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("out-of-order 2;"), std::string::npos) << msg;
+  std::vector<std::int64_t> got;
+  for (const auto& e : read_log(out))
+    if (e.channel == "ODOMETRY") got.push_back(decode<sextant::odometry2d_t>(e).utime);
+  ASSERT_EQ(got.size(), stamps.size());
+  EXPECT_NE(std::find(got.begin(), got.end(), 995'000'000LL), got.end());
+  EXPECT_NE(std::find(got.begin(), got.end(), 1000'500'000LL), got.end());
+  // Every other message in time order; the two late ones come after newer ones.
+  std::vector<std::int64_t> in_order;
+  for (const std::int64_t t : got)
+    if (t != 995'000'000LL && t != 1000'500'000LL) in_order.push_back(t);
+  EXPECT_TRUE(std::is_sorted(in_order.begin(), in_order.end()));
+  // --start 1 skips what is earlier than first + 1 s: lines 0-9 and both late ones.
+  ASSERT_EQ(convert({"--stamp-repair", "off", "--start", "1", in, out}, &msg), 0) << msg;
+  got.clear();
+  for (const auto& e : read_log(out))
+    if (e.channel == "ODOMETRY") got.push_back(decode<sextant::odometry2d_t>(e).utime);
+  EXPECT_EQ(std::find(got.begin(), got.end(), 995'000'000LL), got.end());
+  EXPECT_EQ(std::find(got.begin(), got.end(), 1000'500'000LL), got.end());
+  EXPECT_EQ(got.size(), 38u);
+}
+
 // A laser writing "no return" as 32.77 m: the converter detects the code from a first pass,
 // says so, and writes it as every scan's range_max (so the mapper, the localizer and the
 // offline tools treat exactly those beams as no return); --no-return-range overrides it.

@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "sextant/map_io/atomic_file.hpp"
-#include "sextant/map_io/grid_map.hpp"
-#include "sextant/map_io/map_crop.hpp"
-#include "sextant/map_io/pgm.hpp"
-#include "sextant/map_io/png_render.hpp"
-#include "sextant/map_io/ros_map.hpp"
+#include "sextant/io/atomic_file.hpp"
+#include "sextant/io/grid_map.hpp"
+#include "sextant/io/map_crop.hpp"
+#include "sextant/io/pgm.hpp"
+#include "sextant/io/png_render.hpp"
+#include "sextant/io/ros_map.hpp"
 
 namespace fs = std::filesystem;
 using namespace sextant::map_io;
@@ -216,6 +216,9 @@ TEST(MapIo, MalformedPgmErrorsNameFileAndProblem) {
   EXPECT_NE(parse_pgm("P5\n0 2\n255\n", "f.pgm", img).find("is empty"), std::string::npos);
   EXPECT_NE(parse_pgm("P5\n2 2\n70000\n", "g.pgm", img).find("maxval 70000"), std::string::npos);
   EXPECT_NE(parse_pgm("P5\n99999 99999\n255\n", "h.pgm", img).find("exceeds the limit"), std::string::npos);
+  // 2^32 x 2^32 pixels: the product wraps to 0 in 64 bits; each side is checked first.
+  EXPECT_NE(parse_pgm("P5\n4294967296 4294967296\n255\n", "o.pgm", img).find("exceeds the limit"),
+            std::string::npos);
   EXPECT_EQ(parse_pgm("P2\n2 2\n255\n1 2 3\n", "i.pgm", img), "i.pgm: header says 2x2 but holds 3 values");
   EXPECT_NE(parse_pgm("P2\n2 1\n255\n1\nzz\n", "j.pgm", img).find("j.pgm: line 5: pixel 1 is not a number"),
             std::string::npos);

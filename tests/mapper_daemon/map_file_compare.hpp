@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include <sextant/map_io/ros_map.hpp>
+#include <sextant/io/ros_map.hpp>
 
 #include "sextant/map_tools/grid_compare.hpp"
 

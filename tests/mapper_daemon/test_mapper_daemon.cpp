@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include <sextant/map_io/ros_map.hpp>
+#include <sextant/io/ros_map.hpp>
 
 #include "sextant/map_tools/grid_compare.hpp"
 #include "sextant/mapper/pose_buffer.hpp"

@@ -1,6 +1,5 @@
 // kill -9 of the mapper mid-replay, then a restart from its last snapshot: the finished map
-// agrees with an uninterrupted run (issue 4: "a killed mapper loses at most one snapshot
-// period"). The drive explores a 60 m corridor from one end to the other, so the map at the
+// agrees with an uninterrupted run (a killed mapper loses at most one snapshot period). The drive explores a 60 m corridor from one end to the other, so the map at the
 // moment of the kill is visibly incomplete and the restart has real work to do.
 #include <gtest/gtest.h>
 #include <lcm/eventlog.h>
@@ -20,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include <sextant/map_io/ros_map.hpp>
+#include <sextant/io/ros_map.hpp>
 
 #include "room_log.hpp"
 #include "map_file_compare.hpp"
@@ -112,12 +111,16 @@ int run_to_end(const std::vector<std::string>& args, const std::string& out) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// grid_utime from <snap>/resume.txt, or -1.
+// grid_utime from the manifest of the committed snapshot (<snap>/restore/manifest), or -1.
 long long snapshot_utime(const std::string& snap) {
-  std::istringstream in(read_all(snap + "/resume.txt"));
-  std::string key;
-  long long v = -1;
-  if (in >> key >> v && key == "grid_utime") return v;
+  std::istringstream in(read_all(snap + "/restore/manifest"));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string key;
+    long long v = -1;
+    if (ls >> key >> v && key == "grid_utime") return v;
+  }
   return -1;
 }
 

@@ -1,5 +1,5 @@
 // The daemon's Intel map (log converter -> lockstep daemon) against the offline tool's
-// (sextant-map-from-carmen) on the same beams and poses. Session 1 measured 92.6%: its daemon run
+// (sextant-map-from-carmen) on the same beams and poses. With the no-return readings handled differently (92.6%): the daemon run
 // (tools/run-main-job) ignored no-return readings (--no_return_free_range 0) while the offline
 // tool traces them free up to the max range (that saved map equals today's daemon with
 // --no_return_free_range 0 cell for cell). With the same settings the two differ only because
@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include <sextant/map_io/ros_map.hpp>
+#include <sextant/io/ros_map.hpp>
 
 #include "map_file_compare.hpp"
 #include "sextant/map_tools/grid_compare.hpp"

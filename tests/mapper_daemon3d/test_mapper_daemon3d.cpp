@@ -227,8 +227,8 @@ TEST(MapperDaemon3d, RestartFromTheSnapshotContinuesTheSameTree) {
   const std::string sim = make_sim_log(d);
   const std::vector<Event> in = read_log(sim);
   ASSERT_FALSE(in.empty());
-  // First half of the log, then (the "restart") the whole log: the restored map3d.ot plus
-  // resume.txt make the daemon skip the clouds it already has and insert the rest.
+  // First half of the log, then (the "restart") the whole log: the restored snapshot (tree and
+  // resume point) makes the daemon skip the clouds it already has and insert the rest.
   const std::int64_t mid = in[in.size() / 2].timestamp;
   std::vector<Event> head;
   for (const Event& e : in)

@@ -15,7 +15,7 @@
 #include <numbers>
 #include <string>
 
-#include <sextant/map_io/ros_map.hpp>
+#include <sextant/io/ros_map.hpp>
 
 #include "sextant/map_tools/grid_compare.hpp"
 #include "sextant/map_tools/octree_compare.hpp"
@@ -159,14 +159,30 @@ TEST(MapperTools, ClisEndToEndOnSyntheticCarmenLog) {
   EXPECT_NE(last_output().find("20 trajectory poses (0 outside"), std::string::npos) << last_output();
   {
     // Default crop: every known cell but the outermost 0.1 % per side, the trajectory, plus
-    // 1 m; --full: the whole canvas. The crop is exactly a window of the full picture.
-    ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut + "/room.tum --out " + kOut + "/c.png"), 0) << last_output();
+    // 1 m; --full: the whole canvas. Without the legend and scale bar (drawn in the corners of
+    // each picture) the crop is exactly a window of the full picture.
+    ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut +
+                  "/room.tum --out " + kOut + "/a.png"),
+              0)
+        << last_output();
+    ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut +
+                  "/room.tum --out " + kOut + "/c.png --no-annotations"),
+              0)
+        << last_output();
     int c0 = 0, c1 = 0, r0 = 0, r1 = 0;
     const auto at = last_output().find("map cells ");
     ASSERT_NE(at, std::string::npos) << last_output();
     ASSERT_EQ(std::sscanf(last_output().c_str() + at, "map cells %d..%d x %d..%d", &c0, &c1, &r0, &r1), 4);
-    ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut + "/room.tum --out " + kOut + "/f.png --full"), 0) << last_output();
+    ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut +
+                  "/room.tum --out " + kOut + "/f.png --full --no-annotations"),
+              0)
+        << last_output();
     const cv::Mat crop = cv::imread(kOut + "/c.png", cv::IMREAD_UNCHANGED);
+    const cv::Mat annotated = cv::imread(kOut + "/a.png", cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(annotated.size(), crop.size());
+    cv::Mat marks;
+    cv::absdiff(annotated, crop, marks);
+    EXPECT_GT(cv::countNonZero(marks.reshape(1)), 0);  // legend and scale bar drawn
     const cv::Mat full = cv::imread(kOut + "/f.png", cv::IMREAD_UNCHANGED);
     ASSERT_EQ(full.cols, m.width);
     ASSERT_EQ(full.rows, m.height);

@@ -2,21 +2,23 @@
 // truncated / wrong-fingerprint payloads counted and survived, status contents, signals.
 #include <gtest/gtest.h>
 #include <lcm/lcm.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <condition_variable>
+#include <cstring>
+#include <limits>
+#include <mutex>
+#include <numeric>
+#include <random>
 #include <sextant/allocation_counter/allocation_counter.hpp>
 #include <sextant/daemon_status_t.hpp>
 #include <sextant/point_cloud_t.hpp>
 #include <sextant/pose2d_t.hpp>
 #include <sextant/runtime/daemon.hpp>
 #include <sextant/runtime/latency_window.hpp>
-
-#include <algorithm>
-#include <array>
-#include <atomic>
-#include <cmath>
-#include <cstring>
-#include <limits>
-#include <numeric>
-#include <random>
 #include <thread>
 
 #include "echo_daemon.hpp"
@@ -371,6 +373,92 @@ TEST(RuntimeDaemon, SteadyStateHandlersAllocateNothingAndStatusMatches) {
   EXPECT_LE(s.latency_p50, s.latency_p99);
   EXPECT_LE(s.latency_p99, s.latency_max);
   EXPECT_GT(s.latency_max, 0.0);
+}
+
+namespace {
+// A helper thread a handler hands work to and waits for, as the grid and octree cores do with
+// their insertion workers. Each job makes `allocations` heap allocations on the helper thread.
+class Helper {
+ public:
+  Helper() : thread_([this] { loop(); }) {}
+  ~Helper() {
+    {
+      std::lock_guard<std::mutex> l(m_);
+      quit_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void run(int allocations) {
+    std::unique_lock<std::mutex> l(m_);
+    job_ = allocations;
+    cv_.notify_all();
+    cv_.wait(l, [this] { return job_ < 0; });
+  }
+
+ private:
+  void loop() {
+    std::unique_lock<std::mutex> l(m_);
+    while (true) {
+      cv_.wait(l, [this] { return quit_ || job_ >= 0; });
+      if (quit_) return;
+      for (int i = 0; i < job_; ++i) {
+        // ::operator new itself (not a new-expression, which the compiler may elide).
+        void* p = ::operator new(64);
+        sink_ = p;
+        ::operator delete(p);
+      }
+      job_ = -1;
+      cv_.notify_all();
+    }
+  }
+  std::mutex m_;
+  std::condition_variable cv_;
+  int job_ = -1;
+  bool quit_ = false;
+  void* volatile sink_ = nullptr;
+  std::thread thread_;  // last: started once the members above exist
+};
+}  // namespace
+
+// Positive control of the allocation accounting: allocations a helper thread makes while the
+// handler waits for it are steady-state allocations of the daemon (and shown as other threads'
+// in the status detail); the same handler with a job that allocates nothing counts 0.
+TEST(RuntimeDaemon, AllocationsOfHelperThreadsCountAsTheHandlers) {
+  for (const int per_message : {0, 3}) {
+    rt::ParamTable params;
+    rt::Daemon d("helper", params);
+    std::vector<const char*> argv = {"helper", "--lcm_url=memq://", "--alloc_warmup=2",
+                                     "--status_period=3600"};
+    ASSERT_EQ(d.configure(static_cast<int>(argv.size()), argv.data()), std::nullopt);
+    Helper helper;
+    std::int64_t handled = 0;
+    d.subscribe<sextant::pose2d_t>("POSE", [&](const sextant::pose2d_t&) {
+      helper.run(per_message);
+      ++handled;
+    });
+    sextant::pose2d_t p{};
+    p.frame = "map";
+    p.child_frame = "base";
+    const int n = 50;
+    for (int i = 0; i < n; ++i) {
+      p.utime = 1000 + i * 1000;
+      const auto bytes = encode(p);
+      lcm_publish(d.lcm(), "POSE", bytes.data(), static_cast<unsigned>(bytes.size()));
+      ASSERT_TRUE(d.poll(0));
+    }
+    ASSERT_EQ(handled, n);
+    // The first alloc_warmup messages are warm-up; every later one made per_message.
+    EXPECT_EQ(d.steady_state_allocations(), static_cast<std::int64_t>(per_message) * (n - 2));
+    EXPECT_EQ(d.other_thread_allocations(), static_cast<std::int64_t>(per_message) * (n - 2));
+    const std::string detail = d.status().detail;
+    if (per_message > 0)
+      EXPECT_NE(detail.find("alloc_other_threads=" + std::to_string(per_message * (n - 2))),
+                std::string::npos)
+          << detail;
+    else
+      EXPECT_EQ(detail.find("alloc_other_threads"), std::string::npos) << detail;
+  }
 }
 
 TEST(RuntimeDaemon, StatusTimerPublishesOnTheTimeoutPath) {

@@ -203,6 +203,24 @@ TEST(RuntimeWireGuard, RandomBitFlipsAreEitherRejectedOrDecodeCleanly) {
   EXPECT_GT(rejected, 100);
 }
 
+// A string's one NUL must be its last byte: lcm-gen's encode() writes strlen() bytes, so a NUL
+// inside would make the decoded message re-encode shorter than getEncodedSize().
+TEST(RuntimeWireGuard, StringsHoldingANulAreRejected) {
+  sextant::pose2d_t pose{};
+  pose.frame = "map";
+  pose.child_frame = "base";
+  const auto good = encode(pose);
+  const char* layout = rt::WireLayout<sextant::pose2d_t>::value;
+  ASSERT_TRUE(rt::wire_ok(layout, good.data(), static_cast<long>(good.size())));
+  const std::size_t child = 8 + 8 + 4 + 4 + 4;  // fingerprint, utime, "map\0", child's length
+  auto inner = good;
+  inner[child + 2] = 0;  // "ba\0e\0"
+  EXPECT_FALSE(rt::wire_ok(layout, inner.data(), static_cast<long>(inner.size())));
+  auto unterminated = good;
+  unterminated[child + 4] = '?';  // "base?" without its NUL
+  EXPECT_FALSE(rt::wire_ok(layout, unterminated.data(), static_cast<long>(unterminated.size())));
+}
+
 TEST(RuntimeWireGuard, MalformedLayoutsAreRejected) {
   const auto buf = encode(rt::testing::make_scan(3, 1, 0));
   const long n = static_cast<long>(buf.size());

@@ -15,8 +15,8 @@
 #include <string>
 
 #include "sextant/grid_raycast/grid_raycaster.hpp"
-#include "sextant/map_io/atomic_file.hpp"
-#include "sextant/map_io/ros_map.hpp"
+#include "sextant/io/atomic_file.hpp"
+#include "sextant/io/ros_map.hpp"
 #include "sextant/sim/floor_plan.hpp"
 #include "sextant/sim/odometry_noise.hpp"
 #include "sextant/sim/simulation.hpp"

@@ -29,7 +29,7 @@
 #include <vector>
 
 #include "sextant/ball_detector/ball_detector.hpp"
-#include "sextant/color_training/color_model_file.hpp"
+#include "sextant/io/color_model_file.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
 #include "sextant/tracker/tracker_config.hpp"
 
@@ -177,7 +177,7 @@ TEST(TrackerDaemon, LockstepTwiceIsByteIdenticalAndEqualsTheCoresInProcess) {
 
   // The cores in-process on OpenCV-decoded frames, same parameters.
   sextant::ball_detector::ColorModel cm;
-  ASSERT_EQ(sextant::color_training::read_color_model(model, cm), "");
+  ASSERT_EQ(sextant::io::read_color_model(model, cm), "");
   sextant::ball_detector::BallDetectorConfig dc;
   dc.min_area = 4;
   sextant::ball_detector::BallDetector det(dc, cm);

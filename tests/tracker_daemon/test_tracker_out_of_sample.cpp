@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "sextant/ball_detector/ball_detector.hpp"
-#include "sextant/color_training/color_model_file.hpp"
+#include "sextant/io/color_model_file.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
 #include "sextant/tracker/tracker_config.hpp"
 
@@ -190,7 +190,7 @@ class TrackerOutOfSample : public ::testing::Test {
     if (!fs::exists(kW2 + "training5/frames")) return;  // each test skips naming the folder
     const std::string m = train_model(dir_);
     train_error_ = m.empty() ? "sextant-train-color failed (see " + dir_ + "/train_*.txt)"
-                             : sextant::color_training::read_color_model(m, model_);
+                             : sextant::io::read_color_model(m, model_);
     have_model_ = train_error_.empty();
   }
   Score score(const std::string& set, const char* tuned) {
@@ -307,7 +307,7 @@ TEST_F(TrackerOutOfSample, ColourModelVariantsUnderChangingLight) {
   for (const char* recall : {"0.99", "0.999"}) {
     for (const char* space : {"rgb", "ycrcb", "hsv"}) {
       sb::ColorModel m;
-      ASSERT_EQ(sextant::color_training::read_color_model(train_model(dir_, space, recall), m), "")
+      ASSERT_EQ(sextant::io::read_color_model(train_model(dir_, space, recall), m), "")
           << space;
       sextant::tracker::TrackerConfig cfg;
       const Score s5 = run("training5", m, cfg), s6 = run("training6", m, cfg),
@@ -359,7 +359,7 @@ TEST(TrackerDefaultMinArea, W1SpecksDroppedBallsKept) {
                           "/train.txt 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   sb::ColorModel model;
-  ASSERT_EQ(sextant::color_training::read_color_model(dir + "/model.txt", model), "");
+  ASSERT_EQ(sextant::io::read_color_model(dir + "/model.txt", model), "");
   for (int min_area : {sextant::tracker::TrackerConfig().detector.min_area, 4}) {
     sextant::tracker::TrackerConfig cfg;
     cfg.detector.min_area = min_area;

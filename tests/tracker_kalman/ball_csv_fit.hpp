@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "ball_csv_scoring.hpp"
-#include "sextant/kalman/w2_ball_csv_config.hpp"
+#include "w2_ball_csv_config.hpp"
 
 namespace ball_csv {
 

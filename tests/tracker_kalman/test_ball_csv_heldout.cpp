@@ -15,7 +15,7 @@
 
 #include "ball_csv_fit.hpp"
 #include "ball_csv_scoring.hpp"
-#include "sextant/kalman/w2_ball_csv_config.hpp"
+#include "w2_ball_csv_config.hpp"
 
 namespace sk = sextant::kalman;
 

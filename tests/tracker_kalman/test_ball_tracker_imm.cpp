@@ -18,7 +18,7 @@
 #include "sextant/allocation_counter/allocation_counter.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
 #include "sextant/kalman/chi_square.hpp"
-#include "sextant/kalman/w2_ball_csv_config.hpp"
+#include "w2_ball_csv_config.hpp"
 
 namespace sk = sextant::kalman;
 

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "plane_fit.hpp"
-#include "sextant/color_training/color_model_file.hpp"
+#include "sextant/io/color_model_file.hpp"
 #include "sextant/color_training/labelled_pixels.hpp"
 
 namespace ct = sextant::color_training;
@@ -48,9 +48,9 @@ sb::ColorModel sample_model() {
 TEST(TrackerColorModelFile, RoundTripIsExact) {
   const sb::ColorModel m = sample_model();
   const std::string p = out_dir() + "/model.txt";
-  ASSERT_EQ(ct::write_color_model(p, m), "");
+  ASSERT_EQ(sextant::io::write_color_model(p, m), "");
   sb::ColorModel r;
-  ASSERT_EQ(ct::read_color_model(p, r), "");
+  ASSERT_EQ(sextant::io::read_color_model(p, r), "");
   EXPECT_EQ(r.space, m.space);
   EXPECT_EQ(r.threshold, m.threshold);
   ASSERT_TRUE(r.has_background);
@@ -69,7 +69,7 @@ const char* kGood =
 
 std::string error_of(const std::string& name, std::string text) {
   sb::ColorModel m;
-  return ct::read_color_model(write(name, text), m);
+  return sextant::io::read_color_model(write(name, text), m);
 }
 
 TEST(TrackerColorModelFile, MalformedModelsGiveClearErrors) {
@@ -93,16 +93,16 @@ TEST(TrackerColorModelFile, MalformedModelsGiveClearErrors) {
   EXPECT_TRUE(has(error_of("empty.txt", "# nothing\n"), "empty file"));
   EXPECT_TRUE(has(error_of("trail.txt", std::string(kGood) + "extra 1\n"), "unexpected content"));
   sb::ColorModel m;
-  EXPECT_TRUE(has(ct::read_color_model(out_dir() + "/absent.txt", m), "cannot open"));
+  EXPECT_TRUE(has(sextant::io::read_color_model(out_dir() + "/absent.txt", m), "cannot open"));
 }
 
 TEST(TrackerColorModelFile, PixelCsvAndRegionsParsing) {
   Eigen::Matrix<double, 3, Eigen::Dynamic> px;
-  EXPECT_EQ(ct::read_pixel_csv(write("px.csv", "r,g,b\n1,2,3\n4,5,6\n"), px), "");
+  EXPECT_EQ(sextant::io::read_pixel_csv(write("px.csv", "r,g,b\n1,2,3\n4,5,6\n"), px), "");
   EXPECT_EQ(px.cols(), 2);
   EXPECT_EQ(px(2, 1), 6);
-  EXPECT_NE(ct::read_pixel_csv(write("px2.csv", "r,g,b\n1,2,300\n"), px).find("px2.csv:2: field 3"), std::string::npos);
-  EXPECT_NE(ct::read_pixel_csv(write("px3.csv", "r,g,b\n"), px).find("no pixels"), std::string::npos);
+  EXPECT_NE(sextant::io::read_pixel_csv(write("px2.csv", "r,g,b\n1,2,300\n"), px).find("px2.csv:2: field 3"), std::string::npos);
+  EXPECT_NE(sextant::io::read_pixel_csv(write("px3.csv", "r,g,b\n"), px).find("no pixels"), std::string::npos);
   std::vector<ct::RegionLabel> labels;
   EXPECT_EQ(ct::read_regions(write("reg.csv", "# c\nimg.png,circle,10,20,3\n/abs.png,rect,1,2,3,4\n"), labels), "");
   ASSERT_EQ(labels.size(), 2u);

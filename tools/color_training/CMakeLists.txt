@@ -1,11 +1,12 @@
-# Colour model training: the model file format + labelled-pixel loaders (library shared with the
-# render tool and the tracker daemon) and the sextant-train-color command.
-add_library(sextant_color_model_file STATIC src/color_model_file.cpp src/labelled_pixels.cpp)
-target_include_directories(sextant_color_model_file PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sextant_color_model_file PUBLIC sextant::ball_detector opencv_core opencv_imgcodecs)
-sextant_target_warnings(sextant_color_model_file)
-add_library(sextant::color_model_file ALIAS sextant_color_model_file)
+# Colour model training: labelled-pixel loaders (shared with the render tool and the tests) and
+# the sextant-train-color command. The model file format itself is io/color_model.
+add_library(sextant_color_training STATIC src/labelled_pixels.cpp)
+target_include_directories(sextant_color_training PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sextant_color_training PUBLIC sextant::io_color_model sextant::ball_detector
+  opencv_core opencv_imgcodecs)
+sextant_target_warnings(sextant_color_training)
+add_library(sextant::color_training ALIAS sextant_color_training)
 
 add_executable(sextant-train-color src/train_color_main.cpp)
-target_link_libraries(sextant-train-color PRIVATE sextant::color_model_file)
+target_link_libraries(sextant-train-color PRIVATE sextant::color_training)
 sextant_target_warnings(sextant-train-color)

@@ -12,10 +12,10 @@ add_library(sextant_simulator STATIC
   src/waypoint_file.cpp
   src/wheel_sensors.cpp)
 target_include_directories(sextant_simulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sextant_simulator PUBLIC sextant::map_io sextant::grid_raycast sextant::lcmtypes Eigen3::Eigen)
+target_link_libraries(sextant_simulator PUBLIC sextant::io_map sextant::grid_raycast sextant::lcmtypes Eigen3::Eigen)
 sextant_target_warnings(sextant_simulator)
 add_library(sextant::simulator ALIAS sextant_simulator)
 
 add_executable(sextant-sim src/main.cpp)
-target_link_libraries(sextant-sim PRIVATE sextant::simulator)
+target_link_libraries(sextant-sim PRIVATE sextant::simulator sextant::map_picture)
 sextant_target_warnings(sextant-sim)

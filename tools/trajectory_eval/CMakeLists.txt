@@ -6,12 +6,13 @@ add_library(sextant_trajectory_eval STATIC
   src/radish_log.cpp
   src/map_from_log.cpp
   src/offline_localization.cpp
+  src/localization_trials.cpp
   src/odometry_repair.cpp
   src/trajectory_png.cpp)
 target_include_directories(sextant_trajectory_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sextant_trajectory_eval
-  PUBLIC sextant::particle_filter sextant::datasets sextant::map_io sextant::occupancy_grid
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+  PUBLIC sextant::particle_filter sextant::datasets sextant::io_map sextant::occupancy_grid
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs sextant::map_picture)
 sextant_target_warnings(sextant_trajectory_eval)
 add_library(sextant::trajectory_eval ALIAS sextant_trajectory_eval)
 
@@ -22,3 +23,8 @@ sextant_target_warnings(sextant-localize-eval)
 add_executable(sextant-traj-eval src/traj_eval_main.cpp)
 target_link_libraries(sextant-traj-eval PRIVATE sextant::trajectory_eval)
 sextant_target_warnings(sextant-traj-eval)
+
+# POSE_ESTIMATE (or any pose2d_t channel) of an LCM log -> TUM trajectory file.
+add_executable(sextant-localizer-tum src/poses_to_tum_main.cpp)
+target_link_libraries(sextant-localizer-tum PRIVATE sextant::lcmtypes sextant::io_lcm_log)
+sextant_target_warnings(sextant-localizer-tum)

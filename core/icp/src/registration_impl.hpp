@@ -2,18 +2,16 @@
 // Definitions of Registration<D> (registration.hpp), included by registration_2d.cpp and
 // registration_3d.cpp only: each explicitly instantiates one dimension, so the two heavy
 // instantiations compile in parallel and neither TU pays for the other's Eigen solvers.
-#include "sextant/icp/registration.hpp"
-
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
-
 #include "sextant/icp/closed_form_alignment.hpp"
+#include "sextant/icp/registration.hpp"
 
 namespace sextant::icp {
 
@@ -29,7 +27,8 @@ template <int D>
 bool is_rigid(const Isometry<D>& t) {
   if (!t.matrix().allFinite()) return false;
   const Mat<D> r = t.linear();
-  return (r.transpose() * r - Mat<D>::Identity()).cwiseAbs().maxCoeff() < 1e-6 && r.determinant() > 0.0;
+  return (r.transpose() * r - Mat<D>::Identity()).cwiseAbs().maxCoeff() < 1e-6 &&
+         r.determinant() > 0.0;
 }
 
 }  // namespace registration_detail
@@ -99,7 +98,8 @@ CloudStats Registration<D>::preprocess(std::span<const Vec<D>> in, std::vector<V
 template <int D>
 void Registration<D>::fit_normal(std::size_t i) {
   std::array<Neighbor, KdTree<D>::kMaxK> nb{};
-  const std::size_t n = tree_.knn(target_[i], static_cast<std::size_t>(config_.normal_neighbors), nb);
+  const std::size_t n =
+      tree_.knn(target_[i], static_cast<std::size_t>(config_.normal_neighbors), nb);
   normal_state_[i] = 2;
   normals_[i] = Vec<D>::Zero();
   if (n < static_cast<std::size_t>(D)) return;
@@ -156,12 +156,14 @@ Neighbor Registration<D>::correspondence(std::size_t i, const Vec<D>& p) {
     // exact nearest neighbour when it is closer than that, and nothing lies inside the gate
     // when neither it nor bound - moved does.
     const double reach = c.bound - (p - c.at).norm();
-    if (reach > 0.0 && best.distance2 <= reach * reach) return best.distance2 < gate2 ? best : Neighbor{};
+    if (reach > 0.0 && best.distance2 <= reach * reach)
+      return best.distance2 < gate2 ? best : Neighbor{};
     if (reach >= gate && !(best.distance2 < gate2)) return Neighbor{};
   }
   const double radius = kSearchMargin * gate;
   std::array<Neighbor, KdTree<D>::kMaxK> nb{};
-  const std::size_t n = tree_.knn(p, k, radius * radius, std::span<Neighbor>(nb.data(), k), best.index, -1);
+  const std::size_t n =
+      tree_.knn(p, k, radius * radius, std::span<Neighbor>(nb.data(), k), best.index, -1);
   c.at = p;
   c.count = static_cast<std::uint32_t>(n);
   for (std::size_t m = 0; m < n; ++m) cand[m] = nb[m].index;
@@ -184,7 +186,8 @@ RegistrationStatus Registration<D>::set_target(std::span<const Vec<D>> target) {
     return target_status_ = RegistrationStatus::kTooFewTargetPoints;
   }
   (void)tree_.build(std::span<const Vec<D>>(target_.data(), n_target_));  // n <= capacity
-  std::fill(normal_state_.begin(), normal_state_.begin() + static_cast<std::ptrdiff_t>(n_target_), 0);
+  std::fill(normal_state_.begin(), normal_state_.begin() + static_cast<std::ptrdiff_t>(n_target_),
+            0);
   have_normals_ = config_.method == IcpMethod::kPointToPlane || config_.detect_degeneracy;
   return target_status_ = RegistrationStatus::kOk;
 }
@@ -237,11 +240,13 @@ void Registration<D>::evaluate(const Isometry<D>& t, RegistrationResult<D>& res)
   res.hessian_eigenvalues = es.eigenvalues();
   // sigma^2 = weighted residual sum / (rows - dof); H^-1 with eigenvalues floored so that an
   // unobservable direction gets a huge (not infinite) variance.
-  const double sigma2 = sum_wr2 / static_cast<double>(std::max<std::size_t>(1, m_rows > kDof<D> ? m_rows - kDof<D> : 1));
+  const double sigma2 = sum_wr2 / static_cast<double>(std::max<std::size_t>(
+                                      1, m_rows > kDof<D> ? m_rows - kDof<D> : 1));
   const double lmax = std::max(es.eigenvalues().maxCoeff(), 1e-300);
   DofVec<D> inv = DofVec<D>::Zero();
   for (int k = 0; k < kDof<D>; ++k) inv(k) = 1.0 / std::max(es.eigenvalues()(k), lmax * 1e-12);
   res.covariance = sigma2 * es.eigenvectors() * inv.asDiagonal() * es.eigenvectors().transpose();
+  res.information = h / std::max(sigma2, 1e-8);
   if (sum_wn > 0.0) {
     Eigen::SelfAdjointEigenSolver<Mat<D>> en;
     en.computeDirect(nnt, Eigen::EigenvaluesOnly);  // closed form, as in fit_normal
@@ -278,7 +283,8 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
   std::fill(cache_.begin(), cache_.begin() + static_cast<std::ptrdiff_t>(n_source_), MatchCache{});
   Isometry<D> t = initial_guess;
   res.status = RegistrationStatus::kOk;
-  bool coarse = config_.coarse_stride > 1 && n_source_ / config_.coarse_stride >= config_.min_correspondences;
+  bool coarse =
+      config_.coarse_stride > 1 && n_source_ / config_.coarse_stride >= config_.min_correspondences;
   for (int it = 0; it < config_.max_iterations; ++it) {
     const std::size_t stride = coarse ? config_.coarse_stride : 1;
     Isometry<D> step = Isometry<D>::Identity();
@@ -289,13 +295,15 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
         const Vec<D> p = t * source_[i];
         const Neighbor nb = correspondence(i, p);
         if (nb.index < 0) continue;
-        const double w = robust_weight(config_.kernel, std::sqrt(nb.distance2), config_.kernel_scale);
+        const double w =
+            robust_weight(config_.kernel, std::sqrt(nb.distance2), config_.kernel_scale);
         acc.add(p, target_[static_cast<std::size_t>(nb.index)], w);
       }
       m = acc.count();
       if (m >= config_.min_correspondences && !acc.solve(step)) m = 0;
     } else {
-      // Gauss-Newton on r = n . (p' - q), J = [n^T, n^T dR(w)p'/dw]: (sum w J^T J) delta = -sum w J^T r.
+      // Gauss-Newton on r = n . (p' - q), J = [n^T, n^T dR(w)p'/dw]: (sum w J^T J) delta = -sum w
+      // J^T r.
       DofMat<D> h = DofMat<D>::Zero();
       DofVec<D> g = DofVec<D>::Zero();
       for (std::size_t i = 0; i < n_source_; i += stride) {
@@ -315,6 +323,10 @@ RegistrationResult<D> Registration<D>::align(std::span<const Vec<D>> source,
         ++m;
       }
       if (m >= config_.min_correspondences) {
+        // A direction the residual does not see (a corridor's axis) has a zero or round-off
+        // pivot in H; a Levenberg damping of 1e-9 of the mean diagonal keeps the step there at
+        // zero instead of a round-off-sized division, and changes a constrained step by < 1e-9.
+        h.diagonal().array() += 1e-9 * h.trace() / kDof<D>;
         const DofVec<D> delta = -h.ldlt().solve(g);
         if (!delta.allFinite()) {
           res.status = RegistrationStatus::kNumericalFailure;

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sextant/lidar_odometry/odometry_fusion.hpp"
+
 namespace sextant::lidar_odometry {
 
 namespace {
@@ -28,8 +30,8 @@ sextant::icp::IcpConfig icp_config(const LidarOdometryConfig& c) {
   r.translation_epsilon = c.convergence_epsilon;
   r.rotation_epsilon = c.convergence_epsilon;
   r.kernel = sextant::icp::RobustKernel::kGemanMcClure;  // KISS-ICP's kernel
-  r.kernel_scale = c.initial_threshold / 9.0;             // sigma / 3 with sigma = threshold / 3
-  r.voxel_size = 0.0;  // scans and map are voxelised here
+  r.kernel_scale = c.initial_threshold / 9.0;            // sigma / 3 with sigma = threshold / 3
+  r.voxel_size = 0.0;                                    // scans and map are voxelised here
   r.normal_neighbors = D == 2 ? 6 : 10;
   r.detect_degeneracy = true;
   r.min_correspondences = 10;
@@ -37,21 +39,12 @@ sextant::icp::IcpConfig icp_config(const LidarOdometryConfig& c) {
 }
 
 // Covariance of a left increment on world_T_sensor (ICP's output) mapped to a right increment
-// in the sensor frame: T exp(d_b) = exp(A d_b) T with A = [[R, -Jr(t) Rw], [0, Rw]], Jr from
-// rigid_types.hpp rotation_jacobian, Rw = R in 3D and 1 in 2D. Cov_b = A^-1 Cov_w A^-T.
+// in the sensor frame: Cov_b = A^-1 Cov_w A^-T with A = left_from_right(t) (odometry_fusion.hpp).
 template <int D>
 DofMat<D> to_sensor_frame(const DofMat<D>& cov_world, const Isometry<D>& t) {
-  DofMat<D> a = DofMat<D>::Zero();
-  a.template topLeftCorner<D, D>() = t.linear();
-  if constexpr (D == 2) {
-    a.template topRightCorner<2, 1>() = -sextant::icp::rotation_jacobian<2>(t.translation());
-    a(2, 2) = 1.0;
-  } else {
-    a.template topRightCorner<3, 3>() = -sextant::icp::rotation_jacobian<3>(t.translation()) * t.linear();
-    a.template bottomRightCorner<3, 3>() = t.linear();
-  }
-  const DofMat<D> inv = a.inverse();  // fixed-size: closed form, no allocation
-  return inv * cov_world * inv.transpose();
+  const DofMat<D> inv = left_from_right<D>(t).inverse();  // fixed-size: closed form, no allocation
+  const DofMat<D> c = inv * cov_world * inv.transpose();
+  return 0.5 * (c + c.transpose());
 }
 
 }  // namespace
@@ -73,12 +66,15 @@ template <int D>
 OdometryResult<D> LidarOdometry<D>::step(std::span<const Vec> scan, const Iso* predicted_delta) {
   OdometryResult<D> res;
   ++counters_.scans;
-  const Iso prediction =
-      predicted_delta != nullptr && predicted_delta->matrix().allFinite() ? *predicted_delta : last_delta_;
-  const Iso guess = initialized_ ? sextant::icp::orthonormalized<D>(Iso(pose_ * prediction)) : Iso::Identity();
+  const bool have_odometry = predicted_delta != nullptr && predicted_delta->matrix().allFinite();
+  const Iso prediction = have_odometry ? *predicted_delta : last_delta_;
+  const bool fuse = have_odometry && config_.fuse_odometry;
+  const Iso guess =
+      initialized_ ? sextant::icp::orthonormalized<D>(Iso(pose_ * prediction)) : Iso::Identity();
 
   // 1. Crop (and decimate over capacity, as in icp::Registration).
-  const double min2 = config_.min_range * config_.min_range, max2 = config_.max_range * config_.max_range;
+  const double min2 = config_.min_range * config_.min_range,
+               max2 = config_.max_range * config_.max_range;
   auto valid = [&](const Vec& p) {
     if (!p.allFinite()) return false;
     const double r2 = p.squaredNorm();
@@ -93,10 +89,11 @@ OdometryResult<D> LidarOdometry<D>::step(std::span<const Vec> scan, const Iso* p
     if (valid(p) && k++ % stride == 0) cropped_[n++] = p;
   }
   counters_.scan_points_over_limit += n_valid - n;
-  const std::size_t n_frame =
-      filter_.apply(std::span<const Vec>(cropped_.data(), n), config_.map_voxel_ratio * config_.voxel_size, frame_);
-  const std::size_t n_source = filter_.apply(std::span<const Vec>(frame_.data(), n_frame),
-                                             config_.source_voxel_ratio * config_.voxel_size, source_);
+  const std::size_t n_frame = filter_.apply(std::span<const Vec>(cropped_.data(), n),
+                                            config_.map_voxel_ratio * config_.voxel_size, frame_);
+  const std::size_t n_source =
+      filter_.apply(std::span<const Vec>(frame_.data(), n_frame),
+                    config_.source_voxel_ratio * config_.voxel_size, source_);
   res.scan_points = n_source;
 
   Iso estimate = guess;
@@ -118,28 +115,49 @@ OdometryResult<D> LidarOdometry<D>::step(std::span<const Vec> scan, const Iso* p
     res.degenerate = r.degenerate;
     res.rmse = r.rmse;
     if (r.degenerate) ++counters_.degenerate;
-    bool ok = r.status == sextant::icp::RegistrationStatus::kOk && r.inlier_ratio >= config_.min_inlier_ratio &&
-              !(config_.fallback_on_degenerate && r.degenerate);
+    // A degenerate registration is fused (its weak directions follow the odometry); without
+    // odometry to fuse it falls back when fallback_on_degenerate says so.
+    bool ok = r.status == sextant::icp::RegistrationStatus::kOk &&
+              r.inlier_ratio >= config_.min_inlier_ratio &&
+              !(config_.fallback_on_degenerate && r.degenerate && !fuse);
     if (r.status == sextant::icp::RegistrationStatus::kOk) {
       // Sanity gate: how far ICP moved the pose away from the prediction.
       const Iso correction(guess.inverse() * r.transform);
       res.correction = correction.translation().norm();
       res.correction_angle = std::abs(sextant::icp::rotation_angle<D>(correction.linear()));
-      res.jump_rejected = (config_.max_correction > 0.0 && res.correction > config_.max_correction) ||
-                          (config_.max_correction_angle > 0.0 && res.correction_angle > config_.max_correction_angle);
+      res.jump_rejected =
+          (config_.max_correction > 0.0 && res.correction > config_.max_correction) ||
+          (config_.max_correction_angle > 0.0 &&
+           res.correction_angle > config_.max_correction_angle);
       if (ok && res.jump_rejected) {
         ok = false;
         ++counters_.rejected_jumps;
       }
     }
     if (ok) {
-      estimate = r.transform;
+      // Both inputs' covariances carry covariance_scale: the fused motion does not depend on it,
+      // the published covariance is proportional to it.
+      const double k = config_.covariance_scale;
+      DofMat<D> cov_world = k * config_.scan_covariance_scale * r.covariance;
+      if (fuse) {
+        // Information-weighted combination of the prediction and the scan (odometry_fusion.hpp).
+        const DofMat<D> a = left_from_right<D>(guess);
+        const DofMat<D> prior = k * a * wheel_covariance<D>(prediction, config_) * a.transpose();
+        const auto f = fuse_increment<D>(prior, left_increment<D>(guess, r.transform),
+                                         r.information / (k * config_.scan_covariance_scale));
+        estimate = sextant::icp::orthonormalized<D>(
+            Iso(sextant::icp::increment_to_isometry<D>(f.x) * guess));
+        cov_world = f.covariance;
+        res.fused = true;
+      } else {
+        estimate = r.transform;
+      }
       res.status = OdometryStatus::kRegistered;
       ++counters_.registered;
       threshold_.update<D>(prediction, Iso(guess.inverse() * estimate));
-      // The delta's covariance: ICP's left-increment covariance on the pose, expressed as a
+      // The delta's covariance: the left-increment covariance on the pose, expressed as a
       // right increment (the previous pose is taken as exact, as KISS-ICP's odometry does).
-      res.covariance = to_sensor_frame<D>(r.covariance, estimate);
+      res.covariance = to_sensor_frame<D>(cov_world, estimate);
     } else {
       res.status = OdometryStatus::kFallback;
       ++counters_.fallbacks;
@@ -162,6 +180,9 @@ OdometryResult<D> LidarOdometry<D>::step(std::span<const Vec> scan, const Iso* p
     const std::size_t n_map = map_.gather(map_points_);
     (void)registration_.set_target(std::span<const Vec>(map_points_.data(), n_map));
   }
+  if (initialized_ && res.status != OdometryStatus::kRegistered &&
+      res.status != OdometryStatus::kInitialized && have_odometry)
+    res.covariance = config_.covariance_scale * wheel_covariance<D>(prediction, config_);
   res.pose = pose_;
   res.map_points = registration_.target_points().size();
   return res;

@@ -1,13 +1,12 @@
 #include "sextant/particle_filter/particle_filter.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <stdexcept>
-
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
 
 #include "sextant/particle_filter/systematic_resampling.hpp"
 
@@ -18,7 +17,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 std::string ParticleFilterConfig::validate() const {
   if (max_particles < 1 || max_particles > 10'000'000) return "max_particles: must be in [1, 1e7]";
-  if (min_particles < 1 || min_particles > max_particles) return "min_particles: must be in [1, max_particles]";
+  if (min_particles < 1 || min_particles > max_particles)
+    return "min_particles: must be in [1, max_particles]";
   for (double a : {motion.alpha1, motion.alpha2, motion.alpha3, motion.alpha4}) {
     if (!(a >= 0.0) || !std::isfinite(a)) return "motion.alpha1..alpha4: must be finite and >= 0";
   }
@@ -26,17 +26,20 @@ std::string ParticleFilterConfig::validate() const {
   if (max_beams < 1) return "max_beams: must be >= 1";
   if (max_scan_ranges < 1) return "max_scan_ranges: must be >= 1";
   if (!laser_pose.finite()) return "laser_pose: must be finite";
-  if (!(resample_ess_fraction >= 0.0 && resample_ess_fraction <= 1.0)) return "resample_ess_fraction: must be in [0, 1]";
+  if (!(resample_ess_fraction >= 0.0 && resample_ess_fraction <= 1.0))
+    return "resample_ess_fraction: must be in [0, 1]";
   if (!(alpha_slow >= 0.0 && alpha_slow <= 1.0)) return "alpha_slow: must be in [0, 1]";
   if (!(alpha_fast >= 0.0 && alpha_fast <= 1.0)) return "alpha_fast: must be in [0, 1]";
   if (alpha_slow > 0.0 && !(alpha_fast > alpha_slow)) return "alpha_fast: must exceed alpha_slow";
   if (!(recovery_ratio > 0.0 && recovery_ratio <= 1.0)) return "recovery_ratio: must be in (0, 1]";
-  if (!(inlier_distance > 0.0) || !std::isfinite(inlier_distance)) return "inlier_distance: must be > 0";
+  if (!(inlier_distance > 0.0) || !std::isfinite(inlier_distance))
+    return "inlier_distance: must be > 0";
   if (!(kld_epsilon > 0.0 && kld_epsilon < 1.0)) return "kld_epsilon: must be in (0, 1)";
   if (!(kld_z > 0.0 && std::isfinite(kld_z))) return "kld_z: must be > 0";
   if (!(kld_bin_xy > 0.0) || !(kld_bin_theta > 0.0)) return "kld_bin_xy/kld_bin_theta: must be > 0";
-  if (!(cluster_bin_xy > 0.0)) return "cluster_bin_xy: must be > 0";
-  if (!(update_min_d >= 0.0) || !(update_min_a >= 0.0)) return "update_min_d/update_min_a: must be >= 0";
+  if (std::string e = mode.validate(); !e.empty()) return e;
+  if (!(update_min_d >= 0.0) || !(update_min_a >= 0.0))
+    return "update_min_d/update_min_a: must be >= 0";
   if (!(update_max_interval >= 0.0) || !std::isfinite(update_max_interval)) {
     return "update_max_interval: must be finite and >= 0";
   }
@@ -52,17 +55,25 @@ std::string ParticleFilterConfig::validate() const {
   if (!(localized_max_std_xy > 0.0) || !(localized_max_std_theta > 0.0)) {
     return "localized_max_std_xy/localized_max_std_theta: must be > 0";
   }
+  if (!(localized_max_second_mode_ratio >= 0.0 && localized_max_second_mode_ratio <= 1.0)) {
+    return "localized_max_second_mode_ratio: must be in [0, 1]";
+  }
+  if (!(localized_min_inlier_fraction >= 0.0 && localized_min_inlier_fraction <= 1.0)) {
+    return "localized_min_inlier_fraction: must be in [0, 1]";
+  }
   if (global_candidates_per_particle < 1 || global_candidates_per_particle > 1000) {
     return "global_candidates_per_particle: must be in [1, 1000]";
   }
   if (!(uniform_min_obstacle_distance >= 0.0) || !std::isfinite(uniform_min_obstacle_distance)) {
     return "uniform_min_obstacle_distance: must be finite and >= 0";
   }
-  if (!(sensor_reset_ratio >= 0.0 && sensor_reset_ratio < 1.0)) return "sensor_reset_ratio: must be in [0, 1)";
+  if (!(sensor_reset_ratio >= 0.0 && sensor_reset_ratio < 1.0))
+    return "sensor_reset_ratio: must be in [0, 1)";
   if (!(beam_skip_distance >= 0.0) || !std::isfinite(beam_skip_distance)) {
     return "beam_skip_distance: must be finite and >= 0";
   }
-  if (!(beam_skip_threshold >= 0.0 && beam_skip_threshold <= 1.0)) return "beam_skip_threshold: must be in [0, 1]";
+  if (!(beam_skip_threshold >= 0.0 && beam_skip_threshold <= 1.0))
+    return "beam_skip_threshold: must be in [0, 1]";
   if (!(beam_skip_error_threshold >= 0.0 && beam_skip_error_threshold <= 1.0)) {
     return "beam_skip_error_threshold: must be in [0, 1]";
   }
@@ -75,8 +86,8 @@ std::string ParticleFilterConfig::validate() const {
       !std::isfinite(refine_step_theta)) {
     return "refine_step_xy/refine_step_theta: must be finite and > 0";
   }
-  if (!(refine_max_shift_xy >= 0.0) || !std::isfinite(refine_max_shift_xy) || !(refine_max_shift_theta >= 0.0) ||
-      !std::isfinite(refine_max_shift_theta)) {
+  if (!(refine_max_shift_xy >= 0.0) || !std::isfinite(refine_max_shift_xy) ||
+      !(refine_max_shift_theta >= 0.0) || !std::isfinite(refine_max_shift_theta)) {
     return "refine_max_shift_xy/refine_max_shift_theta: must be finite and >= 0";
   }
   if (!(refine_prior_min_std_xy > 0.0) || !std::isfinite(refine_prior_min_std_xy) ||
@@ -98,25 +109,27 @@ ParticleFilter::ParticleFilter(const ParticleFilterConfig& config, const GridVie
       model_(config.measurement, map, static_cast<std::size_t>(config.max_scan_ranges)),
       rng_(config.seed),
       bins_(static_cast<std::size_t>(config.max_particles)),
+      modes_(static_cast<std::size_t>(config.max_particles)),
       odometry_(config.odometry_buffer) {
   if (model_.free_cells().empty()) throw std::invalid_argument("map: has no free cell");
   const auto cap = static_cast<std::size_t>(config.max_particles);
-  for (auto* v : {&x_, &y_, &theta_, &log_w_, &w_, &nx_, &ny_, &ntheta_, &log_l_, &bin_weight_}) v->assign(cap, 0.0);
+  for (auto* v : {&x_, &y_, &theta_, &log_w_, &w_, &nx_, &ny_, &ntheta_, &log_l_})
+    v->assign(cap, 0.0);
   indices_.assign(cap, 0);
-  bin_of_particle_.assign(cap, 0);
-  bin_label_.assign(cap, 0);
-  bfs_queue_.assign(cap, 0);
   beams_.resize(static_cast<std::size_t>(config.max_scan_ranges));
+  refine_beams_.resize(
+      static_cast<std::size_t>(config.max_scan_ranges));  // also the localized check's
   if (config.refine_beams > 0) {
-    refine_beams_.resize(static_cast<std::size_t>(config.max_scan_ranges));
     for (auto* v : {&rx_, &ry_, &rtheta_, &rl_}) v->assign(27, 0.0);
   }
   for (const std::int32_t cell : model_.free_cells()) {
-    if (model_.distance_at(cell % model_.width(), cell / model_.width()) >= config.uniform_min_obstacle_distance) {
+    if (model_.distance_at(cell % model_.width(), cell / model_.width()) >=
+        config.uniform_min_obstacle_distance) {
       uniform_cells_.push_back(cell);
     }
   }
-  if (uniform_cells_.empty()) uniform_cells_.assign(model_.free_cells().begin(), model_.free_cells().end());
+  if (uniform_cells_.empty())
+    uniform_cells_.assign(model_.free_cells().begin(), model_.free_cells().end());
   if (config.global_candidates_per_particle > 1) {
     for (auto* v : {&cx_, &cy_, &ctheta_, &cl_}) v->assign(cap, 0.0);
     merge_.assign(2 * cap, 0.0);
@@ -151,7 +164,8 @@ Pose2 ParticleFilter::random_free_pose() noexcept {
   const std::int32_t cell = free[std::min(k, free.size() - 1)];
   const int col = cell % model_.width(), row = cell / model_.width();
   const double res = model_.resolution();
-  return {model_.origin_x() + (col + uniform_(rng_)) * res, model_.origin_y() + (row + uniform_(rng_)) * res,
+  return {model_.origin_x() + (col + uniform_(rng_)) * res,
+          model_.origin_y() + (row + uniform_(rng_)) * res,
           wrap_angle((2.0 * uniform_(rng_) - 1.0) * kPi)};
 }
 
@@ -179,7 +193,8 @@ void ParticleFilter::global_candidate_search(int beams) noexcept {
   const auto n = static_cast<std::size_t>(config_.max_particles);
   n_ = config_.max_particles;
   const std::span<const BeamEndpoint> b(beams_.data(), static_cast<std::size_t>(beams));
-  const auto lx = static_cast<float>(config_.laser_pose.x), ly = static_cast<float>(config_.laser_pose.y);
+  const auto lx = static_cast<float>(config_.laser_pose.x),
+             ly = static_cast<float>(config_.laser_pose.y);
   for (int chunk = 0; chunk < config_.global_candidates_per_particle; ++chunk) {
     std::vector<double>& tx = chunk == 0 ? x_ : cx_;
     std::vector<double>& ty = chunk == 0 ? y_ : cy_;
@@ -191,10 +206,12 @@ void ParticleFilter::global_candidate_search(int beams) noexcept {
       ty[i] = p.y;
       tt[i] = p.theta;
     }
-    model_.log_likelihood({tx.data(), n}, {ty.data(), n}, {tt.data(), n}, b, lx, ly, {tl.data(), n});
+    model_.log_likelihood({tx.data(), n}, {ty.data(), n}, {tt.data(), n}, b, lx, ly,
+                          {tl.data(), n});
     if (chunk == 0) continue;
     std::copy(log_l_.begin(), log_l_.begin() + static_cast<std::ptrdiff_t>(n), merge_.begin());
-    std::copy(cl_.begin(), cl_.begin() + static_cast<std::ptrdiff_t>(n), merge_.begin() + static_cast<std::ptrdiff_t>(n));
+    std::copy(cl_.begin(), cl_.begin() + static_cast<std::ptrdiff_t>(n),
+              merge_.begin() + static_cast<std::ptrdiff_t>(n));
     // merge_[n - 1] after partitioning descending = the N-th largest value of the union.
     std::nth_element(merge_.begin(), merge_.begin() + static_cast<std::ptrdiff_t>(n - 1),
                      merge_.begin() + static_cast<std::ptrdiff_t>(2 * n), std::greater<>());
@@ -236,12 +253,12 @@ void ParticleFilter::update_recovery_averages(double w_avg) noexcept {
   w_fast_ = w_fast_ == 0.0 ? w_avg : w_fast_ + config_.alpha_fast * (w_avg - w_fast_);
 }
 
-double ParticleFilter::inlier_fraction(const Pose2& pose, int beams) const noexcept {
+double ParticleFilter::inlier_fraction(const Pose2& pose,
+                                       std::span<const BeamEndpoint> beams) const noexcept {
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   const double inv = 1.0 / model_.resolution();
   int inliers = 0;
-  for (int b = 0; b < beams; ++b) {
-    const BeamEndpoint& e = beams_[static_cast<std::size_t>(b)];
+  for (const BeamEndpoint& e : beams) {
     const double x = pose.x + c * e.x - s * e.y, y = pose.y + s * e.x + c * e.y;
     const int col = static_cast<int>(std::floor((x - model_.origin_x()) * inv));
     const int row = static_cast<int>(std::floor((y - model_.origin_y()) * inv));
@@ -250,7 +267,23 @@ double ParticleFilter::inlier_fraction(const Pose2& pose, int beams) const noexc
       ++inliers;
     }
   }
-  return beams > 0 ? static_cast<double>(inliers) / beams : 0.0;
+  return beams.empty() ? 0.0 : static_cast<double>(inliers) / static_cast<double>(beams.size());
+}
+
+void ParticleFilter::decide_localized(const ScanView& scan, const Pose2& rel) noexcept {
+  Estimate& e = estimate_;
+  const double second = e.top_modes[1].weight;
+  const bool dominant = second <= config_.localized_max_second_mode_ratio * e.top_modes[0].weight;
+  e.inlier_fraction = 0.0;
+  if (e.concentrated && !pending_global_search_) {
+    const int take = config_.refine_beams > 0 ? config_.refine_beams : config_.max_beams;
+    const int nb = select_beams(scan, take, refine_beams_.data());
+    // estimate_.pose is stored relative to the odometry of the last update (see refine_estimate).
+    e.inlier_fraction =
+        inlier_fraction(compose(e.pose, rel), {refine_beams_.data(), static_cast<std::size_t>(nb)});
+  }
+  e.localized = e.concentrated && dominant && !pending_global_search_ &&
+                e.inlier_fraction >= config_.localized_min_inlier_fraction;
 }
 
 Pose2 ParticleFilter::pose_at(std::int64_t utime) const noexcept {
@@ -277,7 +310,8 @@ int ParticleFilter::select_beams(const ScanView& scan, int take_max, BeamEndpoin
   int valid = 0;
   for (std::size_t i = 0; i < n; ++i) valid += beam_is_valid(scan, scan.ranges[i]) ? 1 : 0;
   if (valid_beams != nullptr) *valid_beams = valid;
-  if (valid == 0 || !std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment)) return 0;
+  if (valid == 0 || !std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment))
+    return 0;
   const int take = std::min(valid, take_max);
   const double stride = static_cast<double>(valid) / take;
   const double lc = std::cos(config_.laser_pose.theta), ls = std::sin(config_.laser_pose.theta);
@@ -307,11 +341,12 @@ int ParticleFilter::prepare_beams(const ScanView& scan) noexcept {
 }
 
 void ParticleFilter::refine_estimate(const ScanView& scan, const Pose2& rel) noexcept {
-  if (config_.refine_beams <= 0 || !estimate_.localized || pending_global_search_) return;
+  if (config_.refine_beams <= 0 || !estimate_.concentrated || pending_global_search_) return;
   const int nb = select_beams(scan, config_.refine_beams, refine_beams_.data());
   if (nb == 0) return;
   const std::span<const BeamEndpoint> b(refine_beams_.data(), static_cast<std::size_t>(nb));
-  const auto lx = static_cast<float>(config_.laser_pose.x), ly = static_cast<float>(config_.laser_pose.y);
+  const auto lx = static_cast<float>(config_.laser_pose.x),
+             ly = static_cast<float>(config_.laser_pose.y);
   const Pose2 mean = compose(mean_pose_, rel);
   Pose2 best = mean;
   // Prior: the cluster's covariance (floored: a collapsed cloud is not certain to the mm), so a
@@ -344,14 +379,16 @@ void ParticleFilter::refine_estimate(const ScanView& scan, const Pose2& rel) noe
     model_.log_likelihood(rx_, ry_, rtheta_, b, lx, ly, rl_);
     if (use_prior) {
       for (std::size_t i = 0; i < k; ++i) {
-        const Eigen::Vector3d d(rx_[i] - mean.x, ry_[i] - mean.y, wrap_angle(rtheta_[i] - mean.theta));
+        const Eigen::Vector3d d(rx_[i] - mean.x, ry_[i] - mean.y,
+                                wrap_angle(rtheta_[i] - mean.theta));
         rl_[i] -= 0.5 * d.dot(info * d);
       }
     }
     std::size_t arg = 13;  // the centre (dx = dy = dt = 0): ties keep the current pose
     for (std::size_t i = 0; i < k; ++i) {
-      const bool inside = std::hypot(rx_[i] - mean.x, ry_[i] - mean.y) <= config_.refine_max_shift_xy &&
-                          std::abs(wrap_angle(rtheta_[i] - mean.theta)) <= config_.refine_max_shift_theta;
+      const bool inside =
+          std::hypot(rx_[i] - mean.x, ry_[i] - mean.y) <= config_.refine_max_shift_xy &&
+          std::abs(wrap_angle(rtheta_[i] - mean.theta)) <= config_.refine_max_shift_theta;
       if (inside && rl_[i] > rl_[arg]) arg = i;
     }
     if (arg == 13) {
@@ -447,7 +484,8 @@ void ParticleFilter::resample() noexcept {
   const double inv_xy = 1.0 / config_.kld_bin_xy, inv_th = 1.0 / config_.kld_bin_theta;
   for (int i = 0; i < n_; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    (void)bins_.insert(BinTable::pack(bin_index(x_[k] * inv_xy), bin_index(y_[k] * inv_xy), bin_index(theta_[k] * inv_th)));
+    (void)bins_.insert(BinTable::pack(bin_index(x_[k] * inv_xy), bin_index(y_[k] * inv_xy),
+                                      bin_index(theta_[k] * inv_th)));
   }
   const int m = kld_particle_count(bins_.size());
   const std::span<std::size_t> idx(indices_.data(), static_cast<std::size_t>(m));
@@ -506,8 +544,9 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
   }
   const OdometryDelta delta = decompose_odometry(reference_odom_, *odom);
   const Pose2 rel = between(reference_odom_, *odom);
-  const bool stale = config_.update_max_interval > 0.0 &&
-                     static_cast<double>(scan.utime - last_update_utime_) >= 1e6 * config_.update_max_interval;
+  const bool stale =
+      config_.update_max_interval > 0.0 &&
+      static_cast<double>(scan.utime - last_update_utime_) >= 1e6 * config_.update_max_interval;
   if (!force_update_ && !stale && std::hypot(rel.x, rel.y) < config_.update_min_d &&
       std::abs(rel.theta) < config_.update_min_a) {
     ++stats_.no_motion_skips;
@@ -521,7 +560,8 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
   last_update_utime_ = scan.utime;
   motion_update(delta);
   int nb = prepare_beams(scan);
-  if (nb > 0 && config_.beam_skip_distance > 0.0 && estimate_.localized && !pending_global_search_) {
+  if (nb > 0 && config_.beam_skip_distance > 0.0 && estimate_.concentrated &&
+      !pending_global_search_) {
     const int kept = skip_unexpected_beams(nb);
     if (kept >= 0) {
       nb = kept;
@@ -536,15 +576,17 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
     compute_estimate();
     return UpdateResult::kMotionOnly;
   }
-  if (pending_global_search_ || (config_.sensor_reset_ratio > 0.0 && config_.alpha_slow > 0.0 && w_slow_ > 0.0 &&
-                                 w_fast_ < config_.sensor_reset_ratio * w_slow_ && !cl_.empty())) {
+  if (pending_global_search_ ||
+      (config_.sensor_reset_ratio > 0.0 && config_.alpha_slow > 0.0 && w_slow_ > 0.0 &&
+       w_fast_ < config_.sensor_reset_ratio * w_slow_ && !cl_.empty())) {
     pending_global_search_ = false;
     global_candidate_search(nb);
     w_slow_ = w_fast_ = 0.0;  // the averages restart from the new set
   } else {
     const auto n = static_cast<std::size_t>(n_);
     model_.log_likelihood({x_.data(), n}, {y_.data(), n}, {theta_.data(), n},
-                          {beams_.data(), static_cast<std::size_t>(nb)}, static_cast<float>(config_.laser_pose.x),
+                          {beams_.data(), static_cast<std::size_t>(nb)},
+                          static_cast<float>(config_.laser_pose.x),
                           static_cast<float>(config_.laser_pose.y), {log_l_.data(), n});
   }
   const auto n = static_cast<std::size_t>(n_);
@@ -560,17 +602,19 @@ UpdateResult ParticleFilter::update(const ScanView& scan) noexcept {
   // After a candidate search the kept N are weighted by the same scan as well (tried: uniform
   // weights instead gave the same 16/25 FR-079 global starts and failed the drawn-world sensor
   // reset test, so the simpler importance weighting stays).
-  const double exponent = estimate_.localized ? 1.0 : config_.unlocalized_likelihood_exponent;
+  const double exponent = estimate_.concentrated ? 1.0 : config_.unlocalized_likelihood_exponent;
   for (std::size_t i = 0; i < n; ++i) log_w_[i] += exponent * log_l_[i];
   normalise_weights();
   ++stats_.updates;
   compute_estimate();  // on the weighted set, before resampling discards information
   if (config_.recovery_signal == RecoverySignal::kInlierFraction) {
-    update_recovery_averages(inlier_fraction(estimate_.pose, nb));
+    update_recovery_averages(
+        inlier_fraction(estimate_.pose, {beams_.data(), static_cast<std::size_t>(nb)}));
   }
   // After the recovery signal: judged at the refined pose, a wrong place fits the scan better
   // and the sensor reset fired later (FR-079 kidnap: 2 failures in the first 17 trials).
   refine_estimate(scan, Pose2{});
+  decide_localized(scan, Pose2{});
   if (ess_ < config_.resample_ess_fraction * n_) {
     resample();
     normalise_weights();

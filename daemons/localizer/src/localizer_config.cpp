@@ -94,6 +94,17 @@ void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
   p.add("recovery_ratio", "inject when w_fast < ratio * w_slow", &f.recovery_ratio, 0.0, 10.0);
   p.add("sensor_reset_ratio", "re-run the global search when w_fast < ratio * w_slow (needs alpha_slow > 0); 0 = off",
         &f.sensor_reset_ratio, 0.0, 0.999);
+  p.add("mode_theta_bins", "heading bins of the mode clustering over 2 pi; 1 = position only",
+        &f.mode.theta_bins, 1, 3600);
+  p.add("mode_min_weight", "a cluster with at least this weight fraction counts as a mode",
+        &f.mode.min_weight, 0.0, 1.0);
+  p.add("localized_max_second_mode_ratio",
+        "localized only if the second mode's weight <= this * the first's",
+        &f.localized_max_second_mode_ratio, 0.0, 1.0);
+  p.add("localized_min_inlier_fraction",
+        "localized only if this fraction of the scan's beams end within inlier_distance of an "
+        "obstacle; 0 = off",
+        &f.localized_min_inlier_fraction, 0.0, 1.0);
   p.add("laser_x", "laser position in base_link, forward [m]", &f.laser_pose.x, -100.0, 100.0);
   p.add("laser_y", "laser position in base_link, left [m]", &f.laser_pose.y, -100.0, 100.0);
   p.add("laser_yaw", "laser yaw in base_link [rad]", &f.laser_pose.theta, -10.0, 10.0);

@@ -30,7 +30,7 @@
 #include "sextant/localizer/localizer_config.hpp"
 #include "sextant/localizer/message_conversion.hpp"
 #include "sextant/localizer/tile_assembler.hpp"
-#include "sextant/map_io/ros_map.hpp"
+#include "sextant/io/ros_map.hpp"
 #include "sextant/particle_filter/odometry_buffer.hpp"
 
 namespace pf = sextant::particle_filter;
@@ -306,6 +306,7 @@ int main(int argc, char** argv) {
   daemon.every(cfg.particles_period, [&](std::int64_t now) {
     if (!filter) return;
     lz::fill_particle_set(now, *filter, cfg.particles_max_published, particles_msg);
+    particles_msg.localized = localized() ? 1 : 0;
     particles_pub.publish(particles_msg);
   });
 
@@ -313,23 +314,34 @@ int main(int argc, char** argv) {
   daemon.set_detail([&](std::string& d) {
     const lz::TileAssemblerCounters& t = tiles ? tiles->counters() : no_tiles;
     const pf::Stats* s = filter ? &filter->stats() : nullptr;
-    char buf[1024];
-    std::snprintf(buf, sizeof buf,
-                  "localized=%d particles=%d neff=%.1f updates=%llu drops=%ld scans=%ld no_motion=%ld "
-                  "scans_rejected=%ld scans_no_beams=%ld scans_no_map=%ld odometry=%ld odometry_nonfinite=%ld "
-                  "odometry_backwards=%ld initial_poses=%ld initial_poses_bad=%ld map_builds=%ld "
-                  "map_tiles_rejected=%llu map_versions_too_large=%llu map_versions_abandoned=%llu scans_before_start=%ld "
-                  "odometry_implausible=%ld odometry_rebased=%ld scans_bad_geometry=%ld estimates_nonfinite=%ld "
-                  "global_requests=%ld",
-                  localized() ? 1 : 0, filter ? filter->particle_count() : 0,
-                  filter ? filter->effective_sample_size() : 0.0,
-                  static_cast<unsigned long long>(s ? s->updates : 0), n.drops(t), n.scans, n.no_motion,
-                  n.scans_rejected, n.scans_no_beams, n.scans_no_map, n.odometry, n.odometry_nonfinite,
-                  n.odometry_backwards, n.initial_poses, n.initial_poses_bad, n.map_builds,
-                  static_cast<unsigned long long>(t.tiles_rejected),
-                  static_cast<unsigned long long>(t.versions_too_large),
-                  static_cast<unsigned long long>(t.versions_abandoned), n.scans_before_start, n.odometry_implausible,
-                  n.odometry_rebased, n.scans_bad_geometry, n.estimates_nonfinite, n.global_requests);
+    const pf::Estimate no_estimate;
+    const pf::Estimate& e = filter ? filter->estimate() : no_estimate;
+    char buf[1400];
+    std::snprintf(
+        buf, sizeof buf,
+        "localized=%d particles=%d neff=%.1f updates=%llu drops=%ld scans=%ld no_motion=%ld "
+        "scans_rejected=%ld scans_no_beams=%ld scans_no_map=%ld odometry=%ld "
+        "odometry_nonfinite=%ld "
+        "odometry_backwards=%ld initial_poses=%ld initial_poses_bad=%ld map_builds=%ld "
+        "map_tiles_rejected=%llu map_versions_too_large=%llu map_versions_abandoned=%llu "
+        "scans_before_start=%ld "
+        "odometry_implausible=%ld odometry_rebased=%ld scans_bad_geometry=%ld "
+        "estimates_nonfinite=%ld "
+        "global_requests=%ld modes=%d mode_weights=%.3f,%.3f mode1=%.3f,%.3f,%.4f "
+        "mode2=%.3f,%.3f,%.4f "
+        "inlier_fraction=%.3f",
+        localized() ? 1 : 0, filter ? filter->particle_count() : 0,
+        filter ? filter->effective_sample_size() : 0.0,
+        static_cast<unsigned long long>(s ? s->updates : 0), n.drops(t), n.scans, n.no_motion,
+        n.scans_rejected, n.scans_no_beams, n.scans_no_map, n.odometry, n.odometry_nonfinite,
+        n.odometry_backwards, n.initial_poses, n.initial_poses_bad, n.map_builds,
+        static_cast<unsigned long long>(t.tiles_rejected),
+        static_cast<unsigned long long>(t.versions_too_large),
+        static_cast<unsigned long long>(t.versions_abandoned), n.scans_before_start,
+        n.odometry_implausible, n.odometry_rebased, n.scans_bad_geometry, n.estimates_nonfinite,
+        n.global_requests, e.modes, e.top_modes[0].weight, e.top_modes[1].weight,
+        e.top_modes[0].pose.x, e.top_modes[0].pose.y, e.top_modes[0].pose.theta,
+        e.top_modes[1].pose.x, e.top_modes[1].pose.y, e.top_modes[1].pose.theta, e.inlier_fraction);
     d.append(buf);
   });
   daemon.on_shutdown([&] {

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <filesystem>
 
-#include <sextant/map_io/map_crop.hpp>
-#include <sextant/map_io/png_render.hpp>
-#include <sextant/map_io/ros_map.hpp>
+#include <sextant/io/map_crop.hpp>
+#include <sextant/io/png_render.hpp>
+#include <sextant/io/ros_map.hpp>
 
 namespace sextant::mapper {
 namespace {
@@ -44,15 +44,17 @@ std::string save_grid_snapshot(const std::string& dir, const occupancy_grid::Occ
   return err;
 }
 
-std::string load_grid_snapshot(const std::string& dir, occupancy_grid::OccupancyGrid& grid) {
-  const std::filesystem::path yaml = std::filesystem::path(dir) / "map.yaml";
-  if (!std::filesystem::exists(yaml)) return "absent";
-  map_io::GridMap m;
-  if (std::string e = map_io::read_ros_map(yaml, m); !e.empty()) return e;
+std::string restore_grid_cells(const map_io::GridMap& m, const std::string& name,
+                               occupancy_grid::OccupancyGrid& grid) {
   const map_io::GridMap h = header(grid);
   if (m.width != h.width || m.height != h.height || std::abs(m.resolution - h.resolution) > 1e-9 ||
-      std::abs(m.origin_x - h.origin_x) > 1e-6 || std::abs(m.origin_y - h.origin_y) > 1e-6)
-    return yaml.string() + ": geometry differs from the configured grid; not restored";
+      std::abs(m.origin_x - h.origin_x) > 1e-6 || std::abs(m.origin_y - h.origin_y) > 1e-6 ||
+      m.cells.size() != static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height))
+    return name + ": " + std::to_string(m.width) + "x" + std::to_string(m.height) + " cells of " +
+           std::to_string(m.resolution) + " m at (" + std::to_string(m.origin_x) + ", " +
+           std::to_string(m.origin_y) + "), the configured grid is " + std::to_string(h.width) +
+           "x" + std::to_string(h.height) + " of " + std::to_string(h.resolution) + " m at (" +
+           std::to_string(h.origin_x) + ", " + std::to_string(h.origin_y) + ")";
   grid.clear();
   for (int row = 0; row < m.height; ++row)
     for (int col = 0; col < m.width; ++col) {
@@ -65,5 +67,7 @@ std::string load_grid_snapshot(const std::string& dir, occupancy_grid::Occupancy
     }
   return "";
 }
+
+map_io::GridMap grid_header(const occupancy_grid::OccupancyGrid& grid) { return header(grid); }
 
 }  // namespace sextant::mapper

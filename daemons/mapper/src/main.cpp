@@ -12,9 +12,10 @@
 // sextant::octree_mapping (exact = insertPointCloud leaf for leaf, or fast), published as
 // octomap_t (.bt payload) every octomap_period if at most octomap_max_bytes, and saved as
 // map3d.ot (restored at start) + map3d.bt beside the grid snapshot.
-// Restart after a crash: resume.txt (written after the map files) holds the newest scan and
-// cloud time in the snapshot; older inputs are skipped, so replaying a log after kill -9
-// continues the map instead of counting the snapshotted scans twice.
+// Restart after a crash: the verified snapshot (verified_snapshot.hpp: both maps and the newest
+// scan and cloud time they hold, checksummed, committed as a whole) is restored whole or not at
+// all; inputs not newer than its times are skipped, so replaying a log after kill -9 continues
+// the map instead of counting the snapshotted scans twice.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,7 +24,7 @@
 #include <memory>
 #include <numbers>
 #include <sextant/laser_scan_t.hpp>
-#include <sextant/map_io/atomic_file.hpp>
+#include <sextant/io/atomic_file.hpp>
 #include <sextant/occupancy_grid_t.hpp>
 #include <sextant/octomap_t.hpp>
 #include <sextant/point_cloud_t.hpp>
@@ -39,6 +40,7 @@
 #include "sextant/mapper/pose_buffer.hpp"
 #include "sextant/mapper/pose_buffer3.hpp"
 #include "sextant/mapper/resume_state.hpp"
+#include "sextant/mapper/verified_snapshot.hpp"
 #include "sextant/occupancy_grid/occupancy_grid.hpp"
 #include "sextant/octree_mapping/octree_mapper.hpp"
 
@@ -189,19 +191,37 @@ int main(int argc, char** argv) {
   };
   Counters n;
   sextant::mapper::ResumeState resume;  // what the snapshot on disk holds
+  // What the start-up restore did, for the status detail: absent, restored or refused.
+  const char* restore_outcome = "none";
+  bool grid_has_data = false;  // restored or inserted into: the snapshot includes the grid
   if (!cfg.snapshot_dir.empty()) {
-    std::string e = sextant::mapper::load_grid_snapshot(cfg.snapshot_dir, grid);
-    if (!e.empty() && e != "absent") daemon.report_error(e);
+    std::string e;
+    if (sextant::mapper::remove_interrupted_snapshot(cfg.snapshot_dir, e))
+      std::fprintf(stderr,
+                   "mapper: %s: cleaned up an interrupted save (restore.next, restore.prev)\n",
+                   cfg.snapshot_dir.c_str());
+    if (!e.empty()) daemon.report_error(e);
     std::unique_ptr<octomap::OcTree> restored;
-    e = sextant::mapper::load_octree_snapshot(cfg.snapshot_dir, restored);
-    if (e.empty()) {
-      if (!ensure_octree().reset_tree(std::move(restored)))
-        daemon.report_error(cfg.snapshot_dir + "/map3d.ot: resolution differs from octree_resolution; not restored");
-    } else if (e != "absent") {
-      daemon.report_error(e);
+    const sextant::mapper::RestoreResult r = sextant::mapper::load_verified_snapshot(
+        cfg.snapshot_dir, grid, cfg.octree.resolution, restored);
+    std::fprintf(stderr, "mapper: %s\n", r.message.c_str());
+    switch (r.kind) {
+      case sextant::mapper::RestoreResult::Kind::kAbsent:
+        restore_outcome = "absent";
+        break;
+      case sextant::mapper::RestoreResult::Kind::kRefused:
+        restore_outcome = "refused";
+        daemon.report_error(r.message);
+        break;
+      case sextant::mapper::RestoreResult::Kind::kRestored:
+        restore_outcome = "restored";
+        resume = r.resume;
+        grid_has_data = r.grid;
+        // The resolution was checked by the restore, so reset_tree accepts it.
+        if (restored && !ensure_octree().reset_tree(std::move(restored)))
+          daemon.report_error("octree restore failed");
+        break;
     }
-    e = sextant::mapper::load_resume_state(cfg.snapshot_dir, resume);
-    if (!e.empty() && e != "absent") daemon.report_error(e);
   }
   sextant::mapper::ResumeState skip_until =
       cfg.resume ? resume : sextant::mapper::ResumeState{};
@@ -231,6 +251,7 @@ int main(int argc, char** argv) {
     if (st.rejected) { ++n.bad_scan; return false; }
     ++n.inserted;
     grid_dirty = true;
+    grid_has_data = true;
     newest_data = std::max(newest_data, scan.utime);
     return true;
   };
@@ -404,25 +425,29 @@ int main(int argc, char** argv) {
   std::vector<std::int8_t> scratch;
   std::string octree_buffer;
   auto save = [&] {
-    if (cfg.snapshot_dir.empty()) return;
+    if (cfg.snapshot_dir.empty() || (!grid_dirty && !octree_dirty)) return;
     auto done = [&](const std::string& e) {
       if (e.empty()) ++n.saves; else { ++n.save_errors; daemon.report_error(e); }
       return e.empty();
     };
-    bool saved = false;  // resume.txt only follows map files actually written
-    if (grid_dirty && done(sextant::mapper::save_grid_snapshot(cfg.snapshot_dir, grid, scratch))) {
-      grid_dirty = false;
-      resume.grid_utime = newest_data;
-      saved = true;
+    const bool grid_changed = grid_dirty;
+    const bool octree_changed = octree_dirty && octree;
+    // First the snapshot a restart restores: both maps and the resume point, committed as a
+    // whole. Then the files for people and map_server: were they written first, a kill before the
+    // first commit would leave map.yaml without restore/, which a restart refuses as an older
+    // mapper's snapshot instead of starting afresh.
+    const sextant::mapper::ResumeState next{newest_data, newest_cloud};
+    if (done(sextant::mapper::save_verified_snapshot(
+            cfg.snapshot_dir, grid_has_data ? &grid : nullptr, octree ? &octree->tree() : nullptr,
+            next, scratch, octree_buffer))) {
+      grid_dirty = octree_dirty = false;
+      resume = next;
     }
-    if (octree_dirty && octree &&
-        done(sextant::mapper::save_octree_snapshot(cfg.snapshot_dir, octree->tree(), octree_buffer))) {
-      octree_dirty = false;
-      resume.octree_utime = newest_cloud;
-      saved = true;
-    }
-    // After the map files, so a crash in between re-inserts a few scans rather than losing them.
-    if (saved) (void)done(sextant::mapper::save_resume_state(cfg.snapshot_dir, resume));
+    if (grid_changed)
+      (void)done(sextant::mapper::save_grid_snapshot(cfg.snapshot_dir, grid, scratch));
+    if (octree_changed)
+      (void)done(
+          sextant::mapper::save_octree_snapshot(cfg.snapshot_dir, octree->tree(), octree_buffer));
   };
   daemon.every(cfg.snapshot_period, [&](std::int64_t) { save(); });
   daemon.on_shutdown([&] { flush(true); flush_clouds(true); save(); });
@@ -453,6 +478,9 @@ int main(int argc, char** argv) {
          " octomaps_sent=" + std::to_string(n.octomaps_sent) + " octomaps_too_big=" + std::to_string(n.octomaps_too_big);
     // Listed only when it happened, so logs without repeated scans keep their status text.
     if (n.duplicate_scans > 0) d += " duplicate_scans=" + std::to_string(n.duplicate_scans);
+    if (n.save_errors > 0) d += " save_errors=" + std::to_string(n.save_errors);
+    d += " restore=";
+    d += restore_outcome;
   });
   return daemon.run();
 }

@@ -41,7 +41,11 @@ void Daemon::Impl::dispatch(Input& in, const void* data, int size, std::int64_t 
     ++c.messages;
     c.bytes += size;
   }
-  const std::uint64_t alloc0 = sextant::thread_allocation_count();
+  // Process-wide: a core's helper threads (the grid's insertion workers, the octree's ray-key
+  // workers) allocate on the handler's behalf, and the handler waits for them. The calling
+  // thread's own count is kept beside it to report what the other threads made.
+  const std::uint64_t alloc0 = sextant::process_allocation_count();
+  const std::uint64_t own0 = sextant::thread_allocation_count();
   const std::uint64_t transport0 = transport_allocations;
   std::uint64_t held_copies = 0;  // allocations of the held-back copy (rare, not the handler's)
   auto result = detail::SubscriptionBase::Result::kDecodeError;
@@ -51,10 +55,15 @@ void Daemon::Impl::dispatch(Input& in, const void* data, int size, std::int64_t 
     handled = handle_guarded(in, data, size, recv_utime, result);
     if (!handled) held_copies = sextant::thread_allocation_count() - before;
   }
-  const std::uint64_t made = sextant::thread_allocation_count() - alloc0 - held_copies;
+  const std::uint64_t made = sextant::process_allocation_count() - alloc0 - held_copies;
+  const std::uint64_t own = sextant::thread_allocation_count() - own0 - held_copies;
   const std::uint64_t by_transport = transport_allocations - transport0;
-  if (in.seen >= daemon.rt_.alloc_warmup && made > by_transport)
+  if (in.seen >= daemon.rt_.alloc_warmup && made > by_transport) {
     daemon.steady_allocations_ += static_cast<std::int64_t>(made - by_transport);
+    // What the calling thread made beyond the transport's is its own; the rest, other threads'.
+    const std::uint64_t own_net = own > by_transport ? own - by_transport : 0;
+    if (made - by_transport > own_net) other_thread_allocations += made - by_transport - own_net;
+  }
   ++in.seen;
   if (handled) account(in, result, recv_utime, size);
 }
@@ -189,7 +198,7 @@ std::uint8_t* Daemon::encode_buffer(std::size_t channel, std::size_t size) {
 bool Daemon::send(std::size_t channel, std::size_t size) {
   Impl::Output& out = impl_->outputs[channel];
   ChannelCounters& c = counters_[out.counter];
-  const std::uint64_t alloc0 = sextant::thread_allocation_count();
+  const std::uint64_t alloc0 = sextant::process_allocation_count();
   bool ok = false;
   if (lockstep()) {
     ok = impl_->write_replay(out, size);
@@ -197,7 +206,7 @@ bool Daemon::send(std::size_t channel, std::size_t size) {
     ok = lcm_publish(impl_->lcm, out.channel.c_str(), out.buffer.data(),
                      static_cast<unsigned int>(size)) == 0;
   }
-  impl_->transport_allocations += sextant::thread_allocation_count() - alloc0;
+  impl_->transport_allocations += sextant::process_allocation_count() - alloc0;
   if (ok) {
     ++c.messages;
     c.bytes += static_cast<std::int64_t>(size);

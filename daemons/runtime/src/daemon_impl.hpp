@@ -114,6 +114,8 @@ struct Daemon::Impl {
   std::string last_error;     // reserved at construction: report_error() never allocates
   std::string handler_error;  // message of a handler exception, moved into last_error
   std::uint64_t transport_allocations = 0;  // made inside lcm_publish / log writes (excluded)
+  // Of the steady-state allocations, those made by threads other than the dispatching one.
+  std::uint64_t other_thread_allocations = 0;
   sextant::daemon_status_t status;
   std::int64_t start_wall_utime = 0;
   std::int64_t start_steady_us = 0;

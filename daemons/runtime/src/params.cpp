@@ -35,10 +35,10 @@ std::string format_int(T v) {
   return std::string(buf, r.ptr);
 }
 
-// Strings are written quoted when a reader would otherwise lose something (spaces, '#', '"',
-// emptiness). Inside quotes, \" and \\ escape.
+// Strings are written quoted when a reader would otherwise lose something (spaces, tabs, '\r',
+// '#', '"', emptiness). Inside quotes, \" and \\ escape.
 bool needs_quotes(std::string_view s) {
-  return s.empty() || s.find_first_of(" \t#\"\\") != std::string_view::npos;
+  return s.empty() || s.find_first_of(" \t\r#\"\\") != std::string_view::npos;
 }
 std::string quote(std::string_view s) {
   std::string out = "\"";

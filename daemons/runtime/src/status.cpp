@@ -61,6 +61,12 @@ const sextant::daemon_status_t& Daemon::status() {
       s.detail.clear();
     }
   }
+  if (impl_->other_thread_allocations > 0) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "%salloc_other_threads=%llu", s.detail.empty() ? "" : " ",
+                  static_cast<unsigned long long>(impl_->other_thread_allocations));
+    s.detail += buf;
+  }
   if (impl_->time_jumps > 0) {
     char buf[40];
     std::snprintf(buf, sizeof buf, "%stime_jumps=%lld", s.detail.empty() ? "" : " ",
@@ -68,6 +74,10 @@ const sextant::daemon_status_t& Daemon::status() {
     s.detail += buf;
   }
   return s;
+}
+
+std::int64_t Daemon::other_thread_allocations() const noexcept {
+  return static_cast<std::int64_t>(impl_->other_thread_allocations);
 }
 
 void Daemon::publish_status() {

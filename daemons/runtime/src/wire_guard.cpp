@@ -2,6 +2,7 @@
 #include "sextant/runtime/wire_guard.hpp"
 
 #include <cstdint>
+#include <cstring>
 
 namespace sextant::runtime {
 namespace {
@@ -85,6 +86,11 @@ class Walker {
         if (!read_i32(len)) return false;
         // Length includes the terminating NUL: >= 1 (lcm-gen decodes len - 1 bytes).
         if (len < 1 || len > remaining()) return false;
+        // Exactly one NUL, the last byte: lcm-gen's encode() writes strlen() bytes, so a string
+        // holding a NUL would re-encode shorter than getEncodedSize() (a daemon republishing it
+        // would send a garbled message).
+        if (std::memchr(data_ + pos_, 0, static_cast<std::size_t>(len)) != data_ + pos_ + len - 1)
+          return false;
         pos_ += len;
       }
       return true;

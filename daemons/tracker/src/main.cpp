@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "sextant/ball_detector/ball_detector.hpp"
-#include "sextant/color_training/color_model_file.hpp"
+#include "sextant/io/color_model_file.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
 #include "sextant/tracker/frame_input.hpp"
 #include "sextant/tracker/tracker_config.hpp"
@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   auto validate = [&]() -> std::string {
     if (auto e = cfg.validate(); !e.empty()) return e;
     if (!cfg.camera_in.empty()) {
-      if (auto e = sextant::color_training::read_color_model(cfg.model, model); !e.empty())
+      if (auto e = sextant::io::read_color_model(cfg.model, model); !e.empty())
         return "model: " + e;
     }
     return "";

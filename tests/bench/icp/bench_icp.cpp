@@ -1,6 +1,6 @@
 // ICP benchmarks on the shared data (MANIFEST.md):
 //  - velodyne_pair, both clouds voxel-filtered at 0.25 m beforehand (as in the PCL reference
-//    figures of issue 6), from identity: align only (target indexed once) and target + align;
+//    figures of tests/bench/icp), from identity: align only (target indexed once) and target + align;
 //    counters give the error against T_target_source.txt;
 //  - bun0 -> bun4 with PCL's test settings; bun000.ply -> bun045.ply;
 //  - 2D: scan-to-scan ICP per Intel scan and one lidar-odometry step per Intel scan.

@@ -78,7 +78,7 @@ pf::GridView view(const Data& d) {
 }
 
 // refine_beams: 0 for the table against the reference MCL (which has no refinement of the
-// published pose); BM_RefinedUpdate below adds the core's default refinement (session 4b).
+// published pose); BM_RefinedUpdate below adds the core's default refinement.
 void particle_filter_update(benchmark::State& state, int refine_beams) {
   const Data& d = data();
   if (!d.ok) {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "sextant/kalman/ball_tracker.hpp"
-#include "sextant/kalman/w2_ball_csv_config.hpp"
+#include "w2_ball_csv_config.hpp"
 #include "thread_cpu_time.hpp"
 
 namespace sk = sextant::kalman;

@@ -1,9 +1,12 @@
 // Links the installed Sextant::occupancy_grid and the installed message headers: one beam along
 // +x from the origin must leave the cells it crosses free and its end cell occupied, and a
-// laser_scan_t must round-trip through its generated encoder.
+// laser_scan_t must round-trip through its generated encoder. Built with CORE_ONLY (against a
+// SEXTANT_CORE_ONLY install) it checks the grid alone.
 #include <cstdio>
-#include <sextant/laser_scan_t.hpp>
 #include <sextant/occupancy_grid/occupancy_grid.hpp>
+#ifndef SEXTANT_CONSUMER_CORE_ONLY
+#include <sextant/laser_scan_t.hpp>
+#endif
 #include <vector>
 
 int main() {
@@ -26,7 +29,10 @@ int main() {
   if (!grid.world_to_cell(1.0, 0.0, col, row) ||
       grid.state(col, row) != sextant::occupancy_grid::CellState::kFree)
     return 4;
-
+#ifdef SEXTANT_CONSUMER_CORE_ONLY
+  std::puts("consumer: Sextant::occupancy_grid works (core-only install)");
+  return 0;
+#else
   sextant::laser_scan_t msg{};  // value-initialised: generated types leave scalars unset
   msg.utime = 42;
   msg.nranges = 1;
@@ -40,4 +46,5 @@ int main() {
     return 6;
   std::puts("consumer: Sextant::occupancy_grid and Sextant::lcmtypes work");
   return 0;
+#endif
 }

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "sextant/ball_detector/color_training.hpp"
-#include "sextant/color_training/color_model_file.hpp"
+#include "sextant/io/color_model_file.hpp"
 #include "sextant/color_training/labelled_pixels.hpp"
 
 namespace sb = sextant::ball_detector;
@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
   std::vector<double> pos_v, neg_v;
   if (!o.pixels.empty()) {
     ct::Pixels p;
-    if (auto e = ct::read_pixel_csv(o.pixels, p); !e.empty()) fail(e);
+    if (auto e = sextant::io::read_pixel_csv(o.pixels, p); !e.empty()) fail(e);
     for (Eigen::Index i = 0; i < p.cols(); ++i) pos_v.insert(pos_v.end(), {p(0, i), p(1, i), p(2, i)});
   }
   if (!o.regions.empty()) {
@@ -261,7 +261,7 @@ int main(int argc, char** argv) {
     print_mixture("background", model.background);
   }
   std::printf("  training ball recall %.4f, background accepted %.5f\n", accept_rate(model, pos), accept_rate(model, neg));
-  if (auto e = ct::write_color_model(o.out, model); !e.empty()) fail(e);
+  if (auto e = sextant::io::write_color_model(o.out, model); !e.empty()) fail(e);
   std::printf("wrote %s\n", o.out.c_str());
   return 0;
 }

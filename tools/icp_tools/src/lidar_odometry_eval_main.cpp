@@ -9,16 +9,19 @@
 #include <ctime>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "motion_nees.hpp"
+#include "segment_errors.hpp"
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/datasets/scan_matching.hpp"
 #include "sextant/lidar_odometry/lidar_odometry.hpp"
-#include "segment_errors.hpp"
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: sextant-lidar-odometry-eval [options] <raw.clf[.bz2|.gz]> <corrected.log[.gz]>
+constexpr const char* kHelp =
+    R"(usage: sextant-lidar-odometry-eval [options] <raw.clf[.bz2|.gz]> <corrected.log[.gz]>
 
 Runs 2D scan-to-map lidar odometry on every front laser scan of the raw log (laser frame),
 matches raw scans to the corrected log's scans by identical ranges, and prints the mean
@@ -41,6 +44,15 @@ options (defaults in brackets):
   --max-correction M           reject registrations moving the pose more than M [m] from the
                                prediction (<= 0: off) [1]
   --max-correction-angle A     same for the rotation [rad] [0.5]
+  --fusion on|off              fuse each registration with the odometry prediction by information
+                               (weak directions follow the odometry) [on]
+  --odom-trans-noise A         wheel model: translation sigma per metre travelled [m/m] [0.1]
+  --odom-rot-noise A           wheel model: heading sigma per radian turned [rad/rad] [0.1]
+  --odom-rot-per-metre A       wheel model: heading sigma per metre travelled [rad/m] [0.05]
+  --odom-trans-floor S         wheel model: translation sigma floor per step [m] [0.005]
+  --odom-rot-floor S           wheel model: heading sigma floor per step [rad] [0.005]
+  --scan-cov-scale K           registration covariance multiplied by K before fusion [1]
+  --cov-scale K                published covariance calibration (scan and wheel model alike) [64]
   --scan-order file|time       process scans in file order or sorted by their ipc_timestamp, as a
                                time-ordered LCM log delivers them (the corrected log's poses are
                                matched by ranges either way) [file]
@@ -98,7 +110,8 @@ int main(int argc, char** argv) {
     } else if (a == "--method" && i + 1 < argc) {
       const std::string m = argv[++i];
       if (m != "point" && m != "plane") return bad("--method must be point or plane");
-      cfg.method = m == "point" ? sextant::icp::IcpMethod::kPointToPoint : sextant::icp::IcpMethod::kPointToPlane;
+      cfg.method = m == "point" ? sextant::icp::IcpMethod::kPointToPoint
+                                : sextant::icp::IcpMethod::kPointToPlane;
     } else if (a == "--voxel") {
       if (!val()) return bad("--voxel needs a number");
       cfg.voxel_size = v;
@@ -135,6 +148,31 @@ int main(int argc, char** argv) {
     } else if (a == "--max-correction-angle") {
       if (!val()) return bad("--max-correction-angle needs a number");
       cfg.max_correction_angle = v;
+    } else if (a == "--fusion" && i + 1 < argc) {
+      const std::string f = argv[++i];
+      if (f != "on" && f != "off") return bad("--fusion must be on or off");
+      cfg.fuse_odometry = f == "on";
+    } else if (a == "--odom-trans-noise") {
+      if (!val()) return bad("--odom-trans-noise needs a number");
+      cfg.odometry_translation_noise = v;
+    } else if (a == "--odom-rot-noise") {
+      if (!val()) return bad("--odom-rot-noise needs a number");
+      cfg.odometry_rotation_noise = v;
+    } else if (a == "--odom-rot-per-metre") {
+      if (!val()) return bad("--odom-rot-per-metre needs a number");
+      cfg.odometry_rotation_per_metre = v;
+    } else if (a == "--odom-trans-floor") {
+      if (!val()) return bad("--odom-trans-floor needs a number");
+      cfg.odometry_translation_floor = v;
+    } else if (a == "--odom-rot-floor") {
+      if (!val()) return bad("--odom-rot-floor needs a number");
+      cfg.odometry_rotation_floor = v;
+    } else if (a == "--scan-cov-scale") {
+      if (!val()) return bad("--scan-cov-scale needs a number");
+      cfg.scan_covariance_scale = v;
+    } else if (a == "--cov-scale") {
+      if (!val()) return bad("--cov-scale needs a number");
+      cfg.covariance_scale = v;
     } else if (a == "--scan-order" && i + 1 < argc) {
       const std::string o = argv[++i];
       if (o != "file" && o != "time") return bad("--scan-order must be file or time");
@@ -152,7 +190,8 @@ int main(int argc, char** argv) {
       while (pos <= s.size()) {
         const std::size_t c = s.find(',', pos);
         const std::string tok = s.substr(pos, c == std::string::npos ? std::string::npos : c - pos);
-        if (!number(tok.c_str(), v) || v <= 0) return bad("--segments: '" + tok + "' is not a positive number");
+        if (!number(tok.c_str(), v) || v <= 0)
+          return bad("--segments: '" + tok + "' is not a positive number");
         lengths.push_back(v);
         if (c == std::string::npos) break;
         pos = c + 1;
@@ -173,7 +212,8 @@ int main(int argc, char** argv) {
   if (auto e = ds::read_carmen_log(files[0], raw); !e.empty()) return bad(e);
   std::fprintf(stderr, "reading %s ...\n", files[1].c_str());
   if (auto e = ds::read_carmen_log(files[1], corr); !e.empty()) return bad(e);
-  const std::size_t n_scans = limit > 0 ? std::min(limit, raw.front_scans.size()) : raw.front_scans.size();
+  const std::size_t n_scans =
+      limit > 0 ? std::min(limit, raw.front_scans.size()) : raw.front_scans.size();
   if (n_scans < 2) return bad(files[0] + ": fewer than 2 front laser scans");
   // Processing order: file order, or by timestamp (stable), which is what a converter that sorts
   // by utime hands a daemon (intel.clf's FLASER stamps go back by up to 0.9 s in file order).
@@ -191,6 +231,10 @@ int main(int argc, char** argv) {
   std::vector<Eigen::Vector2d> pts;
   pts.reserve(4096);
   std::vector<Eigen::Isometry2d> estimate(n_scans, Eigen::Isometry2d::Identity());
+  // Per processed scan (processing order): the published delta and its covariance.
+  std::vector<Eigen::Isometry2d> step_delta(n_scans, Eigen::Isometry2d::Identity());
+  std::vector<Eigen::Matrix3d> step_cov(n_scans, Eigen::Matrix3d::Zero());
+  std::vector<std::size_t> position(n_scans, 0);
   // Laser poses in the odometry frame; the lidar estimate starts at the first one so the
   // trajectories share a frame (segment errors are frame-invariant anyway).
   const Eigen::Isometry2d origin = to_iso(raw.front_scans[order[0]].laser_pose);
@@ -208,7 +252,8 @@ int main(int argc, char** argv) {
       pts.emplace_back(r * std::cos(a), r * std::sin(a));
     }
     Eigen::Isometry2d delta = Eigen::Isometry2d::Identity();
-    if (j > 0) delta = to_iso(raw.front_scans[order[j - 1]].laser_pose).inverse() * to_iso(s.laser_pose);
+    if (j > 0)
+      delta = to_iso(raw.front_scans[order[j - 1]].laser_pose).inverse() * to_iso(s.laser_pose);
     const std::clock_t c0 = std::clock();
     last = odom.step(pts, use_odom && j > 0 ? &delta : nullptr);
     cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
@@ -217,21 +262,27 @@ int main(int argc, char** argv) {
       max_accepted_angle = std::max(max_accepted_angle, last.correction_angle);
     }
     estimate[k] = origin * last.pose;
+    step_delta[j] = last.delta;
+    step_cov[j] = last.covariance;
+    position[k] = j;
     if ((j + 1) % 2000 == 0) std::fprintf(stderr, "  %zu / %zu scans\n", j + 1, n_scans);
   }
   const auto& c = odom.counters();
-  std::printf("scans %zu (order %s, %zu out of file order) registered %zu fallbacks %zu (rejected jumps %zu) empty %zu "
-              "degenerate %zu map_refused %zu final_gate %.3f m\n",
-              c.scans, time_order ? "time" : "file", out_of_order, c.registered, c.fallbacks, c.rejected_jumps,
-              c.empty_scans, c.degenerate, c.map_points_refused, last.threshold);
-  std::printf("largest accepted correction from the prediction: %.3f m, %.2f deg\n", max_accepted_correction,
-              max_accepted_angle * 180.0 / M_PI);
+  std::printf(
+      "scans %zu (order %s, %zu out of file order) registered %zu fallbacks %zu (rejected jumps "
+      "%zu) empty %zu "
+      "degenerate %zu map_refused %zu final_gate %.3f m fusion %s\n",
+      c.scans, time_order ? "time" : "file", out_of_order, c.registered, c.fallbacks,
+      c.rejected_jumps, c.empty_scans, c.degenerate, c.map_points_refused, last.threshold,
+      cfg.fuse_odometry ? "on" : "off");
+  std::printf("largest accepted correction from the prediction: %.3f m, %.2f deg\n",
+              max_accepted_correction, max_accepted_angle * 180.0 / M_PI);
   const double t_first = raw.front_scans.front().stamp.ipc_timestamp;
   const double t_last = raw.front_scans[n_scans - 1].stamp.ipc_timestamp;
   const double period = (t_last - t_first) / static_cast<double>(n_scans - 1);
   const double per_scan = cpu_s / static_cast<double>(n_scans);
-  std::printf("cpu per scan %.3f ms, mean scan period %.1f ms -> %.2f%% of the period\n", per_scan * 1e3, period * 1e3,
-              100.0 * per_scan / period);
+  std::printf("cpu per scan %.3f ms, mean scan period %.1f ms -> %.2f%% of the period\n",
+              per_scan * 1e3, period * 1e3, 100.0 * per_scan / period);
 
   std::size_t unmatched = 0;
   const auto matches = ds::match_scans_by_ranges(raw.front_scans, corr.front_scans, &unmatched);
@@ -248,15 +299,40 @@ int main(int argc, char** argv) {
     est.push_back(estimate[m.raw_index] * off);
     wheel.push_back(to_iso(raw.front_scans[m.raw_index].laser_pose) * off);
   }
-  std::printf("reference poses %zu (unmatched corrected scans %zu, raw order %s)\n", ref.size(), unmatched,
-              monotonic ? "monotonic" : "NOT monotonic");
+  std::printf("reference poses %zu (unmatched corrected scans %zu, raw order %s)\n", ref.size(),
+              unmatched, monotonic ? "monotonic" : "NOT monotonic");
   for (double L : lengths) {
     const auto e = sextant::icp_tools::segment_errors(ref, est, L);
     const auto w = sextant::icp_tools::segment_errors(ref, wheel, L);
-    std::printf("segment %5.1f m (%zu segments): lidar %.4f m %.3f deg | wheel %.4f m %.3f deg | ratio t %.3f h %.3f\n", L,
-                e.segments, e.mean_translation, e.mean_heading * 180.0 / M_PI, w.mean_translation,
-                w.mean_heading * 180.0 / M_PI, w.mean_translation > 0 ? e.mean_translation / w.mean_translation : 0.0,
-                w.mean_heading > 0 ? e.mean_heading / w.mean_heading : 0.0);
+    std::printf(
+        "segment %5.1f m (%zu segments): lidar %.4f m %.3f deg | wheel %.4f m %.3f deg | ratio t "
+        "%.3f h %.3f\n",
+        L, e.segments, e.mean_translation, e.mean_heading * 180.0 / M_PI, w.mean_translation,
+        w.mean_heading * 180.0 / M_PI,
+        w.mean_translation > 0 ? e.mean_translation / w.mean_translation : 0.0,
+        w.mean_heading > 0 ? e.mean_heading / w.mean_heading : 0.0);
+  }
+  // NEES of the relative motion between consecutive reference scans (motion_nees.hpp).
+  std::vector<std::pair<std::size_t, std::size_t>>
+      ref_steps;  // (processing position, corrected index)
+  for (const auto& m : matches)
+    if (m.raw_index < n_scans) ref_steps.emplace_back(position[m.raw_index], m.corrected_index);
+  std::sort(ref_steps.begin(), ref_steps.end());
+  std::vector<std::size_t> ref_index;
+  std::vector<Eigen::Isometry2d> ref_pose;
+  for (const auto& [p, ci] : ref_steps) {
+    ref_index.push_back(p);
+    ref_pose.push_back(to_iso(corr.front_scans[ci].laser_pose));
+  }
+  const auto nees =
+      sextant::icp_tools::relative_motion_nees(step_delta, step_cov, ref_index, ref_pose);
+  if (nees.steps > 0) {
+    std::printf(
+        "NEES (3 dof) over %zu reference steps: mean %.3f (95%% interval [%.3f, %.3f]: %s) median "
+        "%.3f "
+        "(chi2(3) median 2.366), %.1f%% below chi2_0.95(3)\n",
+        nees.steps, nees.mean, nees.interval_low, nees.interval_high,
+        nees.consistent() ? "inside" : "outside", nees.median, 100.0 * nees.below_95);
   }
   if (!trajectory_file.empty()) {
     std::ofstream out(trajectory_file);

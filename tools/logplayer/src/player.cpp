@@ -140,13 +140,17 @@ int run_player(const PlayerOptions& o, const std::atomic<bool>& stop, std::ostre
         first_utime = ev.utime;
         have_first = true;
       }
-      const double rel = static_cast<double>(ev.utime - first_utime) * 1e-6;
-      if (rel < o.start_s) continue;
+      // In double: a hostile log's stamps may be any int64 values.
+      const double rel = (static_cast<double>(ev.utime) - static_cast<double>(first_utime)) * 1e-6;
+      // A message released after newer ones (stamped earlier than the reorder window reaches,
+      // even before the first message) is sent late and counted as out-of-order, not skipped:
+      // only --start skips messages, those earlier than first + start.
+      if (o.start_s > 0.0 && rel < o.start_s) continue;
       if (o.end_s >= 0.0 && rel > o.end_s) break;
       if (!o.channels.empty() && o.channels.count(ev.channel) == 0) continue;
       auto rn = o.rename.find(ev.channel);
       const std::string& channel = rn == o.rename.end() ? ev.channel : rn->second;
-      log_time_s = rel;
+      if (rel >= 0.0) log_time_s = rel;  // a late message before the first is not "log time"
 
       if (paced) {
         for (;;) {

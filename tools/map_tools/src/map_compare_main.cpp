@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include <sextant/map_io/ros_map.hpp>
+#include <sextant/io/ros_map.hpp>
 
 #include "sextant/map_tools/grid_compare.hpp"
 #include "sextant/map_tools/octree_compare.hpp"

@@ -11,9 +11,9 @@
 #include <filesystem>
 #include <optional>
 #include <sextant/datasets/carmen_reader.hpp>
-#include <sextant/map_io/map_crop.hpp>
-#include <sextant/map_io/png_render.hpp>
-#include <sextant/map_io/ros_map.hpp>
+#include <sextant/io/map_crop.hpp>
+#include <sextant/io/ros_map.hpp>
+#include <sextant/map_picture/map_picture.hpp>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -220,7 +220,10 @@ int main(int argc, char** argv) {
   // The picture is cropped to the mapped area and trajectory + 1 m (the YAML keeps the canvas).
   const sextant::map_io::GridMap shown = sextant::map_io::crop_map(
       map, sextant::map_io::known_cells_box(map, sextant::map_tools::planar_positions(traj), 1.0));
-  if (const std::string e = sextant::map_io::write_map_png(png, shown); !e.empty()) {
+  cv::Mat picture = sextant::map_picture::map_bgr(shown);
+  sextant::map_picture::annotate(picture, shown.resolution,
+                                 sextant::map_picture::map_cell_legend());
+  if (const std::string e = sextant::map_picture::write_png(png, picture); !e.empty()) {
     std::fprintf(stderr, "error: %s\n", e.c_str());
     return 1;
   }

@@ -1,28 +1,27 @@
 // sextant-map-render: renders a ROS map_server map (YAML + image) to PNG, optionally with a TUM
 // trajectory drawn on it (red polyline, green start, blue end).
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sextant/io/atomic_file.hpp>
+#include <sextant/io/map_crop.hpp>
+#include <sextant/io/ros_map.hpp>
+#include <sextant/map_picture/map_picture.hpp>
 #include <string>
 #include <vector>
-
-#include <sextant/map_io/atomic_file.hpp>
-#include <sextant/map_io/map_crop.hpp>
-#include <sextant/map_io/png_render.hpp>
-#include <sextant/map_io/ros_map.hpp>
 
 #include "sextant/map_tools/tum_trajectory.hpp"
 
 namespace {
 void usage(std::FILE* f) {
-  std::fprintf(f,
+  std::fprintf(
+      f,
       "Usage: sextant-map-render --map MAP.yaml --out OUT.png [--trajectory TRAJ.tum] [--scale N]\n"
-      "                          [--margin M | --full]\n"
+      "                          [--margin M | --full] [--no-annotations]\n"
       "  --map FILE.yaml     ROS map_server map\n"
       "  --out FILE.png      output picture (north up: +y is up)\n"
       "  --trajectory FILE   TUM trajectory 't x y z qx qy qz qw' in the map frame\n"
@@ -30,6 +29,7 @@ void usage(std::FILE* f) {
       "  --margin M          crop to the known cells (less the outermost 0.1 %% per side) and the\n"
       "                      trajectory, plus M metres (default 1)\n"
       "  --full              the whole map canvas, no crop\n"
+      "  --no-annotations    no legend (top right) and no scale bar in metres (bottom left)\n"
       "  --help\n");
 }
 }  // namespace
@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   std::string map_path, out_path, traj_path;
   int scale = 1;
   double margin = 1.0;  // [m]; < 0 = no crop
+  bool annotations = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -49,6 +50,8 @@ int main(int argc, char** argv) {
     else if (a == "--out") out_path = value();
     else if (a == "--trajectory") traj_path = value();
     else if (a == "--full") margin = -1.0;
+    else if (a == "--no-annotations")
+      annotations = false;
     else if (a == "--margin") {
       const std::string v = value();
       char* end = nullptr;
@@ -73,11 +76,7 @@ int main(int argc, char** argv) {
   sextant::map_io::CellBox box{0, 0, map.width - 1, map.height - 1};
   if (margin >= 0.0) box = sextant::map_io::known_cells_box(map, sextant::map_tools::planar_positions(traj), margin);
   const int c0 = box.c0, c1 = box.c1, r0 = box.r0, r1 = box.r1;  // columns, rows (row 0 = lowest y)
-  const sextant::map_io::GrayImage gray = sextant::map_io::render_map(sextant::map_io::crop_map(map, box));
-  const cv::Mat g(gray.height, gray.width, CV_8UC1, const_cast<std::uint8_t*>(gray.pixels.data()));
-  cv::Mat img;
-  cv::cvtColor(g, img, cv::COLOR_GRAY2BGR);
-  if (scale > 1) cv::resize(img, img, cv::Size(), scale, scale, cv::INTER_NEAREST);
+  cv::Mat img = sextant::map_picture::map_bgr(sextant::map_io::crop_map(map, box), scale);
   // World -> pixel: column from x, row from the top of the crop (image row 0 = highest y).
   auto to_px = [&](double x, double y) {
     const double c = ((x - map.origin_x) / map.resolution - c0) * scale;
@@ -95,11 +94,15 @@ int main(int argc, char** argv) {
     cv::circle(img, pts.front(), 3 * std::max(1, scale), cv::Scalar(0, 160, 0), cv::FILLED);
     cv::circle(img, pts.back(), 3 * std::max(1, scale), cv::Scalar(255, 0, 0), cv::FILLED);
   }
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", img, png)) { std::fprintf(stderr, "error: PNG encoding failed\n"); return 1; }
-  if (const std::string e = sextant::map_io::write_file_atomically(
-          out_path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
-      !e.empty()) {
+  std::vector<sextant::map_picture::LegendEntry> legend;
+  if (!traj.empty()) {
+    legend.push_back({"trajectory", cv::Scalar(0, 0, 255), true});
+    legend.push_back({"start", cv::Scalar(0, 160, 0)});
+    legend.push_back({"end", cv::Scalar(255, 0, 0)});
+  }
+  for (const auto& e : sextant::map_picture::map_cell_legend()) legend.push_back(e);
+  if (annotations) sextant::map_picture::annotate(img, map.resolution / scale, legend);
+  if (const std::string e = sextant::map_picture::write_png(out_path, img); !e.empty()) {
     std::fprintf(stderr, "error: %s\n", e.c_str());
     return 1;
   }

@@ -90,7 +90,11 @@ std::string samples_from_breezyslam(const std::vector<BreezySlamRecord>& records
   registered = 0;
   namespace lo = sextant::lidar_odometry;
   using Iso = Eigen::Isometry2d;
-  lo::LidarOdometry<2> icp{lo::LidarOdometryConfig{}};
+  // The registration alone: a reference fused with the wheel odometry would lean towards the
+  // very model being calibrated.
+  lo::LidarOdometryConfig icp_config;
+  icp_config.fuse_odometry = false;
+  lo::LidarOdometry<2> icp{icp_config};
   Iso base_T_laser = Iso::Identity();
   base_T_laser.translation() = Eigen::Vector2d(opt.laser_x, 0.0);
   const Iso laser_T_base = base_T_laser.inverse();

@@ -105,6 +105,15 @@ std::string read_pcd(const std::string& path, PointCloud& out) {
   std::size_t record = 0, columns = 0;
   int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, ii = -1;
   for (std::size_t i = 0; i < fields.size(); ++i) {
+    // decode() reads a float or a double for TYPE F: a 1- or 2-byte F field would read past it.
+    if (fields[i].type == 'F' && fields[i].size != 4 && fields[i].size != 8)
+      return fail("field '" + fields[i].name + "': TYPE F needs SIZE 4 or 8, not " +
+                  std::to_string(fields[i].size));
+    // Every element takes at least a byte of the file: a larger COUNT is corrupt (and would ask
+    // for a record buffer of that size).
+    if (fields[i].count > reservable(path, fields[i].count))
+      return fail("field '" + fields[i].name + "': COUNT " + std::to_string(fields[i].count) +
+                  " is larger than the file");
     fields[i].offset = record;
     fields[i].column = columns;
     record += fields[i].size * fields[i].count;
@@ -121,9 +130,9 @@ std::string read_pcd(const std::string& path, PointCloud& out) {
   }
   if (ix < 0 || iy < 0 || iz < 0) return fail("FIELDS lack x, y or z");
   const bool normals = inx >= 0 && iny >= 0 && inz >= 0;
-  out.points.reserve(points);
-  if (normals) out.normals.reserve(points);
-  if (ii >= 0) out.intensities.reserve(points);
+  out.points.reserve(reservable(path, points));
+  if (normals) out.normals.reserve(reservable(path, points));
+  if (ii >= 0) out.intensities.reserve(reservable(path, points));
   if (data == "binary") {
     std::vector<unsigned char> buf(record);
     for (std::size_t p = 0; p < points; ++p) {

@@ -93,7 +93,7 @@ std::string read_ply(const std::string& path, PointCloud& out) {
     if (ix < 0 || iy < 0 || iz < 0) return fail("vertex element lacks x, y or z");
     const bool normals = inx >= 0 && iny >= 0 && inz >= 0;
     std::vector<double> row(e.properties.size());
-    out.points.reserve(e.count);
+    out.points.reserve(reservable(path, e.count));
     for (std::size_t p = 0; p < e.count; ++p) {
       ++line_no;
       if (!std::getline(in, line)) return fail("file ends after " + std::to_string(p) + " of " + std::to_string(e.count) + " vertices");

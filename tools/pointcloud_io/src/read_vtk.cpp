@@ -40,7 +40,7 @@ std::string read_vtk(const std::string& path, PointCloud& out) {
     ls >> count;
     std::size_t n = 0;
     if (!parse_size(count, n)) return fail("POINTS count '" + count + "' is not a non-negative integer");
-    out.points.reserve(n);
+    out.points.reserve(reservable(path, n));
     double xyz[3];
     std::size_t k = 0;
     while (out.points.size() < n) {

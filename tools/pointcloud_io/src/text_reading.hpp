@@ -2,6 +2,7 @@
 // Small parsing helpers shared by the readers (private to pointcloud_io).
 #include <charconv>
 #include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,16 @@ namespace sextant::pointcloud_io {
 
 inline void strip_cr(std::string& line) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
+}
+
+// How many elements to reserve for a header's count: never more than the file has bytes (every
+// point takes at least one), so a corrupt count cannot ask for a huge allocation up front; a
+// count the file cannot hold still fails when the points run out.
+inline std::size_t reservable(const std::string& path, std::size_t count) {
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (ec) return 0;
+  return count < bytes ? count : static_cast<std::size_t>(bytes);
 }
 
 inline bool parse_size(const std::string& s, std::size_t& out) {

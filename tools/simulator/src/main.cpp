@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "sextant/map_io/png_render.hpp"
-#include "sextant/map_io/ros_map.hpp"
+#include "sextant/io/ros_map.hpp"
+#include "sextant/map_picture/map_picture.hpp"
 #include "sextant/sim/floor_plan.hpp"
 #include "sextant/sim/lcm_log_sink.hpp"
 #include "sextant/sim/sim_cli.hpp"
@@ -47,7 +47,8 @@ int main(int argc, char** argv) {
   if (!cli.write_map.empty())
     if (std::string e = map_io::write_ros_map(cli.write_map, map); !e.empty()) return fail(1, e);
   if (!cli.write_map_png.empty())
-    if (std::string e = map_io::write_map_png(cli.write_map_png, map); !e.empty()) return fail(1, e);
+    if (std::string e = map_picture::write_map_picture(cli.write_map_png, map); !e.empty())
+      return fail(1, e);
 
   sim::LcmLogSink sink(cli.out);
   if (!sink.open_error().empty()) return fail(1, sink.open_error());

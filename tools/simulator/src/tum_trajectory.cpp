@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "sextant/map_io/atomic_file.hpp"
+#include "sextant/io/atomic_file.hpp"
 
 namespace sextant::sim {
 

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "sextant/map_io/atomic_file.hpp"
+#include "sextant/io/atomic_file.hpp"
 
 namespace sextant::sim {
 

@@ -1,11 +1,6 @@
 // sextant-track-render: runs the ball detector and tracker over a folder of frames (or reads the
 // tracker daemon's output log) and draws the detection, the track and its covariance ellipse on
 // each frame (PNG), plus an optional strip.
-#include <lcm/lcm-cpp.hpp>
-
-#include <sextant/ball_detections_t.hpp>
-#include <sextant/track_state_t.hpp>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -13,23 +8,34 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <optional>
-#include <span>
+#include <lcm/lcm-cpp.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
+#include <sextant/ball_detections_t.hpp>
+#include <sextant/track_state_t.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "plane_fit.hpp"
 #include "sextant/ball_detector/ball_detector.hpp"
-#include "sextant/color_training/color_model_file.hpp"
+#include "sextant/io/color_model_file.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
+#include "sextant/map_picture/map_picture.hpp"
 
 namespace sb = sextant::ball_detector;
 namespace sk = sextant::kalman;
 namespace fs = std::filesystem;
 
 namespace {
+
+// What the overlay's marks mean (the colours drawn below).
+const std::array<sextant::map_picture::LegendEntry, 4> kOverlayLegend = {
+    sextant::map_picture::LegendEntry{"detection", cv::Scalar(0, 255, 0), true},
+    sextant::map_picture::LegendEntry{"track", cv::Scalar(0, 0, 255)},
+    sextant::map_picture::LegendEntry{"95 % ellipse", cv::Scalar(0, 255, 255), true},
+    sextant::map_picture::LegendEntry{"predicted", cv::Scalar(255, 0, 255), true}};
 
 const char* kHelp = R"(usage: sextant-track-render --model MODEL.txt --frames DIR --out DIR [options]
        sextant-track-render --log TRACKER_OUT.lcm --frames DIR --out DIR [options]
@@ -221,7 +227,7 @@ int main(int argc, char** argv) {
 
   sb::ColorModel model;
   if (log_path.empty()) {
-    if (auto e = sextant::color_training::read_color_model(model_path, model); !e.empty()) fail(e);
+    if (auto e = sextant::io::read_color_model(model_path, model); !e.empty()) fail(e);
   }
   std::vector<fs::path> frames;
   std::error_code ec;
@@ -325,6 +331,7 @@ int main(int argc, char** argv) {
     char label[128];
     std::snprintf(label, sizeof label, "%s det=%d track=%s", frames[i].stem().string().c_str(), f.count, f.status);
     cv::putText(out, label, {4, 14}, cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(255, 255, 255), 1);
+    sextant::map_picture::draw_legend(out, kOverlayLegend);  // camera pixels: no metric scale bar
     const std::string out_path = (fs::path(out_dir) / frames[i].filename()).string();
     if (!cv::imwrite(out_path, out)) fail(out_path + ": cannot write");
     std::printf("%s detections=%d", frames[i].filename().string().c_str(), f.count);

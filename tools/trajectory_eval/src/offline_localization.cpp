@@ -39,14 +39,12 @@ std::vector<OfflineStep> run_offline(const RadishRun& run, const particle_filter
     }
     if (ev.index < o.start_scan) continue;
     const auto& s = scans[ev.index];
-    if (o.flaser_odometry) f.add_odometry(ev.utime, {s.robot_pose.x, s.robot_pose.y, s.robot_pose.theta});
+    if (o.flaser_odometry)
+      f.add_odometry(ev.utime, {s.robot_pose.x, s.robot_pose.y, s.robot_pose.theta});
     const std::int64_t taken = ev.utime - o.scan_latency_us;
-    const particle_filter::ScanView view{taken,
-                                         static_cast<float>(s.angle_min),
-                                         static_cast<float>(s.angle_increment),
-                                         0.0f,
-                                         static_cast<float>(s.max_range),
-                                         s.ranges};
+    const particle_filter::ScanView view{
+        taken, static_cast<float>(s.angle_min), static_cast<float>(s.angle_increment),
+        0.0f,  static_cast<float>(s.max_range), s.ranges};
     const double t0 = thread_cpu_seconds();
     const particle_filter::UpdateResult r = f.update(view);
     const double t1 = thread_cpu_seconds();
@@ -57,6 +55,12 @@ std::vector<OfflineStep> run_offline(const RadishRun& run, const particle_filter
     st.pose = f.pose_at(taken);
     st.updated = r == particle_filter::UpdateResult::kUpdated;
     st.localized = f.estimate().localized;
+    st.modes = f.estimate().modes;
+    st.second_mode_weight = f.estimate().top_modes[1].weight;
+    st.inlier_fraction = f.estimate().inlier_fraction;
+    st.w_fast = f.w_fast();
+    st.w_slow = f.w_slow();
+    st.sensor_resets = f.stats().global_candidate_searches;
     st.particles = f.particle_count();
     st.updates = updates;
     st.after_cut = cut_done;

@@ -51,7 +51,8 @@ std::string read_raw_log(const std::string& path, datasets::CarmenLog& log, bool
   if (!stats.applied) return "";
   for (std::size_t k = 0; k < order.size(); ++k) {
     datasets::CarmenStamp& s = stamp(order[k]);
-    const double shift = static_cast<double>(t[k] - s.utime) * 1e-6;  // the logger stamp shares the defect
+    const double shift =
+        static_cast<double>(t[k] - s.utime) * 1e-6;  // the logger stamp shares the defect
     s.utime = t[k];
     s.ipc_timestamp += shift;
     s.logger_timestamp += shift;
@@ -60,11 +61,13 @@ std::string read_raw_log(const std::string& path, datasets::CarmenLog& log, bool
 }
 }  // namespace
 
-std::string load_radish_run(const std::string& raw_path, const std::string& corrected_path, RadishRun& out,
-                            bool repair_odometry, bool repair_stamps) {
+std::string load_radish_run(const std::string& raw_path, const std::string& corrected_path,
+                            RadishRun& out, bool repair_odometry, bool repair_stamps) {
   out = RadishRun{};
-  if (std::string e = read_raw_log(raw_path, out.raw, repair_stamps, out.stamps); !e.empty()) return e;
-  if (std::string e = datasets::read_carmen_log(corrected_path, out.corrected); !e.empty()) return e;
+  if (std::string e = read_raw_log(raw_path, out.raw, repair_stamps, out.stamps); !e.empty())
+    return e;
+  if (std::string e = datasets::read_carmen_log(corrected_path, out.corrected); !e.empty())
+    return e;
   if (out.raw.front_scans.empty()) return raw_path + ": no front laser scans";
   if (repair_odometry) out.repair = repair_reverse_odometry(out.raw);
   if (auto it = out.raw.params.find("robot_frontlaser_offset"); it != out.raw.params.end()) {
@@ -86,12 +89,13 @@ std::string load_radish_run(const std::string& raw_path, const std::string& corr
   const Pose2 laser_in_base{out.laser_offset_x, 0.0, 0.0};
   const Pose2 base_in_laser = particle_filter::between(laser_in_base, Pose2{});
   out.reference.assign(out.raw.front_scans.size(), std::nullopt);
-  for (const auto& m : datasets::match_scans_by_ranges(out.raw.front_scans, out.corrected.front_scans)) {
-    out.reference[m.raw_index] =
-        particle_filter::compose(to_pose(out.corrected.front_scans[m.corrected_index].laser_pose), base_in_laser);
+  for (const auto& m :
+       datasets::match_scans_by_ranges(out.raw.front_scans, out.corrected.front_scans)) {
+    out.reference[m.raw_index] = particle_filter::compose(
+        to_pose(out.corrected.front_scans[m.corrected_index].laser_pose), base_in_laser);
   }
-  out.matched = static_cast<std::size_t>(
-      std::count_if(out.reference.begin(), out.reference.end(), [](const auto& r) { return r.has_value(); }));
+  out.matched = static_cast<std::size_t>(std::count_if(
+      out.reference.begin(), out.reference.end(), [](const auto& r) { return r.has_value(); }));
   if (out.matched == 0) return corrected_path + ": no scan matches a scan of " + raw_path;
   // Dense reference: from the nearest matched scan (by index) along the raw odometry.
   const std::size_t n = out.raw.front_scans.size();
@@ -111,7 +115,31 @@ std::string load_radish_run(const std::string& raw_path, const std::string& corr
     const std::size_t j = nearest[i];
     const Pose2 odom_j = to_pose(out.raw.front_scans[j].robot_pose);
     const Pose2 odom_i = to_pose(out.raw.front_scans[i].robot_pose);
-    out.dense_reference[i] = particle_filter::compose(*out.reference[j], particle_filter::between(odom_j, odom_i));
+    out.dense_reference[i] =
+        particle_filter::compose(*out.reference[j], particle_filter::between(odom_j, odom_i));
+  }
+  out.dense_reference_checked.assign(n, false);
+  std::optional<std::size_t> before;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!out.reference[i]) continue;
+    out.dense_reference_checked[i] = true;
+    if (before) {
+      const std::size_t p = *before;
+      const Pose2 odom_p = to_pose(out.raw.front_scans[p].robot_pose),
+                  odom_q = to_pose(out.raw.front_scans[i].robot_pose);
+      for (std::size_t k = p + 1; k < i; ++k) {
+        const Pose2 odom_k = to_pose(out.raw.front_scans[k].robot_pose);
+        const Pose2 fwd =
+            particle_filter::compose(*out.reference[p], particle_filter::between(odom_p, odom_k));
+        const Pose2 bwd =
+            particle_filter::compose(*out.reference[i], particle_filter::between(odom_q, odom_k));
+        out.dense_reference_checked[k] =
+            std::hypot(fwd.x - bwd.x, fwd.y - bwd.y) <= kDenseReferenceAgreementXy &&
+            std::abs(particle_filter::wrap_angle(fwd.theta - bwd.theta)) <=
+                kDenseReferenceAgreementTheta;
+      }
+    }
+    before = i;
   }
   return "";
 }

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "sextant/map_io/ros_map.hpp"
+#include "sextant/io/ros_map.hpp"
 #include "sextant/trajectory_eval/radish_log.hpp"
 #include "sextant/trajectory_eval/trajectory.hpp"
 #include "sextant/trajectory_eval/trajectory_metrics.hpp"

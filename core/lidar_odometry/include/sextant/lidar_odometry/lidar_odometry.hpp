@@ -4,8 +4,10 @@
 //      0.5) and source_voxel_ratio v (registration source; 0.5 default, 3D users set 1.5),
 //      v = voxel_size;
 //   2. predict: pose * (wheel-odometry delta if given, else the last delta: constant velocity);
-//   3. ICP of the source onto the local voxel map, gated at 3 sigma (adaptive threshold),
-//      point-to-line in 2D / point-to-point in 3D unless config.method says otherwise;
+//   3. ICP of the source onto the local voxel map, gated at 3 sigma (adaptive threshold) with a
+//      Geman-McClure kernel of scale sigma / 3, point-to-line in 2D / point-to-point in 3D
+//      unless config.method says otherwise; with wheel odometry, the result is fused with the
+//      prediction by information (odometry_fusion.hpp): weak directions follow the odometry;
 //   4. a scan that does not register (too few points, low inlier ratio, degenerate, failure,
 //      or a result farther than max_correction from the prediction) keeps the prediction and
 //      says so in the result;
@@ -38,10 +40,14 @@ enum class OdometryStatus : std::uint8_t {
 
 [[nodiscard]] constexpr std::string_view to_string(OdometryStatus s) {
   switch (s) {
-    case OdometryStatus::kInitialized: return "initialized";
-    case OdometryStatus::kRegistered: return "registered";
-    case OdometryStatus::kFallback: return "fallback_to_prediction";
-    case OdometryStatus::kEmptyScan: return "empty_scan";
+    case OdometryStatus::kInitialized:
+      return "initialized";
+    case OdometryStatus::kRegistered:
+      return "registered";
+    case OdometryStatus::kFallback:
+      return "fallback_to_prediction";
+    case OdometryStatus::kEmptyScan:
+      return "empty_scan";
   }
   return "unknown";
 }
@@ -53,9 +59,12 @@ struct OdometryResult {
   sextant::icp::Isometry<D> pose = sextant::icp::Isometry<D>::Identity();   // world_T_sensor
   sextant::icp::Isometry<D> delta = sextant::icp::Isometry<D>::Identity();  // previous_T_current
   // Covariance of delta as a right increment in the current sensor frame, [translation;
-  // rotation] (icp/rigid_types.hpp) [m^2, m rad, rad^2]; zero for the first scan; for a
-  // fallback, the ICP covariance is not meaningful and this is left zero.
+  // rotation] (icp/rigid_types.hpp) [m^2, m rad, rad^2]: of the fused motion when fused, else
+  // the scaled registration covariance; for a fallback or empty scan with odometry, the wheel
+  // model's; zero for the first scan and for a fallback without odometry.
   sextant::icp::DofMat<D> covariance = sextant::icp::DofMat<D>::Zero();
+  // The motion is the information-weighted combination of the scan and the odometry.
+  bool fused = false;
   bool degenerate = false;
   // The registration moved the pose more than max_correction / max_correction_angle from the
   // prediction and was rejected (status kFallback).
@@ -64,12 +73,12 @@ struct OdometryResult {
   // reported also for rejected results.
   double correction = 0.0;
   double correction_angle = 0.0;
-  double rmse = 0.0;          // [m] of the final ICP correspondences (0 when ICP did not run)
-  double threshold = 0.0;     // [m] correspondence gate used (3 sigma)
+  double rmse = 0.0;       // [m] of the final ICP correspondences (0 when ICP did not run)
+  double threshold = 0.0;  // [m] correspondence gate used (3 sigma)
   int iterations = 0;
   double inlier_ratio = 0.0;
-  std::size_t scan_points = 0;   // after cropping and voxelisation (registration source)
-  std::size_t map_points = 0;    // map size after this step
+  std::size_t scan_points = 0;  // after cropping and voxelisation (registration source)
+  std::size_t map_points = 0;   // map size after this step
 };
 
 // Running counters, e.g. for a daemon's status message.
@@ -95,7 +104,8 @@ class LidarOdometry {
 
   // Processes one scan. predicted_delta: previous_T_current from wheel odometry, or nullptr
   // for the constant-velocity prediction.
-  [[nodiscard]] OdometryResult<D> step(std::span<const Vec> scan, const Iso* predicted_delta = nullptr);
+  [[nodiscard]] OdometryResult<D> step(std::span<const Vec> scan,
+                                       const Iso* predicted_delta = nullptr);
 
   [[nodiscard]] const Iso& pose() const noexcept { return pose_; }
   [[nodiscard]] const OdometryCounters& counters() const noexcept { return counters_; }

@@ -60,7 +60,8 @@ struct LidarOdometryConfig {
   int max_iterations = 100;
   double convergence_epsilon = 1e-4;
   // A registration whose final pairs cover less than this fraction of the scan, or that is
-  // degenerate, falls back to the prediction (counted, flagged in the result).
+  // degenerate and not fused (no odometry, or fuse_odometry off), falls back to the prediction
+  // (counted, flagged in the result).
   double min_inlier_ratio = 0.3;
   bool fallback_on_degenerate = true;
   // Sanity gate on the registration: a result that moves the pose farther than this from the
@@ -73,11 +74,44 @@ struct LidarOdometryConfig {
   double max_correction = 1.0;
   double max_correction_angle = 0.5;
 
+  // Fusion with the wheel-odometry prediction (used when step() is given a predicted delta):
+  // the registered pose is the information-weighted combination of the prediction (covariance
+  // from the wheel model below) and the scan (information H / sigma^2 of the final point-to-line
+  // registration, divided by scan_covariance_scale). Directions the scan does not constrain,
+  // such as a corridor's axis, follow the odometry; constrained ones follow the scan. A
+  // degenerate registration is fused, not a fallback. Off: the ICP estimate as it is.
+  bool fuse_odometry = true;
+  // Wheel model of one prediction step delta = (t, theta), as a right increment in the sensor
+  // frame: per translation axis sigma^2 = (odometry_translation_noise |t|)^2 +
+  // odometry_translation_floor^2; heading sigma^2 = (odometry_rotation_noise theta)^2 +
+  // (odometry_rotation_per_metre |t|)^2 + odometry_rotation_floor^2 (the alpha model of
+  // Thrun et al., Probabilistic Robotics, sec. 5.4). Set a priori (10 % of the distance and of the
+  // turn, 0.05 rad per metre, 5 mm / 5 mrad per scan), not fitted to any log.
+  double odometry_translation_noise = 0.1;    // [m/m]
+  double odometry_rotation_noise = 0.1;       // [rad/rad]
+  double odometry_rotation_per_metre = 0.05;  // [rad/m]
+  double odometry_translation_floor = 0.005;  // [m]
+  double odometry_rotation_floor = 0.005;     // [rad]
+  // Relative weight of the scan: its covariance sigma^2 H^-1 is multiplied by this before fusion
+  // (larger = more weight to the odometry). 1 was chosen leave-one-out from {0.3, 1, 3, 30} on
+  // the Radish Intel, FR-079 and MIT CSAIL logs: every pair of two logs picks 1
+  // (tools/icp_tools/README.md).
+  double scan_covariance_scale = 1.0;
+  // Calibration of the published covariance: sigma^2 H^-1 counts every correspondence as
+  // independent and the wheel model is a guess, so both are multiplied by this factor. The fused
+  // motion does not depend on it (both information matrices scale alike); the covariance is
+  // proportional to it, the NEES inversely. 64: the factor that brings the mean NEES over the
+  // reference steps of Intel and FR-079 to 3 (geometric mean of the two logs' factors, 17 and
+  // 237); the CSAIL figure is out-of-sample (tools/icp_tools/README.md).
+  // Calibrated on planar scans only; 3D users calibrate their own.
+  double covariance_scale = 64.0;
+
   // The ICP residual used by LidarOdometry<dimension>: method if set, else point-to-line for
   // dimension 2 and point-to-point otherwise.
   [[nodiscard]] sextant::icp::IcpMethod method_for(int dimension) const noexcept {
     if (method) return *method;
-    return dimension == 2 ? sextant::icp::IcpMethod::kPointToPlane : sextant::icp::IcpMethod::kPointToPoint;
+    return dimension == 2 ? sextant::icp::IcpMethod::kPointToPlane
+                          : sextant::icp::IcpMethod::kPointToPoint;
   }
 
   // "" when valid, else an error naming the first bad field.

@@ -6,7 +6,7 @@
 // not arrived yet). The extrapolation's velocity comes from the newest sample and the newest one
 // at least `min_baseline` older: logged stamps can be bunched (intel.clf has ODOM records
 // 0.1 ms apart that are 20 ms of motion apart), and extrapolating 0.1 s from such a pair
-// multiplies that motion by 1000 (a 20 m guess, the session-2 daemon failure).
+// multiplies that motion by 1000 (a 20 m guess; tests/icp_daemon/test_icp_daemon_intel.cpp).
 // Units: us, m, rad. No allocation after construction.
 #include <cstddef>
 #include <cstdint>

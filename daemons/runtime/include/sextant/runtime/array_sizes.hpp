@@ -9,16 +9,7 @@
 
 #include <vector>
 
-namespace sextant {
-class ball_detections_t;
-class daemon_status_t;
-class image_t;
-class laser_scan_t;
-class occupancy_grid_t;
-class octomap_t;
-class particle_set_t;
-class point_cloud_t;
-}  // namespace sextant
+#include "sextant/runtime/lcm_types.inc"  // class declarations of every sextant lcmtype
 
 namespace sextant::runtime {
 
@@ -26,15 +17,10 @@ namespace sextant::runtime {
 template <class Msg>
 void fit_array_sizes(Msg&) noexcept {}
 
-// Call only on a message that decoded successfully (counts >= 0, arrays at least that long).
-void fit_array_sizes(sextant::ball_detections_t& m) noexcept;
-void fit_array_sizes(sextant::daemon_status_t& m) noexcept;
-void fit_array_sizes(sextant::image_t& m) noexcept;
-void fit_array_sizes(sextant::laser_scan_t& m) noexcept;
-void fit_array_sizes(sextant::occupancy_grid_t& m) noexcept;
-void fit_array_sizes(sextant::octomap_t& m) noexcept;
-void fit_array_sizes(sextant::particle_set_t& m) noexcept;
-void fit_array_sizes(sextant::point_cloud_t& m) noexcept;
+// One overload per type with variable-length arrays, generated from lcmtypes/*.lcm
+// (cmake/lcm_wire_tables.cmake). Call only on a message that decoded successfully (counts >= 0,
+// arrays at least that long).
+#include "sextant/runtime/array_sizes.inc"
 
 // Nested arrays. LCM 1.3 generates `float points[npoints][3]` as a vector of 3-float vectors,
 // and its decode() resizes the outer vector to the count: a shorter message frees the inner

@@ -29,7 +29,8 @@
 //    input log (or on a signal), then shutdown hooks run and a final status is written.
 //
 // Threading: everything (handlers, timers, hooks) runs on the thread that calls run()/poll().
-// The only thing another thread or a signal may do is request_stop().
+// The only thing another thread or a signal may do is request_stop(). Allocation accounting
+// counts every thread of the process while a handler runs (a core's worker threads included).
 //
 // Errors: configure() returns an exit code for bad configuration (2) with a message on stderr
 // naming the file/line and parameter. At run time nothing in a message is fatal: a payload that
@@ -384,9 +385,15 @@ class Daemon {
     return counters_;
   }
   [[nodiscard]] std::int64_t processed() const noexcept { return processed_; }
+  // Heap allocations made while a handler ran (decode + handler), after the warm-up, by any
+  // thread of the process: the dispatching thread and the helper threads a core runs for it
+  // (publish allocations of the transport excluded). Also daemon_status_t's field.
   [[nodiscard]] std::int64_t steady_state_allocations() const noexcept {
     return steady_allocations_;
   }
+  // Of those, the ones made by threads other than the dispatching one ("alloc_other_threads="
+  // in the status detail once non-zero).
+  [[nodiscard]] std::int64_t other_thread_allocations() const noexcept;
   // The live LCM instance (nullptr before configure() and in lockstep). Tests use it to inject
   // raw payloads on memq://.
   [[nodiscard]] lcm_t* lcm() noexcept;

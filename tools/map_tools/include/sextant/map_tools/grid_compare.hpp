@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include <sextant/map_io/grid_map.hpp>
+#include <sextant/io/grid_map.hpp>
 
 namespace sextant::map_tools {
 

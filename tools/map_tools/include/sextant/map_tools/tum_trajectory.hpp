@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include <sextant/map_io/map_crop.hpp>
+#include <sextant/io/map_crop.hpp>
 
 namespace sextant::map_tools {
 

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "sextant/map_io/grid_map.hpp"
+#include "sextant/io/grid_map.hpp"
 
 namespace sextant::sim {
 

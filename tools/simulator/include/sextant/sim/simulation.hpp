@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "sextant/grid_raycast/grid_raycaster.hpp"
-#include "sextant/map_io/grid_map.hpp"
+#include "sextant/io/grid_map.hpp"
 #include "sextant/sim/lidar_model.hpp"
 #include "sextant/sim/odometry_noise.hpp"
 #include "sextant/sim/unicycle_driver.hpp"
