@@ -205,7 +205,7 @@ errors)
   printf 'scan_in = LIDAR_FRONT\n' > mapper.conf
   expect_error 1 "sextant-launch: start.conf:4: mapper exited with status 2 within 5.0 s of its start, 3 times in a row: giving up; stopping the stack" \
     --max-start-failures 3 --backoff-initial 0.05 start.conf
-  grep -q "unknown parameter 'no_such_parameter'" "$log" || fail "the daemon's own message is missing"
+  grep -q "unknown option '--no_such_parameter'" "$log" || fail "the daemon's own message is missing"
   [ "$(grep -cE 'sextant-launch: (re)?start mapper' "$log")" -eq 3 ] || fail "mapper not started 3 times"
   grep -qE "localizer \(pid [0-9]+\) exited with status 0" "$log" || fail "localizer not stopped"
   # --check: the resolved commands; --bin-dir is searched first, --lcm-url overrides the file.

@@ -161,17 +161,48 @@ TEST(RuntimeParams, CommandLineErrorsNameTheField) {
   Cfg c;
   rt::ParamTable t;
   bind(t, c);
-  EXPECT_EQ(parse(t, {"--nope=1"}).error, "command line: unknown parameter 'nope'");
-  EXPECT_EQ(parse(t, {"--nope", "1"}).error, "command line: unknown parameter 'nope'");
-  EXPECT_EQ(parse(t, {"--ratio=2"}).error, "command line: parameter 'ratio' = 2 is outside [0, 1]");
-  EXPECT_EQ(parse(t, {"--ratio", "x"}).error,
-            "command line: parameter 'ratio': value 'x' is not a number");
-  EXPECT_EQ(parse(t, {"--beams"}).error, "command line: parameter 'beams' needs a value");
+  EXPECT_EQ(parse(t, {"--nope=1"}).error, "command line: unknown option '--nope' (see --help)");
+  EXPECT_EQ(parse(t, {"--nope", "1"}).error, "command line: unknown option '--nope' (see --help)");
+  EXPECT_EQ(parse(t, {"--ratio=2"}).error, "command line: --ratio = 2 is outside [0, 1]");
+  EXPECT_EQ(parse(t, {"--ratio", "x"}).error, "command line: --ratio: value 'x' is not a number");
+  EXPECT_EQ(parse(t, {"--beams"}).error, "command line: --beams needs a value");
+  // The flag is named as typed, in either spelling.
+  double max_range = 10.0;
+  t.add("max_range", "longest range [m]", &max_range, 0.1, 100.0);
+  EXPECT_EQ(parse(t, {"--max-range=0"}).error, "command line: --max-range = 0 is outside [0.1, 100]");
+  EXPECT_EQ(parse(t, {"--max_range=0"}).error, "command line: --max_range = 0 is outside [0.1, 100]");
   EXPECT_EQ(parse(t, {"stray"}).error,
             "command line: unexpected argument 'stray' (parameters are --key=value)");
   EXPECT_EQ(parse(t, {"--config"}).error, "command line: --config needs a file name");
   // --help wins over errors so that a user can always read it.
   EXPECT_TRUE(parse(t, {"--nope=1", "--help"}).help);
+}
+
+TEST(RuntimeParams, FlagsAreKebabCaseAndConfigKeysSnakeCase) {
+  struct {
+    double max_range = 10.0;
+    std::string scan_in = "LIDAR_FRONT";
+  } c;
+  rt::ParamTable t;
+  t.add("max_range", "longest range [m]", &c.max_range, 0.1, 100.0);
+  t.add_channel("scan-in", "scan channel", &c.scan_in);  // a kebab-case name is stored snake_case
+  EXPECT_EQ(rt::flag_name("max_range"), "--max-range");
+  ASSERT_NE(t.find("scan_in"), nullptr);
+  EXPECT_EQ(t.find("scan_in"), t.find("scan-in"));
+  EXPECT_EQ(parse(t, {"--max-range=20", "--scan-in", "A"}).error, "");
+  EXPECT_EQ(c.max_range, 20.0);
+  EXPECT_EQ(c.scan_in, "A");
+  EXPECT_EQ(parse(t, {"--max_range", "30", "--scan_in=B"}).error, "");
+  EXPECT_EQ(c.max_range, 30.0);
+  EXPECT_EQ(c.scan_in, "B");
+  EXPECT_EQ(t.load_text("max_range = 40\nscan-in = C\n", "x.conf"), "");
+  EXPECT_EQ(c.max_range, 40.0);
+  EXPECT_EQ(c.scan_in, "C");
+  // --help shows the flag; the config file (and --print-config) the snake_case key.
+  EXPECT_NE(t.help().find("--max-range=<number>   (config file: max_range)"), std::string::npos) << t.help();
+  EXPECT_NE(t.help().find("--scan-in=<channel>"), std::string::npos);
+  EXPECT_NE(t.config_text().find("\nscan_in = C\n"), std::string::npos) << t.config_text();
+  EXPECT_THROW(t.add("max-range", "again", &c.max_range, 0.1, 100.0), std::invalid_argument);
 }
 
 TEST(RuntimeParams, RangesAreInclusive) {
@@ -214,7 +245,8 @@ TEST(RuntimeParams, HelpListsEveryParameterIncludingBuiltIns) {
   const std::string help = t.help();
   ASSERT_GE(t.entries().size(), 13u);
   for (const rt::ParamEntry& e : t.entries()) {
-    EXPECT_NE(help.find("--" + e.name + "=<"), std::string::npos) << e.name;
+    EXPECT_NE(help.find(rt::flag_name(e.name) + "=<"), std::string::npos) << e.name;
+    EXPECT_NE(help.find("(config file: " + e.name + ")"), std::string::npos) << e.name;
     EXPECT_NE(help.find(e.doc), std::string::npos) << e.name;
     EXPECT_NE(help.find("default: " + e.default_text), std::string::npos) << e.name;
   }
@@ -228,7 +260,7 @@ TEST(RuntimeParams, HelpListsEveryParameterIncludingBuiltIns) {
 TEST(RuntimeParams, ConfigTextRoundTripsRandomValues) {
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const std::string alphabet = "ab #\"\\=x";
+  const std::string alphabet = "ab #\"\\=x\n\r\tn";  // line breaks and tabs are escaped in quotes
   for (int trial = 0; trial < 200; ++trial) {
     Cfg a;
     rt::ParamTable ta;

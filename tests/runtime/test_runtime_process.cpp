@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "echo_daemon.hpp"
+#include "sextant/runtime/params.hpp"
 #include "runtime_test_support.hpp"
 
 namespace rt = sextant::runtime;
@@ -26,7 +27,7 @@ TEST(RuntimeProcess, HelpListsEveryParameterAndExitsZero) {
   for (const char* name : {"lcm_url", "status_channel", "status_period", "replay_in", "replay_out",
                            "replay_passthrough", "alloc_warmup", "queue_capacity", "scan_in", "scan_out", "checkpoint_channel",
                            "scale", "save_period", "max_beams", "shutdown_marker", "throw_on_empty"})
-    EXPECT_NE(r.out.find(std::string("--") + name + "=<"), std::string::npos) << name;
+    EXPECT_NE(r.out.find(rt::flag_name(name) + "=<"), std::string::npos) << name;
   EXPECT_NE(r.out.find("factor applied to finite ranges\n      default: 2, range [0, 100]"), std::string::npos)
       << r.out;
 }
@@ -40,7 +41,7 @@ TEST(RuntimeProcess, BadConfigurationExitsTwoNamingFileLineAndField) {
 
   r = run_child(echo_daemon_path(), {"--scale=500"}, "badrange");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("command line: parameter 'scale' = 500 is outside [0, 100]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("command line: --scale = 500 is outside [0, 100]"), std::string::npos) << r.err;
 
   r = run_child(echo_daemon_path(), {"--scan_out=LASER_SCAN"}, "badvalidate");
   EXPECT_EQ(r.exit_code, 2);
@@ -277,7 +278,7 @@ TEST(RuntimeProcess, ReadmeExampleDaemonRuns) {
   auto r = run_child(RUNTIME_README_EXAMPLE, {"--help"}, "readme_help");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name : {"scan_in", "scan_out", "scale", "max_beams", "lcm_url"})
-    EXPECT_NE(r.out.find(std::string("--") + name + "=<"), std::string::npos) << name;
+    EXPECT_NE(r.out.find(rt::flag_name(name) + "=<"), std::string::npos) << name;
   const std::string in = output_path("readme_in.lcm"), out = output_path("readme_out.lcm");
   std::vector<LoggedEvent> events;
   for (int i = 0; i < 20; ++i) {

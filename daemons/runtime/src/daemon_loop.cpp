@@ -134,7 +134,8 @@ std::optional<int> Daemon::configure(int argc, const char* const* argv,
   }
   const CommandLine cl = parse_command_line(params_, argc, argv);
   if (cl.help) {
-    std::printf("Usage: %s [--config FILE] [--key=value | --key value ...]\n\n", name_.c_str());
+    std::printf("Usage: %s [--config FILE] [--some-parameter=value | --some-parameter value ...]\n\n",
+                name_.c_str());
     if (!description_.empty()) std::printf("%s\n\n", description_.c_str());
     std::printf(
         "Options:\n"
@@ -142,7 +143,7 @@ std::optional<int> Daemon::configure(int argc, const char* const* argv,
         "                  command-line values override the file\n"
         "  --print-config  print the effective configuration as a config file and exit\n"
         "  --help          this text\n\n"
-        "Parameters:\n%s",
+        "Parameters (flags are kebab-case; a config file names them as in brackets):\n%s",
         params_.help().c_str());
     return 0;
   }

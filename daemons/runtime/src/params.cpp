@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -35,16 +36,25 @@ std::string format_int(T v) {
   return std::string(buf, r.ptr);
 }
 
-// Strings are written quoted when a reader would otherwise lose something (spaces, tabs, '\r',
-// '#', '"', emptiness). Inside quotes, \" and \\ escape.
+// Strings are written quoted when a reader would otherwise lose something (spaces, tabs, line
+// breaks, '#', '"', emptiness). Inside quotes, \" \\ \n \r \t escape, so a value holding a
+// line break stays on one line of the file.
 bool needs_quotes(std::string_view s) {
-  return s.empty() || s.find_first_of(" \t\r#\"\\") != std::string_view::npos;
+  return s.empty() || s.find_first_of(" \t\r\n#\"\\") != std::string_view::npos;
 }
 std::string quote(std::string_view s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      if (c == '"' || c == '\\') out += '\\';
+      out += c;
+    }
   }
   out += '"';
   return out;
@@ -92,6 +102,16 @@ std::string range_text(const ParamEntry& e) {
   return out;
 }
 
+}  // namespace
+
+std::string flag_name(std::string_view name) {
+  std::string flag = "--" + std::string(name);
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
+}
+
+namespace {
+
 std::string prefix(std::string_view where) {
   return where.empty() ? std::string() : std::string(where) + ": ";
 }
@@ -99,6 +119,9 @@ std::string prefix(std::string_view where) {
 }  // namespace
 
 ParamTable& ParamTable::add_entry(ParamEntry entry) {
+  // Names are stored snake_case; find() reads '-' as '_', so "ticks-in" and "ticks_in" are one
+  // parameter in config files and on the command line.
+  std::replace(entry.name.begin(), entry.name.end(), '-', '_');
   if (find(entry.name) != nullptr)
     throw std::invalid_argument("parameter '" + entry.name + "' added twice");
   if (entry.name.empty() || entry.name.find_first_of(" \t=#\"") != std::string::npos)
@@ -165,15 +188,23 @@ ParamTable& ParamTable::add_channel(std::string name, std::string doc, std::stri
 }
 
 const ParamEntry* ParamTable::find(std::string_view name) const {
+  const auto same = [name](const std::string& stored) {
+    if (stored.size() != name.size()) return false;
+    for (std::size_t i = 0; i < name.size(); ++i)
+      if (stored[i] != (name[i] == '-' ? '_' : name[i])) return false;
+    return true;
+  };
   for (const ParamEntry& e : entries_)
-    if (e.name == name) return &e;
+    if (same(e.name)) return &e;
   return nullptr;
 }
 
-std::string ParamTable::set(std::string_view name, std::string_view value, std::string_view where) {
+std::string ParamTable::set(std::string_view name, std::string_view value, std::string_view where,
+                            std::string_view shown) {
   const ParamEntry* e = find(name);
   if (e == nullptr) return prefix(where) + "unknown parameter '" + std::string(name) + "'";
-  const std::string head = prefix(where) + "parameter '" + e->name + "'";
+  const std::string head =
+      prefix(where) + (shown.empty() ? "parameter '" + e->name + "'" : std::string(shown));
   const std::string vtext(value);
   // from_chars rejects a leading '+', which people do write ("+0.5").
   const bool numeric =
@@ -277,7 +308,8 @@ std::string ParamTable::load_text(std::string_view text, std::string_view origin
       bool closed = false;
       for (; i < raw.size(); ++i) {
         if (raw[i] == '\\' && i + 1 < raw.size()) {
-          value += raw[++i];
+          const char c = raw[++i];
+          value += c == 'n' ? '\n' : c == 'r' ? '\r' : c == 't' ? '\t' : c;
         } else if (raw[i] == '"') {
           closed = true;
           break;
@@ -320,8 +352,8 @@ std::string ParamTable::load_file(const std::string& path) {
 std::string ParamTable::help() const {
   std::string out;
   for (const ParamEntry& e : entries_) {
-    out += "  --" + e.name + "=<" + type_name(e.type) + ">\n      " + e.doc + "\n      default: " +
-           e.default_text;
+    out += "  " + flag_name(e.name) + "=<" + type_name(e.type) + ">   (config file: " + e.name + ")\n      " +
+           e.doc + "\n      default: " + e.default_text;
     if (e.type == ParamType::kDouble || e.type == ParamType::kInt || e.type == ParamType::kInt64)
       out += ", range " + range_text(e);
     out += "\n";
@@ -388,17 +420,24 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
           where + ": unexpected argument '" + std::string(a) + "' (parameters are --key=value)";
       return cl;
     }
-    std::string_view key = a.substr(2);
+    std::string_view typed = a.substr(2);
     std::string value;
-    if (const auto eq = key.find('='); eq != std::string_view::npos) {
-      value = std::string(key.substr(eq + 1));
-      key = key.substr(0, eq);
-    } else {
-      const ParamEntry* e = table.find(key);
-      if (e == nullptr) {
-        cl.error = where + ": unknown parameter '" + std::string(key) + "'";
-        return cl;
-      }
+    bool has_value = false;
+    if (const auto eq = typed.find('='); eq != std::string_view::npos) {
+      value = std::string(typed.substr(eq + 1));
+      typed = typed.substr(0, eq);
+      has_value = true;
+    }
+    // Flags are kebab-case (--lcm-url); find() also takes the config file's snake_case
+    // (--lcm_url), so a key copied from a config file works as a flag.
+    const std::string key(typed);
+    const std::string shown = "--" + std::string(typed);
+    const ParamEntry* e = table.find(key);
+    if (e == nullptr) {
+      cl.error = where + ": unknown option '" + shown + "' (see --help)";
+      return cl;
+    }
+    if (!has_value) {
       const bool next_is_value = i + 1 < argc && std::string_view(argv[i + 1]).substr(0, 2) != "--";
       if (e->type == ParamType::kBool) {
         // A bare --flag means true; "--flag false" also works.
@@ -409,11 +448,11 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
       } else if (i + 1 < argc) {
         value = argv[++i];
       } else {
-        cl.error = where + ": parameter '" + std::string(key) + "' needs a value";
+        cl.error = where + ": " + shown + " needs a value";
         return cl;
       }
     }
-    cl.error = table.set(key, value, where);
+    cl.error = table.set(key, value, where, shown);
     if (!cl.error.empty()) return cl;
   }
   return cl;

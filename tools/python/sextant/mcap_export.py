@@ -6,6 +6,10 @@ metadata lcm_channel, so the messages of each LCM channel can be counted back):
   pose2d_t, pose3d_t, odometry2d_t       foxglove.PoseInFrame in the message's frame
   MAP_TO_ODOM (pose2d_t map -> odom),    also foxglove.FrameTransform on /tf (parent frame ->
   odometry2d_t (odom -> base_link)       child_frame), so Foxglove places map -> odom -> base
+  the frame of a scan (laser_front ...)  one FrameTransform on /tf, base frame -> scan frame, at
+                                         the first scan in that frame: the mount given with
+                                         --sensor-mount FRAME=X,Y,THETA, else identity (the
+                                         CARMEN converters' scans are in the robot's frame)
   occupancy_grid_t (MAP_GRID tiles)      foxglove.Grid on <channel>/tile_<row>_<col>, one topic
                                          per tile (Foxglove draws the latest message per topic)
   image_t                                foxglove.CompressedImage (PNG, JPEG) or RawImage
@@ -151,10 +155,35 @@ def _particles(m: Any, channel: str, size: float) -> Dict[str, Any]:
     return {"deletions": [], "entities": [entity]}
 
 
+def _mount_transform(utime: int, parent: str, child: str, mount: Tuple[float, float, float]) -> Dict[str, Any]:
+    x, y, theta = mount
+    return {"timestamp": _time(utime), "parent_frame_id": parent, "child_frame_id": child,
+            "translation": {"x": x, "y": y, "z": 0.0}, "rotation": _yaw_quat(theta)}
+
+
+def parse_mount(text: str) -> Tuple[str, Tuple[float, float, float]]:
+    """'laser_front=0.12,0,0' -> ('laser_front', (0.12, 0.0, 0.0)); ValueError naming the problem."""
+    frame, eq, values = text.partition("=")
+    parts = values.split(",")
+    if not frame or not eq or len(parts) != 3:
+        raise ValueError(f"'{text}' is not FRAME=X,Y,THETA")
+    try:
+        x, y, theta = (float(v) for v in parts)
+    except ValueError:
+        raise ValueError(f"'{text}': X, Y, THETA must be numbers") from None
+    if not all(math.isfinite(v) for v in (x, y, theta)):
+        raise ValueError(f"'{text}': X, Y, THETA must be finite")
+    return frame, (x, y, theta)
+
+
 class Converter:
-    def __init__(self, writer: Writer, particle_size: float = 0.05):
+    def __init__(self, writer: Writer, particle_size: float = 0.05, base_frame: str = "base_link",
+                 mounts: Optional[Dict[str, Tuple[float, float, float]]] = None):
         self.w = writer
         self.particle_size = particle_size
+        self.base_frame = base_frame
+        self.mounts = dict(mounts or {})
+        self.mounted: Dict[str, bool] = {}   # scan frames whose base -> frame transform is written
         self.schemas: Dict[str, int] = {}
         self.channels: Dict[str, int] = {}
         self.counts: Dict[str, int] = {}      # per LCM channel, messages written
@@ -186,6 +215,12 @@ class Converter:
         kind = type(m).__name__
         pub_ns = max(int(getattr(m, "utime", 0)), 0) * 1000
         if kind == "laser_scan_t":
+            if m.frame and m.frame != self.base_frame and m.frame not in self.mounted:
+                # A static mount: Foxglove uses the latest transform at or before a message's time.
+                self.mounted[m.frame] = True
+                body = _mount_transform(m.utime, self.base_frame, m.frame, self.mounts.get(m.frame, (0.0, 0.0, 0.0)))
+                self._write(TF_TOPIC, "foxglove.FrameTransform", TF_TOPIC, body, log_ns, pub_ns)
+                self.transforms += 1
             self._write(ch, "foxglove.LaserScan", ch, _laser_scan(m), log_ns, pub_ns)
         elif kind in ("pose2d_t", "pose3d_t", "odometry2d_t"):
             self._write(ch, "foxglove.PoseInFrame", ch, _pose_in_frame(m, kind), log_ns, pub_ns)
@@ -206,11 +241,12 @@ class Converter:
         self.counts[ch] = self.counts.get(ch, 0) + 1
 
 
-def convert(logs: List[str], out: str, particle_size: float = 0.05) -> Converter:
+def convert(logs: List[str], out: str, particle_size: float = 0.05, base_frame: str = "base_link",
+            mounts: Optional[Dict[str, Tuple[float, float, float]]] = None) -> Converter:
     with open(out, "wb") as f:
         w = Writer(f)
         w.start(profile="", library="sextant-mcap")
-        conv = Converter(w, particle_size)
+        conv = Converter(w, particle_size, base_frame, mounts)
         for ev, m in iter_events(*logs):
             conv.add(ev, m)
         w.finish()
@@ -223,10 +259,21 @@ def main(argv: Optional[List[str]] = None) -> int:
     p.add_argument("logs", nargs="+", metavar="LOG", help="LCM event logs, converted in order into one file")
     p.add_argument("--out", required=True, help="MCAP file to write")
     p.add_argument("--particle-size", type=float, default=0.05, help="[m] sphere size of a particle (0.05)")
+    p.add_argument("--base-frame", default="base_link",
+                   help="robot body frame, the parent of every scan frame (base_link, the odometry's child frame)")
+    p.add_argument("--sensor-mount", action="append", default=[], metavar="FRAME=X,Y,THETA",
+                   help="[m, m, rad] pose of a scan frame in the base frame (repeatable; default identity)")
     a = p.parse_args(argv)
     if not a.particle_size > 0:
         p.error("--particle-size must be > 0")
-    conv = convert(a.logs, a.out, a.particle_size)
+    mounts = {}
+    for text in a.sensor_mount:
+        try:
+            frame, mount = parse_mount(text)
+        except ValueError as e:
+            p.error(f"--sensor-mount {e}")
+        mounts[frame] = mount
+    conv = convert(a.logs, a.out, a.particle_size, a.base_frame, mounts)
     for ch in sorted(set(conv.counts) | set(conv.undecoded)):
         print(f"{ch}: {conv.counts.get(ch, 0)} messages" +
               (f", {conv.undecoded[ch]} not decodable (skipped)" if ch in conv.undecoded else ""))

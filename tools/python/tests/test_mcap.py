@@ -80,6 +80,30 @@ def test_every_message_and_schema_reads_back(logs, converted):
     # map -> odom from every MAP_TO_ODOM, odom -> base_link from every odometry2d_t message.
     assert tf[("map", "odom")] == len(log["MAP_TO_ODOM"])
     assert tf[("odom", "base_link")] == len(log["ODOMETRY"]) + len(log["WHEEL_ODOMETRY"])
+    # base_link -> each scan frame once, so Foxglove can place the scans.
+    scan_frames = {m.frame for m in log["LIDAR_FRONT"].messages} - {"base_link"}
+    assert scan_frames, "the fixture's scans are in a sensor frame"
+    for frame in scan_frames:
+        assert tf[("base_link", frame)] == 1
+
+
+def test_sensor_mount_sets_the_scan_frame_transform(logs, outdir):
+    log = sextant.read_log(*logs)
+    frame = log["LIDAR_FRONT"].messages[0].frame
+    out = outdir / "mount.mcap"
+    r = subprocess.run([sys.executable, "-m", "sextant.mcap_export", "--out", str(out),
+                        "--sensor-mount", f"{frame}=0.25,-0.1,1.5707963267948966", *logs],
+                       capture_output=True, text=True, check=False)
+    assert r.returncode == 0, r.stdout + r.stderr
+    with open(out, "rb") as f:
+        mounts = [json.loads(m.data) for _, c, m in make_reader(f).iter_messages(topics=["/tf"])]
+    mounts = [b for b in mounts if b["child_frame_id"] == frame]
+    assert len(mounts) == 1
+    t, q = mounts[0]["translation"], mounts[0]["rotation"]
+    assert mounts[0]["parent_frame_id"] == "base_link"
+    assert (t["x"], t["y"], t["z"]) == (0.25, -0.1, 0.0)
+    # A quarter turn about z: (x, y, z, w) = (0, 0, sin(pi/4), cos(pi/4)).
+    assert q["z"] == pytest.approx(2 ** -0.5) and q["w"] == pytest.approx(2 ** -0.5) and q["x"] == q["y"] == 0.0
 
 
 def test_foxglove_messages_carry_the_lcm_content(logs, converted):
@@ -118,3 +142,7 @@ def test_help_and_bad_flags():
     r = subprocess.run([sys.executable, "-m", "sextant.mcap_export", "--out", "/dev/null", "--particle-size", "0",
                         "x.lcmlog"], capture_output=True, text=True)
     assert r.returncode == 2 and "--particle-size" in r.stderr
+    for bad in ("laser_front", "laser_front=1,2", "=1,2,3", "laser_front=1,x,3", "laser_front=1,nan,3"):
+        r = subprocess.run([sys.executable, "-m", "sextant.mcap_export", "--out", "/dev/null", "--sensor-mount", bad,
+                            "x.lcmlog"], capture_output=True, text=True)
+        assert r.returncode == 2 and "--sensor-mount" in r.stderr and bad in r.stderr, (bad, r.stderr)

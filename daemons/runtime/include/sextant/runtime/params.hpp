@@ -7,16 +7,19 @@
 // struct's in-class initialisers stay the one place where defaults are written.
 //
 // Sources, lowest precedence first: defaults < config file (--config FILE) < command line
-// (--key=value or --key value). Every value is checked (type, range, channel syntax) when it is
-// set, so an error always names where it came from:
+// (--key=value or --key value). Names are snake_case (`lcm_url`) in config files and
+// kebab-case on the command line (`--lcm-url`, the style of every Sextant executable; the
+// snake_case spelling is accepted there too). Every value is checked (type, range, channel
+// syntax) when it is set, so an error always names where it came from, as the user wrote it:
 //   mapper.conf:12: unknown parameter 'resolutoin'
 //   mapper.conf:3: parameter 'resolution': value 'abc' is not a number
-//   command line: parameter 'resolution' = 5 is outside [0.01, 1]
+//   command line: --resolution = 5 is outside [0.01, 1]
+//   command line: unknown option '--resolutoin' (see --help)
 //
 // Config file syntax: one `key = value` per line; `#` starts a comment (outside double quotes);
 // blank lines ignored; a value may be double-quoted to keep spaces or '#'
-// (`frame = "laser front"`). Booleans: true/false, 1/0, yes/no, on/off. On the command line a
-// bare `--flag` sets a bool to true.
+// (`frame = "laser front"`; inside quotes \" \\ \n \r \t are escapes). Booleans:
+// true/false, 1/0, yes/no, on/off. On the command line a bare `--flag` sets a bool to true.
 //
 // The table stores raw pointers to the bound fields: the config struct must outlive the table
 // (declare it first). Not thread-safe; used once at start-up.
@@ -60,8 +63,9 @@ class ParamTable {
 
   // Sets one parameter from its text form. `where` names the source for the error message
   // ("file.conf:3" or "command line"). Returns "" on success, else the full error message.
+  // `shown`, when given, replaces "parameter '<name>'" in the message (the flag as typed).
   [[nodiscard]] std::string set(std::string_view name, std::string_view value,
-                                std::string_view where);
+                                std::string_view where, std::string_view shown = {});
 
   // Largest config file accepted [bytes].
   static constexpr std::uint64_t kMaxConfigFileBytes = 1 << 20;
@@ -89,6 +93,9 @@ class ParamTable {
   ParamTable& add_entry(ParamEntry entry);
   std::vector<ParamEntry> entries_;
 };
+
+// The command-line flag of a parameter: "lcm_url" -> "--lcm-url".
+[[nodiscard]] std::string flag_name(std::string_view name);
 
 // Result of parsing a command line against a table.
 struct CommandLine {
