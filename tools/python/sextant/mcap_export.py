@@ -35,6 +35,9 @@ from .log import iter_events
 IMAGE_ENCODINGS = {1: "rgb8", 2: "bgr8", 3: "mono8"}
 IMAGE_FORMATS = {4: "png", 5: "jpeg"}
 TF_TOPIC = "/tf"
+# liblcm's udpm provider publishes a probe on this channel when it starts (its multicast self
+# test); lcm-logger records it, but it is not an LCM message type.
+LCM_SELF_TEST = "LCM_SELF_TEST"
 
 
 def _time(utime: int) -> Dict[str, int]:
@@ -188,6 +191,7 @@ class Converter:
         self.channels: Dict[str, int] = {}
         self.counts: Dict[str, int] = {}      # per LCM channel, messages written
         self.undecoded: Dict[str, int] = {}   # per LCM channel, payloads that did not decode
+        self.self_tests = 0                   # LCM_SELF_TEST probes, skipped
         self.transforms = 0
 
     def _schema(self, name: str, data: Optional[bytes] = None) -> int:
@@ -210,7 +214,10 @@ class Converter:
         ch = ev.channel
         log_ns = int(ev.timestamp) * 1000
         if m is None:
-            self.undecoded[ch] = self.undecoded.get(ch, 0) + 1
+            if ch == LCM_SELF_TEST:
+                self.self_tests += 1
+            else:
+                self.undecoded[ch] = self.undecoded.get(ch, 0) + 1
             return
         kind = type(m).__name__
         pub_ns = max(int(getattr(m, "utime", 0)), 0) * 1000
@@ -277,6 +284,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     for ch in sorted(set(conv.counts) | set(conv.undecoded)):
         print(f"{ch}: {conv.counts.get(ch, 0)} messages" +
               (f", {conv.undecoded[ch]} not decodable (skipped)" if ch in conv.undecoded else ""))
+    if conv.self_tests:
+        print(f"{LCM_SELF_TEST}: {conv.self_tests} probes of LCM's multicast self test (not messages; skipped)")
     print(f"{TF_TOPIC}: {conv.transforms} frame transforms; written {a.out}")
     return 1 if conv.undecoded else 0
 

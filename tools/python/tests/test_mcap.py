@@ -146,3 +146,25 @@ def test_help_and_bad_flags():
         r = subprocess.run([sys.executable, "-m", "sextant.mcap_export", "--out", "/dev/null", "--sensor-mount", bad,
                             "x.lcmlog"], capture_output=True, text=True)
         assert r.returncode == 2 and "--sensor-mount" in r.stderr and bad in r.stderr, (bad, r.stderr)
+
+
+def test_lcm_self_test_probes_are_skipped_and_garbled_payloads_fail(logs, outdir):
+    """liblcm's udpm self-test probe (recorded by lcm-logger) is not a message: skipped, exit 0;
+    a payload of a Sextant channel that does not decode is reported and fails the run (exit 1)."""
+    import lcm
+
+    src = next(ev for ev, m in sextant.iter_events(*logs) if m is not None and ev.channel == "LIDAR_FRONT")
+    for name, extra, want_rc, want_text in (
+            ("selftest", [("LCM_SELF_TEST", b"\x00probe")], 0, "LCM_SELF_TEST: 1 probes"),
+            ("garbled", [("LCM_SELF_TEST", b"\x00probe"), ("LIDAR_FRONT", bytes(src.data[:20]))], 1,
+             "LIDAR_FRONT: 1 messages, 1 not decodable")):
+        path = outdir / f"{name}.lcmlog"
+        log = lcm.EventLog(str(path), "w", overwrite=True)
+        log.write_event(src.timestamp, src.channel, bytes(src.data))
+        for channel, data in extra:
+            log.write_event(src.timestamp + 1, channel, data)
+        log.close()
+        r = subprocess.run([sys.executable, "-m", "sextant.mcap_export", "--out", str(outdir / f"{name}.mcap"),
+                            str(path)], capture_output=True, text=True, check=False)
+        assert r.returncode == want_rc, (name, r.stdout, r.stderr)
+        assert want_text in r.stdout, (name, r.stdout)
