@@ -137,3 +137,106 @@ TEST(IcpDaemon, OutputEqualsTheCoreDrivenDirectly) {
     }
   }
 }
+
+namespace {
+
+// (x, y, theta) of a 2D isometry.
+Eigen::Vector3d xyt(const Eigen::Isometry2d& t) { return {t.translation().x(), t.translation().y(), yaw_of(t)}; }
+
+// ICP_MOTION's T_reference_current and its (x, y, yaw) covariance.
+Eigen::Isometry2d motion_delta(const sextant::scan_registration_t& m) {
+  return iso2(m.translation[0], m.translation[1], 2.0 * std::atan2(m.orientation[3], m.orientation[0]));
+}
+Eigen::Matrix3d motion_cov(const sextant::scan_registration_t& m) {
+  constexpr int idx[3] = {0, 1, 5};
+  Eigen::Matrix3d c;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) c(i, j) = m.cov[static_cast<std::size_t>(idx[i] * 6 + idx[j])];
+  return c;
+}
+
+}  // namespace
+
+// ICP_ODOMETRY is ICP_POSE as odometry2d_t: the same pose bit for bit, the composition of the
+// ICP_MOTION deltas, and a covariance equal to the first-order propagation of the motions'
+// covariances computed here independently, by numerical Jacobians of the composed pose with
+// respect to each motion's right increment (exp(eta) = (R(eta_theta), eta_t), the core's).
+// A laser offset in base_link makes the sensor -> base conversion part of what is checked.
+TEST(IcpDaemon, OdometryOutputIsTheIntegratedMotion) {
+  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
+  const std::string in = make_sim_log(12.0);  // 121 scans
+  const std::string out = out_path("out.lcm");
+  const double sx = 0.15, sy = -0.05, syaw = 0.1;
+  ASSERT_EQ(run_daemon(in, out, "--sensor_x 0.15 --sensor_y -0.05 --sensor_yaw 0.1"), 0) << read_file(out + ".txt");
+  const auto output = read_log(out);
+  const auto poses = messages<sextant::pose2d_t>(output, "ICP_POSE");
+  const auto odo = messages<sextant::odometry2d_t>(output, "ICP_ODOMETRY");
+  const auto motions = messages<sextant::scan_registration_t>(output, "ICP_MOTION");
+  ASSERT_EQ(odo.size(), poses.size());
+  ASSERT_EQ(motions.size(), poses.size());
+  ASSERT_GT(odo.size(), 100u);
+  const Eigen::Isometry2d base_T_sensor = iso2(sx, sy, syaw), sensor_T_base = base_T_sensor.inverse();
+  const Eigen::Isometry2d start = iso2(odo[0].x, odo[0].y, odo[0].theta);
+  Eigen::Isometry2d chain = Eigen::Isometry2d::Identity();  // Delta_1 ... Delta_k of the sensor
+  std::size_t registered = 0;
+  for (std::size_t k = 0; k < odo.size(); ++k) {
+    const auto& o = odo[k];
+    EXPECT_EQ(o.utime, poses[k].utime);
+    EXPECT_EQ(o.frame, "odom");
+    EXPECT_EQ(o.child_frame, "base_link");
+    // The same pose as ICP_POSE, bit for bit.
+    ASSERT_EQ(o.x, poses[k].x) << k;
+    ASSERT_EQ(o.y, poses[k].y) << k;
+    ASSERT_EQ(o.theta, poses[k].theta) << k;
+    // The accumulated motion.
+    if (k > 0) chain = chain * motion_delta(motions[k]);
+    registered += motions[k].source == sextant::scan_registration_t::SOURCE_ICP;
+    const Eigen::Isometry2d composed = start * base_T_sensor * chain * sensor_T_base;
+    EXPECT_NEAR(o.x, composed.translation().x(), 1e-9) << k;
+    EXPECT_NEAR(o.y, composed.translation().y(), 1e-9) << k;
+    EXPECT_NEAR(std::remainder(o.theta - yaw_of(composed), 2 * M_PI), 0.0, 1e-9) << k;
+    // Velocities over the scan interval, in base_link.
+    if (k == 0) {
+      EXPECT_EQ(o.v, 0.0);
+      EXPECT_EQ(o.omega, 0.0);
+      for (double c : o.cov) EXPECT_EQ(c, 0.0) << "the first pose is exact";
+    } else {
+      const double dt = 1e-6 * static_cast<double>(o.utime - odo[k - 1].utime);
+      const Eigen::Isometry2d step = iso2(odo[k - 1].x, odo[k - 1].y, odo[k - 1].theta).inverse() *
+                                     iso2(o.x, o.y, o.theta);
+      EXPECT_NEAR(o.v, step.translation().x() / dt, 1e-6) << k;
+      EXPECT_NEAR(o.omega, yaw_of(step) / dt, 1e-6) << k;
+    }
+  }
+  EXPECT_EQ(registered, odo.size() - 1) << "every scan after the first registers";
+  // Covariance at a few scans: sum over the motions i <= k of J_i C_i J_i^T, J_i by central
+  // differences of the composed base pose with respect to motion i's right increment.
+  for (std::size_t k : {std::size_t{1}, std::size_t{10}, std::size_t{60}, odo.size() - 1}) {
+    auto pose_with = [&](std::size_t i, const Eigen::Vector3d& eta) {
+      Eigen::Isometry2d c = Eigen::Isometry2d::Identity();
+      for (std::size_t j = 1; j <= k; ++j) {
+        c = c * motion_delta(motions[j]);
+        if (j == i) c = c * iso2(eta(0), eta(1), eta(2));
+      }
+      return xyt(start * base_T_sensor * c * sensor_T_base);
+    };
+    Eigen::Matrix3d expected = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 1; i <= k; ++i) {
+      Eigen::Matrix3d jac;
+      const double h = 1e-6;
+      for (int d = 0; d < 3; ++d) {
+        Eigen::Vector3d e = Eigen::Vector3d::Zero();
+        e(d) = h;
+        Eigen::Vector3d diff = pose_with(i, e) - pose_with(i, -e);
+        diff(2) = std::remainder(diff(2), 2 * M_PI);
+        jac.col(d) = diff / (2 * h);
+      }
+      expected += jac * motion_cov(motions[i]) * jac.transpose();
+    }
+    Eigen::Matrix3d got;
+    for (int i = 0; i < 9; ++i) got(i / 3, i % 3) = odo[k].cov[static_cast<std::size_t>(i)];
+    EXPECT_GT(got(0, 0), 0.0) << k;
+    EXPECT_LT((got - expected).norm(), 1e-6 * expected.norm()) << "scan " << k << "\ngot\n" << got << "\nexpected\n"
+                                                               << expected;
+  }
+}

@@ -20,6 +20,7 @@ foreach(t lockstep inputs live)
   add_dependencies(test_localizer_${t} sextant-localizer sextant-sim)
 endforeach()
 add_dependencies(test_localizer_live sextant-logplayer)
+add_dependencies(test_localizer_lockstep sextant-icp-odometry)
 sextant_test(test_localizer_gate
   SOURCES test_localizer_gate.cpp
   DEPS sextant::localizer_daemon_lib sextant::trajectory_eval sextant::allocation_counter

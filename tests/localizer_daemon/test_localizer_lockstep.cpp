@@ -3,6 +3,8 @@
 // driven directly on the same messages (an independent re-implementation of the wiring).
 #include <gtest/gtest.h>
 
+#include <deque>
+
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/odometry2d_t.hpp>
 #include <sextant/particle_set_t.hpp>
@@ -158,4 +160,190 @@ TEST(LocalizerLockstep, OutputEqualsTheCoreDrivenDirectly) {
     EXPECT_EQ(got[i].frame, "map");
     EXPECT_EQ(got[i].child_frame, "base_link");
   }
+}
+
+namespace {
+
+// POSE_ESTIMATE of a localizer output log, in order.
+std::vector<sextant::pose2d_t> estimates(const std::vector<Event>& log) {
+  std::vector<sextant::pose2d_t> got;
+  for (const Event& e : log) {
+    sextant::pose2d_t p;
+    if (e.channel == "POSE_ESTIMATE" && decode(e, p)) got.push_back(p);
+  }
+  return got;
+}
+
+void expect_same_estimates(const std::vector<sextant::pose2d_t>& got, const std::vector<sextant::pose2d_t>& want,
+                           const std::string& what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    ASSERT_EQ(got[i].utime, want[i].utime) << what << " " << i;
+    ASSERT_EQ(got[i].x, want[i].x) << what << " " << i;  // bit-exact: same calls in the same order
+    ASSERT_EQ(got[i].y, want[i].y) << what << " " << i;
+    ASSERT_EQ(got[i].theta, want[i].theta) << what << " " << i;
+    for (int k = 0; k < 9; ++k) ASSERT_EQ(got[i].cov[k], want[i].cov[k]) << what << " " << i << " cov " << k;
+  }
+}
+
+}  // namespace
+
+// On icp-odometry's ICP_ODOMETRY (odometry2d_t stamped with each scan's time, published after
+// the scan): lockstep pipeline sim -> icp-odometry (scans passed through) -> localizer
+// --odom_in ICP_ODOMETRY --scan_wait_for_odometry true. Scans wait, in order, until odometry at
+// or after their time is in; when scan_wait_max_scans are waiting the oldest is used with the
+// odometry there is. The output equals the core driven directly that way, bit for bit; it tracks
+// GROUND_TRUTH. The same log with each ICP_ODOMETRY delivered 6 scans late (a lagging producer)
+// gives the same estimates; with room for only 4 waiting scans it does not, and the output is
+// again the core's driven that way. Without the wait (the default) no scan is held.
+TEST(LocalizerLockstep, RunsOnIcpOdometry) {
+  const std::string icp = std::string(SEXTANT_BINARY_DIR) + "/daemons/icp_odometry/sextant-icp-odometry";
+  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim) || !std::filesystem::exists(icp))
+    GTEST_SKIP() << "missing " << kLocalizer << ", " << kSim << " or " << icp;
+  const std::string sim = path("sim.lcm"), map_yaml = path("map.yaml"), icp_out = path("icp.lcm"),
+                    late = path("icp_late.lcm"), out1 = path("out1.lcm"), out2 = path("out2.lcm"),
+                    out_late = path("out_late.lcm"), out_late4 = path("out_late4.lcm"), lag = path("lag.lcm");
+  ASSERT_TRUE(make_sim(sim, map_yaml, 30.0)) << read_file(sim + ".txt");
+  ASSERT_EQ(run(icp + " --replay_in '" + sim + "' --replay_out '" + icp_out + "' --replay_passthrough true",
+                icp_out + ".txt"),
+            0)
+      << read_file(icp_out + ".txt");
+  const auto sim_log = read_log(sim);
+  const auto in = read_log(icp_out);
+
+  // Each ICP_ODOMETRY moved to just after the 6th scan following its own (event stamps kept
+  // increasing: the moved event takes that scan's).
+  constexpr std::size_t kLateScans = 6;
+  std::vector<Event> delayed;
+  std::vector<Event> held;
+  for (const Event& e : in) {
+    if (e.channel == "ICP_ODOMETRY") {
+      held.push_back(e);
+      continue;
+    }
+    delayed.push_back(e);
+    if (e.channel != "LIDAR_FRONT") continue;
+    while (held.size() > kLateScans) {
+      delayed.push_back(held.front());
+      delayed.back().timestamp = e.timestamp;
+      held.erase(held.begin());
+    }
+  }
+  for (Event& e : held) {
+    e.timestamp = delayed.back().timestamp;
+    delayed.push_back(e);
+  }
+  write_log(late, delayed);
+
+  const std::string args =
+      " --map '" + map_yaml + "' --odom_in ICP_ODOMETRY" + kFilterArgs + init_args(sim_log, 0.2, 0.1);
+  const std::string wait = " --scan_wait_for_odometry true";
+  auto localize = [&](const std::string& input, const std::string& extra, const std::string& output) {
+    return run(kLocalizer + args + extra + " --replay_in '" + input + "' --replay_out '" + output + "'",
+               output + ".txt");
+  };
+  ASSERT_EQ(localize(icp_out, wait, out1), 0) << read_file(out1 + ".txt");
+  ASSERT_EQ(localize(icp_out, wait, out2), 0) << read_file(out2 + ".txt");
+  EXPECT_TRUE(read_file(out1) == read_file(out2)) << "lockstep outputs differ";
+  ASSERT_EQ(localize(late, wait, out_late), 0) << read_file(out_late + ".txt");
+  ASSERT_EQ(localize(late, wait + " --scan_wait_max_scans 4", out_late4), 0) << read_file(out_late4 + ".txt");
+  ASSERT_EQ(localize(icp_out, "", lag), 0) << read_file(lag + ".txt");
+
+  // The core, fed from a log the way the daemon is meant to: ICP_ODOMETRY into the buffer, the
+  // scans waiting in order for odometry at or after their time, at most `capacity` of them.
+  sextant::map_io::GridMap map;
+  ASSERT_EQ(sextant::map_io::read_ros_map(map_yaml, map), "");
+  sextant::pose2d_t truth0;
+  bool have_truth = false;
+  for (const Event& e : sim_log)
+    if (!have_truth && e.channel == "GROUND_TRUTH") have_truth = decode(e, truth0);
+  ASSERT_TRUE(have_truth);
+  std::size_t scans = 0;
+  for (const Event& e : in) scans += e.channel == "LIDAR_FRONT";
+  auto core_driven = [&](const std::vector<Event>& log, std::size_t capacity) {
+    pf::ParticleFilterConfig cfg;
+    cfg.max_particles = 2000;
+    cfg.min_particles = 500;
+    cfg.seed = 7;
+    pf::ParticleFilter f(cfg, {map.width, map.height, map.resolution, map.origin_x, map.origin_y, map.cells.data()});
+    f.init_gaussian({truth0.x, truth0.y, truth0.theta}, Eigen::Vector3d(0.2 * 0.2, 0.2 * 0.2, 0.1 * 0.1).asDiagonal());
+    std::vector<sextant::pose2d_t> expected;
+    std::deque<sextant::laser_scan_t> waiting;
+    std::int64_t newest_odometry = -1;
+    auto use_oldest = [&] {
+      const sextant::laser_scan_t& s = waiting.front();
+      const pf::ScanView v{s.utime, s.angle_min, s.angle_increment, s.range_min, s.range_max, s.ranges};
+      if (f.update(v) != pf::UpdateResult::kRejected) {
+        sextant::pose2d_t p{};
+        const pf::Pose2 q = f.pose_at(s.utime);
+        p.utime = s.utime;
+        p.x = q.x;
+        p.y = q.y;
+        p.theta = q.theta;
+        for (int k = 0; k < 9; ++k) p.cov[k] = f.estimate().covariance(k / 3, k % 3);
+        expected.push_back(p);
+      }
+      waiting.pop_front();
+    };
+    for (const Event& e : log) {
+      if (e.channel == "ICP_ODOMETRY") {
+        sextant::odometry2d_t o;
+        if (!decode(e, o)) continue;
+        f.add_odometry(o.utime, {o.x, o.y, o.theta});
+        newest_odometry = o.utime;
+        while (!waiting.empty() && waiting.front().utime <= o.utime) use_oldest();
+      } else if (e.channel == "LIDAR_FRONT") {
+        sextant::laser_scan_t s;
+        if (!decode(e, s)) continue;
+        if (waiting.size() == capacity) use_oldest();
+        waiting.push_back(s);  // every scan here is newer than the newest odometry, or behind one that is
+        if (waiting.size() == 1 && s.utime <= newest_odometry) use_oldest();
+      }
+    }
+    while (!waiting.empty()) use_oldest();
+    return expected;
+  };
+
+  const auto out = read_log(out1);
+  const auto got = estimates(out);
+  ASSERT_GT(got.size(), 250u);
+  expect_same_estimates(got, core_driven(in, 64), "on time");
+  for (const auto& p : got) {
+    EXPECT_EQ(p.frame, "map");
+    EXPECT_EQ(p.child_frame, "base_link");
+  }
+  // A producer lagging by 6 scans changes nothing; with room for 4 waiting scans the oldest go
+  // before their odometry (held), as the core driven that way.
+  expect_same_estimates(estimates(read_log(out_late)), got, "6 scans late");
+  const auto got4 = estimates(read_log(out_late4));
+  expect_same_estimates(got4, core_driven(delayed, 4), "6 scans late, 4 waiting at most");
+  bool differs = got4.size() != got.size();
+  for (std::size_t i = 0; !differs && i < got.size(); ++i) differs = got4[i].x != got[i].x || got4[i].y != got[i].y;
+  EXPECT_TRUE(differs) << "4 waiting scans cannot absorb a 6-scan lag";
+
+  for (const std::string& f : {out1, out_late, out_late4}) {
+    sextant::daemon_status_t st;
+    ASSERT_TRUE(last_status(read_log(f), st));
+    // Every scan waited: each one reaches the localizer before the ICP_ODOMETRY of its time.
+    EXPECT_EQ(detail_value(st.detail, "scans_waited"), static_cast<long>(scans)) << f << ": " << st.detail;
+    EXPECT_EQ(st.steady_state_allocations, 0) << f << ": " << st.detail;
+  }
+  sextant::daemon_status_t st;
+  ASSERT_TRUE(last_status(out, st));
+  EXPECT_EQ(detail_value(st.detail, "drops"), 0) << st.detail;
+  // The control run: no scan waited, so its output differs (each scan on the previous one's odometry).
+  const auto lag_log = read_log(lag);
+  sextant::daemon_status_t st_lag;
+  ASSERT_TRUE(last_status(lag_log, st_lag));
+  EXPECT_EQ(detail_value(st_lag.detail, "scans_waited"), 0) << st_lag.detail;
+  EXPECT_FALSE(read_file(lag) == read_file(out1));
+
+  const TrackError err = track_error(sim_log, out), err_lag = track_error(sim_log, lag_log);
+  std::printf("sim 30 s on ICP_ODOMETRY, %zu scans: RMSE %.4f m, max %.4f m, heading RMSE %.3f deg; without the wait "
+              "(previous scan's odometry held): RMSE %.4f m, max %.4f m\n",
+              err.matched, err.rmse, err.max, err.heading_rmse * 180.0 / M_PI, err_lag.rmse, err_lag.max);
+  EXPECT_EQ(err.matched, scans);
+  EXPECT_LT(err.rmse, 0.10);
+  EXPECT_LT(err.max, 0.30);
+  EXPECT_LT(err.heading_rmse, 2.0 * M_PI / 180.0);
 }

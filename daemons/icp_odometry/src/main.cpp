@@ -1,7 +1,9 @@
 // icp-odometry: lidar odometry by scan-to-local-map ICP (sextant::lidar_odometry), 2D from
 // planar laser scans (laser_scan_t) or 3D from point clouds (point_cloud_t). Per scan it
 // publishes the motion from the previous scan with its covariance (scan_registration_t) and the
-// integrated pose (pose2d_t / pose3d_t in frame "odom"). In 2D, wheel odometry (odometry2d_t),
+// integrated pose (pose2d_t / pose3d_t in frame "odom"); in 2D also the integrated pose as
+// odometry2d_t with the covariance accumulated from the per-scan motions, so any odometry
+// consumer (the localizer) can run on it. In 2D, wheel odometry (odometry2d_t),
 // interpolated to the scan time, gives the initial guess; otherwise the previous motion is
 // repeated (constant velocity). A scan that does not register (too few points, low inlier
 // ratio, degenerate) keeps the guess, says so in the message's source and makes the status
@@ -41,6 +43,7 @@ struct Config {
   std::string motion_out = "ICP_MOTION";
   std::string pose_out = "ICP_POSE";
   std::string pose3d_out = "ICP_POSE_3D";
+  std::string odometry_out = "ICP_ODOMETRY";  // 2D: the integrated pose as odometry2d_t
   std::string odom_frame = "odom";  // frame of the integrated pose
   std::string child_frame =
       "base_link";        // 2D: frame whose pose ICP_POSE is (3D: the cloud's frame)
@@ -76,6 +79,10 @@ struct Config {
       return "odom_in: must differ from scan_in";
     if (motion_out == pose_out || motion_out == pose3d_out)
       return "motion_out: must differ from pose_out/pose3d_out";
+    if (odometry_out == motion_out || odometry_out == pose_out || odometry_out == pose3d_out)
+      return "odometry_out: must differ from motion_out, pose_out and pose3d_out";
+    if (mode == "2d" && odometry_out == odom_in)
+      return "odometry_out: must differ from odom_in (it would feed the daemon its own output)";
     if (!std::isfinite(sensor_x) || !std::isfinite(sensor_y) || !std::isfinite(sensor_yaw))
       return "sensor_x: not finite";
     return core_config().validate();
@@ -135,6 +142,10 @@ int main(int argc, char** argv) {
   p.add_channel("motion_out", "motion per scan (sextant::scan_registration_t)", &cfg.motion_out);
   p.add_channel("pose_out", "2D integrated pose (sextant::pose2d_t)", &cfg.pose_out);
   p.add_channel("pose3d_out", "3D integrated pose (sextant::pose3d_t)", &cfg.pose3d_out);
+  p.add_channel("odometry_out",
+                "2D integrated pose as odometry (sextant::odometry2d_t: pose as pose_out, cov "
+                "accumulated from the motions, v/omega over the last scan interval)",
+                &cfg.odometry_out);
   p.add("odom_frame", "frame of the integrated pose", &cfg.odom_frame);
   p.add("child_frame",
         "2D: frame whose pose is published (the sensor pose is composed with sensor_*)",
@@ -257,6 +268,11 @@ int main(int argc, char** argv) {
   sextant::pose2d_t pose2{};
   pose2.frame = cfg.odom_frame;
   pose2.child_frame = cfg.child_frame;
+  sextant::odometry2d_t odom_out{};
+  odom_out.frame = cfg.odom_frame;
+  odom_out.child_frame = cfg.child_frame;
+  io::PoseCovariance2 pose_cov;             // of the integrated 2D pose (sensor frame)
+  Eigen::Isometry2d prev_pose2 = Eigen::Isometry2d::Identity();  // odom_T_base at the last scan
   sextant::pose3d_t pose3{};
   pose3.frame = cfg.odom_frame;
   pose3.child_frame.reserve(64);
@@ -265,6 +281,8 @@ int main(int argc, char** argv) {
       d3 ? rt::Publisher<sextant::pose2d_t>() : daemon.publisher<sextant::pose2d_t>(cfg.pose_out);
   auto pose3_pub =
       d3 ? daemon.publisher<sextant::pose3d_t>(cfg.pose3d_out) : rt::Publisher<sextant::pose3d_t>();
+  auto odom_out_pub = d3 ? rt::Publisher<sextant::odometry2d_t>()
+                         : daemon.publisher<sextant::odometry2d_t>(cfg.odometry_out);
 
   // Common bookkeeping after one core step.
   auto account = [&](const auto& r, bool first, bool guess, std::int64_t utime,
@@ -401,8 +419,22 @@ int main(int argc, char** argv) {
           motion.frame = m.frame;
           account(r, first, have_guess, m.utime, any_scan ? last_utime : m.utime);
           if (core_started) {
-            io::fill_pose2d(origin2 * r.pose * sensor_T_base, m.utime, pose2);
+            const Eigen::Isometry2d odom_T_base = origin2 * r.pose * sensor_T_base;
+            io::fill_pose2d(odom_T_base, m.utime, pose2);
             (void)pose2_pub.publish(pose2);
+            // The same pose as odometry: the first scan's is exact, each later motion adds its
+            // covariance (PoseCovariance2).
+            double dt = 0.0;
+            if (first) {
+              pose_cov.reset();
+            } else {
+              pose_cov.add(r.delta, r.covariance);
+              dt = 1e-6 * static_cast<double>(m.utime - last_utime);
+            }
+            io::fill_odometry2d(odom_T_base, first ? odom_T_base : prev_pose2, dt,
+                                pose_cov.in_frame(odom_T_base, sensor_T_base), m.utime, odom_out);
+            (void)odom_out_pub.publish(odom_out);
+            prev_pose2 = odom_T_base;
           }
           prev_odom = odom_now;
           any_scan = true;

@@ -81,6 +81,51 @@ void fill_pose3d(const Eigen::Isometry3d& t, std::int64_t utime, sextant::pose3d
   out.orientation[3] = q.z();
 }
 
+namespace {
+// Ad(T^-1) for T = (R, t): the right increment of X moved to the right of X * T.
+Eigen::Matrix3d adjoint_of_inverse(const Eigen::Isometry2d& t) noexcept {
+  const Eigen::Matrix2d rt = t.linear().transpose();
+  const Eigen::Vector2d jt(-t.translation().y(), t.translation().x());
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  a.topLeftCorner<2, 2>() = rt;
+  a.topRightCorner<2, 1>() = rt * jt;
+  a(2, 2) = 1.0;
+  return a;
+}
+}  // namespace
+
+void PoseCovariance2::add(const Eigen::Isometry2d& delta, const Eigen::Matrix3d& cov) noexcept {
+  const Eigen::Matrix3d a = adjoint_of_inverse(delta);
+  sensor_ = a * sensor_ * a.transpose() + cov;
+  sensor_ = 0.5 * (sensor_ + sensor_.transpose()).eval();
+}
+
+Eigen::Matrix3d PoseCovariance2::in_frame(const Eigen::Isometry2d& frame_T_base,
+                                          const Eigen::Isometry2d& sensor_T_base) const noexcept {
+  Eigen::Matrix3d j = Eigen::Matrix3d::Identity();
+  j.topLeftCorner<2, 2>() = frame_T_base.linear();
+  const Eigen::Matrix3d m = j * adjoint_of_inverse(sensor_T_base);
+  Eigen::Matrix3d c = m * sensor_ * m.transpose();
+  return 0.5 * (c + c.transpose());
+}
+
+void fill_odometry2d(const Eigen::Isometry2d& frame_T_base, const Eigen::Isometry2d& previous_T_base,
+                     double dt_s, const Eigen::Matrix3d& cov, std::int64_t utime,
+                     sextant::odometry2d_t& out) {
+  out.utime = utime;
+  out.x = frame_T_base.translation().x();
+  out.y = frame_T_base.translation().y();
+  out.theta = std::atan2(frame_T_base.linear()(1, 0), frame_T_base.linear()(0, 0));
+  out.v = 0.0;
+  out.omega = 0.0;
+  if (dt_s > 0.0) {
+    const Eigen::Isometry2d step = previous_T_base.inverse() * frame_T_base;
+    out.v = step.translation().x() / dt_s;
+    out.omega = std::atan2(step.linear()(1, 0), step.linear()(0, 0)) / dt_s;
+  }
+  for (int i = 0; i < 9; ++i) out.cov[i] = cov(i / 3, i % 3);
+}
+
 template void fill_registration<2>(const lo::OdometryResult<2>&, std::int8_t, std::int64_t, std::int64_t, Msg&);
 template void fill_registration<3>(const lo::OdometryResult<3>&, std::int8_t, std::int64_t, std::int64_t, Msg&);
 

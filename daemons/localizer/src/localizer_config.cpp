@@ -119,6 +119,11 @@ void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
         10.0);
   p.add("gate_max_abs_xy", "odometry plausibility: largest |x|, |y| [m]", &g.max_abs_xy, 1.0, 1e12);
   p.add("gate_max_abs_theta", "odometry plausibility: largest |theta| [rad]", &g.max_abs_theta, 1.0, 1e12);
+  p.add("scan_wait_for_odometry",
+        "a scan newer than the newest odometry waits for odometry at or after its time (for ICP_ODOMETRY)",
+        &c.scan_wait_for_odometry);
+  p.add("scan_wait_max_scans", "scans that may wait for odometry; when full the oldest is used",
+        &c.scan_wait_max_scans, 1, 4096);
   p.add("max_odometry_hold_us", "a scan up to this after the newest odometry uses it [us]",
         &f.max_odometry_hold_us, 0, 60'000'000);
 }

@@ -5,8 +5,11 @@
 // evaluation tool drives it (tools/trajectory_eval/src/offline_localization.cpp): odometry poses
 // go into the filter's buffer, each scan calls update() (the filter interpolates the odometry at
 // the scan's utime and updates only after update_min_d / update_min_a of motion), and the pose
-// published for the scan is pose_at(scan.utime). Outputs: pose2d_t with covariance per used scan
-// (POSE_ESTIMATE), the map -> odom correction with each estimate (MAP_TO_ODOM), a subsampled
+// published for the scan is pose_at(scan.utime). With scan_wait_for_odometry a scan newer than
+// the newest odometry waits (in order, up to scan_wait_max_scans) for odometry at or after its
+// time: for odometry published after the scan it comes from (icp-odometry's ICP_ODOMETRY).
+// Outputs: pose2d_t with covariance per used scan (POSE_ESTIMATE), the map -> odom correction
+// with each estimate (MAP_TO_ODOM), a subsampled
 // particle_set_t every particles_period (PARTICLES), status (RUNNING when localized, DEGRADED
 // when not). Any pose2d_t on GLOBAL_LOCALIZATION re-initialises the filter globally.
 // Bad input is dropped and counted: non-finite or implausible odometry (odometry_gate.hpp; a
@@ -26,6 +29,7 @@
 #include <exception>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sextant/localizer/localizer_config.hpp"
 #include "sextant/localizer/message_conversion.hpp"
@@ -42,7 +46,7 @@ namespace {
 struct Counters {
   long odometry = 0, odometry_nonfinite = 0, odometry_backwards = 0, odometry_implausible = 0, odometry_rebased = 0;
   long scans = 0, scans_before_start = 0, scans_no_map = 0, scans_rejected = 0, scans_no_beams = 0, no_motion = 0;
-  long scans_bad_geometry = 0, estimates_nonfinite = 0, global_requests = 0;
+  long scans_bad_geometry = 0, estimates_nonfinite = 0, global_requests = 0, scans_waited = 0;
   long initial_poses = 0, initial_poses_bad = 0, map_builds = 0, map_build_errors = 0;
   [[nodiscard]] long drops(const lz::TileAssemblerCounters& t) const {
     return odometry_nonfinite + odometry_backwards + odometry_implausible + scans_no_map + scans_rejected +
@@ -174,40 +178,8 @@ int main(int argc, char** argv) {
   particles_msg.frame = cfg.map_frame;
   lz::reserve_particle_set(cfg.particles_max_published, particles_msg);
 
-  daemon.subscribe<sextant::odometry2d_t>(cfg.odom_in, [&](const sextant::odometry2d_t& m) -> rt::Outcome {
-    ++n.odometry;
-    const pf::Pose2 p{m.x, m.y, m.theta};
-    if (!p.finite()) { ++n.odometry_nonfinite; return rt::Outcome::kDropped; }
-    if (have_odometry && m.utime <= last_odometry_utime) { ++n.odometry_backwards; return rt::Outcome::kDropped; }
-    pf::Pose2 corrected;
-    const lz::GateResult g = gate.check(m.utime, p, corrected);
-    if (g == lz::GateResult::kRejected) { ++n.odometry_implausible; return rt::Outcome::kDropped; }
-    if (g == lz::GateResult::kRebased) {
-      ++n.odometry_rebased;
-      raw_odometry.clear();  // no interpolation across the jump
-    }
-    have_odometry = true;
-    last_odometry_utime = m.utime;
-    raw_odometry.push(m.utime, p);
-    recent_odometry.push(m.utime, corrected);
-    if (filter) filter->add_odometry(m.utime, corrected);
-    return rt::Outcome::kProcessed;
-  });
-
-  // A clock step the runtime confirmed (runtime/time_guard.hpp) on the odometry or the scans:
-  // nothing of the old time base may be interpolated into the new one.
-  daemon.on_time_jump([&](const rt::TimeJump& j) {
-    if (j.channel != cfg.odom_in && j.channel != cfg.scan_in) return;
-    have_odometry = false;
-    gate = lz::OdometryGate(cfg.gate);
-    raw_odometry.clear();
-    recent_odometry = OdometryRing{};
-    if (filter) filter->reset_time_base();
-  });
-
-  daemon.subscribe<sextant::laser_scan_t>(cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
-    ++n.scans;
-    if (m.utime < cfg.start_utime) { ++n.scans_before_start; return rt::Outcome::kProcessed; }
+  // One scan through the filter: update, then the estimate at the scan's time.
+  auto process_scan = [&](const sextant::laser_scan_t& m) -> rt::Outcome {
     if (!filter) { ++n.scans_no_map; return rt::Outcome::kDropped; }
     if (const char* why = lz::scan_geometry_problem(m); why != nullptr) {
       ++n.scans_bad_geometry;
@@ -249,6 +221,85 @@ int main(int argc, char** argv) {
     update_state();
     if (r == pf::UpdateResult::kMotionOnly) { ++n.scans_no_beams; return rt::Outcome::kDropped; }
     return rt::Outcome::kProcessed;
+  };
+
+  // Scans waiting for odometry at or after their time (scan_wait_for_odometry), oldest first, in a
+  // ring whose arrays are reserved at start to the largest scan the filter accepts: holding a
+  // scan never allocates.
+  constexpr std::size_t kMaxFrame = 64;
+  const std::size_t max_ranges = static_cast<std::size_t>(cfg.filter.max_scan_ranges);
+  std::vector<sextant::laser_scan_t> waiting(
+      cfg.scan_wait_for_odometry ? static_cast<std::size_t>(cfg.scan_wait_max_scans) : 0);
+  for (sextant::laser_scan_t& w : waiting) {
+    w.frame.reserve(kMaxFrame);
+    w.ranges.reserve(max_ranges);
+    w.intensities.reserve(max_ranges);
+  }
+  std::size_t waiting_head = 0, waiting_count = 0;
+  auto use_oldest_waiting = [&] {
+    const sextant::laser_scan_t& w = waiting[waiting_head];
+    waiting_head = (waiting_head + 1) % waiting.size();
+    --waiting_count;
+    (void)process_scan(w);
+  };
+  auto use_waiting_until = [&](std::int64_t utime) {
+    while (waiting_count > 0 && waiting[waiting_head].utime <= utime) use_oldest_waiting();
+  };
+  auto use_all_waiting = [&] {
+    while (waiting_count > 0) use_oldest_waiting();
+  };
+
+  daemon.subscribe<sextant::odometry2d_t>(cfg.odom_in, [&](const sextant::odometry2d_t& m) -> rt::Outcome {
+    ++n.odometry;
+    const pf::Pose2 p{m.x, m.y, m.theta};
+    if (!p.finite()) { ++n.odometry_nonfinite; return rt::Outcome::kDropped; }
+    if (have_odometry && m.utime <= last_odometry_utime) { ++n.odometry_backwards; return rt::Outcome::kDropped; }
+    pf::Pose2 corrected;
+    const lz::GateResult g = gate.check(m.utime, p, corrected);
+    if (g == lz::GateResult::kRejected) { ++n.odometry_implausible; return rt::Outcome::kDropped; }
+    if (g == lz::GateResult::kRebased) {
+      ++n.odometry_rebased;
+      raw_odometry.clear();  // no interpolation across the jump
+    }
+    have_odometry = true;
+    last_odometry_utime = m.utime;
+    raw_odometry.push(m.utime, p);
+    recent_odometry.push(m.utime, corrected);
+    if (filter) filter->add_odometry(m.utime, corrected);
+    use_waiting_until(m.utime);  // the scans this odometry brackets now
+    return rt::Outcome::kProcessed;
+  });
+
+  // A clock step the runtime confirmed (runtime/time_guard.hpp) on the odometry or the scans:
+  // nothing of the old time base may be interpolated into the new one.
+  daemon.on_time_jump([&](const rt::TimeJump& j) {
+    if (j.channel != cfg.odom_in && j.channel != cfg.scan_in) return;
+    use_all_waiting();  // scans of the old time base, with the odometry of the old time base
+    have_odometry = false;
+    gate = lz::OdometryGate(cfg.gate);
+    raw_odometry.clear();
+    recent_odometry = OdometryRing{};
+    if (filter) filter->reset_time_base();
+  });
+
+  daemon.subscribe<sextant::laser_scan_t>(cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
+    ++n.scans;
+    if (m.utime < cfg.start_utime) { ++n.scans_before_start; return rt::Outcome::kProcessed; }
+    // A scan waits behind the ones already waiting (scans are used in order) or when it is newer
+    // than the newest odometry; one the ring cannot hold (no map yet, bad geometry, oversize: all
+    // dropped by process_scan) goes through after them.
+    const bool holdable = !waiting.empty() && filter && m.ranges.size() <= max_ranges &&
+                          m.intensities.size() <= max_ranges && m.frame.size() <= kMaxFrame &&
+                          lz::scan_geometry_problem(m) == nullptr;
+    if (holdable && (waiting_count > 0 || !have_odometry || m.utime > last_odometry_utime)) {
+      if (waiting_count == waiting.size()) use_oldest_waiting();  // full: the oldest goes with the odometry there is
+      waiting[(waiting_head + waiting_count) % waiting.size()] = m;
+      ++waiting_count;
+      ++n.scans_waited;
+      return rt::Outcome::kProcessed;
+    }
+    use_all_waiting();
+    return process_scan(m);
   });
 
   daemon.subscribe<sextant::pose2d_t>(cfg.initial_pose_in, [&](const sextant::pose2d_t& m) -> rt::Outcome {
@@ -329,7 +380,7 @@ int main(int argc, char** argv) {
         "estimates_nonfinite=%ld "
         "global_requests=%ld modes=%d mode_weights=%.3f,%.3f mode1=%.3f,%.3f,%.4f "
         "mode2=%.3f,%.3f,%.4f "
-        "inlier_fraction=%.3f",
+        "inlier_fraction=%.3f scans_waited=%ld",
         localized() ? 1 : 0, filter ? filter->particle_count() : 0,
         filter ? filter->effective_sample_size() : 0.0,
         static_cast<unsigned long long>(s ? s->updates : 0), n.drops(t), n.scans, n.no_motion,
@@ -341,10 +392,12 @@ int main(int argc, char** argv) {
         n.odometry_implausible, n.odometry_rebased, n.scans_bad_geometry, n.estimates_nonfinite,
         n.global_requests, e.modes, e.top_modes[0].weight, e.top_modes[1].weight,
         e.top_modes[0].pose.x, e.top_modes[0].pose.y, e.top_modes[0].pose.theta,
-        e.top_modes[1].pose.x, e.top_modes[1].pose.y, e.top_modes[1].pose.theta, e.inlier_fraction);
+        e.top_modes[1].pose.x, e.top_modes[1].pose.y, e.top_modes[1].pose.theta, e.inlier_fraction,
+        n.scans_waited);
     d.append(buf);
   });
   daemon.on_shutdown([&] {
+    use_all_waiting();  // the last scans of a log whose odometry ended before them
     // CPU figures go to stderr only: lockstep outputs must not depend on the machine.
     std::fprintf(stderr, "localizer: %ld filter updates, CPU per update mean %.3f ms, max %.3f ms\n", cpu_updates,
                  cpu_updates > 0 ? 1e3 * cpu_total / static_cast<double>(cpu_updates) : 0.0, 1e3 * cpu_max);

@@ -49,6 +49,17 @@ struct LocalizerConfig {
   // start localizing part-way through a log, e.g. at the first reference pose. 0 = from the start.
   std::int64_t start_utime = 0;
 
+  // A scan newer than the newest odometry waits for odometry at or after its time, so the filter
+  // interpolates the odometry at the scan instead of holding the newest pose: for odometry made
+  // per scan by another daemon (icp-odometry's ICP_ODOMETRY, stamped with the scan's time and
+  // published after it). Scans wait in order; when scan_wait_max_scans are waiting, the oldest
+  // is used with the odometry there is (the newest held, max_odometry_hold_us), so a producer
+  // that lags by up to that many scans (icp-odometry under load, a fast replay) delays the
+  // estimates without losing them. Off by default: odometry sent before the scans it brackets
+  // (the log player's, the simulator's) needs no wait.
+  bool scan_wait_for_odometry = false;
+  int scan_wait_max_scans = 64;  // scan buffers reserved at start (64 x 1100 beams: 0.56 MB)
+
   double particles_period = 1.0;   // [s] particle-set publication (for display; amcl publishes per update)
   int particles_max_published = 500;  // subsampled to this many (a 5000-particle set is 80 kB)
 
