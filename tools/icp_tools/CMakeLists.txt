@@ -1,6 +1,7 @@
 # Command-line ICP tools: sextant-register (two clouds), sextant-lidar-odometry-eval (CARMEN logs)
 # and sextant-lidar3d-odometry-eval (simulated 3D sweeps in an OctoMap world).
-add_library(sextant_icp_tools_common STATIC src/transform_file.cpp src/segment_errors.cpp src/motion_nees.cpp)
+add_library(sextant_icp_tools_common STATIC src/transform_file.cpp src/segment_errors.cpp src/motion_nees.cpp
+  src/peer_exchange.cpp)
 target_include_directories(sextant_icp_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sextant_icp_tools_common PUBLIC Eigen3::Eigen)
 sextant_target_warnings(sextant_icp_tools_common)

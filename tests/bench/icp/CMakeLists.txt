@@ -1,4 +1,6 @@
 # ICP benchmarks; the PCL peer (ICP, GICP on the same clouds) only with -DSEXTANT_WITH_PCL=ON.
+# kiss_icp_radish.py, the KISS-ICP peer of the 2D lidar odometry, is a manual script (it needs the
+# pip package kiss-icp): CMake neither builds nor runs it (tools/icp_tools/README.md).
 sextant_benchmark(bench_icp SOURCES bench_icp.cpp
   DEPS sextant::icp sextant::lidar_odometry sextant::pointcloud_io sextant::datasets sextant_icp_tools_common)
 if(TARGET bench_icp AND SEXTANT_WITH_PCL)

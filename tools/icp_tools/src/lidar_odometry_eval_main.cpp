@@ -8,11 +8,13 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <iomanip>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "motion_nees.hpp"
+#include "peer_exchange.hpp"
 #include "segment_errors.hpp"
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/datasets/scan_matching.hpp"
@@ -61,6 +63,12 @@ options (defaults in brackets):
                                i.e. as the pose of a frame X ahead of the laser (lever-arm check) [0]
   --limit N                    only the first N scans [all]
   --trajectory FILE            write "raw_index x y theta" of every estimated pose
+  --scans-out FILE             write the points given to the odometry, per scan, with the raw
+                               index, stamp and raw laser pose (binary, peer_exchange.hpp), for a
+                               peer odometry to run on exactly the same input
+  --peer-trajectory FILE       also score FILE ("raw_index x y theta" for every raw scan, as
+                               --trajectory writes) with the same reference poses and segments:
+                               one "peer segment" line per length, ratios to the wheel and lidar
   --help
 Exit status: 0 ok, 1 bad input.
 )";
@@ -93,7 +101,7 @@ int main(int argc, char** argv) {
   std::vector<double> lengths = {1.0, 10.0};
   std::size_t limit = 0;
   double laser_offset = 0.0;
-  std::string trajectory_file;
+  std::string trajectory_file, scans_file, peer_file;
   bool time_order = false;
   std::vector<std::string> files;
   for (int i = 1; i < argc; ++i) {
@@ -198,6 +206,10 @@ int main(int argc, char** argv) {
       }
     } else if (a == "--trajectory" && i + 1 < argc) {
       trajectory_file = argv[++i];
+    } else if (a == "--scans-out" && i + 1 < argc) {
+      scans_file = argv[++i];
+    } else if (a == "--peer-trajectory" && i + 1 < argc) {
+      peer_file = argv[++i];
     } else if (!a.empty() && a[0] == '-') {
       return bad("unknown option or missing value: " + a);
     } else {
@@ -226,6 +238,18 @@ int main(int argc, char** argv) {
   }
   std::size_t out_of_order = 0;
   for (std::size_t k = 1; k < n_scans; ++k) out_of_order += order[k] != order[k - 1] + 1 ? 1 : 0;
+  // The peer's poses are read before the run so a bad file fails in seconds, not after it.
+  std::vector<Eigen::Isometry2d> peer;
+  if (!peer_file.empty()) {
+    if (auto e = sextant::icp_tools::read_pose_table(peer_file, n_scans, peer); !e.empty())
+      return bad(e);
+  }
+  std::ofstream scans_out;
+  if (!scans_file.empty()) {
+    scans_out.open(scans_file, std::ios::binary);
+    if (!scans_out) return bad(scans_file + ": cannot write");
+    sextant::icp_tools::write_scan_file_header(scans_out);
+  }
 
   lo::LidarOdometry<2> odom(cfg);
   std::vector<Eigen::Vector2d> pts;
@@ -257,6 +281,9 @@ int main(int argc, char** argv) {
     const std::clock_t c0 = std::clock();
     last = odom.step(pts, use_odom && j > 0 ? &delta : nullptr);
     cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    if (scans_out.is_open())
+      sextant::icp_tools::write_scan_record(scans_out, k, s.stamp.ipc_timestamp,
+                                            to_iso(s.laser_pose), pts);
     if (last.status == lo::OdometryStatus::kRegistered) {
       max_accepted_correction = std::max(max_accepted_correction, last.correction);
       max_accepted_angle = std::max(max_accepted_angle, last.correction_angle);
@@ -266,6 +293,10 @@ int main(int argc, char** argv) {
     step_cov[j] = last.covariance;
     position[k] = j;
     if ((j + 1) % 2000 == 0) std::fprintf(stderr, "  %zu / %zu scans\n", j + 1, n_scans);
+  }
+  if (scans_out.is_open()) {
+    scans_out.close();
+    if (!scans_out) return bad(scans_file + ": write failed");
   }
   const auto& c = odom.counters();
   std::printf(
@@ -286,7 +317,7 @@ int main(int argc, char** argv) {
 
   std::size_t unmatched = 0;
   const auto matches = ds::match_scans_by_ranges(raw.front_scans, corr.front_scans, &unmatched);
-  std::vector<Eigen::Isometry2d> ref, est, wheel;
+  std::vector<Eigen::Isometry2d> ref, est, wheel, peer_est;
   std::size_t prev_raw = 0;
   bool monotonic = true;
   for (const auto& m : matches) {
@@ -298,6 +329,7 @@ int main(int argc, char** argv) {
     off.translation().x() = laser_offset;
     est.push_back(estimate[m.raw_index] * off);
     wheel.push_back(to_iso(raw.front_scans[m.raw_index].laser_pose) * off);
+    if (!peer.empty()) peer_est.push_back(peer[m.raw_index] * off);
   }
   std::printf("reference poses %zu (unmatched corrected scans %zu, raw order %s)\n", ref.size(),
               unmatched, monotonic ? "monotonic" : "NOT monotonic");
@@ -311,6 +343,16 @@ int main(int argc, char** argv) {
         w.mean_heading * 180.0 / M_PI,
         w.mean_translation > 0 ? e.mean_translation / w.mean_translation : 0.0,
         w.mean_heading > 0 ? e.mean_heading / w.mean_heading : 0.0);
+    if (peer_est.empty()) continue;
+    const auto p = sextant::icp_tools::segment_errors(ref, peer_est, L);
+    std::printf(
+        "peer segment %5.1f m (%zu segments): peer %.4f m %.3f deg | ratio to wheel t %.3f h "
+        "%.3f | ratio to lidar t %.3f h %.3f\n",
+        L, p.segments, p.mean_translation, p.mean_heading * 180.0 / M_PI,
+        w.mean_translation > 0 ? p.mean_translation / w.mean_translation : 0.0,
+        w.mean_heading > 0 ? p.mean_heading / w.mean_heading : 0.0,
+        e.mean_translation > 0 ? p.mean_translation / e.mean_translation : 0.0,
+        e.mean_heading > 0 ? p.mean_heading / e.mean_heading : 0.0);
   }
   // NEES of the relative motion between consecutive reference scans (motion_nees.hpp).
   std::vector<std::pair<std::size_t, std::size_t>>
@@ -337,6 +379,7 @@ int main(int argc, char** argv) {
   if (!trajectory_file.empty()) {
     std::ofstream out(trajectory_file);
     if (!out) return bad(trajectory_file + ": cannot write");
+    out << std::setprecision(12);  // 1e-9 m at 1 km: a re-read table scores as the run does
     for (std::size_t k = 0; k < n_scans; ++k) {
       const auto& t = estimate[k];
       out << k << ' ' << t.translation().x() << ' ' << t.translation().y() << ' '
