@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <deque>
+#include <limits>
 
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/odometry2d_t.hpp>
@@ -346,4 +347,58 @@ TEST(LocalizerLockstep, RunsOnIcpOdometry) {
   EXPECT_LT(err.rmse, 0.10);
   EXPECT_LT(err.max, 0.30);
   EXPECT_LT(err.heading_rmse, 2.0 * M_PI / 180.0);
+
+  // A scan the filter drops (non-finite angle_increment) in the 6-scans-late log is dropped at
+  // once and does not push the waiting scans out: the estimates are those of the late log.
+  std::vector<Event> with_bad = delayed;
+  std::size_t seen = 0;
+  for (std::size_t i = 0; i < with_bad.size(); ++i) {
+    if (with_bad[i].channel != "LIDAR_FRONT" || ++seen != scans / 2) continue;
+    sextant::laser_scan_t bad;
+    ASSERT_TRUE(decode(with_bad[i], bad));
+    bad.utime += 1;
+    bad.angle_increment = std::numeric_limits<float>::quiet_NaN();
+    Event e = with_bad[i];
+    e.data.resize(static_cast<std::size_t>(bad.getEncodedSize()));
+    ASSERT_EQ(bad.encode(e.data.data(), 0, static_cast<int>(e.data.size())), static_cast<int>(e.data.size()));
+    with_bad.insert(with_bad.begin() + static_cast<std::ptrdiff_t>(i) + 1, e);
+    break;
+  }
+  const std::string bad_in = path("icp_late_bad.lcm"), out_bad = path("out_late_bad.lcm");
+  write_log(bad_in, with_bad);
+  ASSERT_EQ(localize(bad_in, wait, out_bad), 0) << read_file(out_bad + ".txt");
+  const auto bad_log = read_log(out_bad);
+  expect_same_estimates(estimates(bad_log), got, "6 scans late, one bad scan");
+  sextant::daemon_status_t st_bad;
+  ASSERT_TRUE(last_status(bad_log, st_bad));
+  EXPECT_EQ(detail_value(st_bad.detail, "scans_bad_geometry"), 1) << st_bad.detail;
+  EXPECT_EQ(detail_value(st_bad.detail, "scans_wait_flushed"), 0) << st_bad.detail;
+
+  // The producer stops half-way (no ICP_ODOMETRY after the middle scan): the scans after it wait
+  // at most scan_wait_max_s (1 s of log time in lockstep, 10 scans of the 10 Hz simulator), not
+  // until the ring of 64 is full, then go with the odometry there is.
+  std::int64_t middle = 0;
+  seen = 0;
+  for (const Event& e : in)
+    if (e.channel == "LIDAR_FRONT" && ++seen == scans / 2) middle = e.timestamp;
+  std::vector<Event> stopped;
+  std::size_t scans_after = 0;
+  for (const Event& e : in) {
+    if (e.channel == "ICP_ODOMETRY" && e.timestamp > middle) continue;
+    scans_after += e.channel == "LIDAR_FRONT" && e.timestamp > middle;
+    stopped.push_back(e);
+  }
+  const std::string stop_in = path("icp_stopped.lcm"), out_stop = path("out_stopped.lcm");
+  write_log(stop_in, stopped);
+  ASSERT_EQ(localize(stop_in, wait, out_stop), 0) << read_file(out_stop + ".txt");
+  sextant::daemon_status_t st_stop;
+  ASSERT_TRUE(last_status(read_log(out_stop), st_stop));
+  ASSERT_GT(scans_after, 100u);
+  EXPECT_EQ(detail_value(st_stop.detail, "scans_wait_overflow"), 0) << st_stop.detail;
+  EXPECT_EQ(detail_value(st_stop.detail, "scans_waiting"), 0) << st_stop.detail;
+  const long expired = detail_value(st_stop.detail, "scans_wait_expired");
+  const long flushed = detail_value(st_stop.detail, "scans_wait_flushed");
+  EXPECT_EQ(static_cast<std::size_t>(expired + flushed), scans_after) << st_stop.detail;
+  EXPECT_LE(flushed, 11) << st_stop.detail;  // at most ~1 s of scans wait at the end of the log
+  EXPECT_EQ(st_stop.steady_state_allocations, 0) << st_stop.detail;
 }

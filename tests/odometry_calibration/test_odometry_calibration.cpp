@@ -125,7 +125,7 @@ TEST(OdometryCalibration, RecoversTheSimulatorsWheelParameters) {
     const char* key;
     double truth;
   } expect[] = {
-      {"left-wheel-radius", 0.0766}, {"right-wheel-radius", 0.0779}, {"track-width", 0.345}};
+      {"left_wheel_radius", 0.0766}, {"right_wheel_radius", 0.0779}, {"track_width", 0.345}};
   for (const auto& e : expect) {
     double v = NAN, s = NAN;
     ASSERT_TRUE(parse_line(text, e.key, v, s)) << e.key;

@@ -205,6 +205,25 @@ TEST(RuntimeParams, FlagsAreKebabCaseAndConfigKeysSnakeCase) {
   EXPECT_THROW(t.add("max-range", "again", &c.max_range, 0.1, 100.0), std::invalid_argument);
 }
 
+TEST(RuntimeParams, QuotedValuesKnowFiveEscapesAndRejectOthers) {
+  Cfg c;
+  rt::ParamTable t;
+  bind(t, c);
+  EXPECT_EQ(t.load_text("frame = \"a\\tb\\nc\\rd\\\"e\\\\f\"\n", "x.conf"), "");
+  EXPECT_EQ(c.frame, "a\tb\nc\rd\"e\\f");
+  EXPECT_EQ(t.load_text("frame = \"C:\\data\"\n", "x.conf"),
+            "x.conf:1: parameter 'frame': unknown escape '\\d' in a quoted value (\\\" \\\\ \\n \\r \\t; "
+            "write \\\\ for a backslash)");
+  EXPECT_EQ(c.frame, "a\tb\nc\rd\"e\\f");  // unchanged
+  // Control bytes have no text form: refused, so --print-config always reads back.
+  EXPECT_EQ(t.set("frame", std::string("a\0b", 3), "x"), "x: parameter 'frame': value holds a control character (byte 0)");
+  EXPECT_EQ(t.set("frame", "a\x1b[31m", "x"), "x: parameter 'frame': value holds a control character (byte 27)");
+  // A file's error names the key as the file spells it.
+  double max_range = 10.0;
+  t.add("max_range", "longest range [m]", &max_range, 0.1, 100.0);
+  EXPECT_EQ(t.load_text("max-range = 0\n", "y.conf"), "y.conf:1: parameter 'max-range' = 0 is outside [0.1, 100]");
+}
+
 TEST(RuntimeParams, RangesAreInclusive) {
   Cfg c;
   rt::ParamTable t;

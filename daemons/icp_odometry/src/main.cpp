@@ -81,8 +81,8 @@ struct Config {
       return "motion_out: must differ from pose_out/pose3d_out";
     if (odometry_out == motion_out || odometry_out == pose_out || odometry_out == pose3d_out)
       return "odometry_out: must differ from motion_out, pose_out and pose3d_out";
-    if (mode == "2d" && odometry_out == odom_in)
-      return "odometry_out: must differ from odom_in (it would feed the daemon its own output)";
+    if (mode == "2d" && (odometry_out == odom_in || odometry_out == scan_in))
+      return "odometry_out: must differ from odom_in and scan_in (it would feed the daemon its own output)";
     if (!std::isfinite(sensor_x) || !std::isfinite(sensor_y) || !std::isfinite(sensor_yaw))
       return "sensor_x: not finite";
     return core_config().validate();
@@ -429,9 +429,11 @@ int main(int argc, char** argv) {
               pose_cov.reset();
             } else {
               pose_cov.add(r.delta, r.covariance);
-              dt = 1e-6 * static_cast<double>(m.utime - last_utime);
+              // No rate across a confirmed time jump (any_scan false): the previous pose and
+              // stamp belong to the old time base.
+              if (any_scan) dt = 1e-6 * static_cast<double>(m.utime - last_utime);
             }
-            io::fill_odometry2d(odom_T_base, first ? odom_T_base : prev_pose2, dt,
+            io::fill_odometry2d(odom_T_base, first || !any_scan ? odom_T_base : prev_pose2, dt,
                                 pose_cov.in_frame(odom_T_base, sensor_T_base), m.utime, odom_out);
             (void)odom_out_pub.publish(odom_out);
             prev_pose2 = odom_T_base;

@@ -11,6 +11,12 @@ std::string LocalizerConfig::validate() const {
   if (map_to_odom_out == pose_out) return "map_to_odom_out: must differ from pose_out";
   if (global_localization_in == initial_pose_in) return "global_localization_in: must differ from initial_pose_in";
   if (std::string e = gate.validate(); !e.empty()) return e;
+  // The wait ring is reserved at start: bound it so that a valid config cannot exhaust memory.
+  constexpr double kMaxWaitBytes = 256.0 * 1024 * 1024;
+  if (scan_wait_for_odometry &&
+      4.0 * scan_wait_max_scans * static_cast<double>(filter.max_scan_ranges) > kMaxWaitBytes)
+    return "scan_wait_max_scans: " + std::to_string(scan_wait_max_scans) + " scans of max_scan_ranges " +
+           std::to_string(filter.max_scan_ranges) + " beams exceed 256 MiB of waiting scans";
   return filter_config().validate();
 }
 
@@ -124,6 +130,8 @@ void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
         &c.scan_wait_for_odometry);
   p.add("scan_wait_max_scans", "scans that may wait for odometry; when full the oldest is used",
         &c.scan_wait_max_scans, 1, 4096);
+  p.add("scan_wait_max_s", "a scan waits for odometry at most this long (daemon time) [s]", &c.scan_wait_max_s, 0.01,
+        60.0);
   p.add("max_odometry_hold_us", "a scan up to this after the newest odometry uses it [us]",
         &f.max_odometry_hold_us, 0, 60'000'000);
 }

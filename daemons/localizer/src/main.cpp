@@ -47,6 +47,7 @@ struct Counters {
   long odometry = 0, odometry_nonfinite = 0, odometry_backwards = 0, odometry_implausible = 0, odometry_rebased = 0;
   long scans = 0, scans_before_start = 0, scans_no_map = 0, scans_rejected = 0, scans_no_beams = 0, no_motion = 0;
   long scans_bad_geometry = 0, estimates_nonfinite = 0, global_requests = 0, scans_waited = 0;
+  long scans_wait_overflow = 0, scans_wait_expired = 0, scans_wait_flushed = 0;
   long initial_poses = 0, initial_poses_bad = 0, map_builds = 0, map_build_errors = 0;
   [[nodiscard]] long drops(const lz::TileAssemblerCounters& t) const {
     return odometry_nonfinite + odometry_backwards + odometry_implausible + scans_no_map + scans_rejected +
@@ -224,30 +225,52 @@ int main(int argc, char** argv) {
   };
 
   // Scans waiting for odometry at or after their time (scan_wait_for_odometry), oldest first, in a
-  // ring whose arrays are reserved at start to the largest scan the filter accepts: holding a
-  // scan never allocates.
-  constexpr std::size_t kMaxFrame = 64;
+  // ring reserved at start to the largest scan the filter accepts: holding a scan never
+  // allocates. A slot holds what the filter reads of a scan (scan_view(): stamp, angles, range
+  // limits, ranges), not its frame name or intensities.
   const std::size_t max_ranges = static_cast<std::size_t>(cfg.filter.max_scan_ranges);
-  std::vector<sextant::laser_scan_t> waiting(
-      cfg.scan_wait_for_odometry ? static_cast<std::size_t>(cfg.scan_wait_max_scans) : 0);
-  for (sextant::laser_scan_t& w : waiting) {
-    w.frame.reserve(kMaxFrame);
-    w.ranges.reserve(max_ranges);
-    w.intensities.reserve(max_ranges);
-  }
+  struct WaitingScan {
+    sextant::laser_scan_t scan;
+    std::int64_t held_at = 0;  // daemon time when it began to wait [us]
+  };
+  std::vector<WaitingScan> waiting(cfg.scan_wait_for_odometry ? static_cast<std::size_t>(cfg.scan_wait_max_scans)
+                                                              : 0);
+  for (WaitingScan& w : waiting) w.scan.ranges.reserve(max_ranges);
+  const auto max_wait_us = static_cast<std::int64_t>(cfg.scan_wait_max_s * 1e6);
   std::size_t waiting_head = 0, waiting_count = 0;
+  auto hold = [&](const sextant::laser_scan_t& m) {
+    WaitingScan& w = waiting[(waiting_head + waiting_count) % waiting.size()];
+    w.scan.utime = m.utime;
+    w.scan.angle_min = m.angle_min;
+    w.scan.angle_increment = m.angle_increment;
+    w.scan.range_min = m.range_min;
+    w.scan.range_max = m.range_max;
+    w.scan.ranges.assign(m.ranges.begin(), m.ranges.end());  // within the reserved capacity
+    w.scan.nranges = m.nranges;
+    w.held_at = daemon.now_utime();
+    ++waiting_count;
+  };
   auto use_oldest_waiting = [&] {
-    const sextant::laser_scan_t& w = waiting[waiting_head];
+    const WaitingScan& w = waiting[waiting_head];
     waiting_head = (waiting_head + 1) % waiting.size();
     --waiting_count;
-    (void)process_scan(w);
+    (void)process_scan(w.scan);
   };
   auto use_waiting_until = [&](std::int64_t utime) {
-    while (waiting_count > 0 && waiting[waiting_head].utime <= utime) use_oldest_waiting();
+    while (waiting_count > 0 && waiting[waiting_head].scan.utime <= utime) use_oldest_waiting();
   };
   auto use_all_waiting = [&] {
+    n.scans_wait_flushed += static_cast<long>(waiting_count);
     while (waiting_count > 0) use_oldest_waiting();
   };
+  // Scans that waited scan_wait_max_s go with the odometry there is (a producer that stopped).
+  auto use_expired_waiting = [&](std::int64_t now) {
+    while (waiting_count > 0 && now - waiting[waiting_head].held_at >= max_wait_us) {
+      ++n.scans_wait_expired;
+      use_oldest_waiting();
+    }
+  };
+  if (!waiting.empty()) daemon.every(0.1, [&](std::int64_t now) { use_expired_waiting(now); });
 
   daemon.subscribe<sextant::odometry2d_t>(cfg.odom_in, [&](const sextant::odometry2d_t& m) -> rt::Outcome {
     ++n.odometry;
@@ -285,20 +308,22 @@ int main(int argc, char** argv) {
   daemon.subscribe<sextant::laser_scan_t>(cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
     ++n.scans;
     if (m.utime < cfg.start_utime) { ++n.scans_before_start; return rt::Outcome::kProcessed; }
+    if (waiting.empty()) return process_scan(m);
+    // A scan the filter would drop (no map yet, bad geometry, oversize) is dropped now and does
+    // not disturb the waiting ones.
+    if (!filter || m.ranges.size() > max_ranges || lz::scan_geometry_problem(m) != nullptr) return process_scan(m);
+    use_expired_waiting(daemon.now_utime());
     // A scan waits behind the ones already waiting (scans are used in order) or when it is newer
-    // than the newest odometry; one the ring cannot hold (no map yet, bad geometry, oversize: all
-    // dropped by process_scan) goes through after them.
-    const bool holdable = !waiting.empty() && filter && m.ranges.size() <= max_ranges &&
-                          m.intensities.size() <= max_ranges && m.frame.size() <= kMaxFrame &&
-                          lz::scan_geometry_problem(m) == nullptr;
-    if (holdable && (waiting_count > 0 || !have_odometry || m.utime > last_odometry_utime)) {
-      if (waiting_count == waiting.size()) use_oldest_waiting();  // full: the oldest goes with the odometry there is
-      waiting[(waiting_head + waiting_count) % waiting.size()] = m;
-      ++waiting_count;
+    // than the newest odometry.
+    if (waiting_count > 0 || !have_odometry || m.utime > last_odometry_utime) {
+      if (waiting_count == waiting.size()) {  // full: the oldest goes with the odometry there is
+        ++n.scans_wait_overflow;
+        use_oldest_waiting();
+      }
+      hold(m);
       ++n.scans_waited;
       return rt::Outcome::kProcessed;
     }
-    use_all_waiting();
     return process_scan(m);
   });
 
@@ -367,7 +392,7 @@ int main(int argc, char** argv) {
     const pf::Stats* s = filter ? &filter->stats() : nullptr;
     const pf::Estimate no_estimate;
     const pf::Estimate& e = filter ? filter->estimate() : no_estimate;
-    char buf[1400];
+    char buf[1700];
     std::snprintf(
         buf, sizeof buf,
         "localized=%d particles=%d neff=%.1f updates=%llu drops=%ld scans=%ld no_motion=%ld "
@@ -380,7 +405,8 @@ int main(int argc, char** argv) {
         "estimates_nonfinite=%ld "
         "global_requests=%ld modes=%d mode_weights=%.3f,%.3f mode1=%.3f,%.3f,%.4f "
         "mode2=%.3f,%.3f,%.4f "
-        "inlier_fraction=%.3f scans_waited=%ld",
+        "inlier_fraction=%.3f scans_waited=%ld scans_waiting=%zu scans_wait_overflow=%ld "
+        "scans_wait_expired=%ld scans_wait_flushed=%ld",
         localized() ? 1 : 0, filter ? filter->particle_count() : 0,
         filter ? filter->effective_sample_size() : 0.0,
         static_cast<unsigned long long>(s ? s->updates : 0), n.drops(t), n.scans, n.no_motion,
@@ -393,7 +419,7 @@ int main(int argc, char** argv) {
         n.global_requests, e.modes, e.top_modes[0].weight, e.top_modes[1].weight,
         e.top_modes[0].pose.x, e.top_modes[0].pose.y, e.top_modes[0].pose.theta,
         e.top_modes[1].pose.x, e.top_modes[1].pose.y, e.top_modes[1].pose.theta, e.inlier_fraction,
-        n.scans_waited);
+        n.scans_waited, waiting_count, n.scans_wait_overflow, n.scans_wait_expired, n.scans_wait_flushed);
     d.append(buf);
   });
   daemon.on_shutdown([&] {

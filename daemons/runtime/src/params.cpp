@@ -245,6 +245,12 @@ std::string ParamTable::set(std::string_view name, std::string_view value, std::
       return {};
     }
     case ParamType::kString:
+      // Control bytes other than tab and line breaks have no text form in a config file (a NUL
+      // would also cut --print-config's output).
+      for (const char c : vtext)
+        if ((static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == '\x7f')
+          return head + ": value holds a control character (byte " +
+                 std::to_string(static_cast<unsigned char>(c)) + ")";
       *static_cast<std::string*>(e->field) = vtext;
       return {};
     case ParamType::kChannel:
@@ -309,6 +315,9 @@ std::string ParamTable::load_text(std::string_view text, std::string_view origin
       for (; i < raw.size(); ++i) {
         if (raw[i] == '\\' && i + 1 < raw.size()) {
           const char c = raw[++i];
+          if (c != 'n' && c != 'r' && c != 't' && c != '"' && c != '\\')
+            return where + ": parameter '" + std::string(key) + "': unknown escape '\\" + std::string(1, c) +
+                   "' in a quoted value (\\\" \\\\ \\n \\r \\t; write \\\\ for a backslash)";
           value += c == 'n' ? '\n' : c == 'r' ? '\r' : c == 't' ? '\t' : c;
         } else if (raw[i] == '"') {
           closed = true;
@@ -324,7 +333,8 @@ std::string ParamTable::load_text(std::string_view text, std::string_view origin
     } else {
       value = std::string(raw);
     }
-    if (std::string err = set(key, value, where); !err.empty()) return err;
+    // Errors name the key as the file spells it (scan-in or scan_in).
+    if (std::string err = set(key, value, where, "parameter '" + std::string(key) + "'"); !err.empty()) return err;
   }
   return {};
 }

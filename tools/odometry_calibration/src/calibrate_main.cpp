@@ -88,11 +88,11 @@ int main(int argc, char** argv) {
   if (auto e = oc::calibrate(samples, cfg.calib, r); !e.empty()) return fail(1, e);
   std::printf("# %d segments of %g s; residual rms: heading %.4f rad, position %.4f m\n",
               r.segments, cfg.calib.segment_seconds, r.heading_rms, r.position_rms);
-  std::printf("ticks-per-revolution = %g\n", cfg.calib.ticks_per_revolution);
-  std::printf("left-wheel-radius = %.6f  # +- %.6f m (1 sigma)\n", r.left_wheel_radius,
+  std::printf("ticks_per_revolution = %g\n", cfg.calib.ticks_per_revolution);
+  std::printf("left_wheel_radius = %.6f  # +- %.6f m (1 sigma)\n", r.left_wheel_radius,
               r.left_wheel_radius_sigma);
-  std::printf("right-wheel-radius = %.6f  # +- %.6f m\n", r.right_wheel_radius,
+  std::printf("right_wheel_radius = %.6f  # +- %.6f m\n", r.right_wheel_radius,
               r.right_wheel_radius_sigma);
-  std::printf("track-width = %.6f  # +- %.6f m\n", r.track_width, r.track_width_sigma);
+  std::printf("track_width = %.6f  # +- %.6f m\n", r.track_width, r.track_width_sigma);
   return 0;
 }

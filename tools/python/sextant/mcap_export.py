@@ -5,11 +5,16 @@ metadata lcm_channel, so the messages of each LCM channel can be counted back):
   laser_scan_t (LIDAR_FRONT ...)         foxglove.LaserScan in the scan's frame
   pose2d_t, pose3d_t, odometry2d_t       foxglove.PoseInFrame in the message's frame
   MAP_TO_ODOM (pose2d_t map -> odom),    also foxglove.FrameTransform on /tf (parent frame ->
-  odometry2d_t (odom -> base_link)       child_frame), so Foxglove places map -> odom -> base
-  the frame of a scan (laser_front ...)  one FrameTransform on /tf, base frame -> scan frame, at
-                                         the first scan in that frame: the mount given with
-                                         --sensor-mount FRAME=X,Y,THETA, else identity (the
-                                         CARMEN converters' scans are in the robot's frame)
+  the --tf-odometry channel (ODOMETRY;   child_frame), so Foxglove places map -> odom -> base;
+  odometry2d_t odom -> base_link)        other odometry channels (ICP_ODOMETRY, WHEEL_ODOMETRY)
+                                         are poses only: two odometries on one edge would make
+                                         base_link jump between them
+  the frame of a scan (laser_front ...)  one static FrameTransform on /tf, base frame -> scan
+                                         frame, stamped 0 so that it holds for every scan: the
+                                         mount given with --sensor-mount FRAME=X,Y,THETA, else
+                                         identity (the laser's offset on the robot is the
+                                         robot's; FR-079's is -0.04,0,0, CARMEN's
+                                         robot_frontlaser_offset)
   occupancy_grid_t (MAP_GRID tiles)      foxglove.Grid on <channel>/tile_<row>_<col>, one topic
                                          per tile (Foxglove draws the latest message per topic)
   image_t                                foxglove.CompressedImage (PNG, JPEG) or RawImage
@@ -181,12 +186,13 @@ def parse_mount(text: str) -> Tuple[str, Tuple[float, float, float]]:
 
 class Converter:
     def __init__(self, writer: Writer, particle_size: float = 0.05, base_frame: str = "base_link",
-                 mounts: Optional[Dict[str, Tuple[float, float, float]]] = None):
+                 mounts: Optional[Dict[str, Tuple[float, float, float]]] = None, tf_odometry: str = "ODOMETRY"):
         self.w = writer
         self.particle_size = particle_size
         self.base_frame = base_frame
         self.mounts = dict(mounts or {})
         self.mounted: Dict[str, bool] = {}   # scan frames whose base -> frame transform is written
+        self.tf_odometry = tf_odometry
         self.schemas: Dict[str, int] = {}
         self.channels: Dict[str, int] = {}
         self.counts: Dict[str, int] = {}      # per LCM channel, messages written
@@ -225,13 +231,14 @@ class Converter:
             if m.frame and m.frame != self.base_frame and m.frame not in self.mounted:
                 # A static mount: Foxglove uses the latest transform at or before a message's time.
                 self.mounted[m.frame] = True
-                body = _mount_transform(m.utime, self.base_frame, m.frame, self.mounts.get(m.frame, (0.0, 0.0, 0.0)))
+                body = _mount_transform(0, self.base_frame, m.frame, self.mounts.get(m.frame, (0.0, 0.0, 0.0)))
                 self._write(TF_TOPIC, "foxglove.FrameTransform", TF_TOPIC, body, log_ns, pub_ns)
                 self.transforms += 1
             self._write(ch, "foxglove.LaserScan", ch, _laser_scan(m), log_ns, pub_ns)
         elif kind in ("pose2d_t", "pose3d_t", "odometry2d_t"):
             self._write(ch, "foxglove.PoseInFrame", ch, _pose_in_frame(m, kind), log_ns, pub_ns)
-            if kind == "odometry2d_t" or (kind == "pose2d_t" and (m.frame, m.child_frame) == ("map", "odom")):
+            if (kind == "odometry2d_t" and ch == self.tf_odometry) or (
+                    kind == "pose2d_t" and (m.frame, m.child_frame) == ("map", "odom")):
                 self._write(TF_TOPIC, "foxglove.FrameTransform", TF_TOPIC, _transform(m), log_ns, pub_ns)
                 self.transforms += 1
         elif kind == "occupancy_grid_t":
@@ -249,11 +256,12 @@ class Converter:
 
 
 def convert(logs: List[str], out: str, particle_size: float = 0.05, base_frame: str = "base_link",
-            mounts: Optional[Dict[str, Tuple[float, float, float]]] = None) -> Converter:
+            mounts: Optional[Dict[str, Tuple[float, float, float]]] = None,
+            tf_odometry: str = "ODOMETRY") -> Converter:
     with open(out, "wb") as f:
         w = Writer(f)
         w.start(profile="", library="sextant-mcap")
-        conv = Converter(w, particle_size, base_frame, mounts)
+        conv = Converter(w, particle_size, base_frame, mounts, tf_odometry)
         for ev, m in iter_events(*logs):
             conv.add(ev, m)
         w.finish()
@@ -270,6 +278,9 @@ def main(argv: Optional[List[str]] = None) -> int:
                    help="robot body frame, the parent of every scan frame (base_link, the odometry's child frame)")
     p.add_argument("--sensor-mount", action="append", default=[], metavar="FRAME=X,Y,THETA",
                    help="[m, m, rad] pose of a scan frame in the base frame (repeatable; default identity)")
+    p.add_argument("--tf-odometry", default="ODOMETRY", metavar="CHANNEL",
+                   help="the odometry2d_t channel written as the odom -> base_link transform (ODOMETRY; "
+                        "ICP_ODOMETRY for a localizer run on it)")
     a = p.parse_args(argv)
     if not a.particle_size > 0:
         p.error("--particle-size must be > 0")
@@ -279,8 +290,18 @@ def main(argv: Optional[List[str]] = None) -> int:
             frame, mount = parse_mount(text)
         except ValueError as e:
             p.error(f"--sensor-mount {e}")
+        if frame in mounts:
+            p.error(f"--sensor-mount: frame '{frame}' given twice")
+        if frame == a.base_frame:
+            p.error(f"--sensor-mount: '{frame}' is the base frame")
         mounts[frame] = mount
-    conv = convert(a.logs, a.out, a.particle_size, a.base_frame, mounts)
+    conv = convert(a.logs, a.out, a.particle_size, a.base_frame, mounts, a.tf_odometry)
+    for frame in sorted(set(mounts) - set(conv.mounted)):
+        print(f"sextant-mcap: warning: --sensor-mount {frame}: no scan in that frame (scan frames: "
+              f"{', '.join(sorted(conv.mounted)) or 'none'})", file=sys.stderr)
+    if a.tf_odometry not in conv.counts:
+        print(f"sextant-mcap: warning: --tf-odometry {a.tf_odometry}: no such channel in the logs, no odom -> "
+              f"{a.base_frame} transform written", file=sys.stderr)
     for ch in sorted(set(conv.counts) | set(conv.undecoded)):
         print(f"{ch}: {conv.counts.get(ch, 0)} messages" +
               (f", {conv.undecoded[ch]} not decodable (skipped)" if ch in conv.undecoded else ""))

@@ -77,9 +77,11 @@ def test_every_message_and_schema_reads_back(logs, converted):
     assert counts == lcm_counts
     assert summary.statistics.message_count == sum(lcm_counts.values()) + sum(tf.values())
     log = sextant.read_log(*logs)
-    # map -> odom from every MAP_TO_ODOM, odom -> base_link from every odometry2d_t message.
+    # map -> odom from every MAP_TO_ODOM, odom -> base_link from every message of the one
+    # --tf-odometry channel (ODOMETRY), not from the other odometry channels.
     assert tf[("map", "odom")] == len(log["MAP_TO_ODOM"])
-    assert tf[("odom", "base_link")] == len(log["ODOMETRY"]) + len(log["WHEEL_ODOMETRY"])
+    assert len(log["WHEEL_ODOMETRY"]) > 0
+    assert tf[("odom", "base_link")] == len(log["ODOMETRY"])
     # base_link -> each scan frame once, so Foxglove can place the scans.
     scan_frames = {m.frame for m in log["LIDAR_FRONT"].messages} - {"base_link"}
     assert scan_frames, "the fixture's scans are in a sensor frame"
@@ -99,8 +101,15 @@ def test_sensor_mount_sets_the_scan_frame_transform(logs, outdir):
         mounts = [json.loads(m.data) for _, c, m in make_reader(f).iter_messages(topics=["/tf"])]
     mounts = [b for b in mounts if b["child_frame_id"] == frame]
     assert len(mounts) == 1
+    assert "warning" not in r.stderr, r.stderr
+    r = subprocess.run([sys.executable, "-m", "sextant.mcap_export", "--out", str(out), "--sensor-mount",
+                        "laser-frnt=0,0,0", *logs], capture_output=True, text=True, check=False)
+    assert r.returncode == 0 and "--sensor-mount laser-frnt: no scan in that frame" in r.stderr, r.stderr
     t, q = mounts[0]["translation"], mounts[0]["rotation"]
     assert mounts[0]["parent_frame_id"] == "base_link"
+    # Stamped 0: Foxglove finds a transform at or before each scan's time, also for scans older
+    # than the first one in the file.
+    assert mounts[0]["timestamp"] == {"sec": 0, "nsec": 0}
     assert (t["x"], t["y"], t["z"]) == (0.25, -0.1, 0.0)
     # A quarter turn about z: (x, y, z, w) = (0, 0, sin(pi/4), cos(pi/4)).
     assert q["z"] == pytest.approx(2 ** -0.5) and q["w"] == pytest.approx(2 ** -0.5) and q["x"] == q["y"] == 0.0
@@ -142,6 +151,12 @@ def test_help_and_bad_flags():
     r = subprocess.run([sys.executable, "-m", "sextant.mcap_export", "--out", "/dev/null", "--particle-size", "0",
                         "x.lcmlog"], capture_output=True, text=True)
     assert r.returncode == 2 and "--particle-size" in r.stderr
+    r = subprocess.run([sys.executable, "-m", "sextant.mcap_export", "--out", "/dev/null", "--sensor-mount",
+                        "a=0,0,0", "--sensor-mount", "a=1,0,0", "x.lcmlog"], capture_output=True, text=True)
+    assert r.returncode == 2 and "given twice" in r.stderr, r.stderr
+    r = subprocess.run([sys.executable, "-m", "sextant.mcap_export", "--out", "/dev/null", "--sensor-mount",
+                        "base_link=0,0,0", "x.lcmlog"], capture_output=True, text=True)
+    assert r.returncode == 2 and "is the base frame" in r.stderr, r.stderr
     for bad in ("laser_front", "laser_front=1,2", "=1,2,3", "laser_front=1,x,3", "laser_front=1,nan,3"):
         r = subprocess.run([sys.executable, "-m", "sextant.mcap_export", "--out", "/dev/null", "--sensor-mount", bad,
                             "x.lcmlog"], capture_output=True, text=True)

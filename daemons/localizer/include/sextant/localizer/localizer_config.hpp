@@ -57,8 +57,12 @@ struct LocalizerConfig {
   // that lags by up to that many scans (icp-odometry under load, a fast replay) delays the
   // estimates without losing them. Off by default: odometry sent before the scans it brackets
   // (the log player's, the simulator's) needs no wait.
+  // A scan that waited scan_wait_max_s [s, daemon time: wall clock live, log time in lockstep]
+  // is used with the odometry there is, so a producer that stops (icp-odometry restarting, a
+  // scan it could not register) withholds no estimate for longer than that.
   bool scan_wait_for_odometry = false;
-  int scan_wait_max_scans = 64;  // scan buffers reserved at start (64 x 1100 beams: 0.56 MB)
+  int scan_wait_max_scans = 64;  // scan buffers reserved at start (64 x 1100 beams: 0.28 MB)
+  double scan_wait_max_s = 1.0;
 
   double particles_period = 1.0;   // [s] particle-set publication (for display; amcl publishes per update)
   int particles_max_published = 500;  // subsampled to this many (a 5000-particle set is 80 kB)
