@@ -1,16 +1,24 @@
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "sextant/io/atomic_file.hpp"
@@ -19,6 +27,25 @@
 #include "sextant/io/pgm.hpp"
 #include "sextant/io/png_render.hpp"
 #include "sextant/io/ros_map.hpp"
+
+// The largest single operator new request since the last reset: a parser must not allocate
+// for a raster its bytes cannot hold (replaces the global operator new of this test binary).
+namespace {
+std::atomic<std::size_t> g_largest_new{0};
+void* counted_new(std::size_t n) {
+  std::size_t prev = g_largest_new.load(std::memory_order_relaxed);
+  while (n > prev && !g_largest_new.compare_exchange_weak(prev, n, std::memory_order_relaxed)) {
+  }
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+void* operator new(std::size_t n) { return counted_new(n); }
+void* operator new[](std::size_t n) { return counted_new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace fs = std::filesystem;
 using namespace sextant::map_io;
@@ -289,6 +316,85 @@ TEST(MapIo, YamlAcceptsCommentsQuotesAndUnknownKeys) {
   EXPECT_TRUE(meta.negate);
   EXPECT_DOUBLE_EQ(meta.occupied_thresh, 0.7);
   EXPECT_DOUBLE_EQ(meta.free_thresh, 0.2);
+}
+
+// A header declaring 16384 x 16384 pixels (2^28, the limit) over a file of a few bytes: refused
+// from what the bytes can hold, without allocating the 256 MiB raster first.
+TEST(MapIo, HugePgmHeaderOverAFewBytesAllocatesNothingLarge) {
+  GrayImage img;
+  for (const char* pgm : {"P2\n16384 16384\n255\n0 0 0\n", "P5\n16384 16384\n255\nxyz"}) {
+    g_largest_new = 0;
+    const std::string err = parse_pgm(pgm, "huge.pgm", img);
+    EXPECT_LT(g_largest_new.load(), std::size_t{1} << 20) << pgm;
+    EXPECT_EQ(err.rfind("huge.pgm: header says 16384x16384", 0), 0u) << err;
+  }
+  EXPECT_EQ(parse_pgm("P2\n16384 16384\n255\n0 0 0\n", "huge.pgm", img),
+            "huge.pgm: header says 16384x16384 (268435456 values) but the 7 bytes after it hold at most 4");
+  // The bound admits the densest raster: one digit and one separator per value.
+  ASSERT_EQ(parse_pgm("P2 3 1 9 1 2 3", "tight.pgm", img), "");
+  EXPECT_EQ(img.pixels.size(), 3u);
+}
+
+// Runs read_ros_map in a child with a deadline: a reader that blocks or reads forever fails the
+// test instead of hanging it. Returns the error, or "HUNG" / "DIED".
+std::string read_ros_map_within(const fs::path& yaml, double seconds) {
+  int fds[2];
+  if (::pipe(fds) != 0) return "pipe failed";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(fds[0]);
+    GridMap m;
+    const std::string err = read_ros_map(yaml, m);
+    const std::string msg = err.empty() ? "OK" : err;
+    (void)!::write(fds[1], msg.data(), msg.size());
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  const auto start = std::chrono::steady_clock::now();
+  int status = 0;
+  while (::waitpid(pid, &status, WNOHANG) != pid) {
+    if (std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > seconds) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+      ::close(fds[0]);
+      return "HUNG";
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  std::string out;
+  char buf[512];
+  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  ::close(fds[0]);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? out : "DIED";
+}
+
+// `image:` naming /dev/zero, a FIFO nobody writes or a sparse 8 GiB file: refused at once with
+// the file named, never read (before: read forever, blocked in open(), or read 8 GiB).
+TEST(MapIo, MapImageThatIsNotABoundedRegularFileIsRefused) {
+  const fs::path d = out_dir("unbounded");
+  write_text(d / "zero.yaml", std::string("image: /dev/zero\n") + kYamlTail);
+  std::string err = read_ros_map_within(d / "zero.yaml", 20.0);
+  EXPECT_EQ(err, (d / "zero.yaml").string() + ": field 'image': /dev/zero: not a regular file (a character device)");
+  ASSERT_EQ(::mkfifo((d / "fifo.pgm").c_str(), 0600), 0);
+  write_text(d / "fifo.yaml", std::string("image: fifo.pgm\n") + kYamlTail);
+  err = read_ros_map_within(d / "fifo.yaml", 20.0);
+  EXPECT_EQ(err, (d / "fifo.yaml").string() + ": field 'image': " + (d / "fifo.pgm").string() +
+                     ": not a regular file (a FIFO)");
+  {
+    const int fd = ::open((d / "sparse.pgm").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::ftruncate(fd, off_t{8} << 30), 0);
+    ::close(fd);
+  }
+  write_text(d / "sparse.yaml", std::string("image: sparse.pgm\n") + kYamlTail);
+  err = read_ros_map_within(d / "sparse.yaml", 20.0);
+  EXPECT_NE(err.find((d / "sparse.pgm").string() + ": size 8589934592 bytes exceeds the limit of"), std::string::npos)
+      << err;
+  // The YAML itself: /dev/zero as the map file, and a YAML over 1 MiB.
+  EXPECT_EQ(read_ros_map_within("/dev/zero", 20.0), "/dev/zero: not a regular file (a character device)");
+  write_text(d / "big.yaml", std::string("image: m.pgm\n") + kYamlTail + std::string(2 << 20, '#'));
+  EXPECT_NE(read_ros_map_within(d / "big.yaml", 20.0).find("big.yaml: size 2097"), std::string::npos);
+  fs::remove(d / "sparse.pgm");
 }
 
 TEST(MapIo, MissingFilesAreNamed) {

@@ -4,10 +4,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <vector>
 
 namespace sextant::map_io {
@@ -104,16 +104,60 @@ std::size_t remove_atomic_temp_files(const std::filesystem::path& dir, std::stri
   return removed;
 }
 
-std::string read_whole_file(const std::filesystem::path& path, std::string& out) {
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return path.string() + ": no such file";
-  if (std::filesystem::is_directory(path, ec)) return path.string() + ": is a directory";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return path.string() + ": cannot open: " + std::strerror(errno);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) return path.string() + ": read failed";
-  out = std::move(ss).str();
+std::string read_whole_file(const std::filesystem::path& path, std::string& out, std::size_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO without a writer would otherwise block; it does nothing for
+  // regular files, and anything else is refused after fstat() (no stat/open race).
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) return path.string() + ": no such file";
+    if (errno == EISDIR) return path.string() + ": is a directory";
+    return os_error(path, "cannot open");
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    std::string err = os_error(path, "cannot stat");
+    ::close(fd);
+    return err;
+  }
+  auto refuse = [&](const std::string& why) {
+    ::close(fd);
+    return path.string() + ": " + why;
+  };
+  if (S_ISDIR(st.st_mode)) return refuse("is a directory");
+  if (!S_ISREG(st.st_mode))
+    return refuse(std::string("not a regular file (") +
+                  (S_ISFIFO(st.st_mode)   ? "a FIFO"
+                   : S_ISCHR(st.st_mode)  ? "a character device"
+                   : S_ISBLK(st.st_mode)  ? "a block device"
+                   : S_ISSOCK(st.st_mode) ? "a socket"
+                                          : "not a file") +
+                  ")");
+  const auto size = static_cast<std::uint64_t>(st.st_size);
+  if (size > max_bytes)
+    return refuse("size " + std::to_string(size) + " bytes exceeds the limit of " + std::to_string(max_bytes) +
+                  " bytes");
+  std::string bytes;
+  bytes.resize(static_cast<std::size_t>(size));
+  std::size_t done = 0;
+  // Read to EOF, not just st_size: a file that grows while read is read to the bound, no further.
+  while (true) {
+    if (done == bytes.size()) {
+      if (bytes.size() >= max_bytes + 1) break;
+      bytes.resize(std::min<std::size_t>(max_bytes + 1, std::max<std::size_t>(bytes.size() * 2, 4096)));
+    }
+    const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return refuse(std::string("read failed: ") + std::strerror(errno));
+    }
+    if (n == 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  if (done > max_bytes)
+    return path.string() + ": grew past the limit of " + std::to_string(max_bytes) + " bytes while being read";
+  bytes.resize(done);
+  out = std::move(bytes);
   return "";
 }
 

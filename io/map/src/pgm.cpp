@@ -83,7 +83,8 @@ std::string parse_pgm(std::string_view bytes, std::string_view name, GrayImage& 
   GrayImage img;
   img.width = static_cast<int>(w);
   img.height = static_cast<int>(h);
-  img.pixels.resize(n);
+  // The raster is checked against what the bytes can hold before it is allocated: a header
+  // alone must not cost a 2^28-pixel buffer.
   if (binary) {
     // Exactly one whitespace byte separates maxval from the raster.
     if (!hr.at_space()) return prefix(name) + "header: no whitespace after maxval";
@@ -93,6 +94,7 @@ std::string parse_pgm(std::string_view bytes, std::string_view name, GrayImage& 
     if (have != n * bps)
       return prefix(name) + "header says " + std::to_string(w) + "x" + std::to_string(h) + " (" +
              std::to_string(n * bps) + " bytes) but holds " + std::to_string(have) + " bytes";
+    img.pixels.resize(n);
     const auto* raster = reinterpret_cast<const unsigned char*>(bytes.data() + hr.pos());
     for (std::size_t i = 0; i < n; ++i) {
       const std::int64_t v = bps == 1 ? raster[i] : (std::int64_t{raster[2 * i]} << 8) | raster[2 * i + 1];
@@ -102,6 +104,13 @@ std::string parse_pgm(std::string_view bytes, std::string_view name, GrayImage& 
       img.pixels[i] = rescale(v, maxval);
     }
   } else {
+    // n ASCII values need n digits and n - 1 separators.
+    const std::size_t have = bytes.size() - hr.pos();
+    if (n > (have + 1) / 2)
+      return prefix(name) + "header says " + std::to_string(w) + "x" + std::to_string(h) + " (" + std::to_string(n) +
+             " values) but the " + std::to_string(have) + " bytes after it hold at most " +
+             std::to_string((have + 1) / 2);
+    img.pixels.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       std::int64_t v = 0;
       if (!hr.number(v)) {

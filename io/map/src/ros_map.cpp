@@ -233,7 +233,7 @@ std::string parse_ros_map_yaml(std::string_view text, std::string_view name, Ros
 
 std::string read_ros_map(const std::filesystem::path& yaml_path, GridMap& map, RosMapMetadata* meta_out) {
   std::string text;
-  if (std::string err = read_whole_file(yaml_path, text); !err.empty()) return err;
+  if (std::string err = read_whole_file(yaml_path, text, kMaxYamlFileBytes); !err.empty()) return err;
   RosMapMetadata meta;
   if (std::string err = parse_ros_map_yaml(text, yaml_path.string(), meta); !err.empty()) return err;
   std::filesystem::path image_path(meta.image);
@@ -241,6 +241,12 @@ std::string read_ros_map(const std::filesystem::path& yaml_path, GridMap& map, R
   GrayImage img;
   if (std::string err = read_map_image(image_path, img); !err.empty())
     return yaml_path.string() + ": field 'image': " + err;
+  map = ros_map_from_image(img, meta);
+  if (meta_out) *meta_out = std::move(meta);
+  return "";
+}
+
+GridMap ros_map_from_image(const GrayImage& img, const RosMapMetadata& meta) {
   GridMap m;
   m.resolution = meta.resolution;
   m.origin_x = meta.origin[0];
@@ -253,9 +259,7 @@ std::string read_ros_map(const std::filesystem::path& yaml_path, GridMap& map, R
     const int row = img.height - 1 - r;
     for (int c = 0; c < img.width; ++c) m.at(c, row) = pixel_to_cell(img.pixels[src + static_cast<std::size_t>(c)], meta);
   }
-  map = std::move(m);
-  if (meta_out) *meta_out = std::move(meta);
-  return "";
+  return m;
 }
 
 std::string write_ros_map(const std::filesystem::path& yaml_path, const GridMap& map, const RosMapWriteOptions& options) {

@@ -24,7 +24,17 @@ namespace sextant::map_io {
 // removed; `error` gets "<dir>: <reason>" when the folder cannot be listed or a file not removed.
 std::size_t remove_atomic_temp_files(const std::filesystem::path& dir, std::string& error);
 
-// Reads a whole file. Returns "" on success, else "<path>: <reason>".
-[[nodiscard]] std::string read_whole_file(const std::filesystem::path& path, std::string& out);
+// The default bound of read_whole_file(): the largest map image a reader accepts (2^28 cells of
+// a 16-bit P5, grid_map.hpp's kMaxCells) plus 1 MiB of header; the ROS map YAML is read with
+// kMaxYamlFileBytes.
+inline constexpr std::size_t kMaxFileBytes = (std::size_t{1} << 29) + (std::size_t{1} << 20);
+inline constexpr std::size_t kMaxYamlFileBytes = std::size_t{1} << 20;  // 1 MiB
+
+// Reads a whole regular file of at most `max_bytes`. Returns "" on success, else
+// "<path>: <reason>": no such file, a directory, not a regular file (a FIFO, /dev/zero, a
+// socket: refused without reading, never blocks), larger than `max_bytes` (refused from its size
+// before reading), or an I/O error.
+[[nodiscard]] std::string read_whole_file(const std::filesystem::path& path, std::string& out,
+                                          std::size_t max_bytes = kMaxFileBytes);
 
 }  // namespace sextant::map_io

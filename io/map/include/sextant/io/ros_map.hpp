@@ -22,6 +22,7 @@
 #include <string>
 
 #include "sextant/io/grid_map.hpp"
+#include "sextant/io/pgm.hpp"
 
 namespace sextant::map_io {
 
@@ -56,6 +57,10 @@ struct RosMapMetadata {
 // Returns "" on success, else an error naming the file and the field or line.
 [[nodiscard]] std::string read_ros_map(const std::filesystem::path& yaml_path, GridMap& map,
                                        RosMapMetadata* meta = nullptr);
+
+// The map of an image already read and its metadata (the pixel rule above, row flip): for
+// bytes that were verified in memory and must not be read again from a file. Never fails.
+[[nodiscard]] GridMap ros_map_from_image(const GrayImage& img, const RosMapMetadata& meta);
 
 struct RosMapWriteOptions {
   // kTrinary writes what map_saver writes: cell 0..free_max -> 254, >= occupied_min -> 0,
