@@ -1,10 +1,17 @@
 // Colour model file: round trip, and malformed files rejected with an error naming file, line and
-// field. Regions file parsing. Plane fits (affine / homography) against known maps.
+// field; FIFOs, devices and oversize files refused without reading. Regions file parsing. Plane
+// fits (affine / homography) against known maps.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <thread>
 
 #include "plane_fit.hpp"
 #include "sextant/io/color_model_file.hpp"
@@ -94,6 +101,49 @@ TEST(TrackerColorModelFile, MalformedModelsGiveClearErrors) {
   EXPECT_TRUE(has(error_of("trail.txt", std::string(kGood) + "extra 1\n"), "unexpected content"));
   sb::ColorModel m;
   EXPECT_TRUE(has(sextant::io::read_color_model(out_dir() + "/absent.txt", m), "cannot open"));
+}
+
+// A model path naming a FIFO nobody writes, /dev/zero or an oversize file: refused at once with
+// the path named (before: open() blocked on the FIFO, getline read /dev/zero without end). Run in
+// a child with a deadline so that a reader that blocks fails the test instead of hanging it.
+TEST(TrackerColorModelFile, NonRegularOrOversizeFilesAreRefusedWithoutReading) {
+  const std::string fifo = out_dir() + "/model_fifo.txt";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string big = write("model_big.txt", std::string(2 << 20, '#'));
+  for (const std::string& path : {fifo, std::string("/dev/zero"), big}) {
+    int fds[2];
+    ASSERT_EQ(::pipe(fds), 0);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::close(fds[0]);
+      sb::ColorModel m;
+      const std::string e = sextant::io::read_color_model(path, m);
+      (void)!::write(fds[1], e.data(), e.size());
+      ::_exit(0);
+    }
+    ::close(fds[1]);
+    const auto start = std::chrono::steady_clock::now();
+    int status = 0;
+    bool hung = false;
+    while (::waitpid(pid, &status, WNOHANG) != pid) {
+      if (std::chrono::steady_clock::now() - start > std::chrono::seconds(20)) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+        hung = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    std::string err;
+    char buf[512];
+    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) err.append(buf, static_cast<std::size_t>(n));
+    ::close(fds[0]);
+    EXPECT_FALSE(hung) << path;
+    EXPECT_EQ(err.rfind(path + ": ", 0), 0u) << err;
+    EXPECT_NE(err.find(path == big ? "exceeds the limit" : "not a regular file"), std::string::npos) << err;
+  }
+  std::filesystem::remove(fifo);
 }
 
 TEST(TrackerColorModelFile, PixelCsvAndRegionsParsing) {

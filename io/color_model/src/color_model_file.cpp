@@ -1,7 +1,14 @@
 #include "sextant/io/color_model_file.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -9,8 +16,39 @@
 namespace sextant::io {
 namespace {
 
+// A model file is a few kB; anything over this is not one.
+constexpr std::size_t kMaxModelBytes = std::size_t{1} << 20;
+
+// Reads a regular file of at most kMaxModelBytes. A FIFO, /dev/zero or a socket is refused
+// without reading (O_NONBLOCK: opening a FIFO nobody writes does not block).
+std::string read_model_text(const std::string& path, std::string& out) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return path + ": cannot open: " + std::strerror(errno);
+  struct stat st {};
+  std::string err;
+  if (::fstat(fd, &st) != 0) err = path + ": cannot stat: " + std::strerror(errno);
+  else if (!S_ISREG(st.st_mode)) err = path + ": not a regular file";
+  else if (static_cast<std::uint64_t>(st.st_size) > kMaxModelBytes)
+    err = path + ": size " + std::to_string(st.st_size) + " bytes exceeds the limit of " +
+          std::to_string(kMaxModelBytes) + " bytes for a colour model";
+  std::string text;
+  char buf[4096];
+  while (err.empty()) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) err = path + ": read failed: " + std::strerror(errno);
+    if (n <= 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (text.size() > kMaxModelBytes)
+      err = path + ": grew past " + std::to_string(kMaxModelBytes) + " bytes while read";
+  }
+  ::close(fd);
+  if (err.empty()) out = std::move(text);
+  return err;
+}
+
 struct LineReader {
-  std::ifstream in;
+  std::istringstream in;
   std::string path;
   int line_no = 0;
   // Next non-empty, non-comment line split into words; false at end of file.
@@ -88,8 +126,9 @@ void write_mixture(std::ostream& o, const gmm::GaussianMixture<3>& m) {
 std::string read_color_model(const std::string& path, ball_detector::ColorModel& model) {
   LineReader r;
   r.path = path;
-  r.in.open(path);
-  if (!r.in) return path + ": cannot open";
+  std::string text;
+  if (std::string e = read_model_text(path, text); !e.empty()) return e;
+  r.in.str(std::move(text));
   std::vector<std::string> w;
   if (!r.next(w)) return r.err("empty file");
   if (w.size() != 2 || w[0] != "sextant_color_model") return r.err("not a colour model (expected 'sextant_color_model 1')");

@@ -19,7 +19,8 @@
 
 namespace sextant::io {
 
-// Returns "" on success, else "<path>:<line>: <what>".
+// Returns "" on success, else "<path>:<line>: <what>". Only a regular file of at most 1 MiB is
+// read: a FIFO, /dev/zero or another device is refused without reading ("<path>: not a regular file").
 [[nodiscard]] std::string read_color_model(const std::string& path, ball_detector::ColorModel& model);
 // Returns "" on success, else an error naming the path.
 [[nodiscard]] std::string write_color_model(const std::string& path, const ball_detector::ColorModel& model);
