@@ -2,10 +2,12 @@
 // restored whole with its resume point, or refused as a whole with a message naming the file,
 // for truncated, bit-flipped and missing files of the 2D grid and of map3d.ot, a manifest that
 // does not match, another grid size or octree resolution, and map files without a manifest. An
-// interrupted save (restore.next/) is removed at start and the committed snapshot still loads.
+// interrupted save (restore.next/) is removed at start and the committed snapshot still loads. A
+// grid.yaml naming another image than the verified grid.pgm is refused.
 #include <gtest/gtest.h>
 #include <lcm/eventlog.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -218,4 +220,56 @@ TEST(MapperSnapshot, CommitStoppedBetweenItsTwoRenamesIsFinishedAtStart) {
   EXPECT_NE(r.detail.find("restore=restored"), std::string::npos) << r.detail;
   EXPECT_EQ(detail_value(r.detail, "skipped_resumed"), 30 + 6) << r.detail;
   EXPECT_FALSE(fs::exists(snap + "/restore.prev"));
+}
+
+namespace {
+// CRC-32 (IEEE 802.3, reflected 0xEDB88320: zlib's crc32), for manifests the test rewrites.
+std::uint32_t crc32_ieee(const std::string& bytes) {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (const char ch : bytes) {
+    c ^= static_cast<unsigned char>(ch);
+    for (int k = 0; k < 8; ++k) c = (c >> 1) ^ (0xEDB88320u & (0u - (c & 1u)));
+  }
+  return c ^ 0xFFFFFFFFu;
+}
+std::string hex8(std::uint32_t v) {
+  char b[9];
+  std::snprintf(b, sizeof b, "%08x", v);
+  return b;
+}
+}  // namespace
+
+// A snapshot whose grid.yaml names another image than the verified grid.pgm, with a manifest
+// that matches the edited grid.yaml (size, CRC, manifest CRC): the image it names was never
+// checked, so the snapshot is refused naming grid.yaml's 'image' (the restore parses the
+// verified bytes; it never opens a file the YAML names).
+TEST(MapperSnapshot, GridYamlNamingAnotherImageIsRefused) {
+  const std::string d = kOut + "/snapshot_other_image";
+  const std::string snap = make_snapshot(d);
+  make_mixed_log(d + "/full.lcm", 0, kScans, 10, 40'000'000);
+  const std::string dir = snap + "/restore/";
+  // A readable image of the right size that is not the verified one: every cell unknown.
+  std::string pgm = read_all(dir + "grid.pgm");
+  const std::string header = "P5\n200 160\n255\n";
+  ASSERT_EQ(pgm.compare(0, header.size(), header), 0) << pgm.substr(0, 20);
+  std::fill(pgm.begin() + static_cast<std::ptrdiff_t>(header.size()), pgm.end(), '\xff');
+  write_all(dir + "other.pgm", pgm);
+  std::string yaml = read_all(dir + "grid.yaml");
+  ASSERT_EQ(yaml.rfind("image: grid.pgm\n", 0), 0u) << yaml;
+  yaml.replace(0, 15, "image: other.pgm");
+  write_all(dir + "grid.yaml", yaml);
+  // The manifest, rewritten to match: the grid.yaml line, then the manifest's own CRC.
+  std::string manifest = read_all(dir + "manifest");
+  const std::size_t line = manifest.find("file grid.yaml ");
+  ASSERT_NE(line, std::string::npos) << manifest;
+  manifest.replace(line, manifest.find('\n', line) - line,
+                   "file grid.yaml " + std::to_string(yaml.size()) + " " + hex8(crc32_ieee(yaml)));
+  const std::size_t tail = manifest.find("manifest_crc32 ");
+  ASSERT_NE(tail, std::string::npos) << manifest;
+  manifest.resize(tail);
+  manifest += "manifest_crc32 " + hex8(crc32_ieee(manifest)) + "\n";
+  write_all(dir + "manifest", manifest);
+  const MapperRun r = run_mapper(d, d + "/full.lcm", snap);
+  expect_refused(r, "grid.yaml", "image: other.pgm");
+  EXPECT_NE(r.err.find("field 'image': 'other.pgm'"), std::string::npos) << r.err;
 }

@@ -217,10 +217,11 @@ RestoreResult load_verified_snapshot(const std::string& dir, occupancy_grid::Occ
     return refuse(e);
   Manifest m;
   if (std::string e = parse_manifest(text, m); !e.empty()) return refuse("manifest: " + e);
-  std::string bytes;
-  std::string octree_bytes;
+  std::string yaml_bytes, pgm_bytes, octree_bytes;
   for (const Manifest::Entry& f : m.files) {
-    std::string& into = f.name == kOctree ? octree_bytes : bytes;
+    std::string& into = f.name == kOctree     ? octree_bytes
+                        : f.name == kGridYaml ? yaml_bytes
+                                              : pgm_bytes;
     if (std::string e = map_io::read_whole_file(current / f.name, into); !e.empty())
       return refuse(e);
     if (into.size() != f.size)
@@ -232,7 +233,20 @@ RestoreResult load_verified_snapshot(const std::string& dir, occupancy_grid::Occ
   map_io::GridMap gm;
   const bool has_grid = m.find(kGridYaml) != nullptr;
   if (has_grid) {
-    if (std::string e = map_io::read_ros_map(current / kGridYaml, gm); !e.empty()) return refuse(e);
+    // From the verified bytes, never from a file the YAML names: grid.yaml's `image` must be
+    // the grid.pgm the manifest checked (another name would load an unverified image).
+    const std::string yaml_name = (current / kGridYaml).string();
+    map_io::RosMapMetadata meta;
+    if (std::string e = map_io::parse_ros_map_yaml(yaml_bytes, yaml_name, meta); !e.empty())
+      return refuse(e);
+    if (meta.image != kGridPgm)
+      return refuse(yaml_name + ": field 'image': '" + meta.image + "', the snapshot's image is " +
+                    kGridPgm);
+    map_io::GrayImage img;
+    if (std::string e = map_io::parse_pgm(pgm_bytes, (current / kGridPgm).string(), img);
+        !e.empty())
+      return refuse(e);
+    gm = map_io::ros_map_from_image(img, meta);
   }
   std::unique_ptr<octomap::OcTree> t;
   if (m.find(kOctree) != nullptr) {
