@@ -25,6 +25,8 @@ option(SEXTANT_CORE_ONLY
   "Build and install only the core libraries (core/): needs Eigen and OctoMap alone, no LCM, OpenCV or tests" OFF)
 option(SEXTANT_BUILD_BENCHMARKS "Build Google Benchmarks under tests/bench" ON)
 option(SEXTANT_WITH_PCL "Build the PCL peer benchmarks (needs libpcl-dev)" OFF)
+option(SEXTANT_WITH_MRPT
+  "Build the MRPT localization peer: bench_localizer and sextant-localize-eval --peer (needs libmrpt-slam-dev)" OFF)
 include(CTest)
 
 # Where tests and benchmarks find ../shared/data (absent data => tests skip with a message).

@@ -20,6 +20,18 @@ add_executable(sextant-localize-eval src/localize_eval_main.cpp)
 target_link_libraries(sextant-localize-eval PRIVATE sextant::trajectory_eval)
 sextant_target_warnings(sextant-localize-eval)
 
+# The MRPT peer of the filter (mrpt_localization.hpp, `--peer mrpt`), only with
+# -DSEXTANT_WITH_MRPT=ON: its own library, so MRPT reaches only the targets that ask for it.
+if(SEXTANT_WITH_MRPT)
+  find_package(mrpt-slam REQUIRED)
+  add_library(sextant_trajectory_eval_mrpt STATIC src/mrpt_localization.cpp)
+  target_link_libraries(sextant_trajectory_eval_mrpt PUBLIC sextant::trajectory_eval PRIVATE mrpt::slam)
+  sextant_target_warnings(sextant_trajectory_eval_mrpt)
+  add_library(sextant::trajectory_eval_mrpt ALIAS sextant_trajectory_eval_mrpt)
+  target_link_libraries(sextant-localize-eval PRIVATE sextant::trajectory_eval_mrpt)
+  target_compile_definitions(sextant-localize-eval PRIVATE SEXTANT_WITH_MRPT=1)
+endif()
+
 add_executable(sextant-traj-eval src/traj_eval_main.cpp)
 target_link_libraries(sextant-traj-eval PRIVATE sextant::trajectory_eval)
 sextant_target_warnings(sextant-traj-eval)

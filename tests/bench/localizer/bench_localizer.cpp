@@ -4,8 +4,13 @@
 // Prints, per configuration, the CPU time per update, its share of the Intel scan period and
 // the reference/ours ratio. 360 beams: Intel scans have 180, so each gap is filled with the
 // mean of its two neighbours (0.5 deg spacing), as a 360-beam scan of the same scene.
+// With -DSEXTANT_WITH_MRPT=ON the same scans, map and particle counts also run through MRPT's
+// mrpt::slam::CMonteCarloLocalization2D (trajectory_eval/mrpt_localization.hpp: likelihood field,
+// Thrun motion model, systematic resampling), and the table adds its CPU time and mrpt/ours.
+// The reference MCL is a regression guard for our filter, not a peer.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -15,6 +20,9 @@
 #include "reference_mcl.hpp"
 #include "sextant/particle_filter/particle_filter.hpp"
 #include "sextant/trajectory_eval/map_from_log.hpp"
+#ifdef SEXTANT_WITH_MRPT
+#include "sextant/trajectory_eval/mrpt_localization.hpp"
+#endif
 #include "sextant/trajectory_eval/radish_log.hpp"
 
 namespace pf = sextant::particle_filter;
@@ -160,6 +168,53 @@ void BM_ReferenceMclUpdate(benchmark::State& state) {
   }
 }
 
+#ifdef SEXTANT_WITH_MRPT
+// The same loop as BM_ReferenceMclUpdate (one odometry increment and one scan per iteration, no
+// update rule), through MRPT, after one untimed pass over the 400 scans: MRPT fills its per-cell
+// likelihood cache on first use, each new cell by a search of the window of LF_maxCorrsDistance
+// (2 m = 81 x 81 cells), so this is the steady state; the eval tool's per-update CPU includes the
+// fills. counters: the points MRPT scored in the last update (= beams).
+void mrpt_update(benchmark::State& state, sextant::trajectory_eval::MrptMotionModel model) {
+  const Data& d = data();
+  if (!d.ok) {
+    state.SkipWithError(("missing data: " + d.error).c_str());
+    return;
+  }
+  const int n = static_cast<int>(state.range(0)), beams = static_cast<int>(state.range(1));
+  const ScanSeq& seq = beams > 180 ? d.s360 : d.s180;
+  pf::ParticleFilterConfig c;
+  c.max_particles = n;
+  c.max_beams = beams;
+  sextant::trajectory_eval::MrptLocalizer f(
+      sextant::trajectory_eval::mrpt_config_from(c, model), view(d));
+  f.init_gaussian(d.start, Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
+  // As for our filter, the cycle restarts without motion (the wrap-around jump would be a motion
+  // of metres, whose Thrun-model covariance MRPT's getBestMovementEstimation() rejects).
+  auto increment = [&](std::size_t prev, std::size_t k) {
+    return k == 0 ? pf::Pose2{} : pf::between(seq.odom[prev], seq.odom[k]);
+  };
+  std::size_t k = 0;
+  for (std::size_t w = 0; w < seq.ranges.size(); ++w) {
+    const std::size_t prev = k;
+    k = (k + 1) % seq.ranges.size();
+    f.update(increment(prev, k), seq.ranges[k], seq.angle_min, seq.angle_inc, 0.0, 81.8);
+  }
+  for (auto _ : state) {
+    const std::size_t prev = k;
+    k = (k + 1) % seq.ranges.size();
+    f.update(increment(prev, k), seq.ranges[k], seq.angle_min, seq.angle_inc, 0.0, 81.8);
+    benchmark::DoNotOptimize(f.mean());
+  }
+  state.counters["scored_points"] = f.last_scored_points();
+}
+// Thrun's model draws each particle's increment from the action's 300 samples by a linear scan
+// (CPosePDFParticles::drawSingleSample); the Gaussian model samples directly.
+void BM_MrptUpdate(benchmark::State& state) { mrpt_update(state, sextant::trajectory_eval::MrptMotionModel::kThrun); }
+void BM_MrptGaussianUpdate(benchmark::State& state) {
+  mrpt_update(state, sextant::trajectory_eval::MrptMotionModel::kGaussian);
+}
+#endif
+
 void args(benchmark::internal::Benchmark* b) {
   for (int n : {1000, 5000, 20000, 50000}) {
     for (int beams : {60, 180, 360}) b->Args({n, beams});
@@ -169,6 +224,15 @@ void args(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_ParticleFilterUpdate)->Apply(args);
 BENCHMARK(BM_ReferenceMclUpdate)->Apply(args);
+#ifdef SEXTANT_WITH_MRPT
+// MRPT: a subset (the warm-up pass costs 400 updates per configuration).
+void mrpt_args(benchmark::internal::Benchmark* b) {
+  b->Args({1000, 180})->Args({5000, 60})->Args({5000, 180})->Args({20000, 60})->Args({20000, 180});
+  b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+}
+BENCHMARK(BM_MrptUpdate)->Apply(mrpt_args);
+BENCHMARK(BM_MrptGaussianUpdate)->Apply(mrpt_args);
+#endif
 BENCHMARK(BM_RefinedUpdate)->Args({5000, 30})->Args({5000, 360})->Args({20000, 180})
     ->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
@@ -186,6 +250,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
       if (name.rfind("BM_ParticleFilterUpdate", 0) == 0) ours_[args] = ms;
       if (name.rfind("BM_ReferenceMclUpdate", 0) == 0) ref_[args] = ms;
       if (name.rfind("BM_RefinedUpdate", 0) == 0) refined_[args] = ms;
+      if (name.rfind("BM_MrptUpdate", 0) == 0) mrpt_[args] = ms;
+      if (name.rfind("BM_MrptGaussianUpdate", 0) == 0) mrpt_gauss_[args] = ms;
     }
     ConsoleReporter::ReportRuns(runs);
   }
@@ -194,12 +260,20 @@ class RatioReporter : public benchmark::ConsoleReporter {
     const double period_ms = data().scan_period * 1e3;
     std::printf("\nIntel scan period (mean FLASER ipc interval): %.1f ms; target: 20000 particles x 180 beams < %.1f ms\n",
                 period_ms, 0.1 * period_ms);
-    std::printf("%-22s %12s %10s %14s %10s\n", "particles/beams", "ours [ms]", "of period", "reference [ms]", "ref/ours");
+    // MRPT columns: Thrun's motion model, then the Gaussian one; the ratio is the faster of the two.
+    std::printf("%-22s %12s %10s %12s %12s %10s %14s %10s\n", "particles/beams", "ours [ms]", "of period",
+                "MRPT Th [ms]", "MRPT G [ms]", "mrpt/ours", "reference [ms]", "ref/ours");
+    auto get = [](const std::map<std::pair<int, int>, double>& m, std::pair<int, int> k) {
+      const auto it = m.find(k);
+      return it == m.end() ? 0.0 : it->second;
+    };
     for (const auto& [args, ms] : ours_) {
-      const auto it = ref_.find(args);
-      std::printf("%10d x %-9d %12.3f %9.2f%% %14.3f %10.1f\n", args.first, args.second, ms,
-                  100.0 * ms / period_ms, it == ref_.end() ? 0.0 : it->second, it == ref_.end() ? 0.0 : it->second / ms);
+      const double th = get(mrpt_, args), g = get(mrpt_gauss_, args), ref = get(ref_, args);
+      const double fastest = th > 0.0 && g > 0.0 ? std::min(th, g) : std::max(th, g);
+      std::printf("%10d x %-9d %12.3f %9.2f%% %12.3f %12.3f %10.1f %14.3f %10.1f\n", args.first, args.second, ms,
+                  100.0 * ms / period_ms, th, g, fastest / ms, ref, ref / ms);
     }
+    std::printf("(MRPT 0: not run for that configuration, or built without -DSEXTANT_WITH_MRPT=ON)\n");
     // The core's defaults publish a refined pose (BM_RefinedUpdate): the cost a user pays.
     if (!refined_.empty()) std::printf("with the default refined pose:\n");
     for (const auto& [args, ms] : refined_)
@@ -207,7 +281,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
   }
 
  private:
-  std::map<std::pair<int, int>, double> ours_, ref_, refined_;
+  std::map<std::pair<int, int>, double> ours_, ref_, refined_, mrpt_, mrpt_gauss_;
 };
 
 }  // namespace

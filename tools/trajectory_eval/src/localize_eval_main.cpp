@@ -12,6 +12,9 @@
 #include "sextant/io/ros_map.hpp"
 #include "sextant/trajectory_eval/localization_trials.hpp"
 #include "sextant/trajectory_eval/map_from_log.hpp"
+#ifdef SEXTANT_WITH_MRPT
+#include "sextant/trajectory_eval/mrpt_localization.hpp"
+#endif
 #include "sextant/trajectory_eval/offline_localization.hpp"
 #include "sextant/trajectory_eval/radish_log.hpp"
 #include "sextant/trajectory_eval/trajectory.hpp"
@@ -34,6 +37,12 @@ void usage(FILE* out) {
       "built from the corrected log (or --map), and reports errors against the reference poses\n"
       "(corrected-log scans matched to raw scans by identical ranges).\n"
       "  --mode track|global|kidnap|all   what to evaluate (default track)\n"
+      "  --peer ours|mrpt|mrpt-thrun-as-shipped|mrpt-thrun-mrpt-noise|mrpt-gaussian\n"
+      "                                   track: run this filter (default ours); mrpt* =\n"
+      "                                   mrpt::slam::CMonteCarloLocalization2D with the same map,\n"
+      "                                   particles (fixed count), beams, likelihood field and\n"
+      "                                   update rule (mrpt_localization.hpp; needs a build with\n"
+      "                                   -DSEXTANT_WITH_MRPT=ON)\n"
       "  --map FILE.yaml                  use this ROS map instead of building one\n"
       "  --save-map FILE.yaml             write the built map\n"
       "  --map-resolution M               cell size of the built map [m] (default 0.05)\n"
@@ -125,7 +134,7 @@ const pf::ParticleFilterConfig kDefaults{};
 struct Args {
   std::string raw, corrected, map, save_map, mode = "track", tum, png, model = "lf",
                                              odometry = "flaser";
-  std::string signal = "inlier", repair = "on", stamp_repair = "on";
+  std::string signal = "inlier", repair = "on", stamp_repair = "on", peer = "ours";
   int particles = 0, min_particles = kDefaults.min_particles, beams = kDefaults.max_beams,
       trials = 0;
   double sigma = kDefaults.measurement.sigma_hit, update_min_d = kDefaults.update_min_d,
@@ -195,6 +204,8 @@ int parse_args(int argc, char** argv, Args& a) {
       a.save_map = v;
     else if (k == "--mode")
       a.mode = v;
+    else if (k == "--peer")
+      a.peer = v;
     else if (k == "--tum")
       a.tum = v;
     else if (k == "--png")
@@ -372,6 +383,30 @@ int parse_args(int argc, char** argv, Args& a) {
                  a.mode.c_str());
     return 2;
   }
+  if (a.peer != "ours" && a.peer != "mrpt" && a.peer != "mrpt-thrun-as-shipped" &&
+      a.peer != "mrpt-thrun-mrpt-noise" && a.peer != "mrpt-gaussian") {
+    std::fprintf(stderr,
+                 "error: --peer: expected ours|mrpt|mrpt-thrun-as-shipped|mrpt-thrun-mrpt-noise|mrpt-gaussian, "
+                 "got '%s'\n",
+                 a.peer.c_str());
+    return 2;
+  }
+  if (a.peer != "ours") {
+#ifndef SEXTANT_WITH_MRPT
+    std::fprintf(stderr, "error: --peer %s: this build has no MRPT peer (configure with -DSEXTANT_WITH_MRPT=ON)\n",
+                 a.peer.c_str());
+    return 2;
+#endif
+    if (a.mode != "track") {
+      std::fprintf(stderr, "error: --peer %s: only --mode track\n", a.peer.c_str());
+      return 2;
+    }
+    if (a.odometry != "flaser" || a.scan_latency != 0.0 || a.model != "lf") {
+      std::fprintf(stderr, "error: --peer %s: only --odometry flaser, --scan-latency 0, --model lf\n",
+                   a.peer.c_str());
+      return 2;
+    }
+  }
   if (a.model != "lf" && a.model != "mc") {
     std::fprintf(stderr, "error: --model: expected lf|mc, got '%s'\n", a.model.c_str());
     return 2;
@@ -497,7 +532,24 @@ int run_track(const Args& a, const te::RadishRun& run, const sextant::map_io::Gr
   o.start_scan = first;
   o.init_pose = *run.reference[first];
   pf::Stats stats;
-  const std::vector<te::OfflineStep> steps = te::run_offline(run, view, o, &stats);
+  std::vector<te::OfflineStep> steps;
+  if (a.peer == "ours") {
+    steps = te::run_offline(run, view, o, &stats);
+  } else {
+#ifdef SEXTANT_WITH_MRPT
+    // Fixed particle count: MRPT's set keeps max_particles (no KLD), so ours is compared at
+    // --min-particles = --particles.
+    const te::MrptMotionModel model = a.peer == "mrpt-gaussian"         ? te::MrptMotionModel::kGaussian
+                                      : a.peer == "mrpt"                  ? te::MrptMotionModel::kThrun
+                                      : a.peer == "mrpt-thrun-mrpt-noise" ? te::MrptMotionModel::kThrunMrptNoise
+                                                                          : te::MrptMotionModel::kThrunAsShipped;
+    steps = te::run_offline_mrpt(run, view, o, model);
+    for (const auto& s : steps) stats.updates += s.updated ? 1 : 0;
+    std::printf("peer %s: mrpt::slam::CMonteCarloLocalization2D, %d particles; localized, modes, scan "
+                "fit and the input counters below are our filter's outputs, not reported by the peer\n",
+                a.peer.c_str(), o.filter.max_particles);
+#endif
+  }
   te::Trajectory est, ref, odo, all_est;
   const auto& s0 = run.raw.front_scans[first].robot_pose;
   const pf::Pose2 odom0{s0.x, s0.y, s0.theta};
