@@ -173,7 +173,7 @@ MrptLocalizer::MrptLocalizer(const MrptLocalizerConfig& config, const pf::GridVi
     mo.gaussianModel.a4 = std::sqrt(config.motion.alpha1);
     mo.gaussianModel.minStdXY = config.motion.min_translation_std;
     mo.gaussianModel.minStdPHI = config.motion.min_rotation_std;
-  } else if (config.motion_model == MrptMotionModel::kThrunMrptNoise) {
+  } else if (config.motion_model == MrptMotionModel::kThrunMrptNoise) {  // TOptions_ThrunModel's own noise
     mo.modelSelection = mrpt::obs::CActionRobotMovement2D::mmThrun;
     mo.thrunModel.nParticlesCount = static_cast<std::uint32_t>(config.thrun_samples);
   } else {
@@ -194,8 +194,11 @@ MrptLocalizer::~MrptLocalizer() = default;
 void MrptLocalizer::init_gaussian(const pf::Pose2& mean, const Eigen::Matrix3d& covariance) {
   Impl& m = *impl_;
   const Eigen::LLT<Eigen::Matrix3d> llt(covariance);
-  const Eigen::Matrix3d l = llt.info() == Eigen::Success ? Eigen::Matrix3d(llt.matrixL())
-                                                         : Eigen::Matrix3d(covariance.diagonal().cwiseMax(0.0).cwiseSqrt().asDiagonal());
+  // A singular covariance (e.g. zero: every particle at the mean) has no Cholesky factor: its
+  // diagonal's square roots then.
+  const Eigen::Matrix3d l = llt.info() == Eigen::Success
+                                ? Eigen::Matrix3d(llt.matrixL())
+                                : Eigen::Matrix3d(covariance.diagonal().cwiseMax(0.0).cwiseSqrt().asDiagonal());
   auto& rng = mrpt::random::getRandomGenerator();
   m.pdf.m_particles.resize(static_cast<std::size_t>(m.cfg.particles));
   const double logw = -std::log(static_cast<double>(m.cfg.particles));
@@ -250,7 +253,9 @@ int MrptLocalizer::last_scored_points() const { return impl_->scored_points; }
 
 std::vector<pf::Pose2> MrptLocalizer::particles() const {
   std::vector<pf::Pose2> out;
-  for (const auto& p : impl_->pdf.m_particles) out.push_back({p.d.x + impl_->origin_x, p.d.y + impl_->origin_y, p.d.phi});
+  for (const auto& p : impl_->pdf.m_particles) {
+    out.push_back({p.d.x + impl_->origin_x, p.d.y + impl_->origin_y, p.d.phi});
+  }
   return out;
 }
 
@@ -258,8 +263,8 @@ double MrptLocalizer::log_likelihood(const pf::Pose2& pose, std::span<const floa
                                      double angle_increment, double range_min, double range_max) const {
   const auto scan = make_scan(impl_->cfg, ranges, angle_min, angle_increment, range_min, range_max);
   if (!scan) return 0.0;
-  return impl_->grid->computeObservationLikelihood(
-      *scan, mrpt::poses::CPose3D(mrpt::poses::CPose2D(pose.x - impl_->origin_x, pose.y - impl_->origin_y, pose.theta)));
+  const mrpt::poses::CPose2D p(pose.x - impl_->origin_x, pose.y - impl_->origin_y, pose.theta);
+  return impl_->grid->computeObservationLikelihood(*scan, mrpt::poses::CPose3D(p));
 }
 
 int MrptLocalizer::particle_count() const { return static_cast<int>(impl_->pdf.m_particles.size()); }
