@@ -173,7 +173,7 @@ void BM_ReferenceMclUpdate(benchmark::State& state) {
 // update rule), through MRPT, after one untimed pass over the 400 scans: MRPT fills its per-cell
 // likelihood cache on first use, each new cell by a search of the window of LF_maxCorrsDistance
 // (2 m = 81 x 81 cells), so this is the steady state; the eval tool's per-update CPU includes the
-// fills. counters: the points MRPT scored in the last update (= beams).
+// fills. counters: the points MRPT scored in the last update (= beams), and the set's spread.
 void mrpt_update(benchmark::State& state, sextant::trajectory_eval::MrptMotionModel model) {
   const Data& d = data();
   if (!d.ok) {
@@ -206,6 +206,14 @@ void mrpt_update(benchmark::State& state, sextant::trajectory_eval::MrptMotionMo
     benchmark::DoNotOptimize(f.mean());
   }
   state.counters["scored_points"] = f.last_scored_points();
+  // The set's position spread at the end [m]: a tracking set is centimetres wide.
+  const std::vector<pf::Pose2> ps = f.particles();
+  double mx = 0.0, my = 0.0, v = 0.0;
+  for (const auto& p : ps) mx += p.x, my += p.y;
+  mx /= static_cast<double>(ps.size());
+  my /= static_cast<double>(ps.size());
+  for (const auto& p : ps) v += (p.x - mx) * (p.x - mx) + (p.y - my) * (p.y - my);
+  state.counters["spread_m"] = std::sqrt(v / static_cast<double>(ps.size()));
 }
 // Thrun's model draws each particle's increment from the action's 300 samples by a linear scan
 // (CPosePDFParticles::drawSingleSample); the Gaussian model samples directly.
