@@ -1,7 +1,7 @@
 // read_octree_ot / read_octree_bt (daemons/mapper/src/octree_snapshot.cpp): real OctoMap files
 // pass the mapper's walk of the header and node stream and load as OctoMap itself loads them;
-// every truncation, a byte past the tree and a wrong node count are refused before OctoMap
-// reads anything.
+// every truncation, a byte past the tree, a wrong node count and a "data" line without its
+// newline are refused before OctoMap reads anything.
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
@@ -74,6 +74,25 @@ TEST(OctreeFiles, TruncatedPaddedOrMiscountedStreamsAreRefused) {
   ASSERT_NE(at, std::string::npos);
   miscounted.replace(at, 5, "size 1");  // prepends a digit: a different count
   EXPECT_NE(sextant::mapper::read_octree_ot(miscounted, t), "");
+}
+
+// A "data" line that runs to the end of the file has no node stream after it: istream::tellg()
+// returns -1 there, and a walk from that offset read before the buffer (ASan/UBSan, found by
+// fuzz_octomap: tests/fuzz/crashes/octomap/*_data_line_without_newline).
+TEST(OctreeFiles, DataLineWithoutNewlineIsRefused) {
+  const std::string fields = "\nid OcTree\nsize 1\nres 0.1\ndata";
+  using namespace std::string_literals;  // the last tail holds NULs
+  for (const std::string& tail : {""s, " "s, " x"s, " \x0b\xc0\xc0\x00\x03\x00\x03\x00"s}) {
+    std::unique_ptr<octomap::OcTree> t;
+    EXPECT_EQ(sextant::mapper::read_octree_ot("# Octomap OcTree file" + fields + tail, t),
+              "the \"data\" line has no newline")
+        << '"' << tail << '"';
+    EXPECT_EQ(t, nullptr);
+    EXPECT_EQ(sextant::mapper::read_octree_bt("# Octomap OcTree binary file" + fields + tail, t),
+              "the \"data\" line has no newline")
+        << '"' << tail << '"';
+    EXPECT_EQ(t, nullptr);
+  }
 }
 
 }  // namespace

@@ -30,7 +30,9 @@ std::string read_header(const std::string& bytes, const char* first_line, std::s
   while (s >> token) {
     if (token == "data") {
       std::getline(s, line);  // as OctoMap: the rest of the "data" line
-      if (!s) return "nothing after \"data\"";
+      // A line that runs to the end of the file leaves eofbit set, and tellg() then returns -1
+      // (a node stream "starting" at SIZE_MAX); a file written by OctoMap ends it with '\n'.
+      if (!s || s.eof()) return "the \"data\" line has no newline";
       data_at = static_cast<std::size_t>(s.tellg());
       // "1" is OctoMap's old name of OcTree (AbstractOcTree::createTree accepts it).
       if (id != "OcTree" && id != "1") return "id is \"" + id + "\", not OcTree";

@@ -18,7 +18,8 @@ void serialize_octree_binary(const octomap::OcTree& tree, std::string& out);
 
 // Reads an OcTree from the bytes of a .ot file (OcTree::write: full log-odds) or a .bt file
 // (OcTree::writeBinary: maximum-likelihood occupancy). Returns "" and sets `tree`, or an error
-// and leaves `tree` as it was. The node stream is walked here before OctoMap reads it: every
+// and leaves `tree` as it was. The header's "data" line must end with a newline (the node stream
+// starts after it). The node stream is walked here before OctoMap reads it: every
 // node record must be present (OctoMap 1.9 keeps reading a truncated stream from bytes it never
 // read), no node may lie deeper than the tree's 16 levels, no byte may follow the tree, and the
 // header's size must be the number of nodes.
