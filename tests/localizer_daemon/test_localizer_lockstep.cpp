@@ -99,6 +99,41 @@ TEST(LocalizerLockstep, TwoRunsAreByteIdenticalAndTrackGroundTruth) {
   EXPECT_GT(running, 0);
 }
 
+// A localizer that starts half-way through a log (start_utime, as the main job's Intel run does)
+// publishes its first estimates long after the allocation warm-up: those first publishes must
+// not allocate either (the runtime sizes each output's encode buffer at start).
+TEST(LocalizerLockstep, StartingHalfWayAllocatesNothing) {
+  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
+  const std::string sim = path("sim_late.lcm"), map = path("map_late.yaml"), out = path("out_late_start.lcm");
+  ASSERT_TRUE(make_sim(sim, map, kSimSeconds)) << read_file(sim + ".txt");
+  const auto in = read_log(sim);
+  std::vector<sextant::pose2d_t> truth;
+  for (const Event& e : in) {
+    sextant::pose2d_t p;
+    if (e.channel == "GROUND_TRUTH" && decode(e, p)) truth.push_back(p);
+  }
+  ASSERT_GT(truth.size(), 100u);
+  const sextant::pose2d_t& t0 = truth[truth.size() / 2];
+  char init[320];
+  std::snprintf(init, sizeof init,
+                " --start_utime %lld --init pose --init_x %.17g --init_y %.17g --init_theta %.17g --init_sigma_xy 0.1"
+                " --init_sigma_theta 0.05",
+                static_cast<long long>(t0.utime), t0.x, t0.y, t0.theta);
+  ASSERT_EQ(run(kLocalizer + " --map '" + map + "' --replay_in '" + sim + "' --replay_out '" + out + "'" + kFilterArgs +
+                    init,
+                out + ".txt"),
+            0)
+      << read_file(out + ".txt");
+  const auto events = read_log(out);
+  std::size_t estimates_out = 0;
+  for (const Event& e : events) estimates_out += e.channel == "POSE_ESTIMATE";
+  EXPECT_GT(estimates_out, 20u);
+  sextant::daemon_status_t st;
+  ASSERT_TRUE(last_status(events, st));
+  EXPECT_GT(detail_value(st.detail, "scans_before_start"), 20) << st.detail;  // past the warm-up
+  EXPECT_EQ(st.steady_state_allocations, 0) << st.detail;
+}
+
 TEST(LocalizerLockstep, OutputEqualsTheCoreDrivenDirectly) {
   if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
   const std::string sim = path("sim.lcm"), map_yaml = path("map.yaml"), out_file = path("out.lcm");

@@ -5,6 +5,10 @@
 
 namespace sextant::runtime {
 
+namespace {
+constexpr std::size_t kInitialEncodeBufferBytes = 8192;  // [bytes] per output channel
+}  // namespace
+
 void Daemon::add_subscription(std::string_view channel,
                               std::unique_ptr<detail::SubscriptionBase> sub) {
   auto in = std::make_unique<Impl::Input>();
@@ -179,6 +183,11 @@ std::size_t Daemon::add_output(std::string_view channel) {
   out.channel = std::string(channel);
   out.counter = counters_.size();
   out.event.channel = out.channel;
+  // Sized at start for the messages a daemon publishes per input (poses, odometry, detections:
+  // 100-300 bytes; a 1100-beam scan 4.4 kB): the first one, which comes after the allocation
+  // warm-up when a daemon starts publishing late (the localizer at start_utime), must not grow
+  // it. Larger messages (map tiles, particle sets) grow it once, on their first publish.
+  out.buffer.resize(kInitialEncodeBufferBytes);
   ChannelCounters c;
   c.channel = out.channel;
   c.subscribed = false;
