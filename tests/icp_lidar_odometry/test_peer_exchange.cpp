@@ -44,7 +44,7 @@ std::string write_file(const std::string& text) {
 int run(const std::string& args, std::string& output) {
   std::filesystem::create_directories(kOut);
   const std::string log = kOut + "/" + test_name() + ".cmd.out";
-  const int rc = std::system((kEval + " " + args + " > " + log + " 2>&1").c_str());
+  const int rc = std::system(("'" + kEval + "' " + args + " > '" + log + "' 2>&1").c_str());
   std::ifstream in(log);
   output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   return rc;
@@ -138,7 +138,7 @@ std::vector<double> segment_numbers(const std::string& out, const std::string& l
 TEST(PeerExchange, OwnTrajectoryAsPeerScoresLikeTheOdometryAndScansMatchTheLog) {
   if (!std::filesystem::exists(kRaw) || !std::filesystem::exists(kCorrected))
     GTEST_SKIP() << "missing " << kRaw << " or " << kCorrected;
-  if (!std::filesystem::exists(kEval)) GTEST_SKIP() << "missing " << kEval;
+  ASSERT_TRUE(std::filesystem::exists(kEval)) << "missing " << kEval << " (a dependency of this test)";
   const std::string traj = kOut + "/own.traj", scans = kOut + "/own.scans";
   std::string out;
   ASSERT_EQ(run("--limit 300 --trajectory " + traj + " --scans-out " + scans + " " + kRaw + " " +

@@ -369,7 +369,7 @@ std::string read_ros_map_within(const fs::path& yaml, double seconds) {
 }
 
 // `image:` naming /dev/zero, a FIFO nobody writes or a sparse 8 GiB file: refused at once with
-// the file named, never read (before: read forever, blocked in open(), or read 8 GiB).
+// the file named, never read (reading it would never end, block in open() or take 8 GiB).
 TEST(MapIo, MapImageThatIsNotABoundedRegularFileIsRefused) {
   const fs::path d = out_dir("unbounded");
   write_text(d / "zero.yaml", std::string("image: /dev/zero\n") + kYamlTail);

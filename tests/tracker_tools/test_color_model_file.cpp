@@ -104,7 +104,7 @@ TEST(TrackerColorModelFile, MalformedModelsGiveClearErrors) {
 }
 
 // A model path naming a FIFO nobody writes, /dev/zero or an oversize file: refused at once with
-// the path named (before: open() blocked on the FIFO, getline read /dev/zero without end). Run in
+// the path named (open() would block on the FIFO, getline read /dev/zero without end). Run in
 // a child with a deadline so that a reader that blocks fails the test instead of hanging it.
 TEST(TrackerColorModelFile, NonRegularOrOversizeFilesAreRefusedWithoutReading) {
   const std::string fifo = out_dir() + "/model_fifo.txt";

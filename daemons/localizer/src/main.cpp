@@ -263,9 +263,11 @@ int main(int argc, char** argv) {
     n.scans_wait_flushed += static_cast<long>(waiting_count);
     while (waiting_count > 0) use_oldest_waiting();
   };
-  // Scans that waited scan_wait_max_s go with the odometry there is (a producer that stopped).
+  // Scans that waited scan_wait_max_s go with the odometry there is (a producer that stopped);
+  // so do scans held before the daemon clock stepped back (live: the wall clock was set back).
   auto use_expired_waiting = [&](std::int64_t now) {
-    while (waiting_count > 0 && now - waiting[waiting_head].held_at >= max_wait_us) {
+    while (waiting_count > 0 &&
+           (now - waiting[waiting_head].held_at >= max_wait_us || now < waiting[waiting_head].held_at)) {
       ++n.scans_wait_expired;
       use_oldest_waiting();
     }

@@ -222,7 +222,10 @@ RestoreResult load_verified_snapshot(const std::string& dir, occupancy_grid::Occ
     std::string& into = f.name == kOctree     ? octree_bytes
                         : f.name == kGridYaml ? yaml_bytes
                                               : pgm_bytes;
-    if (std::string e = map_io::read_whole_file(current / f.name, into); !e.empty())
+    // Bounded by the manifest's size, not the image readers' bound: an octree may be larger
+    // than any map image, and a file larger than its manifest says is refused unread.
+    if (std::string e = map_io::read_whole_file(current / f.name, into, static_cast<std::size_t>(f.size));
+        !e.empty())
       return refuse(e);
     if (into.size() != f.size)
       return refuse(f.name + ": " + std::to_string(into.size()) + " bytes, the manifest says " +

@@ -140,22 +140,29 @@ std::string read_whole_file(const std::filesystem::path& path, std::string& out,
   bytes.resize(static_cast<std::size_t>(size));
   std::size_t done = 0;
   // Read to EOF, not just st_size: a file that grows while read is read to the bound, no further.
+  // The buffer holds st_size bytes; EOF is confirmed with a small probe on the stack, and only a
+  // file that really grew makes the buffer grow.
+  char probe[4096];
   while (true) {
-    if (done == bytes.size()) {
-      if (bytes.size() >= max_bytes + 1) break;
-      bytes.resize(std::min<std::size_t>(max_bytes + 1, std::max<std::size_t>(bytes.size() * 2, 4096)));
-    }
-    const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
+    const bool in_buffer = done < bytes.size();
+    const ssize_t n = in_buffer ? ::read(fd, bytes.data() + done, bytes.size() - done)
+                                : ::read(fd, probe, sizeof probe);
     if (n < 0) {
       if (errno == EINTR) continue;
       return refuse(std::string("read failed: ") + std::strerror(errno));
     }
     if (n == 0) break;
-    done += static_cast<std::size_t>(n);
+    const auto got = static_cast<std::size_t>(n);
+    if (!in_buffer) {
+      if (done + got > max_bytes) {
+        ::close(fd);
+        return path.string() + ": grew past the limit of " + std::to_string(max_bytes) + " bytes while being read";
+      }
+      bytes.append(probe, got);
+    }
+    done += got;
   }
   ::close(fd);
-  if (done > max_bytes)
-    return path.string() + ": grew past the limit of " + std::to_string(max_bytes) + " bytes while being read";
   bytes.resize(done);
   out = std::move(bytes);
   return "";

@@ -126,7 +126,7 @@ def main():
     ap.add_argument("--eval", required=True, help="path of sextant-lidar-odometry-eval")
     ap.add_argument("--data", required=True, help="the Radish folder (shared data radish/)")
     ap.add_argument("--logs", default="intel,fr079,csail", help="comma list of " + ",".join(LOGS))
-    ap.add_argument("--out", default="kiss-icp-radish", help="folder for scans and trajectories")
+    ap.add_argument("--out", default="out/kiss-icp-radish", help="folder for scans and trajectories")
     ap.add_argument("--max-range", type=float, default=None,
                     help="KISS-ICP data.max_range [m] (default: KISS-ICP's, 100)")
     ap.add_argument("--voxel", type=float, default=None,
