@@ -82,6 +82,16 @@ std::string read_map_image(const std::filesystem::path& path, GrayImage& out) {
   if (std::string err = read_whole_file(path, bytes); !err.empty()) return err;
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '5' || bytes[1] == '2'))
     return parse_pgm(bytes, path.string(), out);
+  // Only the raster formats map images come in reach OpenCV: cv::imdecode otherwise tries every
+  // codec it was built with, and Debian's OpenCV 4.6 hands unknown bytes to GDCM (DICOM), which
+  // crashes on crafted input (tests/fuzz/crashes/ros_map/opencv_gdcm_crash), and to GDAL, which
+  // writes temporary files.
+  const auto starts_with = [&](std::string_view magic) {
+    return bytes.size() >= magic.size() && std::string_view(bytes).substr(0, magic.size()) == magic;
+  };
+  if (!starts_with("\x89PNG\r\n\x1a\n") && !starts_with("\xff\xd8\xff") && !starts_with("BM") &&
+      !starts_with(std::string_view("II*\0", 4)) && !starts_with(std::string_view("MM\0*", 4)))
+    return path.string() + ": not a PGM, PNG, JPEG, BMP or TIFF image";
   std::vector<unsigned char> buf(bytes.begin(), bytes.end());
   cv::Mat img;
   try {
