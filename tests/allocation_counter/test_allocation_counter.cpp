@@ -31,7 +31,8 @@ TEST(AllocationCounter, CountsVectorGrowthButNotReuse) {
 }
 
 TEST(AllocationCounter, CountsMallocWhenInterposed) {
-  if (!sextant::malloc_interposed()) GTEST_SKIP() << "sanitizer build: malloc belongs to the sanitizer";
+  if (!sextant::malloc_interposed())
+    GTEST_SKIP() << "sanitizer build: malloc belongs to the sanitizer";
   sextant::AllocationScope scope;
   void* volatile p = std::malloc(32);
   std::free(p);

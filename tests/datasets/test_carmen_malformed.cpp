@@ -30,7 +30,8 @@ std::string write_file(const std::string& name, const std::string& bytes) {
   return p;
 }
 
-std::string flaser_line(int declared, int actual, const std::string& bad_range = "", double t = 100.25) {
+std::string flaser_line(int declared, int actual, const std::string& bad_range = "",
+                        double t = 100.25) {
   std::string s = "FLASER ";
   s.append(std::to_string(declared));
   for (int i = 0; i < actual; ++i) {
@@ -94,23 +95,27 @@ std::string good_log(int lines) {
 
 TEST(DatasetsMalformed, TruncatedLineNamesFileAndLine) {
   std::string line = flaser_line(180, 180);
-  std::string p = write_file("truncated.clf", kOdom + line.substr(0, line.size() / 2) + "\n" + kOdom);
+  std::string p =
+      write_file("truncated.clf", kOdom + line.substr(0, line.size() / 2) + "\n" + kOdom);
   Result r = read_all(p);
   EXPECT_EQ(r.records, 1u);
   EXPECT_EQ(r.error.line, 2u);
   EXPECT_EQ(r.error.file, p);
-  EXPECT_NE(r.error.to_string().find(p + ":2: truncated line or wrong beam count"), std::string::npos)
+  EXPECT_NE(r.error.to_string().find(p + ":2: truncated line or wrong beam count"),
+            std::string::npos)
       << r.error.to_string();
 }
 
 TEST(DatasetsMalformed, WrongBeamCounts) {
   Result more = read_all(write_file("beams_more.clf", flaser_line(181, 180)));
   EXPECT_EQ(more.error.line, 1u);
-  EXPECT_NE(more.error.message.find("181 beams needs 192 fields, found 191"), std::string::npos) << more.error.message;
+  EXPECT_NE(more.error.message.find("181 beams needs 192 fields, found 191"), std::string::npos)
+      << more.error.message;
   Result fewer = read_all(write_file("beams_fewer.clf", flaser_line(179, 180)));
   EXPECT_NE(fewer.error.message.find("too many fields"), std::string::npos) << fewer.error.message;
   Result negative = read_all(write_file("beams_negative.clf", "FLASER -3 1 2 3\n"));
-  EXPECT_NE(negative.error.message.find("count -3 outside"), std::string::npos) << negative.error.message;
+  EXPECT_NE(negative.error.message.find("count -3 outside"), std::string::npos)
+      << negative.error.message;
   Result huge = read_all(write_file("beams_huge.clf", "FLASER 99999999999 1 2 3\n"));
   EXPECT_FALSE(huge.error.empty());
 }
@@ -118,13 +123,17 @@ TEST(DatasetsMalformed, WrongBeamCounts) {
 TEST(DatasetsMalformed, NonNumericAndNaN) {
   Result word = read_all(write_file("word.clf", kOdom + flaser_line(180, 180, "1.2x")));
   EXPECT_EQ(word.error.line, 2u);
-  EXPECT_NE(word.error.message.find("field 6 (range): not a number '1.2x'"), std::string::npos) << word.error.message;
+  EXPECT_NE(word.error.message.find("field 6 (range): not a number '1.2x'"), std::string::npos)
+      << word.error.message;
   Result nan = read_all(write_file("nan.clf", flaser_line(180, 180, "nan")));
-  EXPECT_NE(nan.error.message.find("non-finite value 'nan'"), std::string::npos) << nan.error.message;
+  EXPECT_NE(nan.error.message.find("non-finite value 'nan'"), std::string::npos)
+      << nan.error.message;
   Result inf = read_all(write_file("inf.clf", "ODOM 1.0 inf 0.1 0 0 0 100.0 host 0.0\n"));
-  EXPECT_NE(inf.error.message.find("field 3 (pose): non-finite"), std::string::npos) << inf.error.message;
+  EXPECT_NE(inf.error.message.find("field 3 (pose): non-finite"), std::string::npos)
+      << inf.error.message;
   Result stamp = read_all(write_file("stamp.clf", "ODOM 1.0 1.0 0.1 0 0 0 12:30 host 0.0\n"));
-  EXPECT_NE(stamp.error.message.find("field 8 (ipc_timestamp): not a number '12:30'"), std::string::npos)
+  EXPECT_NE(stamp.error.message.find("field 8 (ipc_timestamp): not a number '12:30'"),
+            std::string::npos)
       << stamp.error.message;
   // Exponent notation (intel-corrected writes "1.08499e-42") is accepted through the double.
   ds::CarmenReader sci(write_file("sci.clf", "ODOM 1.0 1.0 0.1 0 0 0 1.5e9 host 0.0\n"));
@@ -137,7 +146,8 @@ TEST(DatasetsMalformed, BinaryGarbage) {
   std::string garbage = "FLASER 3 1.0\x01\xff 2.0\n";
   Result r = read_all(write_file("binary.clf", kOdom + garbage));
   EXPECT_EQ(r.error.line, 2u);
-  EXPECT_NE(r.error.message.find("non-text byte 0x01 at column 13"), std::string::npos) << r.error.message;
+  EXPECT_NE(r.error.message.find("non-text byte 0x01 at column 13"), std::string::npos)
+      << r.error.message;
   Result lower = read_all(write_file("lower.clf", "hello world\n"));
   EXPECT_NE(lower.error.message.find("unrecognised line (first field 'hello')"), std::string::npos)
       << lower.error.message;
@@ -145,9 +155,11 @@ TEST(DatasetsMalformed, BinaryGarbage) {
 
 TEST(DatasetsMalformed, EmptyAndMissingFiles) {
   Result empty = read_all(write_file("empty.clf", ""));
-  EXPECT_NE(empty.error.to_string().find("empty.clf: empty file"), std::string::npos) << empty.error.to_string();
+  EXPECT_NE(empty.error.to_string().find("empty.clf: empty file"), std::string::npos)
+      << empty.error.to_string();
   Result missing = read_all(out_path("does_not_exist.clf"));
-  EXPECT_NE(missing.error.to_string().find("does_not_exist.clf: cannot open: No such file"), std::string::npos)
+  EXPECT_NE(missing.error.to_string().find("does_not_exist.clf: cannot open: No such file"),
+            std::string::npos)
       << missing.error.to_string();
 }
 
@@ -170,11 +182,13 @@ TEST(DatasetsMalformed, CompressedStreamsMatchPlainAndTruncationIsFatal) {
 
   Result tgz = read_all(write_file("cut.clf.gz", gz.substr(0, gz.size() * 2 / 3)));
   EXPECT_NE(tgz.error.to_string().find("cut.clf.gz:"), std::string::npos);
-  EXPECT_NE(tgz.error.message.find("gzip stream truncated"), std::string::npos) << tgz.error.to_string();
+  EXPECT_NE(tgz.error.message.find("gzip stream truncated"), std::string::npos)
+      << tgz.error.to_string();
   Result tbz = read_all(write_file("cut.clf.bz2", bz.substr(0, bz.size() * 2 / 3)));
   EXPECT_NE(tbz.error.message.find("bzip2 stream"), std::string::npos) << tbz.error.to_string();
   // Even lenient reading stops on a broken stream.
-  Result lbz = read_all(write_file("cut2.clf.bz2", bz.substr(0, bz.size() - 10)), ds::ReadPolicy::kLenient);
+  Result lbz =
+      read_all(write_file("cut2.clf.bz2", bz.substr(0, bz.size() - 10)), ds::ReadPolicy::kLenient);
   EXPECT_FALSE(lbz.error.empty());
   // A corrupted byte in the middle of a gzip stream.
   std::string bad = gz;
@@ -184,8 +198,9 @@ TEST(DatasetsMalformed, CompressedStreamsMatchPlainAndTruncationIsFatal) {
 }
 
 TEST(DatasetsMalformed, LenientSkipsAndCounts) {
-  std::string text = kOdom + flaser_line(181, 180) + "garbage here\n" + flaser_line(180, 180, "nan") + kOdom +
-                     "SYNC tag 1.0 host 2.0\n" + "\n" + flaser_line(180, 180);
+  std::string text = kOdom + flaser_line(181, 180) + "garbage here\n" +
+                     flaser_line(180, 180, "nan") + kOdom + "SYNC tag 1.0 host 2.0\n" + "\n" +
+                     flaser_line(180, 180);
   std::string p = write_file("lenient.clf", text);
   Result strict = read_all(p);
   EXPECT_EQ(strict.records, 1u);
@@ -227,9 +242,15 @@ TEST(DatasetsMalformed, RandomMutationsNeverCrash) {
     for (int e = 0; e < edits; ++e) {
       std::size_t at = rng() % text.size();
       switch (rng() % 3) {
-        case 0: text[at] = static_cast<char>(rng() % 256); break;
-        case 1: text.erase(at, 1 + rng() % 20); break;
-        default: text.insert(at, std::string(1 + rng() % 5, static_cast<char>(rng() % 256))); break;
+        case 0:
+          text[at] = static_cast<char>(rng() % 256);
+          break;
+        case 1:
+          text.erase(at, 1 + rng() % 20);
+          break;
+        default:
+          text.insert(at, std::string(1 + rng() % 5, static_cast<char>(rng() % 256)));
+          break;
       }
       if (text.empty()) text.push_back('x');
     }

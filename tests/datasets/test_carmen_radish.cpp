@@ -15,9 +15,11 @@ namespace ds = sextant::datasets;
 
 namespace {
 
-std::string data(const std::string& rel) { return std::string(SEXTANT_SHARED_DATA_DIR) + "/" + rel; }
+std::string data(const std::string& rel) {
+  return std::string(SEXTANT_SHARED_DATA_DIR) + "/" + rel;
+}
 
-#define REQUIRE_DATA(path)                                                            \
+#define REQUIRE_DATA(path) \
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "missing " << (path)
 
 }  // namespace
@@ -97,7 +99,8 @@ TEST(DatasetsRadish, IntelCountsFirstAndLastValues) {
   EXPECT_EQ(odom_1000.pose.y, -6.973);
   EXPECT_EQ(odom_1000.pose.theta, -1.667896);
   EXPECT_EQ(odom_1000.stamp.utime, 976052957297759);
-  // Last ODOM (the last line): -50.883999 -35.825001 2.538102 0 0 0 976055548.625127 nohost 2691.287843
+  // Last ODOM (the last line): -50.883999 -35.825001 2.538102 0 0 0 976055548.625127 nohost
+  // 2691.287843
   EXPECT_EQ(last_odom.pose.x, -50.883999);
   EXPECT_EQ(last_odom.stamp.utime, 976055548625127);
   EXPECT_DOUBLE_EQ(last_odom.stamp.logger_timestamp, 2691.287843);

@@ -98,8 +98,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -628,8 +628,12 @@ std::string mutate(Fault f, std::vector<Ev>& events, std::size_t i, Rng& rng) {
         sextant::image_t m;
         if (!decode(d, m)) return "not an image";
         const std::size_t what = pick(rng, 5);
-        const std::int32_t dims[] = {0, -1, std::numeric_limits<std::int32_t>::min(),
-                                     std::numeric_limits<std::int32_t>::max(), 1 << 20, 1 << 16};
+        const std::int32_t dims[] = {0,
+                                     -1,
+                                     std::numeric_limits<std::int32_t>::min(),
+                                     std::numeric_limits<std::int32_t>::max(),
+                                     1 << 20,
+                                     1 << 16};
         if (what == 0) m.width = dims[pick(rng, 6)];
         if (what == 1) m.height = dims[pick(rng, 6)];
         if (what == 2) {
@@ -637,7 +641,10 @@ std::string mutate(Fault f, std::vector<Ev>& events, std::size_t i, Rng& rng) {
           m.row_stride = strides[pick(rng, 4)];
         }
         if (what == 3) {
-          const std::int8_t enc[] = {0, -1, 99, sextant::image_t::ENCODING_MONO8,
+          const std::int8_t enc[] = {0,
+                                     -1,
+                                     99,
+                                     sextant::image_t::ENCODING_MONO8,
                                      sextant::image_t::ENCODING_RGB8,
                                      sextant::image_t::ENCODING_JPEG};
           m.encoding = enc[pick(rng, 6)];
@@ -862,9 +869,9 @@ std::string independent_model_check(const std::string& text, const std::string& 
 }  // namespace
 
 TEST(FaultCampaign, DaemonsSurviveHostileInputsWithoutSilentWrongOutputs) {
-  for (const char* exe : {SEXTANT_MAPPER_EXE, SEXTANT_ICP_EXE, SEXTANT_ODOMETRY_EXE,
-                          SEXTANT_LOCALIZER_EXE, SEXTANT_TRACKER_EXE, SEXTANT_LOG_CONVERT_EXE,
-                          SEXTANT_SIM_EXE, SEXTANT_TRAIN_COLOR_EXE})
+  for (const char* exe :
+       {SEXTANT_MAPPER_EXE, SEXTANT_ICP_EXE, SEXTANT_ODOMETRY_EXE, SEXTANT_LOCALIZER_EXE,
+        SEXTANT_TRACKER_EXE, SEXTANT_LOG_CONVERT_EXE, SEXTANT_SIM_EXE, SEXTANT_TRAIN_COLOR_EXE})
     ASSERT_TRUE(fs::exists(exe)) << "missing executable " << exe;
   const std::string corrected = kData + "/radish/intel-corrected.log.gz";
   const std::string raw = kData + "/radish/intel.clf.bz2";
@@ -908,10 +915,10 @@ TEST(FaultCampaign, DaemonsSurviveHostileInputsWithoutSilentWrongOutputs) {
                        work + "/convert4.txt", 120);
     ASSERT_EQ(p.code, 0) << p.err;
     // The tracker's colour model, trained as tools/run-main-job and the tracker README train it.
-    const Proc q = run({SEXTANT_TRAIN_COLOR_EXE, "--regions", regions, "--data-dir", kData,
-                        "--recall", "0.999", "--color-space", "rgb", "--out",
-                        work + "/ball_model.txt"},
-                       work + "/train.txt", 300);
+    const Proc q =
+        run({SEXTANT_TRAIN_COLOR_EXE, "--regions", regions, "--data-dir", kData, "--recall",
+             "0.999", "--color-space", "rgb", "--out", work + "/ball_model.txt"},
+            work + "/train.txt", 300);
     ASSERT_EQ(q.code, 0) << q.err;
     wall_by["tracker"] += p.wall_s + q.wall_s;
   }
@@ -990,8 +997,12 @@ TEST(FaultCampaign, DaemonsSurviveHostileInputsWithoutSilentWrongOutputs) {
   loc.name = "localizer";
   loc.clean_in = read_log(work + "/intel_raw_loc.lcm");
   loc.fault_channels = {"LIDAR_FRONT", "ODOMETRY"};
-  loc.report_keys = {"drops", "odometry_implausible", "odometry_rebased", "scans_bad_geometry",
-                     "estimates_nonfinite", "scans_no_beams"};
+  loc.report_keys = {"drops",
+                     "odometry_implausible",
+                     "odometry_rebased",
+                     "scans_bad_geometry",
+                     "estimates_nonfinite",
+                     "scans_no_beams"};
   {
     // Start at the first scan of the corrected log, from its pose: that scan is one of the raw
     // log's (identical ranges, MANIFEST.md), and its pose is in the frame of the mapper's map.
@@ -1018,15 +1029,25 @@ TEST(FaultCampaign, DaemonsSurviveHostileInputsWithoutSilentWrongOutputs) {
     std::snprintf(pose[0], sizeof pose[0], "%.17g", first_pose.x);
     std::snprintf(pose[1], sizeof pose[1], "%.17g", first_pose.y);
     std::snprintf(pose[2], sizeof pose[2], "%.17g", first_pose.theta);
-    loc.args = {SEXTANT_LOCALIZER_EXE,   "--map",          work + "/intel_map/map_view.yaml",
-                "--start_utime",         std::to_string(start_utime),
-                "--init_x",              pose[0],
-                "--init_y",              pose[1],
-                "--init_theta",          pose[2],
-                "--init_sigma_xy",       "0.05",
-                "--init_sigma_theta",    "0.035",
-                "--max_particles",       "2000",
-                "--min_particles",       "500"};
+    loc.args = {SEXTANT_LOCALIZER_EXE,
+                "--map",
+                work + "/intel_map/map_view.yaml",
+                "--start_utime",
+                std::to_string(start_utime),
+                "--init_x",
+                pose[0],
+                "--init_y",
+                pose[1],
+                "--init_theta",
+                pose[2],
+                "--init_sigma_xy",
+                "0.05",
+                "--init_sigma_theta",
+                "0.035",
+                "--max_particles",
+                "2000",
+                "--min_particles",
+                "500"};
     // Odometry before the start is buffered (mutations there count), scans are skipped.
     loc.fault_from_ts = start_utime - 2'000'000;
   }
@@ -1184,9 +1205,10 @@ TEST(FaultCampaign, DaemonsSurviveHostileInputsWithoutSilentWrongOutputs) {
       max_rad = std::max(max_rad, angle_diff(m.theta, r->second.theta));
     }
     const double rmse = scored > 0 ? std::sqrt(sum2 / static_cast<double>(scored)) : 0.0;
-    std::printf("localizer clean run: %zu estimates, %zu of them at the corrected log's %zu scans "
-                "of the stretch: RMSE %.3f m, max %.3f m, max heading error %.3f rad\n",
-                estimates, scored, reference.size(), rmse, max_m, max_rad);
+    std::printf(
+        "localizer clean run: %zu estimates, %zu of them at the corrected log's %zu scans "
+        "of the stretch: RMSE %.3f m, max %.3f m, max heading error %.3f rad\n",
+        estimates, scored, reference.size(), rmse, max_m, max_rad);
     // Bars well inside the campaign's 0.25 m / 0.1 rad tolerance (the localizer README measures
     // 3 cm RMSE on Intel).
     // The corrected log keeps a scan every ~3 s: ~20 of the stretch's; each must have its estimate.
@@ -1202,11 +1224,11 @@ TEST(FaultCampaign, DaemonsSurviveHostileInputsWithoutSilentWrongOutputs) {
     };
     EXPECT_EQ(value(loc.clean_status, "localized"), 1.0) << loc.clean_status.detail;
     const double frames = value(trk.clean_status, "frames");
-    std::printf("tracker clean run: %.0f frames, %.0f with a detection, %.0f confirmed, %.0f "
-                "tracks\n",
-                frames, value(trk.clean_status, "frames_with_detection"),
-                value(trk.clean_status, "confirmed_frames"),
-                value(trk.clean_status, "tracks_started"));
+    std::printf(
+        "tracker clean run: %.0f frames, %.0f with a detection, %.0f confirmed, %.0f "
+        "tracks\n",
+        frames, value(trk.clean_status, "frames_with_detection"),
+        value(trk.clean_status, "confirmed_frames"), value(trk.clean_status, "tracks_started"));
     EXPECT_EQ(frames, 91.0);
     EXPECT_GE(value(trk.clean_status, "frames_with_detection"), 0.9 * frames);
     EXPECT_GE(value(trk.clean_status, "confirmed_frames"), 0.9 * frames);
@@ -1360,11 +1382,21 @@ TEST(FaultCampaign, DaemonsSurviveHostileInputsWithoutSilentWrongOutputs) {
     ASSERT_LT(header_len, 40u);
     // Invalid YAML field values (each one breaks the map_server format or the localizer's limits).
     const std::vector<std::pair<std::string, std::string>> bad_fields = {
-        {"resolution", "0"},           {"resolution", "-0.1"},      {"resolution", "nan"},
-        {"resolution", "1e-320"},      {"resolution", "abc"},       {"origin", "[nan, 0, 0]"},
-        {"origin", "[1e308, 0, 0]"},   {"origin", "[0, 0]"},        {"origin", "[-55, -55, 0.5]"},
-        {"negate", "2"},               {"occupied_thresh", "1.5"},  {"free_thresh", "0.9"},
-        {"mode", "bogus"},             {"image", "/dev/zero"},      {"image", "absent.pgm"},
+        {"resolution", "0"},
+        {"resolution", "-0.1"},
+        {"resolution", "nan"},
+        {"resolution", "1e-320"},
+        {"resolution", "abc"},
+        {"origin", "[nan, 0, 0]"},
+        {"origin", "[1e308, 0, 0]"},
+        {"origin", "[0, 0]"},
+        {"origin", "[-55, -55, 0.5]"},
+        {"negate", "2"},
+        {"occupied_thresh", "1.5"},
+        {"free_thresh", "0.9"},
+        {"mode", "bogus"},
+        {"image", "/dev/zero"},
+        {"image", "absent.pgm"},
         {"image", "."}};
     // 12 kinds of file damage, then each bad field value once.
     const int kKinds = 12 + static_cast<int>(bad_fields.size());
@@ -1454,8 +1486,8 @@ TEST(FaultCampaign, DaemonsSurviveHostileInputsWithoutSilentWrongOutputs) {
       if (write) std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
       std::vector<std::string> args = loc.args;
       *(std::find(args.begin(), args.end(), std::string("--map")) + 1) = yaml;
-      args.insert(args.end(), {"--replay_in", work + "/intel_raw_loc.lcm", "--replay_out",
-                               dir + "/out.lcm"});
+      args.insert(args.end(),
+                  {"--replay_in", work + "/intel_raw_loc.lcm", "--replay_out", dir + "/out.lcm"});
       const Proc p = run(args, dir + "/err.txt", loc.timeout_s());
       ++row.trials;
       if (p.kind == Proc::Kind::kHung) {
@@ -1497,21 +1529,20 @@ TEST(FaultCampaign, DaemonsSurviveHostileInputsWithoutSilentWrongOutputs) {
         sextant::map_io::GridMap m;
         const std::string e = sextant::map_io::read_ros_map(yaml, m);
         std::size_t differ = 0;
-        const bool same_geometry = e.empty() && m.width == clean_map.width &&
-                                   m.height == clean_map.height &&
-                                   m.resolution == clean_map.resolution &&
-                                   m.origin_x == clean_map.origin_x &&
-                                   m.origin_y == clean_map.origin_y;
+        const bool same_geometry =
+            e.empty() && m.width == clean_map.width && m.height == clean_map.height &&
+            m.resolution == clean_map.resolution && m.origin_x == clean_map.origin_x &&
+            m.origin_y == clean_map.origin_y;
         if (same_geometry)
           for (std::size_t i = 0; i < m.cells.size(); ++i)
             differ += m.cells[i] != clean_map.cells[i] ? 1 : 0;
         const std::vector<Ev> out = read_log(dir + "/out.lcm");
         sextant::pose2d_t a, b;
         if (!same_geometry || differ > static_cast<std::size_t>(raster_flips))
-          wrong = "ran on a map that is not the clean one (" +
-                  (same_geometry ? std::to_string(differ) + " cells differ"
-                                 : "geometry differs " + e) +
-                  ")";
+          wrong =
+              "ran on a map that is not the clean one (" +
+              (same_geometry ? std::to_string(differ) + " cells differ" : "geometry differs " + e) +
+              ")";
         else if (const std::string nf = nonfinite_output(out); !nf.empty())
           wrong = nf;
         else if (!last_of(out, "POSE_ESTIMATE", a) || !last_of(loc.clean_out, "POSE_ESTIMATE", b))

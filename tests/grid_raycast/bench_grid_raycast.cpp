@@ -21,9 +21,10 @@ namespace {
 
 struct Fixture {
   sextant::map_io::GridMap map = sextant::sim::builtin_floor_plan(0.05);
-  sextant::grid_raycast::GridView view{map.cells.data(), map.width,    map.height, map.resolution,
-                                       map.origin_x,     map.origin_y, map.origin_yaw};
-  cv::Mat mat;  // the same cells as an OpenCV image (row = grid row)
+  sextant::grid_raycast::GridView view{map.cells.data(), map.width,    map.height,
+                                       map.resolution,   map.origin_x, map.origin_y,
+                                       map.origin_yaw};
+  cv::Mat mat;                        // the same cells as an OpenCV image (row = grid row)
   std::vector<Eigen::Vector3d> rays;  // x, y, angle, from free cells
   double max_range = 12.0;
 
@@ -33,7 +34,8 @@ struct Fixture {
     std::uniform_real_distribution<double> ux(0.2, 29.8), uy(0.2, 19.8), ua(-M_PI, M_PI);
     while (rays.size() < 4096) {
       const double x = ux(rng), y = uy(rng);
-      const int c = static_cast<int>((x - map.origin_x) / map.resolution), r = static_cast<int>((y - map.origin_y) / map.resolution);
+      const int c = static_cast<int>((x - map.origin_x) / map.resolution),
+                r = static_cast<int>((y - map.origin_y) / map.resolution);
       if (map.at(c, r) == 0) rays.emplace_back(x, y, ua(rng));
     }
   }
@@ -43,13 +45,16 @@ struct Fixture {
     const double res = map.resolution;
     const cv::Point p0(static_cast<int>(std::floor((ray.x() - map.origin_x) / res)),
                        static_cast<int>(std::floor((ray.y() - map.origin_y) / res)));
-    const cv::Point p1(static_cast<int>(std::floor((ray.x() + max_range * std::cos(ray.z()) - map.origin_x) / res)),
-                       static_cast<int>(std::floor((ray.y() + max_range * std::sin(ray.z()) - map.origin_y) / res)));
+    const cv::Point p1(static_cast<int>(std::floor(
+                           (ray.x() + max_range * std::cos(ray.z()) - map.origin_x) / res)),
+                       static_cast<int>(std::floor(
+                           (ray.y() + max_range * std::sin(ray.z()) - map.origin_y) / res)));
     cv::LineIterator it(mat, p0, p1, 8);
     for (int i = 0; i < it.count; ++i, ++it) {
       if (*reinterpret_cast<const std::int8_t*>(*it) >= 65) {
         const cv::Point q = it.pos();
-        const double dx = map.origin_x + (q.x + 0.5) * res - ray.x(), dy = map.origin_y + (q.y + 0.5) * res - ray.y();
+        const double dx = map.origin_x + (q.x + 0.5) * res - ray.x(),
+                     dy = map.origin_y + (q.y + 0.5) * res - ray.y();
         return std::min(std::hypot(dx, dy), max_range);
       }
     }
@@ -87,7 +92,8 @@ BENCHMARK(BM_OpenCVLineIterator);
 class RecordingReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) g_ns_per_ray[r.benchmark_name()] = r.GetAdjustedCPUTime();  // CPU: the CI host is shared
+    for (const Run& r : runs)
+      g_ns_per_ray[r.benchmark_name()] = r.GetAdjustedCPUTime();  // CPU: the CI host is shared
     ConsoleReporter::ReportRuns(runs);
   }
 };
@@ -104,15 +110,20 @@ int main(int argc, char** argv) {
   sextant::grid_raycast::GridRaycaster caster;
   double err = 0, worst = 0;
   for (const auto& r : f.rays) {
-    const double e = std::abs(f.opencv_cast(r) - caster.cast(f.view, r.x(), r.y(), r.z(), f.max_range).range);
+    const double e =
+        std::abs(f.opencv_cast(r) - caster.cast(f.view, r.x(), r.y(), r.z(), f.max_range).range);
     err += e;
     worst = std::max(worst, e);
   }
-  const auto a = g_ns_per_ray.find("BM_SextantExact"), b = g_ns_per_ray.find("BM_OpenCVLineIterator");
+  const auto a = g_ns_per_ray.find("BM_SextantExact"),
+             b = g_ns_per_ray.find("BM_OpenCVLineIterator");
   if (a != g_ns_per_ray.end() && b != g_ns_per_ray.end())
-    std::printf("summary: CPU time sextant exact %.1f ns/ray, OpenCV LineIterator %.1f ns/ray, OpenCV/sextant ratio %.2f\n",
-                a->second, b->second, b->second / a->second);
-  std::printf("summary: OpenCV LineIterator vs exact range on %zu rays: mean |error| %.4f m, max %.4f m\n", f.rays.size(),
-              err / static_cast<double>(f.rays.size()), worst);
+    std::printf(
+        "summary: CPU time sextant exact %.1f ns/ray, OpenCV LineIterator %.1f ns/ray, "
+        "OpenCV/sextant ratio %.2f\n",
+        a->second, b->second, b->second / a->second);
+  std::printf(
+      "summary: OpenCV LineIterator vs exact range on %zu rays: mean |error| %.4f m, max %.4f m\n",
+      f.rays.size(), err / static_cast<double>(f.rays.size()), worst);
   return 0;
 }

@@ -25,13 +25,18 @@ TestGrid random_grid(std::mt19937_64& rng, int w, int h, double p_occ, double p_
   std::uniform_int_distribution<int> mid(1, 99);
   for (auto& c : g.cells) {
     const double r = u01(rng);
-    if (r < p_occ) c = 100;
-    else if (r < p_occ + p_unknown) c = -1;
-    else if (r < p_occ + p_unknown + 0.05) c = static_cast<std::int8_t>(mid(rng));  // near the threshold
-    else c = 0;
+    if (r < p_occ)
+      c = 100;
+    else if (r < p_occ + p_unknown)
+      c = -1;
+    else if (r < p_occ + p_unknown + 0.05)
+      c = static_cast<std::int8_t>(mid(rng));  // near the threshold
+    else
+      c = 0;
   }
   std::uniform_real_distribution<double> res(0.03, 0.2), off(-3.0, 3.0), yaw(-M_PI, M_PI);
-  g.view = GridView{g.cells.data(), w, h, res(rng), off(rng), off(rng), u01(rng) < 0.5 ? 0.0 : yaw(rng)};
+  g.view =
+      GridView{g.cells.data(), w, h, res(rng), off(rng), off(rng), u01(rng) < 0.5 ? 0.0 : yaw(rng)};
   return g;
 }
 
@@ -47,7 +52,8 @@ void to_grid(const GridView& g, double x, double y, double& gx, double& gy) {
 }
 
 // Ray (grid frame, metres) against the axis-aligned box of cell (i, j): [t0, t1] or empty.
-bool ray_box(const GridView& g, double px, double py, double dx, double dy, int i, int j, double& t0, double& t1) {
+bool ray_box(const GridView& g, double px, double py, double dx, double dy, int i, int j,
+             double& t0, double& t1) {
   t0 = -std::numeric_limits<double>::infinity();
   t1 = std::numeric_limits<double>::infinity();
   const double lo[2] = {i * g.resolution, j * g.resolution};
@@ -72,7 +78,8 @@ struct Oracle {
   bool hit;
   double chord;  // length of the ray inside the winning cell
 };
-Oracle brute_force(const GridView& g, const RaycastConfig& cfg, double x, double y, double angle, double max_range) {
+Oracle brute_force(const GridView& g, const RaycastConfig& cfg, double x, double y, double angle,
+                   double max_range) {
   double px, py;
   to_grid(g, x, y, px, py);
   const double dx = std::cos(angle - g.origin_yaw), dy = std::sin(angle - g.origin_yaw);
@@ -83,15 +90,16 @@ Oracle brute_force(const GridView& g, const RaycastConfig& cfg, double x, double
       double t0, t1;
       if (!ray_box(g, px, py, dx, dy, i, j, t0, t1) || t1 < 0.0) continue;
       const double entry = std::max(t0, 0.0);
-      if (entry <= max_range && (!best.hit || entry < best.range)) best = Oracle{entry, true, t1 - entry};
+      if (entry <= max_range && (!best.hit || entry < best.range))
+        best = Oracle{entry, true, t1 - entry};
     }
   }
   return best;
 }
 
 // Oracle 2, fine stepping: sample the ray every h metres and report the first blocking sample.
-double fine_stepping(const GridView& g, const RaycastConfig& cfg, double x, double y, double angle, double max_range,
-                     double h) {
+double fine_stepping(const GridView& g, const RaycastConfig& cfg, double x, double y, double angle,
+                     double max_range, double h) {
   double px, py;
   to_grid(g, x, y, px, py);
   const double dx = std::cos(angle - g.origin_yaw), dy = std::sin(angle - g.origin_yaw);
@@ -112,8 +120,8 @@ struct Ray {
 Ray random_ray(std::mt19937_64& rng, const GridView& g) {
   // Start anywhere around the grid, including outside it.
   const double w = g.width * g.resolution, h = g.height * g.resolution;
-  std::uniform_real_distribution<double> gx(-0.3 * w, 1.3 * w), gy(-0.3 * h, 1.3 * h), ang(-M_PI, M_PI),
-      mr(0.2, 1.5 * std::max(w, h));
+  std::uniform_real_distribution<double> gx(-0.3 * w, 1.3 * w), gy(-0.3 * h, 1.3 * h),
+      ang(-M_PI, M_PI), mr(0.2, 1.5 * std::max(w, h));
   const double lx = gx(rng), ly = gy(rng);
   const double c = std::cos(g.origin_yaw), s = std::sin(g.origin_yaw);
   return Ray{g.origin_x + c * lx - s * ly, g.origin_y + s * lx + c * ly, ang(rng), mr(rng)};
@@ -239,7 +247,8 @@ TEST(GridRaycast, OutsideAndUnknownPolicies) {
   GridView g{cells.data(), 20, 10, 0.5, 0.0, 0.0, 0.0};
   RaycastConfig cfg;
   GridRaycaster open(cfg);
-  EXPECT_FALSE(open.cast(g, 1.25, 1.25, 0.0, 100.0).hit);  // through the unknown cell, out of the map
+  EXPECT_FALSE(
+      open.cast(g, 1.25, 1.25, 0.0, 100.0).hit);  // through the unknown cell, out of the map
   cfg.unknown_blocks = true;
   GridRaycaster strict(cfg);
   EXPECT_NEAR(strict.cast(g, 1.25, 1.25, 0.0, 100.0).range, 7.5 - 1.25, 1e-12);
@@ -294,12 +303,14 @@ TEST(GridRaycast, ScanMatchesSingleCastsAndAllocatesNothing) {
   const Eigen::Vector3d pose(g.view.origin_x + 1.0, g.view.origin_y + 1.0, 0.4);
   sextant::AllocationScope scope;
   int hits = 0;
-  for (int rep = 0; rep < 50; ++rep) hits += caster.cast_scan(g.view, pose, -M_PI, M_PI / 180.0, 8.0, scan);
+  for (int rep = 0; rep < 50; ++rep)
+    hits += caster.cast_scan(g.view, pose, -M_PI, M_PI / 180.0, 8.0, scan);
   for (int k = 0; k < 1000; ++k) (void)caster.cast(g.view, pose.x(), pose.y(), k * 0.01, 8.0);
   EXPECT_EQ(scope.count(), 0u);
   EXPECT_GT(hits, 0);
   for (std::size_t b = 0; b < scan.size(); ++b) {
-    const RayHit h = caster.cast(g.view, pose.x(), pose.y(), pose.z() - M_PI + static_cast<double>(b) * M_PI / 180.0, 8.0);
+    const RayHit h = caster.cast(g.view, pose.x(), pose.y(),
+                                 pose.z() - M_PI + static_cast<double>(b) * M_PI / 180.0, 8.0);
     EXPECT_EQ(scan[b], static_cast<float>(h.range)) << b;
   }
 }

@@ -32,12 +32,22 @@ inline std::vector<Vec<3>> scene_3d(std::size_t n, std::mt19937_64& rng) {
     const int k = kind(rng);
     const double a = u(rng), b = u(rng);
     switch (k) {
-      case 0: out.emplace_back(2.0 * a, 2.0 * b, -1.0); break;           // floor
-      case 1: out.emplace_back(-2.0, 2.0 * a, 0.5 * b); break;           // wall x
-      case 2: out.emplace_back(2.0 * a, 2.0, 0.5 * b); break;            // wall y
-      case 3: out.emplace_back(0.5 + 0.3 * a, -0.5 + 0.3 * b, 0.2); break;  // box top
-      case 4: out.emplace_back(0.2, -0.5 + 0.3 * a, -0.5 + 0.7 * b); break;  // box side
-      default: {                                                         // sphere
+      case 0:
+        out.emplace_back(2.0 * a, 2.0 * b, -1.0);
+        break;  // floor
+      case 1:
+        out.emplace_back(-2.0, 2.0 * a, 0.5 * b);
+        break;  // wall x
+      case 2:
+        out.emplace_back(2.0 * a, 2.0, 0.5 * b);
+        break;  // wall y
+      case 3:
+        out.emplace_back(0.5 + 0.3 * a, -0.5 + 0.3 * b, 0.2);
+        break;  // box top
+      case 4:
+        out.emplace_back(0.2, -0.5 + 0.3 * a, -0.5 + 0.7 * b);
+        break;    // box side
+      default: {  // sphere
         Vec<3> d(u(rng), u(rng), u(rng));
         if (d.norm() < 1e-3) d = Vec<3>(1, 0, 0);
         out.push_back(Vec<3>(-0.8, 0.8, -0.4) + 0.4 * d.normalized());

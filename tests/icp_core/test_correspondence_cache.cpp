@@ -53,10 +53,12 @@ Reference brute_force_icp(const std::vector<Vec<3>>& target, const std::vector<V
     t = orthonormalized<3>(Isometry<3>(step * t));
     out.iterations = it + 1;
     if (coarse) {
-      coarse = !(step.translation().norm() < c.coarse_translation && rotation_angle<3>(step.linear()) < c.coarse_rotation);
+      coarse = !(step.translation().norm() < c.coarse_translation &&
+                 rotation_angle<3>(step.linear()) < c.coarse_rotation);
       continue;
     }
-    if (step.translation().norm() < c.translation_epsilon && rotation_angle<3>(step.linear()) < c.rotation_epsilon)
+    if (step.translation().norm() < c.translation_epsilon &&
+        rotation_angle<3>(step.linear()) < c.rotation_epsilon)
       break;
   }
   out.transform = t;
@@ -87,7 +89,8 @@ IcpConfig scene_config() {
   return c;
 }
 
-void check_against_brute_force(std::uint64_t seed, std::size_t candidates, std::size_t coarse_stride = 1) {
+void check_against_brute_force(std::uint64_t seed, std::size_t candidates,
+                               std::size_t coarse_stride = 1) {
   const MovedScene scene = moved_scene(seed);
   const auto& target = scene.target;
   const auto& source = scene.source;
@@ -101,7 +104,8 @@ void check_against_brute_force(std::uint64_t seed, std::size_t candidates, std::
   ASSERT_EQ(r.status, RegistrationStatus::kOk);
   const Reference ref = brute_force_icp(target, source, c);
   EXPECT_EQ(r.iterations, ref.iterations) << "seed " << seed;
-  EXPECT_LT((r.transform.matrix() - ref.transform.matrix()).cwiseAbs().maxCoeff(), 1e-9) << "seed " << seed;
+  EXPECT_LT((r.transform.matrix() - ref.transform.matrix()).cwiseAbs().maxCoeff(), 1e-9)
+      << "seed " << seed;
   // evaluate() re-matches at the final transform, one step after the last iteration's pairs.
   EXPECT_NEAR(static_cast<double>(r.correspondences), static_cast<double>(ref.last_pairs), 3.0);
   EXPECT_LT(r.correspondences, source.size());  // the gate did reject pairs

@@ -60,7 +60,8 @@ void check_against_brute_force(std::size_t leaf) {
     }
     // Seeded with a random candidate (near or far, inside or outside the gate, or invalid):
     // still the exact nearest within the gate.
-    const auto hint = static_cast<std::int32_t>(q % 7 == 0 ? -1 : (q * 7919) % static_cast<int>(pts.size() + 3));
+    const auto hint =
+        static_cast<std::int32_t>(q % 7 == 0 ? -1 : (q * 7919) % static_cast<int>(pts.size() + 3));
     const Neighbor nh = tree.nearest(x, radius2, hint);
     if (sorted[0] < radius2) {
       EXPECT_DOUBLE_EQ(nh.distance2, sorted[0]) << "hint " << hint;
@@ -73,8 +74,10 @@ void check_against_brute_force(std::size_t leaf) {
     // Radius-bounded k-nearest seeded with two hints (sometimes equal, invalid or outside the
     // radius): the exact k nearest inside the radius, each point once.
     const std::size_t kr = 1 + static_cast<std::size_t>(q % 5);
-    const auto hint_b = static_cast<std::int32_t>(q % 3 == 0 ? hint : (q * 31) % static_cast<int>(pts.size()));
-    const std::size_t inside = static_cast<std::size_t>(std::lower_bound(sorted.begin(), sorted.end(), radius2) - sorted.begin());
+    const auto hint_b =
+        static_cast<std::int32_t>(q % 3 == 0 ? hint : (q * 31) % static_cast<int>(pts.size()));
+    const std::size_t inside = static_cast<std::size_t>(
+        std::lower_bound(sorted.begin(), sorted.end(), radius2) - sorted.begin());
     const std::size_t got_r = tree.knn(x, kr, radius2, out, hint, hint_b);
     ASSERT_EQ(got_r, std::min(kr, inside)) << "hints " << hint << " " << hint_b;
     for (std::size_t i = 0; i < got_r; ++i) {
@@ -136,7 +139,8 @@ void check_voxel_filter(double scale, double voxel) {
   std::map<std::array<long long, D>, std::pair<Vec<D>, int>> cells;
   for (const auto& p : pts) {
     std::array<long long, D> key{};
-    for (int d = 0; d < D; ++d) key[static_cast<std::size_t>(d)] = static_cast<long long>(std::floor(p[d] / voxel));
+    for (int d = 0; d < D; ++d)
+      key[static_cast<std::size_t>(d)] = static_cast<long long>(std::floor(p[d] / voxel));
     auto [it, inserted] = cells.try_emplace(key, Vec<D>::Zero(), 0);
     it->second.first += p;
     it->second.second += 1;

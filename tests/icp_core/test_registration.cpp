@@ -2,12 +2,11 @@
 // 3D, zero allocations per registration, bad clouds, degeneracy, over-limit clouds.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 #include "sextant/allocation_counter/allocation_counter.hpp"
 #include "sextant/icp/closed_form_alignment.hpp"
@@ -97,10 +96,16 @@ void check_recovery(IcpMethod method, RobustKernel kernel) {
     std::mt19937_64 rng(1000 + seed);
     // Target and source sample the same surfaces independently (no exact point pairs).
     const auto target = [&] {
-      if constexpr (D == 2) return test::room_2d(3000, rng); else return test::scene_3d(3000, rng);
+      if constexpr (D == 2)
+        return test::room_2d(3000, rng);
+      else
+        return test::scene_3d(3000, rng);
     }();
     auto surface = [&] {
-      if constexpr (D == 2) return test::room_2d(1500, rng); else return test::scene_3d(1500, rng);
+      if constexpr (D == 2)
+        return test::room_2d(1500, rng);
+      else
+        return test::scene_3d(1500, rng);
     }();
     const Isometry<D> truth = test::random_motion<D>(rng, 0.2, 0.1);  // target_T_source
     const auto source = transformed<D>(surface, truth.inverse());
@@ -120,10 +125,18 @@ void check_recovery(IcpMethod method, RobustKernel kernel) {
   }
 }
 
-TEST(IcpRegistration, Recovers2DPointToPoint) { check_recovery<2>(IcpMethod::kPointToPoint, RobustKernel::kNone); }
-TEST(IcpRegistration, Recovers2DPointToLine) { check_recovery<2>(IcpMethod::kPointToPlane, RobustKernel::kHuber); }
-TEST(IcpRegistration, Recovers3DPointToPoint) { check_recovery<3>(IcpMethod::kPointToPoint, RobustKernel::kCauchy); }
-TEST(IcpRegistration, Recovers3DPointToPlane) { check_recovery<3>(IcpMethod::kPointToPlane, RobustKernel::kGemanMcClure); }
+TEST(IcpRegistration, Recovers2DPointToPoint) {
+  check_recovery<2>(IcpMethod::kPointToPoint, RobustKernel::kNone);
+}
+TEST(IcpRegistration, Recovers2DPointToLine) {
+  check_recovery<2>(IcpMethod::kPointToPlane, RobustKernel::kHuber);
+}
+TEST(IcpRegistration, Recovers3DPointToPoint) {
+  check_recovery<3>(IcpMethod::kPointToPoint, RobustKernel::kCauchy);
+}
+TEST(IcpRegistration, Recovers3DPointToPlane) {
+  check_recovery<3>(IcpMethod::kPointToPlane, RobustKernel::kGemanMcClure);
+}
 
 TEST(IcpRegistration, ExactPairsConvergeToMachinePrecision) {
   // Source = exact copy of the target moved: point-to-point must land on the truth.
@@ -177,7 +190,8 @@ TEST(IcpRegistration, ZeroAllocationsPerRegistration) {
   cfg.method = IcpMethod::kPointToPlane;
   Registration<3> reg(cfg);
   const auto target = test::scene_3d(3000, rng);
-  const auto source = transformed<3>(test::scene_3d(2500, rng), test::random_motion<3>(rng, 0.1, 0.05));
+  const auto source =
+      transformed<3>(test::scene_3d(2500, rng), test::random_motion<3>(rng, 0.1, 0.05));
   ASSERT_EQ(reg.set_target(target), RegistrationStatus::kOk);
   (void)reg.align(source, Isometry<3>::Identity());
   AllocationScope scope;
@@ -222,14 +236,19 @@ TEST(IcpRegistration, BadCloudsGiveClearStatus) {
   EXPECT_EQ(reg.target_stats().invalid, 100u);
   EXPECT_EQ(reg.set_target(one), RegistrationStatus::kTooFewTargetPoints);
   EXPECT_EQ(reg.set_target(huge), RegistrationStatus::kTooFewTargetPoints);
-  EXPECT_EQ(reg.align(good, Isometry<3>::Identity()).status, RegistrationStatus::kTooFewTargetPoints);
+  EXPECT_EQ(reg.align(good, Isometry<3>::Identity()).status,
+            RegistrationStatus::kTooFewTargetPoints);
 
   ASSERT_EQ(reg.set_target(good), RegistrationStatus::kOk);
   EXPECT_EQ(reg.align(empty, Isometry<3>::Identity()).status, RegistrationStatus::kEmptySource);
-  EXPECT_EQ(reg.align(all_nan, Isometry<3>::Identity()).status, RegistrationStatus::kTooFewSourcePoints);
-  EXPECT_EQ(reg.align(one, Isometry<3>::Identity()).status, RegistrationStatus::kTooFewSourcePoints);
-  EXPECT_EQ(reg.align(huge, Isometry<3>::Identity()).status, RegistrationStatus::kTooFewSourcePoints);
-  EXPECT_EQ(reg.align(infs, Isometry<3>::Identity()).status, RegistrationStatus::kTooFewSourcePoints);
+  EXPECT_EQ(reg.align(all_nan, Isometry<3>::Identity()).status,
+            RegistrationStatus::kTooFewSourcePoints);
+  EXPECT_EQ(reg.align(one, Isometry<3>::Identity()).status,
+            RegistrationStatus::kTooFewSourcePoints);
+  EXPECT_EQ(reg.align(huge, Isometry<3>::Identity()).status,
+            RegistrationStatus::kTooFewSourcePoints);
+  EXPECT_EQ(reg.align(infs, Isometry<3>::Identity()).status,
+            RegistrationStatus::kTooFewSourcePoints);
   // 200 copies of one point: 200 pairs on a single point cannot define a rotation, but the
   // result must stay finite and rigid (never NaN) whatever the status.
   const auto dup = reg.align(duplicates, Isometry<3>::Identity());
@@ -239,7 +258,8 @@ TEST(IcpRegistration, BadCloudsGiveClearStatus) {
   Registration<3> vreg(vcfg);
   ASSERT_EQ(vreg.set_target(good), RegistrationStatus::kOk);
   // With a voxel grid, duplicates collapse to one point: too few.
-  EXPECT_EQ(vreg.align(duplicates, Isometry<3>::Identity()).status, RegistrationStatus::kTooFewSourcePoints);
+  EXPECT_EQ(vreg.align(duplicates, Isometry<3>::Identity()).status,
+            RegistrationStatus::kTooFewSourcePoints);
   EXPECT_EQ(vreg.set_target(duplicates), RegistrationStatus::kTooFewTargetPoints);
 
   Isometry<3> bad_guess = Isometry<3>::Identity();
@@ -250,7 +270,8 @@ TEST(IcpRegistration, BadCloudsGiveClearStatus) {
   EXPECT_EQ(reg.align(good, scaled).status, RegistrationStatus::kInvalidInitialGuess);
   // Source far away from the target: nothing within the gate.
   const auto far = transformed<3>(good, Isometry<3>(Eigen::Translation3d(100, 0, 0)));
-  EXPECT_EQ(reg.align(far, Isometry<3>::Identity()).status, RegistrationStatus::kTooFewCorrespondences);
+  EXPECT_EQ(reg.align(far, Isometry<3>::Identity()).status,
+            RegistrationStatus::kTooFewCorrespondences);
 
   // Large but valid coordinates (a cloud 1e4 m from the origin) still register.
   const Isometry<3> offset(Eigen::Translation3d(1e4, -2e4, 5e3));
@@ -271,14 +292,16 @@ TEST(IcpRegistration, CorridorIsDegenerateRoomIsNot) {
   std::uniform_real_distribution<double> u(-10.0, 10.0);
   std::normal_distribution<double> noise(0.0, 0.005);
   std::vector<Vec<2>> corridor;
-  for (int i = 0; i < 800; ++i) corridor.emplace_back(u(rng), (i % 2 == 0 ? 1.0 : -1.0) + noise(rng));
+  for (int i = 0; i < 800; ++i)
+    corridor.emplace_back(u(rng), (i % 2 == 0 ? 1.0 : -1.0) + noise(rng));
   IcpConfig cfg;
   cfg.max_points = 2000;
   cfg.method = IcpMethod::kPointToPlane;
   Registration<2> reg(cfg);
   ASSERT_EQ(reg.set_target(corridor), RegistrationStatus::kOk);
   std::vector<Vec<2>> source;
-  for (int i = 0; i < 400; ++i) source.emplace_back(u(rng) * 0.8, (i % 2 == 0 ? 1.0 : -1.0) + noise(rng));
+  for (int i = 0; i < 400; ++i)
+    source.emplace_back(u(rng) * 0.8, (i % 2 == 0 ? 1.0 : -1.0) + noise(rng));
   const auto r = reg.align(source, Isometry<2>::Identity());
   ASSERT_EQ(r.status, RegistrationStatus::kOk);
   EXPECT_TRUE(r.degenerate);

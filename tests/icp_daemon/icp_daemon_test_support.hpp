@@ -3,14 +3,15 @@
 // decoding the daemon's outputs. Every file name carries the test's name (ctest runs test cases
 // in parallel processes).
 #include <gtest/gtest.h>
-#include <lcm/lcm-cpp.hpp>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <lcm/lcm-cpp.hpp>
 #include <sextant/daemon_status_t.hpp>
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/odometry2d_t.hpp>
@@ -18,8 +19,6 @@
 #include <sextant/scan_registration_t.hpp>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 namespace icp_daemon_test {
 
@@ -33,8 +32,8 @@ inline const std::string kData = SEXTANT_SHARED_DATA_DIR;
 // SEXTANT_TEST_OUTPUT_DIR/<test name>_<suffix>
 inline std::string out_path(const std::string& suffix) {
   std::filesystem::create_directories(SEXTANT_TEST_OUTPUT_DIR);
-  return std::string(SEXTANT_TEST_OUTPUT_DIR) + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-         "_" + suffix;
+  return std::string(SEXTANT_TEST_OUTPUT_DIR) + "/" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + suffix;
 }
 
 inline std::string read_file(const std::string& p) {
@@ -85,7 +84,8 @@ std::vector<std::uint8_t> encode(const Msg& m) {
 
 template <class Msg>
 bool decode(const Event& e, Msg& m) {
-  return m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) == static_cast<int>(e.data.size());
+  return m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) ==
+         static_cast<int>(e.data.size());
 }
 
 template <class Msg>
@@ -108,14 +108,17 @@ inline int run(const std::string& cmd) {
 // The 2D simulator's log for `seconds` of driving (default noise, seed 1).
 inline std::string make_sim_log(double seconds, const std::string& name = "sim.lcm") {
   const std::string log = out_path(name);
-  const std::string cmd = kSim + " --out " + log + " --duration " + std::to_string(seconds) + " > " + log + ".txt 2>&1";
+  const std::string cmd =
+      kSim + " --out " + log + " --duration " + std::to_string(seconds) + " > " + log + ".txt 2>&1";
   EXPECT_EQ(run(cmd), 0) << read_file(log + ".txt");
   return log;
 }
 
 // Lockstep run of the daemon; stderr/stdout go to out + ".txt".
-inline int run_daemon(const std::string& in, const std::string& out, const std::string& extra = "") {
-  return run(kDaemon + " --replay_in " + in + " --replay_out " + out + " " + extra + " > " + out + ".txt 2>&1");
+inline int run_daemon(const std::string& in, const std::string& out,
+                      const std::string& extra = "") {
+  return run(kDaemon + " --replay_in " + in + " --replay_out " + out + " " + extra + " > " + out +
+             ".txt 2>&1");
 }
 
 inline Eigen::Isometry2d iso2(double x, double y, double th) {
@@ -124,7 +127,9 @@ inline Eigen::Isometry2d iso2(double x, double y, double th) {
   t.translation() = Eigen::Vector2d(x, y);
   return t;
 }
-inline double yaw_of(const Eigen::Isometry2d& t) { return std::atan2(t.linear()(1, 0), t.linear()(0, 0)); }
+inline double yaw_of(const Eigen::Isometry2d& t) {
+  return std::atan2(t.linear()(1, 0), t.linear()(0, 0));
+}
 
 inline sextant::daemon_status_t last_status(const std::vector<Event>& log) {
   sextant::daemon_status_t s{};

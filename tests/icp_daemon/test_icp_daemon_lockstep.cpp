@@ -44,7 +44,8 @@ Drift drift_against_truth(const std::vector<std::pair<std::int64_t, Eigen::Isome
 }  // namespace
 
 TEST(IcpDaemon, LockstepTwiceIsByteIdenticalAndFollowsGroundTruth) {
-  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
+  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim))
+    GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
   // 25 s = 251 scans, 10.5 m.
   const std::string in = make_sim_log(25.0);
   const std::string a = out_path("a.lcm"), b = out_path("b.lcm");
@@ -57,9 +58,11 @@ TEST(IcpDaemon, LockstepTwiceIsByteIdenticalAndFollowsGroundTruth) {
   const auto input = read_log(in);
   const auto output = read_log(a);
   std::map<std::int64_t, Eigen::Isometry2d> truth;
-  for (const auto& p : messages<sextant::pose2d_t>(input, "GROUND_TRUTH")) truth[p.utime] = iso2(p.x, p.y, p.theta);
+  for (const auto& p : messages<sextant::pose2d_t>(input, "GROUND_TRUTH"))
+    truth[p.utime] = iso2(p.x, p.y, p.theta);
   std::map<std::int64_t, Eigen::Isometry2d> odom_at;
-  for (const auto& o : messages<sextant::odometry2d_t>(input, "ODOMETRY")) odom_at[o.utime] = iso2(o.x, o.y, o.theta);
+  for (const auto& o : messages<sextant::odometry2d_t>(input, "ODOMETRY"))
+    odom_at[o.utime] = iso2(o.x, o.y, o.theta);
   const auto scans = messages<sextant::laser_scan_t>(input, "LIDAR_FRONT");
   const auto poses = messages<sextant::pose2d_t>(output, "ICP_POSE");
   const auto motions = messages<sextant::scan_registration_t>(output, "ICP_MOTION");
@@ -78,9 +81,11 @@ TEST(IcpDaemon, LockstepTwiceIsByteIdenticalAndFollowsGroundTruth) {
   const Drift e = drift_against_truth(est, truth), w = drift_against_truth(wheel, truth);
   ASSERT_EQ(e.poses, scans.size());
   ASSERT_EQ(w.poses, scans.size());
-  std::printf("sim %.1f m over %zu scans: icp end %.3f m %.2f deg max %.3f m | wheel end %.3f m %.2f deg max %.3f m\n",
-              e.path, e.poses, e.end_translation, e.end_heading * 180 / M_PI, e.max_translation, w.end_translation,
-              w.end_heading * 180 / M_PI, w.max_translation);
+  std::printf(
+      "sim %.1f m over %zu scans: icp end %.3f m %.2f deg max %.3f m | wheel end %.3f m %.2f deg "
+      "max %.3f m\n",
+      e.path, e.poses, e.end_translation, e.end_heading * 180 / M_PI, e.max_translation,
+      w.end_translation, w.end_heading * 180 / M_PI, w.max_translation);
   // Stated bound (README): under 1% of the path everywhere on this run, and better than the wheels.
   EXPECT_LT(e.max_translation, 0.01 * e.path);
   EXPECT_LT(e.end_translation, w.end_translation);
@@ -90,11 +95,13 @@ TEST(IcpDaemon, LockstepTwiceIsByteIdenticalAndFollowsGroundTruth) {
   EXPECT_EQ(st.state, sextant::daemon_status_t::STATE_STOPPING);
   EXPECT_EQ(st.steady_state_allocations, 0) << st.detail;
   EXPECT_NE(st.detail.find("fallbacks=0 "), std::string::npos) << st.detail;
-  EXPECT_NE(st.detail.find("odom_guess=" + std::to_string(scans.size() - 1)), std::string::npos) << st.detail;
+  EXPECT_NE(st.detail.find("odom_guess=" + std::to_string(scans.size() - 1)), std::string::npos)
+      << st.detail;
 }
 
 TEST(IcpDaemon, OutputEqualsTheCoreDrivenDirectly) {
-  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
+  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim))
+    GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
   const std::string in = make_sim_log(12.0);  // 121 scans: the comparison is per scan
   const std::string out = out_path("out.lcm");
   ASSERT_EQ(run_daemon(in, out), 0) << read_file(out + ".txt");
@@ -103,7 +110,8 @@ TEST(IcpDaemon, OutputEqualsTheCoreDrivenDirectly) {
   // The simulator writes odometry at every scan time, so the wheel guess is the odometry delta
   // between consecutive scan times (no interpolation needed here).
   std::map<std::int64_t, Eigen::Isometry2d> odom_at;
-  for (const auto& o : messages<sextant::odometry2d_t>(input, "ODOMETRY")) odom_at[o.utime] = iso2(o.x, o.y, o.theta);
+  for (const auto& o : messages<sextant::odometry2d_t>(input, "ODOMETRY"))
+    odom_at[o.utime] = iso2(o.x, o.y, o.theta);
   const auto scans = messages<sextant::laser_scan_t>(input, "LIDAR_FRONT");
   ASSERT_EQ(motions.size(), scans.size());
   sextant::lidar_odometry::LidarOdometry<2> core(sextant::lidar_odometry::LidarOdometryConfig{});
@@ -114,7 +122,8 @@ TEST(IcpDaemon, OutputEqualsTheCoreDrivenDirectly) {
     for (std::size_t i = 0; i < s.ranges.size(); ++i) {
       const float r = s.ranges[i];
       if (!(std::isfinite(r) && r >= s.range_min && r > 0.0f && r < s.range_max)) continue;
-      const double a = static_cast<double>(s.angle_min) + static_cast<double>(i) * static_cast<double>(s.angle_increment);
+      const double a = static_cast<double>(s.angle_min) +
+                       static_cast<double>(i) * static_cast<double>(s.angle_increment);
       pts.emplace_back(r * std::cos(a), r * std::sin(a));
     }
     ASSERT_TRUE(odom_at.count(s.utime)) << "scan " << k;
@@ -141,11 +150,14 @@ TEST(IcpDaemon, OutputEqualsTheCoreDrivenDirectly) {
 namespace {
 
 // (x, y, theta) of a 2D isometry.
-Eigen::Vector3d xyt(const Eigen::Isometry2d& t) { return {t.translation().x(), t.translation().y(), yaw_of(t)}; }
+Eigen::Vector3d xyt(const Eigen::Isometry2d& t) {
+  return {t.translation().x(), t.translation().y(), yaw_of(t)};
+}
 
 // ICP_MOTION's T_reference_current and its (x, y, yaw) covariance.
 Eigen::Isometry2d motion_delta(const sextant::scan_registration_t& m) {
-  return iso2(m.translation[0], m.translation[1], 2.0 * std::atan2(m.orientation[3], m.orientation[0]));
+  return iso2(m.translation[0], m.translation[1],
+              2.0 * std::atan2(m.orientation[3], m.orientation[0]));
 }
 Eigen::Matrix3d motion_cov(const sextant::scan_registration_t& m) {
   constexpr int idx[3] = {0, 1, 5};
@@ -163,11 +175,13 @@ Eigen::Matrix3d motion_cov(const sextant::scan_registration_t& m) {
 // respect to each motion's right increment (exp(eta) = (R(eta_theta), eta_t), the core's).
 // A laser offset in base_link makes the sensor -> base conversion part of what is checked.
 TEST(IcpDaemon, OdometryOutputIsTheIntegratedMotion) {
-  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
+  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim))
+    GTEST_SKIP() << "missing " << kDaemon << " or " << kSim;
   const std::string in = make_sim_log(12.0);  // 121 scans
   const std::string out = out_path("out.lcm");
   const double sx = 0.15, sy = -0.05, syaw = 0.1;
-  ASSERT_EQ(run_daemon(in, out, "--sensor_x 0.15 --sensor_y -0.05 --sensor_yaw 0.1"), 0) << read_file(out + ".txt");
+  ASSERT_EQ(run_daemon(in, out, "--sensor_x 0.15 --sensor_y -0.05 --sensor_yaw 0.1"), 0)
+      << read_file(out + ".txt");
   const auto output = read_log(out);
   const auto poses = messages<sextant::pose2d_t>(output, "ICP_POSE");
   const auto odo = messages<sextant::odometry2d_t>(output, "ICP_ODOMETRY");
@@ -175,7 +189,8 @@ TEST(IcpDaemon, OdometryOutputIsTheIntegratedMotion) {
   ASSERT_EQ(odo.size(), poses.size());
   ASSERT_EQ(motions.size(), poses.size());
   ASSERT_GT(odo.size(), 100u);
-  const Eigen::Isometry2d base_T_sensor = iso2(sx, sy, syaw), sensor_T_base = base_T_sensor.inverse();
+  const Eigen::Isometry2d base_T_sensor = iso2(sx, sy, syaw),
+                          sensor_T_base = base_T_sensor.inverse();
   const Eigen::Isometry2d start = iso2(odo[0].x, odo[0].y, odo[0].theta);
   Eigen::Isometry2d chain = Eigen::Isometry2d::Identity();  // Delta_1 ... Delta_k of the sensor
   std::size_t registered = 0;
@@ -202,8 +217,8 @@ TEST(IcpDaemon, OdometryOutputIsTheIntegratedMotion) {
       for (double c : o.cov) EXPECT_EQ(c, 0.0) << "the first pose is exact";
     } else {
       const double dt = 1e-6 * static_cast<double>(o.utime - odo[k - 1].utime);
-      const Eigen::Isometry2d step = iso2(odo[k - 1].x, odo[k - 1].y, odo[k - 1].theta).inverse() *
-                                     iso2(o.x, o.y, o.theta);
+      const Eigen::Isometry2d step =
+          iso2(odo[k - 1].x, odo[k - 1].y, odo[k - 1].theta).inverse() * iso2(o.x, o.y, o.theta);
       EXPECT_NEAR(o.v, step.translation().x() / dt, 1e-6) << k;
       EXPECT_NEAR(o.omega, yaw_of(step) / dt, 1e-6) << k;
     }
@@ -236,7 +251,8 @@ TEST(IcpDaemon, OdometryOutputIsTheIntegratedMotion) {
     Eigen::Matrix3d got;
     for (int i = 0; i < 9; ++i) got(i / 3, i % 3) = odo[k].cov[static_cast<std::size_t>(i)];
     EXPECT_GT(got(0, 0), 0.0) << k;
-    EXPECT_LT((got - expected).norm(), 1e-6 * expected.norm()) << "scan " << k << "\ngot\n" << got << "\nexpected\n"
+    EXPECT_LT((got - expected).norm(), 1e-6 * expected.norm()) << "scan " << k << "\ngot\n"
+                                                               << got << "\nexpected\n"
                                                                << expected;
   }
 }

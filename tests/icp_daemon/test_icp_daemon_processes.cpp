@@ -3,10 +3,9 @@
 // private network namespace, whose motions must equal the lockstep run's.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <sextant/point_cloud_t.hpp>
 #include <sextant/pose3d_t.hpp>
-
-#include <map>
 
 #include "icp_daemon_test_support.hpp"
 
@@ -24,7 +23,8 @@ Eigen::Isometry3d iso3(const double* p, const double* q) {
 TEST(IcpDaemonProcess, ThreeDimensionalSimulatedSequenceFollowsGroundTruth) {
   const std::string world = kData + "/octomap/geb079.bt";
   if (!std::filesystem::exists(world)) GTEST_SKIP() << "missing " << world;
-  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim3d)) GTEST_SKIP() << "missing " << kSim3d;
+  if (!std::filesystem::exists(kDaemon) || !std::filesystem::exists(kSim3d))
+    GTEST_SKIP() << "missing " << kSim3d;
   const std::string in = out_path("sim3d.lcm"), out = out_path("out.lcm");
   // 8 m of the building's main corridor in 17 sweeps (0.5 m apart), 16 rings x 360 beams.
   ASSERT_EQ(run(kSim3d + " --world " + world + " --lcm " + in +
@@ -48,13 +48,14 @@ TEST(IcpDaemonProcess, ThreeDimensionalSimulatedSequenceFollowsGroundTruth) {
     if (k > 0) {
       EXPECT_EQ(motions[k].source, sextant::scan_registration_t::SOURCE_ICP) << k;
     }
-    const Eigen::Isometry3d err = (t0inv * iso3(truth[k].position, truth[k].orientation)).inverse() *
-                                  (e0inv * iso3(poses[k].position, poses[k].orientation));
+    const Eigen::Isometry3d err =
+        (t0inv * iso3(truth[k].position, truth[k].orientation)).inverse() *
+        (e0inv * iso3(poses[k].position, poses[k].orientation));
     max_err = std::max(max_err, err.translation().norm());
     max_angle = std::max(max_angle, Eigen::AngleAxisd(err.linear()).angle());
   }
-  std::printf("3D: 8 m, 17 sweeps: max position error %.3f m, max rotation error %.3f deg\n", max_err,
-              max_angle * 180 / M_PI);
+  std::printf("3D: 8 m, 17 sweeps: max position error %.3f m, max rotation error %.3f deg\n",
+              max_err, max_angle * 180 / M_PI);
   EXPECT_LT(max_err, 0.08);  // 1% of the path
   EXPECT_LT(max_angle, 1.0 * M_PI / 180);
   EXPECT_EQ(poses[0].frame, "odom");
@@ -62,27 +63,42 @@ TEST(IcpDaemonProcess, ThreeDimensionalSimulatedSequenceFollowsGroundTruth) {
 }
 
 TEST(IcpDaemonProcess, LiveThroughTheLogPlayerInAPrivateNetworkNamespace) {
-  if (std::system("unshare -n true >/dev/null 2>&1") != 0) GTEST_SKIP() << "unshare -n not permitted here";
+  if (std::system("unshare -n true >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "unshare -n not permitted here";
   if (std::system("command -v lcm-logger >/dev/null") != 0) GTEST_SKIP() << "missing lcm-logger";
   for (const auto& exe : {kDaemon, kSim, kPlayer})
     if (!std::filesystem::exists(exe)) GTEST_SKIP() << "missing " << exe;
-  const std::string in = make_sim_log(15.0), lock = out_path("lockstep.lcm"), rec = out_path("rec.lcm"),
-                    rc_file = out_path("rc"), script = out_path("live.sh"), err = out_path("daemon.stderr");
+  const std::string in = make_sim_log(15.0), lock = out_path("lockstep.lcm"),
+                    rec = out_path("rec.lcm"), rc_file = out_path("rc"),
+                    script = out_path("live.sh"), err = out_path("daemon.stderr");
   ASSERT_EQ(run_daemon(in, lock), 0) << read_file(lock + ".txt");
   for (const auto& f : {rec, rc_file}) std::filesystem::remove(f);
-  std::ofstream(script) << "set -u\n"
-                           "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || exit 90\n"
-                           // Large receive buffers: the machine may be loaded (UDP has no flow control).
-                           "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'\n"
-                           "lcm-logger -q -f '" << rec << "' & L=$!\n"
-                           "'" << kDaemon << "' --status_period=0.2 --queue_capacity=100000 2>'" << err << "' & D=$!\n"
-                           "for i in $(seq 200); do [ -s '" << rec << "' ] && break; sleep 0.05; done\n"
-                           "'" << kPlayer << "' --speed 2 --quiet --no-keyboard '" << in << "' || exit 91\n"
-                           "sleep 0.5\n"
-                           "kill -TERM $D; wait $D; echo $? > '" << rc_file << "'\n"
-                           "sleep 0.3; kill -INT $L; wait $L\n"
-                           "exit 0\n";
-  ASSERT_EQ(run("unshare -n sh '" + script + "' > " + script + ".out 2>&1"), 0) << read_file(script + ".out") << read_file(err);
+  std::ofstream(script)
+      << "set -u\n"
+         "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || "
+         "exit 90\n"
+         // Large receive buffers: the machine may be loaded (UDP has no flow control).
+         "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'\n"
+         "lcm-logger -q -f '"
+      << rec
+      << "' & L=$!\n"
+         "'"
+      << kDaemon << "' --status_period=0.2 --queue_capacity=100000 2>'" << err
+      << "' & D=$!\n"
+         "for i in $(seq 200); do [ -s '"
+      << rec
+      << "' ] && break; sleep 0.05; done\n"
+         "'"
+      << kPlayer << "' --speed 2 --quiet --no-keyboard '" << in
+      << "' || exit 91\n"
+         "sleep 0.5\n"
+         "kill -TERM $D; wait $D; echo $? > '"
+      << rc_file
+      << "'\n"
+         "sleep 0.3; kill -INT $L; wait $L\n"
+         "exit 0\n";
+  ASSERT_EQ(run("unshare -n sh '" + script + "' > " + script + ".out 2>&1"), 0)
+      << read_file(script + ".out") << read_file(err);
   EXPECT_EQ(read_file(rc_file), "0\n") << read_file(err);
   const auto recorded = read_log(rec);
   const auto live = messages<sextant::scan_registration_t>(recorded, "ICP_MOTION");
@@ -93,21 +109,24 @@ TEST(IcpDaemonProcess, LiveThroughTheLogPlayerInAPrivateNetworkNamespace) {
   ASSERT_GE(last.nchannels, 2);
   const auto input = read_log(in);
   const long sent_scans = static_cast<long>(ref.size());
-  const long sent_odom = static_cast<long>(messages<sextant::odometry2d_t>(input, "ODOMETRY").size());
+  const long sent_odom =
+      static_cast<long>(messages<sextant::odometry2d_t>(input, "ODOMETRY").size());
   long got_scans = 0, got_odom = 0;
   for (const auto& c : last.channels) {
     if (c.channel == "LIDAR_FRONT") got_scans = c.messages;
     if (c.channel == "ODOMETRY") got_odom = c.messages;
   }
-  std::printf("live: daemon received %ld/%ld scans, %ld/%ld odometry; logger recorded %zu/%zu motions\n", got_scans,
-              sent_scans, got_odom, sent_odom, live.size(), ref.size());
+  std::printf(
+      "live: daemon received %ld/%ld scans, %ld/%ld odometry; logger recorded %zu/%zu motions\n",
+      got_scans, sent_scans, got_odom, sent_odom, live.size(), ref.size());
   ASSERT_GT(live.size(), ref.size() / 2) << read_file(err);
   std::map<std::int64_t, const sextant::scan_registration_t*> by_utime;
   for (const auto& m : ref) by_utime[m.utime] = &m;
   for (const auto& m : live) {
     ASSERT_TRUE(by_utime.count(m.utime)) << m.utime;
     ASSERT_TRUE(std::isfinite(m.translation[0]) && std::isfinite(m.translation[1]));
-    // With every input received (UDP may drop on a loaded machine), the live run is the lockstep run.
+    // With every input received (UDP may drop on a loaded machine), the live run is the lockstep
+    // run.
     if (got_scans == sent_scans && got_odom == sent_odom) {
       const auto& r = *by_utime[m.utime];
       EXPECT_EQ(m.source, r.source) << m.utime;
@@ -118,6 +137,6 @@ TEST(IcpDaemonProcess, LiveThroughTheLogPlayerInAPrivateNetworkNamespace) {
   EXPECT_EQ(last.state, sextant::daemon_status_t::STATE_STOPPING);
   EXPECT_GT(last.pid, 0);
   EXPECT_EQ(last.steady_state_allocations, 0) << last.detail;
-  std::printf("live icp-odometry: handler latency p50 %.0f us, p99 %.0f us, max %.0f us\n", last.latency_p50,
-              last.latency_p99, last.latency_max);
+  std::printf("live icp-odometry: handler latency p50 %.0f us, p99 %.0f us, max %.0f us\n",
+              last.latency_p50, last.latency_p99, last.latency_max);
 }

@@ -21,8 +21,8 @@ TEST(IcpDaemonUnits, OdometryBufferInterpolatesExtrapolatesAndRejects) {
   EXPECT_EQ(b.at(0, 10, out), io::OdometryLookup::kEmpty);
   ASSERT_TRUE(b.push({100, 0.0, 0.0, 3.0}));
   EXPECT_EQ(b.at(150, 1000, out), io::OdometryLookup::kTooNew);  // one sample: no extrapolation
-  ASSERT_TRUE(b.push({200, 1.0, 2.0, -3.0}));                   // crosses +-pi
-  EXPECT_FALSE(b.push({200, 5.0, 0.0, 0.0}));                   // not after the newest
+  ASSERT_TRUE(b.push({200, 1.0, 2.0, -3.0}));                    // crosses +-pi
+  EXPECT_FALSE(b.push({200, 5.0, 0.0, 0.0}));                    // not after the newest
   EXPECT_FALSE(b.push({300, std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0}));
   ASSERT_EQ(b.at(150, 0, out), io::OdometryLookup::kOk);
   EXPECT_DOUBLE_EQ(out.x, 0.5);
@@ -54,12 +54,14 @@ TEST(IcpDaemonUnits, OdometryBufferInterpolatesExtrapolatesAndRejects) {
 // the newest two samples multiplies that motion by the extrapolation time over 0.1 ms; with a
 // minimum baseline the velocity comes from a sample at least that much older.
 TEST(IcpDaemonUnits, OdometryExtrapolationUsesAMinimumBaseline) {
-  const io::StampedPose2 s0{0, 0.0, 0.0, 0.0}, s1{100000, 0.10, 0.0, 0.0}, s2{100100, 0.12, 0.0, 0.0};
+  const io::StampedPose2 s0{0, 0.0, 0.0, 0.0}, s1{100000, 0.10, 0.0, 0.0},
+      s2{100100, 0.12, 0.0, 0.0};
   io::StampedPose2 out;
   io::OdometryBuffer newest_two(8, 0);
   for (const auto& s : {s0, s1, s2}) ASSERT_TRUE(newest_two.push(s));
   ASSERT_EQ(newest_two.at(150000, 100000, out), io::OdometryLookup::kOk);
-  EXPECT_NEAR(out.x, 0.10 + (150000.0 - 100000.0) / 100.0 * 0.02, 1e-9);  // 10.1 m: the failure mode
+  EXPECT_NEAR(out.x, 0.10 + (150000.0 - 100000.0) / 100.0 * 0.02,
+              1e-9);  // 10.1 m: the failure mode
   io::OdometryBuffer b(8, 50000);
   for (const auto& s : {s0, s1, s2}) ASSERT_TRUE(b.push(s));
   ASSERT_EQ(b.at(150000, 100000, out), io::OdometryLookup::kOk);
@@ -72,7 +74,8 @@ TEST(IcpDaemonUnits, OdometryExtrapolationUsesAMinimumBaseline) {
   ASSERT_TRUE(c.push(s1));
   ASSERT_TRUE(c.push(s2));
   EXPECT_EQ(c.at(150000, 100000, out), io::OdometryLookup::kTooNew);
-  EXPECT_EQ(c.at(100100, 100000, out), io::OdometryLookup::kOk);  // exactly the newest: no extrapolation
+  EXPECT_EQ(c.at(100100, 100000, out),
+            io::OdometryLookup::kOk);  // exactly the newest: no extrapolation
   EXPECT_EQ(out.x, 0.12);
 }
 
@@ -84,17 +87,34 @@ TEST(IcpDaemonUnits, LaserScanConversionCountsBadBeamsAndDecimates) {
   s.range_max = 20.0f;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<float> r(0.2f, 19.0f);
-  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN(),
+              inf = std::numeric_limits<float>::infinity();
   std::size_t expect_valid = 0, expect_invalid = 0, expect_max = 0;
   for (int i = 0; i < 300; ++i) {
     float v = r(rng);
     switch (i % 10) {
-      case 1: v = nan; ++expect_invalid; break;
-      case 2: v = inf; ++expect_invalid; break;   // bounded sensor: +Inf is garbage
-      case 3: v = -1.0f; ++expect_invalid; break;
-      case 4: v = 0.05f; ++expect_invalid; break;  // below range_min
-      case 5: v = 20.0f; ++expect_max; break;      // max-range reading
-      default: ++expect_valid;
+      case 1:
+        v = nan;
+        ++expect_invalid;
+        break;
+      case 2:
+        v = inf;
+        ++expect_invalid;
+        break;  // bounded sensor: +Inf is garbage
+      case 3:
+        v = -1.0f;
+        ++expect_invalid;
+        break;
+      case 4:
+        v = 0.05f;
+        ++expect_invalid;
+        break;  // below range_min
+      case 5:
+        v = 20.0f;
+        ++expect_max;
+        break;  // max-range reading
+      default:
+        ++expect_valid;
     }
     s.ranges.push_back(v);
   }
@@ -128,10 +148,11 @@ TEST(IcpDaemonUnits, LaserScanConversionCountsBadBeamsAndDecimates) {
   c = io::laser_scan_to_points(stale, buf);
   EXPECT_EQ(c.points + c.invalid + c.max_range, 0u);
   // Geometry that cannot be used.
-  for (auto bad : {+[](sextant::laser_scan_t& m) { m.angle_increment = 0.0f; },
-                   +[](sextant::laser_scan_t& m) { m.angle_min = std::numeric_limits<float>::quiet_NaN(); },
-                   +[](sextant::laser_scan_t& m) { m.range_max = -1.0f; },
-                   +[](sextant::laser_scan_t& m) { m.nranges = 301; }}) {
+  for (auto bad :
+       {+[](sextant::laser_scan_t& m) { m.angle_increment = 0.0f; },
+        +[](sextant::laser_scan_t& m) { m.angle_min = std::numeric_limits<float>::quiet_NaN(); },
+        +[](sextant::laser_scan_t& m) { m.range_max = -1.0f; },
+        +[](sextant::laser_scan_t& m) { m.nranges = 301; }}) {
     sextant::laser_scan_t m = s;
     bad(m);
     EXPECT_FALSE(io::laser_scan_header_ok(m));
@@ -141,7 +162,8 @@ TEST(IcpDaemonUnits, LaserScanConversionCountsBadBeamsAndDecimates) {
 TEST(IcpDaemonUnits, PointCloudConversionSkipsNonFinite) {
   sextant::point_cloud_t pc{};
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int i = 0; i < 100; ++i) pc.points.push_back({static_cast<float>(i), i % 7 == 0 ? nan : 1.0f, 2.0f});
+  for (int i = 0; i < 100; ++i)
+    pc.points.push_back({static_cast<float>(i), i % 7 == 0 ? nan : 1.0f, 2.0f});
   pc.npoints = 100;
   std::vector<Eigen::Vector3d> buf(200);
   const auto c = io::point_cloud_to_points(pc, buf);
@@ -174,10 +196,12 @@ TEST(IcpDaemonUnits, RegistrationMessageCarriesMotionAndCovariance) {
   EXPECT_EQ(m.cov[2 * 6 + 2], 0.0);  // z unused in 2D
   EXPECT_EQ(m.iterations, 7);
   EXPECT_EQ(m.points, 123);
-  EXPECT_EQ(io::motion_source(lo::OdometryStatus::kFallback, false, true), sextant::scan_registration_t::SOURCE_WHEEL_ODOMETRY);
+  EXPECT_EQ(io::motion_source(lo::OdometryStatus::kFallback, false, true),
+            sextant::scan_registration_t::SOURCE_WHEEL_ODOMETRY);
   EXPECT_EQ(io::motion_source(lo::OdometryStatus::kEmptyScan, false, false),
             sextant::scan_registration_t::SOURCE_CONSTANT_VELOCITY);
-  EXPECT_EQ(io::motion_source(lo::OdometryStatus::kInitialized, true, false), sextant::scan_registration_t::SOURCE_NONE);
+  EXPECT_EQ(io::motion_source(lo::OdometryStatus::kInitialized, true, false),
+            sextant::scan_registration_t::SOURCE_NONE);
   io::fill_registration(r, sextant::scan_registration_t::SOURCE_WHEEL_ODOMETRY, 20, 10, m);
   EXPECT_EQ(m.iterations, 0);  // a fallback ran no accepted ICP
 }

@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -29,9 +28,7 @@ const std::string kRaw = std::string(SEXTANT_SHARED_DATA_DIR) + "/radish/fr079.c
 const std::string kCorrected =
     std::string(SEXTANT_SHARED_DATA_DIR) + "/radish/freiburg-079-corrected.log.gz";
 
-std::string test_name() {
-  return ::testing::UnitTest::GetInstance()->current_test_info()->name();
-}
+std::string test_name() { return ::testing::UnitTest::GetInstance()->current_test_info()->name(); }
 
 std::string write_file(const std::string& text) {
   std::filesystem::create_directories(kOut);
@@ -122,23 +119,39 @@ TEST(PeerExchange, PoseTableErrorsNameTheLineAndField) {
 }
 
 // The lidar and peer lines of one segment length as printed: {lidar segments, t, h, peer
-// segments, t, h, peer / lidar t, h}; empty if a line is missing.
+// segments, t, h, peer / lidar t, h}; empty if a line is missing. (Parsed with sscanf, not
+// <regex>: GCC 12 warns inside <regex> under the -O1 sanitizer build.)
 std::vector<double> segment_numbers(const std::string& out, const std::string& length) {
-  const std::regex lidar("segment +" + length +
-                         " m \\((\\d+) segments\\): lidar ([0-9.]+) m ([0-9.]+) deg");
-  const std::regex peer("peer segment +" + length +
-                        " m \\((\\d+) segments\\): peer ([0-9.]+) m ([0-9.]+) deg .*ratio to "
-                        "lidar t ([0-9.]+) h ([0-9.]+)");
-  std::smatch a, b;
-  if (!std::regex_search(out, a, lidar) || !std::regex_search(out, b, peer)) return {};
-  return {std::stod(a[1]), std::stod(a[2]), std::stod(a[3]), std::stod(b[1]),
-          std::stod(b[2]),  std::stod(b[3]), std::stod(b[4]), std::stod(b[5])};
+  const double want = std::stod(length);
+  std::vector<double> lidar, peer;
+  std::istringstream lines(out);
+  for (std::string line; std::getline(lines, line);) {
+    double l = 0, n = 0, t = 0, h = 0, rt = 0, rh = 0;
+    if (lidar.empty() &&
+        std::sscanf(line.c_str(), "segment %lf m (%lf segments): lidar %lf m %lf deg", &l, &n, &t,
+                    &h) == 4 &&
+        l == want) {
+      lidar = {n, t, h};
+    } else if (peer.empty() &&
+               std::sscanf(line.c_str(), "peer segment %lf m (%lf segments): peer %lf m %lf deg",
+                           &l, &n, &t, &h) == 4 &&
+               l == want) {
+      const auto r = line.find("ratio to lidar t ");
+      if (r != std::string::npos &&
+          std::sscanf(line.c_str() + r, "ratio to lidar t %lf h %lf", &rt, &rh) == 2)
+        peer = {n, t, h, rt, rh};
+    }
+  }
+  if (lidar.empty() || peer.empty()) return {};
+  lidar.insert(lidar.end(), peer.begin(), peer.end());
+  return lidar;
 }
 
 TEST(PeerExchange, OwnTrajectoryAsPeerScoresLikeTheOdometryAndScansMatchTheLog) {
   if (!std::filesystem::exists(kRaw) || !std::filesystem::exists(kCorrected))
     GTEST_SKIP() << "missing " << kRaw << " or " << kCorrected;
-  ASSERT_TRUE(std::filesystem::exists(kEval)) << "missing " << kEval << " (a dependency of this test)";
+  ASSERT_TRUE(std::filesystem::exists(kEval))
+      << "missing " << kEval << " (a dependency of this test)";
   const std::string traj = kOut + "/own.traj", scans = kOut + "/own.scans";
   std::string out;
   ASSERT_EQ(run("--limit 300 --trajectory " + traj + " --scans-out " + scans + " " + kRaw + " " +

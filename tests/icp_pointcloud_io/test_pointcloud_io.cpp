@@ -107,34 +107,44 @@ TEST(IcpPointCloudIo, ErrorsNameFileAndLine) {
   EXPECT_TRUE(c.points.empty());
   const std::string short_pcd = write("short.pcd", "FIELDS x y z\nPOINTS 3\nDATA ascii\n1 2 3\n");
   EXPECT_NE(read_pcd(short_pcd, c).find("data ends after 1 of 3"), std::string::npos);
-  const std::string noxyz = write("noxyz.pcd", "FIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nPOINTS 0\nDATA ascii\n");
+  const std::string noxyz =
+      write("noxyz.pcd", "FIELDS a b\nSIZE 4 4\nTYPE F F\nCOUNT 1 1\nPOINTS 0\nDATA ascii\n");
   EXPECT_NE(read_pcd(noxyz, c).find("lack x, y or z"), std::string::npos);
   const std::string badtype = write("badtype.pcd", "FIELDS x y z\nTYPE F Q F\n");
   EXPECT_NE(read_pcd(badtype, c).find(badtype + ":2:"), std::string::npos);
-  const std::string compressed = write("comp.pcd", "FIELDS x y z\nPOINTS 1\nDATA binary_compressed\n");
+  const std::string compressed =
+      write("comp.pcd", "FIELDS x y z\nPOINTS 1\nDATA binary_compressed\n");
   EXPECT_NE(read_pcd(compressed, c).find("not supported"), std::string::npos);
-  const std::string truncated_bin = write("trunc.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nPOINTS 2\nDATA binary\n0123456789ab");
+  const std::string truncated_bin = write(
+      "trunc.pcd",
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nPOINTS 2\nDATA binary\n0123456789ab");
   EXPECT_NE(read_pcd(truncated_bin, c).find("binary data ends after 1 of 2"), std::string::npos);
 
-  const std::string ply = write("bad.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
-                                           "property float y\nproperty float z\nend_header\n1 2 3\n4 5\n");
+  const std::string ply = write("bad.ply",
+                                "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\n"
+                                "property float y\nproperty float z\nend_header\n1 2 3\n4 5\n");
   const std::string e2 = read_ply(ply, c);
   EXPECT_NE(e2.find(ply + ":9:"), std::string::npos) << e2;
   const std::string binply = write("bin.ply", "ply\nformat binary_little_endian 1.0\n");
   EXPECT_NE(read_ply(binply, c).find(binply + ":2:"), std::string::npos);
 
-  const std::string vtk = write("bad.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 2 float\n1 2 3 4\nx\n");
+  const std::string vtk =
+      write("bad.vtk",
+            "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 2 float\n1 2 3 4\nx\n");
   const std::string e3 = read_vtk(vtk, c);
   EXPECT_NE(e3.find(vtk + ":7:"), std::string::npos) << e3;
   const std::string binvtk = write("bin.vtk", "# vtk DataFile Version 3.0\nt\nBINARY\n");
   EXPECT_NE(read_vtk(binvtk, c).find(binvtk + ":3:"), std::string::npos);
   // Points spread over lines arbitrarily are fine.
-  const std::string okvtk = write("ok.vtk", "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 2 float\n1 2\n3 4 5 6\n");
+  const std::string okvtk = write(
+      "ok.vtk",
+      "# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 2 float\n1 2\n3 4 5 6\n");
   ASSERT_EQ(read_vtk(okvtk, c), "");
   ASSERT_EQ(c.points.size(), 2u);
   expect_point(c.points[1], 4, 5, 6);
 
-  EXPECT_NE(read_point_cloud("/nonexistent/x.pcd", c).find("/nonexistent/x.pcd:0: cannot open"), std::string::npos);
+  EXPECT_NE(read_point_cloud("/nonexistent/x.pcd", c).find("/nonexistent/x.pcd:0: cannot open"),
+            std::string::npos);
   EXPECT_NE(read_point_cloud(write("x.xyz", ""), c).find("unknown extension"), std::string::npos);
 }
 

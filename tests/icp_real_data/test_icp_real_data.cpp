@@ -40,7 +40,8 @@ TEST(IcpRealData, Bun0ToBun4MatchesPclExpectation) {
   r_ref << 0.8806, 0.0365, -0.4724, -0.02354, 0.9992, 0.03326, 0.4732, -0.01817, 0.8808;
   const Eigen::Vector3d t_ref(0.03453, -0.001519, 0.04116);
   for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) EXPECT_NEAR(r.transform.linear()(i, j), r_ref(i, j), 1e-3) << i << "," << j;
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(r.transform.linear()(i, j), r_ref(i, j), 1e-3) << i << "," << j;
     EXPECT_NEAR(r.transform.translation()(i), t_ref(i), 1e-3) << i;
   }
   EXPECT_EQ(r.correspondences, source.points.size());
@@ -97,10 +98,10 @@ TEST(IcpRealData, VelodynePairWithinTwoCmAndPointThreeDegrees) {
   EXPECT_GT(r.transform.translation().norm(), 0.4);
 }
 
-// Issue 6's speed line is "at equal or better accuracy than PCL's ICP": 3.3 cm / 0.19 deg from
-// T_target_source.txt as quoted there (bench_icp measures pcl::ICP here at 3.26 cm / 0.23 deg
-// once its float rotation is re-orthonormalised). With normals fitted from 8 neighbours (the
-// setting bench_icp reports next to the 10-neighbour default, which lands 1.7 cm / 0.22 deg)
+// The speed claim is "at equal or better accuracy than PCL's ICP": 3.3 cm / 0.19 deg from
+// T_target_source.txt for pcl::ICP at its defaults (bench_icp measures pcl::ICP here at 3.26 cm /
+// 0.23 deg once its float rotation is re-orthonormalised). With normals fitted from 8 neighbours
+// (the setting bench_icp reports next to the 10-neighbour default, which lands 1.7 cm / 0.22 deg)
 // ours is inside both bounds.
 TEST(IcpRealData, VelodynePairAtLeastAsAccurateAsQuotedPclIcp) {
   const VelodyneRun run = align_velodyne_pair(8);

@@ -70,7 +70,8 @@ TEST(StackFile, ReadsSectionsPathsAndComments) {
 TEST(StackFile, ExecutableLookupOrder) {
   const fs::path dir = kDir / "lookup";
   fs::remove_all(dir);
-  // A build tree: <build>/tools/launch/sextant-launch, <build>/daemons/icp_odometry/sextant-icp-odometry.
+  // A build tree: <build>/tools/launch/sextant-launch,
+  // <build>/daemons/icp_odometry/sextant-icp-odometry.
   const fs::path self = dir / "build" / "tools" / "launch";
   const fs::path tree = dir / "build" / "daemons" / "icp_odometry";
   const fs::path bin = dir / "bin", path_dir = dir / "path";

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "sextant/particle_filter/grid_view.hpp"
-#include "sextant/particle_filter/scan_view.hpp"
 #include "sextant/particle_filter/pose2.hpp"
+#include "sextant/particle_filter/scan_view.hpp"
 
 namespace sextant::localizer_test {
 
@@ -18,9 +18,12 @@ struct World {
   int width = 0, height = 0;
   double resolution = 0.05;
   std::vector<std::int8_t> cells;  // 0 free, 100 occupied
-  [[nodiscard]] particle_filter::GridView view() const { return {width, height, resolution, 0.0, 0.0, cells.data()}; }
+  [[nodiscard]] particle_filter::GridView view() const {
+    return {width, height, resolution, 0.0, 0.0, cells.data()};
+  }
   [[nodiscard]] bool occupied(double x, double y) const {
-    const int c = static_cast<int>(std::floor(x / resolution)), r = static_cast<int>(std::floor(y / resolution));
+    const int c = static_cast<int>(std::floor(x / resolution)),
+              r = static_cast<int>(std::floor(y / resolution));
     if (c < 0 || r < 0 || c >= width || r >= height) return true;
     return cells[static_cast<std::size_t>(r * width + c)] >= 50;
   }
@@ -28,13 +31,15 @@ struct World {
     for (int r = 0; r < height; ++r) {
       for (int c = 0; c < width; ++c) {
         const double x = (c + 0.5) * resolution, y = (r + 0.5) * resolution;
-        if (x >= x0 && x <= x1 && y >= y0 && y <= y1) cells[static_cast<std::size_t>(r * width + c)] = 100;
+        if (x >= x0 && x <= x1 && y >= y0 && y <= y1)
+          cells[static_cast<std::size_t>(r * width + c)] = 100;
       }
     }
   }
 };
 
-// 16 m x 12 m, 5 cm cells: outer walls, an L-shaped wall, pillars and a couple of rooms, no symmetry.
+// 16 m x 12 m, 5 cm cells: outer walls, an L-shaped wall, pillars and a couple of rooms, no
+// symmetry.
 inline World make_world() {
   World w;
   w.width = 320;
@@ -68,22 +73,25 @@ struct Scan {
   float angle_min = -1.5707963f, angle_increment = 0.0174533f, range_max = 30.0f;
 };
 
-inline Scan simulate_scan(const World& w, const Pose2& p, std::mt19937_64& rng, int beams = 180, double sigma = 0.02) {
+inline Scan simulate_scan(const World& w, const Pose2& p, std::mt19937_64& rng, int beams = 180,
+                          double sigma = 0.02) {
   Scan s;
   s.angle_increment = static_cast<float>(3.14159265358979 / beams);
   std::normal_distribution<double> n(0.0, sigma);
   s.ranges.resize(static_cast<std::size_t>(beams));
   for (int i = 0; i < beams; ++i) {
     const double r = cast(w, p, s.angle_min + i * s.angle_increment, s.range_max);
-    s.ranges[static_cast<std::size_t>(i)] = r >= s.range_max ? s.range_max : static_cast<float>(r + n(rng));
+    s.ranges[static_cast<std::size_t>(i)] =
+        r >= s.range_max ? s.range_max : static_cast<float>(r + n(rng));
   }
   return s;
 }
 
 // A closed tour through the free space: waypoints visited in order at 0.25 m per step.
 inline std::vector<Pose2> make_trajectory() {
-  const double wp[][2] = {{2.0, 2.0}, {4.0, 2.0}, {4.0, 6.5}, {9.0, 6.0}, {9.5, 2.0}, {14.0, 4.5},
-                          {14.0, 9.5}, {12.5, 9.5}, {12.0, 6.0}, {9.5, 6.5}, {9.5, 10.0}, {6.5, 9.5}, {1.5, 10.5}, {1.2, 5.0}, {2.0, 2.0}};
+  const double wp[][2] = {{2.0, 2.0},  {4.0, 2.0},  {4.0, 6.5},  {9.0, 6.0},  {9.5, 2.0},
+                          {14.0, 4.5}, {14.0, 9.5}, {12.5, 9.5}, {12.0, 6.0}, {9.5, 6.5},
+                          {9.5, 10.0}, {6.5, 9.5},  {1.5, 10.5}, {1.2, 5.0},  {2.0, 2.0}};
   std::vector<Pose2> t;
   for (std::size_t k = 0; k + 1 < std::size(wp); ++k) {
     const double dx = wp[k + 1][0] - wp[k][0], dy = wp[k + 1][1] - wp[k][1];
@@ -97,7 +105,8 @@ inline std::vector<Pose2> make_trajectory() {
 }
 
 // Odometry: the true increments with multiplicative noise, integrated from `start` (drifts).
-inline std::vector<Pose2> make_odometry(const std::vector<Pose2>& truth, std::mt19937_64& rng, Pose2 start) {
+inline std::vector<Pose2> make_odometry(const std::vector<Pose2>& truth, std::mt19937_64& rng,
+                                        Pose2 start) {
   std::normal_distribution<double> n(0.0, 1.0);
   std::vector<Pose2> odom{start};
   for (std::size_t k = 1; k < truth.size(); ++k) {

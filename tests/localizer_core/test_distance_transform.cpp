@@ -55,17 +55,21 @@ TEST(LocalizerDistanceTransform, OneDimensionalMatchesDefinition) {
   std::uniform_real_distribution<float> u(0.0f, 50.0f);
   for (int trial = 0; trial < 50; ++trial) {
     const int n = 1 + trial;
-    std::vector<float> f(static_cast<std::size_t>(n)), d(static_cast<std::size_t>(n)), z(static_cast<std::size_t>(n) + 1);
+    std::vector<float> f(static_cast<std::size_t>(n)), d(static_cast<std::size_t>(n)),
+        z(static_cast<std::size_t>(n) + 1);
     std::vector<int> v(static_cast<std::size_t>(n));
     for (auto& x : f) x = (rng() % 3 == 0) ? std::numeric_limits<float>::infinity() : u(rng);
     pf::distance_transform_1d(f.data(), n, d.data(), v.data(), z.data());
     for (int q = 0; q < n; ++q) {
       float best = std::numeric_limits<float>::infinity();
-      for (int p = 0; p < n; ++p) best = std::min(best, static_cast<float>((q - p) * (q - p)) + f[static_cast<std::size_t>(p)]);
+      for (int p = 0; p < n; ++p)
+        best =
+            std::min(best, static_cast<float>((q - p) * (q - p)) + f[static_cast<std::size_t>(p)]);
       if (std::isinf(best)) {
         EXPECT_TRUE(std::isinf(d[static_cast<std::size_t>(q)]));
       } else {
-        EXPECT_NEAR(d[static_cast<std::size_t>(q)], best, 1e-3f * (1.0f + best)) << "n " << n << " q " << q;
+        EXPECT_NEAR(d[static_cast<std::size_t>(q)], best, 1e-3f * (1.0f + best))
+            << "n " << n << " q " << q;
       }
     }
   }
@@ -104,10 +108,12 @@ TEST(LocalizerLikelihoodField, TableMatchesMixtureFormulaAndBruteForceDistance) 
 TEST(LocalizerLikelihoodField, BeamScoresSumTableEntriesAtEndpoints) {
   const int w = 40, h = 40;
   std::vector<std::int8_t> cells(static_cast<std::size_t>(w * h), 0);
-  for (int c = 0; c < w; ++c) cells[static_cast<std::size_t>(30 * w + c)] = 100;  // a wall at row 30
+  for (int c = 0; c < w; ++c)
+    cells[static_cast<std::size_t>(30 * w + c)] = 100;  // a wall at row 30
   pf::MeasurementModelConfig cfg;
   const pf::MeasurementModel model(cfg, {w, h, 0.1, 0.0, 0.0, cells.data()});
-  const std::vector<pf::BeamEndpoint> beams{{1.0f, 0.0f}, {0.0f, 1.0f}, {-0.5f, 0.3f}, {30.0f, 0.0f}};
+  const std::vector<pf::BeamEndpoint> beams{
+      {1.0f, 0.0f}, {0.0f, 1.0f}, {-0.5f, 0.3f}, {30.0f, 0.0f}};
   const std::vector<double> x{1.05, 2.0}, y{2.05, 1.0}, th{M_PI / 2, 0.3};
   std::vector<double> out(2);
   model.log_likelihood(x, y, th, beams, 0.0f, 0.0f, out);
@@ -116,10 +122,13 @@ TEST(LocalizerLikelihoodField, BeamScoresSumTableEntriesAtEndpoints) {
     for (const auto& b : beams) {
       const double px = x[i] + std::cos(th[i]) * b.x - std::sin(th[i]) * b.y;
       const double py = y[i] + std::sin(th[i]) * b.x + std::cos(th[i]) * b.y;
-      const int c = static_cast<int>(std::floor(px / 0.1)), r = static_cast<int>(std::floor(py / 0.1));
-      expect += (c >= 0 && r >= 0 && c < w && r < h) ? model.log_hit_at(c, r) : model.log_p_outside();
+      const int c = static_cast<int>(std::floor(px / 0.1)),
+                r = static_cast<int>(std::floor(py / 0.1));
+      expect +=
+          (c >= 0 && r >= 0 && c < w && r < h) ? model.log_hit_at(c, r) : model.log_p_outside();
     }
-    EXPECT_NEAR(out[i], expect, 4 * 0.5 / pf::MeasurementModel::kLogScale + 1e-6);  // fixed-point rounding per beam
+    EXPECT_NEAR(out[i], expect,
+                4 * 0.5 / pf::MeasurementModel::kLogScale + 1e-6);  // fixed-point rounding per beam
   }
 }
 
@@ -127,9 +136,9 @@ TEST(LocalizerMapCorrelation, TruePoseScoresHigherThanOffsetPoses) {
   const int w = 100, h = 100;
   std::vector<std::int8_t> cells(static_cast<std::size_t>(w * h), 0);
   for (int i = 0; i < w; ++i) {
-    cells[static_cast<std::size_t>(i)] = 100;                  // y = 0 wall
-    cells[static_cast<std::size_t>(i * w)] = 100;              // x = 0 wall
-    cells[static_cast<std::size_t>((h - 1) * w + i)] = 100;    // y = 9.9 wall
+    cells[static_cast<std::size_t>(i)] = 100;                // y = 0 wall
+    cells[static_cast<std::size_t>(i * w)] = 100;            // x = 0 wall
+    cells[static_cast<std::size_t>((h - 1) * w + i)] = 100;  // y = 9.9 wall
   }
   pf::MeasurementModelConfig cfg;
   cfg.kind = pf::MeasurementModelKind::kMapCorrelation;

@@ -29,10 +29,13 @@ const SimRun& run() {
 
 pf::ScanView view(const lt::Scan& s, std::int64_t utime) { return lt::scan_view(s, utime); }
 
-std::int64_t step_utime(std::size_t k) { return 1'000'000 + static_cast<std::int64_t>(k) * 200'000; }
+std::int64_t step_utime(std::size_t k) {
+  return 1'000'000 + static_cast<std::int64_t>(k) * 200'000;
+}
 
 bool near(const pf::Pose2& p, const pf::Pose2& t) {
-  return std::hypot(p.x - t.x, p.y - t.y) < 0.3 && std::abs(pf::wrap_angle(p.theta - t.theta)) < 0.17;
+  return std::hypot(p.x - t.x, p.y - t.y) < 0.3 &&
+         std::abs(pf::wrap_angle(p.theta - t.theta)) < 0.17;
 }
 
 pf::ParticleFilterConfig config(int candidates) {
@@ -42,7 +45,8 @@ pf::ParticleFilterConfig config(int candidates) {
   c.seed = 5;
   c.update_min_d = 0.0;
   c.motion = {0.2, 0.2, 0.2, 0.2, 0.0, 0.0};  // the drawn world's odometry is noisier than Intel's
-  c.update_max_interval = 0.0;  // floors and timed updates off: see small_config() in test_particle_filter.cpp
+  c.update_max_interval =
+      0.0;  // floors and timed updates off: see small_config() in test_particle_filter.cpp
   c.measurement.sigma_hit = 0.2;
   c.max_beams = 60;
   c.global_candidates_per_particle = candidates;
@@ -104,7 +108,7 @@ TEST(LocalizerGlobalSearch, SensorResetRecoversFromKidnappingWithoutAllocating) 
   pf::ParticleFilterConfig c = config(30);
   c.alpha_slow = 0.001;
   c.alpha_fast = 0.1;
-  c.recovery_ratio = 0.01;     // no uniform injection: the reset alone must do it
+  c.recovery_ratio = 0.01;  // no uniform injection: the reset alone must do it
   c.sensor_reset_ratio = 0.6;
   pf::ParticleFilter f(c, world().view());
   f.init_gaussian(r.truth[0], Eigen::Vector3d(0.01, 0.01, 0.0025).asDiagonal());

@@ -16,7 +16,8 @@ namespace pf = sextant::particle_filter;
 namespace {
 
 // Same float arithmetic as the filter, bounds checked per endpoint.
-double oracle(const pf::MeasurementModel& m, double x, double y, double th, const std::vector<pf::BeamEndpoint>& beams) {
+double oracle(const pf::MeasurementModel& m, double x, double y, double th,
+              const std::vector<pf::BeamEndpoint>& beams) {
   const float inv_res = static_cast<float>(1.0 / m.resolution());
   const float c = static_cast<float>(std::cos(th)), s = static_cast<float>(std::sin(th));
   const float gx = static_cast<float>((x - m.origin_x()) / m.resolution()) + 1.0f;
@@ -28,7 +29,8 @@ double oracle(const pf::MeasurementModel& m, double x, double y, double th, cons
     const float px = gx + c * ex - s * ey, py = gy + s * ex + c * ey;
     const bool inside = px >= 1.0f && px < static_cast<float>(m.width() + 1) && py >= 1.0f &&
                         py < static_cast<float>(m.height() + 1);
-    sum += inside ? fixed(m.log_hit_at(static_cast<int>(px) - 1, static_cast<int>(py) - 1)) : fixed(m.log_p_outside());
+    sum += inside ? fixed(m.log_hit_at(static_cast<int>(px) - 1, static_cast<int>(py) - 1))
+                  : fixed(m.log_p_outside());
   }
   return static_cast<double>(sum) / pf::MeasurementModel::kLogScale;
 }
@@ -43,8 +45,8 @@ TEST(LocalizerLikelihoodLanes, MatchesBoundsCheckedLoopExactly) {
   std::uniform_real_distribution<float> ub(-6.0f, 6.0f);
   std::vector<pf::BeamEndpoint> beams;
   for (int b = 0; b < 45; ++b) beams.push_back({ub(rng), ub(rng)});
-  beams.push_back({80.0f, 0.0f});    // far off the map
-  beams.push_back({-1e6f, 3e5f});    // huge
+  beams.push_back({80.0f, 0.0f});  // far off the map
+  beams.push_back({-1e6f, 3e5f});  // huge
   for (const std::size_t n : {1u, 15u, 16u, 17u, 37u, 256u}) {
     std::vector<double> x(n), y(n), th(n), out(n, 0.0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -60,11 +62,13 @@ TEST(LocalizerLikelihoodLanes, MatchesBoundsCheckedLoopExactly) {
     }
     model.log_likelihood(x, y, th, beams, 0.0f, 0.0f, out);
     for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(x[i]) || !std::isfinite(th[i]) || std::abs(x[i]) > 1e9 || std::abs(y[i]) > 1e9) {
+      if (!std::isfinite(x[i]) || !std::isfinite(th[i]) || std::abs(x[i]) > 1e9 ||
+          std::abs(y[i]) > 1e9) {
         // Undefined pose: every endpoint lands on the border (outside value), nothing crashes.
-        EXPECT_DOUBLE_EQ(out[i], static_cast<double>(beams.size()) *
-                                     std::lround(model.log_p_outside() * pf::MeasurementModel::kLogScale) /
-                                     pf::MeasurementModel::kLogScale)
+        EXPECT_DOUBLE_EQ(out[i],
+                         static_cast<double>(beams.size()) *
+                             std::lround(model.log_p_outside() * pf::MeasurementModel::kLogScale) /
+                             pf::MeasurementModel::kLogScale)
             << "n " << n << " i " << i;
         continue;
       }

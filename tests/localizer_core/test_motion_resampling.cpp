@@ -34,7 +34,8 @@ TEST(LocalizerMotionModel, DecomposeAndApplyRoundTrip) {
 // commanded increment. Means within 5 sigma of 0; sample variances (relative std sqrt(2/n) ~
 // 0.32 %) within 2 % (> 6 sigma) of expect_var.
 template <class Error>
-void expect_sampled_moments(std::uint64_t seed, const std::array<double, 3>& expect_var, Error&& error) {
+void expect_sampled_moments(std::uint64_t seed, const std::array<double, 3>& expect_var,
+                            Error&& error) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   const int n = 200000;
@@ -71,16 +72,20 @@ TEST(LocalizerMotionModel, SampleMomentsMatchTable56) {
   EXPECT_NEAR(var.rot2, v_rot2, 1e-15);
 
   expect_sampled_moments(11, {v_rot1, v_trans, v_rot2}, [&](auto& normal, auto& rng) {
-    const pf::Pose2 p = pf::apply_odometry_delta(from, pf::sample_odometry_delta(d, var, normal, rng));
-    // Recover the perturbed (rot1, trans, rot2) from the sampled pose: the decomposition is invertible.
+    const pf::Pose2 p =
+        pf::apply_odometry_delta(from, pf::sample_odometry_delta(d, var, normal, rng));
+    // Recover the perturbed (rot1, trans, rot2) from the sampled pose: the decomposition is
+    // invertible.
     const pf::OdometryDelta r = pf::decompose_odometry(from, p);
-    return std::array<double, 3>{r.rot1 - d.rot1, r.trans - d.trans, pf::wrap_angle(r.rot2 - d.rot2)};
+    return std::array<double, 3>{r.rot1 - d.rot1, r.trans - d.trans,
+                                 pf::wrap_angle(r.rot2 - d.rot2)};
   });
 }
 
 TEST(LocalizerMotionModel, NoMotionNoNoise) {
   const pf::OdometryDelta d = pf::decompose_odometry({1, 1, 1}, {1, 1, 1});
-  const pf::OdometryDeltaVariance v = pf::odometry_delta_variance(d, {0.1, 0.1, 0.1, 0.1, 0.0, 0.0});
+  const pf::OdometryDeltaVariance v =
+      pf::odometry_delta_variance(d, {0.1, 0.1, 0.1, 0.1, 0.0, 0.0});
   EXPECT_EQ(v.rot1, 0.0);
   EXPECT_EQ(v.trans, 0.0);
   EXPECT_EQ(v.rot2, 0.0);
@@ -188,12 +193,12 @@ TEST(LocalizerOdometryBuffer, InterpolatesHoldsAndRejects) {
   EXPECT_NEAR(mid->x, 0.5, 1e-12);
   EXPECT_NEAR(mid->y, 1.0, 1e-12);
   EXPECT_NEAR(std::abs(mid->theta), M_PI, 1e-9);
-  EXPECT_FALSE(b.at(50, 0));             // before the oldest
-  EXPECT_FALSE(b.at(300, 50));           // too far after the newest
-  ASSERT_TRUE(b.at(240, 50));            // held
+  EXPECT_FALSE(b.at(50, 0));    // before the oldest
+  EXPECT_FALSE(b.at(300, 50));  // too far after the newest
+  ASSERT_TRUE(b.at(240, 50));   // held
   EXPECT_EQ(b.at(240, 50)->x, 1.0);
   b.push(300, {2, 2, 0});
-  b.push(400, {3, 2, 0});                // overwrites t=100
+  b.push(400, {3, 2, 0});  // overwrites t=100
   EXPECT_FALSE(b.at(150, 0));
   EXPECT_NEAR(b.at(350, 0)->x, 2.5, 1e-12);
 }

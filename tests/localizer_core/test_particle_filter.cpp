@@ -25,15 +25,20 @@ const lt::World& world() {
 }
 
 const SimRun& run() {
-  static const SimRun r = lt::make_sim_run(world(), 2024, {10.0, -3.0, 1.0});  // odom frame != map frame
+  static const SimRun r =
+      lt::make_sim_run(world(), 2024, {10.0, -3.0, 1.0});  // odom frame != map frame
   return r;
 }
 
 pf::ScanView view(const lt::Scan& s, std::int64_t utime) { return lt::scan_view(s, utime); }
 
-std::int64_t step_utime(std::size_t k) { return 1'000'000 + static_cast<std::int64_t>(k) * 200'000; }
+std::int64_t step_utime(std::size_t k) {
+  return 1'000'000 + static_cast<std::int64_t>(k) * 200'000;
+}
 
-double position_error(const pf::Estimate& e, const pf::Pose2& t) { return std::hypot(e.pose.x - t.x, e.pose.y - t.y); }
+double position_error(const pf::Estimate& e, const pf::Pose2& t) {
+  return std::hypot(e.pose.x - t.x, e.pose.y - t.y);
+}
 
 pf::ParticleFilterConfig small_config() {
   pf::ParticleFilterConfig c;
@@ -109,7 +114,8 @@ ClutterResult track_with_clutter(double beam_skip_distance) {
   std::vector<lt::Scan> scans = r.scans;
   for (auto& s : scans) {
     const std::size_t first = rng() % (s.ranges.size() - 50);
-    for (std::size_t i = first; i < first + 50; ++i) s.ranges[i] = static_cast<float>(0.4 + 0.8 * (rng() % 1000) / 1000.0);
+    for (std::size_t i = first; i < first + 50; ++i)
+      s.ranges[i] = static_cast<float>(0.4 + 0.8 * (rng() % 1000) / 1000.0);
   }
   pf::ParticleFilterConfig c = small_config();
   c.beam_skip_distance = beam_skip_distance;
@@ -138,8 +144,9 @@ TEST(LocalizerFilter, BeamSkippingDropsUnmappedReturnsWithoutAllocating) {
   EXPECT_EQ(off.skipped, 0u);
   EXPECT_GT(on.skipped, 0u);
   EXPECT_EQ(on.allocations, 0u);
-  std::printf("clutter: rmse off %.3f m (max %.3f) on %.3f m (max %.3f), %llu beams skipped\n", off.rmse, off.max_err,
-              on.rmse, on.max_err, static_cast<unsigned long long>(on.skipped));
+  std::printf("clutter: rmse off %.3f m (max %.3f) on %.3f m (max %.3f), %llu beams skipped\n",
+              off.rmse, off.max_err, on.rmse, on.max_err,
+              static_cast<unsigned long long>(on.skipped));
   EXPECT_LT(on.rmse, 0.1);
   EXPECT_LT(on.max_err, 0.3);
   EXPECT_LT(on.rmse, off.rmse);  // measured: 0.072 vs 0.129 m (max 0.285 vs 0.701 m)
@@ -252,7 +259,8 @@ TEST(LocalizerFilter, DefaultsRecoverFromKidnappingAndRecoveryOffDoesNot) {
     if (recovery) {
       EXPECT_GE(recovered_at, 0) << "never recovered";
       EXPECT_LE(recovered_at, 50);
-      EXPECT_GE(f.stats().global_candidate_searches, 1u);  // sensor resets (init_gaussian runs none)
+      EXPECT_GE(f.stats().global_candidate_searches,
+                1u);  // sensor resets (init_gaussian runs none)
     } else {
       EXPECT_LT(recovered_at, 0) << "recovered without recovery at " << recovered_at;
       EXPECT_EQ(f.stats().global_candidate_searches, 0u);
@@ -267,7 +275,8 @@ TEST(LocalizerFilter, ZeroAllocationsPerUpdateAtFullCapacity) {
     c.kld_sampling = kld;
     c.max_particles = 4000;
     c.resample_ess_fraction = 1.0;  // resample every update: the most work per step
-    c.global_candidates_per_particle = 1;  // a spread-out uniform set (the search is covered in test_global_search)
+    c.global_candidates_per_particle =
+        1;  // a spread-out uniform set (the search is covered in test_global_search)
     pf::ParticleFilter f(c, world().view());
     f.init_global();  // full capacity, many bins and clusters
     f.add_odometry(step_utime(0), r.odom[0]);
@@ -331,16 +340,19 @@ TEST(LocalizerFilter, BadInputIsCountedNotFatal) {
   bad[1] = s.range_max;
   bad[2] = -INFINITY;
   f.add_odometry(3000, pf::compose(r.odom[0], {0.5, 0, 0}));
-  EXPECT_EQ(f.update({3000, s.angle_min, s.angle_increment, 0.05f, s.range_max, bad}), pf::UpdateResult::kMotionOnly);
+  EXPECT_EQ(f.update({3000, s.angle_min, s.angle_increment, 0.05f, s.range_max, bad}),
+            pf::UpdateResult::kMotionOnly);
   EXPECT_EQ(f.stats().scans_no_valid_beams, 1u);
   EXPECT_GE(f.stats().beams_invalid, bad.size());
   // A NaN angle is no valid beam either.
   f.add_odometry(4000, pf::compose(r.odom[0], {1.0, 0, 0}));
-  EXPECT_EQ(f.update({4000, NAN, s.angle_increment, 0.05f, s.range_max, s.ranges}), pf::UpdateResult::kMotionOnly);
+  EXPECT_EQ(f.update({4000, NAN, s.angle_increment, 0.05f, s.range_max, s.ranges}),
+            pf::UpdateResult::kMotionOnly);
   // Oversized scan.
   std::vector<float> huge(5000, 1.0f);
   f.add_odometry(5000, pf::compose(r.odom[0], {1.5, 0, 0}));
-  EXPECT_EQ(f.update({5000, s.angle_min, s.angle_increment, 0.05f, s.range_max, huge}), pf::UpdateResult::kRejected);
+  EXPECT_EQ(f.update({5000, s.angle_min, s.angle_increment, 0.05f, s.range_max, huge}),
+            pf::UpdateResult::kRejected);
   EXPECT_EQ(f.stats().scans_too_large, 1u);
   // Stale scan (far after the newest odometry).
   EXPECT_EQ(f.update(view(s, 5000 + 10'000'000)), pf::UpdateResult::kRejected);
@@ -356,7 +368,8 @@ TEST(LocalizerFilter, NoMotionSkipsUpdate) {
   pf::ParticleFilter f(c, world().view());
   f.init_gaussian(r.truth[0], Eigen::Matrix3d::Identity() * 0.01);
   f.add_odometry(1000, r.odom[0]);
-  EXPECT_EQ(f.update(view(r.scans[0], 1000)), pf::UpdateResult::kUpdated);  // first update is forced
+  EXPECT_EQ(f.update(view(r.scans[0], 1000)),
+            pf::UpdateResult::kUpdated);  // first update is forced
   f.add_odometry(2000, pf::compose(r.odom[0], {0.1, 0, 0.1}));
   EXPECT_EQ(f.update(view(r.scans[0], 2000)), pf::UpdateResult::kNoMotion);
   f.add_odometry(3000, pf::compose(r.odom[0], {0.25, 0, 0.1}));
@@ -397,7 +410,8 @@ double heading_error_after_unseen_turn(bool defaults, std::size_t* allocations) 
   pf::ParticleFilter f(c, world().view());
   std::mt19937_64 rng(31);
   std::vector<lt::Scan> scans;
-  for (int k = 0; k < 60; ++k) scans.push_back(lt::simulate_scan(world(), k == 0 ? kTurnStart : turned, rng));
+  for (int k = 0; k < 60; ++k)
+    scans.push_back(lt::simulate_scan(world(), k == 0 ? kTurnStart : turned, rng));
   start_unseen_turn(f, scans[0]);
   sextant::AllocationScope scope;
   for (std::size_t k = 1; k < scans.size(); ++k) {  // 12 s at 5 Hz, odometry constant
@@ -414,8 +428,10 @@ TEST(LocalizerFilter, UnseenTurnIsFollowedAfterTheUpdateInterval) {
   const double on = heading_error_after_unseen_turn(true, &alloc_on);
   ASSERT_GT(pf::ParticleFilterConfig{}.update_max_interval, 0.0);
   ASSERT_GT(pf::OdometryMotionNoise{}.min_rotation_std, 0.0);
-  std::printf("heading error after an unseen 10 deg turn: %.2f deg motion-triggered only, %.2f deg with the defaults\n",
-              off * 180.0 / M_PI, on * 180.0 / M_PI);
+  std::printf(
+      "heading error after an unseen 10 deg turn: %.2f deg motion-triggered only, %.2f deg with "
+      "the defaults\n",
+      off * 180.0 / M_PI, on * 180.0 / M_PI);
   EXPECT_GT(off, 9.0 * M_PI / 180.0);  // no update ran: the old heading
   EXPECT_LT(on, 1.5 * M_PI / 180.0);
   EXPECT_EQ(alloc_off, 0u);
@@ -439,7 +455,8 @@ RefineTurnResult refine_after_unseen_turn(int refine_beams, double turn) {
   c.refine_beams = refine_beams;
   pf::ParticleFilter f(c, world().view());
   std::mt19937_64 rng(31);
-  const lt::Scan s0 = lt::simulate_scan(world(), kTurnStart, rng), s1 = lt::simulate_scan(world(), turned, rng);
+  const lt::Scan s0 = lt::simulate_scan(world(), kTurnStart, rng),
+                 s1 = lt::simulate_scan(world(), turned, rng);
   start_unseen_turn(f, s0);
   EXPECT_TRUE(f.estimate().localized);
   RefineTurnResult out;
@@ -468,13 +485,16 @@ TEST(LocalizerFilter, RefinedEstimateFollowsAnUnseenTurnBeforeTheNextUpdate) {
   const double turn = 8.0 * M_PI / 180.0;  // < refine_max_shift_theta (0.2 rad = 11.5 deg)
   const RefineTurnResult off = refine_after_unseen_turn(0, turn);
   const RefineTurnResult on = refine_after_unseen_turn(defaults.refine_beams, turn);
-  std::printf("unseen 8 deg turn, first scan: published heading error %.2f deg unrefined, %.2f deg refined\n",
-              off.heading_error * 180.0 / M_PI, on.heading_error * 180.0 / M_PI);
+  std::printf(
+      "unseen 8 deg turn, first scan: published heading error %.2f deg unrefined, %.2f deg "
+      "refined\n",
+      off.heading_error * 180.0 / M_PI, on.heading_error * 180.0 / M_PI);
   EXPECT_EQ(off.result, pf::UpdateResult::kNoMotion);
   EXPECT_EQ(on.result, pf::UpdateResult::kNoMotion);
   EXPECT_GT(off.heading_error, 7.0 * M_PI / 180.0);  // the old heading, carried by still odometry
-  EXPECT_LT(on.heading_error, 0.5 * M_PI / 180.0);   // scan noise 2 cm, 180 beams: well below a degree
-  EXPECT_EQ(on.theta, off.theta);                    // the particles are not touched
+  EXPECT_LT(on.heading_error,
+            0.5 * M_PI / 180.0);   // scan noise 2 cm, 180 beams: well below a degree
+  EXPECT_EQ(on.theta, off.theta);  // the particles are not touched
   EXPECT_EQ(on.allocations, 0u);
   // A turn beyond the bound: the published pose moves by at most refine_max_shift_theta.
   const RefineTurnResult far = refine_after_unseen_turn(defaults.refine_beams, 20.0 * M_PI / 180.0);
@@ -499,7 +519,8 @@ TEST(LocalizerFilter, RefinedEstimateIsTheScansBestFit) {
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     if (!(scan.ranges[i] < scan.range_max)) continue;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-    beams.push_back({static_cast<float>(scan.ranges[i] * std::cos(a)), static_cast<float>(scan.ranges[i] * std::sin(a))});
+    beams.push_back({static_cast<float>(scan.ranges[i] * std::cos(a)),
+                     static_cast<float>(scan.ranges[i] * std::sin(a))});
   }
   for (const int refine_beams : {0, pf::ParticleFilterConfig{}.refine_beams}) {
     pf::ParticleFilterConfig c = small_config();
@@ -517,8 +538,10 @@ TEST(LocalizerFilter, RefinedEstimateIsTheScansBestFit) {
     f.measurement_model().log_likelihood(xs, ys, ts, beams, 0.0f, 0.0f, score);
     const double e = position_error(f.estimate(), truth);
     const double eth = std::abs(pf::wrap_angle(est.theta - truth.theta));
-    std::printf("offset start 0.10 m / 3 deg, refine_beams %d: %.3f m %.2f deg, log-likelihood %.1f (truth %.1f)\n",
-                refine_beams, e, eth * 180.0 / M_PI, score[1], score[0]);
+    std::printf(
+        "offset start 0.10 m / 3 deg, refine_beams %d: %.3f m %.2f deg, log-likelihood %.1f (truth "
+        "%.1f)\n",
+        refine_beams, e, eth * 180.0 / M_PI, score[1], score[0]);
     if (refine_beams == 0) {
       EXPECT_LT(score[1], score[0]);  // the mean is not the best fit
       EXPECT_GT(eth, 2.0 * M_PI / 180.0);
@@ -595,8 +618,10 @@ TEST(LocalizerConfig, ValidateNamesTheField) {
   c.max_particles = 0;
   EXPECT_THROW(pf::ParticleFilter(c, world().view()), std::invalid_argument);
   std::vector<std::int8_t> all_occupied(100, 100);
-  EXPECT_THROW(pf::ParticleFilter({}, {10, 10, 0.1, 0, 0, all_occupied.data()}), std::invalid_argument);
-  EXPECT_THROW(pf::ParticleFilter({}, {0, 10, 0.1, 0, 0, all_occupied.data()}), std::invalid_argument);
+  EXPECT_THROW(pf::ParticleFilter({}, {10, 10, 0.1, 0, 0, all_occupied.data()}),
+               std::invalid_argument);
+  EXPECT_THROW(pf::ParticleFilter({}, {0, 10, 0.1, 0, 0, all_occupied.data()}),
+               std::invalid_argument);
 }
 
 }  // namespace

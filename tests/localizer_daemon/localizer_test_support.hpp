@@ -19,14 +19,17 @@
 namespace loctest {
 
 inline const std::string kOut = SEXTANT_TEST_OUTPUT_DIR;
-inline const std::string kLocalizer = std::string(SEXTANT_BINARY_DIR) + "/daemons/localizer/sextant-localizer";
+inline const std::string kLocalizer =
+    std::string(SEXTANT_BINARY_DIR) + "/daemons/localizer/sextant-localizer";
 inline const std::string kSim = std::string(SEXTANT_BINARY_DIR) + "/tools/simulator/sextant-sim";
-inline const std::string kPlayer = std::string(SEXTANT_BINARY_DIR) + "/tools/logplayer/sextant-logplayer";
+inline const std::string kPlayer =
+    std::string(SEXTANT_BINARY_DIR) + "/tools/logplayer/sextant-logplayer";
 
 // <output dir>/<test name>_<suffix>: no two test cases share a file.
 inline std::string path(const std::string& suffix) {
   std::filesystem::create_directories(kOut);
-  return kOut + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + suffix;
+  return kOut + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" +
+         suffix;
 }
 
 struct Event {
@@ -79,7 +82,8 @@ Event encode(const std::string& channel, const Msg& m, std::int64_t timestamp) {
 
 template <class Msg>
 bool decode(const Event& e, Msg& m) {
-  return m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) == static_cast<int>(e.data.size());
+  return m.decode(e.data.data(), 0, static_cast<int>(e.data.size())) ==
+         static_cast<int>(e.data.size());
 }
 
 inline std::string read_file(const std::string& p) {
@@ -104,13 +108,16 @@ inline bool make_sim(const std::string& log, const std::string& map_yaml, double
 inline const std::string kFilterArgs = " --max_particles 2000 --min_particles 500 --seed 7";
 
 // Initial-pose arguments from the first GROUND_TRUTH message.
-inline std::string init_args(const std::vector<Event>& events, double sigma_xy = 0.1, double sigma_theta = 0.05) {
+inline std::string init_args(const std::vector<Event>& events, double sigma_xy = 0.1,
+                             double sigma_theta = 0.05) {
   for (const Event& e : events) {
     sextant::pose2d_t p;
     if (e.channel == "GROUND_TRUTH" && decode(e, p)) {
       char buf[256];
-      std::snprintf(buf, sizeof buf, " --init pose --init_x %.17g --init_y %.17g --init_theta %.17g"
-                    " --init_sigma_xy %.17g --init_sigma_theta %.17g", p.x, p.y, p.theta, sigma_xy, sigma_theta);
+      std::snprintf(buf, sizeof buf,
+                    " --init pose --init_x %.17g --init_y %.17g --init_theta %.17g"
+                    " --init_sigma_xy %.17g --init_sigma_theta %.17g",
+                    p.x, p.y, p.theta, sigma_xy, sigma_theta);
       return buf;
     }
   }
@@ -137,8 +144,10 @@ struct TrackError {
   double rmse = 0.0, max = 0.0, heading_rmse = 0.0;
 };
 
-// POSE_ESTIMATE against GROUND_TRUTH of the same utime (the simulator writes truth at every scan time).
-inline TrackError track_error(const std::vector<Event>& truth_log, const std::vector<Event>& out_log,
+// POSE_ESTIMATE against GROUND_TRUTH of the same utime (the simulator writes truth at every scan
+// time).
+inline TrackError track_error(const std::vector<Event>& truth_log,
+                              const std::vector<Event>& out_log,
                               std::int64_t skip_before_utime = 0) {
   std::vector<sextant::pose2d_t> truth;
   for (const Event& e : truth_log) {

@@ -17,9 +17,10 @@
 using namespace loctest;
 
 namespace {
-// The map cut into side x side tiles, zlib-compressed (as the mapper sends them), in shuffled order.
-std::vector<Event> map_tiles(const sextant::map_io::GridMap& m, int side, std::int64_t map_utime, std::int64_t stamp,
-                             std::uint64_t shuffle_seed) {
+// The map cut into side x side tiles, zlib-compressed (as the mapper sends them), in shuffled
+// order.
+std::vector<Event> map_tiles(const sextant::map_io::GridMap& m, int side, std::int64_t map_utime,
+                             std::int64_t stamp, std::uint64_t shuffle_seed) {
   std::vector<Event> out;
   const int cols = (m.width + side - 1) / side, rows = (m.height + side - 1) / side;
   for (int tr = 0; tr < rows; ++tr)
@@ -41,10 +42,13 @@ std::vector<Event> map_tiles(const sextant::map_io::GridMap& m, int side, std::i
       t.tile_count = rows * cols;
       std::vector<std::uint8_t> raw;
       for (int r = 0; r < t.tile_height; ++r)
-        for (int c = 0; c < t.tile_width; ++c) raw.push_back(static_cast<std::uint8_t>(m.at(t.tile_col + c, t.tile_row + r)));
+        for (int c = 0; c < t.tile_width; ++c)
+          raw.push_back(static_cast<std::uint8_t>(m.at(t.tile_col + c, t.tile_row + r)));
       uLongf n = compressBound(static_cast<uLong>(raw.size()));
       t.data.resize(n);
-      EXPECT_EQ(compress2(t.data.data(), &n, raw.data(), static_cast<uLong>(raw.size()), Z_BEST_SPEED), Z_OK);
+      EXPECT_EQ(
+          compress2(t.data.data(), &n, raw.data(), static_cast<uLong>(raw.size()), Z_BEST_SPEED),
+          Z_OK);
       t.data.resize(n);
       t.data_size = static_cast<std::int32_t>(n);
       t.compression = sextant::occupancy_grid_t::COMPRESSION_ZLIB;
@@ -64,7 +68,8 @@ std::vector<Event> channel_events(const std::vector<Event>& log, const std::stri
 }  // namespace
 
 TEST(LocalizerInputs, MapFromTilesGivesTheSameOutputAsTheMapFile) {
-  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
+  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim))
+    GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
   const std::string sim = path("sim.lcm"), sim_map = path("sim_map.yaml"), map = path("map.yaml");
   ASSERT_TRUE(make_sim(sim, sim_map, 15.0)) << read_file(sim + ".txt");
   sextant::map_io::GridMap m;
@@ -86,17 +91,25 @@ TEST(LocalizerInputs, MapFromTilesGivesTheSameOutputAsTheMapFile) {
   log.insert(log.end(), stale.begin(), stale.begin() + 3);
   const auto tiles = map_tiles(m, 256, 2, t0, 4);
   log.insert(log.end(), tiles.begin(), tiles.end());
-  log.insert(log.end(), tiles.begin(), tiles.begin() + 2);  // re-sent tiles of the completed version
+  log.insert(log.end(), tiles.begin(),
+             tiles.begin() + 2);  // re-sent tiles of the completed version
   log.insert(log.end(), in.begin(), in.end());
   const std::string tile_log = path("tiles_in.lcm");
   write_log(tile_log, log);
 
   const std::string common = kFilterArgs + init_args(in);
-  const std::string out_file = path("file.lcm"), out_tiles = path("tiles.lcm"), out_small = path("small.lcm");
-  ASSERT_EQ(run(kLocalizer + " --map '" + map + "' --replay_in '" + sim + "' --replay_out '" + out_file + "'" + common,
-                out_file + ".txt"), 0) << read_file(out_file + ".txt");
-  ASSERT_EQ(run(kLocalizer + " --replay_in '" + tile_log + "' --replay_out '" + out_tiles + "'" + common,
-                out_tiles + ".txt"), 0) << read_file(out_tiles + ".txt");
+  const std::string out_file = path("file.lcm"), out_tiles = path("tiles.lcm"),
+                    out_small = path("small.lcm");
+  ASSERT_EQ(run(kLocalizer + " --map '" + map + "' --replay_in '" + sim + "' --replay_out '" +
+                    out_file + "'" + common,
+                out_file + ".txt"),
+            0)
+      << read_file(out_file + ".txt");
+  ASSERT_EQ(
+      run(kLocalizer + " --replay_in '" + tile_log + "' --replay_out '" + out_tiles + "'" + common,
+          out_tiles + ".txt"),
+      0)
+      << read_file(out_tiles + ".txt");
   const auto a = channel_events(read_log(out_file), "POSE_ESTIMATE");
   const auto b = channel_events(read_log(out_tiles), "POSE_ESTIMATE");
   ASSERT_GT(a.size(), 100u);
@@ -111,7 +124,8 @@ TEST(LocalizerInputs, MapFromTilesGivesTheSameOutputAsTheMapFile) {
 
   // A new version mid-run (the mapper re-publishing an updated map): the filter is rebuilt and,
   // being localized, re-seeded around its estimate; it keeps tracking.
-  std::vector<Event> relog(log.begin(), log.begin() + static_cast<std::ptrdiff_t>(log.size() - in.size()));
+  std::vector<Event> relog(log.begin(),
+                           log.begin() + static_cast<std::ptrdiff_t>(log.size() - in.size()));
   const std::size_t half = in.size() / 2;
   relog.insert(relog.end(), in.begin(), in.begin() + static_cast<std::ptrdiff_t>(half));
   const auto v3 = map_tiles(m, 256, 3, in[half].timestamp, 5);
@@ -119,7 +133,10 @@ TEST(LocalizerInputs, MapFromTilesGivesTheSameOutputAsTheMapFile) {
   relog.insert(relog.end(), in.begin() + static_cast<std::ptrdiff_t>(half), in.end());
   const std::string relog_in = path("relog_in.lcm"), out_re = path("relog.lcm");
   write_log(relog_in, relog);
-  ASSERT_EQ(run(kLocalizer + " --replay_in '" + relog_in + "' --replay_out '" + out_re + "'" + common, out_re + ".txt"), 0)
+  ASSERT_EQ(
+      run(kLocalizer + " --replay_in '" + relog_in + "' --replay_out '" + out_re + "'" + common,
+          out_re + ".txt"),
+      0)
       << read_file(out_re + ".txt");
   const auto re = read_log(out_re);
   ASSERT_TRUE(last_status(re, st));
@@ -130,20 +147,27 @@ TEST(LocalizerInputs, MapFromTilesGivesTheSameOutputAsTheMapFile) {
   EXPECT_LT(re_err.rmse, 0.10);
 
   // A limit below the map's size: every version rejected and reported, no estimate, no crash.
-  ASSERT_EQ(run(kLocalizer + " --replay_in '" + tile_log + "' --replay_out '" + out_small + "' --map_max_cells 100000" +
-                    common, out_small + ".txt"), 0) << read_file(out_small + ".txt");
+  ASSERT_EQ(run(kLocalizer + " --replay_in '" + tile_log + "' --replay_out '" + out_small +
+                    "' --map_max_cells 100000" + common,
+                out_small + ".txt"),
+            0)
+      << read_file(out_small + ".txt");
   const auto small = read_log(out_small);
   EXPECT_TRUE(channel_events(small, "POSE_ESTIMATE").empty());
   ASSERT_TRUE(last_status(small, st));
   EXPECT_EQ(detail_value(st.detail, "map_versions_too_large"), 2) << st.detail;
-  EXPECT_EQ(detail_value(st.detail, "map_tiles_rejected"), static_cast<long>(3 + tiles.size() + 2)) << st.detail;
-  EXPECT_EQ(detail_value(st.detail, "scans_no_map"), static_cast<long>(channel_events(in, "LIDAR_FRONT").size()));
+  EXPECT_EQ(detail_value(st.detail, "map_tiles_rejected"), static_cast<long>(3 + tiles.size() + 2))
+      << st.detail;
+  EXPECT_EQ(detail_value(st.detail, "scans_no_map"),
+            static_cast<long>(channel_events(in, "LIDAR_FRONT").size()));
   EXPECT_NE(st.last_error.find("exceeds map_max_cells"), std::string::npos) << st.last_error;
 }
 
 TEST(LocalizerInputs, BadInputIsCountedAndInitialPoseReinitialises) {
-  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
-  const std::string sim = path("sim.lcm"), map = path("map.yaml"), bad_log = path("bad_in.lcm"), out = path("out.lcm");
+  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim))
+    GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
+  const std::string sim = path("sim.lcm"), map = path("map.yaml"), bad_log = path("bad_in.lcm"),
+                    out = path("out.lcm");
   ASSERT_TRUE(make_sim(sim, map, 20.0)) << read_file(sim + ".txt");
   const auto in = read_log(sim);
   std::vector<Event> log;
@@ -164,7 +188,7 @@ TEST(LocalizerInputs, BadInputIsCountedAndInitialPoseReinitialises) {
       log.push_back(encode("ODOMETRY", bad, e.timestamp));  // time going backwards
       Event cut = e;
       cut.data.resize(cut.data.size() / 2);
-      log.push_back(cut);                                   // truncated payload: decode error
+      log.push_back(cut);  // truncated payload: decode error
     }
     if (e.channel == "LIDAR_FRONT") {
       ++scans;
@@ -174,7 +198,8 @@ TEST(LocalizerInputs, BadInputIsCountedAndInitialPoseReinitialises) {
         sextant::laser_scan_t big = s;
         big.utime += 1000;
         big.nranges = 1200;
-        big.angle_increment = s.angle_increment * static_cast<float>(s.nranges) / 1200.0f;  // same field of view
+        big.angle_increment =
+            s.angle_increment * static_cast<float>(s.nranges) / 1200.0f;  // same field of view
         big.ranges.assign(1200, 3.0f);
         log.push_back(encode("LIDAR_FRONT", big, e.timestamp));
       }
@@ -215,18 +240,23 @@ TEST(LocalizerInputs, BadInputIsCountedAndInitialPoseReinitialises) {
   sextant::pose2d_t t0;
   for (const Event& e : in)
     if (e.channel == "GROUND_TRUTH" && decode(e, t0)) break;
-  const std::string wrong_start = " --init pose --init_x " + std::to_string(t0.x + 2.0) + " --init_y " +
-                                  std::to_string(t0.y) + " --init_sigma_xy 0.1 --init_sigma_theta 0.05";
+  const std::string wrong_start = " --init pose --init_x " + std::to_string(t0.x + 2.0) +
+                                  " --init_y " + std::to_string(t0.y) +
+                                  " --init_sigma_xy 0.1 --init_sigma_theta 0.05";
   const std::string args = " --map '" + map + "'" + wrong_start + kFilterArgs;
-  ASSERT_EQ(run(kLocalizer + args + " --replay_in '" + bad_log + "' --replay_out '" + out + "'", out + ".txt"), 0)
+  ASSERT_EQ(run(kLocalizer + args + " --replay_in '" + bad_log + "' --replay_out '" + out + "'",
+                out + ".txt"),
+            0)
       << read_file(out + ".txt");
   std::vector<Event> control_log;
   for (const Event& e : log)
     if (e.channel != "INITIAL_POSE") control_log.push_back(e);
   const std::string control_in = path("control_in.lcm"), control_out = path("control_out.lcm");
   write_log(control_in, control_log);
-  ASSERT_EQ(run(kLocalizer + args + " --replay_in '" + control_in + "' --replay_out '" + control_out + "'",
-                control_out + ".txt"), 0);
+  ASSERT_EQ(run(kLocalizer + args + " --replay_in '" + control_in + "' --replay_out '" +
+                    control_out + "'",
+                control_out + ".txt"),
+            0);
   const TrackError lost = track_error(in, read_log(control_out), reinit_utime + 1);
   EXPECT_GT(lost.rmse, 0.5) << "the control run should be lost without INITIAL_POSE";
   const auto o = read_log(out);
@@ -235,7 +265,7 @@ TEST(LocalizerInputs, BadInputIsCountedAndInitialPoseReinitialises) {
   const std::string& d = st.detail;
   EXPECT_EQ(detail_value(d, "odometry_nonfinite"), 1) << d;
   EXPECT_EQ(detail_value(d, "odometry_backwards"), 1) << d;
-  EXPECT_EQ(detail_value(d, "scans_rejected"), 2) << d;   // oversize + backwards
+  EXPECT_EQ(detail_value(d, "scans_rejected"), 2) << d;  // oversize + backwards
   const long no_beams = detail_value(d, "scans_no_beams");
   EXPECT_GE(no_beams, 1) << d;
   EXPECT_LE(no_beams, 3) << d;
@@ -243,9 +273,17 @@ TEST(LocalizerInputs, BadInputIsCountedAndInitialPoseReinitialises) {
   EXPECT_EQ(detail_value(d, "initial_poses_bad"), 2) << d;
   EXPECT_EQ(detail_value(d, "drops"), 6 + no_beams) << d;
   for (const auto& c : st.channels) {
-    if (c.channel == "ODOMETRY") { EXPECT_EQ(c.dropped, 3); EXPECT_EQ(c.decode_errors, 1); }
-    if (c.channel == "LIDAR_FRONT") { EXPECT_EQ(c.dropped, 2 + no_beams); EXPECT_EQ(c.decode_errors, 0); }
-    if (c.channel == "INITIAL_POSE") { EXPECT_EQ(c.dropped, 2); }
+    if (c.channel == "ODOMETRY") {
+      EXPECT_EQ(c.dropped, 3);
+      EXPECT_EQ(c.decode_errors, 1);
+    }
+    if (c.channel == "LIDAR_FRONT") {
+      EXPECT_EQ(c.dropped, 2 + no_beams);
+      EXPECT_EQ(c.decode_errors, 0);
+    }
+    if (c.channel == "INITIAL_POSE") {
+      EXPECT_EQ(c.dropped, 2);
+    }
   }
   EXPECT_EQ(st.steady_state_allocations, 0) << d;
   EXPECT_EQ(detail_value(d, "localized"), 1) << d;
@@ -257,23 +295,27 @@ TEST(LocalizerInputs, BadInputIsCountedAndInitialPoseReinitialises) {
 TEST(LocalizerInputs, BadMapFileIsAConfigurationErrorNamingFileAndField) {
   if (!std::filesystem::exists(kLocalizer)) GTEST_SKIP() << "missing " << kLocalizer;
   const std::string yaml = path("map.yaml"), pgm = path("map.pgm"), log = path("stderr.txt");
-  std::ofstream(pgm, std::ios::binary) << "P5\n100 50\n255\n" << std::string(4000, '\xfe');  // 5000 bytes promised
+  std::ofstream(pgm, std::ios::binary) << "P5\n100 50\n255\n"
+                                       << std::string(4000, '\xfe');  // 5000 bytes promised
   std::ofstream(yaml) << "image: " << std::filesystem::path(pgm).filename().string()
                       << "\nresolution: 0.05\norigin: [0, 0, 0]\n";
   EXPECT_EQ(run(kLocalizer + " --map '" + yaml + "'", log), 2);
   std::string err = read_file(log);
   EXPECT_NE(err.find("map.pgm"), std::string::npos) << err;
   EXPECT_NE(err.find("100x50"), std::string::npos) << err;
-  std::ofstream(yaml) << "image: " << std::filesystem::path(pgm).filename().string() << "\norigin: [0, 0, 0]\n";
+  std::ofstream(yaml) << "image: " << std::filesystem::path(pgm).filename().string()
+                      << "\norigin: [0, 0, 0]\n";
   EXPECT_EQ(run(kLocalizer + " --map '" + yaml + "'", log), 2);
   err = read_file(log);
   EXPECT_NE(err.find("map.yaml"), std::string::npos) << err;
   EXPECT_NE(err.find("'resolution'"), std::string::npos) << err;
   // Finite but absurd resolution / origin (a corrupt file, not a map).
-  const std::pair<const char*, const char*> absurd[] = {{"resolution: 5e-324\norigin: [0, 0, 0]\n", "'resolution'"},
-                                                        {"resolution: 0.05\norigin: [1e308, 0, 0]\n", "'origin'"}};
+  const std::pair<const char*, const char*> absurd[] = {
+      {"resolution: 5e-324\norigin: [0, 0, 0]\n", "'resolution'"},
+      {"resolution: 0.05\norigin: [1e308, 0, 0]\n", "'origin'"}};
   for (const auto& [bad, field] : absurd) {
-    std::ofstream(yaml) << "image: " << std::filesystem::path(pgm).filename().string() << "\n" << bad;
+    std::ofstream(yaml) << "image: " << std::filesystem::path(pgm).filename().string() << "\n"
+                        << bad;
     EXPECT_EQ(run(kLocalizer + " --map '" + yaml + "'", log), 2) << bad;
     err = read_file(log);
     EXPECT_NE(err.find("map.yaml:"), std::string::npos) << err;

@@ -5,7 +5,6 @@
 
 #include <deque>
 #include <limits>
-
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/odometry2d_t.hpp>
 #include <sextant/particle_set_t.hpp>
@@ -22,14 +21,18 @@ constexpr double kSimSeconds = 60.0;
 }
 
 TEST(LocalizerLockstep, TwoRunsAreByteIdenticalAndTrackGroundTruth) {
-  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
-  const std::string sim = path("sim.lcm"), map = path("map.yaml"), out1 = path("out1.lcm"), out2 = path("out2.lcm");
+  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim))
+    GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
+  const std::string sim = path("sim.lcm"), map = path("map.yaml"), out1 = path("out1.lcm"),
+                    out2 = path("out2.lcm");
   ASSERT_TRUE(make_sim(sim, map, kSimSeconds)) << read_file(sim + ".txt");
   const auto in = read_log(sim);
-  const std::string args = " --map '" + map + "' --replay_in '" + sim + "'" + kFilterArgs + init_args(in) +
-                           " --particles_period 2";
-  ASSERT_EQ(run(kLocalizer + args + " --replay_out '" + out1 + "'", out1 + ".txt"), 0) << read_file(out1 + ".txt");
-  ASSERT_EQ(run(kLocalizer + args + " --replay_out '" + out2 + "'", out2 + ".txt"), 0) << read_file(out2 + ".txt");
+  const std::string args = " --map '" + map + "' --replay_in '" + sim + "'" + kFilterArgs +
+                           init_args(in) + " --particles_period 2";
+  ASSERT_EQ(run(kLocalizer + args + " --replay_out '" + out1 + "'", out1 + ".txt"), 0)
+      << read_file(out1 + ".txt");
+  ASSERT_EQ(run(kLocalizer + args + " --replay_out '" + out2 + "'", out2 + ".txt"), 0)
+      << read_file(out2 + ".txt");
   const std::string b1 = read_file(out1);
   ASSERT_GT(b1.size(), 10000u);
   EXPECT_TRUE(b1 == read_file(out2)) << "lockstep outputs differ";
@@ -71,13 +74,14 @@ TEST(LocalizerLockstep, TwoRunsAreByteIdenticalAndTrackGroundTruth) {
       localized_sets += ps.localized;
     }
   }
-  EXPECT_NEAR(static_cast<double>(particle_sets), kSimSeconds / 2.0, 2.0);  // every particles_period = 2 s
+  EXPECT_NEAR(static_cast<double>(particle_sets), kSimSeconds / 2.0,
+              2.0);  // every particles_period = 2 s
   const TrackError err = track_error(in, out);
   EXPECT_EQ(err.poses, scans);  // one estimate per scan (none dropped in a clean log)
   EXPECT_EQ(err.matched, scans);
   // Measured: RMSE 0.0?? m, max 0.?? m (printed below); bound stated in the README.
-  std::printf("sim %g s, %zu scans: translation RMSE %.4f m, max %.4f m, heading RMSE %.3f deg\n", kSimSeconds,
-              err.matched, err.rmse, err.max, err.heading_rmse * 180.0 / M_PI);
+  std::printf("sim %g s, %zu scans: translation RMSE %.4f m, max %.4f m, heading RMSE %.3f deg\n",
+              kSimSeconds, err.matched, err.rmse, err.max, err.heading_rmse * 180.0 / M_PI);
   EXPECT_LT(err.rmse, 0.10);
   EXPECT_LT(err.max, 0.30);
   EXPECT_LT(err.heading_rmse, 2.0 * M_PI / 180.0);
@@ -94,7 +98,9 @@ TEST(LocalizerLockstep, TwoRunsAreByteIdenticalAndTrackGroundTruth) {
   int running = 0;
   for (const Event& e : out) {
     sextant::daemon_status_t s;
-    if (e.channel == "SEXTANT_STATUS" && decode(e, s) && s.state == sextant::daemon_status_t::STATE_RUNNING) ++running;
+    if (e.channel == "SEXTANT_STATUS" && decode(e, s) &&
+        s.state == sextant::daemon_status_t::STATE_RUNNING)
+      ++running;
   }
   EXPECT_GT(running, 0);
 }
@@ -103,8 +109,10 @@ TEST(LocalizerLockstep, TwoRunsAreByteIdenticalAndTrackGroundTruth) {
 // publishes its first estimates long after the allocation warm-up: those first publishes must
 // not allocate either (the runtime sizes each output's encode buffer at start).
 TEST(LocalizerLockstep, StartingHalfWayAllocatesNothing) {
-  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
-  const std::string sim = path("sim_late.lcm"), map = path("map_late.yaml"), out = path("out_late_start.lcm");
+  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim))
+    GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
+  const std::string sim = path("sim_late.lcm"), map = path("map_late.yaml"),
+                    out = path("out_late_start.lcm");
   ASSERT_TRUE(make_sim(sim, map, kSimSeconds)) << read_file(sim + ".txt");
   const auto in = read_log(sim);
   std::vector<sextant::pose2d_t> truth;
@@ -116,11 +124,12 @@ TEST(LocalizerLockstep, StartingHalfWayAllocatesNothing) {
   const sextant::pose2d_t& t0 = truth[truth.size() / 2];
   char init[320];
   std::snprintf(init, sizeof init,
-                " --start_utime %lld --init pose --init_x %.17g --init_y %.17g --init_theta %.17g --init_sigma_xy 0.1"
+                " --start_utime %lld --init pose --init_x %.17g --init_y %.17g --init_theta %.17g "
+                "--init_sigma_xy 0.1"
                 " --init_sigma_theta 0.05",
                 static_cast<long long>(t0.utime), t0.x, t0.y, t0.theta);
-  ASSERT_EQ(run(kLocalizer + " --map '" + map + "' --replay_in '" + sim + "' --replay_out '" + out + "'" + kFilterArgs +
-                    init,
+  ASSERT_EQ(run(kLocalizer + " --map '" + map + "' --replay_in '" + sim + "' --replay_out '" + out +
+                    "'" + kFilterArgs + init,
                 out + ".txt"),
             0)
       << read_file(out + ".txt");
@@ -135,12 +144,13 @@ TEST(LocalizerLockstep, StartingHalfWayAllocatesNothing) {
 }
 
 TEST(LocalizerLockstep, OutputEqualsTheCoreDrivenDirectly) {
-  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim)) GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
+  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim))
+    GTEST_SKIP() << "missing " << kLocalizer << " or " << kSim;
   const std::string sim = path("sim.lcm"), map_yaml = path("map.yaml"), out_file = path("out.lcm");
   ASSERT_TRUE(make_sim(sim, map_yaml, 20.0)) << read_file(sim + ".txt");
   const auto in = read_log(sim);
-  ASSERT_EQ(run(kLocalizer + " --map '" + map_yaml + "' --replay_in '" + sim + "' --replay_out '" + out_file + "'" +
-                    kFilterArgs + init_args(in, 0.2, 0.1),
+  ASSERT_EQ(run(kLocalizer + " --map '" + map_yaml + "' --replay_in '" + sim + "' --replay_out '" +
+                    out_file + "'" + kFilterArgs + init_args(in, 0.2, 0.1),
                 out_file + ".txt"),
             0)
       << read_file(out_file + ".txt");
@@ -152,13 +162,15 @@ TEST(LocalizerLockstep, OutputEqualsTheCoreDrivenDirectly) {
   cfg.max_particles = 2000;
   cfg.min_particles = 500;
   cfg.seed = 7;
-  pf::ParticleFilter f(cfg, {map.width, map.height, map.resolution, map.origin_x, map.origin_y, map.cells.data()});
+  pf::ParticleFilter f(
+      cfg, {map.width, map.height, map.resolution, map.origin_x, map.origin_y, map.cells.data()});
   sextant::pose2d_t truth0;
   bool have_truth = false;
   for (const Event& e : in)
     if (!have_truth && e.channel == "GROUND_TRUTH") have_truth = decode(e, truth0);
   ASSERT_TRUE(have_truth);
-  f.init_gaussian({truth0.x, truth0.y, truth0.theta}, Eigen::Vector3d(0.2 * 0.2, 0.2 * 0.2, 0.1 * 0.1).asDiagonal());
+  f.init_gaussian({truth0.x, truth0.y, truth0.theta},
+                  Eigen::Vector3d(0.2 * 0.2, 0.2 * 0.2, 0.1 * 0.1).asDiagonal());
   std::vector<sextant::pose2d_t> expected;
   for (const Event& e : in) {
     if (e.channel == "ODOMETRY") {
@@ -168,7 +180,8 @@ TEST(LocalizerLockstep, OutputEqualsTheCoreDrivenDirectly) {
     } else if (e.channel == "LIDAR_FRONT") {
       sextant::laser_scan_t s;
       ASSERT_TRUE(decode(e, s));
-      const pf::ScanView v{s.utime, s.angle_min, s.angle_increment, s.range_min, s.range_max, s.ranges};
+      const pf::ScanView v{s.utime,     s.angle_min, s.angle_increment,
+                           s.range_min, s.range_max, s.ranges};
       if (f.update(v) == pf::UpdateResult::kRejected) continue;
       sextant::pose2d_t p{};
       const pf::Pose2 q = f.pose_at(s.utime);
@@ -210,15 +223,16 @@ std::vector<sextant::pose2d_t> estimates(const std::vector<Event>& log) {
   return got;
 }
 
-void expect_same_estimates(const std::vector<sextant::pose2d_t>& got, const std::vector<sextant::pose2d_t>& want,
-                           const std::string& what) {
+void expect_same_estimates(const std::vector<sextant::pose2d_t>& got,
+                           const std::vector<sextant::pose2d_t>& want, const std::string& what) {
   ASSERT_EQ(got.size(), want.size()) << what;
   for (std::size_t i = 0; i < got.size(); ++i) {
     ASSERT_EQ(got[i].utime, want[i].utime) << what << " " << i;
     ASSERT_EQ(got[i].x, want[i].x) << what << " " << i;  // bit-exact: same calls in the same order
     ASSERT_EQ(got[i].y, want[i].y) << what << " " << i;
     ASSERT_EQ(got[i].theta, want[i].theta) << what << " " << i;
-    for (int k = 0; k < 9; ++k) ASSERT_EQ(got[i].cov[k], want[i].cov[k]) << what << " " << i << " cov " << k;
+    for (int k = 0; k < 9; ++k)
+      ASSERT_EQ(got[i].cov[k], want[i].cov[k]) << what << " " << i << " cov " << k;
   }
 }
 
@@ -233,14 +247,18 @@ void expect_same_estimates(const std::vector<sextant::pose2d_t>& got, const std:
 // gives the same estimates; with room for only 4 waiting scans it does not, and the output is
 // again the core's driven that way. Without the wait (the default) no scan is held.
 TEST(LocalizerLockstep, RunsOnIcpOdometry) {
-  const std::string icp = std::string(SEXTANT_BINARY_DIR) + "/daemons/icp_odometry/sextant-icp-odometry";
-  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim) || !std::filesystem::exists(icp))
+  const std::string icp =
+      std::string(SEXTANT_BINARY_DIR) + "/daemons/icp_odometry/sextant-icp-odometry";
+  if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim) ||
+      !std::filesystem::exists(icp))
     GTEST_SKIP() << "missing " << kLocalizer << ", " << kSim << " or " << icp;
   const std::string sim = path("sim.lcm"), map_yaml = path("map.yaml"), icp_out = path("icp.lcm"),
                     late = path("icp_late.lcm"), out1 = path("out1.lcm"), out2 = path("out2.lcm"),
-                    out_late = path("out_late.lcm"), out_late4 = path("out_late4.lcm"), lag = path("lag.lcm");
+                    out_late = path("out_late.lcm"), out_late4 = path("out_late4.lcm"),
+                    lag = path("lag.lcm");
   ASSERT_TRUE(make_sim(sim, map_yaml, 30.0)) << read_file(sim + ".txt");
-  ASSERT_EQ(run(icp + " --replay_in '" + sim + "' --replay_out '" + icp_out + "' --replay_passthrough true",
+  ASSERT_EQ(run(icp + " --replay_in '" + sim + "' --replay_out '" + icp_out +
+                    "' --replay_passthrough true",
                 icp_out + ".txt"),
             0)
       << read_file(icp_out + ".txt");
@@ -271,18 +289,21 @@ TEST(LocalizerLockstep, RunsOnIcpOdometry) {
   }
   write_log(late, delayed);
 
-  const std::string args =
-      " --map '" + map_yaml + "' --odom_in ICP_ODOMETRY" + kFilterArgs + init_args(sim_log, 0.2, 0.1);
+  const std::string args = " --map '" + map_yaml + "' --odom_in ICP_ODOMETRY" + kFilterArgs +
+                           init_args(sim_log, 0.2, 0.1);
   const std::string wait = " --scan_wait_for_odometry true";
-  auto localize = [&](const std::string& input, const std::string& extra, const std::string& output) {
-    return run(kLocalizer + args + extra + " --replay_in '" + input + "' --replay_out '" + output + "'",
-               output + ".txt");
+  auto localize = [&](const std::string& input, const std::string& extra,
+                      const std::string& output) {
+    return run(
+        kLocalizer + args + extra + " --replay_in '" + input + "' --replay_out '" + output + "'",
+        output + ".txt");
   };
   ASSERT_EQ(localize(icp_out, wait, out1), 0) << read_file(out1 + ".txt");
   ASSERT_EQ(localize(icp_out, wait, out2), 0) << read_file(out2 + ".txt");
   EXPECT_TRUE(read_file(out1) == read_file(out2)) << "lockstep outputs differ";
   ASSERT_EQ(localize(late, wait, out_late), 0) << read_file(out_late + ".txt");
-  ASSERT_EQ(localize(late, wait + " --scan_wait_max_scans 4", out_late4), 0) << read_file(out_late4 + ".txt");
+  ASSERT_EQ(localize(late, wait + " --scan_wait_max_scans 4", out_late4), 0)
+      << read_file(out_late4 + ".txt");
   ASSERT_EQ(localize(icp_out, "", lag), 0) << read_file(lag + ".txt");
 
   // The core, fed from a log the way the daemon is meant to: ICP_ODOMETRY into the buffer, the
@@ -301,14 +322,17 @@ TEST(LocalizerLockstep, RunsOnIcpOdometry) {
     cfg.max_particles = 2000;
     cfg.min_particles = 500;
     cfg.seed = 7;
-    pf::ParticleFilter f(cfg, {map.width, map.height, map.resolution, map.origin_x, map.origin_y, map.cells.data()});
-    f.init_gaussian({truth0.x, truth0.y, truth0.theta}, Eigen::Vector3d(0.2 * 0.2, 0.2 * 0.2, 0.1 * 0.1).asDiagonal());
+    pf::ParticleFilter f(
+        cfg, {map.width, map.height, map.resolution, map.origin_x, map.origin_y, map.cells.data()});
+    f.init_gaussian({truth0.x, truth0.y, truth0.theta},
+                    Eigen::Vector3d(0.2 * 0.2, 0.2 * 0.2, 0.1 * 0.1).asDiagonal());
     std::vector<sextant::pose2d_t> expected;
     std::deque<sextant::laser_scan_t> waiting;
     std::int64_t newest_odometry = -1;
     auto use_oldest = [&] {
       const sextant::laser_scan_t& s = waiting.front();
-      const pf::ScanView v{s.utime, s.angle_min, s.angle_increment, s.range_min, s.range_max, s.ranges};
+      const pf::ScanView v{s.utime,     s.angle_min, s.angle_increment,
+                           s.range_min, s.range_max, s.ranges};
       if (f.update(v) != pf::UpdateResult::kRejected) {
         sextant::pose2d_t p{};
         const pf::Pose2 q = f.pose_at(s.utime);
@@ -332,7 +356,8 @@ TEST(LocalizerLockstep, RunsOnIcpOdometry) {
         sextant::laser_scan_t s;
         if (!decode(e, s)) continue;
         if (waiting.size() == capacity) use_oldest();
-        waiting.push_back(s);  // every scan here is newer than the newest odometry, or behind one that is
+        waiting.push_back(
+            s);  // every scan here is newer than the newest odometry, or behind one that is
         if (waiting.size() == 1 && s.utime <= newest_odometry) use_oldest();
       }
     }
@@ -354,20 +379,23 @@ TEST(LocalizerLockstep, RunsOnIcpOdometry) {
   const auto got4 = estimates(read_log(out_late4));
   expect_same_estimates(got4, core_driven(delayed, 4), "6 scans late, 4 waiting at most");
   bool differs = got4.size() != got.size();
-  for (std::size_t i = 0; !differs && i < got.size(); ++i) differs = got4[i].x != got[i].x || got4[i].y != got[i].y;
+  for (std::size_t i = 0; !differs && i < got.size(); ++i)
+    differs = got4[i].x != got[i].x || got4[i].y != got[i].y;
   EXPECT_TRUE(differs) << "4 waiting scans cannot absorb a 6-scan lag";
 
   for (const std::string& f : {out1, out_late, out_late4}) {
     sextant::daemon_status_t st;
     ASSERT_TRUE(last_status(read_log(f), st));
     // Every scan waited: each one reaches the localizer before the ICP_ODOMETRY of its time.
-    EXPECT_EQ(detail_value(st.detail, "scans_waited"), static_cast<long>(scans)) << f << ": " << st.detail;
+    EXPECT_EQ(detail_value(st.detail, "scans_waited"), static_cast<long>(scans))
+        << f << ": " << st.detail;
     EXPECT_EQ(st.steady_state_allocations, 0) << f << ": " << st.detail;
   }
   sextant::daemon_status_t st;
   ASSERT_TRUE(last_status(out, st));
   EXPECT_EQ(detail_value(st.detail, "drops"), 0) << st.detail;
-  // The control run: no scan waited, so its output differs (each scan on the previous one's odometry).
+  // The control run: no scan waited, so its output differs (each scan on the previous one's
+  // odometry).
   const auto lag_log = read_log(lag);
   sextant::daemon_status_t st_lag;
   ASSERT_TRUE(last_status(lag_log, st_lag));
@@ -375,9 +403,11 @@ TEST(LocalizerLockstep, RunsOnIcpOdometry) {
   EXPECT_FALSE(read_file(lag) == read_file(out1));
 
   const TrackError err = track_error(sim_log, out), err_lag = track_error(sim_log, lag_log);
-  std::printf("sim 30 s on ICP_ODOMETRY, %zu scans: RMSE %.4f m, max %.4f m, heading RMSE %.3f deg; without the wait "
-              "(previous scan's odometry held): RMSE %.4f m, max %.4f m\n",
-              err.matched, err.rmse, err.max, err.heading_rmse * 180.0 / M_PI, err_lag.rmse, err_lag.max);
+  std::printf(
+      "sim 30 s on ICP_ODOMETRY, %zu scans: RMSE %.4f m, max %.4f m, heading RMSE %.3f deg; "
+      "without the wait "
+      "(previous scan's odometry held): RMSE %.4f m, max %.4f m\n",
+      err.matched, err.rmse, err.max, err.heading_rmse * 180.0 / M_PI, err_lag.rmse, err_lag.max);
   EXPECT_EQ(err.matched, scans);
   EXPECT_LT(err.rmse, 0.10);
   EXPECT_LT(err.max, 0.30);
@@ -395,7 +425,8 @@ TEST(LocalizerLockstep, RunsOnIcpOdometry) {
     bad.angle_increment = std::numeric_limits<float>::quiet_NaN();
     Event e = with_bad[i];
     e.data.resize(static_cast<std::size_t>(bad.getEncodedSize()));
-    ASSERT_EQ(bad.encode(e.data.data(), 0, static_cast<int>(e.data.size())), static_cast<int>(e.data.size()));
+    ASSERT_EQ(bad.encode(e.data.data(), 0, static_cast<int>(e.data.size())),
+              static_cast<int>(e.data.size()));
     with_bad.insert(with_bad.begin() + static_cast<std::ptrdiff_t>(i) + 1, e);
     break;
   }

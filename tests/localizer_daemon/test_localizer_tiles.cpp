@@ -49,11 +49,13 @@ std::vector<Tile> tiles_of(const Map& m, int side, std::int64_t map_utime, bool 
       std::vector<std::uint8_t> raw;
       for (int r = 0; r < t.tile_height; ++r)
         for (int c = 0; c < t.tile_width; ++c)
-          raw.push_back(static_cast<std::uint8_t>(m.cells[static_cast<std::size_t>((t.tile_row + r) * m.w + t.tile_col + c)]));
+          raw.push_back(static_cast<std::uint8_t>(
+              m.cells[static_cast<std::size_t>((t.tile_row + r) * m.w + t.tile_col + c)]));
       if (zlib) {
         uLongf n = compressBound(static_cast<uLong>(raw.size()));
         t.data.resize(n);
-        EXPECT_EQ(compress2(t.data.data(), &n, raw.data(), static_cast<uLong>(raw.size()), 6), Z_OK);
+        EXPECT_EQ(compress2(t.data.data(), &n, raw.data(), static_cast<uLong>(raw.size()), 6),
+                  Z_OK);
         t.data.resize(n);
         t.compression = Tile::COMPRESSION_ZLIB;
       } else {
@@ -88,7 +90,8 @@ TEST(LocalizerTiles, AssemblesShuffledTilesOfBothCompressionsWithoutAllocating) 
     sextant::AllocationScope scope;
     for (std::size_t i = 0; i < tiles.size(); ++i) {
       const lz::TileResult r = a.add(tiles[i]);
-      ASSERT_EQ(r, i + 1 == tiles.size() ? lz::TileResult::kComplete : lz::TileResult::kPartial) << a.error();
+      ASSERT_EQ(r, i + 1 == tiles.size() ? lz::TileResult::kComplete : lz::TileResult::kPartial)
+          << a.error();
       if (i == 2) {
         ASSERT_EQ(a.add(tiles[1]), lz::TileResult::kPartial);  // duplicate: no double count
       }
@@ -125,17 +128,40 @@ TEST(LocalizerTiles, RejectsBadTilesNamingTheField) {
   Tile t = good[0];
   t.width = 101;  // 101 x 80 > max_cells
   expect_reject(t, "exceeds map_max_cells");
-  t = good[0]; t.resolution = 0.0f; expect_reject(t, "resolution");
-  t = good[0]; t.origin_theta = 0.1; expect_reject(t, "origin_theta");
-  t = good[0]; t.tile_count = 65; expect_reject(t, "tile_count");
-  t = good[0]; t.tile_index = -1; expect_reject(t, "tile_index");
-  t = good[0]; t.tile_col = 90; expect_reject(t, "outside the 100 x 80 map");
-  t = good[0]; t.compression = 7; expect_reject(t, "compression");
-  t = good[0]; t.data.resize(t.data.size() / 2); t.data_size = static_cast<int>(t.data.size()); expect_reject(t, "inflate");
-  t = good[0]; t.data.push_back(0); t.data_size += 1; expect_reject(t, "inflate");  // trailing bytes
+  t = good[0];
+  t.resolution = 0.0f;
+  expect_reject(t, "resolution");
+  t = good[0];
+  t.origin_theta = 0.1;
+  expect_reject(t, "origin_theta");
+  t = good[0];
+  t.tile_count = 65;
+  expect_reject(t, "tile_count");
+  t = good[0];
+  t.tile_index = -1;
+  expect_reject(t, "tile_index");
+  t = good[0];
+  t.tile_col = 90;
+  expect_reject(t, "outside the 100 x 80 map");
+  t = good[0];
+  t.compression = 7;
+  expect_reject(t, "compression");
+  t = good[0];
+  t.data.resize(t.data.size() / 2);
+  t.data_size = static_cast<int>(t.data.size());
+  expect_reject(t, "inflate");
+  t = good[0];
+  t.data.push_back(0);
+  t.data_size += 1;
+  expect_reject(t, "inflate");  // trailing bytes
   auto raw = tiles_of(m, 32, 1, false);
-  t = raw[0]; t.data.pop_back(); t.data_size -= 1; expect_reject(t, "data_size");
-  t = raw[0]; t.data[5] = static_cast<std::uint8_t>(101); expect_reject(t, "outside {-1} U [0, 100]");
+  t = raw[0];
+  t.data.pop_back();
+  t.data_size -= 1;
+  expect_reject(t, "data_size");
+  t = raw[0];
+  t.data[5] = static_cast<std::uint8_t>(101);
+  expect_reject(t, "outside {-1} U [0, 100]");
   EXPECT_EQ(a.counters().versions_too_large, 1u);
   EXPECT_EQ(a.counters().tiles_rejected, 11u);
   // Tiles that do not cover the map: all indices present but cells missing.

@@ -63,7 +63,8 @@ TEST(MrptPeer, LogLikelihoodMatchesOurLikelihoodField) {
   const pf::MeasurementModel ours(pf::MeasurementModelConfig{}, shifted_view(), 60);
   const double res = world().resolution, w = world().width * res, h = world().height * res;
   double at_truth = 0.0;
-  for (const pf::Pose2& p : {truth, pf::Pose2{2.1, 1.95, 0.3}, pf::Pose2{2.0, 2.0, 0.36}, pf::Pose2{1.7, 2.3, 0.1}}) {
+  for (const pf::Pose2& p :
+       {truth, pf::Pose2{2.1, 1.95, 0.3}, pf::Pose2{2.0, 2.0, 0.36}, pf::Pose2{1.7, 2.3, 0.1}}) {
     std::vector<pf::BeamEndpoint> beams;
     std::vector<float> ranges = scan.ranges;
     for (std::size_t i = 0; i < ranges.size(); ++i) {
@@ -80,11 +81,14 @@ TEST(MrptPeer, LogLikelihoodMatchesOurLikelihoodField) {
     const pf::Pose2 q = shifted(p);
     double l_ours = 0.0;
     ours.log_likelihood({&q.x, 1}, {&q.y, 1}, {&q.theta, 1}, beams, 0.0f, 0.0f, {&l_ours, 1});
-    const double l_mrpt = peer.log_likelihood(q, ranges, scan.angle_min, scan.angle_increment, 0.0, scan.range_max);
-    EXPECT_NEAR(l_mrpt, l_ours, 0.05) << "pose " << p.x << " " << p.y << " " << p.theta << ", " << beams.size()
-                                      << " beams";
-    if (p.x == truth.x && p.y == truth.y && p.theta == truth.theta) at_truth = l_mrpt;
-    else EXPECT_LT(l_mrpt, at_truth - 1.0);  // the wrong poses score clearly lower
+    const double l_mrpt =
+        peer.log_likelihood(q, ranges, scan.angle_min, scan.angle_increment, 0.0, scan.range_max);
+    EXPECT_NEAR(l_mrpt, l_ours, 0.05)
+        << "pose " << p.x << " " << p.y << " " << p.theta << ", " << beams.size() << " beams";
+    if (p.x == truth.x && p.y == truth.y && p.theta == truth.theta)
+      at_truth = l_mrpt;
+    else
+      EXPECT_LT(l_mrpt, at_truth - 1.0);  // the wrong poses score clearly lower
   }
 }
 
@@ -94,9 +98,11 @@ TEST(MrptPeer, LogLikelihoodMatchesOurLikelihoodField) {
 // shipped, every particle receives the action's first sample.
 TEST(MrptPeer, ThrunModelSpreadsOnlyWithNormalisedSampleWeights) {
   const double a = std::sqrt(0.1);
-  const double expected = std::sqrt(std::pow(a * 0.5, 2) + std::pow(a * 0.1 + a * 0.5, 2) + 0.02 * 0.02);
+  const double expected =
+      std::sqrt(std::pow(a * 0.5, 2) + std::pow(a * 0.1 + a * 0.5, 2) + 0.02 * 0.02);
   const pf::Pose2 start = shifted({4.0, 6.0, 0.0});
-  for (const te::MrptMotionModel model : {te::MrptMotionModel::kThrun, te::MrptMotionModel::kThrunAsShipped}) {
+  for (const te::MrptMotionModel model :
+       {te::MrptMotionModel::kThrun, te::MrptMotionModel::kThrunAsShipped}) {
     te::MrptLocalizer peer(config(2000, 30, model), shifted_view());
     peer.init_gaussian(start, Eigen::Matrix3d::Zero());
     peer.update({0.5, 0.0, 0.1}, {}, -1.57, 0.0175, 0.0, 30.0);
@@ -120,14 +126,16 @@ TEST(MrptPeer, ThrunModelSpreadsOnlyWithNormalisedSampleWeights) {
 // particles and 30 beams.
 TEST(MrptPeer, TracksTheDrawnTour) {
   const lt::SimRun run = lt::make_sim_run(world(), 2024, {10.0, -3.0, 1.0});
-  for (const te::MrptMotionModel model : {te::MrptMotionModel::kThrun, te::MrptMotionModel::kGaussian}) {
+  for (const te::MrptMotionModel model :
+       {te::MrptMotionModel::kThrun, te::MrptMotionModel::kGaussian}) {
     te::MrptLocalizer peer(config(1000, 30, model), shifted_view());
-    peer.init_gaussian(shifted(run.truth[0]), Eigen::Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.03 * 0.03).asDiagonal());
+    peer.init_gaussian(shifted(run.truth[0]),
+                       Eigen::Vector3d(0.05 * 0.05, 0.05 * 0.05, 0.03 * 0.03).asDiagonal());
     double se = 0.0;
     for (std::size_t k = 1; k < run.truth.size(); ++k) {
       const lt::Scan& s = run.scans[k];
-      peer.update(pf::between(run.odom[k - 1], run.odom[k]), s.ranges, s.angle_min, s.angle_increment, 0.05,
-                  s.range_max);
+      peer.update(pf::between(run.odom[k - 1], run.odom[k]), s.ranges, s.angle_min,
+                  s.angle_increment, 0.05, s.range_max);
       EXPECT_EQ(peer.last_scored_points(), 30);
       const pf::Pose2 m = peer.mean(), t = shifted(run.truth[k]);
       se += std::pow(m.x - t.x, 2) + std::pow(m.y - t.y, 2);

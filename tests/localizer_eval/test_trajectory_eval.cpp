@@ -2,22 +2,22 @@
 // matching on the real Intel logs (skipped when the data is absent).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <algorithm>
 #include <fstream>
 #include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
-#include "sextant/trajectory_eval/map_from_log.hpp"
-#include "sextant/trajectory_eval/odometry_repair.hpp"
-#include "sextant/trajectory_eval/radish_log.hpp"
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/datasets/stamp_repair.hpp"
 #include "sextant/occupancy_grid/grid_config.hpp"
+#include "sextant/trajectory_eval/map_from_log.hpp"
+#include "sextant/trajectory_eval/odometry_repair.hpp"
+#include "sextant/trajectory_eval/radish_log.hpp"
 #include "sextant/trajectory_eval/trajectory.hpp"
 #include "sextant/trajectory_eval/trajectory_metrics.hpp"
 #include "sextant/trajectory_eval/trajectory_png.hpp"
@@ -65,7 +65,8 @@ TEST(LocalizerTrajectoryMetrics, AssociatesByNearestTime) {
 
 TEST(LocalizerTum, RoundTripAndErrors) {
   const std::string path = out_dir() + "/traj.tum";
-  const te::Trajectory t{{976052857337284, 1.5, -2.25, 3.0}, {976052857537284, 0, 0, -3.1}, {5, 1, 2, 0.5}};
+  const te::Trajectory t{
+      {976052857337284, 1.5, -2.25, 3.0}, {976052857537284, 0, 0, -3.1}, {5, 1, 2, 0.5}};
   ASSERT_EQ(te::write_tum(path, t), "");
   te::Trajectory back;
   ASSERT_EQ(te::read_tum(path, back), "");
@@ -87,13 +88,16 @@ TEST(LocalizerTum, RoundTripAndErrors) {
 
 TEST(LocalizerRadishReference, IntelMatchesEveryCorrectedScan) {
   const std::string dir = SEXTANT_SHARED_DATA_DIR "/radish/";
-  if (!std::filesystem::exists(dir + "intel.clf.bz2")) GTEST_SKIP() << "missing " << dir << "intel.clf.bz2";
-  if (!std::filesystem::exists(dir + "intel-corrected.log.gz")) GTEST_SKIP() << "missing " << dir << "intel-corrected.log.gz";
+  if (!std::filesystem::exists(dir + "intel.clf.bz2"))
+    GTEST_SKIP() << "missing " << dir << "intel.clf.bz2";
+  if (!std::filesystem::exists(dir + "intel-corrected.log.gz"))
+    GTEST_SKIP() << "missing " << dir << "intel-corrected.log.gz";
   te::RadishRun run;
   ASSERT_EQ(te::load_radish_run(dir + "intel.clf.bz2", dir + "intel-corrected.log.gz", run), "");
   EXPECT_EQ(run.matched, 910u);  // MANIFEST.md: intel 910/910
   EXPECT_EQ(run.raw.front_scans.size(), 13631u);
-  // Matched raw/corrected times agree up to the documented offset (raw ~ corrected + 976052857.337 s).
+  // Matched raw/corrected times agree up to the documented offset (raw ~ corrected + 976052857.337
+  // s).
   std::size_t checked = 0;
   for (std::size_t i = 0; i < run.reference.size(); ++i) {
     if (!run.reference[i]) continue;
@@ -112,7 +116,8 @@ TEST(LocalizerRadishReference, IntelMatchesEveryCorrectedScan) {
   {
     std::vector<std::pair<std::int64_t, sextant::datasets::Pose2>> odom;
     for (const auto& o : run.raw.odometry) odom.emplace_back(o.stamp.utime, o.pose);
-    std::stable_sort(odom.begin(), odom.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::stable_sort(odom.begin(), odom.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     std::size_t compared = 0, over_2deg = 0;
     for (const auto& s : run.raw.front_scans) {
       const auto it = std::upper_bound(odom.begin(), odom.end(), s.stamp.utime,
@@ -120,17 +125,23 @@ TEST(LocalizerRadishReference, IntelMatchesEveryCorrectedScan) {
       if (it == odom.begin() || it == odom.end()) continue;
       const auto& a = *(it - 1);
       const auto& b = *it;
-      const double u = b.first > a.first ? static_cast<double>(s.stamp.utime - a.first) / static_cast<double>(b.first - a.first) : 0.0;
-      const double th = a.second.theta + u * std::remainder(b.second.theta - a.second.theta, 2 * M_PI);
+      const double u = b.first > a.first ? static_cast<double>(s.stamp.utime - a.first) /
+                                               static_cast<double>(b.first - a.first)
+                                         : 0.0;
+      const double th =
+          a.second.theta + u * std::remainder(b.second.theta - a.second.theta, 2 * M_PI);
       ++compared;
-      if (std::abs(std::remainder(th - s.robot_pose.theta, 2 * M_PI)) > 2.0 * M_PI / 180.0) ++over_2deg;
+      if (std::abs(std::remainder(th - s.robot_pose.theta, 2 * M_PI)) > 2.0 * M_PI / 180.0)
+        ++over_2deg;
     }
     EXPECT_GT(compared, 13000u);
     EXPECT_LT(over_2deg, 100u) << "of " << compared;
   }
   // Events are in time order.
-  for (std::size_t k = 1; k < run.events.size(); ++k) ASSERT_LE(run.events[k - 1].utime, run.events[k].utime);
-  // The map from the corrected scans: the reference poses lie on free cells (p < 0.5, the mapper's threshold).
+  for (std::size_t k = 1; k < run.events.size(); ++k)
+    ASSERT_LE(run.events[k - 1].utime, run.events[k].utime);
+  // The map from the corrected scans: the reference poses lie on free cells (p < 0.5, the mapper's
+  // threshold).
   sextant::map_io::GridMap map;
   ASSERT_EQ(te::build_map_from_scans(run.corrected.front_scans, {}, map), "");
   std::size_t on_free = 0;
@@ -152,7 +163,8 @@ TEST(LocalizerRadishReference, IntelMatchesEveryCorrectedScan) {
 // Fraction of the endpoints of `scans` (stamped in [t0, t1] s after the first one, at their own
 // corrected laser poses) within `radius` of a cell the filter takes as an obstacle (>= 65).
 double endpoints_explained(const std::vector<sextant::datasets::LaserScanRecord>& scans,
-                           const sextant::map_io::GridMap& map, double t0, double t1, double radius) {
+                           const sextant::map_io::GridMap& map, double t0, double t1,
+                           double radius) {
   const std::int64_t start = scans.front().stamp.utime;
   const int r = static_cast<int>(std::ceil(radius / map.resolution));
   std::size_t total = 0, near = 0;
@@ -161,8 +173,10 @@ double endpoints_explained(const std::vector<sextant::datasets::LaserScanRecord>
     if (t < t0 || t > t1) continue;
     for (std::size_t i = 0; i < s.ranges.size(); ++i) {
       if (!(s.ranges[i] > 0.0f) || s.ranges[i] >= s.max_range) continue;
-      const double a = s.laser_pose.theta + s.angle_min + static_cast<double>(i) * s.angle_increment;
-      const double x = s.laser_pose.x + s.ranges[i] * std::cos(a), y = s.laser_pose.y + s.ranges[i] * std::sin(a);
+      const double a =
+          s.laser_pose.theta + s.angle_min + static_cast<double>(i) * s.angle_increment;
+      const double x = s.laser_pose.x + s.ranges[i] * std::cos(a),
+                   y = s.laser_pose.y + s.ranges[i] * std::sin(a);
       const int c = static_cast<int>(std::floor((x - map.origin_x) / map.resolution));
       const int row = static_cast<int>(std::floor((y - map.origin_y) / map.resolution));
       ++total;
@@ -202,8 +216,10 @@ TEST(LocalizerMapFromLog, Fr079HallScansAreExplainedByTheirMap) {
   ASSERT_EQ(te::build_map_from_scans(log.front_scans, traced, map_30m), "");
   const double explained = endpoints_explained(log.front_scans, map, 246.0, 268.0, 0.1);
   const double explained_30m = endpoints_explained(log.front_scans, map_30m, 246.0, 268.0, 0.1);
-  std::printf("fr079 hall 246-268 s: endpoints within 0.1 m of an obstacle: %.3f (no-return ignored), %.3f (traced 30 m)\n",
-              explained, explained_30m);
+  std::printf(
+      "fr079 hall 246-268 s: endpoints within 0.1 m of an obstacle: %.3f (no-return ignored), %.3f "
+      "(traced 30 m)\n",
+      explained, explained_30m);
   EXPECT_GT(explained, 0.9);
   EXPECT_LT(explained_30m, 0.75);
   // The whole log: most endpoints explained with the default.
@@ -228,9 +244,11 @@ TEST(LocalizerMapFromLog, Fr079MissProbabilityKeepsSurfacesWhereTheScansSawThem)
   o.prob_miss = sextant::occupancy_grid::GridConfig{}.prob_miss;
   EXPECT_EQ(o.prob_miss, 0.4);
   ASSERT_EQ(te::build_map_from_scans(log.front_scans, o, mapper_default_map), "");
-  const double own_default = endpoints_explained(log.front_scans, mapper_default_map, 0.0, 1e9, 0.0);
+  const double own_default =
+      endpoints_explained(log.front_scans, mapper_default_map, 0.0, 1e9, 0.0);
   const double own_eval = endpoints_explained(log.front_scans, eval_map, 0.0, 1e9, 0.0);
-  std::printf("fr079 endpoints in an obstacle cell: %.3f (prob_miss 0.4), %.3f (0.46)\n", own_default, own_eval);
+  std::printf("fr079 endpoints in an obstacle cell: %.3f (prob_miss 0.4), %.3f (0.46)\n",
+              own_default, own_eval);
   EXPECT_GT(own_eval, own_default + 0.05);
 }
 
@@ -275,7 +293,8 @@ TEST(LocalizerStampRepair, DroppedLeadingZerosAreRestored) {
     garbled += logged[k] != truth[k] ? 1 : 0;
   }
   ASSERT_GT(garbled, 400u);  // ~10 % of the stamps have a fraction below 0.1 s
-  const sextant::datasets::StampRepairStats st = sextant::datasets::repair_dropped_leading_zeros(logged);
+  const sextant::datasets::StampRepairStats st =
+      sextant::datasets::repair_dropped_leading_zeros(logged);
   EXPECT_TRUE(st.applied);
   EXPECT_GT(st.backwards_before, 100u);
   std::size_t wrong = 0;
@@ -295,7 +314,8 @@ TEST(LocalizerStampRepair, LogWithoutTheSignatureIsUnchanged) {
   std::mt19937_64 rng(6);
   std::vector<std::int64_t> t;
   std::int64_t now = 1'211'000'000;
-  for (int k = 0; k < 3000; ++k) t.push_back(now += 10'000 + static_cast<std::int64_t>(rng() % 100'000));
+  for (int k = 0; k < 3000; ++k)
+    t.push_back(now += 10'000 + static_cast<std::int64_t>(rng() % 100'000));
   const std::vector<std::int64_t> before = t;
   const sextant::datasets::StampRepairStats st = sextant::datasets::repair_dropped_leading_zeros(t);
   EXPECT_FALSE(st.applied);
@@ -323,7 +343,7 @@ TEST(LocalizerOdometryRepair, ReversingLoggedAsForwardIsMirrored) {
   const double dt = 0.1, w = 0.05;
   std::vector<double> tv;
   for (int k = 0; k < 20; ++k) tv.push_back(0.5);   // 1 m forward
-  tv.push_back(0.0);                                 // a stop (a reversal passes through tv = 0)
+  tv.push_back(0.0);                                // a stop (a reversal passes through tv = 0)
   for (int k = 0; k < 12; ++k) tv.push_back(-0.5);  // 0.6 m back
   ds::CarmenLog log;
   te::Pose2 truth{1.0, 2.0, 0.3}, logged = truth;
@@ -388,7 +408,8 @@ TEST(LocalizerOdometryRepair, ConsistentLogIsLeftBitIdentical) {
   for (std::size_t k = 1; k < log.odometry.size(); ++k) {
     const double dx = log.odometry[k].pose.x - log.odometry[k - 1].pose.x;
     log.odometry[k].tv = dx >= 0 ? 0.3 : -0.2;
-    if (dx >= 0 && log.odometry[k - 1].tv < 0) log.odometry[k].tv = 0.5;  // pair mean stays positive
+    if (dx >= 0 && log.odometry[k - 1].tv < 0)
+      log.odometry[k].tv = 0.5;  // pair mean stays positive
   }
   const ds::CarmenLog before = log;
   const te::OdometryRepairStats st = te::repair_reverse_odometry(log);

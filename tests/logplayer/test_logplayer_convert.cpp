@@ -1,6 +1,5 @@
 // Converter output read back with lcm::LogFile equals the independently parsed input.
 #include <gtest/gtest.h>
-#include <lcm/lcm-cpp.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -9,17 +8,17 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <numbers>
-#include <sstream>
-#include <string>
-#include <thread>
-#include <vector>
-
 #include <sextant/image_t.hpp>
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/odometry2d_t.hpp>
 #include <sextant/pose2d_t.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/datasets/image_folder.hpp"
@@ -32,7 +31,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string data(const std::string& rel) { return std::string(SEXTANT_SHARED_DATA_DIR) + "/" + rel; }
+std::string data(const std::string& rel) {
+  return std::string(SEXTANT_SHARED_DATA_DIR) + "/" + rel;
+}
 std::string out_path(const std::string& name) {
   fs::create_directories(SEXTANT_TEST_OUTPUT_DIR);
   return std::string(SEXTANT_TEST_OUTPUT_DIR) + "/" + name;
@@ -71,7 +72,8 @@ int convert(const std::vector<std::string>& args, std::string* messages = nullpt
 template <typename Msg>
 Msg decode(const LoggedEvent& e) {
   Msg m;
-  EXPECT_EQ(m.decode(e.data.data(), 0, static_cast<int>(e.data.size())), static_cast<int>(e.data.size()));
+  EXPECT_EQ(m.decode(e.data.data(), 0, static_cast<int>(e.data.size())),
+            static_cast<int>(e.data.size()));
   return m;
 }
 
@@ -96,12 +98,14 @@ TEST(LogplayerConvert, IntelFirst60sEqualsParsedInput) {
   std::vector<Expected> all;
   while (reader.next(rec)) {
     if (rec.type == ds::RecordType::kParam) continue;
-    std::int64_t u = rec.type == ds::RecordType::kLaser ? rec.laser.stamp.utime : rec.odometry.stamp.utime;
+    std::int64_t u =
+        rec.type == ds::RecordType::kLaser ? rec.laser.stamp.utime : rec.odometry.stamp.utime;
     all.push_back({u, rec});
     if (all.size() > 4000) break;  // far past 60 s (about 15 messages/s)
   }
   ASSERT_TRUE(reader.error().empty());
-  std::stable_sort(all.begin(), all.end(), [](const Expected& a, const Expected& b) { return a.utime < b.utime; });
+  std::stable_sort(all.begin(), all.end(),
+                   [](const Expected& a, const Expected& b) { return a.utime < b.utime; });
   first = all.front().utime;
   for (auto& e : all) {
     if (e.utime - first <= 60'000'000) expected.push_back(e);
@@ -154,14 +158,16 @@ TEST(LogplayerConvert, IntelFirst60sEqualsParsedInput) {
   EXPECT_GT(scans, 100u);
   EXPECT_GT(odoms, 100u);
   // Time order: the converter sorts the interleaved CARMEN processes.
-  EXPECT_TRUE(std::is_sorted(events.begin(), events.end(),
-                             [](const LoggedEvent& a, const LoggedEvent& b) { return a.timestamp < b.timestamp; }));
+  EXPECT_TRUE(std::is_sorted(
+      events.begin(), events.end(),
+      [](const LoggedEvent& a, const LoggedEvent& b) { return a.timestamp < b.timestamp; }));
 }
 
 TEST(LogplayerConvert, LcmLogInputRoundTripsAndSelectsChannels) {
   const std::string in = data("radish/intel.clf.bz2");
   if (!fs::exists(in)) GTEST_SKIP() << "missing " << in;
-  const std::string a = out_path("rt_a.lcmlog"), b = out_path("rt_b.lcmlog"), c = out_path("rt_c.lcmlog");
+  const std::string a = out_path("rt_a.lcmlog"), b = out_path("rt_b.lcmlog"),
+                    c = out_path("rt_c.lcmlog");
   ASSERT_EQ(convert({"--end", "10", in, a}), 0);
   ASSERT_EQ(convert({a, b}), 0);  // LCM log -> LCM log: identical events
   auto ea = read_log(a), eb = read_log(b);
@@ -171,7 +177,9 @@ TEST(LogplayerConvert, LcmLogInputRoundTripsAndSelectsChannels) {
     EXPECT_EQ(ea[i].channel, eb[i].channel);
     EXPECT_EQ(ea[i].data, eb[i].data);
   }
-  ASSERT_EQ(convert({"--channels", "ODOMETRY,LIDAR_FRONT", "--rename", "LIDAR_FRONT=SCAN", "--start", "2", a, c}), 0);
+  ASSERT_EQ(convert({"--channels", "ODOMETRY,LIDAR_FRONT", "--rename", "LIDAR_FRONT=SCAN",
+                     "--start", "2", a, c}),
+            0);
   auto ec = read_log(c);
   std::size_t expect_odom = 0, expect_scan = 0;
   for (const auto& e : ea) {
@@ -237,8 +245,9 @@ TEST(LogplayerConvert, BadInputFailsNamingFileAndLineAndRemovesOutput) {
   std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 7);
   EXPECT_EQ(convert({cut, out}, &msg), 1);
   // Two events of the same size: the second starts half-way.
-  EXPECT_NE(msg.find(cut + ": truncated or corrupt event at byte " + std::to_string(bytes.size() / 2)),
-            std::string::npos)
+  EXPECT_NE(
+      msg.find(cut + ": truncated or corrupt event at byte " + std::to_string(bytes.size() / 2)),
+      std::string::npos)
       << msg;
   // Missing input.
   EXPECT_EQ(convert({out_path("missing.clf"), out}, &msg), 1);
@@ -252,7 +261,8 @@ TEST(LogplayerConvert, ConversionIsByteIdenticalRunToRun) {
   ASSERT_EQ(convert({"--end", "15", in, a}), 0);
   ASSERT_EQ(convert({"--end", "15", in, b}), 0);
   std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
-  std::string ba{std::istreambuf_iterator<char>(fa), {}}, bb{std::istreambuf_iterator<char>(fb), {}};
+  std::string ba{std::istreambuf_iterator<char>(fa), {}},
+      bb{std::istreambuf_iterator<char>(fb), {}};
   EXPECT_GT(ba.size(), 10000u);
   EXPECT_TRUE(ba == bb);
 }
@@ -262,7 +272,8 @@ TEST(LogplayerConvert, ConversionIsByteIdenticalRunToRun) {
 TEST(LogplayerReplay, LoopRunsUntilStopped) {
   const std::string clf = out_path("loop.clf");
   std::ofstream(clf) << "ODOM 1 2 3 4 5 6 10.0 h 0\nODOM 1 2 3 4 5 6 10.001 h 0\n";
-  std::vector<const char*> argv = {"--speed", "0", "--loop", "--no-keyboard", "--lcm-url", "memq://", clf.c_str()};
+  std::vector<const char*> argv = {"--speed",   "0",       "--loop",   "--no-keyboard",
+                                   "--lcm-url", "memq://", clf.c_str()};
   lp::PlayerOptions o;
   ASSERT_EQ(lp::parse_player_options(static_cast<int>(argv.size()), argv.data(), false, o), "");
   std::atomic<bool> stop{false};
@@ -317,7 +328,8 @@ TEST(LogplayerConvert, OdometrySourceLaserPublishesScanOdometryBeforeEachScan) {
   const std::string in = data("radish/intel.clf.bz2");
   if (!fs::exists(in)) GTEST_SKIP() << "missing " << in;
   const std::string out = out_path("intel30_laser_odometry.lcmlog");
-  ASSERT_EQ(convert({"--end", "30", "--stamp-repair", "off", "--odometry-source", "laser", in, out}), 0);
+  ASSERT_EQ(
+      convert({"--end", "30", "--stamp-repair", "off", "--odometry-source", "laser", in, out}), 0);
   const std::vector<LoggedEvent> events = read_log(out);
 
   // Independent expectation: the FLASER lines of the first 30 s (stable-sorted by utime).
@@ -351,7 +363,8 @@ TEST(LogplayerConvert, OdometrySourceLaserPublishesScanOdometryBeforeEachScan) {
       ++n_odo;
       ASSERT_LT(k, expected.size());
       ASSERT_LT(i + 1, events.size());
-      ASSERT_EQ(events[i + 1].channel, "LIDAR_FRONT") << "odometry " << i << " is not followed by its scan";
+      ASSERT_EQ(events[i + 1].channel, "LIDAR_FRONT")
+          << "odometry " << i << " is not followed by its scan";
       const auto odo = decode<sextant::odometry2d_t>(events[i]);
       const auto scan = decode<sextant::laser_scan_t>(events[i + 1]);
       const auto& s = expected[k++];
@@ -368,17 +381,20 @@ TEST(LogplayerConvert, OdometrySourceLaserPublishesScanOdometryBeforeEachScan) {
   }
   EXPECT_EQ(n_odo, expected.size());
   EXPECT_EQ(k, expected.size());
-  EXPECT_EQ(std::count_if(events.begin(), events.end(), [](const LoggedEvent& e) { return e.channel == "LIDAR_FRONT"; }),
+  EXPECT_EQ(std::count_if(events.begin(), events.end(),
+                          [](const LoggedEvent& e) { return e.channel == "LIDAR_FRONT"; }),
             static_cast<std::ptrdiff_t>(expected.size()));
 
   // both = the default conversion's ODOM records plus one odometry per scan.
   const std::string out_odom = out_path("intel30_odom_odometry.lcmlog");
   const std::string out_both = out_path("intel30_both_odometry.lcmlog");
   ASSERT_EQ(convert({"--end", "30", "--stamp-repair", "off", in, out_odom}), 0);
-  ASSERT_EQ(convert({"--end", "30", "--stamp-repair", "off", "--odometry-source", "both", in, out_both}), 0);
+  ASSERT_EQ(
+      convert({"--end", "30", "--stamp-repair", "off", "--odometry-source", "both", in, out_both}),
+      0);
   auto count_odo = [](const std::vector<LoggedEvent>& v) {
-    return static_cast<std::size_t>(
-        std::count_if(v.begin(), v.end(), [](const LoggedEvent& e) { return e.channel == "ODOMETRY"; }));
+    return static_cast<std::size_t>(std::count_if(
+        v.begin(), v.end(), [](const LoggedEvent& e) { return e.channel == "ODOMETRY"; }));
   };
   const std::size_t from_records = count_odo(read_log(out_odom));
   EXPECT_GT(from_records, 50u);
@@ -407,14 +423,16 @@ TEST(LogplayerConvert, DroppedLeadingZeroStampsAreRepaired) {
       t += 37'013 + (k * 7919) % 9'000;  // irregular steps: most last digits are not 0
       truth.push_back(t);
       const std::string s = defective_stamp(t);
-      f << "ODOM " << 0.001 * k << " 0.000000 0.000000 0.100000 0.000000 0.000000 " << s << " nohost " << s << "\n";
+      f << "ODOM " << 0.001 * k << " 0.000000 0.000000 0.100000 0.000000 0.000000 " << s
+        << " nohost " << s << "\n";
     }
   }
   std::size_t logged_wrong = 0;
   for (const std::int64_t t : truth) logged_wrong += (t % 1000000) < 100000 ? 1 : 0;
   ASSERT_GT(logged_wrong, 100u);  // the defect really is in the file
 
-  const std::string on = out_path("dropped_zeros_on.lcmlog"), off = out_path("dropped_zeros_off.lcmlog");
+  const std::string on = out_path("dropped_zeros_on.lcmlog"),
+                    off = out_path("dropped_zeros_off.lcmlog");
   std::string msg;
   ASSERT_EQ(convert({in, on}, &msg), 0);
   EXPECT_NE(msg.find("repaired"), std::string::npos) << msg;
@@ -442,11 +460,13 @@ TEST(LogplayerConvert, DroppedLeadingZeroStampsAreRepaired) {
   // Not repaired: the converter time-sorts the logged stamps, which are wrong where the true
   // fraction was below 0.1 s.
   std::vector<std::int64_t> logged;
-  for (const std::int64_t t : truth) logged.push_back(t - t % 1000000 + std::stoll(defective_stamp(t).substr(10)));
+  for (const std::int64_t t : truth)
+    logged.push_back(t - t % 1000000 + std::stoll(defective_stamp(t).substr(10)));
   std::sort(logged.begin(), logged.end());
   EXPECT_EQ(got_off, logged);
   std::int64_t worst_off = 0;
-  for (std::size_t k = 0; k < truth.size(); ++k) worst_off = std::max(worst_off, std::abs(got_off[k] - truth[k]));
+  for (std::size_t k = 0; k < truth.size(); ++k)
+    worst_off = std::max(worst_off, std::abs(got_off[k] - truth[k]));
   EXPECT_GT(worst_off, 300'000);  // without the repair the stamps are off by up to 0.9 s
 }
 
@@ -514,7 +534,8 @@ TEST(LogplayerConvert, NoReturnCodeIsDetectedAndWrittenAsRangeMax) {
   }
   for (const bool override_code : {false, true}) {
     SCOPED_TRACE(override_code);
-    const std::string out = out_path(override_code ? "code_override.lcmlog" : "code_detected.lcmlog");
+    const std::string out =
+        out_path(override_code ? "code_override.lcmlog" : "code_detected.lcmlog");
     std::string messages;
     std::vector<std::string> args = {in, out};
     if (override_code) args = {"--no-return-range", "20", in, out};
@@ -533,7 +554,8 @@ TEST(LogplayerConvert, NoReturnCodeIsDetectedAndWrittenAsRangeMax) {
       ++scans;
     }
     EXPECT_EQ(scans, 100u);
-    // Detected: exactly the code beams. Overridden at 20 m: every reading is below 20 m but the code.
+    // Detected: exactly the code beams. Overridden at 20 m: every reading is below 20 m but the
+    // code.
     EXPECT_EQ(no_return, code_beams);
   }
 }

@@ -34,7 +34,8 @@ TEST(LogplayerReorder, MatchesStableSortWithinWindow) {
     while (buf.pop(ev, true)) out.push_back(ev.data[0] | (ev.data[1] << 8));
     std::vector<std::int64_t> idx(t.size());
     for (std::size_t i = 0; i < idx.size(); ++i) idx[i] = static_cast<std::int64_t>(i);
-    std::stable_sort(idx.begin(), idx.end(), [&](std::int64_t a, std::int64_t b) { return t[a] < t[b]; });
+    std::stable_sort(idx.begin(), idx.end(),
+                     [&](std::int64_t a, std::int64_t b) { return t[a] < t[b]; });
     ASSERT_EQ(out, idx);
     EXPECT_EQ(buf.out_of_order(), 0u);
   }
@@ -76,8 +77,9 @@ std::string parse(std::vector<const char*> args, lp::PlayerOptions& o, bool conv
 
 TEST(LogplayerOptions, ParsesAndRejects) {
   lp::PlayerOptions o;
-  ASSERT_EQ(parse({"--speed", "0", "--start", "1.5", "--end", "20", "--loop", "--channels", "A,B", "--rename", "A=C",
-                   "--lenient", "--lcm-url", "udpm://239.255.76.67:7667?ttl=0", "in.clf"},
+  ASSERT_EQ(parse({"--speed", "0", "--start", "1.5", "--end", "20", "--loop", "--channels", "A,B",
+                   "--rename", "A=C", "--lenient", "--lcm-url", "udpm://239.255.76.67:7667?ttl=0",
+                   "in.clf"},
                   o),
             "");
   EXPECT_EQ(o.speed, 0.0);
@@ -109,7 +111,8 @@ TEST(LogplayerOptions, ParsesAndRejects) {
   EXPECT_EQ(parse({"--odometry-source", "laser", "in", "out"}, w, true), "");
   EXPECT_EQ(w.source.carmen.odometry_source, lp::OdometrySource::kScans);
   lp::PlayerOptions x;
-  EXPECT_EQ(parse({"--odometry-source", "wheels", "in"}, x), "--odometry-source: expected odom, laser or both, got 'wheels'");
+  EXPECT_EQ(parse({"--odometry-source", "wheels", "in"}, x),
+            "--odometry-source: expected odom, laser or both, got 'wheels'");
   lp::PlayerOptions y;
   EXPECT_EQ(parse({"--scan-odometry", "in"}, y), "");
   EXPECT_EQ(y.source.carmen.odometry_source, lp::OdometrySource::kBoth);

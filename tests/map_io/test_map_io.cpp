@@ -84,7 +84,9 @@ GridMap random_map(int w, int h, std::uint64_t seed, bool trinary_only) {
   return m;
 }
 
-const char* kYamlTail = "resolution: 0.1\norigin: [1.0, -2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+const char* kYamlTail =
+    "resolution: 0.1\norigin: [1.0, -2.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: "
+    "0.196\n";
 
 TEST(MapIo, TrinaryRoundTripIsExact) {
   const fs::path d = out_dir("trinary");
@@ -172,8 +174,10 @@ TEST(MapIo, ScaleModeIsMonotoneBetweenThresholds) {
   for (int c = 0; c < 256; ++c) {
     const int v = pixel_to_cell(static_cast<std::uint8_t>(c), meta);
     const double p = (255.0 - c) / 255.0;
-    if (p > 0.9) EXPECT_EQ(v, 100);
-    else if (p < 0.1) EXPECT_EQ(v, 0);
+    if (p > 0.9)
+      EXPECT_EQ(v, 100);
+    else if (p < 0.1)
+      EXPECT_EQ(v, 0);
     else {
       EXPECT_GE(v, 1);
       EXPECT_LE(v, 99);
@@ -236,67 +240,89 @@ TEST(MapIo, ReadsAsciiP2WithCommentsAnd16BitP5) {
 TEST(MapIo, MalformedPgmErrorsNameFileAndProblem) {
   GrayImage img;
   std::string bad = "P5\n100 50\n255\n" + std::string(4000, 'x');
-  EXPECT_EQ(parse_pgm(bad, "map.pgm", img), "map.pgm: header says 100x50 (5000 bytes) but holds 4000 bytes");
-  EXPECT_NE(parse_pgm("P6\n1 1\n255\n\n", "c.pgm", img).find("c.pgm: not a PGM"), std::string::npos);
+  EXPECT_EQ(parse_pgm(bad, "map.pgm", img),
+            "map.pgm: header says 100x50 (5000 bytes) but holds 4000 bytes");
+  EXPECT_NE(parse_pgm("P6\n1 1\n255\n\n", "c.pgm", img).find("c.pgm: not a PGM"),
+            std::string::npos);
   EXPECT_NE(parse_pgm("P5\nabc 1\n255\n", "d.pgm", img).find("width missing"), std::string::npos);
   EXPECT_NE(parse_pgm("P5\n2 2\n", "e.pgm", img).find("maxval missing"), std::string::npos);
   EXPECT_NE(parse_pgm("P5\n0 2\n255\n", "f.pgm", img).find("is empty"), std::string::npos);
   EXPECT_NE(parse_pgm("P5\n2 2\n70000\n", "g.pgm", img).find("maxval 70000"), std::string::npos);
-  EXPECT_NE(parse_pgm("P5\n99999 99999\n255\n", "h.pgm", img).find("exceeds the limit"), std::string::npos);
+  EXPECT_NE(parse_pgm("P5\n99999 99999\n255\n", "h.pgm", img).find("exceeds the limit"),
+            std::string::npos);
   // 2^32 x 2^32 pixels: the product wraps to 0 in 64 bits; each side is checked first.
   EXPECT_NE(parse_pgm("P5\n4294967296 4294967296\n255\n", "o.pgm", img).find("exceeds the limit"),
             std::string::npos);
-  EXPECT_EQ(parse_pgm("P2\n2 2\n255\n1 2 3\n", "i.pgm", img), "i.pgm: header says 2x2 but holds 3 values");
-  EXPECT_NE(parse_pgm("P2\n2 1\n255\n1\nzz\n", "j.pgm", img).find("j.pgm: line 5: pixel 1 is not a number"),
+  EXPECT_EQ(parse_pgm("P2\n2 2\n255\n1 2 3\n", "i.pgm", img),
+            "i.pgm: header says 2x2 but holds 3 values");
+  EXPECT_NE(parse_pgm("P2\n2 1\n255\n1\nzz\n", "j.pgm", img)
+                .find("j.pgm: line 5: pixel 1 is not a number"),
             std::string::npos);
   EXPECT_NE(parse_pgm("P2\n1 1\n7\n9\n", "k.pgm", img).find("exceeds maxval 7"), std::string::npos);
-  EXPECT_NE(parse_pgm("P2\n1 1\n7\n1 2\n", "l.pgm", img).find("more values follow"), std::string::npos);
+  EXPECT_NE(parse_pgm("P2\n1 1\n7\n1 2\n", "l.pgm", img).find("more values follow"),
+            std::string::npos);
   EXPECT_NE(parse_pgm("", "m.pgm", img).find("not a PGM"), std::string::npos);
-  EXPECT_NE(read_pgm(fs::path(SEXTANT_TEST_OUTPUT_DIR) / "absent.pgm", img).find("absent.pgm: no such file"),
+  EXPECT_NE(read_pgm(fs::path(SEXTANT_TEST_OUTPUT_DIR) / "absent.pgm", img)
+                .find("absent.pgm: no such file"),
             std::string::npos);
 }
 
 TEST(MapIo, MalformedYamlErrorsNameFileAndField) {
   RosMapMetadata meta;
-  EXPECT_EQ(parse_ros_map_yaml("resolution: 0.1\norigin: [0,0,0]\n", "map.yaml", meta), "map.yaml: field 'image' missing");
+  EXPECT_EQ(parse_ros_map_yaml("resolution: 0.1\norigin: [0,0,0]\n", "map.yaml", meta),
+            "map.yaml: field 'image' missing");
   EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\norigin: [0,0,0]\n", "map.yaml", meta),
             "map.yaml: field 'resolution' missing");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.1\n", "map.yaml", meta), "map.yaml: field 'origin' missing");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: abc\norigin: [0,0,0]\n", "map.yaml", meta),
-            "map.yaml:2: field 'resolution': expected a positive number, got 'abc'");
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.1\n", "map.yaml", meta),
+            "map.yaml: field 'origin' missing");
+  EXPECT_EQ(
+      parse_ros_map_yaml("image: a.pgm\nresolution: abc\norigin: [0,0,0]\n", "map.yaml", meta),
+      "map.yaml:2: field 'resolution': expected a positive number, got 'abc'");
   EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: -1\norigin: [0,0,0]\n", "map.yaml", meta),
             "map.yaml:2: field 'resolution': expected a positive number, got '-1'");
   // Finite but absurd values are refused naming the field.
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 5e-324\norigin: [0,0,0]\n", "map.yaml", meta),
-            "map.yaml:2: field 'resolution': '5e-324' is outside [1e-06, 1000] m per cell");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 2000\norigin: [0,0,0]\n", "map.yaml", meta),
-            "map.yaml:2: field 'resolution': '2000' is outside [1e-06, 1000] m per cell");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [1e308, 0, 0]\n", "map.yaml", meta),
+  EXPECT_EQ(
+      parse_ros_map_yaml("image: a.pgm\nresolution: 5e-324\norigin: [0,0,0]\n", "map.yaml", meta),
+      "map.yaml:2: field 'resolution': '5e-324' is outside [1e-06, 1000] m per cell");
+  EXPECT_EQ(
+      parse_ros_map_yaml("image: a.pgm\nresolution: 2000\norigin: [0,0,0]\n", "map.yaml", meta),
+      "map.yaml:2: field 'resolution': '2000' is outside [1e-06, 1000] m per cell");
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [1e308, 0, 0]\n",
+                               "map.yaml", meta),
             "map.yaml:3: field 'origin': element 0 '1e308' is outside [-1e+08, 1e+08] m");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [0, -1e9, 0]\n", "map.yaml", meta),
-            "map.yaml:3: field 'origin': element 1 '-1e9' is outside [-1e+08, 1e+08] m");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [0, 0, 1e300]\n", "map.yaml", meta),
-            "map.yaml:3: field 'origin': element 2 '1e300' is outside [-100, 100] rad");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [-5000000.5, 9999999, 3.14]\n", "map.yaml",
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [0, -1e9, 0]\n", "map.yaml",
                                meta),
-            "");
+            "map.yaml:3: field 'origin': element 1 '-1e9' is outside [-1e+08, 1e+08] m");
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [0, 0, 1e300]\n",
+                               "map.yaml", meta),
+            "map.yaml:3: field 'origin': element 2 '1e300' is outside [-100, 100] rad");
+  EXPECT_EQ(
+      parse_ros_map_yaml("image: a.pgm\nresolution: 0.05\norigin: [-5000000.5, 9999999, 3.14]\n",
+                         "map.yaml", meta),
+      "");
   EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0, 0]\n", "map.yaml", meta),
             "map.yaml:3: field 'origin': expected 3 elements [x, y, yaw], got 2");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0, x, 0]\n", "map.yaml", meta),
-            "map.yaml:3: field 'origin': element 1 'x' is not a number");
+  EXPECT_EQ(
+      parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0, x, 0]\n", "map.yaml", meta),
+      "map.yaml:3: field 'origin': element 1 'x' is not a number");
   EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: 0 0 0\n", "map.yaml", meta),
             "map.yaml:3: field 'origin': expected [x, y, yaw], got '0 0 0'");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nnegate: 2\n", "map.yaml", meta),
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nnegate: 2\n",
+                               "map.yaml", meta),
             "map.yaml:4: field 'negate': expected 0 or 1, got '2'");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nfree_thresh: 1.5\n", "m.yaml", meta),
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nfree_thresh: 1.5\n",
+                               "m.yaml", meta),
             "m.yaml:4: field 'free_thresh': expected a number in [0, 1], got '1.5'");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nmode: fancy\n", "m.yaml", meta),
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nmode: fancy\n",
+                               "m.yaml", meta),
             "m.yaml:4: field 'mode': expected trinary, scale or raw, got 'fancy'");
-  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\nresolution: 2\norigin: [0,0,0]\n", "m.yaml", meta),
+  EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nresolution: 1\nresolution: 2\norigin: [0,0,0]\n",
+                               "m.yaml", meta),
             "m.yaml:3: field 'resolution' repeated (first on line 2)");
   EXPECT_EQ(parse_ros_map_yaml("image: a.pgm\nnonsense line\n", "m.yaml", meta),
             "m.yaml:2: expected 'key: value', got 'nonsense line'");
-  EXPECT_NE(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nfree_thresh: 0.7\n", "m.yaml", meta)
+  EXPECT_NE(parse_ros_map_yaml("image: a.pgm\nresolution: 1\norigin: [0,0,0]\nfree_thresh: 0.7\n",
+                               "m.yaml", meta)
                 .find("exceeds 'occupied_thresh'"),
             std::string::npos);
 }
@@ -329,7 +355,8 @@ TEST(MapIo, HugePgmHeaderOverAFewBytesAllocatesNothingLarge) {
     EXPECT_EQ(err.rfind("huge.pgm: header says 16384x16384", 0), 0u) << err;
   }
   EXPECT_EQ(parse_pgm("P2\n16384 16384\n255\n0 0 0\n", "huge.pgm", img),
-            "huge.pgm: header says 16384x16384 (268435456 values) but the 7 bytes after it hold at most 4");
+            "huge.pgm: header says 16384x16384 (268435456 values) but the 7 bytes after it hold at "
+            "most 4");
   // The bound admits the densest raster: one digit and one separator per value.
   ASSERT_EQ(parse_pgm("P2 3 1 9 1 2 3", "tight.pgm", img), "");
   EXPECT_EQ(img.pixels.size(), 3u);
@@ -363,7 +390,8 @@ std::string read_ros_map_within(const fs::path& yaml, double seconds) {
   }
   std::string out;
   char buf[512];
-  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;)
+    out.append(buf, static_cast<std::size_t>(n));
   ::close(fds[0]);
   return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? out : "DIED";
 }
@@ -374,7 +402,8 @@ TEST(MapIo, MapImageThatIsNotABoundedRegularFileIsRefused) {
   const fs::path d = out_dir("unbounded");
   write_text(d / "zero.yaml", std::string("image: /dev/zero\n") + kYamlTail);
   std::string err = read_ros_map_within(d / "zero.yaml", 20.0);
-  EXPECT_EQ(err, (d / "zero.yaml").string() + ": field 'image': /dev/zero: not a regular file (a character device)");
+  EXPECT_EQ(err, (d / "zero.yaml").string() +
+                     ": field 'image': /dev/zero: not a regular file (a character device)");
   ASSERT_EQ(::mkfifo((d / "fifo.pgm").c_str(), 0600), 0);
   write_text(d / "fifo.yaml", std::string("image: fifo.pgm\n") + kYamlTail);
   err = read_ros_map_within(d / "fifo.yaml", 20.0);
@@ -388,12 +417,15 @@ TEST(MapIo, MapImageThatIsNotABoundedRegularFileIsRefused) {
   }
   write_text(d / "sparse.yaml", std::string("image: sparse.pgm\n") + kYamlTail);
   err = read_ros_map_within(d / "sparse.yaml", 20.0);
-  EXPECT_NE(err.find((d / "sparse.pgm").string() + ": size 8589934592 bytes exceeds the limit of"), std::string::npos)
+  EXPECT_NE(err.find((d / "sparse.pgm").string() + ": size 8589934592 bytes exceeds the limit of"),
+            std::string::npos)
       << err;
   // The YAML itself: /dev/zero as the map file, and a YAML over 1 MiB.
-  EXPECT_EQ(read_ros_map_within("/dev/zero", 20.0), "/dev/zero: not a regular file (a character device)");
+  EXPECT_EQ(read_ros_map_within("/dev/zero", 20.0),
+            "/dev/zero: not a regular file (a character device)");
   write_text(d / "big.yaml", std::string("image: m.pgm\n") + kYamlTail + std::string(2 << 20, '#'));
-  EXPECT_NE(read_ros_map_within(d / "big.yaml", 20.0).find("big.yaml: size 2097"), std::string::npos);
+  EXPECT_NE(read_ros_map_within(d / "big.yaml", 20.0).find("big.yaml: size 2097"),
+            std::string::npos);
   fs::remove(d / "sparse.pgm");
 }
 
@@ -402,12 +434,13 @@ TEST(MapIo, MissingFilesAreNamed) {
   GridMap m;
   EXPECT_EQ(read_ros_map(d / "nope.yaml", m), (d / "nope.yaml").string() + ": no such file");
   write_text(d / "a.yaml", std::string("image: gone.pgm\n") + kYamlTail);
-  EXPECT_EQ(read_ros_map(d / "a.yaml", m),
-            (d / "a.yaml").string() + ": field 'image': " + (d / "gone.pgm").string() + ": no such file");
+  EXPECT_EQ(read_ros_map(d / "a.yaml", m), (d / "a.yaml").string() + ": field 'image': " +
+                                               (d / "gone.pgm").string() + ": no such file");
   write_text(d / "b.pgm", "P5\n4 4\n255\nxx");
   write_text(d / "b.yaml", std::string("image: b.pgm\n") + kYamlTail);
-  EXPECT_NE(read_ros_map(d / "b.yaml", m).find("b.pgm: header says 4x4 (16 bytes) but holds 2 bytes"),
-            std::string::npos);
+  EXPECT_NE(
+      read_ros_map(d / "b.yaml", m).find("b.pgm: header says 4x4 (16 bytes) but holds 2 bytes"),
+      std::string::npos);
 }
 
 TEST(MapIo, ReadsPngImagesLikeMapServer) {
@@ -456,7 +489,7 @@ TEST(MapIo, ReadsRealRadishMapPngs) {
         ++counts[want == 100 ? 0 : (want == 0 ? 1 : 2)];
       }
     }
-    EXPECT_GT(counts[0], 20) << name;  // walls (these renders are small: few pure-black pixels)
+    EXPECT_GT(counts[0], 20) << name;    // walls (these renders are small: few pure-black pixels)
     EXPECT_GT(counts[1], 2000) << name;  // free space
   }
 }
@@ -564,7 +597,8 @@ TEST(MapIo, MutatedInputsNeverCrash) {
     std::string s = base;
     switch (rng() % 3) {
       case 0:
-        for (int f = 0; f < 1 + static_cast<int>(rng() % 4); ++f) s[rng() % s.size()] = static_cast<char>(rng());
+        for (int f = 0; f < 1 + static_cast<int>(rng() % 4); ++f)
+          s[rng() % s.size()] = static_cast<char>(rng());
         break;
       case 1:
         s.resize(rng() % s.size());
@@ -585,7 +619,8 @@ TEST(MapIo, MutatedInputsNeverCrash) {
       GrayImage out;
       err = parse_pgm(s, "fuzz.pgm", out);
       if (err.empty()) {
-        EXPECT_EQ(out.pixels.size(), static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
+        EXPECT_EQ(out.pixels.size(),
+                  static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height));
       }
     }
     if (err.empty()) {
@@ -611,7 +646,8 @@ TEST(MapIo, ValidateNamesTheField) {
   EXPECT_NE(m.validate().find("'cells' value 101 at index 4"), std::string::npos);
   m.cells.pop_back();
   EXPECT_NE(m.validate().find("'cells' holds 5"), std::string::npos);
-  EXPECT_NE(write_ros_map(fs::path(SEXTANT_TEST_OUTPUT_DIR) / "x.yaml", m).find("'cells'"), std::string::npos);
+  EXPECT_NE(write_ros_map(fs::path(SEXTANT_TEST_OUTPUT_DIR) / "x.yaml", m).find("'cells'"),
+            std::string::npos);
 }
 
 }  // namespace
@@ -655,7 +691,8 @@ TEST(MapCrop, BoxAroundTheKnownCellsDropsStrayReturnsAndKeepsPoints) {
   EXPECT_NEAR(c.origin_x, -3.0 + 4.5, 1e-12);
   EXPECT_NEAR(c.origin_y, 2.0 + 1.5, 1e-12);
   for (int r = 0; r < c.height; ++r)
-    for (int col = 0; col < c.width; ++col) ASSERT_EQ(c.at(col, r), m.at(col + 45, r + 15)) << col << "," << r;
+    for (int col = 0; col < c.width; ++col)
+      ASSERT_EQ(c.at(col, r), m.at(col + 45, r + 15)) << col << "," << r;
   // With the grid turned 90 degrees the corner offset turns with it: grid +x is map +y.
   m.origin_yaw = std::acos(0.0);
   const GridMap turned = crop_map(m, b);

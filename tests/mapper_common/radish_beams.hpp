@@ -5,10 +5,9 @@
 #include <octomap/octomap.h>
 
 #include <cmath>
+#include <sextant/datasets/carmen_reader.hpp>
 #include <string>
 #include <vector>
-
-#include <sextant/datasets/carmen_reader.hpp>
 
 #include "sextant/occupancy_grid/occupancy_grid.hpp"
 
@@ -57,7 +56,8 @@ inline void to_octomap_cloud(const datasets::LaserScanRecord& s, octomap::Pointc
     cloud.push_back(static_cast<float>(s.laser_pose.x + r * std::cos(a)),
                     static_cast<float>(s.laser_pose.y + r * std::sin(a)), 0.0f);
   }
-  origin = octomap::point3d(static_cast<float>(s.laser_pose.x), static_cast<float>(s.laser_pose.y), 0.0f);
+  origin = octomap::point3d(static_cast<float>(s.laser_pose.x), static_cast<float>(s.laser_pose.y),
+                            0.0f);
 }
 
 // octomap_server's sensor model (hit 0.7, miss 0.4, clamping 0.12 / 0.97).

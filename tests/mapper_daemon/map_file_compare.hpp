@@ -3,15 +3,15 @@
 // does not read is a test failure naming it.
 #include <gtest/gtest.h>
 
-#include <string>
-
 #include <sextant/io/ros_map.hpp>
+#include <string>
 
 #include "sextant/map_tools/grid_compare.hpp"
 
 namespace mapper_test {
 
-inline sextant::map_tools::GridComparison compare_map_files(const std::string& a, const std::string& b) {
+inline sextant::map_tools::GridComparison compare_map_files(const std::string& a,
+                                                            const std::string& b) {
   sextant::map_io::GridMap ma, mb;
   sextant::map_tools::GridComparison c;
   EXPECT_EQ(sextant::map_io::read_ros_map(a, ma), "");

@@ -50,7 +50,8 @@ inline void make_log(const std::string& path, int k0, int k1) {
   lcm_eventlog_t* log = lcm_eventlog_create(path.c_str(), "w");
   ASSERT_NE(log, nullptr);
   for (int k = k0; k < k1; ++k) {
-    const double x = 3.0 + 2.0 * std::cos(0.1 * k), y = 2.0 + 1.2 * std::sin(0.1 * k), th = 0.1 * k + 1.6;
+    const double x = 3.0 + 2.0 * std::cos(0.1 * k), y = 2.0 + 1.2 * std::sin(0.1 * k),
+                 th = 0.1 * k + 1.6;
     const std::int64_t t = 1'000'000 + k * 200'000;
     sextant::laser_scan_t s{};
     s.utime = t;
@@ -60,14 +61,18 @@ inline void make_log(const std::string& path, int k0, int k1) {
     s.range_min = 0.0f;
     s.range_max = 81.8f;
     s.nranges = 180;
-    for (int i = 0; i < 180; ++i) s.ranges.push_back(static_cast<float>(room_cast(x, y, th + s.angle_min + i * s.angle_increment)));
+    for (int i = 0; i < 180; ++i)
+      s.ranges.push_back(
+          static_cast<float>(room_cast(x, y, th + s.angle_min + i * s.angle_increment)));
     s.nintensities = 0;
     write(log, "LIDAR_FRONT", s);
     sextant::pose2d_t p{};
     p.utime = t;
     p.frame = "map";
     p.child_frame = "laser_front";
-    p.x = x; p.y = y; p.theta = th;
+    p.x = x;
+    p.y = y;
+    p.theta = th;
     write(log, "POSE_RECORDED", p);
     if (k == k0 + 3) {
       sextant::pose2d_t bad = p;

@@ -11,16 +11,15 @@
 #include <iterator>
 #include <limits>
 #include <numbers>
+#include <sextant/io/ros_map.hpp>
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/pose2d_t.hpp>
 #include <string>
 #include <vector>
 
-#include <sextant/io/ros_map.hpp>
-
+#include "room_log.hpp"
 #include "sextant/map_tools/grid_compare.hpp"
 #include "sextant/mapper/pose_buffer.hpp"
-#include "room_log.hpp"
 
 namespace mp = sextant::mapper;
 using mapper_test::make_log;
@@ -35,9 +34,11 @@ std::string read_all(const std::string& p) {
 }
 
 int run_mapper(const std::string& log, const std::string& out, const std::string& snap) {
-  const std::string cmd = kExe + " --replay_in " + log + " --replay_out " + out + " --snapshot_dir " + snap +
+  const std::string cmd = kExe + " --replay_in " + log + " --replay_out " + out +
+                          " --snapshot_dir " + snap +
                           " --origin_x -2 --origin_y -2 --width 200 --height 160 --publish_period 2"
-                          " --snapshot_period 1000 > " + out + ".txt 2>&1";
+                          " --snapshot_period 1000 > " +
+                          out + ".txt 2>&1";
   return std::system(cmd.c_str());
 }
 }  // namespace
@@ -48,7 +49,7 @@ TEST(MapperDaemonPoseBuffer, InterpolatesAndRejects) {
   EXPECT_EQ(b.at(0, 10, out), mp::PoseLookup::kEmpty);
   ASSERT_TRUE(b.push({100, 0.0, 0.0, 3.0}));
   ASSERT_TRUE(b.push({200, 1.0, 2.0, -3.0}));  // shortest way round through +-pi
-  EXPECT_FALSE(b.push({150, 0, 0, 0}));       // backwards
+  EXPECT_FALSE(b.push({150, 0, 0, 0}));        // backwards
   EXPECT_FALSE(b.push({300, std::nan(""), 0, 0}));
   ASSERT_EQ(b.at(150, 100, out), mp::PoseLookup::kOk);
   EXPECT_DOUBLE_EQ(out.x, 0.5);
@@ -71,11 +72,13 @@ TEST(MapperDaemon, LockstepIsByteIdenticalAndRestartKeepsTheMap) {
   const std::string dir = kOut + "/lockstep";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  const std::string full = dir + "/full.lcm", first = dir + "/first.lcm", second = dir + "/second.lcm";
+  const std::string full = dir + "/full.lcm", first = dir + "/first.lcm",
+                    second = dir + "/second.lcm";
   make_log(full, 0, 60);
   make_log(first, 0, 25);
   make_log(second, 25, 60);
-  ASSERT_EQ(run_mapper(full, dir + "/a1.lcm", dir + "/snap_a1"), 0) << read_all(dir + "/a1.lcm.txt");
+  ASSERT_EQ(run_mapper(full, dir + "/a1.lcm", dir + "/snap_a1"), 0)
+      << read_all(dir + "/a1.lcm.txt");
   ASSERT_EQ(run_mapper(full, dir + "/a2.lcm", dir + "/snap_a2"), 0);
   const std::string a1 = read_all(dir + "/a1.lcm");
   EXPECT_GT(a1.size(), 1000u);  // grid tiles were published

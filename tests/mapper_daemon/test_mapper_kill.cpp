@@ -1,6 +1,7 @@
 // kill -9 of the mapper mid-replay, then a restart from its last snapshot: the finished map
-// agrees with an uninterrupted run (a killed mapper loses at most one snapshot period). The drive explores a 60 m corridor from one end to the other, so the map at the
-// moment of the kill is visibly incomplete and the restart has real work to do.
+// agrees with an uninterrupted run (a killed mapper loses at most one snapshot period). The drive
+// explores a 60 m corridor from one end to the other, so the map at the moment of the kill is
+// visibly incomplete and the restart has real work to do.
 #include <gtest/gtest.h>
 #include <lcm/eventlog.h>
 #include <signal.h>
@@ -14,15 +15,14 @@
 #include <fstream>
 #include <iterator>
 #include <numbers>
+#include <sextant/io/ros_map.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include <sextant/io/ros_map.hpp>
-
-#include "room_log.hpp"
 #include "map_file_compare.hpp"
+#include "room_log.hpp"
 #include "sextant/map_tools/grid_compare.hpp"
 
 namespace {
@@ -53,7 +53,8 @@ void make_corridor_log(const std::string& path) {
   lcm_eventlog_t* log = lcm_eventlog_create(path.c_str(), "w");
   ASSERT_NE(log, nullptr);
   for (int k = 0; k < kScans; ++k) {
-    const double x = 1.0 + 58.0 * k / (kScans - 1), y = 2.0 + 0.8 * std::sin(0.05 * k), th = 0.07 * k;
+    const double x = 1.0 + 58.0 * k / (kScans - 1), y = 2.0 + 0.8 * std::sin(0.05 * k),
+                 th = 0.07 * k;
     sextant::laser_scan_t s{};
     s.utime = kT0 + k * kDt;
     s.frame = "laser_front";
@@ -63,14 +64,17 @@ void make_corridor_log(const std::string& path) {
     s.range_max = 81.8f;
     s.nranges = 180;
     for (int i = 0; i < 180; ++i)
-      s.ranges.push_back(static_cast<float>(corridor_cast(x, y, th + s.angle_min + i * s.angle_increment)));
+      s.ranges.push_back(
+          static_cast<float>(corridor_cast(x, y, th + s.angle_min + i * s.angle_increment)));
     s.nintensities = 0;
     mapper_test::write(log, "LIDAR_FRONT", s);
     sextant::pose2d_t p{};
     p.utime = s.utime;
     p.frame = "map";
     p.child_frame = "laser_front";
-    p.x = x; p.y = y; p.theta = std::remainder(th, 2 * std::numbers::pi);
+    p.x = x;
+    p.y = y;
+    p.theta = std::remainder(th, 2 * std::numbers::pi);
     mapper_test::write(log, "POSE_RECORDED", p);
   }
   lcm_eventlog_destroy(log);
@@ -81,10 +85,11 @@ std::string read_all(const std::string& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-std::vector<std::string> mapper_args(const std::string& log, const std::string& snap, double snapshot_period) {
-  return {kExe, "--replay_in", log, "--snapshot_dir", snap, "--snapshot_period", std::to_string(snapshot_period),
-          "--resolution", "0.1", "--origin_x", "-2", "--origin_y", "-2", "--width", "640", "--height", "80",
-          "--publish_period", "3600",
+std::vector<std::string> mapper_args(const std::string& log, const std::string& snap,
+                                     double snapshot_period) {
+  return {kExe, "--replay_in", log, "--snapshot_dir", snap, "--snapshot_period",
+          std::to_string(snapshot_period), "--resolution", "0.1", "--origin_x", "-2", "--origin_y",
+          "-2", "--width", "640", "--height", "80", "--publish_period", "3600",
           // One thread: the kill window below is set by the replay's pace, and a helper thread
           // busy on the second core of a 2-core machine running ctest -j2 starves the polling.
           "--grid_threads", "1"};
@@ -133,7 +138,8 @@ TEST(MapperDaemonKill, SigkillMidReplayThenRestartKeepsTheMap) {
   std::filesystem::create_directories(d);
   const std::string log = d + "/corridor.lcm";
   make_corridor_log(log);
-  ASSERT_EQ(run_to_end(mapper_args(log, d + "/snap_full", 1000.0), d + "/full.txt"), 0) << read_all(d + "/full.txt");
+  ASSERT_EQ(run_to_end(mapper_args(log, d + "/snap_full", 1000.0), d + "/full.txt"), 0)
+      << read_all(d + "/full.txt");
 
   // Snapshot every 30 s of log time (each costs ~0.1 s of fsyncs here); SIGKILL once a snapshot
   // past 35% of the drive is on disk.
@@ -145,7 +151,10 @@ TEST(MapperDaemonKill, SigkillMidReplayThenRestartKeepsTheMap) {
   bool exited = false;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (snapshot_utime(snap) < kill_after && std::chrono::steady_clock::now() < deadline) {
-    if (waitpid(pid, &status, WNOHANG) == pid) { exited = true; break; }
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   if (!exited) {
@@ -153,20 +162,25 @@ TEST(MapperDaemonKill, SigkillMidReplayThenRestartKeepsTheMap) {
     ASSERT_EQ(waitpid(pid, &status, 0), pid);
   }
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
-      << "the mapper finished before it could be killed mid-replay: " << read_all(d + "/killed.txt");
+      << "the mapper finished before it could be killed mid-replay: "
+      << read_all(d + "/killed.txt");
   const long long at_kill = snapshot_utime(snap);
   ASSERT_GE(at_kill, kill_after);
   ASSERT_LT(at_kill, kT0 + (kScans - 1) * kDt) << "killed after the last scan";
   std::filesystem::copy(snap, d + "/snap_at_kill");
 
   // Restart on the same log: restores the snapshot, skips the scans it holds, finishes.
-  ASSERT_EQ(run_to_end(mapper_args(log, snap, 30.0), d + "/restart.txt"), 0) << read_all(d + "/restart.txt");
-  const auto at_kill_vs_full = mapper_test::compare_map_files(d + "/snap_at_kill/map.yaml", d + "/snap_full/map.yaml");
-  const auto final_vs_full = mapper_test::compare_map_files(snap + "/map.yaml", d + "/snap_full/map.yaml");
-  std::printf("killed at log time %.1f s of %.1f s; snapshot at the kill vs uninterrupted: %.4f; "
-              "after the restart: %.5f of %llu known cells\n",
-              (at_kill - kT0) / 1e6, (kScans - 1) * kDt / 1e6, at_kill_vs_full.agreement(), final_vs_full.agreement(),
-              static_cast<unsigned long long>(final_vs_full.known_either()));
+  ASSERT_EQ(run_to_end(mapper_args(log, snap, 30.0), d + "/restart.txt"), 0)
+      << read_all(d + "/restart.txt");
+  const auto at_kill_vs_full =
+      mapper_test::compare_map_files(d + "/snap_at_kill/map.yaml", d + "/snap_full/map.yaml");
+  const auto final_vs_full =
+      mapper_test::compare_map_files(snap + "/map.yaml", d + "/snap_full/map.yaml");
+  std::printf(
+      "killed at log time %.1f s of %.1f s; snapshot at the kill vs uninterrupted: %.4f; "
+      "after the restart: %.5f of %llu known cells\n",
+      (at_kill - kT0) / 1e6, (kScans - 1) * kDt / 1e6, at_kill_vs_full.agreement(),
+      final_vs_full.agreement(), static_cast<unsigned long long>(final_vs_full.known_either()));
   EXPECT_LT(at_kill_vs_full.agreement(), 0.9) << "the map at the kill should be visibly incomplete";
   EXPECT_GT(final_vs_full.known_either(), 10000u);
   EXPECT_GE(final_vs_full.agreement(), 0.99);

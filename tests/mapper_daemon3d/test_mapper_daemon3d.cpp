@@ -36,10 +36,12 @@ const std::string kSim = kBin + "/tools/lidar3d_simulator/sextant-lidar3d-sim";
 const std::string kWorld = std::string(SEXTANT_SHARED_DATA_DIR) + "/octomap/geb079.bt";
 // Daemon settings shared by every run (and by the direct core oracle).
 constexpr double kRes = 0.1, kMaxRange = 12.0;
-const std::string kArgs = " --octree_resolution 0.1 --octree_max_range 12 --octomap_period 0.2 --snapshot_period 1000";
+const std::string kArgs =
+    " --octree_resolution 0.1 --octree_max_range 12 --octomap_period 0.2 --snapshot_period 1000";
 
 std::string test_dir() {
-  const std::string d = kOut + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string d =
+      kOut + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
@@ -50,13 +52,16 @@ std::string read_all(const std::string& p) {
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-int run(const std::string& cmd, const std::string& log) { return std::system((cmd + " > " + log + " 2>&1").c_str()); }
+int run(const std::string& cmd, const std::string& log) {
+  return std::system((cmd + " > " + log + " 2>&1").c_str());
+}
 
 // A short simulated drive along the 079 corridor: 6 sweeps of 8 x 180 beams.
 std::string make_sim_log(const std::string& dir) {
   const std::string log = dir + "/sim.lcm";
   const int rc = run(kSim + " --world " + kWorld + " --lcm " + log +
-                     " --poses 6 --rings 8 --beams 180 --max-range 15", dir + "/sim.txt");
+                         " --poses 6 --rings 8 --beams 180 --max-range 15",
+                     dir + "/sim.txt");
   EXPECT_EQ(rc, 0) << read_all(dir + "/sim.txt");
   return log;
 }
@@ -72,7 +77,8 @@ std::vector<Event> read_log(const std::string& path) {
   if (log == nullptr) return out;
   while (lcm_eventlog_event_t* ev = lcm_eventlog_read_next_event(log)) {
     const auto* d = static_cast<const std::uint8_t*>(ev->data);
-    out.push_back({ev->timestamp, std::string(ev->channel, static_cast<std::size_t>(ev->channellen)),
+    out.push_back({ev->timestamp,
+                   std::string(ev->channel, static_cast<std::size_t>(ev->channellen)),
                    std::vector<std::uint8_t>(d, d + ev->datalen)});
     lcm_eventlog_free_event(ev);
   }
@@ -95,7 +101,8 @@ void write_log(const std::string& path, const std::vector<Event>& events) {
 }
 
 // The oracle: core/octree_mapping fed every cloud of the log with the pose of the same stamp.
-std::unique_ptr<om::OctreeMapper> map_directly(const std::vector<Event>& events, om::InsertMode mode) {
+std::unique_ptr<om::OctreeMapper> map_directly(const std::vector<Event>& events,
+                                               om::InsertMode mode) {
   om::OctreeConfig c;
   c.resolution = kRes;
   c.max_range = kMaxRange;
@@ -107,7 +114,8 @@ std::unique_ptr<om::OctreeMapper> map_directly(const std::vector<Event>& events,
       sextant::pose3d_t p{};
       EXPECT_GT(p.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
       poses[p.utime] = {{p.position[0], p.position[1], p.position[2]},
-                        Eigen::Quaterniond(p.orientation[0], p.orientation[1], p.orientation[2], p.orientation[3])};
+                        Eigen::Quaterniond(p.orientation[0], p.orientation[1], p.orientation[2],
+                                           p.orientation[3])};
     } else if (e.channel == "POINTS") {
       sextant::point_cloud_t pc{};
       EXPECT_GT(pc.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
@@ -129,7 +137,10 @@ std::unique_ptr<octomap::OcTree> read_ot(const std::string& path) {
 
 bool prerequisites(std::string& why) {
   for (const std::string& p : {kMapper, kSim, kWorld})
-    if (!std::filesystem::exists(p)) { why = "missing " + p; return false; }
+    if (!std::filesystem::exists(p)) {
+      why = "missing " + p;
+      return false;
+    }
   return true;
 }
 }  // namespace
@@ -141,7 +152,8 @@ TEST(MapperDaemon3dPoseBuffer, InterpolatesPositionAndSlerpsOrientation) {
   a.position = {0.0, 0.0, 1.0};
   c.utime = 2000;
   c.position = {2.0, -4.0, 1.0};
-  c.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()));
+  c.orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()));
   ASSERT_TRUE(b.push(a));
   ASSERT_TRUE(b.push(c));
   mp::StampedPose3 bad = c;
@@ -175,8 +187,10 @@ TEST(MapperDaemon3d, LockstepIdenticalAndTreeEqualsTheCore) {
   const std::string d = test_dir();
   const std::string sim = make_sim_log(d);
   for (const char* r : {"r1", "r2"})
-    ASSERT_EQ(run(kMapper + " --replay_in " + sim + " --replay_out " + d + "/" + r + ".lcm --snapshot_dir " + d +
-                      "/snap_" + r + kArgs, d + "/" + r + ".txt"), 0)
+    ASSERT_EQ(run(kMapper + " --replay_in " + sim + " --replay_out " + d + "/" + r +
+                      ".lcm --snapshot_dir " + d + "/snap_" + r + kArgs,
+                  d + "/" + r + ".txt"),
+              0)
         << read_all(d + "/" + r + ".txt");
   const std::string out1 = read_all(d + "/r1.lcm");
   ASSERT_FALSE(out1.empty());
@@ -235,13 +249,18 @@ TEST(MapperDaemon3d, RestartFromTheSnapshotContinuesTheSameTree) {
     if (e.timestamp < mid) head.push_back(e);
   write_log(d + "/head.lcm", head);
   const std::string fast = " --octree_mode fast";
-  ASSERT_EQ(run(kMapper + " --replay_in " + d + "/head.lcm --snapshot_dir " + d + "/snap" + kArgs, d + "/a.txt"), 0)
+  ASSERT_EQ(run(kMapper + " --replay_in " + d + "/head.lcm --snapshot_dir " + d + "/snap" + kArgs,
+                d + "/a.txt"),
+            0)
       << read_all(d + "/a.txt");
-  ASSERT_EQ(run(kMapper + " --replay_in " + sim + " --replay_out " + d + "/b.lcm --snapshot_dir " + d + "/snap" + kArgs,
-                d + "/b.txt"), 0)
+  ASSERT_EQ(run(kMapper + " --replay_in " + sim + " --replay_out " + d + "/b.lcm --snapshot_dir " +
+                    d + "/snap" + kArgs,
+                d + "/b.txt"),
+            0)
       << read_all(d + "/b.txt");
   const std::string status = read_all(d + "/b.lcm");
-  EXPECT_NE(status.find("clouds_inserted=3 "), std::string::npos) << "expected 3 of 6 clouds after the restart";
+  EXPECT_NE(status.find("clouds_inserted=3 "), std::string::npos)
+      << "expected 3 of 6 clouds after the restart";
   EXPECT_NE(status.find("skipped_resumed=3 "), std::string::npos);
   auto restarted = read_ot(d + "/snap/map3d.ot");
   ASSERT_TRUE(restarted);
@@ -249,13 +268,17 @@ TEST(MapperDaemon3d, RestartFromTheSnapshotContinuesTheSameTree) {
   const auto c = sextant::map_tools::compare_octrees(*restarted, direct->tree());
   EXPECT_TRUE(c.identical()) << "agreement " << c.agreement();
   // Fast mode through the daemon: its agreement with the exact tree (measured, printed).
-  ASSERT_EQ(run(kMapper + " --replay_in " + sim + " --snapshot_dir " + d + "/snap_fast" + kArgs + fast, d + "/f.txt"), 0)
+  ASSERT_EQ(
+      run(kMapper + " --replay_in " + sim + " --snapshot_dir " + d + "/snap_fast" + kArgs + fast,
+          d + "/f.txt"),
+      0)
       << read_all(d + "/f.txt");
   auto f = read_ot(d + "/snap_fast/map3d.ot");
   ASSERT_TRUE(f);
   const auto cf = sextant::map_tools::compare_octrees(*f, direct->tree());
-  std::printf("fast mode vs exact through the daemon: agreement %.5f of %llu known voxels\n", cf.agreement(),
-              static_cast<unsigned long long>(cf.known_either()));
+  std::printf("fast mode vs exact through the daemon: agreement %.5f of %llu known voxels\n",
+              cf.agreement(), static_cast<unsigned long long>(cf.known_either()));
   EXPECT_GE(cf.agreement(), 0.9);
-  EXPECT_EQ(cf.a_free_b_occupied + cf.only_a, 0u) << "fast mode marks voxels the exact mode does not";
+  EXPECT_EQ(cf.a_free_b_occupied + cf.only_a, 0u)
+      << "fast mode marks voxels the exact mode does not";
 }

@@ -93,10 +93,24 @@ TEST(MapperBresenham, MatchesNaiveSteppingAllOctants) {
     // Mix long rays, short rays (ties are frequent there) and exact axis/diagonal rays.
     int x1, y1;
     switch (trial % 4) {
-      case 0: x1 = coord(rng); y1 = coord(rng); break;
-      case 1: x1 = x0 + coord(rng) / 50; y1 = y0 + coord(rng) / 50; break;
-      case 2: { const int d = coord(rng); x1 = x0 + d; y1 = y0 + (trial % 8 < 4 ? d : -d); break; }
-      default: x1 = x0 + coord(rng); y1 = (trial % 8 < 4) ? y0 : y0 + coord(rng) / 200; break;
+      case 0:
+        x1 = coord(rng);
+        y1 = coord(rng);
+        break;
+      case 1:
+        x1 = x0 + coord(rng) / 50;
+        y1 = y0 + coord(rng) / 50;
+        break;
+      case 2: {
+        const int d = coord(rng);
+        x1 = x0 + d;
+        y1 = y0 + (trial % 8 < 4 ? d : -d);
+        break;
+      }
+      default:
+        x1 = x0 + coord(rng);
+        y1 = (trial % 8 < 4) ? y0 : y0 + coord(rng) / 200;
+        break;
     }
     const int dx = x1 - x0, dy = y1 - y0;
     const int oct = (dx < 0 ? 4 : 0) + (dy < 0 ? 2 : 0) + (std::abs(dy) > std::abs(dx) ? 1 : 0);
@@ -105,7 +119,10 @@ TEST(MapperBresenham, MatchesNaiveSteppingAllOctants) {
     ASSERT_EQ(traced(x0, y0, x1, y1), expect) << x0 << "," << y0 << " -> " << x1 << "," << y1;
     // Linear-index form on a grid big enough that (x, y) maps 1:1 (offset to positive).
     Cells lin = traced_linear(x0 + 1000, y0 + 1000, x1 + 1000, y1 + 1000, 4096);
-    for (auto& c : lin) { c.first -= 1000; c.second -= 1000; }
+    for (auto& c : lin) {
+      c.first -= 1000;
+      c.second -= 1000;
+    }
     ASSERT_EQ(lin, expect) << x0 << "," << y0 << " -> " << x1 << "," << y1;
   }
   for (int o = 0; o < 8; ++o) EXPECT_GT(octant_count[o], 500) << "octant " << o;
@@ -117,7 +134,10 @@ TEST(MapperBresenham, EightConnectedAndEndsNextToEndCell) {
   for (int trial = 0; trial < 2000; ++trial) {
     const int x0 = coord(rng), y0 = coord(rng), x1 = coord(rng), y1 = coord(rng);
     const Cells c = traced(x0, y0, x1, y1);
-    if (c.empty()) { EXPECT_TRUE(x0 == x1 && y0 == y1); continue; }
+    if (c.empty()) {
+      EXPECT_TRUE(x0 == x1 && y0 == y1);
+      continue;
+    }
     EXPECT_EQ(c.front(), std::make_pair(x0, y0));
     for (std::size_t i = 1; i < c.size(); ++i) {
       EXPECT_LE(std::abs(c[i].first - c[i - 1].first), 1);

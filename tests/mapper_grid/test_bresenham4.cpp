@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstdint>
 #include <random>
 #include <utility>
 #include <vector>
@@ -21,13 +21,19 @@ using Cells = std::vector<std::pair<int, int>>;
 namespace {
 constexpr std::int64_t S = og::kSubCell;
 
-std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+  return a >= 0 ? a / b : -((-a + b - 1) / b);
+}
 
 // Oracle: every x and y cell boundary the segment crosses, as the exact fraction t = num / den
 // of the segment, sorted (ties: y first, as the traversal), then walked from the start cell.
 Cells oracle(std::int64_t U0, std::int64_t V0, std::int64_t U1, std::int64_t V1) {
-  const std::int64_t c0 = floor_div(U0, S), r0 = floor_div(V0, S), c1 = floor_div(U1, S), r1 = floor_div(V1, S);
-  struct Ev { std::int64_t num, den; bool y; };
+  const std::int64_t c0 = floor_div(U0, S), r0 = floor_div(V0, S), c1 = floor_div(U1, S),
+                     r1 = floor_div(V1, S);
+  struct Ev {
+    std::int64_t num, den;
+    bool y;
+  };
   std::vector<Ev> ev;
   const std::int64_t ax = U1 > U0 ? U1 - U0 : U0 - U1, ay = V1 > V0 ? V1 - V0 : V0 - V1;
   for (std::int64_t c = c0; c != c1; c += (c1 > c0 ? 1 : -1)) {
@@ -39,7 +45,8 @@ Cells oracle(std::int64_t U0, std::int64_t V0, std::int64_t U1, std::int64_t V1)
     ev.push_back({r1 > r0 ? b - V0 : V0 - b, ay, true});
   }
   std::stable_sort(ev.begin(), ev.end(), [](const Ev& a, const Ev& b) {
-    const __int128 l = static_cast<__int128>(a.num) * b.den, r = static_cast<__int128>(b.num) * a.den;
+    const __int128 l = static_cast<__int128>(a.num) * b.den,
+                   r = static_cast<__int128>(b.num) * a.den;
     if (l != r) return l < r;
     return a.y && !b.y;
   });
@@ -47,7 +54,10 @@ Cells oracle(std::int64_t U0, std::int64_t V0, std::int64_t U1, std::int64_t V1)
   std::int64_t c = c0, r = r0;
   for (const Ev& e : ev) {
     out.emplace_back(static_cast<int>(c), static_cast<int>(r));
-    if (e.y) r += r1 > r0 ? 1 : -1; else c += c1 > c0 ? 1 : -1;
+    if (e.y)
+      r += r1 > r0 ? 1 : -1;
+    else
+      c += c1 > c0 ? 1 : -1;
   }
   return out;
 }
@@ -55,7 +65,8 @@ Cells oracle(std::int64_t U0, std::int64_t V0, std::int64_t U1, std::int64_t V1)
 Cells traced(std::int64_t U0, std::int64_t V0, std::int64_t U1, std::int64_t V1) {
   Cells out;
   const double k = static_cast<double>(S);
-  og::bresenham4_visit(U0 / k, V0 / k, U1 / k, V1 / k, [&](int x, int y) { out.emplace_back(x, y); });
+  og::bresenham4_visit(U0 / k, V0 / k, U1 / k, V1 / k,
+                       [&](int x, int y) { out.emplace_back(x, y); });
   return out;
 }
 }  // namespace
@@ -74,30 +85,39 @@ TEST(MapperBresenham4, EdgesCornersAndNegativeCoordinates) {
   EXPECT_EQ(traced(h, h, 2 * S + h, 2 * S + h), (Cells{{0, 0}, {0, 1}, {1, 1}, {1, 2}}));
   // Start exactly on a cell boundary, going negative.
   EXPECT_EQ(traced(0, h, -2 * S - 1, h), (Cells{{0, 0}, {-1, 0}, {-2, 0}}));
-  for (const auto& [a, b, c, d] : std::vector<std::array<std::int64_t, 4>>{
-           {h, h, 2 * S + h, 2 * S + h}, {0, 0, -3 * S, -3 * S}, {-5 * S + 1, 7 * S - 1, 9 * S, -4 * S},
-           {3, 250, 3, -2000}, {-1, -1, 5000, -1}})
+  for (const auto& [a, b, c, d] :
+       std::vector<std::array<std::int64_t, 4>>{{h, h, 2 * S + h, 2 * S + h},
+                                                {0, 0, -3 * S, -3 * S},
+                                                {-5 * S + 1, 7 * S - 1, 9 * S, -4 * S},
+                                                {3, 250, 3, -2000},
+                                                {-1, -1, 5000, -1}})
     EXPECT_EQ(traced(a, b, c, d), oracle(a, b, c, d)) << a << " " << b << " " << c << " " << d;
 }
 
 TEST(MapperBresenham4, MatchesExactCrossingOracleOnRandomRays) {
   std::mt19937_64 rng(20261212);
-  std::uniform_int_distribution<std::int64_t> start(-300 * S, 300 * S), len(-700 * S, 700 * S), small(-3 * S, 3 * S);
+  std::uniform_int_distribution<std::int64_t> start(-300 * S, 300 * S), len(-700 * S, 700 * S),
+      small(-3 * S, 3 * S);
   for (int i = 0; i < 4000; ++i) {
     const std::int64_t U0 = start(rng), V0 = start(rng);
     // Every fourth ray short (near-degenerate directions); end points on an x border, a y border
     // or a corner (the t = 1 ties discussed at bresenham4_visit when an axis steps negatively).
-    std::int64_t U1 = U0 + (i % 4 == 0 ? small(rng) : len(rng)), V1 = V0 + (i % 4 == 0 ? small(rng) : len(rng));
+    std::int64_t U1 = U0 + (i % 4 == 0 ? small(rng) : len(rng)),
+                 V1 = V0 + (i % 4 == 0 ? small(rng) : len(rng));
     if (i % 8 == 1 || i % 8 == 3) U1 = floor_div(U1, S) * S;
     if (i % 8 == 5 || i % 8 == 3 || i % 16 == 4) V1 = floor_div(V1, S) * S;
     const Cells got = traced(U0, V0, U1, V1);
-    ASSERT_EQ(got, oracle(U0, V0, U1, V1)) << "ray " << i << ": " << U0 << " " << V0 << " " << U1 << " " << V1;
+    ASSERT_EQ(got, oracle(U0, V0, U1, V1))
+        << "ray " << i << ": " << U0 << " " << V0 << " " << U1 << " " << V1;
     // 4-connected, |dc| + |dr| cells, the last one next to the end cell.
     const int c1 = static_cast<int>(floor_div(U1, S)), r1 = static_cast<int>(floor_div(V1, S));
-    ASSERT_EQ(got.size(), static_cast<std::size_t>(std::abs(c1 - static_cast<int>(floor_div(U0, S))) +
-                                                   std::abs(r1 - static_cast<int>(floor_div(V0, S)))));
+    ASSERT_EQ(got.size(),
+              static_cast<std::size_t>(std::abs(c1 - static_cast<int>(floor_div(U0, S))) +
+                                       std::abs(r1 - static_cast<int>(floor_div(V0, S)))));
     for (std::size_t k = 1; k < got.size(); ++k)
-      ASSERT_EQ(std::abs(got[k].first - got[k - 1].first) + std::abs(got[k].second - got[k - 1].second), 1);
+      ASSERT_EQ(
+          std::abs(got[k].first - got[k - 1].first) + std::abs(got[k].second - got[k - 1].second),
+          1);
     if (!got.empty()) {
       ASSERT_EQ(std::abs(got.back().first - c1) + std::abs(got.back().second - r1), 1);
     }
@@ -122,8 +142,8 @@ TEST(MapperBresenham4, AgreesWithExactDdaOnRealEndPoints) {
     cells += a.size();
     for (std::size_t k = 0; k < a.size(); ++k) differing_cells += a[k] != b[k];
   }
-  std::printf("bresenham4 vs exact DDA: %d / %d rays identical, %zu of %zu cells differ\n", identical, n,
-              differing_cells, cells);
+  std::printf("bresenham4 vs exact DDA: %d / %d rays identical, %zu of %zu cells differ\n",
+              identical, n, differing_cells, cells);
   EXPECT_GE(identical, n * 9 / 10);
   EXPECT_LE(differing_cells * 1000, cells);  // < 0.1% of the cells
 }
@@ -142,12 +162,12 @@ std::vector<og::LineSteps4> row_test_segments(std::uint64_t seed, int count) {
   std::vector<og::LineSteps4> out;
   for (int i = 0; i < count; ++i) {
     double u0 = start(rng), v0 = start(rng), u1 = u0 + len(rng), v1 = v0 + len(rng);
-    if (i % 7 == 1) v1 = v0;                    // horizontal: no y step
-    if (i % 7 == 2) u1 = u0;                    // vertical: no x step
-    if (i % 7 == 3) u0 = std::floor(u0);        // start on an x border
-    if (i % 7 == 4) v0 = std::floor(v0);        // start on a y border
+    if (i % 7 == 1) v1 = v0;                                             // horizontal: no y step
+    if (i % 7 == 2) u1 = u0;                                             // vertical: no x step
+    if (i % 7 == 3) u0 = std::floor(u0);                                 // start on an x border
+    if (i % 7 == 4) v0 = std::floor(v0);                                 // start on a y border
     if (i % 7 == 5) v1 = v0 + (i % 2 ? 0.3 : -0.3) * (u1 - u0) / 700.0;  // nearly horizontal
-    if (i % 11 == 8) {  // start on a corner
+    if (i % 11 == 8) {                                                   // start on a corner
       u0 = std::floor(u0);
       v0 = std::floor(v0);
     }
@@ -193,7 +213,13 @@ TEST(MapperBresenham4, RowEntryStateMatchesStepping) {
     int kx = 0, ky = 0;
     first[0] = {0, 0, d};
     for (int j = 0; j < n; ++j) {
-      if (d < 0) { ++kx; d += s.add_x; } else { ++ky; d -= s.sub_y; }
+      if (d < 0) {
+        ++kx;
+        d += s.add_x;
+      } else {
+        ++ky;
+        d -= s.sub_y;
+      }
       if (ky <= s.ny && first[static_cast<std::size_t>(ky)].visit == 0 && ky > 0)
         first[static_cast<std::size_t>(ky)] = {j + 1, kx, d};
     }
@@ -244,7 +270,8 @@ TEST(MapperBresenham4, RowRunsMatchStepping) {
     }
     // The last y step may be the never-taken n-th step (see RowEntryStateMatchesStepping).
     ASSERT_TRUE(before_y.size() == static_cast<std::size_t>(s.ny) ||
-                before_y.size() == static_cast<std::size_t>(s.ny) + 1) << "ray " << i;
+                before_y.size() == static_cast<std::size_t>(s.ny) + 1)
+        << "ray " << i;
     const og::Line4Rows rows = og::make_line4_rows(s);
     // Entered at any row, as the grid and its threads do (line4_row_entry): where it applies,
     // the row's x steps and the next t; it may refuse only the first row after a border start

@@ -1,17 +1,17 @@
 // The default GridConfig on the real Intel corrected log (910 scans, 5 cm, 30 m) against the
 // exact floating-point traversal, which tests/mapper_octomap shows equal to OctoMap's z = 0 slice
 // (0.99999 of the cells either map knows). Cheap stand-in, without OctoMap, for the
-// ">= 97% agreement with OctoMap" the default grid must keep: the default must keep the 4-connected,
-// once-per-scan semantics (8-connected Bresenham, for contrast, misses far-field cells).
+// ">= 97% agreement with OctoMap" the default grid must keep: the default must keep the
+// 4-connected, once-per-scan semantics (8-connected Bresenham, for contrast, misses far-field
+// cells).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <sextant/datasets/carmen_reader.hpp>
 #include <string>
 #include <vector>
-
-#include <sextant/datasets/carmen_reader.hpp>
 
 #include "sextant/occupancy_grid/occupancy_grid.hpp"
 
@@ -21,13 +21,16 @@ namespace ds = sextant::datasets;
 namespace {
 
 const std::string& intel_path() {
-  static const std::string p = std::string(SEXTANT_SHARED_DATA_DIR) + "/radish/intel-corrected.log.gz";
+  static const std::string p =
+      std::string(SEXTANT_SHARED_DATA_DIR) + "/radish/intel-corrected.log.gz";
   return p;
 }
 
 struct Counts {
   long agree = 0, known_either = 0;
-  [[nodiscard]] double agreement() const { return static_cast<double>(agree) / static_cast<double>(known_either); }
+  [[nodiscard]] double agreement() const {
+    return static_cast<double>(agree) / static_cast<double>(known_either);
+  }
 };
 
 // Cells either grid knows, and of those the ones both put in the same state.
@@ -50,7 +53,8 @@ void insert_all(og::OccupancyGrid& g, const std::vector<ds::LaserScanRecord>& sc
     v.angle_min = static_cast<float>(s.angle_min);
     v.angle_increment = static_cast<float>(s.angle_increment);
     v.range_max = static_cast<float>(s.max_range);
-    const og::InsertStats st = g.insert_scan({s.laser_pose.x, s.laser_pose.y, s.laser_pose.theta}, v);
+    const og::InsertStats st =
+        g.insert_scan({s.laser_pose.x, s.laser_pose.y, s.laser_pose.theta}, v);
     ASSERT_FALSE(st.rejected);
     ASSERT_EQ(st.beams_clipped, 0u);
     ASSERT_LE(st.cells_updated, st.cells_traversed);
@@ -87,7 +91,8 @@ TEST(MapperDefaultTraversal, IntelDefaultAgreesWithExactTraversal) {
   EXPECT_GE(d.agreement(), 0.995);
   EXPECT_LT(e.agreement(), 0.95);  // what the default avoids
   // Beams overlap near the sensor: once per scan, the repeated visits were not updates.
-  EXPECT_GT(grid.totals().cells_traversed, grid.totals().cells_updated + grid.totals().cells_updated / 4);
+  EXPECT_GT(grid.totals().cells_traversed,
+            grid.totals().cells_updated + grid.totals().cells_updated / 4);
 }
 
 // The default grid (two threads) against the same grid on one thread, on the real log: every

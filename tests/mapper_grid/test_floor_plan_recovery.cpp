@@ -15,12 +15,13 @@
 namespace og = sextant::occupancy_grid;
 
 namespace {
-struct Seg { double x0, y0, x1, y1; };
+struct Seg {
+  double x0, y0, x1, y1;
+};
 // An 8 m x 6 m room with an inner wall (door gap at y in [3.5, 4.5]) and a 1 m box.
-const std::vector<Seg> kWalls = {
-    {0, 0, 8, 0}, {8, 0, 8, 6}, {8, 6, 0, 6}, {0, 6, 0, 0},
-    {4, 0, 4, 3.5}, {4, 4.5, 4, 6},
-    {6, 1, 7, 1}, {7, 1, 7, 2}, {7, 2, 6, 2}, {6, 2, 6, 1}};
+const std::vector<Seg> kWalls = {{0, 0, 8, 0},   {8, 0, 8, 6},   {8, 6, 0, 6}, {0, 6, 0, 0},
+                                 {4, 0, 4, 3.5}, {4, 4.5, 4, 6}, {6, 1, 7, 1}, {7, 1, 7, 2},
+                                 {7, 2, 6, 2},   {6, 2, 6, 1}};
 
 double cast(double x, double y, double a) {
   const double dx = std::cos(a), dy = std::sin(a);
@@ -40,7 +41,8 @@ double dist_to_walls(double x, double y) {
   double best = 1e9;
   for (const Seg& s : kWalls) {
     const double ex = s.x1 - s.x0, ey = s.y1 - s.y0;
-    const double t = std::clamp(((x - s.x0) * ex + (y - s.y0) * ey) / (ex * ex + ey * ey), 0.0, 1.0);
+    const double t =
+        std::clamp(((x - s.x0) * ex + (y - s.y0) * ey) / (ex * ex + ey * ey), 0.0, 1.0);
     best = std::min(best, std::hypot(x - s.x0 - t * ex, y - s.y0 - t * ey));
   }
   return best;
@@ -84,8 +86,9 @@ TEST(MapperFloorPlan, RecoveredMapAgreesWithGroundTruth) {
       const double x = g.cell_center_x(col), y = g.cell_center_y(row);
       const bool in_room = x > 0 && x < 8 && y > 0 && y < 6 && !inside_box(x, y);
       const double d = dist_to_walls(x, y);
-      const bool wall = d < 0.5 * c.resolution * std::sqrt(2.0);  // the wall passes through the cell
-      const bool near_wall = d < 1.5 * c.resolution;             // allow one cell of quantisation
+      const bool wall =
+          d < 0.5 * c.resolution * std::sqrt(2.0);    // the wall passes through the cell
+      const bool near_wall = d < 1.5 * c.resolution;  // allow one cell of quantisation
       const og::CellState st = g.state(col, row);
       if (wall) {
         ++occ_gt;
@@ -101,8 +104,10 @@ TEST(MapperFloorPlan, RecoveredMapAgreesWithGroundTruth) {
     }
   }
   const double agreement = static_cast<double>(agree) / static_cast<double>(observed);
-  std::printf("floor plan: %ld observed cells, agreement %.4f; walls found %ld/%ld; interior seen %ld/%ld\n",
-              observed, agreement, occ_found, occ_gt, free_seen, free_gt);
+  std::printf(
+      "floor plan: %ld observed cells, agreement %.4f; walls found %ld/%ld; interior seen "
+      "%ld/%ld\n",
+      observed, agreement, occ_found, occ_gt, free_seen, free_gt);
   EXPECT_GE(agreement, 0.97);
   EXPECT_GE(static_cast<double>(occ_found) / static_cast<double>(occ_gt), 0.80);
   EXPECT_GE(static_cast<double>(free_seen) / static_cast<double>(free_gt), 0.95);

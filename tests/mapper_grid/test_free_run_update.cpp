@@ -57,9 +57,9 @@ TEST(MapperFreeRows, MatchCellByCellUpdate) {
       u_b = u_a + dy * (1.0 + trial % 3);
       v_b = v_a - dy;
     }
-    if (trial % 5 == 0) v_b = v_a;                                       // one row
-    if (trial % 5 == 1) v_b = v_a + (v_b - v_a) * 0.1;                   // long rows
-    if (trial % 7 == 2) u_b = trial % 2 ? kWidth - 0.01 : 0.01;         // to the map's side
+    if (trial % 5 == 0) v_b = v_a;                               // one row
+    if (trial % 5 == 1) v_b = v_a + (v_b - v_a) * 0.1;           // long rows
+    if (trial % 7 == 2) u_b = trial % 2 ? kWidth - 0.01 : 0.01;  // to the map's side
     const int c0 = static_cast<int>(std::floor(u_a)), r0 = static_cast<int>(std::floor(v_a));
     const int c1 = static_cast<int>(std::floor(u_b)), r1 = static_cast<int>(std::floor(v_b));
     const og::LineSteps4 s = og::make_line_steps4(u_a, v_a, u_b, v_b, c0, r0, c1, r1, kWidth);
@@ -119,10 +119,10 @@ TEST(MapperFreeRows, MatchCellByCellUpdate) {
     std::vector<std::uint8_t> range_stamps(a.stamps.begin() + lo, a.stamps.begin() + hi);
     const std::ptrdiff_t n_range = hi - lo;
     const std::uint64_t got_updated =
-        s.x_step > 0 ? og::free_rows<true>(range_cells.data(), range_stamps.data(), p - lo, k, t, count,
-                                           s.y_step, rows, 0, n_range, u)
-                     : og::free_rows<false>(range_cells.data(), range_stamps.data(), p - lo, k, t, count,
-                                            s.y_step, rows, 0, n_range, u);
+        s.x_step > 0 ? og::free_rows<true>(range_cells.data(), range_stamps.data(), p - lo, k, t,
+                                           count, s.y_step, rows, 0, n_range, u)
+                     : og::free_rows<false>(range_cells.data(), range_stamps.data(), p - lo, k, t,
+                                            count, s.y_step, rows, 0, n_range, u);
     Case got = a;
     std::copy(range_cells.begin(), range_cells.end(), got.cells.begin() + lo);
     std::copy(range_stamps.begin(), range_stamps.end(), got.stamps.begin() + lo);
@@ -144,7 +144,8 @@ TEST(MapperFreeRows, MatchCellByCellUpdate) {
 // updated in this scan, a cell at the clamp bound.
 TEST(MapperFreeRows, ScalarRunHandComputed) {
   const og::MissUpdate u{-405 * 4, -1992 * 4 + 2, 7};
-  std::vector<std::int16_t> cells = {0, static_cast<std::int16_t>(100 * 4 + 2), static_cast<std::int16_t>(-1900 * 4 + 2)};
+  std::vector<std::int16_t> cells = {0, static_cast<std::int16_t>(100 * 4 + 2),
+                                     static_cast<std::int16_t>(-1900 * 4 + 2)};
   std::vector<std::uint8_t> stamps = {3, 7, 6};
   EXPECT_EQ(og::free_run_scalar(cells.data(), stamps.data(), 0, 3, u), 2u);
   EXPECT_EQ(cells[0], -405 * 4 + 2);   // unobserved prior 0 -> one miss, observed

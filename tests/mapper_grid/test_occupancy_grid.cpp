@@ -7,8 +7,8 @@
 #include <numbers>
 #include <random>
 #include <set>
-#include <utility>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "sextant/allocation_counter/allocation_counter.hpp"
@@ -110,7 +110,8 @@ TEST(MapperGrid, LogOddsMatchHandComputedCells) {
     EXPECT_EQ(st.cells_traversed, 6u);
     for (int c = 10; c < 15; ++c) {
       // Increments are quantised once (raw(l)), then accumulated exactly in integers.
-      EXPECT_EQ(g.raw_log_odds(c, 20), std::max(k * raw(l_miss), raw(l_min))) << "k=" << k << " c=" << c;
+      EXPECT_EQ(g.raw_log_odds(c, 20), std::max(k * raw(l_miss), raw(l_min)))
+          << "k=" << k << " c=" << c;
       EXPECT_NEAR(g.log_odds(c, 20), std::max(k * l_miss, l_min), 1e-3 * k);
       EXPECT_EQ(g.state(c, 20), og::CellState::kFree);
     }
@@ -123,7 +124,7 @@ TEST(MapperGrid, LogOddsMatchHandComputedCells) {
   EXPECT_EQ(g.miss_increment(), -405);
   EXPECT_EQ(g.clamp_min_raw(), -1992);
   EXPECT_EQ(g.clamp_max_raw(), 3476);
-  EXPECT_EQ(g.raw_log_odds(15, 20), 3476);  // 6 hits * 847 > 3476: clamped
+  EXPECT_EQ(g.raw_log_odds(15, 20), 3476);   // 6 hits * 847 > 3476: clamped
   EXPECT_EQ(g.raw_log_odds(12, 20), -1992);  // 6 misses * -405 < -1992: clamped
   EXPECT_FALSE(g.observed(16, 20));
   EXPECT_FALSE(g.observed(10, 21));
@@ -231,7 +232,8 @@ TEST(MapperGrid, BadPosesAndScansCountedWithoutTouchingTheMap) {
   const float r = 3.0f;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(g.insert_scan({nan, 1.0, 0.0}, one_beam(&r, 0.0f)).rejected);
-  EXPECT_TRUE(g.insert_scan({1.0, 1.0, std::numeric_limits<double>::infinity()}, one_beam(&r, 0.0f)).rejected);
+  EXPECT_TRUE(g.insert_scan({1.0, 1.0, std::numeric_limits<double>::infinity()}, one_beam(&r, 0.0f))
+                  .rejected);
   EXPECT_TRUE(g.insert_scan({1e12, 1.0, 0.0}, one_beam(&r, 0.0f)).rejected);
   const float many[5] = {1, 1, 1, 1, 1};
   og::ScanView big = one_beam(many, 0.0f);
@@ -307,13 +309,16 @@ void expect_random_beams_match_oracle(og::RayTraversal traversal, std::uint64_t 
     } else {
       // The end point as insert_scan computes it (1 m cells, origin 0): sensor + r (cos a, sin a).
       const double ad = static_cast<double>(a);
-      og::bresenham4_visit(c0 + 0.5, r0 + 0.5, c0 + 0.5 + r * std::cos(ad), r0 + 0.5 + r * std::sin(ad), add);
+      og::bresenham4_visit(c0 + 0.5, r0 + 0.5, c0 + 0.5 + r * std::cos(ad),
+                           r0 + 0.5 + r * std::sin(ad), add);
     }
     for (int y = 0; y < 100; ++y)
       for (int x = 0; x < 100; ++x) {
         og::CellState want = og::CellState::kUnknown;
-        if (x == c1 && y == r1) want = og::CellState::kOccupied;
-        else if (expect_free.count({x, y})) want = og::CellState::kFree;
+        if (x == c1 && y == r1)
+          want = og::CellState::kOccupied;
+        else if (expect_free.count({x, y}))
+          want = og::CellState::kFree;
         ASSERT_EQ(g.state(x, y), want) << "trial " << trial << " cell " << x << "," << y << " ray "
                                        << c0 << "," << r0 << " -> " << c1 << "," << r1;
       }
@@ -338,9 +343,13 @@ TEST(MapperGrid, RandomBeamsMatchOracleCellsBresenham4) {
 // between), must leave exactly the cells a fresh grid fed that scan alone has.
 TEST(MapperGrid, BeamDirectionCacheFollowsScanGeometry) {
   const std::vector<float> ranges = {20.0f, 25.0f, 18.5f, 30.0f, 22.0f, 27.5f, 19.0f, 24.0f};
-  struct Geometry { std::size_t beams; float angle_min, angle_increment; };
-  const Geometry seq[] = {{5, -1.0f, 0.3f}, {3, -1.0f, 0.3f}, {5, -1.0f, 0.35f}, {8, -1.0f, 0.35f},
-                          {8, -0.4f, 0.35f}, {8, -0.4f, -0.35f}, {2, -0.4f, -0.35f}};
+  struct Geometry {
+    std::size_t beams;
+    float angle_min, angle_increment;
+  };
+  const Geometry seq[] = {{5, -1.0f, 0.3f},  {3, -1.0f, 0.3f},  {5, -1.0f, 0.35f},
+                          {8, -1.0f, 0.35f}, {8, -0.4f, 0.35f}, {8, -0.4f, -0.35f},
+                          {2, -0.4f, -0.35f}};
   og::OccupancyGrid reused(unit_config());
   for (const Geometry& g : seq) {
     og::ScanView s;
@@ -354,7 +363,8 @@ TEST(MapperGrid, BeamDirectionCacheFollowsScanGeometry) {
     int known = 0;
     for (int y = 0; y < 64; ++y)
       for (int x = 0; x < 64; ++x) {
-        ASSERT_EQ(reused.raw_log_odds(x, y), fresh.raw_log_odds(x, y)) << x << "," << y << " beams " << g.beams;
+        ASSERT_EQ(reused.raw_log_odds(x, y), fresh.raw_log_odds(x, y))
+            << x << "," << y << " beams " << g.beams;
         ASSERT_EQ(reused.observed(x, y), fresh.observed(x, y));
         known += fresh.observed(x, y) ? 1 : 0;
       }
@@ -470,8 +480,10 @@ std::vector<RandomScan> random_scans(std::uint64_t seed, int count) {
   for (int k = 0; k < count; ++k) {
     RandomScan& s = out[static_cast<std::size_t>(k)];
     s.pose = {px(rng), py(rng), th(rng)};
-    if (k % 3 == 0) s.pose = {std::floor(s.pose.x) + 0.5, std::floor(s.pose.y), 0.0};  // on a border
-    s.ranges.resize(1 + static_cast<std::size_t>(k % 90) * (k % 5 == 1 ? 4 : 1));  // up to 357 beams
+    if (k % 3 == 0)
+      s.pose = {std::floor(s.pose.x) + 0.5, std::floor(s.pose.y), 0.0};  // on a border
+    s.ranges.resize(1 +
+                    static_cast<std::size_t>(k % 90) * (k % 5 == 1 ? 4 : 1));  // up to 357 beams
     for (float& r : s.ranges) r = range(rng);
     s.ranges[0] = std::numeric_limits<float>::quiet_NaN();
     s.angle_min = ang(rng);
@@ -524,7 +536,8 @@ TEST(MapperGrid, ThreadCountDoesNotChangeTheMap) {
         for (int y = 0; y < 90; ++y)
           for (int x = 0; x < 120; ++x) {
             ASSERT_EQ(one.raw_log_odds(x, y), many.raw_log_odds(x, y))
-                << "cell " << x << "," << y << " after scan " << k << " threads " << threads << " once " << once;
+                << "cell " << x << "," << y << " after scan " << k << " threads " << threads
+                << " once " << once;
             ASSERT_EQ(one.observed(x, y), many.observed(x, y));
           }
       }
@@ -552,7 +565,7 @@ TEST(MapperGrid, EveryVisitModeUpdatesEachVisit) {
   EXPECT_EQ(g.raw_log_odds(11, 10), -1620);
   EXPECT_EQ(g.raw_log_odds(13, 10), 4 * 847);
   (void)g.insert_scan({10.5, 10.5, 0.0}, s);
-  EXPECT_EQ(g.raw_log_odds(13, 10), 3476);  // 6 hits clamped at logit(0.97)
+  EXPECT_EQ(g.raw_log_odds(13, 10), 3476);   // 6 hits clamped at logit(0.97)
   EXPECT_EQ(g.raw_log_odds(11, 10), -1992);  // 6 misses clamped at logit(0.12)
 }
 
@@ -565,7 +578,7 @@ TEST(MapperGrid, NoReturnFreeRangeLimitsOrIgnoresNoReturnBeams) {
   og::ScanView s = one_beam(&r, 0.0f);
   s.range_max = 40.0f;
   (void)g.insert_scan({2.5, 2.5, 0.0}, s);
-  EXPECT_EQ(g.state(5, 2), og::CellState::kFree);     // 2.5 .. 6.5: cells 2..5
+  EXPECT_EQ(g.state(5, 2), og::CellState::kFree);  // 2.5 .. 6.5: cells 2..5
   EXPECT_EQ(g.state(6, 2), og::CellState::kUnknown);
   c.no_return_free_range = 0.0;
   og::OccupancyGrid g2(c);
@@ -611,8 +624,10 @@ TEST(MapperGrid, ManyBeamScansMatchOncePerScanOracle) {
       const double a = 0.0 + s.angle_min + static_cast<double>(i) * s.angle_increment;
       const bool hit = ranges[i] < s.range_max;
       const double len = hit ? static_cast<double>(ranges[i]) : 25.0;
-      const double u1 = (sx + len * std::cos(a) - 0.0) / 1.0, v1 = (sy + len * std::sin(a) - 0.0) / 1.0;
-      if (hit) hits.insert(static_cast<int>(std::floor(v1)) * 100 + static_cast<int>(std::floor(u1)));
+      const double u1 = (sx + len * std::cos(a) - 0.0) / 1.0,
+                   v1 = (sy + len * std::sin(a) - 0.0) / 1.0;
+      if (hit)
+        hits.insert(static_cast<int>(std::floor(v1)) * 100 + static_cast<int>(std::floor(u1)));
       og::bresenham4_visit(sx, sy, u1, v1, [&](int x, int y) { free_cells.insert(y * 100 + x); });
     }
     for (int c : hits) {
@@ -628,8 +643,10 @@ TEST(MapperGrid, ManyBeamScansMatchOncePerScanOracle) {
     for (int c : free_cells) updated_oracle += hits.count(c) ? 0u : 1u;
     if (scan % 100 == 99 || scan < 3) {
       for (int c = 0; c < 100 * 100; ++c) {
-        ASSERT_EQ(g.observed(c % 100, c / 100), seen[c]) << "scan " << scan << " cell " << c % 100 << "," << c / 100;
-        ASSERT_EQ(g.raw_log_odds(c % 100, c / 100), want[c]) << "scan " << scan << " cell " << c % 100 << "," << c / 100;
+        ASSERT_EQ(g.observed(c % 100, c / 100), seen[c])
+            << "scan " << scan << " cell " << c % 100 << "," << c / 100;
+        ASSERT_EQ(g.raw_log_odds(c % 100, c / 100), want[c])
+            << "scan " << scan << " cell " << c % 100 << "," << c / 100;
       }
     }
   }

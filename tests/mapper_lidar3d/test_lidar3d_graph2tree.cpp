@@ -44,7 +44,8 @@ std::vector<sim::SimPose> corridor(int n) {
 
 // Our exact mapper fed from a .graph file read back with OctoMap's reader (the same floats
 // graph2tree sees).
-std::unique_ptr<om::OctreeMapper> map_graph(const std::string& graph_path, double res, double max_range) {
+std::unique_ptr<om::OctreeMapper> map_graph(const std::string& graph_path, double res,
+                                            double max_range) {
   octomap::ScanGraph graph;
   if (!graph.readBinary(graph_path)) return nullptr;
   om::OctreeConfig c;
@@ -61,7 +62,8 @@ std::unique_ptr<om::OctreeMapper> map_graph(const std::string& graph_path, doubl
     const octomath::Pose6D& pose = (*it)->pose;
     om::Pose3 p3;
     p3.position = Eigen::Vector3d(pose.x(), pose.y(), pose.z());
-    p3.orientation = Eigen::Quaterniond(pose.rot().u(), pose.rot().x(), pose.rot().y(), pose.rot().z());
+    p3.orientation =
+        Eigen::Quaterniond(pose.rot().u(), pose.rot().x(), pose.rot().y(), pose.rot().z());
     (void)m->insert_cloud(pts, p3);
   }
   return m;
@@ -96,7 +98,8 @@ TEST(MapperLidar3d, SimulatedPointsLieOnOccupiedVoxels) {
 
 TEST(MapperLidar3d, ExactModeEqualsGraph2treeLeafForLeaf) {
   if (!std::filesystem::exists(kWorld)) GTEST_SKIP() << "missing " << kWorld;
-  if (std::system("command -v graph2tree > /dev/null 2>&1") != 0) GTEST_SKIP() << "missing graph2tree";
+  if (std::system("command -v graph2tree > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "missing graph2tree";
   const auto world = load_world();
   ASSERT_NE(world, nullptr);
   std::filesystem::create_directories(kOut);
@@ -108,7 +111,8 @@ TEST(MapperLidar3d, ExactModeEqualsGraph2treeLeafForLeaf) {
   ASSERT_EQ(sim::write_scan_graph(graph, poses, scans), "");
   const std::string bt = kOut + "/small_g2t.bt";
   const std::string cmd = "graph2tree -i " + graph + " -o " + bt +
-                          " -res 0.1 -m 8 -clamping 0.12 0.97 -sensor 0.4 0.7 > " + kOut + "/g2t.log 2>&1";
+                          " -res 0.1 -m 8 -clamping 0.12 0.97 -sensor 0.4 0.7 > " + kOut +
+                          "/g2t.log 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   std::unique_ptr<octomap::AbstractOcTree> full(octomap::AbstractOcTree::read(bt + ".ot"));
   auto* ref = dynamic_cast<octomap::OcTree*>(full.get());
@@ -130,22 +134,27 @@ TEST(MapperLidar3d, ExactModeEqualsGraph2treeLeafForLeaf) {
   ASSERT_TRUE(a.readBinary(our_bt));
   ASSERT_TRUE(b.readBinary(bt));
   const auto cmp_bt = sextant::map_tools::compare_octrees(a, b);
-  EXPECT_EQ(cmp_bt.only_a + cmp_bt.only_b + cmp_bt.a_free_b_occupied + cmp_bt.a_occupied_b_free, 0u);
+  EXPECT_EQ(cmp_bt.only_a + cmp_bt.only_b + cmp_bt.a_free_b_occupied + cmp_bt.a_occupied_b_free,
+            0u);
   EXPECT_EQ(a.size(), b.size());
 }
 
 TEST(MapperLidar3d, CliWritesLcmLogAndGraph) {
   if (!std::filesystem::exists(kWorld)) GTEST_SKIP() << "missing " << kWorld;
-  const std::string exe = std::string(SEXTANT_BINARY_DIR) + "/tools/lidar3d_simulator/sextant-lidar3d-sim";
+  const std::string exe =
+      std::string(SEXTANT_BINARY_DIR) + "/tools/lidar3d_simulator/sextant-lidar3d-sim";
   if (!std::filesystem::exists(exe)) GTEST_SKIP() << "missing " << exe;
   std::filesystem::create_directories(kOut);
   const std::string log = kOut + "/cli.lcmlog", graph = kOut + "/cli.graph";
   const std::string cmd = exe + " --world " + kWorld + " --lcm " + log + " --graph " + graph +
-                          " --poses 2 --rings 4 --beams 90 --max-range 10 > " + kOut + "/cli.out 2>&1";
+                          " --poses 2 --rings 4 --beams 90 --max-range 10 > " + kOut +
+                          "/cli.out 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   // Bad input: non-zero exit.
   EXPECT_NE(std::system((exe + " --world /nonexistent.bt --graph x > /dev/null 2>&1").c_str()), 0);
-  EXPECT_NE(std::system((exe + " --world " + kWorld + " --rings abc --graph x > /dev/null 2>&1").c_str()), 0);
+  EXPECT_NE(
+      std::system((exe + " --world " + kWorld + " --rings abc --graph x > /dev/null 2>&1").c_str()),
+      0);
 
   lcm_eventlog_t* in = lcm_eventlog_create(log.c_str(), "r");
   ASSERT_NE(in, nullptr);

@@ -36,7 +36,8 @@ struct Agreement {
 };
 
 const std::string& intel_path() {
-  static const std::string p = std::string(SEXTANT_SHARED_DATA_DIR) + "/radish/intel-corrected.log.gz";
+  static const std::string p =
+      std::string(SEXTANT_SHARED_DATA_DIR) + "/radish/intel-corrected.log.gz";
   return p;
 }
 
@@ -88,12 +89,20 @@ Agreement compare(const og::OccupancyGrid& g, const octomap::OcTree& tree) {
   for (int row = 0; row < g.height(); ++row)
     for (int col = 0; col < g.width(); ++col)
       if (g.observed(col, row)) {
-        c_lo = std::min(c_lo, col); c_hi = std::max(c_hi, col);
-        r_lo = std::min(r_lo, row); r_hi = std::max(r_hi, row);
+        c_lo = std::min(c_lo, col);
+        c_hi = std::max(c_hi, col);
+        r_lo = std::min(r_lo, row);
+        r_hi = std::max(r_hi, row);
       }
   int c, r;
-  if (g.world_to_cell(xmin, ymin, c, r)) { c_lo = std::min(c_lo, c); r_lo = std::min(r_lo, r); }
-  if (g.world_to_cell(xmax, ymax, c, r)) { c_hi = std::max(c_hi, c); r_hi = std::max(r_hi, r); }
+  if (g.world_to_cell(xmin, ymin, c, r)) {
+    c_lo = std::min(c_lo, c);
+    r_lo = std::min(r_lo, r);
+  }
+  if (g.world_to_cell(xmax, ymax, c, r)) {
+    c_hi = std::max(c_hi, c);
+    r_hi = std::max(r_hi, r);
+  }
   const double half = 0.5 * g.config().resolution;
   for (int row = std::max(r_lo - 1, 0); row <= std::min(r_hi + 1, g.height() - 1); ++row) {
     for (int col = std::max(c_lo - 1, 0); col <= std::min(c_hi + 1, g.width() - 1); ++col) {
@@ -104,9 +113,12 @@ Agreement compare(const og::OccupancyGrid& g, const octomap::OcTree& tree) {
         continue;
       }
       const bool o = tree.isNodeOccupied(n);
-      if (s == og::CellState::kUnknown) ++a.octo_only;
-      else if (s == og::CellState::kFree) (o ? a.free_vs_occ : a.both_free)++;
-      else (o ? a.both_occ : a.occ_vs_free)++;
+      if (s == og::CellState::kUnknown)
+        ++a.octo_only;
+      else if (s == og::CellState::kFree)
+        (o ? a.free_vs_occ : a.both_free)++;
+      else
+        (o ? a.both_occ : a.occ_vs_free)++;
     }
   }
   return a;
@@ -124,13 +136,15 @@ Agreement build_and_compare(og::RayTraversal traversal) {
   }
   EXPECT_EQ(clipped, 0u) << "the 100 m x 100 m grid should hold all of Intel at 30 m";
   const Agreement a = compare(grid, *shared().tree);
-  std::printf("%s: known by either %ld, agree %.5f (both known %ld, agree there %.5f): both free %ld,"
-              " both occ %ld, grid free/octo occ %ld, grid occ/octo free %ld, grid only %ld,"
-              " octomap only %ld\n",
-              traversal == og::RayTraversal::kBresenham ? "bresenham"
-              : traversal == og::RayTraversal::kBresenham4 ? "bresenham4" : "exact-dda", a.known_either(),
-              a.agreement(), a.both_known(), a.agreement_both_known(), a.both_free, a.both_occ,
-              a.free_vs_occ, a.occ_vs_free, a.grid_only, a.octo_only);
+  std::printf(
+      "%s: known by either %ld, agree %.5f (both known %ld, agree there %.5f): both free %ld,"
+      " both occ %ld, grid free/octo occ %ld, grid occ/octo free %ld, grid only %ld,"
+      " octomap only %ld\n",
+      traversal == og::RayTraversal::kBresenham    ? "bresenham"
+      : traversal == og::RayTraversal::kBresenham4 ? "bresenham4"
+                                                   : "exact-dda",
+      a.known_either(), a.agreement(), a.both_known(), a.agreement_both_known(), a.both_free,
+      a.both_occ, a.free_vs_occ, a.occ_vs_free, a.grid_only, a.octo_only);
   return a;
 }
 

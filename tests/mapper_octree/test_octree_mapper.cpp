@@ -41,7 +41,8 @@ std::vector<Scan> room_scans(int nscans, int rings, int beams, std::uint64_t see
       const double el = -0.5 + 1.0 * r / std::max(1, rings - 1);
       for (int b = 0; b < beams; ++b) {
         const double az = 2.0 * M_PI * b / beams + 0.01 * u(rng);
-        const Eigen::Vector3d d_s(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+        const Eigen::Vector3d d_s(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                  std::sin(el));
         const Eigen::Vector3d d = R * d_s;
         const Eigen::Vector3d o = sc.pose.position;
         double t = std::numeric_limits<double>::infinity();
@@ -83,7 +84,8 @@ std::unique_ptr<octomap::OcTree> reference_tree(const std::vector<Scan>& scans, 
     const auto& t = s.pose.position;
     const auto& q = s.pose.orientation;
     const octomath::Pose6D frame(
-        octomath::Vector3(static_cast<float>(t.x()), static_cast<float>(t.y()), static_cast<float>(t.z())),
+        octomath::Vector3(static_cast<float>(t.x()), static_cast<float>(t.y()),
+                          static_cast<float>(t.z())),
         octomath::Quaternion(static_cast<float>(q.w()), static_cast<float>(q.x()),
                              static_cast<float>(q.y()), static_cast<float>(q.z())));
     const octomap::point3d sensor_origin = frame.inv().transform(frame.trans());
@@ -132,10 +134,11 @@ TEST(MapperOctree, ExactModeEqualsInsertPointCloudLeafForLeaf) {
   for (double max_range : {-1.0, 4.0}) {
     const auto ref = reference_tree(scans, 0.1, max_range, false);
     for (int threads : {1, 2}) {
-      const auto cmp = run_and_compare(scans, config(0.1, max_range, om::InsertMode::kExact, threads), *ref);
-      EXPECT_TRUE(cmp.identical()) << "max_range " << max_range << " threads " << threads
-                                   << " only_a " << cmp.only_a << " only_b " << cmp.only_b
-                                   << " mismatch " << cmp.log_odds_mismatch;
+      const auto cmp =
+          run_and_compare(scans, config(0.1, max_range, om::InsertMode::kExact, threads), *ref);
+      EXPECT_TRUE(cmp.identical())
+          << "max_range " << max_range << " threads " << threads << " only_a " << cmp.only_a
+          << " only_b " << cmp.only_b << " mismatch " << cmp.log_odds_mismatch;
       EXPECT_GT(cmp.both_free, 5000u);
       EXPECT_GT(cmp.both_occupied, 500u);
     }
@@ -151,11 +154,12 @@ TEST(MapperOctree, FastModeAgreementWithExact) {
   const auto scans = room_scans(4, 8, 180, 12);
   const auto exact = reference_tree(scans, 0.1, 6.0, false);
   const auto cmp = run_and_compare(scans, config(0.1, 6.0, om::InsertMode::kFast, 2), *exact);
-  std::printf("fast vs exact: agreement %.4f of %llu known voxels (only fast %llu, only exact %llu,"
-              " free/occ flips %llu)\n",
-              cmp.agreement(), static_cast<unsigned long long>(cmp.known_either()),
-              static_cast<unsigned long long>(cmp.only_a), static_cast<unsigned long long>(cmp.only_b),
-              static_cast<unsigned long long>(cmp.a_free_b_occupied + cmp.a_occupied_b_free));
+  std::printf(
+      "fast vs exact: agreement %.4f of %llu known voxels (only fast %llu, only exact %llu,"
+      " free/occ flips %llu)\n",
+      cmp.agreement(), static_cast<unsigned long long>(cmp.known_either()),
+      static_cast<unsigned long long>(cmp.only_a), static_cast<unsigned long long>(cmp.only_b),
+      static_cast<unsigned long long>(cmp.a_free_b_occupied + cmp.a_occupied_b_free));
   EXPECT_GE(cmp.agreement(), 0.95);
   // Its rays are a subset of the exact ones: it never knows a voxel the exact map does not.
   EXPECT_EQ(cmp.only_a, 0u);
@@ -168,8 +172,8 @@ TEST(MapperOctree, FastModeAgreementWithExact) {
 
 TEST(MapperOctree, BadPoseRejectedBadPointsCounted) {
   om::OctreeMapper m(config(0.1, -1.0, om::InsertMode::kExact, 2));
-  std::vector<Eigen::Vector3f> pts = {{1, 0, 0}, {std::nanf(""), 0, 0},
-                                      {0, std::numeric_limits<float>::infinity(), 0}, {0, 2, 0}};
+  std::vector<Eigen::Vector3f> pts = {
+      {1, 0, 0}, {std::nanf(""), 0, 0}, {0, std::numeric_limits<float>::infinity(), 0}, {0, 2, 0}};
   om::Pose3 bad;
   bad.position.x() = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(m.insert_cloud(pts, bad).rejected);
@@ -207,7 +211,8 @@ TEST(MapperOctree, SphericalScanGraphMatchesGraph2treeInsertion) {
     }
     const octomath::Pose6D& pose = (*it)->pose;
     s.pose.position = Eigen::Vector3d(pose.x(), pose.y(), pose.z());
-    s.pose.orientation = Eigen::Quaterniond(pose.rot().u(), pose.rot().x(), pose.rot().y(), pose.rot().z());
+    s.pose.orientation =
+        Eigen::Quaterniond(pose.rot().u(), pose.rot().x(), pose.rot().y(), pose.rot().z());
     scans.push_back(std::move(s));
   }
   ASSERT_EQ(scans[0].points.size(), 10201u);

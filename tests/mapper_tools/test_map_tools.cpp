@@ -1,10 +1,7 @@
 // The map tools: grid / tree comparison against hand-counted cases, the CLIs end to end on a
 // small synthetic CARMEN log (exit codes, outputs).
 #include <gtest/gtest.h>
-
 #include <octomap/OcTree.h>
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -13,9 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
-#include <string>
-
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sextant/io/ros_map.hpp>
+#include <string>
 
 #include "sextant/map_tools/grid_compare.hpp"
 #include "sextant/map_tools/octree_compare.hpp"
@@ -45,7 +43,9 @@ mio::GridMap small_map() {
 std::string output_path() {
   return kOut + "/" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".cmd.out";
 }
-int run(const std::string& cmd) { return std::system((cmd + " > " + output_path() + " 2>&1").c_str()); }
+int run(const std::string& cmd) {
+  return std::system((cmd + " > " + output_path() + " 2>&1").c_str());
+}
 std::string last_output() {
   std::ifstream in(output_path());
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -55,9 +55,9 @@ std::string last_output() {
 TEST(MapperTools, GridCompareCountsByWorldPosition) {
   const mio::GridMap a = small_map();
   mio::GridMap b = small_map();
-  b.at(0, 0) = 100;   // free -> occupied
-  b.at(1, 0) = -1;    // known -> unknown
-  b.at(0, 2) = 10;    // unknown -> free
+  b.at(0, 0) = 100;  // free -> occupied
+  b.at(1, 0) = -1;   // known -> unknown
+  b.at(0, 2) = 10;   // unknown -> free
   mtl::GridComparison c;
   ASSERT_EQ(mtl::compare_grids(a, b, c), "");
   EXPECT_EQ(c.a_free_b_occupied, 1u);
@@ -116,7 +116,8 @@ TEST(MapperTools, TumRoundTripAndErrors) {
 }
 
 TEST(MapperTools, ClisEndToEndOnSyntheticCarmenLog) {
-  if (!std::filesystem::exists(kBin + "sextant-map-from-carmen")) GTEST_SKIP() << "missing tools in " << kBin;
+  if (!std::filesystem::exists(kBin + "sextant-map-from-carmen"))
+    GTEST_SKIP() << "missing tools in " << kBin;
   std::filesystem::create_directories(kOut);
   // A robot in a 6 m x 4 m box room, 180 beams over 180 deg, exact analytic ranges.
   const std::string log = kOut + "/room.log";
@@ -140,23 +141,32 @@ TEST(MapperTools, ClisEndToEndOnSyntheticCarmenLog) {
     }
   }
   const std::string yaml = kOut + "/room.yaml";
-  ASSERT_EQ(run(kBin + "sextant-map-from-carmen --log " + log + " --out " + yaml + " --resolution 0.1"), 0) << last_output();
+  ASSERT_EQ(
+      run(kBin + "sextant-map-from-carmen --log " + log + " --out " + yaml + " --resolution 0.1"),
+      0)
+      << last_output();
   mio::GridMap m;
   ASSERT_EQ(mio::read_ros_map(yaml, m), "");
   // Walls occupied, interior free: check a few world positions.
-  auto cell = [&](double x, double y) { return m.at(static_cast<int>(std::floor((x - m.origin_x) / m.resolution)),
-                                                    static_cast<int>(std::floor((y - m.origin_y) / m.resolution))); };
+  auto cell = [&](double x, double y) {
+    return m.at(static_cast<int>(std::floor((x - m.origin_x) / m.resolution)),
+                static_cast<int>(std::floor((y - m.origin_y) / m.resolution)));
+  };
   EXPECT_EQ(cell(3.0, 2.0), 0);
   EXPECT_EQ(cell(1.55, 1.05), 0);
-  EXPECT_EQ(cell(3.05, 0.05), 100);   // bottom wall y = 0 lies in the row [0, 0.1)
-  EXPECT_EQ(cell(6.05, 2.05), 100);   // right wall x = 6 lies in column [6, 6.1)
-  EXPECT_EQ(cell(8.0, 2.0), -1);      // outside: never seen
+  EXPECT_EQ(cell(3.05, 0.05), 100);  // bottom wall y = 0 lies in the row [0, 0.1)
+  EXPECT_EQ(cell(6.05, 2.05), 100);  // right wall x = 6 lies in column [6, 6.1)
+  EXPECT_EQ(cell(8.0, 2.0), -1);     // outside: never seen
   EXPECT_TRUE(std::filesystem::exists(kOut + "/room.png"));
   EXPECT_TRUE(std::filesystem::exists(kOut + "/room.tum"));
 
   // Render with the trajectory; compare with itself (1.0) and with a damaged copy (< 1).
-  ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut + "/room.tum --out " + kOut + "/r.png --scale 2"), 0) << last_output();
-  EXPECT_NE(last_output().find("20 trajectory poses (0 outside"), std::string::npos) << last_output();
+  ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut +
+                "/room.tum --out " + kOut + "/r.png --scale 2"),
+            0)
+      << last_output();
+  EXPECT_NE(last_output().find("20 trajectory poses (0 outside"), std::string::npos)
+      << last_output();
   {
     // Default crop: every known cell but the outermost 0.1 % per side, the trajectory, plus
     // 1 m; --full: the whole canvas. Without the legend and scale bar (drawn in the corners of
@@ -172,7 +182,9 @@ TEST(MapperTools, ClisEndToEndOnSyntheticCarmenLog) {
     int c0 = 0, c1 = 0, r0 = 0, r1 = 0;
     const auto at = last_output().find("map cells ");
     ASSERT_NE(at, std::string::npos) << last_output();
-    ASSERT_EQ(std::sscanf(last_output().c_str() + at, "map cells %d..%d x %d..%d", &c0, &c1, &r0, &r1), 4);
+    ASSERT_EQ(
+        std::sscanf(last_output().c_str() + at, "map cells %d..%d x %d..%d", &c0, &c1, &r0, &r1),
+        4);
     ASSERT_EQ(run(kBin + "sextant-map-render --map " + yaml + " --trajectory " + kOut +
                   "/room.tum --out " + kOut + "/f.png --full --no-annotations"),
               0)
@@ -197,17 +209,23 @@ TEST(MapperTools, ClisEndToEndOnSyntheticCarmenLog) {
     std::size_t known = 0, known_in = 0;
     for (int r = 0; r < m.height; ++r)
       for (int c = 0; c < m.width; ++c)
-        if (m.at(c, r) >= 0) ++known, known_in += (c >= c0 && c <= c1 && r >= r0 && r <= r1) ? 1u : 0u;
+        if (m.at(c, r) >= 0)
+          ++known, known_in += (c >= c0 && c <= c1 && r >= r0 && r <= r1) ? 1u : 0u;
     EXPECT_GE(static_cast<double>(known_in), 0.998 * static_cast<double>(known));
   }
-  ASSERT_EQ(run(kBin + "sextant-map-compare " + yaml + " " + yaml + " --min-agreement 1"), 0) << last_output();
+  ASSERT_EQ(run(kBin + "sextant-map-compare " + yaml + " " + yaml + " --min-agreement 1"), 0)
+      << last_output();
   EXPECT_NE(last_output().find("agreement 1.00000"), std::string::npos);
   mio::GridMap d = m;
-  for (auto& v : d.cells) if (v == 0) v = -1;
+  for (auto& v : d.cells)
+    if (v == 0) v = -1;
   ASSERT_EQ(mio::write_ros_map(kOut + "/damaged.yaml", d), "");
-  EXPECT_EQ(run(kBin + "sextant-map-compare " + yaml + " " + kOut + "/damaged.yaml --min-agreement 0.9"), 1 << 8);
+  EXPECT_EQ(
+      run(kBin + "sextant-map-compare " + yaml + " " + kOut + "/damaged.yaml --min-agreement 0.9"),
+      1 << 8);
   // Bad input: non-zero exit codes, errors naming the file.
-  EXPECT_NE(run(kBin + "sextant-map-from-carmen --log /nonexistent.log --out " + kOut + "/x.yaml"), 0);
+  EXPECT_NE(run(kBin + "sextant-map-from-carmen --log /nonexistent.log --out " + kOut + "/x.yaml"),
+            0);
   EXPECT_NE(run(kBin + "sextant-map-render --map /nonexistent.yaml --out " + kOut + "/x.png"), 0);
   EXPECT_NE(last_output().find("nonexistent.yaml"), std::string::npos);
   EXPECT_NE(run(kBin + "sextant-map-compare " + yaml), 0);
@@ -218,7 +236,8 @@ TEST(MapperTools, ClisEndToEndOnSyntheticCarmenLog) {
 // progress is one line per report when stderr is not a terminal, all-zero stamps are warned
 // about with file and line, and the no-return code used is printed.
 TEST(MapperTools, MapFromCarmenOutputFolderProgressStampsAndNoReturn) {
-  if (!std::filesystem::exists(kBin + "sextant-map-from-carmen")) GTEST_SKIP() << "missing tools in " << kBin;
+  if (!std::filesystem::exists(kBin + "sextant-map-from-carmen"))
+    GTEST_SKIP() << "missing tools in " << kBin;
   std::filesystem::create_directories(kOut);
   // 1,200 scans in a 6 m x 4 m room; every stamp 0; every 10th beam the no-return code 32.77 m.
   const std::string log = kOut + "/zero_stamps.log";
@@ -236,16 +255,21 @@ TEST(MapperTools, MapFromCarmenOutputFolderProgressStampsAndNoReturn) {
         if (dx < -1e-9) t = std::min(t, (0.0 - x) / dx);
         if (dy > 1e-9) t = std::min(t, (4.0 - y) / dy);
         if (dy < -1e-9) t = std::min(t, (0.0 - y) / dy);
-        if (i % 10 == 3) f << " 32.77";
-        else f << " " << t;
+        if (i % 10 == 3)
+          f << " 32.77";
+        else
+          f << " " << t;
       }
-      f << " " << x << " " << y << " " << th << " " << x << " " << y << " " << th << " 0 nohost 0\n";
+      f << " " << x << " " << y << " " << th << " " << x << " " << y << " " << th
+        << " 0 nohost 0\n";
     }
   }
   const std::string dir = kOut + "/not/yet/there";
   std::filesystem::remove_all(kOut + "/not");
   const std::string opts = " --resolution 0.1 --no-return-free 0";
-  ASSERT_EQ(run(kBin + "sextant-map-from-carmen --log " + log + " --out " + dir + "/m.yaml" + opts), 0) << last_output();
+  ASSERT_EQ(run(kBin + "sextant-map-from-carmen --log " + log + " --out " + dir + "/m.yaml" + opts),
+            0)
+      << last_output();
   EXPECT_TRUE(std::filesystem::exists(dir + "/m.yaml"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/m.pgm"));
   const std::string out = last_output();
@@ -265,16 +289,21 @@ TEST(MapperTools, MapFromCarmenOutputFolderProgressStampsAndNoReturn) {
   // With the code overridden back to CARMEN's 81.8 m the 32.77 m beams, beyond the 30 m max
   // range, are traced as free space through the walls.
   ASSERT_EQ(run(kBin + "sextant-map-from-carmen --log " + log + " --out " + dir + "/o.yaml" + opts +
-                " --no-return-range 81.8"), 0)
+                " --no-return-range 81.8"),
+            0)
       << last_output();
-  EXPECT_NE(last_output().find("no-return code 81.80 m (--no-return-range)"), std::string::npos) << last_output();
+  EXPECT_NE(last_output().find("no-return code 81.80 m (--no-return-range)"), std::string::npos)
+      << last_output();
   mio::GridMap o;
   ASSERT_EQ(mio::read_ros_map(dir + "/o.yaml", o), "");
   EXPECT_EQ(o.at(static_cast<int>(std::floor((10.0 - o.origin_x) / o.resolution)),
-                 static_cast<int>(std::floor((2.0 - o.origin_y) / o.resolution))), 0);
+                 static_cast<int>(std::floor((2.0 - o.origin_y) / o.resolution))),
+            0);
 
   // A folder that cannot be made (a file is in the way) is refused before the log is read.
   std::ofstream(kOut + "/a_file") << "x";
-  EXPECT_EQ(run(kBin + "sextant-map-from-carmen --log /nonexistent.log --out " + kOut + "/a_file/m.yaml"), 1 << 8);
+  EXPECT_EQ(
+      run(kBin + "sextant-map-from-carmen --log /nonexistent.log --out " + kOut + "/a_file/m.yaml"),
+      1 << 8);
   EXPECT_NE(last_output().find("cannot create the folder"), std::string::npos) << last_output();
 }

@@ -7,8 +7,8 @@
 #include <cstdint>
 #include <limits>
 #include <random>
-#include <sstream>
 #include <sextant/daemon_status_t.hpp>
+#include <sstream>
 #include <vector>
 
 #include "sextant/monitor/status_board.hpp"
@@ -229,7 +229,8 @@ TEST(StatusBoard, NonFiniteNumbersPrintAsDashAndNull) {
   std::istringstream row(t.substr(row_at + 1, t.find('\n', row_at + 1) - row_at - 1));
   std::vector<std::string> cols;
   for (std::string w; row >> w && cols.size() < 9;) cols.push_back(w);
-  EXPECT_EQ(cols, (std::vector<std::string>{"bad", "1", "running", "-", "inf", "1.25", "0", "0", "0"}))
+  EXPECT_EQ(cols,
+            (std::vector<std::string>{"bad", "1", "running", "-", "inf", "1.25", "0", "0", "0"}))
       << t;
   const auto j = board.json(0.5);
   EXPECT_NE(j.find("\"uptime_s\":1e+300,"), std::string::npos) << j;

@@ -1,13 +1,13 @@
 // sextant-pointcloud-log: a temp folder of small PCD (ascii + binary) and PLY files written here
 // round-trips through the LCM log (points, order, times, ground truth); bad input names the file.
 #include <gtest/gtest.h>
-#include <lcm/lcm-cpp.hpp>
 
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <lcm/lcm-cpp.hpp>
 #include <random>
 #include <sextant/point_cloud_t.hpp>
 #include <sextant/pose3d_t.hpp>
@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 namespace pl = sextant::pointcloud_log;
 
 namespace {
-const std::string kTool = std::string(SEXTANT_BINARY_DIR) + "/tools/pointcloud_log/sextant-pointcloud-log";
+const std::string kTool =
+    std::string(SEXTANT_BINARY_DIR) + "/tools/pointcloud_log/sextant-pointcloud-log";
 
 std::string dir_for_test() {
   const std::string d = std::string(SEXTANT_TEST_OUTPUT_DIR) + "/" +
@@ -48,18 +49,23 @@ Cloud random_cloud(std::mt19937_64& rng, int n) {
 }
 void write_pcd(const std::string& path, const Cloud& c, bool binary) {
   std::ofstream f(path, std::ios::binary);
-  f << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\n"
-       "COUNT 1 1 1 1\nWIDTH " << c.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << c.size()
-    << "\nDATA " << (binary ? "binary" : "ascii") << "\n";
+  f << "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 "
+       "4 4\nTYPE F F F F\n"
+       "COUNT 1 1 1 1\nWIDTH "
+    << c.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << c.size() << "\nDATA "
+    << (binary ? "binary" : "ascii") << "\n";
   f.precision(9);
   for (const auto& p : c) {
-    if (binary) f.write(reinterpret_cast<const char*>(p.data()), 16);
-    else f << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << p[3] << '\n';
+    if (binary)
+      f.write(reinterpret_cast<const char*>(p.data()), 16);
+    else
+      f << p[0] << ' ' << p[1] << ' ' << p[2] << ' ' << p[3] << '\n';
   }
 }
 void write_ply(const std::string& path, const Cloud& c) {
   std::ofstream f(path);
-  f << "ply\nformat ascii 1.0\nelement vertex " << c.size() << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  f << "ply\nformat ascii 1.0\nelement vertex " << c.size()
+    << "\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   f.precision(9);
   for (const auto& p : c) f << p[0] << ' ' << p[1] << ' ' << p[2] << '\n';
 }
@@ -95,7 +101,8 @@ TEST(PointcloudLog, FolderRoundTripsPointsTimesAndTruth) {
   const std::string d = dir_for_test();
   std::mt19937_64 rng(11);
   // Names chosen so that sorting by name matters (written out of order, mixed formats).
-  const std::vector<std::string> names = {"scan_002.pcd", "scan_000.pcd", "scan_001.ply", "scan_003.pcd"};
+  const std::vector<std::string> names = {"scan_002.pcd", "scan_000.pcd", "scan_001.ply",
+                                          "scan_003.pcd"};
   std::vector<Cloud> clouds(names.size());
   for (std::size_t k = 0; k < names.size(); ++k) {
     clouds[k] = random_cloud(rng, 20 + static_cast<int>(k) * 7);
@@ -107,13 +114,15 @@ TEST(PointcloudLog, FolderRoundTripsPointsTimesAndTruth) {
     }
   }
   std::ofstream(d + "/clouds/readme.txt") << "not a cloud\n";
-  std::ofstream(d + "/times.txt") << "# name seconds\nscan_003.pcd 100.4\nscan_000.pcd 100.1\nscan_001.ply 100.2000005\n"
-                                     "scan_002.pcd 100.3\n";
-  std::ofstream(d + "/truth.tum") << "0 1 2 3 0 0 0 1\n0 1.5 2 3 0 0 0.7071067811865476 0.7071067811865476\n"
-                                     "0 2 2 3 0 0 0 1\n0 2.5 2 3 0 0 0 1\n";
+  std::ofstream(d + "/times.txt")
+      << "# name seconds\nscan_003.pcd 100.4\nscan_000.pcd 100.1\nscan_001.ply 100.2000005\n"
+         "scan_002.pcd 100.3\n";
+  std::ofstream(d + "/truth.tum")
+      << "0 1 2 3 0 0 0 1\n0 1.5 2 3 0 0 0.7071067811865476 0.7071067811865476\n"
+         "0 2 2 3 0 0 0 1\n0 2.5 2 3 0 0 0 1\n";
   const std::string out = d + "/out.lcm";
-  ASSERT_EQ(run(kTool + " --timestamps " + d + "/times.txt --poses " + d + "/truth.tum " + d + "/clouds " + out + " > " +
-                out + ".txt 2>&1"),
+  ASSERT_EQ(run(kTool + " --timestamps " + d + "/times.txt --poses " + d + "/truth.tum " + d +
+                "/clouds " + out + " > " + out + ".txt 2>&1"),
             0)
       << read_file(out + ".txt");
   EXPECT_NE(read_file(out + ".txt").find("cloud 4/4"), std::string::npos) << "progress";
@@ -132,7 +141,9 @@ TEST(PointcloudLog, FolderRoundTripsPointsTimesAndTruth) {
     const bool ply = k == 1;
     EXPECT_EQ(m.nintensities, ply ? 0 : m.npoints);
     for (std::size_t i = 0; i < c.size(); ++i) {
-      for (int j = 0; j < 3; ++j) ASSERT_EQ(m.points[i][static_cast<std::size_t>(j)], c[i][static_cast<std::size_t>(j)]) << k << " " << i;
+      for (int j = 0; j < 3; ++j)
+        ASSERT_EQ(m.points[i][static_cast<std::size_t>(j)], c[i][static_cast<std::size_t>(j)])
+            << k << " " << i;
       if (!ply) {
         ASSERT_EQ(m.intensities[i], c[i][3]);
       }
@@ -144,10 +155,13 @@ TEST(PointcloudLog, FolderRoundTripsPointsTimesAndTruth) {
   EXPECT_NEAR(got.truth[1].orientation[3], std::sqrt(0.5), 1e-12);
 
   // --rate timing instead of a file.
-  ASSERT_EQ(run(kTool + " --quiet --rate 4 --start-utime 5000000 " + d + "/clouds " + out + " > /dev/null 2>&1"), 0);
+  ASSERT_EQ(run(kTool + " --quiet --rate 4 --start-utime 5000000 " + d + "/clouds " + out +
+                " > /dev/null 2>&1"),
+            0);
   const Logged rated = read_back(out);
   ASSERT_EQ(rated.clouds.size(), 4u);
-  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(rated.clouds[k].utime, 5'000'000 + static_cast<std::int64_t>(k) * 250'000);
+  for (std::size_t k = 0; k < 4; ++k)
+    EXPECT_EQ(rated.clouds[k].utime, 5'000'000 + static_cast<std::int64_t>(k) * 250'000);
   EXPECT_TRUE(rated.truth.empty());
 }
 
@@ -159,10 +173,12 @@ TEST(PointcloudLog, BadInputNamesTheFileAndLine) {
   write_pcd(d + "/clouds/b.pcd", random_cloud(rng, 5), false);
   const std::string out = d + "/out.lcm", msg = d + "/msg.txt";
   std::ofstream(d + "/times.txt") << "1.0\nabc\n";
-  EXPECT_EQ(run(kTool + " --timestamps " + d + "/times.txt " + d + "/clouds " + out + " 2> " + msg), 1);
+  EXPECT_EQ(run(kTool + " --timestamps " + d + "/times.txt " + d + "/clouds " + out + " 2> " + msg),
+            1);
   EXPECT_NE(read_file(msg).find("times.txt:2:"), std::string::npos) << read_file(msg);
   std::ofstream(d + "/times.txt") << "2.0\n1.0\n";
-  EXPECT_EQ(run(kTool + " --timestamps " + d + "/times.txt " + d + "/clouds " + out + " 2> " + msg), 1);
+  EXPECT_EQ(run(kTool + " --timestamps " + d + "/times.txt " + d + "/clouds " + out + " 2> " + msg),
+            1);
   EXPECT_NE(read_file(msg).find("do not increase"), std::string::npos) << read_file(msg);
   std::ofstream(d + "/truth.tum") << "0 1 2 3 0 0 0 1\n";
   EXPECT_EQ(run(kTool + " --poses " + d + "/truth.tum " + d + "/clouds " + out + " 2> " + msg), 1);

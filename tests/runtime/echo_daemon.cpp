@@ -36,7 +36,8 @@ std::optional<int> EchoDaemon::configure(int argc, const char* const* argv) {
   checkpoint_.child_frame = "base_link";
 
   daemon_.subscribe<sextant::laser_scan_t>(
-      cfg_.scan_in, [this](const sextant::laser_scan_t& scan) -> Outcome {
+      cfg_.scan_in,
+      [this](const sextant::laser_scan_t& scan) -> Outcome {
         if (scan.nranges == 0 && cfg_.throw_on_empty) throw std::runtime_error("empty scan");
         if (scan.nranges > cfg_.max_beams) return Outcome::kDropped;
         for (float r : scan.ranges)

@@ -4,11 +4,10 @@
 // "checkpoint" pose every `save_period` seconds (a time-driven timer, like the mapper's map
 // save) and writes `shutdown_marker` from its shutdown hook. Used in-process by the tests and as
 // the runtime_echo_daemon executable for the multi-process tests.
+#include <cstdint>
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/pose2d_t.hpp>
 #include <sextant/runtime/daemon.hpp>
-
-#include <cstdint>
 #include <string>
 
 namespace sextant::runtime::testing {
@@ -17,12 +16,12 @@ struct EchoConfig {
   std::string scan_in = "LASER_SCAN";
   std::string scan_out = "LASER_SCAN_ECHO";
   std::string checkpoint_channel = "ECHO_CHECKPOINT";
-  double scale = 2.0;          // makes outputs differ visibly from inputs
-  double save_period = 0.5;    // [s]
-  int max_beams = 4096;        // preallocation bound
-  std::string shutdown_marker; // file written by the shutdown hook ("" = none)
-  bool throw_on_empty = false; // a scan with nranges == 0 makes the handler throw
-  int work_us = 0;             // [us] busy-wait per scan: a daemon slower than its input
+  double scale = 2.0;           // makes outputs differ visibly from inputs
+  double save_period = 0.5;     // [s]
+  int max_beams = 4096;         // preallocation bound
+  std::string shutdown_marker;  // file written by the shutdown hook ("" = none)
+  bool throw_on_empty = false;  // a scan with nranges == 0 makes the handler throw
+  int work_us = 0;              // [us] busy-wait per scan: a daemon slower than its input
 };
 
 class EchoDaemon {

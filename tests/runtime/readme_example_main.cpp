@@ -1,9 +1,8 @@
 // The example daemon of daemons/runtime/README.md, compiled so that the README cannot rot.
 // Republishes laser scans with ranges scaled by a factor.
+#include <cmath>
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/runtime/daemon.hpp>
-
-#include <cmath>
 #include <string>
 
 namespace {
@@ -19,7 +18,7 @@ struct Config {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Config cfg;                                  // declare before the table: it binds pointers
+  Config cfg;  // declare before the table: it binds pointers
   sextant::runtime::ParamTable params;
   params.add_channel("scan_in", "input laser scans (sextant::laser_scan_t)", &cfg.scan_in);
   params.add_channel("scan_out", "scaled scans", &cfg.scan_out);
@@ -29,25 +28,28 @@ int main(int argc, char** argv) {
   sextant::runtime::Daemon daemon("scan_scaler", params);
   if (auto rc = daemon.configure(argc, argv, [&] { return cfg.validate(); })) return *rc;
 
-  sextant::laser_scan_t out{};                 // reused output message (value-initialised)
+  sextant::laser_scan_t out{};  // reused output message (value-initialised)
   out.ranges.reserve(cfg.max_beams);
   auto pub = daemon.publisher<sextant::laser_scan_t>(cfg.scan_out);
   long scans = 0;
 
-  daemon.subscribe<sextant::laser_scan_t>(cfg.scan_in,
-      [&](const sextant::laser_scan_t& scan) -> sextant::runtime::Outcome {
+  daemon.subscribe<sextant::laser_scan_t>(
+      cfg.scan_in, [&](const sextant::laser_scan_t& scan) -> sextant::runtime::Outcome {
         if (scan.nranges > cfg.max_beams) {
           daemon.report_error("scan larger than max_beams");
-          return sextant::runtime::Outcome::kDropped;   // counted, never fatal
+          return sextant::runtime::Outcome::kDropped;  // counted, never fatal
         }
-        out = scan;                            // copy-assign keeps out's capacity
+        out = scan;  // copy-assign keeps out's capacity
         for (float& r : out.ranges) r = std::isfinite(r) ? r * float(cfg.scale) : r;
         pub.publish(out);
         ++scans;
         return sextant::runtime::Outcome::kProcessed;
       });
-  daemon.set_detail([&](std::string& d) { d += "scans="; d += std::to_string(scans); });
+  daemon.set_detail([&](std::string& d) {
+    d += "scans=";
+    d += std::to_string(scans);
+  });
   daemon.every(10.0, [&](int64_t /*now_utime*/) { /* e.g. periodic map save */ });
   daemon.on_shutdown([&] { /* final save: runs on SIGINT/SIGTERM and at end of replay */ });
-  return daemon.run();                         // 0 on SIGINT/SIGTERM or end of replay
+  return daemon.run();  // 0 on SIGINT/SIGTERM or end of replay
 }

@@ -5,15 +5,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <lcm/lcm-cpp.hpp>
-#include <sextant/laser_scan_t.hpp>
-
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <lcm/lcm-cpp.hpp>
 #include <random>
+#include <sextant/laser_scan_t.hpp>
 #include <sstream>
 #include <string>
 #include <thread>

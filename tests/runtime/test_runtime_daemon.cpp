@@ -32,7 +32,8 @@ using rt::testing::make_scan;
 namespace {
 
 std::vector<std::string> live_args(std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {"echo", "--lcm_url=memq://", "--alloc_warmup=1", "--status_period=3600"};
+  std::vector<std::string> a = {"echo", "--lcm_url=memq://", "--alloc_warmup=1",
+                                "--status_period=3600"};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -51,7 +52,8 @@ struct Collector {
   static void on_message(const lcm_recv_buf_t* rbuf, const char*, void* user) {
     auto* self = static_cast<Collector*>(user);
     Msg m;
-    if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) != static_cast<int>(rbuf->data_size))
+    if (m.decode(rbuf->data, 0, static_cast<int>(rbuf->data_size)) !=
+        static_cast<int>(rbuf->data_size))
       ++self->decode_failures;
     else
       self->messages.push_back(std::move(m));
@@ -77,7 +79,9 @@ const rt::ChannelCounters& counters(const rt::Daemon& d, const std::string& chan
   return none;
 }
 
-std::size_t nranges_offset(const sextant::laser_scan_t& s) { return 8 + 8 + 4 + s.frame.size() + 1 + 16; }
+std::size_t nranges_offset(const sextant::laser_scan_t& s) {
+  return 8 + 8 + 4 + s.frame.size() + 1 + 16;
+}
 
 void put_be32(std::vector<std::uint8_t>& buf, std::size_t at, std::int32_t v) {
   const auto u = static_cast<std::uint32_t>(v);
@@ -93,7 +97,8 @@ TEST(RuntimeDecode, ReusedMessageDecodesWithoutAllocating) {
   for (const auto& s : scans) payloads.push_back(encode(s));
   // Oracle: the sum of ranges of each scan, computed from the source messages.
   std::vector<double> expected;
-  for (const auto& s : scans) expected.push_back(std::accumulate(s.ranges.begin(), s.ranges.end(), 0.0));
+  for (const auto& s : scans)
+    expected.push_back(std::accumulate(s.ranges.begin(), s.ranges.end(), 0.0));
 
   double sum = 0.0;
   std::int32_t intensities = 0;
@@ -113,7 +118,8 @@ TEST(RuntimeDecode, ReusedMessageDecodesWithoutAllocating) {
   sextant::AllocationScope scope;
   for (int round = 0; round < 200; ++round) {
     const std::size_t k = static_cast<std::size_t>(round) % payloads.size();
-    const auto r = sub.dispatch(payloads[k].data(), static_cast<int>(payloads[k].size()), ev, error);
+    const auto r =
+        sub.dispatch(payloads[k].data(), static_cast<int>(payloads[k].size()), ev, error);
     ASSERT_EQ(r, rt::detail::SubscriptionBase::Result::kProcessed);
     ASSERT_EQ(sum, expected[k]);  // same float values summed in the same order: exact
     ASSERT_EQ(intensities, scans[k].nintensities);
@@ -146,14 +152,16 @@ TEST(RuntimeDecode, VaryingPointCloudsDecodeWithoutAllocating) {
   std::size_t seen = 0;
   auto handler = [&](const sextant::point_cloud_t& m) {
     sum = 0.0;
-    for (const auto& p : m.points) for (float v : p) sum += v;
+    for (const auto& p : m.points)
+      for (float v : p) sum += v;
     seen = m.points.size();
   };
   rt::detail::TypedSubscription<sextant::point_cloud_t, decltype(handler)> sub(handler);
   std::string error;
   const rt::Event ev{"CLOUD", 0, 0};
   for (const auto& p : payloads)  // warm-up: the largest cloud sizes the pool
-    ASSERT_EQ(sub.dispatch(p.data(), static_cast<int>(p.size()), ev, error), rt::detail::SubscriptionBase::Result::kProcessed);
+    ASSERT_EQ(sub.dispatch(p.data(), static_cast<int>(p.size()), ev, error),
+              rt::detail::SubscriptionBase::Result::kProcessed);
   sextant::AllocationScope scope;
   for (int round = 0; round < 100; ++round) {
     const std::size_t k = static_cast<std::size_t>(round * 3) % payloads.size();
@@ -197,11 +205,13 @@ TEST(RuntimeDecode, EmptyArraysAfterFullOnesReachTheHandlerEmpty) {
   std::string error;
   const rt::Event ev{"X", 0, 0};
   using R = rt::detail::SubscriptionBase::Result;
-  for (const sextant::laser_scan_t* m : std::array<const sextant::laser_scan_t*, 4>{&full, &empty, &full, &empty}) {
+  for (const sextant::laser_scan_t* m :
+       std::array<const sextant::laser_scan_t*, 4>{&full, &empty, &full, &empty}) {
     const auto p = encode(*m);
     ASSERT_EQ(scans.dispatch(p.data(), static_cast<int>(p.size()), ev, error), R::kProcessed);
   }
-  for (const sextant::point_cloud_t* m : std::array<const sextant::point_cloud_t*, 2>{&cloud, &no_points}) {
+  for (const sextant::point_cloud_t* m :
+       std::array<const sextant::point_cloud_t*, 2>{&cloud, &no_points}) {
     const auto p = encode(*m);
     ASSERT_EQ(clouds.dispatch(p.data(), static_cast<int>(p.size()), ev, error), R::kProcessed);
   }
@@ -222,14 +232,17 @@ TEST(RuntimeDecode, StrictDecodeRejectsTruncatedTrailingAndForeignPayloads) {
     ASSERT_EQ(sub.dispatch(good.data(), static_cast<int>(n), ev, error), R::kDecodeError) << n;
   auto longer = good;
   longer.push_back(0);
-  EXPECT_EQ(sub.dispatch(longer.data(), static_cast<int>(longer.size()), ev, error), R::kDecodeError);
+  EXPECT_EQ(sub.dispatch(longer.data(), static_cast<int>(longer.size()), ev, error),
+            R::kDecodeError);
   sextant::pose2d_t pose;
   pose.frame = "map";
   const auto foreign = encode(pose);
-  EXPECT_EQ(sub.dispatch(foreign.data(), static_cast<int>(foreign.size()), ev, error), R::kDecodeError);
+  EXPECT_EQ(sub.dispatch(foreign.data(), static_cast<int>(foreign.size()), ev, error),
+            R::kDecodeError);
   auto negative = good;
   put_be32(negative, nranges_offset(make_scan(50, 1, 0)), -5);
-  EXPECT_EQ(sub.dispatch(negative.data(), static_cast<int>(negative.size()), ev, error), R::kDecodeError);
+  EXPECT_EQ(sub.dispatch(negative.data(), static_cast<int>(negative.size()), ev, error),
+            R::kDecodeError);
   EXPECT_EQ(calls, 0);
   EXPECT_EQ(sub.dispatch(good.data(), static_cast<int>(good.size()), ev, error), R::kProcessed);
   EXPECT_EQ(calls, 1);
@@ -277,8 +290,8 @@ TEST(RuntimeDaemon, MalformedPayloadsOnMemqAreCountedAndSurvived) {
         ++bad_decode;
         break;
       case 4: {  // a corrupted array count behind a correct fingerprint
-        const std::int32_t counts[] = {-1 - static_cast<std::int32_t>(rng() % 1000), 0x7fffffff, 0x40000000,
-                                       0x20000001, scan.nranges + 1};
+        const std::int32_t counts[] = {-1 - static_cast<std::int32_t>(rng() % 1000), 0x7fffffff,
+                                       0x40000000, 0x20000001, scan.nranges + 1};
         put_be32(payload, nranges_offset(scan), counts[rng() % 5]);
         ++bad_decode;
         break;
@@ -469,7 +482,8 @@ TEST(RuntimeDaemon, StatusTimerPublishesOnTheTimeoutPath) {
   status.attach(d.lcm(), "SEXTANT_STATUS");
   // No traffic at all: only the timer can produce these. Bounded by a generous deadline.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-  while (status.messages.size() < 3 && std::chrono::steady_clock::now() < deadline) ASSERT_TRUE(d.poll(50));
+  while (status.messages.size() < 3 && std::chrono::steady_clock::now() < deadline)
+    ASSERT_TRUE(d.poll(50));
   ASSERT_GE(status.messages.size(), 3u);
   // Each report counts the previous ones on the status channel.
   for (std::size_t i = 0; i < status.messages.size(); ++i)
@@ -486,7 +500,9 @@ TEST(RuntimeDaemon, LatencyWindowMatchesSortedOracle) {
     const double v = u(rng);
     w.add(v);
     all.push_back(v);
-    std::vector<double> window(all.end() - std::min<std::ptrdiff_t>(64, static_cast<std::ptrdiff_t>(all.size())), all.end());
+    std::vector<double> window(
+        all.end() - std::min<std::ptrdiff_t>(64, static_cast<std::ptrdiff_t>(all.size())),
+        all.end());
     std::sort(window.begin(), window.end());
     auto rank = [&](double p) {
       const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(window.size())));

@@ -2,12 +2,12 @@
 // gives byte-identical output logs whose contents match the input (scaled scans with the input
 // timestamps, timers on log time, status counters equal to what the log holds).
 #include <gtest/gtest.h>
-#include <sextant/daemon_status_t.hpp>
-#include <sextant/pose2d_t.hpp>
 
 #include <cmath>
 #include <limits>
 #include <random>
+#include <sextant/daemon_status_t.hpp>
+#include <sextant/pose2d_t.hpp>
 
 #include "echo_daemon.hpp"
 #include "runtime_test_support.hpp"
@@ -66,7 +66,8 @@ InputLog make_input(const std::string& name) {
   return in;
 }
 
-std::vector<std::string> replay_args(const InputLog& in, const std::string& out, double scale = 2.0) {
+std::vector<std::string> replay_args(const InputLog& in, const std::string& out,
+                                     double scale = 2.0) {
   return {"--replay_in=" + in.path, "--replay_out=" + out, "--status_period=1", "--save_period=0.5",
           "--scale=" + std::to_string(scale)};
 }
@@ -109,10 +110,14 @@ TEST(RuntimeLockstep, OutputsMatchInputsTimersAndCounters) {
   std::vector<const LoggedEvent*> scans, checkpoints, statuses;
   for (std::size_t i = 0; i < events.size(); ++i) {
     EXPECT_EQ(events[i].eventnum, static_cast<std::int64_t>(i));
-    if (events[i].channel == "LASER_SCAN_ECHO") scans.push_back(&events[i]);
-    else if (events[i].channel == "ECHO_CHECKPOINT") checkpoints.push_back(&events[i]);
-    else if (events[i].channel == "SEXTANT_STATUS") statuses.push_back(&events[i]);
-    else ADD_FAILURE() << "unexpected channel " << events[i].channel;
+    if (events[i].channel == "LASER_SCAN_ECHO")
+      scans.push_back(&events[i]);
+    else if (events[i].channel == "ECHO_CHECKPOINT")
+      checkpoints.push_back(&events[i]);
+    else if (events[i].channel == "SEXTANT_STATUS")
+      statuses.push_back(&events[i]);
+    else
+      ADD_FAILURE() << "unexpected channel " << events[i].channel;
   }
 
   // Every valid scan, in order, stamped with the time of the input event that produced it.
@@ -123,7 +128,8 @@ TEST(RuntimeLockstep, OutputsMatchInputsTimersAndCounters) {
     ASSERT_EQ(s.decode(scans[i]->data.data(), 0, static_cast<int>(scans[i]->data.size())),
               static_cast<int>(scans[i]->data.size()));
     ASSERT_EQ(s.nranges, in.valid[i].nranges);
-    for (std::size_t j = 0; j < s.ranges.size(); ++j) ASSERT_EQ(s.ranges[j], in.valid[i].ranges[j] * 2.0f);
+    for (std::size_t j = 0; j < s.ranges.size(); ++j)
+      ASSERT_EQ(s.ranges[j], in.valid[i].ranges[j] * 2.0f);
   }
 
   // Timers on log time, by an independent simulation of "fire before the first event at or
@@ -143,13 +149,16 @@ TEST(RuntimeLockstep, OutputsMatchInputsTimersAndCounters) {
   for (std::size_t i = 0; i < cp.size(); ++i) {
     EXPECT_EQ(checkpoints[i]->timestamp, cp[i]);
     sextant::pose2d_t p;
-    ASSERT_GT(p.decode(checkpoints[i]->data.data(), 0, static_cast<int>(checkpoints[i]->data.size())), 0);
+    ASSERT_GT(
+        p.decode(checkpoints[i]->data.data(), 0, static_cast<int>(checkpoints[i]->data.size())), 0);
     EXPECT_EQ(p.utime, cp[i]);  // now_utime() is log time in lockstep
   }
   const auto st = expected_fires(1'000'000);
   ASSERT_EQ(statuses.size(), st.size() + 1);  // + the final one at exit
   sextant::daemon_status_t last;
-  ASSERT_GT(last.decode(statuses.back()->data.data(), 0, static_cast<int>(statuses.back()->data.size())), 0);
+  ASSERT_GT(
+      last.decode(statuses.back()->data.data(), 0, static_cast<int>(statuses.back()->data.size())),
+      0);
   const std::int64_t t_end = in.events.back().timestamp;
   EXPECT_EQ(statuses.back()->timestamp, t_end);
   EXPECT_EQ(last.utime, t_end);
@@ -172,7 +181,9 @@ TEST(RuntimeLockstep, OutputsMatchInputsTimersAndCounters) {
   EXPECT_EQ(last.detail, "echoed=" + std::to_string(in.valid.size()));
   // The first status came one period after the log start, still RUNNING.
   sextant::daemon_status_t first;
-  ASSERT_GT(first.decode(statuses.front()->data.data(), 0, static_cast<int>(statuses.front()->data.size())), 0);
+  ASSERT_GT(first.decode(statuses.front()->data.data(), 0,
+                         static_cast<int>(statuses.front()->data.size())),
+            0);
   EXPECT_EQ(first.state, sextant::daemon_status_t::STATE_RUNNING);
   EXPECT_EQ(first.utime, kT0 + 1'000'000);
 }
@@ -181,10 +192,12 @@ TEST(RuntimeLockstep, TruncatedInputProcessesCompleteEventsThenExitsOne) {
   const InputLog in = make_input("lockstep_full.lcm");
   std::string bytes = read_bytes(in.path);
   const std::string cut = output_path("lockstep_cut.lcm");
-  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 7);  // cut into the last event
+  std::ofstream(cut, std::ios::binary)
+      << bytes.substr(0, bytes.size() - 7);  // cut into the last event
   const std::string out = output_path("lockstep_cut_out.lcm");
-  const auto r = run_child(echo_daemon_path(),
-                           {"--replay_in=" + cut, "--replay_out=" + out, "--scale=2"}, "lockstep_cut");
+  const auto r =
+      run_child(echo_daemon_path(), {"--replay_in=" + cut, "--replay_out=" + out, "--scale=2"},
+                "lockstep_cut");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("truncated or corrupt event"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(cut), std::string::npos) << r.err;
@@ -198,16 +211,19 @@ TEST(RuntimeLockstep, TruncatedInputProcessesCompleteEventsThenExitsOne) {
 TEST(RuntimeLockstep, BadReplayParametersExitTwoNamingTheField) {
   auto r = run_child(echo_daemon_path(), {"--replay_in=/nonexistent/in.lcm"}, "lockstep_missing");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("parameter 'replay_in': cannot open LCM log '/nonexistent/in.lcm'"), std::string::npos)
+  EXPECT_NE(r.err.find("parameter 'replay_in': cannot open LCM log '/nonexistent/in.lcm'"),
+            std::string::npos)
       << r.err;
   r = run_child(echo_daemon_path(), {"--replay_out=/tmp/x.lcm"}, "lockstep_noin");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("'replay_out' needs 'replay_in'"), std::string::npos) << r.err;
   const InputLog in = make_input("lockstep_in3.lcm");
-  r = run_child(echo_daemon_path(), {"--replay_in=" + in.path, "--replay_out=/nonexistent/dir/out.lcm"},
+  r = run_child(echo_daemon_path(),
+                {"--replay_in=" + in.path, "--replay_out=/nonexistent/dir/out.lcm"},
                 "lockstep_badout");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("parameter 'replay_out': cannot create LCM log"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("parameter 'replay_out': cannot create LCM log"), std::string::npos)
+      << r.err;
 }
 
 TEST(RuntimeLockstep, EmptyInputLogEndsCleanly) {
@@ -223,7 +239,9 @@ TEST(RuntimeLockstep, EmptyInputLogEndsCleanly) {
 TEST(RuntimeLockstep, PassthroughChainsTwoDaemons) {
   const InputLog in = make_input("chain_in.lcm");
   const std::string first = output_path("chain_1.lcm"), second = output_path("chain_2.lcm");
-  ASSERT_EQ(run_in_process({"--replay_in=" + in.path, "--replay_out=" + first, "--replay_passthrough"}), 0);
+  ASSERT_EQ(
+      run_in_process({"--replay_in=" + in.path, "--replay_out=" + first, "--replay_passthrough"}),
+      0);
   const auto one = read_log(first);
   // The input events, unchanged and in order; each echo right after the scan it came from.
   std::size_t next_input = 0, echoes = 0;
@@ -246,8 +264,9 @@ TEST(RuntimeLockstep, PassthroughChainsTwoDaemons) {
   EXPECT_EQ(echoes, in.valid.size());
 
   // A second daemon on the first one's output: ranges scaled twice.
-  ASSERT_EQ(run_in_process({"--replay_in=" + first, "--replay_out=" + second, "--scan_in=LASER_SCAN_ECHO",
-                            "--scan_out=LASER_SCAN_ECHO2", "--status_channel=STATUS2", "--checkpoint_channel=CP2"}),
+  ASSERT_EQ(run_in_process({"--replay_in=" + first, "--replay_out=" + second,
+                            "--scan_in=LASER_SCAN_ECHO", "--scan_out=LASER_SCAN_ECHO2",
+                            "--status_channel=STATUS2", "--checkpoint_channel=CP2"}),
             0);
   std::size_t k = 0;
   for (const auto& e : read_log(second)) {
@@ -256,7 +275,8 @@ TEST(RuntimeLockstep, PassthroughChainsTwoDaemons) {
     EXPECT_EQ(e.timestamp, in.valid_times[k]);
     sextant::laser_scan_t s;
     ASSERT_GT(s.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
-    for (std::size_t j = 0; j < s.ranges.size(); ++j) ASSERT_EQ(s.ranges[j], in.valid[k].ranges[j] * 4.0f);
+    for (std::size_t j = 0; j < s.ranges.size(); ++j)
+      ASSERT_EQ(s.ranges[j], in.valid[k].ranges[j] * 4.0f);
     ++k;
   }
   EXPECT_EQ(k, in.valid.size());

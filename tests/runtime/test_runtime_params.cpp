@@ -1,14 +1,14 @@
 // ParamTable and command-line parsing: precedence, every error message names its source and
 // field, inclusive ranges, --help completeness, config-file round trip.
 #include <gtest/gtest.h>
-#include <sextant/runtime/daemon.hpp>
-#include <sextant/runtime/params.hpp>
 
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sextant/runtime/daemon.hpp>
+#include <sextant/runtime/params.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -107,13 +107,15 @@ TEST(RuntimeParams, FileErrorsNameFileLineAndField) {
       {"ratio = 5\n", "1: parameter 'ratio' = 5 is outside [0, 1]"},
       {"beams = 1.5\n", "1: parameter 'beams': value '1.5' is not an integer"},
       {"beams = 0\n", "1: parameter 'beams' = 0 is outside [1, 10000]"},
-      {"beams = 99999999999999999999\n", "1: parameter 'beams' = 99999999999999999999 is outside [1, 10000]"},
+      {"beams = 99999999999999999999\n",
+       "1: parameter 'beams' = 99999999999999999999 is outside [1, 10000]"},
       {"ratio = nan\n", "1: parameter 'ratio': value 'nan' is not a finite number"},
       {"ratio =\n", "1: parameter 'ratio': value '' is not a number"},
       {"verbose = maybe\n",
        "1: parameter 'verbose': value 'maybe' is not a bool (true/false, 1/0, yes/no, on/off)"},
       {"channel = A.B\n",
-       "1: parameter 'channel': value 'A.B' is not a channel name (non-empty; letters, digits, '_', "
+       "1: parameter 'channel': value 'A.B' is not a channel name (non-empty; letters, digits, "
+       "'_', "
        "'-', '/', ':')"},
       {"frame = \"open\n", "1: parameter 'frame': unterminated quoted value"},
       {"just words\n", "1: expected 'key = value', got 'just words'"},
@@ -169,8 +171,10 @@ TEST(RuntimeParams, CommandLineErrorsNameTheField) {
   // The flag is named as typed, in either spelling.
   double max_range = 10.0;
   t.add("max_range", "longest range [m]", &max_range, 0.1, 100.0);
-  EXPECT_EQ(parse(t, {"--max-range=0"}).error, "command line: --max-range = 0 is outside [0.1, 100]");
-  EXPECT_EQ(parse(t, {"--max_range=0"}).error, "command line: --max_range = 0 is outside [0.1, 100]");
+  EXPECT_EQ(parse(t, {"--max-range=0"}).error,
+            "command line: --max-range = 0 is outside [0.1, 100]");
+  EXPECT_EQ(parse(t, {"--max_range=0"}).error,
+            "command line: --max_range = 0 is outside [0.1, 100]");
   EXPECT_EQ(parse(t, {"stray"}).error,
             "command line: unexpected argument 'stray' (parameters are --key=value)");
   EXPECT_EQ(parse(t, {"--config"}).error, "command line: --config needs a file name");
@@ -199,7 +203,8 @@ TEST(RuntimeParams, FlagsAreKebabCaseAndConfigKeysSnakeCase) {
   EXPECT_EQ(c.max_range, 40.0);
   EXPECT_EQ(c.scan_in, "C");
   // --help shows the flag; the config file (and --print-config) the snake_case key.
-  EXPECT_NE(t.help().find("--max-range=<number>   (config file: max_range)"), std::string::npos) << t.help();
+  EXPECT_NE(t.help().find("--max-range=<number>   (config file: max_range)"), std::string::npos)
+      << t.help();
   EXPECT_NE(t.help().find("--scan-in=<channel>"), std::string::npos);
   EXPECT_NE(t.config_text().find("\nscan_in = C\n"), std::string::npos) << t.config_text();
   EXPECT_THROW(t.add("max-range", "again", &c.max_range, 0.1, 100.0), std::invalid_argument);
@@ -211,17 +216,21 @@ TEST(RuntimeParams, QuotedValuesKnowFiveEscapesAndRejectOthers) {
   bind(t, c);
   EXPECT_EQ(t.load_text("frame = \"a\\tb\\nc\\rd\\\"e\\\\f\"\n", "x.conf"), "");
   EXPECT_EQ(c.frame, "a\tb\nc\rd\"e\\f");
-  EXPECT_EQ(t.load_text("frame = \"C:\\data\"\n", "x.conf"),
-            "x.conf:1: parameter 'frame': unknown escape '\\d' in a quoted value (\\\" \\\\ \\n \\r \\t; "
-            "write \\\\ for a backslash)");
+  EXPECT_EQ(
+      t.load_text("frame = \"C:\\data\"\n", "x.conf"),
+      "x.conf:1: parameter 'frame': unknown escape '\\d' in a quoted value (\\\" \\\\ \\n \\r \\t; "
+      "write \\\\ for a backslash)");
   EXPECT_EQ(c.frame, "a\tb\nc\rd\"e\\f");  // unchanged
   // Control bytes have no text form: refused, so --print-config always reads back.
-  EXPECT_EQ(t.set("frame", std::string("a\0b", 3), "x"), "x: parameter 'frame': value holds a control character (byte 0)");
-  EXPECT_EQ(t.set("frame", "a\x1b[31m", "x"), "x: parameter 'frame': value holds a control character (byte 27)");
+  EXPECT_EQ(t.set("frame", std::string("a\0b", 3), "x"),
+            "x: parameter 'frame': value holds a control character (byte 0)");
+  EXPECT_EQ(t.set("frame", "a\x1b[31m", "x"),
+            "x: parameter 'frame': value holds a control character (byte 27)");
   // A file's error names the key as the file spells it.
   double max_range = 10.0;
   t.add("max_range", "longest range [m]", &max_range, 0.1, 100.0);
-  EXPECT_EQ(t.load_text("max-range = 0\n", "y.conf"), "y.conf:1: parameter 'max-range' = 0 is outside [0.1, 100]");
+  EXPECT_EQ(t.load_text("max-range = 0\n", "y.conf"),
+            "y.conf:1: parameter 'max-range' = 0 is outside [0.1, 100]");
 }
 
 TEST(RuntimeParams, RangesAreInclusive) {
@@ -231,7 +240,7 @@ TEST(RuntimeParams, RangesAreInclusive) {
   EXPECT_EQ(t.set("ratio", "0", "x"), "");
   EXPECT_EQ(t.set("ratio", "1", "x"), "");
   EXPECT_NE(t.set("ratio", "1.0000000000000002", "x"), "");  // nextafter(1, 2)
-  EXPECT_NE(t.set("ratio", "-4.9e-324", "x"), "");            // the negative denormal below 0
+  EXPECT_NE(t.set("ratio", "-4.9e-324", "x"), "");           // the negative denormal below 0
   EXPECT_EQ(t.set("beams", "1", "x"), "");
   EXPECT_EQ(t.set("beams", "10000", "x"), "");
   EXPECT_EQ(t.set("beams", "10001", "x"), "x: parameter 'beams' = 10001 is outside [1, 10000]");
@@ -241,7 +250,8 @@ TEST(RuntimeParams, RangesAreInclusive) {
   EXPECT_EQ(c.seed, INT64_MAX);
   EXPECT_EQ(t.set("seed", "9223372036854775808", "x"),
             "x: parameter 'seed' = 9223372036854775808 is outside [0, 9223372036854775807]");
-  EXPECT_EQ(t.set("seed", "-1", "x"), "x: parameter 'seed' = -1 is outside [0, 9223372036854775807]");
+  EXPECT_EQ(t.set("seed", "-1", "x"),
+            "x: parameter 'seed' = -1 is outside [0, 9223372036854775807]");
 }
 
 TEST(RuntimeParams, TableMisuseThrows) {

@@ -2,14 +2,14 @@
 // for --help, bad configuration and signals, LCM's live file:// provider, and udpm between
 // processes (player -> daemon -> logger) in a private network namespace.
 #include <gtest/gtest.h>
-#include <sextant/daemon_status_t.hpp>
 
 #include <cstdio>
 #include <cstdlib>
+#include <sextant/daemon_status_t.hpp>
 
 #include "echo_daemon.hpp"
-#include "sextant/runtime/params.hpp"
 #include "runtime_test_support.hpp"
+#include "sextant/runtime/params.hpp"
 
 namespace rt = sextant::runtime;
 using namespace rt::testing;
@@ -25,10 +25,12 @@ TEST(RuntimeProcess, HelpListsEveryParameterAndExitsZero) {
   EXPECT_NE(r.out.find("Test daemon: republishes laser scans"), std::string::npos);
   EXPECT_NE(r.out.find("--config FILE"), std::string::npos);
   for (const char* name : {"lcm_url", "status_channel", "status_period", "replay_in", "replay_out",
-                           "replay_passthrough", "alloc_warmup", "queue_capacity", "scan_in", "scan_out", "checkpoint_channel",
-                           "scale", "save_period", "max_beams", "shutdown_marker", "throw_on_empty"})
+                           "replay_passthrough", "alloc_warmup", "queue_capacity", "scan_in",
+                           "scan_out", "checkpoint_channel", "scale", "save_period", "max_beams",
+                           "shutdown_marker", "throw_on_empty"})
     EXPECT_NE(r.out.find(rt::flag_name(name) + "=<"), std::string::npos) << name;
-  EXPECT_NE(r.out.find("factor applied to finite ranges\n      default: 2, range [0, 100]"), std::string::npos)
+  EXPECT_NE(r.out.find("factor applied to finite ranges\n      default: 2, range [0, 100]"),
+            std::string::npos)
       << r.out;
 }
 
@@ -41,27 +43,33 @@ TEST(RuntimeProcess, BadConfigurationExitsTwoNamingFileLineAndField) {
 
   r = run_child(echo_daemon_path(), {"--scale=500"}, "badrange");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("command line: --scale = 500 is outside [0, 100]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("command line: --scale = 500 is outside [0, 100]"), std::string::npos)
+      << r.err;
 
   r = run_child(echo_daemon_path(), {"--scan_out=LASER_SCAN"}, "badvalidate");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("invalid configuration: scan_out: must differ from scan_in"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("invalid configuration: scan_out: must differ from scan_in"),
+            std::string::npos)
+      << r.err;
 
   r = run_child(echo_daemon_path(), {"--lcm_url=bogus://nothing"}, "badurl");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("parameter 'lcm_url': cannot create LCM for 'bogus://nothing'"), std::string::npos)
+  EXPECT_NE(r.err.find("parameter 'lcm_url': cannot create LCM for 'bogus://nothing'"),
+            std::string::npos)
       << r.err;
 }
 
 TEST(RuntimeProcess, PrintConfigReadsBackAndEffectiveConfigIsPrinted) {
-  const auto printed = run_child(echo_daemon_path(), {"--print-config", "--scale=3.5", "--scan_in=A"}, "print");
+  const auto printed =
+      run_child(echo_daemon_path(), {"--print-config", "--scale=3.5", "--scan_in=A"}, "print");
   ASSERT_EQ(printed.exit_code, 0) << printed.err;
   EXPECT_NE(printed.out.find("scale = 3.5\n"), std::string::npos) << printed.out;
   const std::string conf = output_path("printed.conf");
   std::ofstream(conf) << printed.out;
   // Reading it back gives the same effective configuration (checked on the start-up line).
   const std::string marker = output_path("print_marker");
-  const auto r = run_child(echo_daemon_path(), {"--config=" + conf, "--lcm_url=memq://", "--shutdown_marker=" + marker},
+  const auto r = run_child(echo_daemon_path(),
+                           {"--config=" + conf, "--lcm_url=memq://", "--shutdown_marker=" + marker},
                            "print_run", 100);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("effective config: lcm_url=memq:// "), std::string::npos) << r.err;
@@ -73,8 +81,9 @@ TEST(RuntimeProcess, SignalsGiveExitZeroAndRunTheShutdownHook) {
   for (int signo : {SIGTERM, SIGINT}) {
     const std::string marker = output_path("proc_marker_" + std::to_string(signo));
     std::filesystem::remove(marker);
-    const auto r = run_child(echo_daemon_path(), {"--lcm_url=memq://", "--shutdown_marker=" + marker},
-                             "signal_" + std::to_string(signo), 200, signo);
+    const auto r =
+        run_child(echo_daemon_path(), {"--lcm_url=memq://", "--shutdown_marker=" + marker},
+                  "signal_" + std::to_string(signo), 200, signo);
     EXPECT_EQ(r.exit_code, 0) << "signal " << signo << ": " << r.err;
     EXPECT_EQ(read_bytes(marker), "echoed=0\n");
   }
@@ -95,7 +104,8 @@ TEST(RuntimeProcess, LiveFileProviderDeliversTheLog) {
   write_log(log, events);
   const std::string marker = output_path("fileprov_marker");
   std::filesystem::remove(marker);
-  const auto r = run_child(echo_daemon_path(), {"--lcm_url=file://" + log + "?speed=0", "--shutdown_marker=" + marker},
+  const auto r = run_child(echo_daemon_path(),
+                           {"--lcm_url=file://" + log + "?speed=0", "--shutdown_marker=" + marker},
                            "fileprov", 1500);
   EXPECT_EQ(r.exit_code, 0) << r.err;  // the end of the log is an orderly stop
   EXPECT_NE(r.err.find("end of the file:// log"), std::string::npos) << r.err;
@@ -105,7 +115,8 @@ TEST(RuntimeProcess, LiveFileProviderDeliversTheLog) {
 TEST(RuntimeProcess, LiveUdpmBetweenProcessesInAPrivateNetworkNamespace) {
   // The real transport: lcm-logplayer -> udpm -> echo daemon -> udpm -> lcm-logger, inside
   // `unshare -n` (loopback only, multicast routed on lo) so no traffic leaves the host.
-  if (std::system("unshare -n true >/dev/null 2>&1") != 0) GTEST_SKIP() << "unshare -n not permitted here";
+  if (std::system("unshare -n true >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "unshare -n not permitted here";
   if (std::system("command -v lcm-logger >/dev/null && command -v lcm-logplayer >/dev/null") != 0)
     GTEST_SKIP() << "missing lcm-logger / lcm-logplayer";
   const std::string in = output_path("udpm_in.lcm"), rec = output_path("udpm_rec.lcm"),
@@ -121,21 +132,33 @@ TEST(RuntimeProcess, LiveUdpmBetweenProcessesInAPrivateNetworkNamespace) {
   }
   write_log(in, events);
   for (const auto& f : {rec, marker, rc_file}) std::filesystem::remove(f);
-  std::ofstream(script) << "set -u\n"
-                           "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || exit 90\n"
-                           // All three on LCM's default URL (the daemon's lcm_url = "" path);
-                           // Debian's lcm-logger 1.3.1 rejects its documented -l option.
-                           "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0'\n"
-                           "lcm-logger -q -f '" << rec << "' & L=$!\n"
-                           "'" << echo_daemon_path() << "' --status_period=0.1 --shutdown_marker='"
-                        << marker << "' 2>'" << err << "' & D=$!\n"
-                           // Start playing once the logger has recorded the daemon's status: both are up.
-                           "for i in $(seq 200); do [ -s '" << rec << "' ] && break; sleep 0.05; done\n"
-                           "lcm-logplayer '" << in << "'\n"
-                           "sleep 0.5\n"
-                           "kill -TERM $D; wait $D; echo $? > '" << rc_file << "'\n"
-                           "sleep 0.3; kill -INT $L; wait $L\n"
-                           "exit 0\n";
+  std::ofstream(script)
+      << "set -u\n"
+         "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || "
+         "exit 90\n"
+         // All three on LCM's default URL (the daemon's lcm_url = "" path);
+         // Debian's lcm-logger 1.3.1 rejects its documented -l option.
+         "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0'\n"
+         "lcm-logger -q -f '"
+      << rec
+      << "' & L=$!\n"
+         "'"
+      << echo_daemon_path() << "' --status_period=0.1 --shutdown_marker='" << marker << "' 2>'"
+      << err
+      << "' & D=$!\n"
+         // Start playing once the logger has recorded the daemon's status: both are up.
+         "for i in $(seq 200); do [ -s '"
+      << rec
+      << "' ] && break; sleep 0.05; done\n"
+         "lcm-logplayer '"
+      << in
+      << "'\n"
+         "sleep 0.5\n"
+         "kill -TERM $D; wait $D; echo $? > '"
+      << rc_file
+      << "'\n"
+         "sleep 0.3; kill -INT $L; wait $L\n"
+         "exit 0\n";
   ASSERT_EQ(std::system(("unshare -n sh '" + script + "'").c_str()), 0) << read_bytes(err);
   EXPECT_EQ(read_bytes(rc_file), "0\n") << read_bytes(err);
   EXPECT_EQ(read_bytes(marker), "echoed=50\n") << read_bytes(err);
@@ -155,11 +178,14 @@ TEST(RuntimeProcess, LiveUdpmBetweenProcessesInAPrivateNetworkNamespace) {
     ASSERT_GT(src.decode(events[i].data.data(), 0, static_cast<int>(events[i].data.size())), 0);
     ASSERT_GT(out.decode(echoes[i]->data.data(), 0, static_cast<int>(echoes[i]->data.size())), 0);
     ASSERT_EQ(out.ranges.size(), src.ranges.size());
-    for (std::size_t j = 0; j < src.ranges.size(); ++j) ASSERT_EQ(out.ranges[j], src.ranges[j] * 2.0f);
+    for (std::size_t j = 0; j < src.ranges.size(); ++j)
+      ASSERT_EQ(out.ranges[j], src.ranges[j] * 2.0f);
   }
   ASSERT_FALSE(statuses.empty());
   sextant::daemon_status_t last;
-  ASSERT_GT(last.decode(statuses.back()->data.data(), 0, static_cast<int>(statuses.back()->data.size())), 0);
+  ASSERT_GT(
+      last.decode(statuses.back()->data.data(), 0, static_cast<int>(statuses.back()->data.size())),
+      0);
   EXPECT_EQ(last.state, sextant::daemon_status_t::STATE_STOPPING);
   EXPECT_GT(last.pid, 0);
   EXPECT_EQ(last.processed, 50);
@@ -169,8 +195,8 @@ TEST(RuntimeProcess, LiveUdpmBetweenProcessesInAPrivateNetworkNamespace) {
   EXPECT_GT(last.latency_max, 0.0);
   EXPECT_EQ(last.steady_state_allocations, 0);
   // Reported, not asserted (timing never decides pass/fail): receipt-to-handler-end latency.
-  std::printf("udpm echo latency over 50 scans: p50 %.0f us, p99 %.0f us, max %.0f us\n", last.latency_p50,
-              last.latency_p99, last.latency_max);
+  std::printf("udpm echo latency over 50 scans: p50 %.0f us, p99 %.0f us, max %.0f us\n",
+              last.latency_p50, last.latency_p99, last.latency_max);
 }
 
 // The last status a daemon published on `channel`, from a recorded log.
@@ -289,7 +315,8 @@ TEST(RuntimeProcess, ReadmeExampleDaemonRuns) {
     events.push_back(std::move(e));
   }
   write_log(in, events);
-  r = run_child(RUNTIME_README_EXAMPLE, {"--replay_in", in, "--replay_out", out, "--scale", "3"}, "readme_run");
+  r = run_child(RUNTIME_README_EXAMPLE, {"--replay_in", in, "--replay_out", out, "--scale", "3"},
+                "readme_run");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::size_t k = 0;
   for (const auto& e : read_log(out)) {
@@ -298,7 +325,8 @@ TEST(RuntimeProcess, ReadmeExampleDaemonRuns) {
     sextant::laser_scan_t src, got;
     ASSERT_GT(src.decode(events[k].data.data(), 0, static_cast<int>(events[k].data.size())), 0);
     ASSERT_GT(got.decode(e.data.data(), 0, static_cast<int>(e.data.size())), 0);
-    for (std::size_t j = 0; j < src.ranges.size(); ++j) ASSERT_EQ(got.ranges[j], src.ranges[j] * 3.0f);
+    for (std::size_t j = 0; j < src.ranges.size(); ++j)
+      ASSERT_EQ(got.ranges[j], src.ranges[j] * 3.0f);
     ++k;
   }
   EXPECT_EQ(k, events.size());

@@ -2,6 +2,8 @@
 // generated code are the oracle), rejects every truncation, extension and corrupted count, and
 // a corrupted count never reaches the generated decoder's resize().
 #include <gtest/gtest.h>
+
+#include <random>
 #include <sextant/allocation_counter/allocation_counter.hpp>
 #include <sextant/ball_detections_t.hpp>
 #include <sextant/daemon_status_t.hpp>
@@ -15,13 +17,11 @@
 #include <sextant/point_cloud_t.hpp>
 #include <sextant/pose2d_t.hpp>
 #include <sextant/pose3d_t.hpp>
-#include <sextant/scan_registration_t.hpp>
 #include <sextant/runtime/daemon.hpp>
 #include <sextant/runtime/wire_guard.hpp>
+#include <sextant/scan_registration_t.hpp>
 #include <sextant/track_state_t.hpp>
 #include <sextant/wheel_ticks_t.hpp>
-
-#include <random>
 
 #include "runtime_test_support.hpp"
 
@@ -167,10 +167,12 @@ TEST(RuntimeWireGuard, CorruptedCountsNeverReachTheDecoder) {
   const rt::Event ev{"LASER_SCAN", 0, 0};
   ASSERT_EQ(sub.dispatch(good.data(), static_cast<int>(good.size()), ev, error),
             rt::detail::SubscriptionBase::Result::kProcessed);
-  for (std::uint32_t bad : {0x7fffffffu, 0x40000000u, 0x20000001u, 0x10000000u, 65u, 0x80000000u, 0xffffffffu}) {
+  for (std::uint32_t bad :
+       {0x7fffffffu, 0x40000000u, 0x20000001u, 0x10000000u, 65u, 0x80000000u, 0xffffffffu}) {
     auto p = good;
     for (int k = 0; k < 4; ++k) p[at + k] = static_cast<std::uint8_t>(bad >> (24 - 8 * k));
-    EXPECT_FALSE(rt::wire_ok(rt::WireLayout<sextant::laser_scan_t>::value, p.data(), static_cast<long>(p.size())));
+    EXPECT_FALSE(rt::wire_ok(rt::WireLayout<sextant::laser_scan_t>::value, p.data(),
+                             static_cast<long>(p.size())));
     sextant::AllocationScope scope;  // no multi-GiB resize, no exception object
     EXPECT_EQ(sub.dispatch(p.data(), static_cast<int>(p.size()), ev, error),
               rt::detail::SubscriptionBase::Result::kDecodeError);
@@ -187,7 +189,8 @@ TEST(RuntimeWireGuard, RandomBitFlipsAreEitherRejectedOrDecodeCleanly) {
     fill(m, rng);
     auto buf = encode(m);
     const int flips = 1 + static_cast<int>(rng() % 3);
-    for (int f = 0; f < flips; ++f) buf[8 + rng() % (buf.size() - 8)] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
+    for (int f = 0; f < flips; ++f)
+      buf[8 + rng() % (buf.size() - 8)] ^= static_cast<std::uint8_t>(1u << (rng() % 8));
     const long n = static_cast<long>(buf.size());
     if (rt::wire_ok(rt::WireLayout<sextant::daemon_status_t>::value, buf.data(), n)) {
       // Structurally valid: the generated decoder must consume it exactly (values may differ).
@@ -224,7 +227,8 @@ TEST(RuntimeWireGuard, StringsHoldingANulAreRejected) {
 TEST(RuntimeWireGuard, MalformedLayoutsAreRejected) {
   const auto buf = encode(rt::testing::make_scan(3, 1, 0));
   const long n = static_cast<long>(buf.size());
-  for (const char* bad : {"i64 str f32 f32 f32 f32 i32:n f32[q] i32:m f32[m]", "i64 nosuch", "{i64", "i64:n"})
+  for (const char* bad :
+       {"i64 str f32 f32 f32 f32 i32:n f32[q] i32:m f32[m]", "i64 nosuch", "{i64", "i64:n"})
     EXPECT_EQ(rt::wire_walk(bad, buf.data(), n), -1) << bad;
   EXPECT_EQ(rt::wire_walk("i64", nullptr, 16), -1);
   EXPECT_EQ(rt::wire_walk("i64", buf.data(), 7), -1);

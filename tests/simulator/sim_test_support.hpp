@@ -19,7 +19,8 @@ struct Event {
 
 class MemorySink final : public sextant::sim::EventSink {
  public:
-  std::string write(std::int64_t utime, const std::string& channel, const std::vector<std::uint8_t>& payload) override {
+  std::string write(std::int64_t utime, const std::string& channel,
+                    const std::vector<std::uint8_t>& payload) override {
     events.push_back({utime, channel, payload});
     return "";
   }
@@ -51,11 +52,14 @@ inline bool read_i32(const std::vector<std::uint8_t>& p, std::size_t at, std::in
 inline bool scan_counts_fit(const std::vector<std::uint8_t>& p) {
   std::int64_t len = 0, n = 0, m = 0;
   std::size_t at = 16;
-  if (!read_i32(p, at, len) || len < 1 || at + 4 + static_cast<std::size_t>(len) > p.size()) return false;
+  if (!read_i32(p, at, len) || len < 1 || at + 4 + static_cast<std::size_t>(len) > p.size())
+    return false;
   at += 4 + static_cast<std::size_t>(len) + 16;
-  if (!read_i32(p, at, n) || n < 0 || at + 4 + 4 * static_cast<std::size_t>(n) > p.size()) return false;
+  if (!read_i32(p, at, n) || n < 0 || at + 4 + 4 * static_cast<std::size_t>(n) > p.size())
+    return false;
   at += 4 + 4 * static_cast<std::size_t>(n);
-  if (!read_i32(p, at, m) || m < 0 || at + 4 + 4 * static_cast<std::size_t>(m) > p.size()) return false;
+  if (!read_i32(p, at, m) || m < 0 || at + 4 + 4 * static_cast<std::size_t>(m) > p.size())
+    return false;
   return true;
 }
 
@@ -65,7 +69,8 @@ bool decode(const Event& e, Msg& msg) {
     if (!scan_counts_fit(e.payload)) return false;
   }
   try {
-    return msg.decode(e.payload.data(), 0, static_cast<int>(e.payload.size())) == static_cast<int>(e.payload.size());
+    return msg.decode(e.payload.data(), 0, static_cast<int>(e.payload.size())) ==
+           static_cast<int>(e.payload.size());
   } catch (const std::exception&) {
     return false;
   }

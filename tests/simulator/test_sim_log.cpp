@@ -42,8 +42,10 @@ struct ExeResult {
 ExeResult run_sim(const std::string& args) {
   // ctest runs each test in its own process, two at a time: one output file per test.
   const fs::path log =
-      out_dir() / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".sim_output.txt");
-  const std::string cmd = std::string(SEXTANT_SIM_EXE) + " " + args + " > " + log.string() + " 2>&1";
+      out_dir() / (std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
+                   ".sim_output.txt");
+  const std::string cmd =
+      std::string(SEXTANT_SIM_EXE) + " " + args + " > " + log.string() + " 2>&1";
   const int rc = std::system(cmd.c_str());
   std::string text;
   (void)map_io::read_whole_file(log, text);
@@ -62,14 +64,18 @@ grid_raycast::GridView view_of(const map_io::GridMap& m) {
 
 TEST(SimLog, SameSeedIsByteIdenticalOtherSeedDiffers) {
   const fs::path d = out_dir();
-  const std::string common = " --duration 10 --dropout-prob 0.05 --garbage-prob 0.01 --corrupt-prob 0.02 --quiet";
-  const ExeResult a = run_sim("--out " + (d / "a.lcmlog").string() + " --truth-tum " + (d / "a.tum").string() + " --seed 5" + common);
-  const ExeResult b = run_sim("--out " + (d / "b.lcmlog").string() + " --truth-tum " + (d / "b.tum").string() + " --seed 5" + common);
+  const std::string common =
+      " --duration 10 --dropout-prob 0.05 --garbage-prob 0.01 --corrupt-prob 0.02 --quiet";
+  const ExeResult a = run_sim("--out " + (d / "a.lcmlog").string() + " --truth-tum " +
+                              (d / "a.tum").string() + " --seed 5" + common);
+  const ExeResult b = run_sim("--out " + (d / "b.lcmlog").string() + " --truth-tum " +
+                              (d / "b.tum").string() + " --seed 5" + common);
   const ExeResult c = run_sim("--out " + (d / "c.lcmlog").string() + " --seed 6" + common);
   ASSERT_EQ(a.status, 0) << a.output;
   ASSERT_EQ(b.status, 0) << b.output;
   ASSERT_EQ(c.status, 0) << c.output;
-  const std::string la = slurp(d / "a.lcmlog"), lb = slurp(d / "b.lcmlog"), lc = slurp(d / "c.lcmlog");
+  const std::string la = slurp(d / "a.lcmlog"), lb = slurp(d / "b.lcmlog"),
+                    lc = slurp(d / "c.lcmlog");
   EXPECT_GT(la.size(), 100000u);
   EXPECT_TRUE(la == lb) << "same seed, different logs";
   EXPECT_FALSE(la == lc) << "different seeds, same log";
@@ -80,8 +86,9 @@ TEST(SimLog, SameSeedIsByteIdenticalOtherSeedDiffers) {
 // Rates, timestamps, frames and the contents of every channel of a default run.
 TEST(SimLog, ChannelsRatesAndTimestamps) {
   const fs::path d = out_dir();
-  const ExeResult r = run_sim("--out " + (d / "rates.lcmlog").string() + " --duration 20 --start-utime 1000000 --quiet" +
-                        " --truth-tum " + (d / "rates.tum").string());
+  const ExeResult r = run_sim("--out " + (d / "rates.lcmlog").string() +
+                              " --duration 20 --start-utime 1000000 --quiet" + " --truth-tum " +
+                              (d / "rates.tum").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto events = sim_test::read_log((d / "rates.lcmlog").string());
   std::map<std::string, std::vector<std::int64_t>> times;
@@ -121,8 +128,10 @@ TEST(SimLog, ChannelsRatesAndTimestamps) {
   ASSERT_EQ(times["ODOMETRY"].size(), 1001u);
   ASSERT_EQ(times["LIDAR_FRONT"].size(), 201u);
   ASSERT_EQ(times["GROUND_TRUTH"].size(), 1001u);
-  for (std::size_t k = 0; k < 1001; ++k) ASSERT_EQ(times["ODOMETRY"][k], 1000000 + static_cast<std::int64_t>(k) * 20000);
-  for (std::size_t k = 0; k < 201; ++k) ASSERT_EQ(times["LIDAR_FRONT"][k], 1000000 + static_cast<std::int64_t>(k) * 100000);
+  for (std::size_t k = 0; k < 1001; ++k)
+    ASSERT_EQ(times["ODOMETRY"][k], 1000000 + static_cast<std::int64_t>(k) * 20000);
+  for (std::size_t k = 0; k < 201; ++k)
+    ASSERT_EQ(times["LIDAR_FRONT"][k], 1000000 + static_cast<std::int64_t>(k) * 100000);
   EXPECT_EQ(times["GROUND_TRUTH"], times["ODOMETRY"]);
   // The TUM file holds the same poses.
   std::ifstream tum(d / "rates.tum");
@@ -149,8 +158,9 @@ TEST(SimLog, ChannelsRatesAndTimestamps) {
 // odometry equals the ground truth expressed in the start frame.
 TEST(SimLog, NoiseFreeScansAndOdometryAreExact) {
   const fs::path d = out_dir();
-  const ExeResult r = run_sim("--out " + (d / "exact.lcmlog").string() + " --write-map " + (d / "exact_map.yaml").string() +
-                        " --no-noise --duration 30 --laser-x 0.2 --laser-y -0.05 --laser-yaw-deg 10 --quiet");
+  const ExeResult r = run_sim(
+      "--out " + (d / "exact.lcmlog").string() + " --write-map " + (d / "exact_map.yaml").string() +
+      " --no-noise --duration 30 --laser-x 0.2 --laser-y -0.05 --laser-yaw-deg 10 --quiet");
   ASSERT_EQ(r.status, 0) << r.output;
   map_io::GridMap map;
   ASSERT_EQ(map_io::read_ros_map(d / "exact_map.yaml", map), "");
@@ -188,7 +198,8 @@ TEST(SimLog, NoiseFreeScansAndOdometryAreExact) {
       for (int i = 0; i < scan.nranges; ++i) {
         const double a = sth + (-M_PI) + i * (2 * M_PI / 360);
         const auto h = caster.cast(view, sx, sy, a, 12.0);
-        ASSERT_EQ(scan.ranges[static_cast<std::size_t>(i)], static_cast<float>(h.range)) << "scan " << scans << " beam " << i;
+        ASSERT_EQ(scan.ranges[static_cast<std::size_t>(i)], static_cast<float>(h.range))
+            << "scan " << scans << " beam " << i;
         if (!h.hit) continue;
         ++hits;
         // The end point lies on the border of the occupied cell that was hit.
@@ -196,10 +207,11 @@ TEST(SimLog, NoiseFreeScansAndOdometryAreExact) {
         const double ex = sx + h.range * std::cos(a) - map.origin_x;
         const double ey = sy + h.range * std::sin(a) - map.origin_y;
         const double res = map.resolution, eps = 1e-9;
-        ASSERT_TRUE(ex >= h.col * res - eps && ex <= (h.col + 1) * res + eps && ey >= h.row * res - eps &&
-                    ey <= (h.row + 1) * res + eps);
-        const bool on_border = std::abs(ex - h.col * res) < eps || std::abs(ex - (h.col + 1) * res) < eps ||
-                               std::abs(ey - h.row * res) < eps || std::abs(ey - (h.row + 1) * res) < eps;
+        ASSERT_TRUE(ex >= h.col * res - eps && ex <= (h.col + 1) * res + eps &&
+                    ey >= h.row * res - eps && ey <= (h.row + 1) * res + eps);
+        const bool on_border =
+            std::abs(ex - h.col * res) < eps || std::abs(ex - (h.col + 1) * res) < eps ||
+            std::abs(ey - h.row * res) < eps || std::abs(ey - (h.row + 1) * res) < eps;
         ASSERT_TRUE(on_border) << ex << " " << ey;
       }
       ++scans;
@@ -239,10 +251,12 @@ TEST(SimLog, OdometryIncrementsFollowTheNoiseModel) {
     const Eigen::Vector3d o(msg.x, msg.y, msg.theta), t = truth_at.at(e.utime);
     if (have_prev) {
       const RtrMotion tm = decompose_motion(prev_truth, t);
-      if (tm.trans > 0.009) {  // cruising steps (0.5 m/s at 50 Hz = 1 cm); turning on the spot has no rot1
+      if (tm.trans >
+          0.009) {  // cruising steps (0.5 m/s at 50 Hz = 1 cm); turning on the spot has no rot1
         const RtrMotion om = decompose_motion(prev_odom, o);
         const Eigen::Vector3d var = rtr_variances(cfg.odom_noise, tm);
-        const Eigen::Vector3d z((tm.rot1 - wrap_angle(om.rot1)) / std::sqrt(var[0]), (tm.trans - om.trans) / std::sqrt(var[1]),
+        const Eigen::Vector3d z((tm.rot1 - wrap_angle(om.rot1)) / std::sqrt(var[0]),
+                                (tm.trans - om.trans) / std::sqrt(var[1]),
                                 wrap_angle(tm.rot2 - om.rot2) / std::sqrt(var[2]));
         sum += z;
         sq += z.cwiseProduct(z);
@@ -280,19 +294,21 @@ TEST(SimLog, CorruptedPayloadsAreCountedAndMostlyUndecodable) {
       continue;
     }
     ++eligible;
-    const bool ok = e.channel == "LIDAR_FRONT" ? sim_test::decode(e, scan) : sim_test::decode(e, odom);
+    const bool ok =
+        e.channel == "LIDAR_FRONT" ? sim_test::decode(e, scan) : sim_test::decode(e, odom);
     bad += ok ? 0 : 1;
   }
   const double p = static_cast<double>(stats.corrupted_messages) / static_cast<double>(eligible);
   EXPECT_NEAR(p, 0.2, 5.0 * std::sqrt(0.2 * 0.8 / static_cast<double>(eligible)));
-  EXPECT_LE(bad, stats.corrupted_messages);             // an intact message always decodes
-  EXPECT_GE(bad * 2, stats.corrupted_messages);         // truncation and random bytes never decode
+  EXPECT_LE(bad, stats.corrupted_messages);      // an intact message always decodes
+  EXPECT_GE(bad * 2, stats.corrupted_messages);  // truncation and random bytes never decode
 }
 
 TEST(SimLog, WrittenMapRoundTripsToTheBuiltinPlan) {
   const fs::path d = out_dir();
-  const ExeResult r = run_sim("--out " + (d / "m.lcmlog").string() + " --write-map " + (d / "builtin.yaml").string() +
-                        " --write-map-png " + (d / "builtin.png").string() + " --duration 1 --quiet");
+  const ExeResult r = run_sim("--out " + (d / "m.lcmlog").string() + " --write-map " +
+                              (d / "builtin.yaml").string() + " --write-map-png " +
+                              (d / "builtin.png").string() + " --duration 1 --quiet");
   ASSERT_EQ(r.status, 0) << r.output;
   map_io::GridMap back;
   ASSERT_EQ(map_io::read_ros_map(d / "builtin.yaml", back), "");
@@ -321,11 +337,13 @@ TEST(SimLog, UserMapWithWaypointFile) {
   // Waypoints in the map frame: grid points (1.5, 1.5) .. (4.5, 2.5) m rotated by 0.5 rad.
   std::ofstream w(d / "room_wp.txt");
   const double c = std::cos(0.5), s = std::sin(0.5);
-  for (auto [gx, gy] : {std::pair{1.5, 1.5}, std::pair{4.5, 1.5}, std::pair{4.5, 2.5}, std::pair{1.5, 2.5}})
+  for (auto [gx, gy] :
+       {std::pair{1.5, 1.5}, std::pair{4.5, 1.5}, std::pair{4.5, 2.5}, std::pair{1.5, 2.5}})
     w << 2.0 + c * gx - s * gy << " " << -1.0 + s * gx + c * gy << "\n";
   w.close();
-  const ExeResult r = run_sim("--out " + (d / "room.lcmlog").string() + " --map " + (d / "room.yaml").string() +
-                        " --waypoints " + (d / "room_wp.txt").string() + " --no-noise --laps 2 --range-max 30");
+  const ExeResult r = run_sim("--out " + (d / "room.lcmlog").string() + " --map " +
+                              (d / "room.yaml").string() + " --waypoints " +
+                              (d / "room_wp.txt").string() + " --no-noise --laps 2 --range-max 30");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("2 laps"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("100%"), std::string::npos) << r.output;  // progress lines
@@ -338,7 +356,8 @@ TEST(SimLog, UserMapWithWaypointFile) {
   sextant::laser_scan_t scan;
   int scans = 0;
   for (const auto& e : sim_test::read_log((d / "room.lcmlog").string())) {
-    if (e.channel == "GROUND_TRUTH" && sim_test::decode(e, pose)) truth[e.utime] = {pose.x, pose.y, pose.theta};
+    if (e.channel == "GROUND_TRUTH" && sim_test::decode(e, pose))
+      truth[e.utime] = {pose.x, pose.y, pose.theta};
     if (e.channel != "LIDAR_FRONT") continue;
     ASSERT_TRUE(sim_test::decode(e, scan));
     const Eigen::Vector3d& b = truth.at(e.utime);

@@ -30,11 +30,13 @@ grid_raycast::GridView view_of(const map_io::GridMap& m) {
 TEST(SimOdometryNoise, MomentsMatchTheConfiguredModel) {
   OdometryNoise noise{0.05, 0.02, 0.03, 0.01};
   RandomStream rng(42, 1);
-  for (const RtrMotion truth : {RtrMotion{0.1, 0.3, -0.05}, RtrMotion{0.0, 0.02, 0.004}, RtrMotion{0.0, 0.0, 0.5}}) {
+  for (const RtrMotion truth :
+       {RtrMotion{0.1, 0.3, -0.05}, RtrMotion{0.0, 0.02, 0.004}, RtrMotion{0.0, 0.0, 0.5}}) {
     const Eigen::Vector3d var = rtr_variances(noise, truth);
     // Analytic variances (Thrun Table 5.6 with variance arguments).
     EXPECT_DOUBLE_EQ(var[0], 0.05 * truth.rot1 * truth.rot1 + 0.02 * truth.trans * truth.trans);
-    EXPECT_DOUBLE_EQ(var[1], 0.03 * truth.trans * truth.trans + 0.01 * (truth.rot1 * truth.rot1 + truth.rot2 * truth.rot2));
+    EXPECT_DOUBLE_EQ(var[1], 0.03 * truth.trans * truth.trans +
+                                 0.01 * (truth.rot1 * truth.rot1 + truth.rot2 * truth.rot2));
     EXPECT_DOUBLE_EQ(var[2], 0.05 * truth.rot2 * truth.rot2 + 0.02 * truth.trans * truth.trans);
     const int n = 100000;
     Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
@@ -53,7 +55,8 @@ TEST(SimOdometryNoise, MomentsMatchTheConfiguredModel) {
       }
       const double mean = sum[k] / n, v = sq[k] / n - mean * mean;
       EXPECT_NEAR(mean, 0.0, 4.5 * std::sqrt(var[k] / n)) << k;
-      EXPECT_NEAR(v / var[k], 1.0, 0.025) << k;  // 1 sigma of a variance estimate: sqrt(2/n) = 0.45 %
+      EXPECT_NEAR(v / var[k], 1.0, 0.025)
+          << k;  // 1 sigma of a variance estimate: sqrt(2/n) = 0.45 %
     }
     if (var[0] > 0 && var[1] > 0) {
       EXPECT_NEAR(cross01 / n / std::sqrt(var[0] * var[1]), 0.0, 0.02);
@@ -65,7 +68,8 @@ TEST(SimOdometryNoise, DecomposeAndComposeAreInverse) {
   RandomStream rng(3, 9);
   for (int i = 0; i < 1000; ++i) {
     const Eigen::Vector3d a(rng.uniform() * 10 - 5, rng.uniform() * 10 - 5, rng.uniform() * 6 - 3);
-    const Eigen::Vector3d b = a + Eigen::Vector3d(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
+    const Eigen::Vector3d b =
+        a + Eigen::Vector3d(rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5);
     const Eigen::Vector3d c = compose_motion(a, decompose_motion(a, b));
     EXPECT_NEAR(c.x(), b.x(), 1e-12);
     EXPECT_NEAR(c.y(), b.y(), 1e-12);
@@ -96,8 +100,10 @@ TEST(SimLidar, RangeNoiseHasTheConfiguredSigma) {
     const Eigen::Vector3d& p = poses[rep % 3];
     lidar.scan(view, p, ranges);
     for (int i = 0; i < cfg.beams; ++i) {
-      const auto h = exact.cast(view, p.x(), p.y(), p.z() + cfg.angle_min() + i * cfg.angle_increment(), cfg.range_max);
-      if (!h.hit || h.range < 0.5 || h.range > cfg.range_max - 0.5) continue;  // away from the clamps
+      const auto h = exact.cast(view, p.x(), p.y(),
+                                p.z() + cfg.angle_min() + i * cfg.angle_increment(), cfg.range_max);
+      if (!h.hit || h.range < 0.5 || h.range > cfg.range_max - 0.5)
+        continue;  // away from the clamps
       const double e = ranges[static_cast<std::size_t>(i)] - h.range;
       sum += e;
       sq += e * e;
@@ -124,7 +130,8 @@ TEST(SimLidar, DropoutAndGarbageRatesMatchAndScanDoesNotAllocate) {
   std::vector<float> truth(ranges.size());
   int hits_in_truth = 0;
   for (int i = 0; i < cfg.beams; ++i) {
-    const auto h = exact.cast(view, p.x(), p.y(), p.z() + cfg.angle_min() + i * cfg.angle_increment(), cfg.range_max);
+    const auto h = exact.cast(view, p.x(), p.y(),
+                              p.z() + cfg.angle_min() + i * cfg.angle_increment(), cfg.range_max);
     truth[static_cast<std::size_t>(i)] = static_cast<float>(h.range);
     hits_in_truth += h.hit ? 1 : 0;
   }
@@ -146,7 +153,9 @@ TEST(SimLidar, DropoutAndGarbageRatesMatchAndScanDoesNotAllocate) {
   const double n = static_cast<double>(scans) * cfg.beams;
   const LidarCounters& c = lidar.counters();
   EXPECT_EQ(c.beams, static_cast<std::uint64_t>(n));
-  auto within = [n](double count, double p) { return std::abs(count / n - p) < 5.0 * std::sqrt(p * (1 - p) / n); };
+  auto within = [n](double count, double p) {
+    return std::abs(count / n - p) < 5.0 * std::sqrt(p * (1 - p) / n);
+  };
   EXPECT_TRUE(within(static_cast<double>(c.garbage), 0.05)) << c.garbage;
   // Dropouts are drawn only for beams that are not garbage.
   EXPECT_TRUE(within(static_cast<double>(c.dropouts), 0.95 * 0.1)) << c.dropouts;
@@ -176,7 +185,8 @@ TEST(SimDriver, BuiltinLoopKeepsClearOfWallsAndCloses) {
     for (std::size_t i = 0; i < wp.size(); ++i)
       if ((wp[i] - p.head<2>()).norm() <= 0.1) visited[i] = true;
     if (static_cast<int>(t / 0.02) % 10 == 0) {
-      for (int k = 0; k < 72; ++k) ASSERT_FALSE(caster.cast(view, p.x(), p.y(), k * M_PI / 36, 0.3).hit) << "t " << t;
+      for (int k = 0; k < 72; ++k)
+        ASSERT_FALSE(caster.cast(view, p.x(), p.y(), k * M_PI / 36, 0.3).hit) << "t " << t;
       ++checks;
     }
   }
@@ -191,8 +201,10 @@ TEST(SimWaypoints, ParsesAndNamesBadLines) {
   ASSERT_EQ(parse_waypoints("# loop\n1 2\n\n3.5, -4 # comment\n", "w.txt", w), "");
   ASSERT_EQ(w.size(), 2u);
   EXPECT_EQ(w[1], Eigen::Vector2d(3.5, -4));
-  EXPECT_EQ(parse_waypoints("1 2\n3 x\n", "w.txt", w), "w.txt:2: expected 'x y' in metres, got '3 x'");
-  EXPECT_EQ(parse_waypoints("1 2 3\n", "w.txt", w), "w.txt:1: expected 'x y' in metres, got '1 2 3'");
+  EXPECT_EQ(parse_waypoints("1 2\n3 x\n", "w.txt", w),
+            "w.txt:2: expected 'x y' in metres, got '3 x'");
+  EXPECT_EQ(parse_waypoints("1 2 3\n", "w.txt", w),
+            "w.txt:1: expected 'x y' in metres, got '1 2 3'");
   EXPECT_EQ(parse_waypoints("1 2\n", "w.txt", w), "w.txt: needs at least 2 waypoints, found 1");
   EXPECT_EQ(read_waypoints("/nonexistent/w.txt", w), "/nonexistent/w.txt: no such file");
 }
@@ -219,7 +231,8 @@ TEST(SimWaypoints, MutatedFilesNeverCrash) {
 
 TEST(SimCli, ParsesOptionsAndNamesErrors) {
   SimCli cli;
-  const char* ok[] = {"sextant-sim", "--out", "x.lcmlog", "--seed=7", "--fov-deg", "270", "--beams", "1081", "--no-noise"};
+  const char* ok[] = {"sextant-sim", "--out",   "x.lcmlog", "--seed=7",  "--fov-deg",
+                      "270",         "--beams", "1081",     "--no-noise"};
   ASSERT_EQ(parse_sim_cli(9, ok, cli), "");
   EXPECT_EQ(cli.out, "x.lcmlog");
   EXPECT_EQ(cli.config.seed, 7u);
@@ -234,11 +247,13 @@ TEST(SimCli, ParsesOptionsAndNamesErrors) {
   };
   EXPECT_EQ(err({"--seed", "1"}), "option --out: required (the LCM log to write)");
   EXPECT_EQ(err({"--out", "a", "--bogus", "1"}), "unknown option --bogus (see --help)");
-  EXPECT_EQ(err({"--out", "a", "--scan-rate", "fast"}), "option --scan-rate: expected a number, got 'fast'");
+  EXPECT_EQ(err({"--out", "a", "--scan-rate", "fast"}),
+            "option --scan-rate: expected a number, got 'fast'");
   EXPECT_EQ(err({"--out", "a", "--seed"}), "option --seed: missing value N");
   EXPECT_EQ(err({"--out", "a", "--quiet=1"}), "option --quiet: takes no value");
   EXPECT_EQ(err({"--out", "a", "--map", "m.yaml"}),
-            "option --waypoints: required with --map (the built-in loop only fits the built-in floor plan)");
+            "option --waypoints: required with --map (the built-in loop only fits the built-in "
+            "floor plan)");
   EXPECT_NE(err({"--out", "a", "--scan-rate", "0"}).find("'scan_rate'"), std::string::npos);
   EXPECT_NE(err({"--out", "a", "--dropout-prob", "1.5"}).find("'dropout_prob'"), std::string::npos);
   EXPECT_NE(err({"--out", "a", "--laps", "0"}).find("nothing stops the run"), std::string::npos);

@@ -42,7 +42,8 @@ const std::string kConvert = kBin + "/tools/logplayer/sextant-log-convert";
 const std::string kPlayer = kBin + "/tools/logplayer/sextant-logplayer";
 const std::string kRender = kBin + "/tools/track_render/sextant-track-render";
 // The labelled circles of tools/color_training (image paths relative to the data folder).
-const std::string kRegions = std::string(SEXTANT_SOURCE_DIR) + "/tools/color_training/labels/w2_training6_regions.csv";
+const std::string kRegions =
+    std::string(SEXTANT_SOURCE_DIR) + "/tools/color_training/labels/w2_training6_regions.csv";
 // The parameters the tests pass to the daemon and to the in-process cores alike.
 const std::string kArgs =
     " --min_area 4 --process_noise 20000 --measurement_sigma 2 --initial_velocity_sigma 100"
@@ -96,8 +97,9 @@ std::string out_dir() {
 // Trains the training6 colour model with the project's tool (RGB, as chosen in its README).
 std::string train_model(const std::string& dir) {
   const std::string model = dir + "/model.txt";
-  const std::string cmd = kTrain + " --regions " + kRegions + " --data-dir " + SEXTANT_SHARED_DATA_DIR + " --recall 0.999 --color-space rgb --out " + model +
-                          " > " + dir + "/train.txt 2>&1";
+  const std::string cmd = kTrain + " --regions " + kRegions + " --data-dir " +
+                          SEXTANT_SHARED_DATA_DIR + " --recall 0.999 --color-space rgb --out " +
+                          model + " > " + dir + "/train.txt 2>&1";
   return std::system(cmd.c_str()) == 0 ? model : "";
 }
 

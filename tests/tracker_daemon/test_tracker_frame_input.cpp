@@ -36,7 +36,8 @@ cv::Mat opencv_rgb(const std::vector<std::uint8_t>& png) {
   return rgb;
 }
 
-void expect_same_as_opencv(st::PngDecoder& dec, const std::vector<std::uint8_t>& png, const std::string& what) {
+void expect_same_as_opencv(st::PngDecoder& dec, const std::vector<std::uint8_t>& png,
+                           const std::string& what) {
   std::vector<std::uint8_t> out(3 * 640 * 480, 0);
   int w = 0, h = 0;
   ASSERT_EQ(dec.decode(png.data(), png.size(), out.data(), w, h), st::PngStatus::kOk) << what;
@@ -49,12 +50,14 @@ void expect_same_as_opencv(st::PngDecoder& dec, const std::vector<std::uint8_t>&
 
 // Filter type bytes (ISO 15948 section 9) of a non-interlaced 8-bit PNG, by inflating its IDAT
 // with zlib directly: proves which reconstruction paths a test image exercised.
-std::set<int> filter_types(const std::vector<std::uint8_t>& png, int width, int height, int channels) {
+std::set<int> filter_types(const std::vector<std::uint8_t>& png, int width, int height,
+                           int channels) {
   std::vector<std::uint8_t> idat;
   for (std::size_t pos = 8; pos + 12 <= png.size();) {
     const std::size_t len = (std::size_t{png[pos]} << 24) | (std::size_t{png[pos + 1]} << 16) |
                             (std::size_t{png[pos + 2]} << 8) | png[pos + 3];
-    if (std::memcmp(&png[pos + 4], "IDAT", 4) == 0) idat.insert(idat.end(), &png[pos + 8], &png[pos + 8] + len);
+    if (std::memcmp(&png[pos + 4], "IDAT", 4) == 0)
+      idat.insert(idat.end(), &png[pos + 8], &png[pos + 8] + len);
     pos += 12 + len;
   }
   const std::size_t row = 1 + static_cast<std::size_t>(width) * channels;
@@ -68,7 +71,8 @@ std::set<int> filter_types(const std::vector<std::uint8_t>& png, int width, int 
 
 // A minimal PNG encoder for the test: row y uses filter (y % 5) (ISO 15948 section 9.2 forward
 // filters), so every reconstruction path of the decoder runs; compressed by zlib's compress().
-void put_chunk(std::vector<std::uint8_t>& out, const char* type, const std::vector<std::uint8_t>& body) {
+void put_chunk(std::vector<std::uint8_t>& out, const char* type,
+               const std::vector<std::uint8_t>& body) {
   const auto n = static_cast<std::uint32_t>(body.size());
   for (int s : {24, 16, 8, 0}) out.push_back(static_cast<std::uint8_t>(n >> s));
   const std::size_t start = out.size();
@@ -113,8 +117,10 @@ std::vector<std::uint8_t> encode_png_all_filters(const cv::Mat& img, int color_t
   put_chunk(png, "IHDR", ihdr);
   // Split the stream over two IDAT chunks: chunk boundaries must not matter.
   const std::size_t half = z.size() / 2;
-  put_chunk(png, "IDAT", std::vector<std::uint8_t>(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(half)));
-  put_chunk(png, "IDAT", std::vector<std::uint8_t>(z.begin() + static_cast<std::ptrdiff_t>(half), z.end()));
+  put_chunk(png, "IDAT",
+            std::vector<std::uint8_t>(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(half)));
+  put_chunk(png, "IDAT",
+            std::vector<std::uint8_t>(z.begin() + static_cast<std::ptrdiff_t>(half), z.end()));
   put_chunk(png, "IEND", {});
   return png;
 }
@@ -157,8 +163,9 @@ TEST(TrackerPngDecoder, EveryColourTypeAndFilterAgreesWithOpenCv) {
   cv::Mat rgba(37, 53, CV_8UC4);
   for (int y = 0; y < rgba.rows; ++y)
     for (int x = 0; x < rgba.cols; ++x)
-      rgba.at<cv::Vec4b>(y, x) = cv::Vec4b(static_cast<std::uint8_t>(4 * x + noise(rng)), static_cast<std::uint8_t>(5 * y),
-                                           static_cast<std::uint8_t>((x * y) % 256), static_cast<std::uint8_t>(200 + y));
+      rgba.at<cv::Vec4b>(y, x) =
+          cv::Vec4b(static_cast<std::uint8_t>(4 * x + noise(rng)), static_cast<std::uint8_t>(5 * y),
+                    static_cast<std::uint8_t>((x * y) % 256), static_cast<std::uint8_t>(200 + y));
   cv::Mat bgr, grey;
   cv::cvtColor(rgba, bgr, cv::COLOR_BGRA2BGR);
   cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
@@ -169,11 +176,13 @@ TEST(TrackerPngDecoder, EveryColourTypeAndFilterAgreesWithOpenCv) {
     for (int level : {0, 1, 9}) {
       for (const cv::Mat* img : {&bgr, &rgba, &grey}) {
         std::vector<std::uint8_t> png;
-        ASSERT_TRUE(cv::imencode(".png", *img, png, {cv::IMWRITE_PNG_COMPRESSION, level, cv::IMWRITE_PNG_STRATEGY, strategy}));
+        ASSERT_TRUE(
+            cv::imencode(".png", *img, png,
+                         {cv::IMWRITE_PNG_COMPRESSION, level, cv::IMWRITE_PNG_STRATEGY, strategy}));
         for (int f : filter_types(png, img->cols, img->rows, img->channels())) used.insert(f);
         expect_same_as_opencv(dec, png,
-                              "channels " + std::to_string(img->channels()) + " strategy " + std::to_string(strategy) +
-                                  " level " + std::to_string(level));
+                              "channels " + std::to_string(img->channels()) + " strategy " +
+                                  std::to_string(strategy) + " level " + std::to_string(level));
       }
     }
   }
@@ -256,14 +265,17 @@ TEST(TrackerFrameInput, RawImagesAreCheckedAndUsedInPlace) {
 TEST(TrackerFrameInput, CompressedImagesDecodeAndHeadersAreChecked) {
   cv::Mat bgr(40, 60, CV_8UC3);
   for (int y = 0; y < 40; ++y)
-    for (int x = 0; x < 60; ++x) bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<std::uint8_t>(4 * x), 90, static_cast<std::uint8_t>(6 * y));
+    for (int x = 0; x < 60; ++x)
+      bgr.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(static_cast<std::uint8_t>(4 * x), 90, static_cast<std::uint8_t>(6 * y));
   st::FrameInput in(64, 48);
   sextant::ball_detector::ImageView v;
   for (const char* ext : {".png", ".jpg"}) {
     std::vector<std::uint8_t> bytes;
     ASSERT_TRUE(cv::imencode(ext, bgr, bytes));
     sextant::image_t m{};
-    m.encoding = std::string(ext) == ".png" ? sextant::image_t::ENCODING_PNG : sextant::image_t::ENCODING_JPEG;
+    m.encoding = std::string(ext) == ".png" ? sextant::image_t::ENCODING_PNG
+                                            : sextant::image_t::ENCODING_JPEG;
     m.width = 60;
     m.height = 40;
     m.size = static_cast<std::int32_t>(bytes.size());
@@ -281,13 +293,15 @@ TEST(TrackerFrameInput, CompressedImagesDecodeAndHeadersAreChecked) {
       ASSERT_TRUE(st::jpeg_size(bytes.data(), bytes.size(), w, h));
       EXPECT_EQ(w, 60);
       EXPECT_EQ(h, 40);
-      for (std::size_t k = 0; k < bytes.size(); k += 13) (void)st::jpeg_size(bytes.data(), k, w, h);  // no overread
+      for (std::size_t k = 0; k < bytes.size(); k += 13)
+        (void)st::jpeg_size(bytes.data(), k, w, h);  // no overread
     }
     auto lie = m;
     lie.width = 61;  // header disagrees with the file
     EXPECT_EQ(in.convert(lie, v), st::FrameStatus::kBadSize) << ext;
     auto garbage = m;
-    for (std::size_t k = 0; k < garbage.data.size(); k += 3) garbage.data[k] = static_cast<std::uint8_t>(k);
+    for (std::size_t k = 0; k < garbage.data.size(); k += 3)
+      garbage.data[k] = static_cast<std::uint8_t>(k);
     EXPECT_NE(in.convert(garbage, v), st::FrameStatus::kOk) << ext;
   }
   // Oversize compressed images are rejected from the header.
@@ -296,7 +310,8 @@ TEST(TrackerFrameInput, CompressedImagesDecodeAndHeadersAreChecked) {
     std::vector<std::uint8_t> bytes;
     ASSERT_TRUE(cv::imencode(ext, large, bytes));
     sextant::image_t m{};
-    m.encoding = std::string(ext) == ".png" ? sextant::image_t::ENCODING_PNG : sextant::image_t::ENCODING_JPEG;
+    m.encoding = std::string(ext) == ".png" ? sextant::image_t::ENCODING_PNG
+                                            : sextant::image_t::ENCODING_JPEG;
     m.size = static_cast<std::int32_t>(bytes.size());
     m.data.assign(bytes.begin(), bytes.end());
     EXPECT_EQ(in.convert(m, v), st::FrameStatus::kTooLarge) << ext;

@@ -3,8 +3,9 @@
 // (tests/tracker_daemon/reference/w2_*_ball.csv: red-excess blobs checked by eye). The colour
 // model is trained on training6's labelled circles, the quiet-mode noise on training6: training6
 // is in-sample, testing out-of-sample; training5 is out-of-sample for the colour model, while the
-// manoeuvre noise, the recall and max_position_sigma were sized on it (README.md). Prints one line of figures per set
-// (daemons/tracker/README.md quotes them) and a per-frame table under the test output dir.
+// manoeuvre noise, the recall and max_position_sigma were sized on it (README.md). Prints one line
+// of figures per set (daemons/tracker/README.md quotes them) and a per-frame table under the test
+// output dir.
 //
 // Bars (training5): one track from the first frame with the ball to the last, track error <= 5 px
 // on every frame where the ball is visible; the ball found in every frame where it is visible but
@@ -176,9 +177,9 @@ std::string train_model(const std::string& dir, const std::string& space = "rgb"
                         const std::string& recall = "0.999") {
   const std::string model = dir + "/model_" + space + "_" + recall + ".txt";
   const std::string cmd = kTrain + " --regions " + kRegions + " --data-dir " +
-                          SEXTANT_SHARED_DATA_DIR + " --recall " + recall +
-                          " --color-space " + space + " --out " + model + " > " + dir + "/train_" +
-                          space + "_" + recall + ".txt 2>&1";
+                          SEXTANT_SHARED_DATA_DIR + " --recall " + recall + " --color-space " +
+                          space + " --out " + model + " > " + dir + "/train_" + space + "_" +
+                          recall + ".txt 2>&1";
   return std::system(cmd.c_str()) == 0 ? model : "";
 }
 
@@ -216,7 +217,8 @@ class TrackerOutOfSample : public ::testing::Test {
 };
 
 TEST_F(TrackerOutOfSample, Training5OneTrackFromFirstSightToTheEnd) {
-  if (!fs::exists(kW2 + "training5/frames")) GTEST_SKIP() << "missing " << kW2 << "training5/frames";
+  if (!fs::exists(kW2 + "training5/frames"))
+    GTEST_SKIP() << "missing " << kW2 << "training5/frames";
   ASSERT_TRUE(have_model_) << train_error_;
   const Score s = score("training5", "colour model out-of-sample");
   EXPECT_EQ(s.visible, 53);  // frames 4-56 (frames 1-3: no ball)
@@ -235,7 +237,8 @@ TEST_F(TrackerOutOfSample, Training5ReacquiresAfterAnOcclusion) {
   // ~0.5 px/frame there): the coasting track takes the ball again on the next frame up to the
   // longest gap the covariance limit allows; longer gaps end it (LOST, covariance) and a new
   // track starts.
-  if (!fs::exists(kW2 + "training5/frames")) GTEST_SKIP() << "missing " << kW2 << "training5/frames";
+  if (!fs::exists(kW2 + "training5/frames"))
+    GTEST_SKIP() << "missing " << kW2 << "training5/frames";
   ASSERT_TRUE(have_model_) << train_error_;
   int longest = 0;
   for (int n = 1; n <= 8; ++n) {
@@ -258,7 +261,8 @@ TEST_F(TrackerOutOfSample, Training5ReacquiresAfterAnOcclusion) {
 }
 
 TEST_F(TrackerOutOfSample, Training6InSample) {
-  if (!fs::exists(kW2 + "training5/frames")) GTEST_SKIP() << "missing " << kW2 << "training5/frames";
+  if (!fs::exists(kW2 + "training5/frames"))
+    GTEST_SKIP() << "missing " << kW2 << "training5/frames";
   ASSERT_TRUE(have_model_) << train_error_;
   const Score s = score("training6", "in-sample");
   EXPECT_EQ(s.detected, s.visible);
@@ -269,7 +273,8 @@ TEST_F(TrackerOutOfSample, Training6InSample) {
 }
 
 TEST_F(TrackerOutOfSample, TestingOutOfSample) {
-  if (!fs::exists(kW2 + "training5/frames")) GTEST_SKIP() << "missing " << kW2 << "training5/frames";
+  if (!fs::exists(kW2 + "training5/frames"))
+    GTEST_SKIP() << "missing " << kW2 << "training5/frames";
   ASSERT_TRUE(have_model_) << train_error_;
   const Score s = score("testing", "out-of-sample");
   EXPECT_EQ(s.detected, s.visible);
@@ -285,7 +290,8 @@ TEST_F(TrackerOutOfSample, ColourModelVariantsUnderChangingLight) {
   // (where every blob of a red-ball model must lie on one of the red balls of frames 11-18: the
   // blobs of the recall-0.99 RGB model, checked by eye). RGB and YCrCb at recall 0.999 find the
   // ball in every visible frame; every variant at 0.99, and HSV at 0.999, miss some.
-  if (!fs::exists(kW2 + "training5/frames")) GTEST_SKIP() << "missing " << kW2 << "training5/frames";
+  if (!fs::exists(kW2 + "training5/frames"))
+    GTEST_SKIP() << "missing " << kW2 << "training5/frames";
   ASSERT_TRUE(have_model_) << train_error_;
   const std::string w1 = std::string(SEXTANT_SHARED_DATA_DIR) + "/course/w1/train";
   auto w1_blobs = [&](const sb::ColorModel& m) {
@@ -307,8 +313,7 @@ TEST_F(TrackerOutOfSample, ColourModelVariantsUnderChangingLight) {
   for (const char* recall : {"0.99", "0.999"}) {
     for (const char* space : {"rgb", "ycrcb", "hsv"}) {
       sb::ColorModel m;
-      ASSERT_EQ(sextant::io::read_color_model(train_model(dir_, space, recall), m), "")
-          << space;
+      ASSERT_EQ(sextant::io::read_color_model(train_model(dir_, space, recall), m), "") << space;
       sextant::tracker::TrackerConfig cfg;
       const Score s5 = run("training5", m, cfg), s6 = run("training6", m, cfg),
                   st = run("testing", m, cfg);

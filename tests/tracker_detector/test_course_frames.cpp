@@ -29,7 +29,8 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> load_pixels(const std::string& path) {
   int r, g, b;
   char c;
   while (f >> r >> c >> g >> c >> b) v.insert(v.end(), {double(r), double(g), double(b)});
-  return Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>(v.data(), 3, static_cast<Eigen::Index>(v.size() / 3));
+  return Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>(
+      v.data(), 3, static_cast<Eigen::Index>(v.size() / 3));
 }
 
 TEST(TrackerCourseW1, ExactlyOneBallPerFrameCentroidOnTheBall) {
@@ -50,7 +51,8 @@ TEST(TrackerCourseW1, ExactlyOneBallPerFrameCentroidOnTheBall) {
       }
   }
   const Eigen::Matrix<double, 3, Eigen::Dynamic> bgm =
-      Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>(bg.data(), 3, static_cast<Eigen::Index>(bg.size() / 3));
+      Eigen::Map<Eigen::Matrix<double, 3, Eigen::Dynamic>>(
+          bg.data(), 3, static_cast<Eigen::Index>(bg.size() / 3));
   sextant::gmm::EmConfig em;
   em.max_samples = std::max<std::size_t>(px.cols(), bgm.cols());
   em.components = 3;
@@ -68,7 +70,8 @@ TEST(TrackerCourseW1, ExactlyOneBallPerFrameCentroidOnTheBall) {
     std::snprintf(name, sizeof name, "/course/w1/train/%03d.png", i);
     const cv::Mat bgr = cv::imread(kData + name, cv::IMREAD_COLOR);
     ASSERT_FALSE(bgr.empty()) << name;
-    const sb::ImageView view{bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]), sb::PixelOrder::kBgr};
+    const sb::ImageView view{bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]),
+                             sb::PixelOrder::kBgr};
     std::array<sb::Detection, 4> out;
     const auto r = det.detect(view, out);
     ASSERT_EQ(r.status, sb::DetectStatus::kOk);

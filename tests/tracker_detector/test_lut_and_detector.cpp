@@ -20,8 +20,13 @@ sb::ColorModel orange_model(sb::ColorSpace space) {
   std::normal_distribution<double> nd;
   Eigen::Matrix<double, 3, Eigen::Dynamic> px(3, 2000);
   for (int i = 0; i < 2000; ++i) {
-    const Eigen::Vector3d base = i % 2 ? Eigen::Vector3d(230, 120, 40) : Eigen::Vector3d(200, 90, 30);
-    px.col(i) = (base + Eigen::Vector3d(8 * nd(rng), 8 * nd(rng), 6 * nd(rng))).cwiseMax(0).cwiseMin(255).array().round();
+    const Eigen::Vector3d base =
+        i % 2 ? Eigen::Vector3d(230, 120, 40) : Eigen::Vector3d(200, 90, 30);
+    px.col(i) = (base + Eigen::Vector3d(8 * nd(rng), 8 * nd(rng), 6 * nd(rng)))
+                    .cwiseMax(0)
+                    .cwiseMin(255)
+                    .array()
+                    .round();
   }
   sextant::gmm::EmConfig em;
   em.max_samples = 2000;
@@ -41,13 +46,15 @@ TEST(TrackerLut, EveryBinEqualsDirectGmmAtTheBinCentre) {
       for (int r = 0; r < n; ++r)
         for (int g = 0; g < n; ++g)
           for (int b = 0; b < n; ++b) {
-            const double c = model.log_likelihood_rgb(sb::ColorLut::bin_centre(r, bits), sb::ColorLut::bin_centre(g, bits),
+            const double c = model.log_likelihood_rgb(sb::ColorLut::bin_centre(r, bits),
+                                                      sb::ColorLut::bin_centre(g, bits),
                                                       sb::ColorLut::bin_centre(b, bits));
             mismatches += lut.at_bin(r, g, b) != static_cast<float>(c);
           }
       EXPECT_EQ(mismatches, 0) << sb::color_space_name(space) << " bits " << bits;
       // a pixel value maps to its bin
-      EXPECT_EQ(lut.log_likelihood(230, 120, 40), lut.at_bin(230 >> (8 - bits), 120 >> (8 - bits), 40 >> (8 - bits)));
+      EXPECT_EQ(lut.log_likelihood(230, 120, 40),
+                lut.at_bin(230 >> (8 - bits), 120 >> (8 - bits), 40 >> (8 - bits)));
     }
   }
 }
@@ -67,9 +74,11 @@ Frame synthetic_frame(int w, int h, const std::vector<Eigen::Vector3d>& disks, s
     for (int x = 0; x < w; ++x) {
       Eigen::Vector3d c(40, 140, 50);
       for (const auto& d : disks)
-        if (std::pow(x + 0.5 - d(0), 2) + std::pow(y + 0.5 - d(1), 2) <= d(2) * d(2)) c = Eigen::Vector3d(215, 105, 35);
+        if (std::pow(x + 0.5 - d(0), 2) + std::pow(y + 0.5 - d(1), 2) <= d(2) * d(2))
+          c = Eigen::Vector3d(215, 105, 35);
       for (int k = 0; k < 3; ++k)
-        f.rgb[3 * (y * w + x) + k] = static_cast<std::uint8_t>(std::clamp(c(k) + 4 * nd(rng), 0.0, 255.0));
+        f.rgb[3 * (y * w + x) + k] =
+            static_cast<std::uint8_t>(std::clamp(c(k) + 4 * nd(rng), 0.0, 255.0));
     }
   return f;
 }
@@ -78,7 +87,8 @@ TEST(TrackerDetector, FindsKnownDisksLargestFirst) {
   const sb::ColorModel model = orange_model(sb::ColorSpace::kRgb);
   sb::BallDetectorConfig cfg;
   sb::BallDetector det(cfg, model);
-  const std::vector<Eigen::Vector3d> disks{{100.3, 60.7, 6.0}, {300.0, 200.0, 15.0}, {500.5, 400.2, 10.0}};
+  const std::vector<Eigen::Vector3d> disks{
+      {100.3, 60.7, 6.0}, {300.0, 200.0, 15.0}, {500.5, 400.2, 10.0}};
   const Frame f = synthetic_frame(640, 480, disks, 1);
   std::array<sb::Detection, 4> out;
   const auto r = det.detect(f.view(), out);

@@ -97,7 +97,8 @@ TEST(TrackerBlobs, AreasAndCountMatchOracleLabelling) {
     // bounded output keeps the 3 largest
     auto m2 = random_mask(w, h, 0.35, seed);
     std::vector<sb::Detection> top(3);
-    ASSERT_EQ(ex.extract(m2.data(), w, h, 1, top, [](int, int) { return 0.0; }), std::min<int>(3, ref.size()));
+    ASSERT_EQ(ex.extract(m2.data(), w, h, 1, top, [](int, int) { return 0.0; }),
+              std::min<int>(3, ref.size()));
     for (int i = 0; i < std::min<int>(3, ref.size()); ++i) EXPECT_EQ(top[i].area, ref[i]);
   }
 }

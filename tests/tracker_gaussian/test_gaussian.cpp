@@ -25,7 +25,8 @@ TEST(TrackerGaussian1D, MleMatchesClosedForm) {
   // (6.25 + 2.25 + 0.25 + 12.25) / 4
   EXPECT_DOUBLE_EQ(f.model.variance, 21.0 / 4.0);
   const double x0 = 0.3;
-  const double expect = std::exp(-(x0 - 3.5) * (x0 - 3.5) / (2 * 5.25)) / std::sqrt(2 * std::numbers::pi * 5.25);
+  const double expect =
+      std::exp(-(x0 - 3.5) * (x0 - 3.5) / (2 * 5.25)) / std::sqrt(2 * std::numbers::pi * 5.25);
   EXPECT_NEAR(f.model.pdf(x0), expect, 1e-15);
 }
 
@@ -61,7 +62,8 @@ TEST(TrackerGaussian, LogPdfAndMahalanobisMatchExplicitInverse) {
     ASSERT_TRUE(g.set(mu, cov));
     const Eigen::Vector3d x(u(rng) * 3, u(rng) * 3, u(rng) * 3);
     const double maha = (x - mu).dot(cov.inverse() * (x - mu));
-    const double lp = -0.5 * maha - 0.5 * std::log(std::pow(2 * std::numbers::pi, 3) * cov.determinant());
+    const double lp =
+        -0.5 * maha - 0.5 * std::log(std::pow(2 * std::numbers::pi, 3) * cov.determinant());
     EXPECT_NEAR(g.mahalanobis_squared(x), maha, 1e-9 * (1 + maha));
     EXPECT_NEAR(g.log_pdf(x), lp, 1e-9 * (1 + std::abs(lp)));
     EXPECT_NEAR(g.log_det(), std::log(cov.determinant()), 1e-10);

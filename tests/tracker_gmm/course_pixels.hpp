@@ -25,7 +25,8 @@ inline Eigen::Matrix<double, 3, Eigen::Dynamic> load_course_pixels() {
     v.push_back(b);
   }
   Eigen::Matrix<double, 3, Eigen::Dynamic> x(3, static_cast<Eigen::Index>(v.size() / 3));
-  for (Eigen::Index i = 0; i < x.cols(); ++i) x.col(i) = Eigen::Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  for (Eigen::Index i = 0; i < x.cols(); ++i)
+    x.col(i) = Eigen::Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
   return x;
 }
 

@@ -49,7 +49,8 @@ TEST(TrackerGmm, RecoversKnownMixtureFullAndDiagonal) {
       EXPECT_NEAR(fit.model.weight(k), truth.w[j], 0.015);
       EXPECT_LT((c.mean() - truth.mu[j]).norm(), 0.06);
       Eigen::Matrix3d expect = truth.cov[j];
-      if (type == sm::CovarianceType::kDiagonal) expect = Eigen::Matrix3d(expect.diagonal().asDiagonal());
+      if (type == sm::CovarianceType::kDiagonal)
+        expect = Eigen::Matrix3d(expect.diagonal().asDiagonal());
       EXPECT_LT((c.covariance() - expect).norm() / expect.norm(), 0.06);
       if (type == sm::CovarianceType::kDiagonal) {
         EXPECT_EQ(c.covariance()(0, 1), 0.0);
@@ -66,8 +67,10 @@ TEST(TrackerGmm, OneIterationMatchesBruteForceOracle) {
   cfg.regularization = 0.0;
   sm::EmTrainer<3> em(cfg);
   std::array<double, 3> w{0.2, 0.3, 0.5};
-  std::array<Eigen::Vector3d, 3> mu{Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(8, 0, 0), Eigen::Vector3d(-4, 6, 2)};
-  std::array<Eigen::Matrix3d, 3> cov{Eigen::Matrix3d::Identity() * 4, Eigen::Matrix3d::Identity() * 3,
+  std::array<Eigen::Vector3d, 3> mu{Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(8, 0, 0),
+                                    Eigen::Vector3d(-4, 6, 2)};
+  std::array<Eigen::Matrix3d, 3> cov{Eigen::Matrix3d::Identity() * 4,
+                                     Eigen::Matrix3d::Identity() * 3,
                                      Eigen::Matrix3d::Identity() * 2};
   cov[0](0, 1) = cov[0](1, 0) = 1.0;
   ASSERT_TRUE(em.set_parameters(3, w, mu, cov));
@@ -111,7 +114,8 @@ TEST(TrackerGmm, LikelihoodNeverDecreases) {
   cfg.regularization = 0.0;
   sm::EmTrainer<3> em(cfg);
   std::array<double, 3> w{1.0 / 3, 1.0 / 3, 1.0 / 3};
-  std::array<Eigen::Vector3d, 3> mu{Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0, 1)};
+  std::array<Eigen::Vector3d, 3> mu{Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(1, 0, 0),
+                                    Eigen::Vector3d(0, 0, 1)};
   std::array<Eigen::Matrix3d, 3> cov;
   cov.fill(Eigen::Matrix3d::Identity() * 30);
   ASSERT_TRUE(em.set_parameters(3, w, mu, cov));
@@ -152,12 +156,15 @@ TEST(TrackerGmm, DeterministicForASeed) {
 
 TEST(TrackerGmm, RejectsBadInput) {
   sm::EmTrainer<3> em(small_config(100));
-  Eigen::Matrix<double, 3, Eigen::Dynamic> x = Eigen::Matrix<double, 3, Eigen::Dynamic>::Random(3, 50);
+  Eigen::Matrix<double, 3, Eigen::Dynamic> x =
+      Eigen::Matrix<double, 3, Eigen::Dynamic>::Random(3, 50);
   x(1, 7) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(em.fit(x).status, sm::FitStatus::kNonFiniteSample);
-  const Eigen::Matrix<double, 3, Eigen::Dynamic> big = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, 101);
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> big =
+      Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, 101);
   EXPECT_EQ(em.fit(big).status, sm::FitStatus::kTooManySamples);
-  const Eigen::Matrix<double, 3, Eigen::Dynamic> two = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, 2);
+  const Eigen::Matrix<double, 3, Eigen::Dynamic> two =
+      Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, 2);
   EXPECT_EQ(em.fit(two).status, sm::FitStatus::kTooFewSamples);
   sm::EmConfig c;
   c.components = 0;

@@ -19,17 +19,29 @@ constexpr int kParams = 10;
 using LogParams = std::array<double, kParams>;
 
 inline const char* param_name(int i) {
-  static const char* names[kParams] = {"process_noise", "manoeuvre_process_noise", "manoeuvre_position_psd",
-                                       "measurement_sigma", "measurement_sigma_range_coeff", "lateral_sigma_ratio",
-                                       "lateral_range_coeff_ratio", "manoeuvre_onset_rate", "manoeuvre_end_rate",
+  static const char* names[kParams] = {"process_noise",
+                                       "manoeuvre_process_noise",
+                                       "manoeuvre_position_psd",
+                                       "measurement_sigma",
+                                       "measurement_sigma_range_coeff",
+                                       "lateral_sigma_ratio",
+                                       "lateral_range_coeff_ratio",
+                                       "manoeuvre_onset_rate",
+                                       "manoeuvre_end_rate",
                                        "initial_velocity_sigma"};
   return names[i];
 }
 
 inline double* param_field(sk::BallTrackerConfig& c, int i) {
-  double* f[kParams] = {&c.process_noise, &c.manoeuvre_process_noise, &c.manoeuvre_position_psd,
-                        &c.measurement_sigma, &c.measurement_sigma_range_coeff, &c.lateral_sigma_ratio,
-                        &c.lateral_range_coeff_ratio, &c.manoeuvre_onset_rate, &c.manoeuvre_end_rate,
+  double* f[kParams] = {&c.process_noise,
+                        &c.manoeuvre_process_noise,
+                        &c.manoeuvre_position_psd,
+                        &c.measurement_sigma,
+                        &c.measurement_sigma_range_coeff,
+                        &c.lateral_sigma_ratio,
+                        &c.lateral_range_coeff_ratio,
+                        &c.manoeuvre_onset_rate,
+                        &c.manoeuvre_end_rate,
                         &c.initial_velocity_sigma};
   return f[i];
 }
@@ -49,8 +61,8 @@ inline LogParams log_params_of(sk::BallTrackerConfig c) {
 
 // Start of every fit: round values of the right magnitude, not the w2 fit itself.
 inline LogParams fit_start() {
-  return {std::log(0.01), std::log(0.3), std::log(0.01), std::log(0.003), std::log(4.0),
-          0.0,            std::log(0.1), std::log(6.0),  std::log(30.0),  std::log(0.5)};
+  return {std::log(0.01), std::log(0.3), std::log(0.01), std::log(0.003), std::log(4.0), 0.0,
+          std::log(0.1),  std::log(6.0), std::log(30.0), std::log(0.5)};
 }
 
 // Objective: sum over files of weight * total negative log predictive likelihood. Log parameters

@@ -35,11 +35,11 @@ inline std::vector<Row> load(const std::string& path) {
 }
 
 struct Scores {
-  int n = 0;          // scored one-step predictions
-  int no_track = 0;   // of which the tracker had no track (predicted from its last state)
+  int n = 0;         // scored one-step predictions
+  int no_track = 0;  // of which the tracker had no track (predicted from its last state)
   double kf = 0, hold = 0, fd = 0;  // RMSEs [m]
-  double nis = 0;     // mean NIS of the moment-matched predictive Gaussian
-  double nll = 0;     // total negative log predictive likelihood (the IMM's mixture density)
+  double nis = 0;                   // mean NIS of the moment-matched predictive Gaussian
+  double nll = 0;  // total negative log predictive likelihood (the IMM's mixture density)
 };
 
 inline Scores evaluate(const std::vector<Row>& d, const sk::BallTrackerConfig& cfg) {

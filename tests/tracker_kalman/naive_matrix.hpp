@@ -106,6 +106,8 @@ inline Mat cholesky(const Mat& x) {
   return l;
 }
 // x^T A^-1 x for a column vector x.
-inline double quadratic_inverse(const Mat& x, const Mat& a) { return (transpose(x) * inverse(a) * x)(0, 0); }
+inline double quadratic_inverse(const Mat& x, const Mat& a) {
+  return (transpose(x) * inverse(a) * x)(0, 0);
+}
 
 }  // namespace naive

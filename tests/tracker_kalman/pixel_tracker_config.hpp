@@ -6,7 +6,7 @@ namespace tracker_test {
 
 inline sextant::kalman::BallTrackerConfig pixel_tracker_config() {
   sextant::kalman::BallTrackerConfig c;
-  c.process_noise = 1000.0;  // px^2/s^3
+  c.process_noise = 1000.0;   // px^2/s^3
   c.measurement_sigma = 1.0;  // px
   c.measurement_sigma_range_coeff = 0.0;
   c.initial_velocity_sigma = 100.0;

@@ -34,9 +34,11 @@ TEST_P(TrackerBallCsv, W2ConfigBeatsHoldAndFiniteDifferenceWithConsistentNis) {
   ASSERT_GE(d.size(), 10u);
   const Scores s = ball_csv::evaluate(d, sk::w2_ball_csv_config());
   const auto [lo, hi] = ball_csv::nis_interval(s.n);
-  std::printf("w2_ball_csv_config (IMM, fitted on training5+training6) on %s: n=%d one-step RMSE [m] kf=%.4f "
-              "hold=%.4f finite-diff=%.4f; mean NIS=%.3f (95%% interval [%.3f, %.3f]); no-track steps %d\n",
-              GetParam(), s.n, s.kf, s.hold, s.fd, s.nis, lo, hi, s.no_track);
+  std::printf(
+      "w2_ball_csv_config (IMM, fitted on training5+training6) on %s: n=%d one-step RMSE [m] "
+      "kf=%.4f "
+      "hold=%.4f finite-diff=%.4f; mean NIS=%.3f (95%% interval [%.3f, %.3f]); no-track steps %d\n",
+      GetParam(), s.n, s.kf, s.hold, s.fd, s.nis, lo, hi, s.no_track);
   EXPECT_EQ(s.n, static_cast<int>(d.size()) - 2);  // every one-step prediction is scored
   EXPECT_EQ(s.no_track, 0);
   EXPECT_LT(s.kf, s.hold);
@@ -54,10 +56,12 @@ TEST_P(TrackerBallCsv, SingleFilterDefaultsForComparison) {
   const auto d = ball_csv::load(path);
   const Scores s = ball_csv::evaluate(d, sk::BallTrackerConfig{});
   const auto [lo, hi] = ball_csv::nis_interval(s.n);
-  std::printf("single CV filter, BallTrackerConfig{} on %s: n=%d RMSE kf=%.4f hold=%.4f finite-diff=%.4f; mean "
-              "NIS=%.3f (95%% interval [%.3f, %.3f])\n",
-              GetParam(), s.n, s.kf, s.hold, s.fd, s.nis, lo, hi);
-  // What the single filter achieves (the previous session's figures): it beats finite
+  std::printf(
+      "single CV filter, BallTrackerConfig{} on %s: n=%d RMSE kf=%.4f hold=%.4f finite-diff=%.4f; "
+      "mean "
+      "NIS=%.3f (95%% interval [%.3f, %.3f])\n",
+      GetParam(), s.n, s.kf, s.hold, s.fd, s.nis, lo, hi);
+  // What the single filter achieves (core/kalman/README.md's table): it beats finite
   // differences on both files and holding on training5 only (training6: 0.038 vs 0.0345 m).
   EXPECT_LT(s.kf, s.fd);
   if (std::string(GetParam()) == "training5") {
@@ -71,13 +75,16 @@ INSTANTIATE_TEST_SUITE_P(W2, TrackerBallCsv, ::testing::Values("training5", "tra
 // log-likelihood: scaling any one of them by 1.2 or 1/1.2 does not improve it.
 TEST(TrackerBallCsvFit, W2ConfigIsALocalLikelihoodOptimum) {
   for (const char* f : {"training5", "training6"})
-    if (!std::filesystem::exists(ball_csv::path_of(f))) GTEST_SKIP() << "missing " << ball_csv::path_of(f);
+    if (!std::filesystem::exists(ball_csv::path_of(f)))
+      GTEST_SKIP() << "missing " << ball_csv::path_of(f);
   const auto d5 = ball_csv::load(ball_csv::path_of("training5"));
   const auto d6 = ball_csv::load(ball_csv::path_of("training6"));
   const ball_csv::Objective obj{{&d5, &d6}, {1.0 / (d5.size() - 2), 1.0 / (d6.size() - 2)}};
   const ball_csv::LogParams at = ball_csv::log_params_of(sk::w2_ball_csv_config());
   const double best = obj(at);
-  std::printf("pooled objective (mean -log-likelihood per file, summed) at w2_ball_csv_config: %.5f\n", best);
+  std::printf(
+      "pooled objective (mean -log-likelihood per file, summed) at w2_ball_csv_config: %.5f\n",
+      best);
   for (int i = 0; i < ball_csv::kParams; ++i)
     for (double s : {std::log(1.2), -std::log(1.2)}) {
       ball_csv::LogParams p = at;

@@ -27,7 +27,9 @@ using ball_csv::Scores;
 struct Verdict {
   Scores s;
   double lo, hi;
-  [[nodiscard]] bool meets() const { return s.kf < s.hold && s.kf < s.fd && s.nis >= lo && s.nis <= hi; }
+  [[nodiscard]] bool meets() const {
+    return s.kf < s.hold && s.kf < s.fd && s.nis >= lo && s.nis <= hi;
+  }
 };
 
 Verdict score(const std::vector<Row>& d, const sk::BallTrackerConfig& c) {
@@ -39,15 +41,18 @@ Verdict score(const std::vector<Row>& d, const sk::BallTrackerConfig& c) {
 }
 
 void print(const char* fit, const char* file, const Verdict& v) {
-  std::printf("  fit %-28s scored on %s: n=%d RMSE kf=%.4f hold=%.4f finite-diff=%.4f; mean NIS=%.3f "
-              "([%.3f, %.3f]) -> %s\n",
-              fit, file, v.s.n, v.s.kf, v.s.hold, v.s.fd, v.s.nis, v.lo, v.hi, v.meets() ? "meets" : "does NOT meet");
+  std::printf(
+      "  fit %-28s scored on %s: n=%d RMSE kf=%.4f hold=%.4f finite-diff=%.4f; mean NIS=%.3f "
+      "([%.3f, %.3f]) -> %s\n",
+      fit, file, v.s.n, v.s.kf, v.s.hold, v.s.fd, v.s.nis, v.lo, v.hi,
+      v.meets() ? "meets" : "does NOT meet");
 }
 
 void print_config(const char* fit, const sk::BallTrackerConfig& c) {
   std::printf("fit %s:", fit);
   sk::BallTrackerConfig m = c;
-  for (int i = 0; i < ball_csv::kParams; ++i) std::printf(" %s=%.4g", ball_csv::param_name(i), *ball_csv::param_field(m, i));
+  for (int i = 0; i < ball_csv::kParams; ++i)
+    std::printf(" %s=%.4g", ball_csv::param_name(i), *ball_csv::param_field(m, i));
   std::printf("\n");
 }
 
@@ -55,7 +60,8 @@ class TrackerBallCsvHeldOut : public ::testing::Test {
  protected:
   void SetUp() override {
     for (const char* f : {"training5", "training6"})
-      if (!std::filesystem::exists(ball_csv::path_of(f))) GTEST_SKIP() << "missing " << ball_csv::path_of(f);
+      if (!std::filesystem::exists(ball_csv::path_of(f)))
+        GTEST_SKIP() << "missing " << ball_csv::path_of(f);
     d5 = ball_csv::load(ball_csv::path_of("training5"));
     d6 = ball_csv::load(ball_csv::path_of("training6"));
     ASSERT_EQ(d5.size(), 23u);

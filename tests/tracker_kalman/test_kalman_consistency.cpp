@@ -81,10 +81,13 @@ TEST(TrackerKalman, OverconfidentFilterFailsNisTest) {
   double nis_mean = 0;
   const int steps = 500;
   for (int k = 0; k < steps; ++k) {
-    truth = sk::cv_transition(dt) * truth + to_eigen4(lq * naive::from(sk::CvState(nd(rng), nd(rng), nd(rng), nd(rng))));
+    truth = sk::cv_transition(dt) * truth +
+            to_eigen4(lq * naive::from(sk::CvState(nd(rng), nd(rng), nd(rng), nd(rng))));
     const Eigen::Vector2d z = truth.head<2>() + sigma * Eigen::Vector2d(nd(rng), nd(rng));
     kf.predict(sk::cv_transition(dt), sk::cv_process_noise(dt, q / 100));
-    nis_mean += kf.update(z, sk::cv_observation(), Eigen::Matrix2d::Identity() * sigma * sigma / 100).nis / steps;
+    nis_mean +=
+        kf.update(z, sk::cv_observation(), Eigen::Matrix2d::Identity() * sigma * sigma / 100).nis /
+        steps;
   }
   EXPECT_GT(nis_mean, sk::chi_square_quantile(0.975, 2.0 * steps) / steps);
 }

@@ -71,8 +71,10 @@ void compare_with_dense(std::uint64_t seed) {
     const double nis = ref.update(naive::from(z), naive::from(h), naive::from(r));
     ASSERT_TRUE(res.accepted());
     const double xs = 1.0 + naive::norm(ref.x), ps = 1.0 + naive::norm(ref.p);
-    ASSERT_LT(naive::norm(naive::from(kf.state()) - ref.x), 1e-9 * xs) << "seed " << seed << " step " << step;
-    ASSERT_LT(naive::norm(naive::from(kf.covariance()) - ref.p), 1e-9 * ps) << "seed " << seed << " step " << step;
+    ASSERT_LT(naive::norm(naive::from(kf.state()) - ref.x), 1e-9 * xs)
+        << "seed " << seed << " step " << step;
+    ASSERT_LT(naive::norm(naive::from(kf.covariance()) - ref.p), 1e-9 * ps)
+        << "seed " << seed << " step " << step;
     ASSERT_NEAR(res.nis, nis, 1e-9 * (1 + nis));
   }
 }

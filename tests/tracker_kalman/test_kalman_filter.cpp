@@ -40,7 +40,8 @@ TEST(TrackerKalman, GatingRejectsOutlierAndLeavesStateUntouched) {
   EXPECT_EQ(kf.state(), before);
   const auto bad = kf.update(Eigen::Vector2d(std::nan(""), 0.0), sk::cv_observation(), r, gate);
   EXPECT_EQ(bad.status, sk::UpdateStatus::kInvalid);
-  const auto singular = kf.update(Eigen::Vector2d(0, 0), sk::cv_observation(), -Eigen::Matrix2d::Identity());
+  const auto singular =
+      kf.update(Eigen::Vector2d(0, 0), sk::cv_observation(), -Eigen::Matrix2d::Identity());
   EXPECT_EQ(singular.status, sk::UpdateStatus::kInvalid);
   EXPECT_EQ(kf.state(), before);
   EXPECT_TRUE(kf.update(Eigen::Vector2d(0.05, 0.0), sk::cv_observation(), r, gate).accepted());

@@ -54,8 +54,10 @@ void compare(std::uint64_t seed) {
     gated += a.status == sk::UpdateStatus::kGated;
     ASSERT_NEAR(a.nis, b.nis, 1e-10 * (1 + a.nis));
     const double xs = 1 + general.state().norm(), ps = 1 + general.covariance().norm();
-    ASSERT_LT((general.state() - fast.state()).norm(), 1e-12 * xs) << "seed " << seed << " step " << step;
-    ASSERT_LT((general.covariance() - fast.covariance()).norm(), 1e-12 * ps) << "seed " << seed << " step " << step;
+    ASSERT_LT((general.state() - fast.state()).norm(), 1e-12 * xs)
+        << "seed " << seed << " step " << step;
+    ASSERT_LT((general.covariance() - fast.covariance()).norm(), 1e-12 * ps)
+        << "seed " << seed << " step " << step;
   }
   EXPECT_GT(gated, 0) << "the outliers never reached the gate";
 }
@@ -82,8 +84,10 @@ TEST(TrackerKalmanStructured, RejectsBadDataAndAllocatesNothing) {
   }
   EXPECT_EQ(scope.count(), 0u);
   const auto before = kf.state();
-  EXPECT_EQ(kf.update_leading(Eigen::Vector2d(std::nan(""), 0.0), r).status, sk::UpdateStatus::kInvalid);
-  EXPECT_EQ(kf.update_leading(Eigen::Vector2d(0.0, 0.0), -10.0 * r).status, sk::UpdateStatus::kInvalid);
+  EXPECT_EQ(kf.update_leading(Eigen::Vector2d(std::nan(""), 0.0), r).status,
+            sk::UpdateStatus::kInvalid);
+  EXPECT_EQ(kf.update_leading(Eigen::Vector2d(0.0, 0.0), -10.0 * r).status,
+            sk::UpdateStatus::kInvalid);
   EXPECT_EQ(kf.update_leading(Eigen::Vector2d(1e3, 0.0), r, 16.0).status, sk::UpdateStatus::kGated);
   EXPECT_EQ(kf.state(), before);
 }

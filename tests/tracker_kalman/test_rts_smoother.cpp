@@ -27,12 +27,14 @@ TEST(TrackerRts, EqualsBatchPosteriorMeanAndBeatsFilter) {
   std::vector<double> dts(T);
   std::vector<sk::CvState> truth(T);
   std::vector<Eigen::Vector2d> z(T);
-  sk::CvState x = m0 + Eigen::LLT<sk::CvMatrix>(p0).matrixL() * sk::CvState(nd(rng), nd(rng), nd(rng), nd(rng));
+  sk::CvState x =
+      m0 + Eigen::LLT<sk::CvMatrix>(p0).matrixL() * sk::CvState(nd(rng), nd(rng), nd(rng), nd(rng));
   for (int k = 0; k < T; ++k) {
     dts[k] = udt(rng);
     if (k > 0) {
       Eigen::LLT<sk::CvMatrix> lq(sk::cv_process_noise(dts[k], q));
-      x = sk::cv_transition(dts[k]) * x + lq.matrixL() * sk::CvState(nd(rng), nd(rng), nd(rng), nd(rng));
+      x = sk::cv_transition(dts[k]) * x +
+          lq.matrixL() * sk::CvState(nd(rng), nd(rng), nd(rng), nd(rng));
     }
     truth[k] = x;
     z[k] = x.head<2>() + sigma * Eigen::Vector2d(nd(rng), nd(rng));

@@ -24,16 +24,16 @@ namespace sextant::kalman {
 
 [[nodiscard]] inline BallTrackerConfig w2_ball_csv_config() noexcept {
   BallTrackerConfig c;
-  c.process_noise = 1.074e-9;          // [m^2/s^3] quiet mode (fit -> 0: constant velocity)
-  c.manoeuvre_process_noise = 0.2203;  // [m^2/s^3]
-  c.manoeuvre_position_psd = 0.01259;  // [m^2/s]
-  c.manoeuvre_onset_rate = 5.866;      // [1/s]
-  c.manoeuvre_end_rate = 33.94;        // [1/s]
-  c.measurement_sigma = 5.785e-4;      // [m] sigma_x at the origin
-  c.measurement_sigma_range_coeff = 15.88;   // [1/m^2]
-  c.lateral_sigma_ratio = 1.825;             // sigma_y(0) = 1.06 mm
-  c.lateral_range_coeff_ratio = 0.009908;    // sigma_y grows 0.16/m^2 (relative)
-  c.initial_velocity_sigma = 0.6683;   // [m/s]
+  c.process_noise = 1.074e-9;               // [m^2/s^3] quiet mode (fit -> 0: constant velocity)
+  c.manoeuvre_process_noise = 0.2203;       // [m^2/s^3]
+  c.manoeuvre_position_psd = 0.01259;       // [m^2/s]
+  c.manoeuvre_onset_rate = 5.866;           // [1/s]
+  c.manoeuvre_end_rate = 33.94;             // [1/s]
+  c.measurement_sigma = 5.785e-4;           // [m] sigma_x at the origin
+  c.measurement_sigma_range_coeff = 15.88;  // [1/m^2]
+  c.lateral_sigma_ratio = 1.825;            // sigma_y(0) = 1.06 mm
+  c.lateral_range_coeff_ratio = 0.009908;   // sigma_y grows 0.16/m^2 (relative)
+  c.initial_velocity_sigma = 0.6683;        // [m/s]
   c.skip_repeated_detections = true;
   return c;
 }

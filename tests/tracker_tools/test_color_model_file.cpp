@@ -14,8 +14,8 @@
 #include <thread>
 
 #include "plane_fit.hpp"
-#include "sextant/io/color_model_file.hpp"
 #include "sextant/color_training/labelled_pixels.hpp"
+#include "sextant/io/color_model_file.hpp"
 
 namespace ct = sextant::color_training;
 namespace sb = sextant::ball_detector;
@@ -82,20 +82,28 @@ std::string error_of(const std::string& name, std::string text) {
 TEST(TrackerColorModelFile, MalformedModelsGiveClearErrors) {
   EXPECT_EQ(error_of("good.txt", kGood), "");
   auto has = [](const std::string& e, const std::string& what) {
-    return e.find(what) != std::string::npos ? ::testing::AssertionSuccess()
-                                             : ::testing::AssertionFailure() << "error '" << e << "' lacks '" << what << "'";
+    return e.find(what) != std::string::npos
+               ? ::testing::AssertionSuccess()
+               : ::testing::AssertionFailure() << "error '" << e << "' lacks '" << what << "'";
   };
   std::string t = kGood;
-  EXPECT_TRUE(has(error_of("nan.txt", std::string(kGood).replace(t.find("10 20"), 2, "nan")), "mean[0] is not finite"));
-  EXPECT_TRUE(has(error_of("nan.txt", std::string(kGood).replace(t.find("10 20"), 2, "nan")), "nan.txt:5:"));
-  EXPECT_TRUE(has(error_of("short.txt", std::string(kGood).replace(t.find(" 4\nback"), 2, "")), "expected 10 numbers"));
-  EXPECT_TRUE(has(error_of("space.txt", std::string(kGood).replace(t.find("rgb"), 3, "lab")), "color_space: unknown 'lab'"));
-  EXPECT_TRUE(has(error_of("k.txt", std::string(kGood).replace(t.find("ball_components 1"), 17, "ball_components 2")),
+  EXPECT_TRUE(has(error_of("nan.txt", std::string(kGood).replace(t.find("10 20"), 2, "nan")),
+                  "mean[0] is not finite"));
+  EXPECT_TRUE(has(error_of("nan.txt", std::string(kGood).replace(t.find("10 20"), 2, "nan")),
+                  "nan.txt:5:"));
+  EXPECT_TRUE(has(error_of("short.txt", std::string(kGood).replace(t.find(" 4\nback"), 2, "")),
+                  "expected 10 numbers"));
+  EXPECT_TRUE(has(error_of("space.txt", std::string(kGood).replace(t.find("rgb"), 3, "lab")),
+                  "color_space: unknown 'lab'"));
+  EXPECT_TRUE(has(error_of("k.txt", std::string(kGood).replace(t.find("ball_components 1"), 17,
+                                                               "ball_components 2")),
                   "expected 'component' line 1"));
-  EXPECT_TRUE(has(error_of("w.txt", std::string(kGood).replace(t.find("component 1 "), 12, "component 0.5 ")),
-                  "weights sum to 0.5"));
-  EXPECT_TRUE(has(error_of("spd.txt", std::string(kGood).replace(t.find("4 0 0 4 0 4"), 11, "4 9 0 4 0 4")),
-                  "not positive definite"));
+  EXPECT_TRUE(has(
+      error_of("w.txt", std::string(kGood).replace(t.find("component 1 "), 12, "component 0.5 ")),
+      "weights sum to 0.5"));
+  EXPECT_TRUE(
+      has(error_of("spd.txt", std::string(kGood).replace(t.find("4 0 0 4 0 4"), 11, "4 9 0 4 0 4")),
+          "not positive definite"));
   EXPECT_TRUE(has(error_of("magic.txt", "hello 1\n"), "not a colour model"));
   EXPECT_TRUE(has(error_of("empty.txt", "# nothing\n"), "empty file"));
   EXPECT_TRUE(has(error_of("trail.txt", std::string(kGood) + "extra 1\n"), "unexpected content"));
@@ -137,11 +145,13 @@ TEST(TrackerColorModelFile, NonRegularOrOversizeFilesAreRefusedWithoutReading) {
     }
     std::string err;
     char buf[512];
-    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) err.append(buf, static_cast<std::size_t>(n));
+    for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;)
+      err.append(buf, static_cast<std::size_t>(n));
     ::close(fds[0]);
     EXPECT_FALSE(hung) << path;
     EXPECT_EQ(err.rfind(path + ": ", 0), 0u) << err;
-    EXPECT_NE(err.find(path == big ? "exceeds the limit" : "not a regular file"), std::string::npos) << err;
+    EXPECT_NE(err.find(path == big ? "exceeds the limit" : "not a regular file"), std::string::npos)
+        << err;
   }
   std::filesystem::remove(fifo);
 }
@@ -151,22 +161,33 @@ TEST(TrackerColorModelFile, PixelCsvAndRegionsParsing) {
   EXPECT_EQ(sextant::io::read_pixel_csv(write("px.csv", "r,g,b\n1,2,3\n4,5,6\n"), px), "");
   EXPECT_EQ(px.cols(), 2);
   EXPECT_EQ(px(2, 1), 6);
-  EXPECT_NE(sextant::io::read_pixel_csv(write("px2.csv", "r,g,b\n1,2,300\n"), px).find("px2.csv:2: field 3"), std::string::npos);
-  EXPECT_NE(sextant::io::read_pixel_csv(write("px3.csv", "r,g,b\n"), px).find("no pixels"), std::string::npos);
+  EXPECT_NE(sextant::io::read_pixel_csv(write("px2.csv", "r,g,b\n1,2,300\n"), px)
+                .find("px2.csv:2: field 3"),
+            std::string::npos);
+  EXPECT_NE(sextant::io::read_pixel_csv(write("px3.csv", "r,g,b\n"), px).find("no pixels"),
+            std::string::npos);
   std::vector<ct::RegionLabel> labels;
-  EXPECT_EQ(ct::read_regions(write("reg.csv", "# c\nimg.png,circle,10,20,3\n/abs.png,rect,1,2,3,4\n"), labels), "");
+  EXPECT_EQ(ct::read_regions(
+                write("reg.csv", "# c\nimg.png,circle,10,20,3\n/abs.png,rect,1,2,3,4\n"), labels),
+            "");
   ASSERT_EQ(labels.size(), 2u);
   EXPECT_EQ(labels[0].image, out_dir() + "/img.png");
   EXPECT_FALSE(labels[1].circle);
   EXPECT_EQ(labels[1].d, 4);
   labels.clear();
-  EXPECT_NE(ct::read_regions(write("reg2.csv", "img.png,oval,1,2,3\n"), labels).find("reg2.csv:1: shape"), std::string::npos);
-  EXPECT_NE(ct::read_regions(write("reg3.csv", "img.png,circle,1,2\n"), labels).find("circle needs"), std::string::npos);
+  EXPECT_NE(
+      ct::read_regions(write("reg2.csv", "img.png,oval,1,2,3\n"), labels).find("reg2.csv:1: shape"),
+      std::string::npos);
+  EXPECT_NE(
+      ct::read_regions(write("reg3.csv", "img.png,circle,1,2\n"), labels).find("circle needs"),
+      std::string::npos);
   // a missing image is reported by name
   labels.clear();
   ASSERT_EQ(ct::read_regions(write("reg4.csv", "missing.png,circle,1,2,3\n"), labels), "");
   std::vector<double> pos, neg;
-  EXPECT_NE(ct::collect_region_pixels(labels, 2, 1, pos, neg).find("missing.png: cannot read image"), std::string::npos);
+  EXPECT_NE(
+      ct::collect_region_pixels(labels, 2, 1, pos, neg).find("missing.png: cannot read image"),
+      std::string::npos);
 }
 
 TEST(TrackerPlaneFit, RecoversKnownAffineAndHomography) {

@@ -27,7 +27,9 @@ inline void count_allocation() noexcept {
 
 namespace sextant {
 std::uint64_t thread_allocation_count() noexcept { return t_allocations; }
-std::uint64_t process_allocation_count() noexcept { return g_allocations.load(std::memory_order_relaxed); }
+std::uint64_t process_allocation_count() noexcept {
+  return g_allocations.load(std::memory_order_relaxed);
+}
 #if defined(SEXTANT_SANITIZE)
 bool malloc_interposed() noexcept { return false; }
 #else
@@ -92,10 +94,18 @@ void* counted_new_aligned(std::size_t n, std::align_val_t al) {
 void* operator new(std::size_t n) { return counted_new(n); }
 void* operator new[](std::size_t n) { return counted_new(n); }
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try { return counted_new(n); } catch (...) { return nullptr; }
+  try {
+    return counted_new(n);
+  } catch (...) {
+    return nullptr;
+  }
 }
 void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  try { return counted_new(n); } catch (...) { return nullptr; }
+  try {
+    return counted_new(n);
+  } catch (...) {
+    return nullptr;
+  }
 }
 void* operator new(std::size_t n, std::align_val_t a) { return counted_new_aligned(n, a); }
 void* operator new[](std::size_t n, std::align_val_t a) { return counted_new_aligned(n, a); }

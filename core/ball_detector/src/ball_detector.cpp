@@ -61,7 +61,8 @@ DetectResult BallDetector::detect_direct(const ImageView& img, std::span<Detecti
     const std::uint8_t* px = img.data + static_cast<std::ptrdiff_t>(y) * img.row_stride;
     std::uint8_t* m = mask_.data() + static_cast<std::ptrdiff_t>(y) * img.width;
     for (int x = 0; x < img.width; ++x, px += 3) {
-      const std::uint8_t on = model_.log_likelihood_rgb(px[ro], px[1], px[bo]) >= model_.threshold ? 1 : 0;
+      const std::uint8_t on =
+          model_.log_likelihood_rgb(px[ro], px[1], px[bo]) >= model_.threshold ? 1 : 0;
       m[x] = on;
       fg += on;
     }
@@ -69,7 +70,8 @@ DetectResult BallDetector::detect_direct(const ImageView& img, std::span<Detecti
   return finish(img, out, fg, true);
 }
 
-DetectResult BallDetector::finish(const ImageView& img, std::span<Detection> out, int fg, bool direct) noexcept {
+DetectResult BallDetector::finish(const ImageView& img, std::span<Detection> out, int fg,
+                                  bool direct) noexcept {
   DetectResult res;
   res.foreground_pixels = fg;
   const int w = img.width, h = img.height;
@@ -81,7 +83,8 @@ DetectResult BallDetector::finish(const ImageView& img, std::span<Detection> out
   const int ro = red_offset(img.order), bo = 2 - ro;
   auto score = [&](int x, int y) -> double {
     const std::uint8_t* px = img.data + static_cast<std::ptrdiff_t>(y) * img.row_stride + 3 * x;
-    return direct ? model_.log_likelihood_rgb(px[ro], px[1], px[bo]) : lut_.log_likelihood(px[ro], px[1], px[bo]);
+    return direct ? model_.log_likelihood_rgb(px[ro], px[1], px[bo])
+                  : lut_.log_likelihood(px[ro], px[1], px[bo]);
   };
   res.count = blobs_.extract(mask_.data(), w, h, cfg_.min_area, out.first(n_out), score);
   res.blobs = blobs_.blobs_seen();

@@ -32,11 +32,13 @@ void filter_square(std::uint8_t* mask, std::uint8_t* tmp, int w, int h, int r) n
 
 }  // namespace
 
-void erode_square(std::uint8_t* mask, std::uint8_t* scratch, int width, int height, int radius) noexcept {
+void erode_square(std::uint8_t* mask, std::uint8_t* scratch, int width, int height,
+                  int radius) noexcept {
   if (radius > 0) filter_square<true>(mask, scratch, width, height, radius);
 }
 
-void dilate_square(std::uint8_t* mask, std::uint8_t* scratch, int width, int height, int radius) noexcept {
+void dilate_square(std::uint8_t* mask, std::uint8_t* scratch, int width, int height,
+                   int radius) noexcept {
   if (radius > 0) filter_square<false>(mask, scratch, width, height, radius);
 }
 

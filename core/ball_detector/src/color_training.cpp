@@ -6,24 +6,28 @@
 
 namespace sextant::ball_detector {
 
-Eigen::Matrix<double, 3, Eigen::Dynamic> convert_samples(const Eigen::Matrix<double, 3, Eigen::Dynamic>& rgb,
-                                                         ColorSpace space) {
+Eigen::Matrix<double, 3, Eigen::Dynamic> convert_samples(
+    const Eigen::Matrix<double, 3, Eigen::Dynamic>& rgb, ColorSpace space) {
   Eigen::Matrix<double, 3, Eigen::Dynamic> out(3, rgb.cols());
-  for (Eigen::Index i = 0; i < rgb.cols(); ++i) out.col(i) = convert_rgb(space, rgb(0, i), rgb(1, i), rgb(2, i));
+  for (Eigen::Index i = 0; i < rgb.cols(); ++i)
+    out.col(i) = convert_rgb(space, rgb(0, i), rgb(1, i), rgb(2, i));
   return out;
 }
 
-double log_likelihood_quantile(const ColorModel& model, const Eigen::Matrix<double, 3, Eigen::Dynamic>& rgb, double q) {
+double log_likelihood_quantile(const ColorModel& model,
+                               const Eigen::Matrix<double, 3, Eigen::Dynamic>& rgb, double q) {
   if (rgb.cols() == 0) return -INFINITY;
   std::vector<double> ll(static_cast<std::size_t>(rgb.cols()));
-  for (Eigen::Index i = 0; i < rgb.cols(); ++i) ll[i] = model.log_likelihood_rgb(rgb(0, i), rgb(1, i), rgb(2, i));
-  const auto k = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(ll.size() - 1));
+  for (Eigen::Index i = 0; i < rgb.cols(); ++i)
+    ll[i] = model.log_likelihood_rgb(rgb(0, i), rgb(1, i), rgb(2, i));
+  const auto k =
+      static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<double>(ll.size() - 1));
   std::nth_element(ll.begin(), ll.begin() + static_cast<std::ptrdiff_t>(k), ll.end());
   return ll[k];
 }
 
-ColorTraining train_color_model(const Eigen::Matrix<double, 3, Eigen::Dynamic>& rgb, ColorSpace space,
-                                const gmm::EmConfig& em, double recall) {
+ColorTraining train_color_model(const Eigen::Matrix<double, 3, Eigen::Dynamic>& rgb,
+                                ColorSpace space, const gmm::EmConfig& em, double recall) {
   ColorTraining t;
   t.model.space = space;
   gmm::EmTrainer<3> trainer(em);
@@ -35,16 +39,18 @@ ColorTraining train_color_model(const Eigen::Matrix<double, 3, Eigen::Dynamic>& 
   return t;
 }
 
-TwoClassTraining train_two_class_model(const Eigen::Matrix<double, 3, Eigen::Dynamic>& rgb,
-                                       const Eigen::Matrix<double, 3, Eigen::Dynamic>& background_rgb, ColorSpace space,
-                                       const gmm::EmConfig& em, int bg_components, double recall) {
+TwoClassTraining train_two_class_model(
+    const Eigen::Matrix<double, 3, Eigen::Dynamic>& rgb,
+    const Eigen::Matrix<double, 3, Eigen::Dynamic>& background_rgb, ColorSpace space,
+    const gmm::EmConfig& em, int bg_components, double recall) {
   TwoClassTraining t;
   const ColorTraining ball = train_color_model(rgb, space, em, recall);
   t.fit = ball.fit;
   t.model = ball.model;
   if (!t.fit.ok()) return t;
   gmm::EmConfig bg = em;
-  bg.max_samples = std::max<std::size_t>(em.max_samples, static_cast<std::size_t>(background_rgb.cols()));
+  bg.max_samples =
+      std::max<std::size_t>(em.max_samples, static_cast<std::size_t>(background_rgb.cols()));
   bg.components = bg_components;
   bg.max_components = std::max(bg.max_components, bg_components);
   gmm::EmTrainer<3> trainer(bg);

@@ -8,11 +8,13 @@ namespace sextant::grid_raycast {
 
 std::string RaycastConfig::validate() const {
   if (occupied_threshold < 1 || occupied_threshold > 100)
-    return "field 'occupied_threshold' must be in 1..100, got " + std::to_string(occupied_threshold);
+    return "field 'occupied_threshold' must be in 1..100, got " +
+           std::to_string(occupied_threshold);
   return "";
 }
 
-GridRaycaster::GridRaycaster(const RaycastConfig& config) : config_(config), config_error_(config.validate()) {
+GridRaycaster::GridRaycaster(const RaycastConfig& config)
+    : config_(config), config_error_(config.validate()) {
   if (!config_error_.empty()) config_ = RaycastConfig{};
   // One table lookup per visited cell instead of two comparisons.
   for (int b = 0; b < 256; ++b) {
@@ -22,12 +24,13 @@ GridRaycaster::GridRaycaster(const RaycastConfig& config) : config_(config), con
   }
 }
 
-RayHit GridRaycaster::cast(const GridView& g, double x, double y, double angle, double max_range) noexcept {
+RayHit GridRaycaster::cast(const GridView& g, double x, double y, double angle,
+                           double max_range) noexcept {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   RayHit out;
-  if (g.cells == nullptr || g.width <= 0 || g.height <= 0 || !(g.resolution > 0.0) || !std::isfinite(g.resolution) ||
-      !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(angle) || !std::isfinite(max_range) ||
-      !(max_range > 0.0)) {
+  if (g.cells == nullptr || g.width <= 0 || g.height <= 0 || !(g.resolution > 0.0) ||
+      !std::isfinite(g.resolution) || !std::isfinite(x) || !std::isfinite(y) ||
+      !std::isfinite(angle) || !std::isfinite(max_range) || !(max_range > 0.0)) {
     ++invalid_casts_;
     out.range = std::numeric_limits<double>::quiet_NaN();
     return out;
@@ -120,7 +123,8 @@ RayHit GridRaycaster::cast(const GridView& g, double x, double y, double angle, 
 }
 
 int GridRaycaster::cast_scan(const GridView& grid, const Eigen::Vector3d& pose, double angle_min,
-                             double angle_increment, double max_range, std::span<float> ranges) noexcept {
+                             double angle_increment, double max_range,
+                             std::span<float> ranges) noexcept {
   int hits = 0;
   for (std::size_t b = 0; b < ranges.size(); ++b) {
     const double a = pose.z() + angle_min + static_cast<double>(b) * angle_increment;

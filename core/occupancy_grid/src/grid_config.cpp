@@ -1,7 +1,7 @@
+#include "sextant/occupancy_grid/grid_config.hpp"
+
 #include <cmath>
 #include <string>
-
-#include "sextant/occupancy_grid/grid_config.hpp"
 
 namespace sextant::occupancy_grid {
 namespace {
@@ -44,7 +44,8 @@ std::string GridConfig::validate() const {
   if (!std::isfinite(sensor_yaw)) return "sensor_yaw must be finite";
   if (threads < 1 || threads > 4) return "threads must be in [1, 4]";
   if (max_beams <= 0) return "max_beams must be > 0";
-  if (!(std::isfinite(max_abs_coordinate) && max_abs_coordinate > 0.0 && max_abs_coordinate <= 1.0e9))
+  if (!(std::isfinite(max_abs_coordinate) && max_abs_coordinate > 0.0 &&
+        max_abs_coordinate <= 1.0e9))
     return "max_abs_coordinate must be in (0, 1e9]";
   return "";
 }

@@ -49,7 +49,8 @@ inline std::int16_t updated_cell(std::int32_t w, std::int32_t inc4, std::int32_t
 // if applied (a distinct cell), 0 otherwise.
 template <bool kHit>
 inline std::uint32_t update_once(std::int16_t* cells, std::uint8_t* stamps, std::size_t i,
-                                 std::int32_t inc4, std::int32_t bound4, std::uint8_t scan) noexcept {
+                                 std::int32_t inc4, std::int32_t bound4,
+                                 std::uint8_t scan) noexcept {
   const std::uint32_t fresh = stamps[i] != scan ? 1u : 0u;
   cells[i] = updated_cell<kHit>(cells[i], inc4, bound4, -static_cast<std::int32_t>(fresh));
   stamps[i] = scan;
@@ -97,13 +98,15 @@ OccupancyGrid::OccupancyGrid(const GridConfig& config) : config_(config) {
     if (parallel) {
       b.cells.assign(n, -1);
       // Rows (columns) a beam inside the map spans from the sensor's: <= max_range / res + 1.
-      b.row_load.assign(2 * (static_cast<std::size_t>(config.max_range / config.resolution) + 4), 0.0);
+      b.row_load.assign(2 * (static_cast<std::size_t>(config.max_range / config.resolution) + 4),
+                        0.0);
       b.col_load.assign(b.row_load.size(), 0.0);
     }
   }
   if (parallel) {
     shares_.resize(static_cast<std::size_t>(config.threads));
-    speed_.assign(static_cast<std::size_t>(config.threads), 3.0e8);  // walk_cost / s, equal to start
+    speed_.assign(static_cast<std::size_t>(config.threads),
+                  3.0e8);  // walk_cost / s, equal to start
     pool_ = std::make_unique<WorkerPool>(config.threads);
   }
 }
@@ -205,7 +208,8 @@ bool OccupancyGrid::mark_hit(int col, int row, InsertStats& stats) noexcept {
   const std::int32_t inc4 = hit_inc_ * 4;
   const std::int32_t bound4 = lo_max_ * 4 + kObservedBit;
   if (once_) {
-    stats.cells_updated += update_once<true>(cells_.data(), stamps_.data(), i, inc4, bound4, scan_stamp_);
+    stats.cells_updated +=
+        update_once<true>(cells_.data(), stamps_.data(), i, inc4, bound4, scan_stamp_);
   } else {
     cells_[i] = updated_cell<true>(cells_[i], inc4, bound4, -1);
     ++stats.cells_updated;
@@ -235,8 +239,10 @@ std::uint64_t OccupancyGrid::walk8(std::size_t start, int c0, int r0, int c1, in
   std::uint64_t fresh = 0;
   for (int k = 0; k < s.n; ++k) {
     const std::size_t i = static_cast<std::size_t>(idx);
-    if constexpr (kOnce) fresh += update_once<false>(base, stamps, i, inc4, bound4, scan);
-    else base[i] = updated_cell<false>(base[i], inc4, bound4, -1);
+    if constexpr (kOnce)
+      fresh += update_once<false>(base, stamps, i, inc4, bound4, scan);
+    else
+      base[i] = updated_cell<false>(base[i], inc4, bound4, -1);
     // Minor step when err >= 0 (bresenham.hpp): mask = ~(err >> 31) is -1 then, 0 otherwise.
     const std::int32_t step_mask = ~(err >> 31);
     idx += straight + (minor & static_cast<std::ptrdiff_t>(step_mask));
@@ -298,7 +304,7 @@ std::uint64_t OccupancyGrid::walk4_once(std::size_t start, const LineSteps4& s) 
   if (n == 0) return 0;
   const std::ptrdiff_t p = static_cast<std::ptrdiff_t>(start);
   const std::ptrdiff_t all = static_cast<std::ptrdiff_t>(cells_.size());
-  if (s.ny == 0) return walk4_rows(p, n - 1, 0, n, s, Line4Rows{}, 0, all);  // one row
+  if (s.ny == 0) return walk4_rows(p, n - 1, 0, n, s, Line4Rows{}, 0, all);        // one row
   if (s.add_x > s.sub_y) return walk4<true>(start, s.d0, static_cast<int>(n), s);  // steep
   const Line4Rows rows = make_line4_rows(s);
   std::int64_t k = 0, t = 0;
@@ -307,13 +313,15 @@ std::uint64_t OccupancyGrid::walk4_once(std::size_t start, const LineSteps4& s) 
   return walk4_rows(p, k, t, n, s, rows, 0, all);
 }
 
-std::uint64_t OccupancyGrid::walk4_rows(std::ptrdiff_t p, std::int64_t k, std::int64_t t, std::int64_t count,
-                                        const LineSteps4& s, const Line4Rows& rows, std::ptrdiff_t lo,
+std::uint64_t OccupancyGrid::walk4_rows(std::ptrdiff_t p, std::int64_t k, std::int64_t t,
+                                        std::int64_t count, const LineSteps4& s,
+                                        const Line4Rows& rows, std::ptrdiff_t lo,
                                         std::ptrdiff_t hi) noexcept {
   const MissUpdate u{miss_inc_ * 4, lo_min_ * 4 + kObservedBit, scan_stamp_};
   const std::ptrdiff_t ys = static_cast<std::ptrdiff_t>(s.y_step);
-  return s.x_step > 0 ? free_rows<true>(cells_.data(), stamps_.data(), p, k, t, count, ys, rows, lo, hi, u)
-                      : free_rows<false>(cells_.data(), stamps_.data(), p, k, t, count, ys, rows, lo, hi, u);
+  return s.x_step > 0
+             ? free_rows<true>(cells_.data(), stamps_.data(), p, k, t, count, ys, rows, lo, hi, u)
+             : free_rows<false>(cells_.data(), stamps_.data(), p, k, t, count, ys, rows, lo, hi, u);
 }
 
 template <bool kOnce>
@@ -332,8 +340,10 @@ std::uint64_t OccupancyGrid::walk_dda(std::size_t start, double u0, double v0, d
   std::uint64_t fresh = 0;
   while (nx + ny > 0) {
     const std::size_t i = static_cast<std::size_t>(idx);
-    if constexpr (kOnce) fresh += update_once<false>(base, stamps, i, inc4, bound4, scan);
-    else base[i] = updated_cell<false>(base[i], inc4, bound4, -1);
+    if constexpr (kOnce)
+      fresh += update_once<false>(base, stamps, i, inc4, bound4, scan);
+    else
+      base[i] = updated_cell<false>(base[i], inc4, bound4, -1);
     const bool step_x = ny == 0 || (nx > 0 && s.t_max_x < s.t_max_y);
     if (step_x) {
       idx += s.sx;
@@ -399,9 +409,15 @@ bool OccupancyGrid::trace_free(double u0, double v0, double u1, double v1, int c
     ++traversed;
   };
   switch (config_.traversal) {
-    case RayTraversal::kBresenham: bresenham_visit(c0, r0, c1, r1, visit); break;
-    case RayTraversal::kBresenham4: bresenham4_visit(u0, v0, u1, v1, visit); break;
-    case RayTraversal::kExactDda: dda_visit(u0, v0, u1, v1, visit); break;
+    case RayTraversal::kBresenham:
+      bresenham_visit(c0, r0, c1, r1, visit);
+      break;
+    case RayTraversal::kBresenham4:
+      bresenham4_visit(u0, v0, u1, v1, visit);
+      break;
+    case RayTraversal::kExactDda:
+      dda_visit(u0, v0, u1, v1, visit);
+      break;
   }
   stats.cells_updated += fresh;
   stats.cells_traversed += traversed;
@@ -438,7 +454,8 @@ void OccupancyGrid::compute_beams(BeamBuffers& b, InsertStats& st) const noexcep
       ++st.beams_max_range;  // ignored by configuration: no cells
       continue;
     }
-    const double len = hit ? static_cast<double>(r) : (no_return ? job.free_limit : config_.max_range);
+    const double len =
+        hit ? static_cast<double>(r) : (no_return ? job.free_limit : config_.max_range);
     const double u1 = (job.sx + len * ca - config_.origin_x) * inv_res;
     const double v1 = (job.sy + len * sa - config_.origin_y) * inv_res;
     const int c1 = static_cast<int>(floor_to_int64(u1));
@@ -505,8 +522,8 @@ void OccupancyGrid::scan_worker(int worker) noexcept {
     if (n <= 0) continue;  // serial (-1) or empty
     const int r1 = b.row[i];
     if (std::max(r0, r1) < lo.row || std::min(r0, r1) > last_row) continue;
-    const LineSteps4 s =
-        make_line_steps4_fixed(U0, V0, to_subcell(b.u[i]), to_subcell(b.v[i]), job.c0, r0, b.col[i], r1, w);
+    const LineSteps4 s = make_line_steps4_fixed(U0, V0, to_subcell(b.u[i]), to_subcell(b.v[i]),
+                                                job.c0, r0, b.col[i], r1, w);
     const bool up = s.y_step > 0;
     // Linear index of visit at.visit + t0, t0 x steps into the row run that starts at `at`.
     const auto cell_of = [&](const Line4State& at, int t0) {
@@ -626,7 +643,8 @@ void OccupancyGrid::plan_cuts(BeamBuffers& b) const noexcept {
     while (k < workers && below + rate >= sampled * job_.split[k]) {
       b.cut[k] = cut_in_row(b, r, sampled * job_.split[k] - below);
       const Cut& prev = b.cut[k - 1];
-      if (b.cut[k].row < prev.row || (b.cut[k].row == prev.row && b.cut[k].col < prev.col)) b.cut[k] = prev;
+      if (b.cut[k].row < prev.row || (b.cut[k].row == prev.row && b.cut[k].col < prev.col))
+        b.cut[k] = prev;
       ++k;
     }
     below += rate;
@@ -656,7 +674,8 @@ OccupancyGrid::Cut OccupancyGrid::cut_in_row(BeamBuffers& b, int row, double wan
     if (r1 != r0) {
       const double slope = (u1 - u0) / (v1 - v0);
       const double va = std::clamp(static_cast<double>(row), std::min(v0, v1), std::max(v0, v1));
-      const double vb = std::clamp(static_cast<double>(row + 1), std::min(v0, v1), std::max(v0, v1));
+      const double vb =
+          std::clamp(static_cast<double>(row + 1), std::min(v0, v1), std::max(v0, v1));
       xa = u0 + (va - v0) * slope;
       xb = u0 + (vb - v0) * slope;
     }
@@ -665,8 +684,8 @@ OccupancyGrid::Cut OccupancyGrid::cut_in_row(BeamBuffers& b, int row, double wan
     const int ca = std::clamp(static_cast<int>(floor_to_int64(std::min(xa, xb))) - c0, lo, hi);
     const int cb = std::clamp(static_cast<int>(floor_to_int64(std::max(xa, xb))) - c0, lo, hi);
     const int dy = std::abs(r1 - r0);
-    const double per_col = walk_cost(once_ && std::abs(c1) >= dy, n, dy + 1) / static_cast<double>(dy + 1) /
-                           static_cast<double>(cb - ca + 1);
+    const double per_col = walk_cost(once_ && std::abs(c1) >= dy, n, dy + 1) /
+                           static_cast<double>(dy + 1) / static_cast<double>(cb - ca + 1);
     load[ca] += per_col;
     load[cb + 1] -= per_col;
     cmin = std::min(cmin, c0 + ca);

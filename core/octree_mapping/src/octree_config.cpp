@@ -1,7 +1,7 @@
+#include "sextant/octree_mapping/octree_config.hpp"
+
 #include <cmath>
 #include <string>
-
-#include "sextant/octree_mapping/octree_config.hpp"
 
 namespace sextant::octree_mapping {
 namespace {
@@ -16,7 +16,8 @@ std::string OctreeConfig::validate() const {
   if (!open_unit(clamp_max) || clamp_max <= clamp_min) return "clamp_max must be in (clamp_min, 1)";
   if (!std::isfinite(max_range) || (max_range <= 0.0 && max_range != -1.0))
     return "max_range must be > 0 or -1 (unlimited)";
-  if (mode != InsertMode::kExact && mode != InsertMode::kFast) return "mode must be kExact or kFast";
+  if (mode != InsertMode::kExact && mode != InsertMode::kFast)
+    return "mode must be kExact or kFast";
   if (threads < 1 || threads > 64) return "threads must be in [1, 64]";
   if (max_points == 0) return "max_points must be > 0";
   if (expected_keys_per_cloud == 0) return "expected_keys_per_cloud must be > 0";

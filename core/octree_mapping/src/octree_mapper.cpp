@@ -63,13 +63,16 @@ void OctreeMapper::compute_keys_job(void* self_ptr, int worker, int workers) {
   s.max_range = 0;
   s.skipped = 0;
   const std::size_t n = self->world_points_.size();
-  const std::size_t begin = n * static_cast<std::size_t>(worker) / static_cast<std::size_t>(workers);
-  const std::size_t end = n * static_cast<std::size_t>(worker + 1) / static_cast<std::size_t>(workers);
+  const std::size_t begin =
+      n * static_cast<std::size_t>(worker) / static_cast<std::size_t>(workers);
+  const std::size_t end =
+      n * static_cast<std::size_t>(worker + 1) / static_cast<std::size_t>(workers);
   const octomap::OcTree& tree = *self->tree_;
   const octomap::point3d origin = self->origin_;
   const double maxrange = self->config_.max_range;
   // KeyRay holds at most maxSize keys; a ray crosses at most sqrt(3) * length / res + 4 voxels.
-  const double max_len = (static_cast<double>(s.ray.sizeMax()) - 8.0) * tree.getResolution() / std::sqrt(3.0);
+  const double max_len =
+      (static_cast<double>(s.ray.sizeMax()) - 8.0) * tree.getResolution() / std::sqrt(3.0);
   for (std::size_t i = begin; i < end; ++i) {
     const octomap::point3d& p = self->world_points_[i];
     const double len = (p - origin).norm();
@@ -121,7 +124,8 @@ void OctreeMapper::dedup_job(void* self_ptr, int worker, int workers) {
   s.occ_set.clear();
   const std::size_t w = static_cast<std::size_t>(worker);
   for (int t = 0; t < workers; ++t)
-    for (std::uint64_t k : self->scratch_[static_cast<std::size_t>(t)]->occ_out[w]) s.occ_set.insert(k);
+    for (std::uint64_t k : self->scratch_[static_cast<std::size_t>(t)]->occ_out[w])
+      s.occ_set.insert(k);
   for (int t = 0; t < workers; ++t)
     for (std::uint64_t k : self->scratch_[static_cast<std::size_t>(t)]->free_out[w])
       if (!s.occ_set.contains(k)) s.free_set.insert(k);
@@ -145,7 +149,8 @@ CloudStats OctreeMapper::insert_cloud(std::span<const Eigen::Vector3f> points_se
   }
   // Same single-precision pose and origin round trip as ScanNode insertion / graph2tree.
   const octomath::Pose6D frame(
-      octomath::Vector3(static_cast<float>(t.x()), static_cast<float>(t.y()), static_cast<float>(t.z())),
+      octomath::Vector3(static_cast<float>(t.x()), static_cast<float>(t.y()),
+                        static_cast<float>(t.z())),
       octomath::Quaternion(static_cast<float>(q.w()), static_cast<float>(q.x()),
                            static_cast<float>(q.y()), static_cast<float>(q.z())));
   const octomap::point3d sensor_origin = frame.inv().transform(frame.trans());
@@ -207,7 +212,6 @@ CloudStats OctreeMapper::insert_cloud(std::span<const Eigen::Vector3f> points_se
   }
   dirty_ = true;
   return st;
-
 }
 
 void OctreeMapper::finalize() {

@@ -4,7 +4,9 @@ namespace sextant::particle_filter {
 namespace {
 constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
 // Fibonacci hashing spreads the packed coordinates over the slots.
-std::size_t hash(std::uint64_t key) noexcept { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20); }
+std::size_t hash(std::uint64_t key) noexcept {
+  return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20);
+}
 }  // namespace
 
 BinTable::BinTable(std::size_t capacity) : capacity_(capacity == 0 ? 1 : capacity) {

@@ -67,13 +67,15 @@ std::vector<float> squared_distance_transform_2d(std::span<const std::uint8_t> o
   for (int c = 0; c < width; ++c) {
     for (int r = 0; r < height; ++r) {
       f[static_cast<std::size_t>(r)] =
-          obstacle[static_cast<std::size_t>(r) * static_cast<std::size_t>(width) + static_cast<std::size_t>(c)] ? 0.0f
-                                                                                                             : kInf;
+          obstacle[static_cast<std::size_t>(r) * static_cast<std::size_t>(width) +
+                   static_cast<std::size_t>(c)]
+              ? 0.0f
+              : kInf;
     }
     distance_transform_1d(f.data(), height, d.data(), v.data(), z.data());
     for (int r = 0; r < height; ++r) {
-      out[static_cast<std::size_t>(r) * static_cast<std::size_t>(width) + static_cast<std::size_t>(c)] =
-          d[static_cast<std::size_t>(r)];
+      out[static_cast<std::size_t>(r) * static_cast<std::size_t>(width) +
+          static_cast<std::size_t>(c)] = d[static_cast<std::size_t>(r)];
     }
   }
   // Rows, on the column result.

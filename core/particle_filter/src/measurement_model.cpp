@@ -9,23 +9,31 @@
 namespace sextant::particle_filter {
 
 std::string MeasurementModelConfig::validate() const {
-  if (!(z_hit >= 0.0) || !(z_rand >= 0.0) || !(z_hit + z_rand > 0.0)) return "measurement.z_hit/z_rand: must be >= 0 with a positive sum";
-  if (!(z_rand > 0.0)) return "measurement.z_rand: must be > 0 (keeps every beam's log-likelihood finite)";
+  if (!(z_hit >= 0.0) || !(z_rand >= 0.0) || !(z_hit + z_rand > 0.0))
+    return "measurement.z_hit/z_rand: must be >= 0 with a positive sum";
+  if (!(z_rand > 0.0))
+    return "measurement.z_rand: must be > 0 (keeps every beam's log-likelihood finite)";
   if (!(sigma_hit > 0.0) || !std::isfinite(sigma_hit)) return "measurement.sigma_hit: must be > 0";
-  if (!(max_distance > 0.0) || !std::isfinite(max_distance)) return "measurement.max_distance: must be > 0";
+  if (!(max_distance > 0.0) || !std::isfinite(max_distance))
+    return "measurement.max_distance: must be > 0";
   if (!(z_range > 0.0) || !std::isfinite(z_range)) return "measurement.z_range: must be > 0";
   // The fixed-point table holds |log p| < 32 nats.
   if (!(z_rand / z_range > 1e-13)) return "measurement.z_rand: z_rand / z_range must exceed 1e-13";
   if (!(sigma_hit >= 1e-3)) return "measurement.sigma_hit: must be >= 0.001 m";
-  if (occupied_threshold < 1 || occupied_threshold > 100) return "measurement.occupied_threshold: must be in [1, 100]";
-  if (free_threshold < 0 || free_threshold > occupied_threshold) return "measurement.free_threshold: must be in [0, occupied_threshold]";
-  if (free_samples_per_beam < 0 || free_samples_per_beam > 16) return "measurement.free_samples_per_beam: must be in [0, 16]";
-  if (!(correlation_exponent_per_beam > 0.0)) return "measurement.correlation_exponent_per_beam: must be > 0";
+  if (occupied_threshold < 1 || occupied_threshold > 100)
+    return "measurement.occupied_threshold: must be in [1, 100]";
+  if (free_threshold < 0 || free_threshold > occupied_threshold)
+    return "measurement.free_threshold: must be in [0, occupied_threshold]";
+  if (free_samples_per_beam < 0 || free_samples_per_beam > 16)
+    return "measurement.free_samples_per_beam: must be in [0, 16]";
+  if (!(correlation_exponent_per_beam > 0.0))
+    return "measurement.correlation_exponent_per_beam: must be > 0";
   if (!(rho_floor > 0.0) || rho_floor >= 1.0) return "measurement.rho_floor: must be in (0, 1)";
   return "";
 }
 
-MeasurementModel::MeasurementModel(const MeasurementModelConfig& config, const GridView& map, std::size_t max_beams)
+MeasurementModel::MeasurementModel(const MeasurementModelConfig& config, const GridView& map,
+                                   std::size_t max_beams)
     : config_(config),
       width_(map.width),
       height_(map.height),
@@ -36,7 +44,8 @@ MeasurementModel::MeasurementModel(const MeasurementModelConfig& config, const G
       scaled_x_(max_beams),
       scaled_y_(max_beams) {
   if (const std::string e = config.validate(); !e.empty()) throw std::invalid_argument(e);
-  if (!map.valid()) throw std::invalid_argument("map: width, height, resolution must be > 0 and cells non-null");
+  if (!map.valid())
+    throw std::invalid_argument("map: width, height, resolution must be > 0 and cells non-null");
   const std::size_t n = static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_);
   std::vector<std::uint8_t> obstacle(n);
   occupancy_.resize(n);
@@ -61,30 +70,36 @@ MeasurementModel::MeasurementModel(const MeasurementModelConfig& config, const G
     const float d = std::sqrt(distance_[i]) * static_cast<float>(resolution_);
     distance_[i] = d;
     const double dc = std::min(static_cast<double>(d), config.max_distance);
-    const double p = config.z_hit * norm * std::exp(-0.5 * dc * dc / (config.sigma_hit * config.sigma_hit)) + p_rand;
+    const double p =
+        config.z_hit * norm * std::exp(-0.5 * dc * dc / (config.sigma_hit * config.sigma_hit)) +
+        p_rand;
     log_p_[i] = static_cast<float>(std::log(p));
   }
   log_p_fixed_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) log_p_fixed_[i] = static_cast<std::int16_t>(std::lround(log_p_[i] * kLogScale));
+  for (std::size_t i = 0; i < n; ++i)
+    log_p_fixed_[i] = static_cast<std::int16_t>(std::lround(log_p_[i] * kLogScale));
   // Outside the map the nearest obstacle is unknown: treat it as at max_distance.
   {
     const double dc = config.max_distance;
-    log_p_outside_ = static_cast<float>(
-        std::log(config.z_hit * norm * std::exp(-0.5 * dc * dc / (config.sigma_hit * config.sigma_hit)) + p_rand));
+    log_p_outside_ = static_cast<float>(std::log(
+        config.z_hit * norm * std::exp(-0.5 * dc * dc / (config.sigma_hit * config.sigma_hit)) +
+        p_rand));
     log_p_outside_fixed_ = static_cast<std::int32_t>(std::lround(log_p_outside_ * kLogScale));
   }
   const auto pw = static_cast<std::size_t>(width_) + 2, ph = static_cast<std::size_t>(height_) + 2;
   log_p_padded_.assign(pw * ph, static_cast<std::int16_t>(log_p_outside_fixed_));
   for (std::size_t r = 0; r < static_cast<std::size_t>(height_); ++r) {
-    std::copy_n(log_p_fixed_.begin() + static_cast<std::ptrdiff_t>(r * static_cast<std::size_t>(width_)),
-                static_cast<std::size_t>(width_),
-                log_p_padded_.begin() + static_cast<std::ptrdiff_t>((r + 1) * pw + 1));
+    std::copy_n(
+        log_p_fixed_.begin() + static_cast<std::ptrdiff_t>(r * static_cast<std::size_t>(width_)),
+        static_cast<std::size_t>(width_),
+        log_p_padded_.begin() + static_cast<std::ptrdiff_t>((r + 1) * pw + 1));
   }
 }
 
 void MeasurementModel::log_likelihood(std::span<const double> x, std::span<const double> y,
-                                      std::span<const double> theta, std::span<const BeamEndpoint> beams,
-                                      float laser_x, float laser_y, std::span<double> out) const noexcept {
+                                      std::span<const double> theta,
+                                      std::span<const BeamEndpoint> beams, float laser_x,
+                                      float laser_y, std::span<double> out) const noexcept {
   if (config_.kind == MeasurementModelKind::kLikelihoodField) {
     likelihood_field(x, y, theta, beams, out);
   } else {
@@ -109,13 +124,14 @@ namespace {
 struct FieldGeometry {
   const std::int16_t* table;  // padded (width + 2) x (height + 2), row-major
   int padded_width;
-  float max_x, max_y;         // width + 1, height + 1: the far border
+  float max_x, max_y;  // width + 1, height + 1: the far border
   double origin_x, origin_y, resolution;
 };
 
-SEXTANT_LF_CLONES void likelihood_field_sums(const FieldGeometry& g, const double* x, const double* y,
-                                             const double* theta, std::size_t n, const float* bx, const float* by,
-                                             std::size_t nb, double scale, double* out) noexcept {
+SEXTANT_LF_CLONES void likelihood_field_sums(const FieldGeometry& g, const double* x,
+                                             const double* y, const double* theta, std::size_t n,
+                                             const float* bx, const float* by, std::size_t nb,
+                                             double scale, double* out) noexcept {
   constexpr std::size_t kLanes = 16;
   float gx[kLanes], gy[kLanes], c[kLanes], s[kLanes];
   std::int32_t sum[kLanes];
@@ -150,7 +166,8 @@ SEXTANT_LF_CLONES void likelihood_field_sums(const FieldGeometry& g, const doubl
 }  // namespace
 
 void MeasurementModel::likelihood_field(std::span<const double> x, std::span<const double> y,
-                                        std::span<const double> theta, std::span<const BeamEndpoint> beams,
+                                        std::span<const double> theta,
+                                        std::span<const BeamEndpoint> beams,
                                         std::span<double> out) const noexcept {
   // Hot loop of the filter: beams pre-scaled to cells once per call, the table in fixed point
   // (int16, kLogScale units: exact integer sums, half the cache footprint of float) with a
@@ -162,15 +179,21 @@ void MeasurementModel::likelihood_field(std::span<const double> x, std::span<con
     scaled_x_[b] = beams[b].x * inv_res;
     scaled_y_[b] = beams[b].y * inv_res;
   }
-  const FieldGeometry g{log_p_padded_.data(), width_ + 2, static_cast<float>(width_ + 1),
-                        static_cast<float>(height_ + 1), origin_x_, origin_y_, resolution_};
-  likelihood_field_sums(g, x.data(), y.data(), theta.data(), out.size(), scaled_x_.data(), scaled_y_.data(), nb,
-                        kLogScale, out.data());
+  const FieldGeometry g{log_p_padded_.data(),
+                        width_ + 2,
+                        static_cast<float>(width_ + 1),
+                        static_cast<float>(height_ + 1),
+                        origin_x_,
+                        origin_y_,
+                        resolution_};
+  likelihood_field_sums(g, x.data(), y.data(), theta.data(), out.size(), scaled_x_.data(),
+                        scaled_y_.data(), nb, kLogScale, out.data());
 }
 
 void MeasurementModel::map_correlation(std::span<const double> x, std::span<const double> y,
-                                       std::span<const double> theta, std::span<const BeamEndpoint> beams,
-                                       float laser_x, float laser_y, std::span<double> out) const noexcept {
+                                       std::span<const double> theta,
+                                       std::span<const BeamEndpoint> beams, float laser_x,
+                                       float laser_y, std::span<double> out) const noexcept {
   const float inv_res = static_cast<float>(1.0 / resolution_);
   const int free_samples = config_.free_samples_per_beam;
   const std::size_t n = out.size();
@@ -178,7 +201,8 @@ void MeasurementModel::map_correlation(std::span<const double> x, std::span<cons
   const float fw = static_cast<float>(width_), fh = static_cast<float>(height_);
   auto occupancy_at = [&](float px, float py) -> double {
     if (px >= 0.0f && py >= 0.0f && px < fw && py < fh) {  // truncation == floor here
-      return occupancy_[static_cast<std::size_t>(py) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(px)];
+      return occupancy_[static_cast<std::size_t>(py) * static_cast<std::size_t>(width_) +
+                        static_cast<std::size_t>(px)];
     }
     return 0.5;
   };

@@ -8,12 +8,15 @@ OdometryDelta decompose_odometry(const Pose2& from, const Pose2& to) noexcept {
   OdometryDelta d;
   const double dx = to.x - from.x, dy = to.y - from.y;
   d.trans = std::hypot(dx, dy);  // eq. 5.34
-  d.rot1 = d.trans < kMinTranslationForRot1 ? 0.0 : wrap_angle(std::atan2(dy, dx) - from.theta);  // eq. 5.33
-  d.rot2 = wrap_angle(to.theta - from.theta - d.rot1);  // eq. 5.35
+  d.rot1 = d.trans < kMinTranslationForRot1
+               ? 0.0
+               : wrap_angle(std::atan2(dy, dx) - from.theta);  // eq. 5.33
+  d.rot2 = wrap_angle(to.theta - from.theta - d.rot1);         // eq. 5.35
   return d;
 }
 
-OdometryDeltaVariance odometry_delta_variance(const OdometryDelta& d, const OdometryMotionNoise& n) noexcept {
+OdometryDeltaVariance odometry_delta_variance(const OdometryDelta& d,
+                                              const OdometryMotionNoise& n) noexcept {
   // A robot backing up has rot1 ~ +-pi; the noise should scale with the small turn it really made
   // (the same treatment as ROS amcl's odometry model), so use the smaller of rot and rot - pi.
   constexpr double kPi = 3.14159265358979323846;

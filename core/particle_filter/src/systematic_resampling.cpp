@@ -4,7 +4,8 @@
 
 namespace sextant::particle_filter {
 
-bool systematic_resample(std::span<const double> weights, double u0, std::span<std::size_t> out) noexcept {
+bool systematic_resample(std::span<const double> weights, double u0,
+                         std::span<std::size_t> out) noexcept {
   if (weights.empty() || out.empty()) return false;
   double total = 0.0;
   for (double w : weights) total += w;

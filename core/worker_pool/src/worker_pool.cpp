@@ -49,7 +49,8 @@ void WorkerPool::run(Job job, void* context) {
   generation_.notify_all();
   job(context, 0, threads_);
   if (spin_until([this] { return pending_.load(std::memory_order_acquire) == 0; })) return;
-  for (int p = pending_.load(std::memory_order_acquire); p != 0; p = pending_.load(std::memory_order_acquire))
+  for (int p = pending_.load(std::memory_order_acquire); p != 0;
+       p = pending_.load(std::memory_order_acquire))
     pending_.wait(p, std::memory_order_acquire);
 }
 

@@ -44,7 +44,7 @@ struct Config {
   std::string pose_out = "ICP_POSE";
   std::string pose3d_out = "ICP_POSE_3D";
   std::string odometry_out = "ICP_ODOMETRY";  // 2D: the integrated pose as odometry2d_t
-  std::string odom_frame = "odom";  // frame of the integrated pose
+  std::string odom_frame = "odom";            // frame of the integrated pose
   std::string child_frame =
       "base_link";        // 2D: frame whose pose ICP_POSE is (3D: the cloud's frame)
   double sensor_x = 0.0;  // 2D: laser pose in child_frame [m, m, rad]; simulator default 0
@@ -82,7 +82,8 @@ struct Config {
     if (odometry_out == motion_out || odometry_out == pose_out || odometry_out == pose3d_out)
       return "odometry_out: must differ from motion_out, pose_out and pose3d_out";
     if (mode == "2d" && (odometry_out == odom_in || odometry_out == scan_in))
-      return "odometry_out: must differ from odom_in and scan_in (it would feed the daemon its own output)";
+      return "odometry_out: must differ from odom_in and scan_in (it would feed the daemon its own "
+             "output)";
     if (!std::isfinite(sensor_x) || !std::isfinite(sensor_y) || !std::isfinite(sensor_yaw))
       return "sensor_x: not finite";
     return core_config().validate();
@@ -271,7 +272,7 @@ int main(int argc, char** argv) {
   sextant::odometry2d_t odom_out{};
   odom_out.frame = cfg.odom_frame;
   odom_out.child_frame = cfg.child_frame;
-  io::PoseCovariance2 pose_cov;             // of the integrated 2D pose (sensor frame)
+  io::PoseCovariance2 pose_cov;  // of the integrated 2D pose (sensor frame)
   Eigen::Isometry2d prev_pose2 = Eigen::Isometry2d::Identity();  // odom_T_base at the last scan
   sextant::pose3d_t pose3{};
   pose3.frame = cfg.odom_frame;

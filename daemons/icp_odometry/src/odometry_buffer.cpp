@@ -7,7 +7,8 @@
 namespace sextant::icp_odometry {
 
 OdometryBuffer::OdometryBuffer(std::size_t capacity, std::int64_t min_baseline)
-    : ring_(std::max<std::size_t>(capacity, 2)), min_baseline_(std::max<std::int64_t>(min_baseline, 0)) {}
+    : ring_(std::max<std::size_t>(capacity, 2)),
+      min_baseline_(std::max<std::int64_t>(min_baseline, 0)) {}
 
 std::int64_t OdometryBuffer::newest_utime() const noexcept {
   return size_ == 0 ? 0 : ring_[(head_ + size_ - 1) % ring_.size()].utime;
@@ -37,7 +38,8 @@ StampedPose2 blend(const StampedPose2& a, const StampedPose2& b, std::int64_t ut
   return out;
 }
 
-OdometryLookup OdometryBuffer::at(std::int64_t utime, std::int64_t max_extrapolation, StampedPose2& out) const {
+OdometryLookup OdometryBuffer::at(std::int64_t utime, std::int64_t max_extrapolation,
+                                  StampedPose2& out) const {
   if (size_ == 0) return OdometryLookup::kEmpty;
   const StampedPose2& newest = get(size_ - 1);
   if (utime == newest.utime) {

@@ -109,9 +109,9 @@ Eigen::Matrix3d PoseCovariance2::in_frame(const Eigen::Isometry2d& frame_T_base,
   return 0.5 * (c + c.transpose());
 }
 
-void fill_odometry2d(const Eigen::Isometry2d& frame_T_base, const Eigen::Isometry2d& previous_T_base,
-                     double dt_s, const Eigen::Matrix3d& cov, std::int64_t utime,
-                     sextant::odometry2d_t& out) {
+void fill_odometry2d(const Eigen::Isometry2d& frame_T_base,
+                     const Eigen::Isometry2d& previous_T_base, double dt_s,
+                     const Eigen::Matrix3d& cov, std::int64_t utime, sextant::odometry2d_t& out) {
   out.utime = utime;
   out.x = frame_T_base.translation().x();
   out.y = frame_T_base.translation().y();
@@ -126,7 +126,9 @@ void fill_odometry2d(const Eigen::Isometry2d& frame_T_base, const Eigen::Isometr
   for (int i = 0; i < 9; ++i) out.cov[i] = cov(i / 3, i % 3);
 }
 
-template void fill_registration<2>(const lo::OdometryResult<2>&, std::int8_t, std::int64_t, std::int64_t, Msg&);
-template void fill_registration<3>(const lo::OdometryResult<3>&, std::int8_t, std::int64_t, std::int64_t, Msg&);
+template void fill_registration<2>(const lo::OdometryResult<2>&, std::int8_t, std::int64_t,
+                                   std::int64_t, Msg&);
+template void fill_registration<3>(const lo::OdometryResult<3>&, std::int8_t, std::int64_t,
+                                   std::int64_t, Msg&);
 
 }  // namespace sextant::icp_odometry

@@ -13,7 +13,8 @@ bool beam_usable(float r, float range_min, float range_max) {
 
 // Two passes: count the usable items, then keep every stride-th so that at most cap remain.
 template <class Usable, class Emit>
-ConversionCounts decimate(std::size_t n, std::size_t cap, Usable usable, Emit emit, ConversionCounts c) {
+ConversionCounts decimate(std::size_t n, std::size_t cap, Usable usable, Emit emit,
+                          ConversionCounts c) {
   std::size_t n_usable = 0;
   for (std::size_t i = 0; i < n; ++i) n_usable += usable(i) ? 1 : 0;
   const std::size_t stride = cap == 0 ? 1 : (n_usable > cap ? (n_usable + cap - 1) / cap : 1);
@@ -29,12 +30,14 @@ ConversionCounts decimate(std::size_t n, std::size_t cap, Usable usable, Emit em
 }  // namespace
 
 bool laser_scan_header_ok(const sextant::laser_scan_t& s) {
-  return std::isfinite(s.angle_min) && std::isfinite(s.angle_increment) && s.angle_increment != 0.0f &&
-         std::isfinite(s.range_min) && s.range_min >= 0.0f && !std::isnan(s.range_max) && s.range_max > s.range_min &&
-         s.nranges >= 0 && static_cast<std::size_t>(s.nranges) <= s.ranges.size();
+  return std::isfinite(s.angle_min) && std::isfinite(s.angle_increment) &&
+         s.angle_increment != 0.0f && std::isfinite(s.range_min) && s.range_min >= 0.0f &&
+         !std::isnan(s.range_max) && s.range_max > s.range_min && s.nranges >= 0 &&
+         static_cast<std::size_t>(s.nranges) <= s.ranges.size();
 }
 
-ConversionCounts laser_scan_to_points(const sextant::laser_scan_t& s, std::span<Eigen::Vector2d> out) {
+ConversionCounts laser_scan_to_points(const sextant::laser_scan_t& s,
+                                      std::span<Eigen::Vector2d> out) {
   ConversionCounts c;
   // nranges, not ranges.size(): LCM 1.3's decode() skips the resize for a zero count, so a
   // reused message keeps the previous scan's ranges after an empty one.
@@ -42,28 +45,35 @@ ConversionCounts laser_scan_to_points(const sextant::laser_scan_t& s, std::span<
   for (std::size_t i = 0; i < n; ++i) {
     const float r = s.ranges[i];
     if (beam_usable(r, s.range_min, s.range_max)) continue;
-    if (std::isfinite(r) && r >= s.range_max) ++c.max_range;
-    else if (!(std::isinf(r) && r > 0.0f && std::isinf(s.range_max))) ++c.invalid;
-    else ++c.max_range;  // +Inf with an unbounded sensor: no return
+    if (std::isfinite(r) && r >= s.range_max)
+      ++c.max_range;
+    else if (!(std::isinf(r) && r > 0.0f && std::isinf(s.range_max)))
+      ++c.invalid;
+    else
+      ++c.max_range;  // +Inf with an unbounded sensor: no return
   }
   return decimate(
-      n, out.size(), [&](std::size_t i) { return beam_usable(s.ranges[i], s.range_min, s.range_max); },
+      n, out.size(),
+      [&](std::size_t i) { return beam_usable(s.ranges[i], s.range_min, s.range_max); },
       [&](std::size_t i, std::size_t k) {
-        const double a = static_cast<double>(s.angle_min) + static_cast<double>(i) * static_cast<double>(s.angle_increment);
+        const double a = static_cast<double>(s.angle_min) +
+                         static_cast<double>(i) * static_cast<double>(s.angle_increment);
         const double r = s.ranges[i];
         out[k] = Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
       },
       c);
 }
 
-ConversionCounts point_cloud_to_points(const sextant::point_cloud_t& cloud, std::span<Eigen::Vector3d> out) {
+ConversionCounts point_cloud_to_points(const sextant::point_cloud_t& cloud,
+                                       std::span<Eigen::Vector3d> out) {
   ConversionCounts c;
   auto finite = [&](std::size_t i) {
     const auto& p = cloud.points[i];
     return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]);
   };
   // npoints, not points.size() (see above).
-  const std::size_t n = static_cast<std::size_t>(std::max(0, std::min<std::int32_t>(cloud.npoints, static_cast<std::int32_t>(cloud.points.size()))));
+  const std::size_t n = static_cast<std::size_t>(std::max(
+      0, std::min<std::int32_t>(cloud.npoints, static_cast<std::int32_t>(cloud.points.size()))));
   for (std::size_t i = 0; i < n; ++i) c.invalid += finite(i) ? 0 : 1;
   return decimate(
       n, out.size(), finite,

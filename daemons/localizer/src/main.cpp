@@ -15,26 +15,25 @@
 // Bad input is dropped and counted: non-finite or implausible odometry (odometry_gate.hpp; a
 // jump that persists re-bases the odometry), scans with unusable geometry, and an estimate that
 // is not finite is never published.
-#include <sextant/laser_scan_t.hpp>
-#include <sextant/occupancy_grid_t.hpp>
-#include <sextant/odometry2d_t.hpp>
-#include <sextant/particle_set_t.hpp>
-#include <sextant/pose2d_t.hpp>
-#include <sextant/runtime/daemon.hpp>
-
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <exception>
 #include <memory>
+#include <sextant/laser_scan_t.hpp>
+#include <sextant/occupancy_grid_t.hpp>
+#include <sextant/odometry2d_t.hpp>
+#include <sextant/particle_set_t.hpp>
+#include <sextant/pose2d_t.hpp>
+#include <sextant/runtime/daemon.hpp>
 #include <string>
 #include <vector>
 
+#include "sextant/io/ros_map.hpp"
 #include "sextant/localizer/localizer_config.hpp"
 #include "sextant/localizer/message_conversion.hpp"
 #include "sextant/localizer/tile_assembler.hpp"
-#include "sextant/io/ros_map.hpp"
 #include "sextant/particle_filter/odometry_buffer.hpp"
 
 namespace pf = sextant::particle_filter;
@@ -44,15 +43,17 @@ using Status = sextant::daemon_status_t;
 
 namespace {
 struct Counters {
-  long odometry = 0, odometry_nonfinite = 0, odometry_backwards = 0, odometry_implausible = 0, odometry_rebased = 0;
-  long scans = 0, scans_before_start = 0, scans_no_map = 0, scans_rejected = 0, scans_no_beams = 0, no_motion = 0;
+  long odometry = 0, odometry_nonfinite = 0, odometry_backwards = 0, odometry_implausible = 0,
+       odometry_rebased = 0;
+  long scans = 0, scans_before_start = 0, scans_no_map = 0, scans_rejected = 0, scans_no_beams = 0,
+       no_motion = 0;
   long scans_bad_geometry = 0, estimates_nonfinite = 0, global_requests = 0, scans_waited = 0;
   long scans_wait_overflow = 0, scans_wait_expired = 0, scans_wait_flushed = 0;
   long initial_poses = 0, initial_poses_bad = 0, map_builds = 0, map_build_errors = 0;
   [[nodiscard]] long drops(const lz::TileAssemblerCounters& t) const {
-    return odometry_nonfinite + odometry_backwards + odometry_implausible + scans_no_map + scans_rejected +
-           scans_no_beams + scans_bad_geometry + estimates_nonfinite + initial_poses_bad + map_build_errors +
-           static_cast<long>(t.tiles_rejected);
+    return odometry_nonfinite + odometry_backwards + odometry_implausible + scans_no_map +
+           scans_rejected + scans_no_beams + scans_bad_geometry + estimates_nonfinite +
+           initial_poses_bad + map_build_errors + static_cast<long>(t.tiles_rejected);
   }
 };
 
@@ -66,7 +67,10 @@ struct OdometryRing {
     const std::size_t i = (head + count) % kSize;
     utime[i] = t;
     pose[i] = p;
-    if (count < kSize) ++count; else head = (head + 1) % kSize;
+    if (count < kSize)
+      ++count;
+    else
+      head = (head + 1) % kSize;
   }
 };
 
@@ -83,8 +87,10 @@ int main(int argc, char** argv) {
   lz::add_localizer_params(params, cfg);
   rt::Daemon daemon("localizer", params);
   daemon.set_description(
-      "Particle-filter localization on a known grid map (--map YAML, or MAP_GRID tiles): odometry + laser in,\n"
-      "pose with covariance out (POSE_ESTIMATE), particles at a low rate (PARTICLES), status (RUNNING = localized).");
+      "Particle-filter localization on a known grid map (--map YAML, or MAP_GRID tiles): odometry "
+      "+ laser in,\n"
+      "pose with covariance out (POSE_ESTIMATE), particles at a low rate (PARTICLES), status "
+      "(RUNNING = localized).");
 
   std::unique_ptr<pf::ParticleFilter> filter;
   // Loaded inside validation so that a bad map file is a configuration error (exit 2, message
@@ -95,10 +101,13 @@ int main(int argc, char** argv) {
     sextant::map_io::GridMap map;
     if (std::string e = sextant::map_io::read_ros_map(cfg.map, map); !e.empty()) return "map: " + e;
     if (static_cast<std::int64_t>(map.cells.size()) > cfg.map_max_cells)
-      return "map: " + cfg.map + ": " + std::to_string(map.width) + " x " + std::to_string(map.height) +
+      return "map: " + cfg.map + ": " + std::to_string(map.width) + " x " +
+             std::to_string(map.height) +
              " cells exceed map_max_cells = " + std::to_string(cfg.map_max_cells);
-    if (std::abs(map.origin_yaw) > 1e-9) return "map: " + cfg.map + ": field 'origin': yaw must be 0 (rotated maps are not supported)";
-    const pf::GridView view{map.width, map.height, map.resolution, map.origin_x, map.origin_y, map.cells.data()};
+    if (std::abs(map.origin_yaw) > 1e-9)
+      return "map: " + cfg.map + ": field 'origin': yaw must be 0 (rotated maps are not supported)";
+    const pf::GridView view{map.width,    map.height,   map.resolution,
+                            map.origin_x, map.origin_y, map.cells.data()};
     try {
       filter = std::make_unique<pf::ParticleFilter>(cfg.filter_config(), view);
     } catch (const std::exception& e) {
@@ -125,14 +134,22 @@ int main(int argc, char** argv) {
   long cpu_updates = 0;
 
   auto initialise = [&](pf::ParticleFilter& f) {
-    if (pending_initial) f.init_gaussian(pending_pose, pending_cov);
-    else if (pending_global || cfg.init == "global") f.init_global();
-    else f.init_gaussian({cfg.init_x, cfg.init_y, pf::wrap_angle(cfg.init_theta)}, cfg.init_covariance());
+    if (pending_initial)
+      f.init_gaussian(pending_pose, pending_cov);
+    else if (pending_global || cfg.init == "global")
+      f.init_global();
+    else
+      f.init_gaussian({cfg.init_x, cfg.init_y, pf::wrap_angle(cfg.init_theta)},
+                      cfg.init_covariance());
     pending_initial = false;
     pending_global = false;
   };
-  auto localized = [&] { return filter && estimate_finite && !awaiting_update && filter->estimate().localized; };
-  auto update_state = [&] { daemon.set_state(localized() ? Status::STATE_RUNNING : Status::STATE_DEGRADED); };
+  auto localized = [&] {
+    return filter && estimate_finite && !awaiting_update && filter->estimate().localized;
+  };
+  auto update_state = [&] {
+    daemon.set_state(localized() ? Status::STATE_RUNNING : Status::STATE_DEGRADED);
+  };
   if (filter) initialise(*filter);
   update_state();
 
@@ -154,8 +171,9 @@ int main(int argc, char** argv) {
     if (localized() && !pending_initial && !pending_global) {
       // Carried to the newest odometry; the covariance floor keeps the Cholesky factor defined.
       const pf::Pose2 p = filter->pose_at(last_odometry_utime);
-      const Eigen::Matrix3d c = filter->estimate().covariance +
-                                Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal().toDenseMatrix();
+      const Eigen::Matrix3d c =
+          filter->estimate().covariance +
+          Eigen::Vector3d(0.02 * 0.02, 0.02 * 0.02, 0.01 * 0.01).asDiagonal().toDenseMatrix();
       next->init_gaussian(p, c);
     } else {
       initialise(*next);
@@ -181,7 +199,10 @@ int main(int argc, char** argv) {
 
   // One scan through the filter: update, then the estimate at the scan's time.
   auto process_scan = [&](const sextant::laser_scan_t& m) -> rt::Outcome {
-    if (!filter) { ++n.scans_no_map; return rt::Outcome::kDropped; }
+    if (!filter) {
+      ++n.scans_no_map;
+      return rt::Outcome::kDropped;
+    }
     if (const char* why = lz::scan_geometry_problem(m); why != nullptr) {
       ++n.scans_bad_geometry;
       daemon.report_error(why);
@@ -196,7 +217,8 @@ int main(int argc, char** argv) {
       cpu_max = dt > cpu_max ? dt : cpu_max;
       ++cpu_updates;
     }
-    if (r == pf::UpdateResult::kRejected) {  // oversize, time going backwards, no odometry (the core's Stats say which)
+    if (r == pf::UpdateResult::kRejected) {  // oversize, time going backwards, no odometry (the
+                                             // core's Stats say which)
       ++n.scans_rejected;
       return rt::Outcome::kDropped;
     }
@@ -220,7 +242,10 @@ int main(int argc, char** argv) {
       map_to_odom_pub.publish(map_to_odom_msg);
     }
     update_state();
-    if (r == pf::UpdateResult::kMotionOnly) { ++n.scans_no_beams; return rt::Outcome::kDropped; }
+    if (r == pf::UpdateResult::kMotionOnly) {
+      ++n.scans_no_beams;
+      return rt::Outcome::kDropped;
+    }
     return rt::Outcome::kProcessed;
   };
 
@@ -233,8 +258,8 @@ int main(int argc, char** argv) {
     sextant::laser_scan_t scan;
     std::int64_t held_at = 0;  // daemon time when it began to wait [us]
   };
-  std::vector<WaitingScan> waiting(cfg.scan_wait_for_odometry ? static_cast<std::size_t>(cfg.scan_wait_max_scans)
-                                                              : 0);
+  std::vector<WaitingScan> waiting(
+      cfg.scan_wait_for_odometry ? static_cast<std::size_t>(cfg.scan_wait_max_scans) : 0);
   for (WaitingScan& w : waiting) w.scan.ranges.reserve(max_ranges);
   const auto max_wait_us = static_cast<std::int64_t>(cfg.scan_wait_max_s * 1e6);
   std::size_t waiting_head = 0, waiting_count = 0;
@@ -266,34 +291,44 @@ int main(int argc, char** argv) {
   // Scans that waited scan_wait_max_s go with the odometry there is (a producer that stopped);
   // so do scans held before the daemon clock stepped back (live: the wall clock was set back).
   auto use_expired_waiting = [&](std::int64_t now) {
-    while (waiting_count > 0 &&
-           (now - waiting[waiting_head].held_at >= max_wait_us || now < waiting[waiting_head].held_at)) {
+    while (waiting_count > 0 && (now - waiting[waiting_head].held_at >= max_wait_us ||
+                                 now < waiting[waiting_head].held_at)) {
       ++n.scans_wait_expired;
       use_oldest_waiting();
     }
   };
   if (!waiting.empty()) daemon.every(0.1, [&](std::int64_t now) { use_expired_waiting(now); });
 
-  daemon.subscribe<sextant::odometry2d_t>(cfg.odom_in, [&](const sextant::odometry2d_t& m) -> rt::Outcome {
-    ++n.odometry;
-    const pf::Pose2 p{m.x, m.y, m.theta};
-    if (!p.finite()) { ++n.odometry_nonfinite; return rt::Outcome::kDropped; }
-    if (have_odometry && m.utime <= last_odometry_utime) { ++n.odometry_backwards; return rt::Outcome::kDropped; }
-    pf::Pose2 corrected;
-    const lz::GateResult g = gate.check(m.utime, p, corrected);
-    if (g == lz::GateResult::kRejected) { ++n.odometry_implausible; return rt::Outcome::kDropped; }
-    if (g == lz::GateResult::kRebased) {
-      ++n.odometry_rebased;
-      raw_odometry.clear();  // no interpolation across the jump
-    }
-    have_odometry = true;
-    last_odometry_utime = m.utime;
-    raw_odometry.push(m.utime, p);
-    recent_odometry.push(m.utime, corrected);
-    if (filter) filter->add_odometry(m.utime, corrected);
-    use_waiting_until(m.utime);  // the scans this odometry brackets now
-    return rt::Outcome::kProcessed;
-  });
+  daemon.subscribe<sextant::odometry2d_t>(
+      cfg.odom_in, [&](const sextant::odometry2d_t& m) -> rt::Outcome {
+        ++n.odometry;
+        const pf::Pose2 p{m.x, m.y, m.theta};
+        if (!p.finite()) {
+          ++n.odometry_nonfinite;
+          return rt::Outcome::kDropped;
+        }
+        if (have_odometry && m.utime <= last_odometry_utime) {
+          ++n.odometry_backwards;
+          return rt::Outcome::kDropped;
+        }
+        pf::Pose2 corrected;
+        const lz::GateResult g = gate.check(m.utime, p, corrected);
+        if (g == lz::GateResult::kRejected) {
+          ++n.odometry_implausible;
+          return rt::Outcome::kDropped;
+        }
+        if (g == lz::GateResult::kRebased) {
+          ++n.odometry_rebased;
+          raw_odometry.clear();  // no interpolation across the jump
+        }
+        have_odometry = true;
+        last_odometry_utime = m.utime;
+        raw_odometry.push(m.utime, p);
+        recent_odometry.push(m.utime, corrected);
+        if (filter) filter->add_odometry(m.utime, corrected);
+        use_waiting_until(m.utime);  // the scans this odometry brackets now
+        return rt::Outcome::kProcessed;
+      });
 
   // A clock step the runtime confirmed (runtime/time_guard.hpp) on the odometry or the scans:
   // nothing of the old time base may be interpolated into the new one.
@@ -307,78 +342,89 @@ int main(int argc, char** argv) {
     if (filter) filter->reset_time_base();
   });
 
-  daemon.subscribe<sextant::laser_scan_t>(cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
-    ++n.scans;
-    if (m.utime < cfg.start_utime) { ++n.scans_before_start; return rt::Outcome::kProcessed; }
-    if (waiting.empty()) return process_scan(m);
-    // A scan the filter would drop (no map yet, bad geometry, oversize) is dropped now and does
-    // not disturb the waiting ones.
-    if (!filter || m.ranges.size() > max_ranges || lz::scan_geometry_problem(m) != nullptr) return process_scan(m);
-    use_expired_waiting(daemon.now_utime());
-    // A scan waits behind the ones already waiting (scans are used in order) or when it is newer
-    // than the newest odometry.
-    if (waiting_count > 0 || !have_odometry || m.utime > last_odometry_utime) {
-      if (waiting_count == waiting.size()) {  // full: the oldest goes with the odometry there is
-        ++n.scans_wait_overflow;
-        use_oldest_waiting();
-      }
-      hold(m);
-      ++n.scans_waited;
-      return rt::Outcome::kProcessed;
-    }
-    return process_scan(m);
-  });
+  daemon.subscribe<sextant::laser_scan_t>(
+      cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
+        ++n.scans;
+        if (m.utime < cfg.start_utime) {
+          ++n.scans_before_start;
+          return rt::Outcome::kProcessed;
+        }
+        if (waiting.empty()) return process_scan(m);
+        // A scan the filter would drop (no map yet, bad geometry, oversize) is dropped now and does
+        // not disturb the waiting ones.
+        if (!filter || m.ranges.size() > max_ranges || lz::scan_geometry_problem(m) != nullptr)
+          return process_scan(m);
+        use_expired_waiting(daemon.now_utime());
+        // A scan waits behind the ones already waiting (scans are used in order) or when it is
+        // newer than the newest odometry.
+        if (waiting_count > 0 || !have_odometry || m.utime > last_odometry_utime) {
+          if (waiting_count ==
+              waiting.size()) {  // full: the oldest goes with the odometry there is
+            ++n.scans_wait_overflow;
+            use_oldest_waiting();
+          }
+          hold(m);
+          ++n.scans_waited;
+          return rt::Outcome::kProcessed;
+        }
+        return process_scan(m);
+      });
 
-  daemon.subscribe<sextant::pose2d_t>(cfg.initial_pose_in, [&](const sextant::pose2d_t& m) -> rt::Outcome {
-    pf::Pose2 p;
-    Eigen::Matrix3d c;
-    if ((!m.frame.empty() && m.frame != cfg.map_frame) || !lz::initial_pose(m, cfg.init_covariance(), p, c)) {
-      ++n.initial_poses_bad;
-      daemon.report_error("INITIAL_POSE rejected: frame not map_frame, non-finite pose or covariance not SPD");
-      return rt::Outcome::kDropped;
-    }
-    ++n.initial_poses;
-    if (filter) {
-      filter->init_gaussian(p, c);
-      estimate_finite = true;
-      update_state();
-    } else {
-      pending_global = false;
-      pending_initial = true;
-      pending_pose = p;
-      pending_cov = c;
-    }
-    return rt::Outcome::kProcessed;
-  });
+  daemon.subscribe<sextant::pose2d_t>(
+      cfg.initial_pose_in, [&](const sextant::pose2d_t& m) -> rt::Outcome {
+        pf::Pose2 p;
+        Eigen::Matrix3d c;
+        if ((!m.frame.empty() && m.frame != cfg.map_frame) ||
+            !lz::initial_pose(m, cfg.init_covariance(), p, c)) {
+          ++n.initial_poses_bad;
+          daemon.report_error(
+              "INITIAL_POSE rejected: frame not map_frame, non-finite pose or covariance not SPD");
+          return rt::Outcome::kDropped;
+        }
+        ++n.initial_poses;
+        if (filter) {
+          filter->init_gaussian(p, c);
+          estimate_finite = true;
+          update_state();
+        } else {
+          pending_global = false;
+          pending_initial = true;
+          pending_pose = p;
+          pending_cov = c;
+        }
+        return rt::Outcome::kProcessed;
+      });
 
-  daemon.subscribe<sextant::pose2d_t>(cfg.global_localization_in, [&](const sextant::pose2d_t&) -> rt::Outcome {
-    ++n.global_requests;
-    if (filter) {
-      filter->init_global();
-      estimate_finite = true;
-      awaiting_update = true;
-      update_state();
-    } else {
-      pending_global = true;
-      pending_initial = false;
-    }
-    return rt::Outcome::kProcessed;
-  });
+  daemon.subscribe<sextant::pose2d_t>(cfg.global_localization_in,
+                                      [&](const sextant::pose2d_t&) -> rt::Outcome {
+                                        ++n.global_requests;
+                                        if (filter) {
+                                          filter->init_global();
+                                          estimate_finite = true;
+                                          awaiting_update = true;
+                                          update_state();
+                                        } else {
+                                          pending_global = true;
+                                          pending_initial = false;
+                                        }
+                                        return rt::Outcome::kProcessed;
+                                      });
 
   std::unique_ptr<lz::TileAssembler> tiles;
   if (cfg.map.empty()) {
     tiles = std::make_unique<lz::TileAssembler>(cfg.map_max_cells, cfg.map_max_tiles);
-    daemon.subscribe<sextant::occupancy_grid_t>(cfg.map_in, [&](const sextant::occupancy_grid_t& m) -> rt::Outcome {
-      switch (tiles->add(m)) {
-        case lz::TileResult::kRejected:
-          daemon.report_error(tiles->error());
-          return rt::Outcome::kDropped;
-        case lz::TileResult::kComplete:
-          return rebuild(tiles->view()) ? rt::Outcome::kProcessed : rt::Outcome::kDropped;
-        default:
-          return rt::Outcome::kProcessed;
-      }
-    });
+    daemon.subscribe<sextant::occupancy_grid_t>(
+        cfg.map_in, [&](const sextant::occupancy_grid_t& m) -> rt::Outcome {
+          switch (tiles->add(m)) {
+            case lz::TileResult::kRejected:
+              daemon.report_error(tiles->error());
+              return rt::Outcome::kDropped;
+            case lz::TileResult::kComplete:
+              return rebuild(tiles->view()) ? rt::Outcome::kProcessed : rt::Outcome::kDropped;
+            default:
+              return rt::Outcome::kProcessed;
+          }
+        });
   }
 
   daemon.every(cfg.particles_period, [&](std::int64_t now) {
@@ -421,14 +467,17 @@ int main(int argc, char** argv) {
         n.global_requests, e.modes, e.top_modes[0].weight, e.top_modes[1].weight,
         e.top_modes[0].pose.x, e.top_modes[0].pose.y, e.top_modes[0].pose.theta,
         e.top_modes[1].pose.x, e.top_modes[1].pose.y, e.top_modes[1].pose.theta, e.inlier_fraction,
-        n.scans_waited, waiting_count, n.scans_wait_overflow, n.scans_wait_expired, n.scans_wait_flushed);
+        n.scans_waited, waiting_count, n.scans_wait_overflow, n.scans_wait_expired,
+        n.scans_wait_flushed);
     d.append(buf);
   });
   daemon.on_shutdown([&] {
     use_all_waiting();  // the last scans of a log whose odometry ended before them
     // CPU figures go to stderr only: lockstep outputs must not depend on the machine.
-    std::fprintf(stderr, "localizer: %ld filter updates, CPU per update mean %.3f ms, max %.3f ms\n", cpu_updates,
-                 cpu_updates > 0 ? 1e3 * cpu_total / static_cast<double>(cpu_updates) : 0.0, 1e3 * cpu_max);
+    std::fprintf(
+        stderr, "localizer: %ld filter updates, CPU per update mean %.3f ms, max %.3f ms\n",
+        cpu_updates, cpu_updates > 0 ? 1e3 * cpu_total / static_cast<double>(cpu_updates) : 0.0,
+        1e3 * cpu_max);
   });
   return daemon.run();
 }

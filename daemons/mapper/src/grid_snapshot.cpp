@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-
 #include <sextant/io/map_crop.hpp>
 #include <sextant/io/png_render.hpp>
 #include <sextant/io/ros_map.hpp>
@@ -63,7 +62,8 @@ std::string restore_grid_cells(const map_io::GridMap& m, const std::string& name
       // Percent back to log-odds (1% steps; 0 and 100 map to the clamping bounds).
       const double p = std::clamp(v / 100.0, 1e-4, 1.0 - 1e-4);
       const double l = std::log(p / (1.0 - p)) * occupancy_grid::kLogOddsScale;
-      grid.set_raw_log_odds(col, row, static_cast<std::int16_t>(std::lround(std::clamp(l, -30000.0, 30000.0))));
+      grid.set_raw_log_odds(
+          col, row, static_cast<std::int16_t>(std::lround(std::clamp(l, -30000.0, 30000.0))));
     }
   return "";
 }

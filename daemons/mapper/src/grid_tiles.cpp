@@ -12,7 +12,8 @@ GridTiler::GridTiler(int width, int height, int tile_side)
   raw_.resize(static_cast<std::size_t>(side_) * static_cast<std::size_t>(side_));
 }
 
-std::size_t GridTiler::publish(const std::vector<std::int8_t>& cells, sextant::occupancy_grid_t& msg,
+std::size_t GridTiler::publish(const std::vector<std::int8_t>& cells,
+                               sextant::occupancy_grid_t& msg,
                                const std::function<void(const sextant::occupancy_grid_t&)>& out) {
   const int tx = (width_ + side_ - 1) / side_;
   const int ty = (height_ + side_ - 1) / side_;
@@ -28,7 +29,8 @@ std::size_t GridTiler::publish(const std::vector<std::int8_t>& cells, sextant::o
       bool all_unknown = true;
       for (int r = 0; r < h; ++r) {
         const std::int8_t* src = cells.data() + static_cast<std::size_t>(r0 + r) * width_ + c0;
-        std::memcpy(raw_.data() + static_cast<std::size_t>(r) * w, src, static_cast<std::size_t>(w));
+        std::memcpy(raw_.data() + static_cast<std::size_t>(r) * w, src,
+                    static_cast<std::size_t>(w));
         for (int c = 0; c < w && all_unknown; ++c) all_unknown = src[c] == -1;
       }
       const uLong n = static_cast<uLong>(w) * static_cast<uLong>(h);
@@ -37,8 +39,10 @@ std::size_t GridTiler::publish(const std::vector<std::int8_t>& cells, sextant::o
         if (unknown_tile_.empty()) {
           uLongf d = compressBound(n);
           unknown_tile_.resize(d);
-          if (compress2(unknown_tile_.data(), &d, raw_.data(), n, Z_BEST_SPEED) != Z_OK) unknown_tile_.clear();
-          else unknown_tile_.resize(d);
+          if (compress2(unknown_tile_.data(), &d, raw_.data(), n, Z_BEST_SPEED) != Z_OK)
+            unknown_tile_.clear();
+          else
+            unknown_tile_.resize(d);
         }
         if (!unknown_tile_.empty()) {
           msg.data.assign(unknown_tile_.begin(), unknown_tile_.end());

@@ -23,8 +23,8 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
-#include <sextant/laser_scan_t.hpp>
 #include <sextant/io/atomic_file.hpp>
+#include <sextant/laser_scan_t.hpp>
 #include <sextant/occupancy_grid_t.hpp>
 #include <sextant/octomap_t.hpp>
 #include <sextant/point_cloud_t.hpp>
@@ -50,27 +50,27 @@ namespace rt = sextant::runtime;
 
 namespace {
 struct Config {
-  std::string scan_in = "LIDAR_FRONT";     // log player's front laser channel
-  std::string pose_in = "POSE_RECORDED";   // log player's recorded (laser) pose channel
+  std::string scan_in = "LIDAR_FRONT";    // log player's front laser channel
+  std::string pose_in = "POSE_RECORDED";  // log player's recorded (laser) pose channel
   std::string grid_out = "MAP_GRID";
-  std::string traversal = "bresenham4";    // GridConfig's default; or "bresenham" / "dda"
-  double max_pose_gap = 0.25;              // [s] scan-to-pose time tolerance (CARMEN scans ~5 Hz)
-  int pending_scans = 16;                  // scans waiting for a newer pose
-  double publish_period = 10.0;            // [s] grid tiles (a 2000^2 map is ~0.1 s of CPU)
-  int tile_side = 256;                     // 256^2 = MAX_TILE_CELLS
-  std::string snapshot_dir;                // "" = no snapshots
-  double snapshot_period = 30.0;           // [s]
-  bool resume = true;                      // skip inputs already in the restored snapshot
+  std::string traversal = "bresenham4";  // GridConfig's default; or "bresenham" / "dda"
+  double max_pose_gap = 0.25;            // [s] scan-to-pose time tolerance (CARMEN scans ~5 Hz)
+  int pending_scans = 16;                // scans waiting for a newer pose
+  double publish_period = 10.0;          // [s] grid tiles (a 2000^2 map is ~0.1 s of CPU)
+  int tile_side = 256;                   // 256^2 = MAX_TILE_CELLS
+  std::string snapshot_dir;              // "" = no snapshots
+  double snapshot_period = 30.0;         // [s]
+  bool resume = true;                    // skip inputs already in the restored snapshot
   og::GridConfig grid;
   // 3D path.
-  std::string points_in = "POINTS";          // sextant-lidar3d-sim's cloud channel
-  std::string pose3d_in = "GROUND_TRUTH_3D"; // sextant-lidar3d-sim's sensor pose channel
+  std::string points_in = "POINTS";           // sextant-lidar3d-sim's cloud channel
+  std::string pose3d_in = "GROUND_TRUTH_3D";  // sextant-lidar3d-sim's sensor pose channel
   std::string octomap_out = "MAP_OCTOMAP";
-  std::string octree_mode = "exact";         // or "fast" (core/octree_mapping InsertMode)
-  double max_pose3d_gap = 0.25;              // [s] as max_pose_gap (the simulator sweeps at 10 Hz)
-  int pending_clouds = 4;                    // clouds waiting for a newer pose
-  double octomap_period = 30.0;              // [s] low rate: a building-size .bt is a few MB
-  int octomap_max_bytes = 16 << 20;          // larger trees are not sent (counted); snapshots still are
+  std::string octree_mode = "exact";  // or "fast" (core/octree_mapping InsertMode)
+  double max_pose3d_gap = 0.25;       // [s] as max_pose_gap (the simulator sweeps at 10 Hz)
+  int pending_clouds = 4;             // clouds waiting for a newer pose
+  double octomap_period = 30.0;       // [s] low rate: a building-size .bt is a few MB
+  int octomap_max_bytes = 16 << 20;   // larger trees are not sent (counted); snapshots still are
   om::OctreeConfig octree;
   std::string validate() const {
     if (scan_in == pose_in) return "pose_in: must differ from scan_in";
@@ -78,7 +78,8 @@ struct Config {
     if (traversal != "bresenham" && traversal != "bresenham4" && traversal != "dda")
       return "traversal: want bresenham, bresenham4 or dda";
     if (octree_mode != "exact" && octree_mode != "fast") return "octree_mode: want exact or fast";
-    if (tile_side * tile_side > sextant::occupancy_grid_t::MAX_TILE_CELLS) return "tile_side: tile exceeds MAX_TILE_CELLS";
+    if (tile_side * tile_side > sextant::occupancy_grid_t::MAX_TILE_CELLS)
+      return "tile_side: tile exceeds MAX_TILE_CELLS";
     if (std::string e = octree.validate(); !e.empty()) return "octree_" + e;
     if (!snapshot_dir.empty()) {
       std::error_code ec;
@@ -111,14 +112,16 @@ int main(int argc, char** argv) {
   int max_points = static_cast<int>(cfg.octree.max_points);
   rt::ParamTable p;
   p.add_channel("scan_in", "laser scans (sextant::laser_scan_t)", &cfg.scan_in);
-  p.add_channel("pose_in", "poses (sextant::pose2d_t) of the sensor, or of the robot with sensor_*", &cfg.pose_in);
+  p.add_channel("pose_in", "poses (sextant::pose2d_t) of the sensor, or of the robot with sensor_*",
+                &cfg.pose_in);
   p.add_channel("grid_out", "grid tiles (sextant::occupancy_grid_t)", &cfg.grid_out);
   p.add("resolution", "cell side [m]", &cfg.grid.resolution, 0.001, 10.0);
   p.add("origin_x", "lower-left corner of cell (0,0) [m]", &cfg.grid.origin_x, -1e6, 1e6);
   p.add("origin_y", "lower-left corner of cell (0,0) [m]", &cfg.grid.origin_y, -1e6, 1e6);
   p.add("width", "columns [cells]", &cfg.grid.width, 1, 1 << 20);
   p.add("height", "rows [cells]", &cfg.grid.height, 1, 1 << 20);
-  p.add("max_range", "beams longer: free up to it, no endpoint [m]", &cfg.grid.max_range, 0.01, 1000.0);
+  p.add("max_range", "beams longer: free up to it, no endpoint [m]", &cfg.grid.max_range, 0.01,
+        1000.0);
   p.add("no_return_free_range", "no-return readings mark free up to this; 0 ignores them [m]",
         &cfg.grid.no_return_free_range, 0.0, 1000.0);
   p.add("min_range", "readings below are invalid [m]", &cfg.grid.min_range, 0.0, 1000.0);
@@ -126,16 +129,21 @@ int main(int argc, char** argv) {
   p.add("prob_miss", "inverse sensor model, miss", &cfg.grid.prob_miss, 0.0, 0.5);
   p.add("clamp_min", "log-odds clamping, low probability", &cfg.grid.clamp_min, 0.0, 1.0);
   p.add("clamp_max", "log-odds clamping, high probability", &cfg.grid.clamp_max, 0.0, 1.0);
-  p.add("sensor_x", "sensor offset in the pose's child frame, forward [m]", &cfg.grid.sensor_x, -100.0, 100.0);
+  p.add("sensor_x", "sensor offset in the pose's child frame, forward [m]", &cfg.grid.sensor_x,
+        -100.0, 100.0);
   p.add("sensor_y", "sensor offset, left [m]", &cfg.grid.sensor_y, -100.0, 100.0);
   p.add("sensor_yaw", "sensor offset, yaw [rad]", &cfg.grid.sensor_yaw, -10.0, 10.0);
   p.add("max_beams", "largest scan accepted [beams]", &cfg.grid.max_beams, 1, 1 << 16);
-  p.add("traversal", "ray tracing: bresenham4 (4-connected, integer; OctoMap-consistent), bresenham (8-connected) or dda (exact)",
+  p.add("traversal",
+        "ray tracing: bresenham4 (4-connected, integer; OctoMap-consistent), bresenham "
+        "(8-connected) or dda (exact)",
         &cfg.traversal);
   p.add("grid_threads", "threads inserting one scan (bresenham4 only; 1 = this thread alone)",
         &cfg.grid.threads, 1, 4);
-  p.add("max_pose_gap", "scans farther than this from a pose are rejected [s]", &cfg.max_pose_gap, 0.0, 60.0);
-  p.add("pending_scans", "scans buffered while waiting for a newer pose", &cfg.pending_scans, 1, 1024);
+  p.add("max_pose_gap", "scans farther than this from a pose are rejected [s]", &cfg.max_pose_gap,
+        0.0, 60.0);
+  p.add("pending_scans", "scans buffered while waiting for a newer pose", &cfg.pending_scans, 1,
+        1024);
   p.add("publish_period", "grid publication period [s]", &cfg.publish_period, 0.05, 3600.0);
   p.add("tile_side", "tile side [cells]", &cfg.tile_side, 16, 256);
   p.add("snapshot_dir", "snapshot directory (\"\" = none); restored at start", &cfg.snapshot_dir);
@@ -146,17 +154,21 @@ int main(int argc, char** argv) {
   p.add_channel("octomap_out", "3D map (sextant::octomap_t, .bt payload)", &cfg.octomap_out);
   p.add("octree_mode", "3D insertion: exact (= insertPointCloud) or fast", &cfg.octree_mode);
   p.add("octree_resolution", "3D leaf size [m]", &cfg.octree.resolution, 0.001, 10.0);
-  p.add("octree_max_range", "3D max range, -1 = unlimited [m]", &cfg.octree.max_range, -1.0, 1000.0);
+  p.add("octree_max_range", "3D max range, -1 = unlimited [m]", &cfg.octree.max_range, -1.0,
+        1000.0);
   p.add("octree_prob_hit", "3D sensor model, hit", &cfg.octree.prob_hit, 0.5, 1.0);
   p.add("octree_prob_miss", "3D sensor model, miss", &cfg.octree.prob_miss, 0.0, 0.5);
   p.add("octree_clamp_min", "3D clamping, low probability", &cfg.octree.clamp_min, 0.0, 1.0);
   p.add("octree_clamp_max", "3D clamping, high probability", &cfg.octree.clamp_max, 0.0, 1.0);
   p.add("octree_threads", "threads computing 3D ray keys", &cfg.octree.threads, 1, 64);
   p.add("max_points", "largest cloud accepted [points]", &max_points, 1, 1 << 24);
-  p.add("max_pose3d_gap", "clouds farther than this from a 3D pose are rejected [s]", &cfg.max_pose3d_gap, 0.0, 60.0);
-  p.add("pending_clouds", "clouds buffered while waiting for a newer 3D pose", &cfg.pending_clouds, 1, 64);
+  p.add("max_pose3d_gap", "clouds farther than this from a 3D pose are rejected [s]",
+        &cfg.max_pose3d_gap, 0.0, 60.0);
+  p.add("pending_clouds", "clouds buffered while waiting for a newer 3D pose", &cfg.pending_clouds,
+        1, 64);
   p.add("octomap_period", "octomap_t publication period [s]", &cfg.octomap_period, 0.05, 86400.0);
-  p.add("octomap_max_bytes", "larger trees are not published (bandwidth bound) [bytes]", &cfg.octomap_max_bytes, 1024, 1 << 30);
+  p.add("octomap_max_bytes", "larger trees are not published (bandwidth bound) [bytes]",
+        &cfg.octomap_max_bytes, 1024, 1 << 30);
 
   rt::Daemon daemon("mapper", p);
   daemon.set_description("2D occupancy grid mapping from laser scans with known poses");
@@ -170,13 +182,14 @@ int main(int argc, char** argv) {
     std::error_code ec;
     std::filesystem::create_directories(cfg.snapshot_dir, ec);
     if (ec) {
-      std::fprintf(stderr, "mapper: snapshot_dir: cannot create '%s': %s\n", cfg.snapshot_dir.c_str(),
-                   ec.message().c_str());
+      std::fprintf(stderr, "mapper: snapshot_dir: cannot create '%s': %s\n",
+                   cfg.snapshot_dir.c_str(), ec.message().c_str());
       return 2;
     }
     // Temporaries of a save that was killed (kill -9, power loss) before its rename.
     std::string e;
-    if (const std::size_t stale = sextant::map_io::remove_atomic_temp_files(cfg.snapshot_dir, e); stale > 0)
+    if (const std::size_t stale = sextant::map_io::remove_atomic_temp_files(cfg.snapshot_dir, e);
+        stale > 0)
       std::fprintf(stderr, "mapper: %s: removed %zu temporary files of an interrupted save\n",
                    cfg.snapshot_dir.c_str(), stale);
     if (!e.empty()) daemon.report_error(e);
@@ -223,8 +236,7 @@ int main(int argc, char** argv) {
         break;
     }
   }
-  sextant::mapper::ResumeState skip_until =
-      cfg.resume ? resume : sextant::mapper::ResumeState{};
+  sextant::mapper::ResumeState skip_until = cfg.resume ? resume : sextant::mapper::ResumeState{};
   bool grid_dirty = false, octree_dirty = false;  // changed since the last snapshot
   bool octree_changed_since_publish = false;
   sextant::mapper::PoseBuffer poses(512);
@@ -248,7 +260,10 @@ int main(int argc, char** argv) {
     v.range_min = scan.range_min;
     v.range_max = scan.range_max;
     const og::InsertStats st = grid.insert_scan({at.x, at.y, at.theta}, v);
-    if (st.rejected) { ++n.bad_scan; return false; }
+    if (st.rejected) {
+      ++n.bad_scan;
+      return false;
+    }
     ++n.inserted;
     grid_dirty = true;
     grid_has_data = true;
@@ -285,42 +300,45 @@ int main(int argc, char** argv) {
     flush(false);
     return rt::Outcome::kProcessed;
   });
-  daemon.subscribe<sextant::laser_scan_t>(cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
-    ++n.scans;
-    if (m.nranges > cfg.grid.max_beams || m.nranges == 0) {
-      ++n.bad_scan;
-      return rt::Outcome::kDropped;
-    }
-    // Geometry no sensor has: every beam at one angle, or angles beyond any heading.
-    if (m.angle_increment == 0.0f || !(std::abs(m.angle_increment) <= kMaxAngleIncrement) ||
-        !(std::abs(m.angle_min) <= kMaxAbsAngle)) {
-      ++n.bad_scan;
-      return rt::Outcome::kDropped;
-    }
-    if (have_last_scan && m.utime == last_scan_utime &&
-        m.ranges.size() == last_scan_ranges.size() &&
-        std::memcmp(m.ranges.data(), last_scan_ranges.data(), m.ranges.size() * sizeof(float)) ==
-            0) {
-      ++n.duplicate_scans;
-      return rt::Outcome::kDropped;
-    }
-    have_last_scan = true;
-    last_scan_utime = m.utime;
-    last_scan_ranges.assign(m.ranges.begin(), m.ranges.end());  // within the reserved capacity
-    if (m.utime <= skip_until.grid_utime) {
-      ++n.skipped_resumed;  // already in the restored snapshot
-      return rt::Outcome::kProcessed;
-    }
-    if (!poses.empty() && m.utime <= poses.newest_utime()) return integrate(m) ? rt::Outcome::kProcessed : rt::Outcome::kDropped;
-    if (pend_size == pending.size()) flush(true);  // poses stalled: use what we have
-    pending[(pend_head + pend_size) % pending.size()] = m;
-    ++pend_size;
-    return rt::Outcome::kProcessed;
-  });
+  daemon.subscribe<sextant::laser_scan_t>(
+      cfg.scan_in, [&](const sextant::laser_scan_t& m) -> rt::Outcome {
+        ++n.scans;
+        if (m.nranges > cfg.grid.max_beams || m.nranges == 0) {
+          ++n.bad_scan;
+          return rt::Outcome::kDropped;
+        }
+        // Geometry no sensor has: every beam at one angle, or angles beyond any heading.
+        if (m.angle_increment == 0.0f || !(std::abs(m.angle_increment) <= kMaxAngleIncrement) ||
+            !(std::abs(m.angle_min) <= kMaxAbsAngle)) {
+          ++n.bad_scan;
+          return rt::Outcome::kDropped;
+        }
+        if (have_last_scan && m.utime == last_scan_utime &&
+            m.ranges.size() == last_scan_ranges.size() &&
+            std::memcmp(m.ranges.data(), last_scan_ranges.data(),
+                        m.ranges.size() * sizeof(float)) == 0) {
+          ++n.duplicate_scans;
+          return rt::Outcome::kDropped;
+        }
+        have_last_scan = true;
+        last_scan_utime = m.utime;
+        last_scan_ranges.assign(m.ranges.begin(), m.ranges.end());  // within the reserved capacity
+        if (m.utime <= skip_until.grid_utime) {
+          ++n.skipped_resumed;  // already in the restored snapshot
+          return rt::Outcome::kProcessed;
+        }
+        if (!poses.empty() && m.utime <= poses.newest_utime())
+          return integrate(m) ? rt::Outcome::kProcessed : rt::Outcome::kDropped;
+        if (pend_size == pending.size()) flush(true);  // poses stalled: use what we have
+        pending[(pend_head + pend_size) % pending.size()] = m;
+        ++pend_size;
+        return rt::Outcome::kProcessed;
+      });
 
   auto pub = daemon.publisher<sextant::occupancy_grid_t>(cfg.grid_out);
   sextant::mapper::GridTiler tiler(cfg.grid.width, cfg.grid.height, cfg.tile_side);
-  std::vector<std::int8_t> cells(static_cast<std::size_t>(cfg.grid.width) * static_cast<std::size_t>(cfg.grid.height));
+  std::vector<std::int8_t> cells(static_cast<std::size_t>(cfg.grid.width) *
+                                 static_cast<std::size_t>(cfg.grid.height));
   sextant::occupancy_grid_t tile{};
   tile.frame = "map";
   tile.resolution = static_cast<float>(cfg.grid.resolution);
@@ -352,7 +370,10 @@ int main(int argc, char** argv) {
       return;
     }
     const om::CloudStats st = ensure_octree().insert_cloud(c.points, {at.position, at.orientation});
-    if (st.rejected) { ++n.bad_cloud; return; }
+    if (st.rejected) {
+      ++n.bad_cloud;
+      return;
+    }
     ++n.clouds_inserted;
     octree_dirty = true;
     octree_changed_since_publish = true;
@@ -367,40 +388,44 @@ int main(int argc, char** argv) {
       --cloud_size;
     }
   };
-  daemon.subscribe<sextant::pose3d_t>(cfg.pose3d_in, [&](const sextant::pose3d_t& m) -> rt::Outcome {
-    sextant::mapper::StampedPose3 p;
-    p.utime = m.utime;
-    p.position = {m.position[0], m.position[1], m.position[2]};
-    p.orientation = Eigen::Quaterniond(m.orientation[0], m.orientation[1], m.orientation[2], m.orientation[3]);
-    if (!poses3.push(p)) {
-      ++n.bad_pose3d;  // NaN, not a unit quaternion, or time not increasing
-      return rt::Outcome::kDropped;
-    }
-    flush_clouds(false);
-    return rt::Outcome::kProcessed;
-  });
-  daemon.subscribe<sextant::point_cloud_t>(cfg.points_in, [&](const sextant::point_cloud_t& m) -> rt::Outcome {
-    ++n.clouds;
-    if (m.npoints > max_points || m.npoints == 0) {
-      ++n.bad_cloud;
-      return rt::Outcome::kDropped;
-    }
-    if (m.utime <= skip_until.octree_utime) {
-      ++n.skipped_resumed;
-      return rt::Outcome::kProcessed;
-    }
-    if (cloud_size == clouds.size()) flush_clouds(true);  // poses stalled: use what we have
-    PendingCloud& c = clouds[(cloud_head + cloud_size) % clouds.size()];
-    ++cloud_size;
-    c.utime = m.utime;
-    c.points.resize(static_cast<std::size_t>(m.npoints));
-    for (std::size_t i = 0; i < c.points.size(); ++i) {
-      const std::vector<float>& q = m.points[i];  // the decoder made each inner vector of size 3
-      c.points[i] = Eigen::Vector3f(q[0], q[1], q[2]);
-    }
-    flush_clouds(false);
-    return rt::Outcome::kProcessed;
-  });
+  daemon.subscribe<sextant::pose3d_t>(
+      cfg.pose3d_in, [&](const sextant::pose3d_t& m) -> rt::Outcome {
+        sextant::mapper::StampedPose3 p;
+        p.utime = m.utime;
+        p.position = {m.position[0], m.position[1], m.position[2]};
+        p.orientation = Eigen::Quaterniond(m.orientation[0], m.orientation[1], m.orientation[2],
+                                           m.orientation[3]);
+        if (!poses3.push(p)) {
+          ++n.bad_pose3d;  // NaN, not a unit quaternion, or time not increasing
+          return rt::Outcome::kDropped;
+        }
+        flush_clouds(false);
+        return rt::Outcome::kProcessed;
+      });
+  daemon.subscribe<sextant::point_cloud_t>(
+      cfg.points_in, [&](const sextant::point_cloud_t& m) -> rt::Outcome {
+        ++n.clouds;
+        if (m.npoints > max_points || m.npoints == 0) {
+          ++n.bad_cloud;
+          return rt::Outcome::kDropped;
+        }
+        if (m.utime <= skip_until.octree_utime) {
+          ++n.skipped_resumed;
+          return rt::Outcome::kProcessed;
+        }
+        if (cloud_size == clouds.size()) flush_clouds(true);  // poses stalled: use what we have
+        PendingCloud& c = clouds[(cloud_head + cloud_size) % clouds.size()];
+        ++cloud_size;
+        c.utime = m.utime;
+        c.points.resize(static_cast<std::size_t>(m.npoints));
+        for (std::size_t i = 0; i < c.points.size(); ++i) {
+          const std::vector<float>& q =
+              m.points[i];  // the decoder made each inner vector of size 3
+          c.points[i] = Eigen::Vector3f(q[0], q[1], q[2]);
+        }
+        flush_clouds(false);
+        return rt::Outcome::kProcessed;
+      });
   auto pub3 = daemon.publisher<sextant::octomap_t>(cfg.octomap_out);
   sextant::octomap_t omsg{};
   omsg.frame = "map";
@@ -427,7 +452,12 @@ int main(int argc, char** argv) {
   auto save = [&] {
     if (cfg.snapshot_dir.empty() || (!grid_dirty && !octree_dirty)) return;
     auto done = [&](const std::string& e) {
-      if (e.empty()) ++n.saves; else { ++n.save_errors; daemon.report_error(e); }
+      if (e.empty())
+        ++n.saves;
+      else {
+        ++n.save_errors;
+        daemon.report_error(e);
+      }
       return e.empty();
     };
     const bool grid_changed = grid_dirty;
@@ -450,7 +480,11 @@ int main(int argc, char** argv) {
           sextant::mapper::save_octree_snapshot(cfg.snapshot_dir, octree->tree(), octree_buffer));
   };
   daemon.every(cfg.snapshot_period, [&](std::int64_t) { save(); });
-  daemon.on_shutdown([&] { flush(true); flush_clouds(true); save(); });
+  daemon.on_shutdown([&] {
+    flush(true);
+    flush_clouds(true);
+    save();
+  });
   // A time jump the runtime confirmed on an input (runtime/time_guard.hpp): the buffered poses
   // and the waiting scans or clouds belong to the old time base. Waiting data that still has a
   // pose is integrated first, then the buffers start again from the new time.
@@ -472,10 +506,14 @@ int main(int argc, char** argv) {
          " no_pose=" + std::to_string(n.no_pose) + " bad_pose=" + std::to_string(n.bad_pose) +
          " bad_scan=" + std::to_string(n.bad_scan) + " saves=" + std::to_string(n.saves) +
          " clipped_beams=" + std::to_string(grid.totals().beams_clipped) +
-         " clouds=" + std::to_string(n.clouds) + " clouds_inserted=" + std::to_string(n.clouds_inserted) +
-         " clouds_no_pose=" + std::to_string(n.clouds_no_pose) + " bad_pose3d=" + std::to_string(n.bad_pose3d) +
-         " bad_cloud=" + std::to_string(n.bad_cloud) + " skipped_resumed=" + std::to_string(n.skipped_resumed) +
-         " octomaps_sent=" + std::to_string(n.octomaps_sent) + " octomaps_too_big=" + std::to_string(n.octomaps_too_big);
+         " clouds=" + std::to_string(n.clouds) +
+         " clouds_inserted=" + std::to_string(n.clouds_inserted) +
+         " clouds_no_pose=" + std::to_string(n.clouds_no_pose) +
+         " bad_pose3d=" + std::to_string(n.bad_pose3d) +
+         " bad_cloud=" + std::to_string(n.bad_cloud) +
+         " skipped_resumed=" + std::to_string(n.skipped_resumed) +
+         " octomaps_sent=" + std::to_string(n.octomaps_sent) +
+         " octomaps_too_big=" + std::to_string(n.octomaps_too_big);
     // Listed only when it happened, so logs without repeated scans keep their status text.
     if (n.duplicate_scans > 0) d += " duplicate_scans=" + std::to_string(n.duplicate_scans);
     if (n.save_errors > 0) d += " save_errors=" + std::to_string(n.save_errors);

@@ -23,7 +23,8 @@ PoseLookup PoseBuffer::at(std::int64_t t, std::int64_t max_gap, StampedPose2& ou
   }
   const StampedPose2& b = *br.b;
   const double s = static_cast<double>(t - a.utime) / static_cast<double>(b.utime - a.utime);
-  const double dth = std::remainder(b.theta - a.theta, 2.0 * std::numbers::pi);  // shortest way round
+  const double dth =
+      std::remainder(b.theta - a.theta, 2.0 * std::numbers::pi);  // shortest way round
   out.utime = t;
   out.x = a.x + s * (b.x - a.x);
   out.y = a.y + s * (b.y - a.y);

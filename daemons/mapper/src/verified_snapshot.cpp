@@ -1,7 +1,5 @@
 #include "sextant/mapper/verified_snapshot.hpp"
 
-#include "sextant/mapper/octree_snapshot.hpp"
-
 #include <fcntl.h>
 #include <stdio.h>
 #include <unistd.h>
@@ -18,6 +16,7 @@
 #include <sstream>
 
 #include "sextant/mapper/grid_snapshot.hpp"
+#include "sextant/mapper/octree_snapshot.hpp"
 
 namespace sextant::mapper {
 namespace {
@@ -224,7 +223,8 @@ RestoreResult load_verified_snapshot(const std::string& dir, occupancy_grid::Occ
                                               : pgm_bytes;
     // Bounded by the manifest's size, not the image readers' bound: an octree may be larger
     // than any map image, and a file larger than its manifest says is refused unread.
-    if (std::string e = map_io::read_whole_file(current / f.name, into, static_cast<std::size_t>(f.size));
+    if (std::string e =
+            map_io::read_whole_file(current / f.name, into, static_cast<std::size_t>(f.size));
         !e.empty())
       return refuse(e);
     if (into.size() != f.size)

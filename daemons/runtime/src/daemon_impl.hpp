@@ -1,21 +1,21 @@
 #pragma once
 // Private state of sextant::runtime::Daemon, shared by the .cpp files of the runtime
 // (daemon_loop, channels, status, lockstep_replay). Not installed, not included by users.
-#include <lcm/lcm-cpp.hpp>
 #include <lcm/lcm.h>
 #include <signal.h>
 
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "service_notify.hpp"
 #include "sextant/io/lcm_log_reader.hpp"
 #include "sextant/runtime/daemon.hpp"
 #include "sextant/runtime/latency_window.hpp"
-#include "service_notify.hpp"
 #include "stamp_gaps.hpp"
 
 namespace sextant::runtime {
@@ -82,7 +82,7 @@ struct Daemon::Impl {
   // --- lockstep_replay.cpp ---
   [[nodiscard]] std::string open_replay();  // "" or an error naming the parameter and file
   [[nodiscard]] bool replay_step();         // dispatches one event; false at the end
-  void read_next_event();  // into `pending`; reports and skips corrupt events
+  void read_next_event();                   // into `pending`; reports and skips corrupt events
   bool write_replay(Output& out, std::size_t size);
   void close_replay();
 
@@ -126,8 +126,8 @@ struct Daemon::Impl {
   sextant::io::LcmLogEvent pending;  // next input event (buffers reused for every event)
   bool has_pending = false;
   bool replay_truncated = false;  // the input held a truncated or corrupt event
-  std::int64_t log_now = 0;    // [us] timestamp of the event being processed
-  std::int64_t log_start = 0;  // [us] timestamp of the first event
+  std::int64_t log_now = 0;       // [us] timestamp of the event being processed
+  std::int64_t log_start = 0;     // [us] timestamp of the first event
   std::int64_t out_events = 0;
   lcm::LogEvent passthrough{};  // reused for replay_passthrough copies
 };

@@ -134,8 +134,9 @@ std::optional<int> Daemon::configure(int argc, const char* const* argv,
   }
   const CommandLine cl = parse_command_line(params_, argc, argv);
   if (cl.help) {
-    std::printf("Usage: %s [--config FILE] [--some-parameter=value | --some-parameter value ...]\n\n",
-                name_.c_str());
+    std::printf(
+        "Usage: %s [--config FILE] [--some-parameter=value | --some-parameter value ...]\n\n",
+        name_.c_str());
     if (!description_.empty()) std::printf("%s\n\n", description_.c_str());
     std::printf(
         "Options:\n"

@@ -65,12 +65,18 @@ std::string format_string(std::string_view s) {
 
 const char* type_name(ParamType t) {
   switch (t) {
-    case ParamType::kDouble: return "number";
-    case ParamType::kInt: return "integer";
-    case ParamType::kInt64: return "integer";
-    case ParamType::kBool: return "bool";
-    case ParamType::kString: return "string";
-    case ParamType::kChannel: return "channel";
+    case ParamType::kDouble:
+      return "number";
+    case ParamType::kInt:
+      return "integer";
+    case ParamType::kInt64:
+      return "integer";
+    case ParamType::kBool:
+      return "bool";
+    case ParamType::kString:
+      return "string";
+    case ParamType::kChannel:
+      return "channel";
   }
   return "?";
 }
@@ -248,7 +254,8 @@ std::string ParamTable::set(std::string_view name, std::string_view value, std::
       // Control bytes other than tab and line breaks have no text form in a config file (a NUL
       // would also cut --print-config's output).
       for (const char c : vtext)
-        if ((static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == '\x7f')
+        if ((static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') ||
+            c == '\x7f')
           return head + ": value holds a control character (byte " +
                  std::to_string(static_cast<unsigned char>(c)) + ")";
       *static_cast<std::string*>(e->field) = vtext;
@@ -267,12 +274,17 @@ std::string ParamTable::value_text(std::string_view name) const {
   const ParamEntry* e = find(name);
   if (e == nullptr) return {};
   switch (e->type) {
-    case ParamType::kDouble: return format_double(*static_cast<const double*>(e->field));
-    case ParamType::kInt: return format_int(*static_cast<const int*>(e->field));
-    case ParamType::kInt64: return format_int(*static_cast<const std::int64_t*>(e->field));
-    case ParamType::kBool: return *static_cast<const bool*>(e->field) ? "true" : "false";
+    case ParamType::kDouble:
+      return format_double(*static_cast<const double*>(e->field));
+    case ParamType::kInt:
+      return format_int(*static_cast<const int*>(e->field));
+    case ParamType::kInt64:
+      return format_int(*static_cast<const std::int64_t*>(e->field));
+    case ParamType::kBool:
+      return *static_cast<const bool*>(e->field) ? "true" : "false";
     case ParamType::kString:
-    case ParamType::kChannel: return format_string(*static_cast<const std::string*>(e->field));
+    case ParamType::kChannel:
+      return format_string(*static_cast<const std::string*>(e->field));
   }
   return {};
 }
@@ -316,7 +328,8 @@ std::string ParamTable::load_text(std::string_view text, std::string_view origin
         if (raw[i] == '\\' && i + 1 < raw.size()) {
           const char c = raw[++i];
           if (c != 'n' && c != 'r' && c != 't' && c != '"' && c != '\\')
-            return where + ": parameter '" + std::string(key) + "': unknown escape '\\" + std::string(1, c) +
+            return where + ": parameter '" + std::string(key) + "': unknown escape '\\" +
+                   std::string(1, c) +
                    "' in a quoted value (\\\" \\\\ \\n \\r \\t; write \\\\ for a backslash)";
           value += c == 'n' ? '\n' : c == 'r' ? '\r' : c == 't' ? '\t' : c;
         } else if (raw[i] == '"') {
@@ -334,7 +347,9 @@ std::string ParamTable::load_text(std::string_view text, std::string_view origin
       value = std::string(raw);
     }
     // Errors name the key as the file spells it (scan-in or scan_in).
-    if (std::string err = set(key, value, where, "parameter '" + std::string(key) + "'"); !err.empty()) return err;
+    if (std::string err = set(key, value, where, "parameter '" + std::string(key) + "'");
+        !err.empty())
+      return err;
   }
   return {};
 }
@@ -362,8 +377,8 @@ std::string ParamTable::load_file(const std::string& path) {
 std::string ParamTable::help() const {
   std::string out;
   for (const ParamEntry& e : entries_) {
-    out += "  " + flag_name(e.name) + "=<" + type_name(e.type) + ">   (config file: " + e.name + ")\n      " +
-           e.doc + "\n      default: " + e.default_text;
+    out += "  " + flag_name(e.name) + "=<" + type_name(e.type) + ">   (config file: " + e.name +
+           ")\n      " + e.doc + "\n      default: " + e.default_text;
     if (e.type == ParamType::kDouble || e.type == ParamType::kInt || e.type == ParamType::kInt64)
       out += ", range " + range_text(e);
     out += "\n";

@@ -41,9 +41,8 @@ class StampGaps {
         static_cast<std::uint64_t>(utime) - static_cast<std::uint64_t>(last_);
     last_ = utime;
     if (!increasing) return;
-    const std::int64_t d = span > static_cast<std::uint64_t>(INT64_MAX)
-                               ? INT64_MAX
-                               : static_cast<std::int64_t>(span);
+    const std::int64_t d =
+        span > static_cast<std::uint64_t>(INT64_MAX) ? INT64_MAX : static_cast<std::int64_t>(span);
     if (period_ == 0) {
       if (aperiodic_) return;
       warm_[static_cast<std::size_t>(n_++)] = d;
@@ -72,7 +71,7 @@ class StampGaps {
   void decide() noexcept {
     std::sort(warm_.begin(), warm_.end());
     const double median = 0.5 * (static_cast<double>(warm_[kWarmup / 2 - 1]) +
-                                  static_cast<double>(warm_[kWarmup / 2]));
+                                 static_cast<double>(warm_[kWarmup / 2]));
     const auto lo = static_cast<double>(warm_[kWarmup / 4]);
     const auto hi = static_cast<double>(warm_[kWarmup - 1 - kWarmup / 4]);
     if (lo >= (1.0 - kTolerance) * median && hi <= (1.0 + kTolerance) * median) {

@@ -96,11 +96,16 @@ class Walker {
       return true;
     }
     long elem = 0;
-    if (base == "i8" || base == "bool" || base == "byte") elem = 1;
-    else if (base == "i16") elem = 2;
-    else if (base == "i32" || base == "f32") elem = 4;
-    else if (base == "i64" || base == "f64") elem = 8;
-    else return false;
+    if (base == "i8" || base == "bool" || base == "byte")
+      elem = 1;
+    else if (base == "i16")
+      elem = 2;
+    else if (base == "i32" || base == "f32")
+      elem = 4;
+    else if (base == "i64" || base == "f64")
+      elem = 8;
+    else
+      return false;
     if (!reg_name.empty()) {
       std::int32_t v = 0;
       if (!read_i32(v)) return false;

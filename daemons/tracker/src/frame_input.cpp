@@ -12,8 +12,14 @@ bool jpeg_size(const std::uint8_t* d, std::size_t size, int& width, int& height)
   while (pos + 4 <= size) {
     if (d[pos] != 0xFF) return false;
     const std::uint8_t m = d[pos + 1];
-    if (m == 0xFF) { ++pos; continue; }  // fill byte
-    if (m == 0xD8 || m == 0x01 || (m >= 0xD0 && m <= 0xD7)) { pos += 2; continue; }
+    if (m == 0xFF) {
+      ++pos;
+      continue;
+    }  // fill byte
+    if (m == 0xD8 || m == 0x01 || (m >= 0xD0 && m <= 0xD7)) {
+      pos += 2;
+      continue;
+    }
     if (m == 0xD9 || m == 0xDA) return false;  // end of image / start of scan before any SOF
     const std::size_t len = (std::size_t{d[pos + 2]} << 8) | d[pos + 3];
     if (len < 2 || pos + 2 + len > size) return false;
@@ -35,7 +41,8 @@ FrameInput::FrameInput(int max_width, int max_height)
       rgb_(3 * static_cast<std::size_t>(max_width) * static_cast<std::size_t>(max_height)),
       jpeg_(max_height, max_width, CV_8UC3) {}
 
-FrameStatus FrameInput::convert(const sextant::image_t& msg, ball_detector::ImageView& view) noexcept {
+FrameStatus FrameInput::convert(const sextant::image_t& msg,
+                                ball_detector::ImageView& view) noexcept {
   const auto* bytes = reinterpret_cast<const std::uint8_t*>(msg.data.data());
   const std::size_t n = msg.data.size();
   switch (msg.encoding) {
@@ -56,7 +63,8 @@ FrameStatus FrameInput::convert(const sextant::image_t& msg, ball_detector::Imag
       png_status_ = png_.decode(bytes, n, rgb_.data(), w, h);
       if (png_status_ == PngStatus::kTooLarge) return FrameStatus::kTooLarge;
       if (png_status_ != PngStatus::kOk) return FrameStatus::kDecodeFailed;
-      if ((msg.width != 0 && msg.width != w) || (msg.height != 0 && msg.height != h)) return FrameStatus::kBadSize;
+      if ((msg.width != 0 && msg.width != w) || (msg.height != 0 && msg.height != h))
+        return FrameStatus::kBadSize;
       view = {rgb_.data(), w, h, 3 * w, ball_detector::PixelOrder::kRgb};
       return FrameStatus::kOk;
     }
@@ -64,7 +72,8 @@ FrameStatus FrameInput::convert(const sextant::image_t& msg, ball_detector::Imag
       int w = 0, h = 0;
       if (!jpeg_size(bytes, n, w, h)) return FrameStatus::kDecodeFailed;
       if (w > max_width_ || h > max_height_) return FrameStatus::kTooLarge;
-      if ((msg.width != 0 && msg.width != w) || (msg.height != 0 && msg.height != h)) return FrameStatus::kBadSize;
+      if ((msg.width != 0 && msg.width != w) || (msg.height != 0 && msg.height != h))
+        return FrameStatus::kBadSize;
       try {
         const cv::Mat buf(1, static_cast<int>(n), CV_8UC1, const_cast<std::uint8_t*>(bytes));
         cv::imdecode(buf, cv::IMREAD_COLOR, &jpeg_);

@@ -114,7 +114,8 @@ int main(int argc, char** argv) {
   rt::Daemon daemon("tracker", p);
   daemon.set_description(
       "Ball tracker: colour-LUT ball detection on camera images and a constant-velocity Kalman "
-      "track (pixel units; a two-mode IMM of a quiet and a manoeuvre mode). Raw RGB8/BGR8 and PNG input are processed without heap allocation after "
+      "track (pixel units; a two-mode IMM of a quiet and a manoeuvre mode). Raw RGB8/BGR8 and PNG "
+      "input are processed without heap allocation after "
       "warm-up; "
       "JPEG goes through cv::imdecode, which allocates on every frame (counted in "
       "steady_state_allocations). MONO8 and other encodings are dropped and counted.");

@@ -16,7 +16,8 @@ namespace {
 constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 
 std::uint32_t be32(const std::uint8_t* p) noexcept {
-  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | p[3];
+  return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+         p[3];
 }
 
 // Paeth predictor, ISO 15948 section 9.4.
@@ -40,10 +41,11 @@ PngDecoder::~PngDecoder() {
   if (z_->ok) inflateEnd(&z_->s);
 }
 
-PngStatus PngDecoder::decode(const std::uint8_t* data, std::size_t size, std::uint8_t* rgb, int& width,
-                             int& height) noexcept {
+PngStatus PngDecoder::decode(const std::uint8_t* data, std::size_t size, std::uint8_t* rgb,
+                             int& width, int& height) noexcept {
   if (!z_->ok) return PngStatus::kCorrupt;
-  if (data == nullptr || size < 8 + 25 || std::memcmp(data, kSignature, 8) != 0) return PngStatus::kNotPng;
+  if (data == nullptr || size < 8 + 25 || std::memcmp(data, kSignature, 8) != 0)
+    return PngStatus::kNotPng;
   std::size_t pos = 8;
   int w = 0, h = 0, channels = 0;
   bool have_header = false, stream_end = false;
@@ -67,15 +69,26 @@ PngStatus PngDecoder::decode(const std::uint8_t* data, std::size_t size, std::ui
       const std::uint32_t uw = be32(body), uh = be32(body + 4);
       const int depth = body[8], color = body[9];
       if (uw == 0 || uh == 0) return PngStatus::kCorrupt;
-      if (depth != 8 || body[10] != 0 || body[11] != 0 || body[12] != 0) return PngStatus::kUnsupported;
+      if (depth != 8 || body[10] != 0 || body[11] != 0 || body[12] != 0)
+        return PngStatus::kUnsupported;
       switch (color) {
-        case 0: channels = 1; break;
-        case 2: channels = 3; break;
-        case 4: channels = 2; break;
-        case 6: channels = 4; break;
-        default: return PngStatus::kUnsupported;  // 3 = palette
+        case 0:
+          channels = 1;
+          break;
+        case 2:
+          channels = 3;
+          break;
+        case 4:
+          channels = 2;
+          break;
+        case 6:
+          channels = 4;
+          break;
+        default:
+          return PngStatus::kUnsupported;  // 3 = palette
       }
-      if (uw > static_cast<std::uint32_t>(max_width_) || uh > static_cast<std::uint32_t>(max_height_))
+      if (uw > static_cast<std::uint32_t>(max_width_) ||
+          uh > static_cast<std::uint32_t>(max_height_))
         return PngStatus::kTooLarge;
       w = static_cast<int>(uw);
       h = static_cast<int>(uh);
@@ -115,7 +128,8 @@ PngStatus PngDecoder::decode(const std::uint8_t* data, std::size_t size, std::ui
   return PngStatus::kOk;
 }
 
-PngStatus PngDecoder::unfilter_to_rgb(int width, int height, int channels, std::uint8_t* rgb) noexcept {
+PngStatus PngDecoder::unfilter_to_rgb(int width, int height, int channels,
+                                      std::uint8_t* rgb) noexcept {
   const std::size_t row_bytes = static_cast<std::size_t>(width) * channels;
   const int bpp = channels;  // bytes per complete pixel at depth 8 (ISO 15948 section 9.2)
   std::uint8_t* prior = nullptr;
@@ -128,22 +142,26 @@ PngStatus PngDecoder::unfilter_to_rgb(int width, int height, int channels, std::
       case 0:
         break;
       case 1:
-        for (std::size_t i = bpp; i < row_bytes; ++i) x[i] = static_cast<std::uint8_t>(x[i] + x[i - bpp]);
+        for (std::size_t i = bpp; i < row_bytes; ++i)
+          x[i] = static_cast<std::uint8_t>(x[i] + x[i - bpp]);
         break;
       case 2:
         if (prior)
-          for (std::size_t i = 0; i < row_bytes; ++i) x[i] = static_cast<std::uint8_t>(x[i] + prior[i]);
+          for (std::size_t i = 0; i < row_bytes; ++i)
+            x[i] = static_cast<std::uint8_t>(x[i] + prior[i]);
         break;
       case 3:
         for (std::size_t i = 0; i < row_bytes; ++i) {
-          const int a = i >= static_cast<std::size_t>(bpp) ? x[i - bpp] : 0, b = prior ? prior[i] : 0;
+          const int a = i >= static_cast<std::size_t>(bpp) ? x[i - bpp] : 0,
+                    b = prior ? prior[i] : 0;
           x[i] = static_cast<std::uint8_t>(x[i] + ((a + b) >> 1));
         }
         break;
       case 4:
         for (std::size_t i = 0; i < row_bytes; ++i) {
           const bool left = i >= static_cast<std::size_t>(bpp);
-          const int a = left ? x[i - bpp] : 0, b = prior ? prior[i] : 0, c = (left && prior) ? prior[i - bpp] : 0;
+          const int a = left ? x[i - bpp] : 0, b = prior ? prior[i] : 0,
+                    c = (left && prior) ? prior[i - bpp] : 0;
           x[i] = static_cast<std::uint8_t>(x[i] + paeth(a, b, c));
         }
         break;
@@ -159,7 +177,8 @@ PngStatus PngDecoder::unfilter_to_rgb(int width, int height, int channels, std::
         for (int i = 0; i < width; ++i) std::memcpy(out + 3 * i, x + 4 * i, 3);
         break;
       default:  // grey (1) or grey + alpha (2)
-        for (int i = 0; i < width; ++i) out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = x[channels * i];
+        for (int i = 0; i < width; ++i)
+          out[3 * i] = out[3 * i + 1] = out[3 * i + 2] = x[channels * i];
         break;
     }
     prior = x;

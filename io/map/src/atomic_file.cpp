@@ -104,7 +104,8 @@ std::size_t remove_atomic_temp_files(const std::filesystem::path& dir, std::stri
   return removed;
 }
 
-std::string read_whole_file(const std::filesystem::path& path, std::string& out, std::size_t max_bytes) {
+std::string read_whole_file(const std::filesystem::path& path, std::string& out,
+                            std::size_t max_bytes) {
   // O_NONBLOCK: opening a FIFO without a writer would otherwise block; it does nothing for
   // regular files, and anything else is refused after fstat() (no stat/open race).
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
@@ -134,8 +135,8 @@ std::string read_whole_file(const std::filesystem::path& path, std::string& out,
                   ")");
   const auto size = static_cast<std::uint64_t>(st.st_size);
   if (size > max_bytes)
-    return refuse("size " + std::to_string(size) + " bytes exceeds the limit of " + std::to_string(max_bytes) +
-                  " bytes");
+    return refuse("size " + std::to_string(size) + " bytes exceeds the limit of " +
+                  std::to_string(max_bytes) + " bytes");
   std::string bytes;
   bytes.resize(static_cast<std::size_t>(size));
   std::size_t done = 0;
@@ -156,7 +157,8 @@ std::string read_whole_file(const std::filesystem::path& path, std::string& out,
     if (!in_buffer) {
       if (done + got > max_bytes) {
         ::close(fd);
-        return path.string() + ": grew past the limit of " + std::to_string(max_bytes) + " bytes while being read";
+        return path.string() + ": grew past the limit of " + std::to_string(max_bytes) +
+               " bytes while being read";
       }
       bytes.append(probe, got);
     }

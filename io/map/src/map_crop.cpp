@@ -12,7 +12,9 @@ namespace {
 void trimmed_range(const std::vector<std::size_t>& count, std::size_t cut, int& lo, int& hi) {
   std::size_t acc = 0;
   lo = 0;
-  while (lo + 1 < static_cast<int>(count.size()) && (acc += count[static_cast<std::size_t>(lo)]) <= cut) ++lo;
+  while (lo + 1 < static_cast<int>(count.size()) &&
+         (acc += count[static_cast<std::size_t>(lo)]) <= cut)
+    ++lo;
   acc = 0;
   hi = static_cast<int>(count.size()) - 1;
   while (hi > 0 && (acc += count[static_cast<std::size_t>(hi)]) <= cut) --hi;
@@ -26,14 +28,16 @@ CellBox known_cells_box(const GridMap& map, std::span<const MapPoint> keep, doub
     if (!(std::isfinite(fc) && std::isfinite(fr))) return;
     const int c = static_cast<int>(std::clamp(std::floor(fc), 0.0, map.width - 1.0));
     const int r = static_cast<int>(std::clamp(std::floor(fr), 0.0, map.height - 1.0));
-    b.c0 = std::min(b.c0, c), b.c1 = std::max(b.c1, c), b.r0 = std::min(b.r0, r), b.r1 = std::max(b.r1, r);
+    b.c0 = std::min(b.c0, c), b.c1 = std::max(b.c1, c), b.r0 = std::min(b.r0, r),
+    b.r1 = std::max(b.r1, r);
   };
   std::vector<std::size_t> per_col(static_cast<std::size_t>(map.width), 0);
   std::vector<std::size_t> per_row(static_cast<std::size_t>(map.height), 0);
   std::size_t known = 0;
   for (int r = 0; r < map.height; ++r)
     for (int c = 0; c < map.width; ++c)
-      if (map.at(c, r) >= 0) ++per_col[static_cast<std::size_t>(c)], ++per_row[static_cast<std::size_t>(r)], ++known;
+      if (map.at(c, r) >= 0)
+        ++per_col[static_cast<std::size_t>(c)], ++per_row[static_cast<std::size_t>(r)], ++known;
   if (known > 0) {
     int kc0 = 0, kc1 = 0, kr0 = 0, kr1 = 0;
     trimmed_range(per_col, known / 1000, kc0, kc1);
@@ -41,9 +45,12 @@ CellBox known_cells_box(const GridMap& map, std::span<const MapPoint> keep, doub
     include(kc0, kr0);
     include(kc1, kr1);
   }
-  for (const MapPoint& p : keep) include((p.x - map.origin_x) / map.resolution, (p.y - map.origin_y) / map.resolution);
+  for (const MapPoint& p : keep)
+    include((p.x - map.origin_x) / map.resolution, (p.y - map.origin_y) / map.resolution);
   if (b.c1 < 0) return {0, 0, map.width - 1, map.height - 1};  // nothing known: all
-  const int m = std::isfinite(margin) && margin > 0.0 ? static_cast<int>(std::ceil(margin / map.resolution)) : 0;
+  const int m = std::isfinite(margin) && margin > 0.0
+                    ? static_cast<int>(std::ceil(margin / map.resolution))
+                    : 0;
   b.c0 = std::max(0, b.c0 - m), b.c1 = std::min(map.width - 1, b.c1 + m);
   b.r0 = std::max(0, b.r0 - m), b.r1 = std::min(map.height - 1, b.r1 + m);
   return b;

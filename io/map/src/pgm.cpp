@@ -34,7 +34,8 @@ class HeaderReader {
     const char* first = bytes_.data() + pos_;
     const char* last = bytes_.data() + bytes_.size();
     std::size_t len = 0;
-    while (first + len < last && std::isdigit(static_cast<unsigned char>(first[len])) && len < 12) ++len;
+    while (first + len < last && std::isdigit(static_cast<unsigned char>(first[len])) && len < 12)
+      ++len;
     if (len == 0) return false;
     auto [ptr, ec] = std::from_chars(first, first + len, value);
     if (ec != std::errc()) return false;
@@ -73,12 +74,15 @@ std::string parse_pgm(std::string_view bytes, std::string_view name, GrayImage& 
   if (!hr.number(w)) return prefix(name) + "header: width missing or not a number";
   if (!hr.number(h)) return prefix(name) + "header: height missing or not a number";
   if (!hr.number(maxval)) return prefix(name) + "header: maxval missing or not a number";
-  if (w <= 0 || h <= 0) return prefix(name) + "header: size " + std::to_string(w) + "x" + std::to_string(h) + " is empty";
+  if (w <= 0 || h <= 0)
+    return prefix(name) + "header: size " + std::to_string(w) + "x" + std::to_string(h) +
+           " is empty";
   // Each side first: both may have 12 digits, and their product would overflow.
   if (w > kMaxCells || h > kMaxCells || w * h > kMaxCells)
-    return prefix(name) + "header: size " + std::to_string(w) + "x" + std::to_string(h) + " exceeds the limit of " +
-           std::to_string(kMaxCells) + " pixels";
-  if (maxval < 1 || maxval > 65535) return prefix(name) + "header: maxval " + std::to_string(maxval) + " outside 1..65535";
+    return prefix(name) + "header: size " + std::to_string(w) + "x" + std::to_string(h) +
+           " exceeds the limit of " + std::to_string(kMaxCells) + " pixels";
+  if (maxval < 1 || maxval > 65535)
+    return prefix(name) + "header: maxval " + std::to_string(maxval) + " outside 1..65535";
   const std::size_t n = static_cast<std::size_t>(w * h);
   GrayImage img;
   img.width = static_cast<int>(w);
@@ -97,32 +101,34 @@ std::string parse_pgm(std::string_view bytes, std::string_view name, GrayImage& 
     img.pixels.resize(n);
     const auto* raster = reinterpret_cast<const unsigned char*>(bytes.data() + hr.pos());
     for (std::size_t i = 0; i < n; ++i) {
-      const std::int64_t v = bps == 1 ? raster[i] : (std::int64_t{raster[2 * i]} << 8) | raster[2 * i + 1];
+      const std::int64_t v =
+          bps == 1 ? raster[i] : (std::int64_t{raster[2 * i]} << 8) | raster[2 * i + 1];
       if (v > maxval)
-        return prefix(name) + "pixel " + std::to_string(i) + " value " + std::to_string(v) + " exceeds maxval " +
-               std::to_string(maxval);
+        return prefix(name) + "pixel " + std::to_string(i) + " value " + std::to_string(v) +
+               " exceeds maxval " + std::to_string(maxval);
       img.pixels[i] = rescale(v, maxval);
     }
   } else {
     // n ASCII values need n digits and n - 1 separators.
     const std::size_t have = bytes.size() - hr.pos();
     if (n > (have + 1) / 2)
-      return prefix(name) + "header says " + std::to_string(w) + "x" + std::to_string(h) + " (" + std::to_string(n) +
-             " values) but the " + std::to_string(have) + " bytes after it hold at most " +
-             std::to_string((have + 1) / 2);
+      return prefix(name) + "header says " + std::to_string(w) + "x" + std::to_string(h) + " (" +
+             std::to_string(n) + " values) but the " + std::to_string(have) +
+             " bytes after it hold at most " + std::to_string((have + 1) / 2);
     img.pixels.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       std::int64_t v = 0;
       if (!hr.number(v)) {
         hr.skip_space_and_comments();
         if (hr.pos() >= bytes.size())
-          return prefix(name) + "header says " + std::to_string(w) + "x" + std::to_string(h) + " but holds " +
-                 std::to_string(i) + " values";
-        return prefix(name) + "line " + std::to_string(hr.line()) + ": pixel " + std::to_string(i) + " is not a number";
+          return prefix(name) + "header says " + std::to_string(w) + "x" + std::to_string(h) +
+                 " but holds " + std::to_string(i) + " values";
+        return prefix(name) + "line " + std::to_string(hr.line()) + ": pixel " + std::to_string(i) +
+               " is not a number";
       }
       if (v > maxval)
-        return prefix(name) + "line " + std::to_string(hr.line()) + ": pixel " + std::to_string(i) + " value " +
-               std::to_string(v) + " exceeds maxval " + std::to_string(maxval);
+        return prefix(name) + "line " + std::to_string(hr.line()) + ": pixel " + std::to_string(i) +
+               " value " + std::to_string(v) + " exceeds maxval " + std::to_string(maxval);
       img.pixels[i] = rescale(v, maxval);
     }
     hr.skip_space_and_comments();
@@ -141,16 +147,19 @@ std::string read_pgm(const std::filesystem::path& path, GrayImage& out) {
 }
 
 std::string encode_pgm(const GrayImage& image) {
-  std::string out = "P5\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n255\n";
+  std::string out =
+      "P5\n" + std::to_string(image.width) + " " + std::to_string(image.height) + "\n255\n";
   out.append(reinterpret_cast<const char*>(image.pixels.data()), image.pixels.size());
   return out;
 }
 
 std::string write_pgm(const std::filesystem::path& path, const GrayImage& image) {
   if (image.width <= 0 || image.height <= 0 ||
-      image.pixels.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
-    return path.string() + ": image size " + std::to_string(image.width) + "x" + std::to_string(image.height) +
-           " does not match " + std::to_string(image.pixels.size()) + " pixels";
+      image.pixels.size() !=
+          static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height))
+    return path.string() + ": image size " + std::to_string(image.width) + "x" +
+           std::to_string(image.height) + " does not match " + std::to_string(image.pixels.size()) +
+           " pixels";
   return write_file_atomically(path, encode_pgm(image));
 }
 

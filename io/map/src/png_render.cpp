@@ -19,8 +19,8 @@ GrayImage render_map(const GridMap& map) {
     for (int c = 0; c < map.width; ++c) {
       const int v = map.at(c, row);
       const int px = v < 0 ? 205 : 255 - (v * 255 + 50) / 100;
-      img.pixels[static_cast<std::size_t>(r) * static_cast<std::size_t>(map.width) + static_cast<std::size_t>(c)] =
-          static_cast<std::uint8_t>(px);
+      img.pixels[static_cast<std::size_t>(r) * static_cast<std::size_t>(map.width) +
+                 static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(px);
     }
   }
   return img;
@@ -36,7 +36,8 @@ std::string write_map_png(const std::filesystem::path& path, const GridMap& map)
   } catch (const cv::Exception& e) {
     return path.string() + ": PNG encoding failed: " + e.what();
   }
-  return write_file_atomically(path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
+  return write_file_atomically(
+      path, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
 }
 
 }  // namespace sextant::map_io

@@ -18,8 +18,10 @@ namespace sextant::map_io {
 namespace {
 
 std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -40,7 +42,8 @@ std::string_view strip_comment(std::string_view s) {
 }
 
 std::string_view unquote(std::string_view s) {
-  if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front()) return s.substr(1, s.size() - 2);
+  if (s.size() >= 2 && (s.front() == '"' || s.front() == '\'') && s.back() == s.front())
+    return s.substr(1, s.size() - 2);
   return s;
 }
 
@@ -67,9 +70,12 @@ std::string fmt_double(double v) {
 
 const char* mode_name(PixelMode m) {
   switch (m) {
-    case PixelMode::kScale: return "scale";
-    case PixelMode::kRaw: return "raw";
-    case PixelMode::kTrinary: break;
+    case PixelMode::kScale:
+      return "scale";
+    case PixelMode::kRaw:
+      return "raw";
+    case PixelMode::kTrinary:
+      break;
   }
   return "trinary";
 }
@@ -100,7 +106,8 @@ std::string read_map_image(const std::filesystem::path& path, GrayImage& out) {
     img = cv::Mat();
   }
   if (img.empty()) return path.string() + ": not a PGM and not an image OpenCV can decode";
-  if (static_cast<std::int64_t>(img.cols) * img.rows > kMaxCells) return path.string() + ": image too large";
+  if (static_cast<std::int64_t>(img.cols) * img.rows > kMaxCells)
+    return path.string() + ": image too large";
   if (img.depth() == CV_16U) {
     // 16-bit PNGs: scale to 8 bits, round(v * 255 / 65535), as the PGM reader does.
     cv::Mat eight;
@@ -118,8 +125,8 @@ std::string read_map_image(const std::filesystem::path& path, GrayImage& out) {
     for (int c = 0; c < img.cols; ++c) {
       int sum = 0;
       for (int k = 0; k < colour; ++k) sum += row[c * ch + k];
-      out.pixels[static_cast<std::size_t>(r) * static_cast<std::size_t>(img.cols) + static_cast<std::size_t>(c)] =
-          static_cast<std::uint8_t>(sum / colour);
+      out.pixels[static_cast<std::size_t>(r) * static_cast<std::size_t>(img.cols) +
+                 static_cast<std::size_t>(c)] = static_cast<std::uint8_t>(sum / colour);
     }
   }
   return "";
@@ -145,8 +152,8 @@ std::int8_t pixel_to_cell(std::uint8_t pixel, const RosMapMetadata& meta) noexce
 
 std::string parse_ros_map_yaml(std::string_view text, std::string_view name, RosMapMetadata& out) {
   const std::string file(name);
-  constexpr std::array<std::string_view, 7> kKeys = {"image", "resolution", "origin", "negate",
-                                                     "occupied_thresh", "free_thresh", "mode"};
+  constexpr std::array<std::string_view, 7> kKeys = {
+      "image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode"};
   std::array<std::optional<Entry>, kKeys.size()> found;
   int line_no = 0;
   std::size_t start = 0;
@@ -162,7 +169,8 @@ std::string parse_ros_map_yaml(std::string_view text, std::string_view name, Ros
     const std::size_t colon = body.find(':');
     if (colon == std::string_view::npos) {
       if (indented) continue;  // continuation of an ignored nested value
-      return file + ":" + std::to_string(line_no) + ": expected 'key: value', got '" + std::string(body) + "'";
+      return file + ":" + std::to_string(line_no) + ": expected 'key: value', got '" +
+             std::string(body) + "'";
     }
     if (indented) continue;  // nested keys belong to keys we ignore
     const std::string_view key = trim(body.substr(0, colon));
@@ -170,13 +178,16 @@ std::string parse_ros_map_yaml(std::string_view text, std::string_view name, Ros
     for (std::size_t k = 0; k < kKeys.size(); ++k) {
       if (key != kKeys[k]) continue;
       if (found[k])
-        return file + ":" + std::to_string(line_no) + ": field '" + std::string(key) + "' repeated (first on line " +
-               std::to_string(found[k]->line) + ")";
+        return file + ":" + std::to_string(line_no) + ": field '" + std::string(key) +
+               "' repeated (first on line " + std::to_string(found[k]->line) + ")";
       found[k] = Entry{value, line_no};
     }
     if (end == text.size()) break;
   }
-  auto at = [&](std::size_t k) { return file + ":" + std::to_string(found[k]->line) + ": field '" + std::string(kKeys[k]) + "': "; };
+  auto at = [&](std::size_t k) {
+    return file + ":" + std::to_string(found[k]->line) + ": field '" + std::string(kKeys[k]) +
+           "': ";
+  };
   RosMapMetadata meta;
   for (std::size_t k : {0u, 1u, 2u}) {
     if (!found[k]) return file + ": field '" + std::string(kKeys[k]) + "' missing";
@@ -185,10 +196,11 @@ std::string parse_ros_map_yaml(std::string_view text, std::string_view name, Ros
   if (meta.image.empty()) return at(0) + "empty";
   {
     auto r = parse_double(found[1]->value);
-    if (!r || *r <= 0.0) return at(1) + "expected a positive number, got '" + std::string(found[1]->value) + "'";
+    if (!r || *r <= 0.0)
+      return at(1) + "expected a positive number, got '" + std::string(found[1]->value) + "'";
     if (*r < kMinResolution || *r > kMaxResolution)
-      return at(1) + "'" + std::string(found[1]->value) + "' is outside [" + fmt_double(kMinResolution) + ", " +
-             fmt_double(kMaxResolution) + "] m per cell";
+      return at(1) + "'" + std::string(found[1]->value) + "' is outside [" +
+             fmt_double(kMinResolution) + ", " + fmt_double(kMaxResolution) + "] m per cell";
     meta.resolution = *r;
   }
   {
@@ -201,12 +213,15 @@ std::string parse_ros_map_yaml(std::string_view text, std::string_view name, Ros
       const std::size_t comma = v.find(',');
       const std::string_view item = comma == std::string_view::npos ? v : v.substr(0, comma);
       auto r = parse_double(item);
-      if (!r) return at(2) + "element " + std::to_string(n) + " '" + std::string(trim(item)) + "' is not a number";
+      if (!r)
+        return at(2) + "element " + std::to_string(n) + " '" + std::string(trim(item)) +
+               "' is not a number";
       if (n >= 3) return at(2) + "expected 3 elements [x, y, yaw], got more";
       const double bound = n < 2 ? kMaxOriginXY : kMaxOriginYaw;
       if (std::abs(*r) > bound)
-        return at(2) + "element " + std::to_string(n) + " '" + std::string(trim(item)) + "' is outside [-" +
-               fmt_double(bound) + ", " + fmt_double(bound) + "]" + (n < 2 ? " m" : " rad");
+        return at(2) + "element " + std::to_string(n) + " '" + std::string(trim(item)) +
+               "' is outside [-" + fmt_double(bound) + ", " + fmt_double(bound) + "]" +
+               (n < 2 ? " m" : " rad");
       meta.origin[n++] = *r;
       if (comma == std::string_view::npos) break;
       v = v.substr(comma + 1);
@@ -215,25 +230,33 @@ std::string parse_ros_map_yaml(std::string_view text, std::string_view name, Ros
   }
   if (found[3]) {
     const std::string_view v = unquote(found[3]->value);
-    if (v == "0" || v == "false" || v == "False") meta.negate = false;
-    else if (v == "1" || v == "true" || v == "True") meta.negate = true;
-    else return at(3) + "expected 0 or 1, got '" + std::string(v) + "'";
+    if (v == "0" || v == "false" || v == "False")
+      meta.negate = false;
+    else if (v == "1" || v == "true" || v == "True")
+      meta.negate = true;
+    else
+      return at(3) + "expected 0 or 1, got '" + std::string(v) + "'";
   }
   for (std::size_t k : {4u, 5u}) {
     if (!found[k]) continue;
     auto r = parse_double(found[k]->value);
-    if (!r || *r < 0.0 || *r > 1.0) return at(k) + "expected a number in [0, 1], got '" + std::string(found[k]->value) + "'";
+    if (!r || *r < 0.0 || *r > 1.0)
+      return at(k) + "expected a number in [0, 1], got '" + std::string(found[k]->value) + "'";
     (k == 4 ? meta.occupied_thresh : meta.free_thresh) = *r;
   }
   if (meta.free_thresh > meta.occupied_thresh)
-    return file + ": field 'free_thresh' " + fmt_double(meta.free_thresh) + " exceeds 'occupied_thresh' " +
-           fmt_double(meta.occupied_thresh);
+    return file + ": field 'free_thresh' " + fmt_double(meta.free_thresh) +
+           " exceeds 'occupied_thresh' " + fmt_double(meta.occupied_thresh);
   if (found[6]) {
     const std::string_view v = unquote(found[6]->value);
-    if (v == "trinary") meta.mode = PixelMode::kTrinary;
-    else if (v == "scale") meta.mode = PixelMode::kScale;
-    else if (v == "raw") meta.mode = PixelMode::kRaw;
-    else return at(6) + "expected trinary, scale or raw, got '" + std::string(v) + "'";
+    if (v == "trinary")
+      meta.mode = PixelMode::kTrinary;
+    else if (v == "scale")
+      meta.mode = PixelMode::kScale;
+    else if (v == "raw")
+      meta.mode = PixelMode::kRaw;
+    else
+      return at(6) + "expected trinary, scale or raw, got '" + std::string(v) + "'";
   }
   if (meta.mode == PixelMode::kScale && meta.free_thresh == meta.occupied_thresh)
     return file + ": field 'free_thresh' must be below 'occupied_thresh' in scale mode";
@@ -241,11 +264,14 @@ std::string parse_ros_map_yaml(std::string_view text, std::string_view name, Ros
   return "";
 }
 
-std::string read_ros_map(const std::filesystem::path& yaml_path, GridMap& map, RosMapMetadata* meta_out) {
+std::string read_ros_map(const std::filesystem::path& yaml_path, GridMap& map,
+                         RosMapMetadata* meta_out) {
   std::string text;
-  if (std::string err = read_whole_file(yaml_path, text, kMaxYamlFileBytes); !err.empty()) return err;
+  if (std::string err = read_whole_file(yaml_path, text, kMaxYamlFileBytes); !err.empty())
+    return err;
   RosMapMetadata meta;
-  if (std::string err = parse_ros_map_yaml(text, yaml_path.string(), meta); !err.empty()) return err;
+  if (std::string err = parse_ros_map_yaml(text, yaml_path.string(), meta); !err.empty())
+    return err;
   std::filesystem::path image_path(meta.image);
   if (image_path.is_relative()) image_path = yaml_path.parent_path() / image_path;
   GrayImage img;
@@ -267,16 +293,19 @@ GridMap ros_map_from_image(const GrayImage& img, const RosMapMetadata& meta) {
   for (int r = 0; r < img.height; ++r) {
     const std::size_t src = static_cast<std::size_t>(r) * static_cast<std::size_t>(img.width);
     const int row = img.height - 1 - r;
-    for (int c = 0; c < img.width; ++c) m.at(c, row) = pixel_to_cell(img.pixels[src + static_cast<std::size_t>(c)], meta);
+    for (int c = 0; c < img.width; ++c)
+      m.at(c, row) = pixel_to_cell(img.pixels[src + static_cast<std::size_t>(c)], meta);
   }
   return m;
 }
 
-std::string write_ros_map(const std::filesystem::path& yaml_path, const GridMap& map, const RosMapWriteOptions& options) {
+std::string write_ros_map(const std::filesystem::path& yaml_path, const GridMap& map,
+                          const RosMapWriteOptions& options) {
   if (std::string err = map.validate(); !err.empty()) return yaml_path.string() + ": map " + err;
-  if (options.free_max < 0 || options.free_max > 100 || options.occupied_min < 0 || options.occupied_min > 100 ||
-      options.free_max >= options.occupied_min)
-    return yaml_path.string() + ": options 'free_max'/'occupied_min' must satisfy 0 <= free_max < occupied_min <= 100";
+  if (options.free_max < 0 || options.free_max > 100 || options.occupied_min < 0 ||
+      options.occupied_min > 100 || options.free_max >= options.occupied_min)
+    return yaml_path.string() +
+           ": options 'free_max'/'occupied_min' must satisfy 0 <= free_max < occupied_min <= 100";
   const std::string image_name =
       options.image_name.empty() ? yaml_path.stem().string() + ".pgm" : options.image_name;
   GrayImage img;
@@ -290,8 +319,10 @@ std::string write_ros_map(const std::filesystem::path& yaml_path, const GridMap&
       std::uint8_t px = 205;
       switch (options.mode) {
         case PixelMode::kTrinary:
-          if (v >= 0 && v <= options.free_max) px = 254;
-          else if (v >= options.occupied_min) px = 0;
+          if (v >= 0 && v <= options.free_max)
+            px = 254;
+          else if (v >= options.occupied_min)
+            px = 0;
           break;
         case PixelMode::kScale:
           if (v >= 0) px = static_cast<std::uint8_t>(255 - std::lround(2.55 * v));
@@ -300,20 +331,25 @@ std::string write_ros_map(const std::filesystem::path& yaml_path, const GridMap&
           px = static_cast<std::uint8_t>(static_cast<std::int8_t>(v));
           break;
       }
-      img.pixels[static_cast<std::size_t>(r) * static_cast<std::size_t>(map.width) + static_cast<std::size_t>(c)] = px;
+      img.pixels[static_cast<std::size_t>(r) * static_cast<std::size_t>(map.width) +
+                 static_cast<std::size_t>(c)] = px;
     }
   }
-  if (std::string err = write_pgm(yaml_path.parent_path() / image_name, img); !err.empty()) return err;
+  if (std::string err = write_pgm(yaml_path.parent_path() / image_name, img); !err.empty())
+    return err;
   std::string yaml;
   // Plain names stay plain (as map_saver writes them); anything YAML could misread is quoted.
-  const bool plain = !image_name.empty() && image_name.find_first_not_of(
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-/") == std::string::npos;
+  const bool plain = !image_name.empty() &&
+                     image_name.find_first_not_of(
+                         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789._-/") ==
+                         std::string::npos;
   if (!plain && image_name.find('"') != std::string::npos)
     return yaml_path.string() + ": option 'image_name' must not contain '\"'";
   yaml += "image: " + (plain ? image_name : "\"" + image_name + "\"") + "\n";
   yaml += std::string("mode: ") + mode_name(options.mode) + "\n";
   yaml += "resolution: " + fmt_double(map.resolution) + "\n";
-  yaml += "origin: [" + fmt_double(map.origin_x) + ", " + fmt_double(map.origin_y) + ", " + fmt_double(map.origin_yaw) + "]\n";
+  yaml += "origin: [" + fmt_double(map.origin_x) + ", " + fmt_double(map.origin_y) + ", " +
+          fmt_double(map.origin_yaw) + "]\n";
   yaml += "negate: 0\n";
   // map_saver's thresholds: 205 grey gives p = 50/255 = 0.19608 > 0.196, i.e. unknown.
   yaml += "occupied_thresh: 0.65\n";

@@ -1,7 +1,7 @@
 // ICP benchmarks on the shared data (MANIFEST.md):
 //  - velodyne_pair, both clouds voxel-filtered at 0.25 m beforehand (as in the PCL reference
-//    figures of tests/bench/icp), from identity: align only (target indexed once) and target + align;
-//    counters give the error against T_target_source.txt;
+//    figures of tests/bench/icp), from identity: align only (target indexed once) and target +
+//    align; counters give the error against T_target_source.txt;
 //  - bun0 -> bun4 with PCL's test settings; bun000.ply -> bun045.ply;
 //  - 2D: scan-to-scan ICP per Intel scan and one lidar-odometry step per Intel scan.
 // With -DSEXTANT_WITH_PCL=ON the same pairs then run through pcl::IterativeClosestPoint and
@@ -11,8 +11,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -92,7 +92,8 @@ icp::IcpConfig bun045_config() {
   return c;
 }
 
-void report_error(benchmark::State& state, const Eigen::Isometry3d& ref, const Eigen::Isometry3d& est) {
+void report_error(benchmark::State& state, const Eigen::Isometry3d& ref,
+                  const Eigen::Isometry3d& est) {
   const auto e = sextant::icp_tools::pose_error(ref, est);
   state.counters["err_cm"] = e.translation * 100.0;
   state.counters["err_deg"] = e.rotation * 180.0 / M_PI;
@@ -105,7 +106,8 @@ void BM_VelodyneAlignOnly(benchmark::State& state) {
     return;
   }
   icp::Registration<3> reg(velodyne_config());
-  if (reg.set_target(p.target) != icp::RegistrationStatus::kOk) state.SkipWithError("set_target failed");
+  if (reg.set_target(p.target) != icp::RegistrationStatus::kOk)
+    state.SkipWithError("set_target failed");
   icp::RegistrationResult<3> r;
   for (auto _ : state) {
     r = reg.align(p.source, Eigen::Isometry3d::Identity());
@@ -243,7 +245,8 @@ void BM_IntelLidarOdometryStep(benchmark::State& state) {
   auto lo = std::make_unique<sextant::lidar_odometry::LidarOdometry<2>>(c);
   std::size_t k = 0;
   for (auto _ : state) {
-    const Eigen::Isometry2d delta = k > 0 ? Eigen::Isometry2d(d.odom[k - 1].inverse() * d.odom[k]) : Eigen::Isometry2d::Identity();
+    const Eigen::Isometry2d delta = k > 0 ? Eigen::Isometry2d(d.odom[k - 1].inverse() * d.odom[k])
+                                          : Eigen::Isometry2d::Identity();
     const auto r = lo->step(d.scans[k], k > 0 ? &delta : nullptr);
     benchmark::DoNotOptimize(r);
     if (++k == d.scans.size()) {
@@ -283,7 +286,8 @@ OursRun run_ours(const icp::IcpConfig& c, const std::vector<icp::Vec<3>>& target
     out.result = reg.align(source, Eigen::Isometry3d::Identity());
     times.push_back(cpu_seconds() - t0);
   }
-  std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(times.size() / 2), times.end());
+  std::nth_element(times.begin(), times.begin() + static_cast<std::ptrdiff_t>(times.size() / 2),
+                   times.end());
   out.seconds = times[times.size() / 2];
   return out;
 }
@@ -292,7 +296,8 @@ OursRun run_ours(const icp::IcpConfig& c, const std::vector<icp::Vec<3>>& target
 // without one, the largest entry difference of the 4x4 matrices against PCL's test expectation.
 void print_line(const char* pair, const char* method, double seconds, double ours_seconds,
                 const Eigen::Isometry3d& est, const Eigen::Isometry3d* ref, const char* note) {
-  std::printf("%-22s %-28s %9.2f ms  x%6.2f of ours", pair, method, seconds * 1e3, seconds / ours_seconds);
+  std::printf("%-22s %-28s %9.2f ms  x%6.2f of ours", pair, method, seconds * 1e3,
+              seconds / ours_seconds);
   if (ref != nullptr) {
     const auto e = sextant::icp_tools::pose_error(*ref, est);
     std::printf("  err %6.2f cm %6.3f deg", e.translation * 100.0, e.rotation * 180.0 / M_PI);
@@ -300,24 +305,29 @@ void print_line(const char* pair, const char* method, double seconds, double our
   std::printf("  %s\n", note);
 }
 
-void compare_pair(const char* name, const std::vector<icp::Vec<3>>& target, const std::vector<icp::Vec<3>>& source,
-                  icp::IcpConfig ours_config, const Eigen::Isometry3d* ref, bool with_gicp, int reps) {
+void compare_pair(const char* name, const std::vector<icp::Vec<3>>& target,
+                  const std::vector<icp::Vec<3>>& source, icp::IcpConfig ours_config,
+                  const Eigen::Isometry3d* ref, bool with_gicp, int reps) {
   namespace pb = sextant::icp_bench;
   pb::PclSettings st;
   st.max_correspondence_distance = ours_config.max_correspondence_distance;
   st.max_iterations = ours_config.max_iterations;
   const OursRun ours = run_ours(ours_config, target, source, reps);
   char note[160];
-  std::snprintf(note, sizeof note, "iterations %d, %zu/%zu matched, rmse %.4f m", ours.result.iterations,
-                ours.result.correspondences, source.size(), ours.result.rmse);
-  print_line(name, ours_config.method == icp::IcpMethod::kPointToPlane ? "ours point-to-plane" : "ours point-to-point",
+  std::snprintf(note, sizeof note, "iterations %d, %zu/%zu matched, rmse %.4f m",
+                ours.result.iterations, ours.result.correspondences, source.size(),
+                ours.result.rmse);
+  print_line(name,
+             ours_config.method == icp::IcpMethod::kPointToPlane ? "ours point-to-plane"
+                                                                 : "ours point-to-point",
              ours.seconds, ours.seconds, ours.result.transform, ref, note);
-  for (const double eps : {0.0, ours_config.translation_epsilon * ours_config.translation_epsilon}) {
+  for (const double eps :
+       {0.0, ours_config.translation_epsilon * ours_config.translation_epsilon}) {
     st.transformation_epsilon = eps;
     const pb::PclRun r = pb::run_pcl(pb::PclMethod::kIcp, target, source, st, reps);
     std::snprintf(note, sizeof note, "fitness %.5f m^2", r.fitness);
-    print_line(name, eps > 0.0 ? "pcl::ICP (epsilon = ours^2)" : "pcl::ICP (default epsilon)", r.seconds,
-               ours.seconds, r.transform, ref, note);
+    print_line(name, eps > 0.0 ? "pcl::ICP (epsilon = ours^2)" : "pcl::ICP (default epsilon)",
+               r.seconds, ours.seconds, r.transform, ref, note);
     if (ref == nullptr) {
       const auto d = sextant::icp_tools::pose_error(r.transform, ours.result.transform);
       std::printf("%-22s   ours vs pcl::ICP: %.3f cm %.4f deg apart\n", name, d.translation * 100.0,
@@ -328,34 +338,41 @@ void compare_pair(const char* name, const std::vector<icp::Vec<3>>& target, cons
     st.transformation_epsilon = 0.0;
     const pb::PclRun r = pb::run_pcl(pb::PclMethod::kGicp, target, source, st, reps);
     std::snprintf(note, sizeof note, "fitness %.5f m^2", r.fitness);
-    print_line(name, "pcl::GICP (default epsilon)", r.seconds, ours.seconds, r.transform, ref, note);
+    print_line(name, "pcl::GICP (default epsilon)", r.seconds, ours.seconds, r.transform, ref,
+               note);
   }
 }
 
 void compare_with_pcl() {
-  std::printf("\n== Side by side with PCL (process CPU time per align, median; ratio = method / ours) ==\n");
+  std::printf(
+      "\n== Side by side with PCL (process CPU time per align, median; ratio = method / ours) "
+      "==\n");
   const Pair& v = velodyne();
   if (v.ok) {
-    compare_pair("velodyne_pair 0.25m", v.target, v.source, velodyne_config(), &v.reference, true, 7);
+    compare_pair("velodyne_pair 0.25m", v.target, v.source, velodyne_config(), &v.reference, true,
+                 7);
     icp::IcpConfig c8 = velodyne_config();
     c8.normal_neighbors = 8;
     const OursRun r8 = run_ours(c8, v.target, v.source, 7);
-    print_line("velodyne_pair 0.25m", "ours point-to-plane, 8-nn", r8.seconds, r8.seconds, r8.result.transform,
-               &v.reference, "normals from 8 instead of 10 neighbours");
-    // Issue 6's quoted PCL figure (about 58 ms, 3.3 cm / 0.19 deg) is pcl::ICP at its default
-    // iteration cap, 10, with the same 1 m gate: the speed line compares against that run.
+    print_line("velodyne_pair 0.25m", "ours point-to-plane, 8-nn", r8.seconds, r8.seconds,
+               r8.result.transform, &v.reference, "normals from 8 instead of 10 neighbours");
+    // The PCL figure the speed claim quotes (about 58 ms, 3.3 cm / 0.19 deg) is pcl::ICP at its
+    // default iteration cap, 10, with the same 1 m gate: the speed line compares against that run.
     sextant::icp_bench::PclSettings st10;
     st10.max_correspondence_distance = 1.0;
     st10.max_iterations = 10;
-    const auto p10 = sextant::icp_bench::run_pcl(sextant::icp_bench::PclMethod::kIcp, v.target, v.source, st10, 7);
-    print_line("velodyne_pair 0.25m", "pcl::ICP (10 iterations)", p10.seconds, r8.seconds, p10.transform, &v.reference,
-               "PCL's default iteration cap; ratio to ours 8-nn");
+    const auto p10 = sextant::icp_bench::run_pcl(sextant::icp_bench::PclMethod::kIcp, v.target,
+                                                 v.source, st10, 7);
+    print_line("velodyne_pair 0.25m", "pcl::ICP (10 iterations)", p10.seconds, r8.seconds,
+               p10.transform, &v.reference, "PCL's default iteration cap; ratio to ours 8-nn");
     const auto e_ours = sextant::icp_tools::pose_error(v.reference, r8.result.transform);
     const auto e_pcl = sextant::icp_tools::pose_error(v.reference, p10.transform);
-    std::printf("SPEED LINE velodyne_pair: pcl::ICP 10 it %.2f ms / ours 8-nn %.2f ms = %.1fx; error ours %.2f cm %.3f deg,"
-                " pcl %.2f cm %.3f deg\n", p10.seconds * 1e3, r8.seconds * 1e3, p10.seconds / r8.seconds,
-                e_ours.translation * 100.0, e_ours.rotation * 180.0 / M_PI, e_pcl.translation * 100.0,
-                e_pcl.rotation * 180.0 / M_PI);
+    std::printf(
+        "SPEED LINE velodyne_pair: pcl::ICP 10 it %.2f ms / ours 8-nn %.2f ms = %.1fx; error ours "
+        "%.2f cm %.3f deg,"
+        " pcl %.2f cm %.3f deg\n",
+        p10.seconds * 1e3, r8.seconds * 1e3, p10.seconds / r8.seconds, e_ours.translation * 100.0,
+        e_ours.rotation * 180.0 / M_PI, e_pcl.translation * 100.0, e_pcl.rotation * 180.0 / M_PI);
   } else {
     std::printf("velodyne_pair: missing data\n");
   }
@@ -377,7 +394,8 @@ void compare_with_pcl() {
     icp::IcpConfig c = bun045_config();
     const double voxel = c.voxel_size;
     c.voxel_size = 0.0;  // both clouds filtered once here, as for velodyne_pair
-    compare_pair("bun045->bun000 3mm", voxelized(t.points, voxel), voxelized(s.points, voxel), c, nullptr, true, 7);
+    compare_pair("bun045->bun000 3mm", voxelized(t.points, voxel), voxelized(s.points, voxel), c,
+                 nullptr, true, 7);
   } else {
     std::printf("bunny ply: missing data\n");
   }
@@ -390,7 +408,8 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 #ifndef SEXTANT_WITH_PCL
-  std::printf("PCL peer not built (configure with -DSEXTANT_WITH_PCL=ON and libpcl-dev installed)\n");
+  std::printf(
+      "PCL peer not built (configure with -DSEXTANT_WITH_PCL=ON and libpcl-dev installed)\n");
 #endif
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -2,9 +2,8 @@
 // The PCL peer of bench_icp: pcl::IterativeClosestPoint and pcl::GeneralizedIterativeClosestPoint
 // on the same clouds, compiled only with -DSEXTANT_WITH_PCL=ON (its own translation unit, so
 // PCL's headers never reach the rest of the benchmark).
-#include <vector>
-
 #include <Eigen/Geometry>
+#include <vector>
 
 namespace sextant::icp_bench {
 
@@ -27,7 +26,7 @@ struct PclRun {
 
 // Target indexed once (setInputTarget), then `repetitions` align() calls from identity.
 [[nodiscard]] PclRun run_pcl(PclMethod method, const std::vector<Eigen::Vector3d>& target,
-                             const std::vector<Eigen::Vector3d>& source, const PclSettings& settings,
-                             int repetitions);
+                             const std::vector<Eigen::Vector3d>& source,
+                             const PclSettings& settings, int repetitions);
 
 }  // namespace sextant::icp_bench

@@ -55,8 +55,8 @@ const Data& data() {
     out.error = te::build_map_from_scans(out.run.corrected.front_scans, {}, out.map);
     if (!out.error.empty()) return out;
     const auto& scans = out.run.raw.front_scans;
-    out.scan_period = static_cast<double>(scans.back().stamp.utime - scans.front().stamp.utime) * 1e-6 /
-                      static_cast<double>(scans.size() - 1);
+    out.scan_period = static_cast<double>(scans.back().stamp.utime - scans.front().stamp.utime) *
+                      1e-6 / static_cast<double>(scans.size() - 1);
     // 400 consecutive scans from the first matched one onwards.
     std::size_t first = 0;
     while (!out.run.reference[first]) ++first;
@@ -82,7 +82,8 @@ const Data& data() {
 }
 
 pf::GridView view(const Data& d) {
-  return {d.map.width, d.map.height, d.map.resolution, d.map.origin_x, d.map.origin_y, d.map.cells.data()};
+  return {d.map.width,    d.map.height,   d.map.resolution,
+          d.map.origin_x, d.map.origin_y, d.map.cells.data()};
 }
 
 // refine_beams: 0 for the table against the reference MCL (which has no refinement of the
@@ -108,7 +109,8 @@ void particle_filter_update(benchmark::State& state, int refine_beams) {
   f.init_gaussian(d.start, Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
   std::int64_t utime = 1'000'000;
   std::size_t k = 0;
-  // Odometry keeps increasing across cycles of the 400 scans: each cycle is re-based on the last pose.
+  // Odometry keeps increasing across cycles of the 400 scans: each cycle is re-based on the last
+  // pose.
   pf::Pose2 base_odom = seq.odom[0], offset = seq.odom[0];
   f.add_odometry(utime, offset);
   for (auto _ : state) {
@@ -120,7 +122,11 @@ void particle_filter_update(benchmark::State& state, int refine_beams) {
     }
     utime += 200'000;
     f.add_odometry(utime, o);
-    const pf::ScanView v{utime, static_cast<float>(seq.angle_min), static_cast<float>(seq.angle_inc), 0.0f, 81.8f,
+    const pf::ScanView v{utime,
+                         static_cast<float>(seq.angle_min),
+                         static_cast<float>(seq.angle_inc),
+                         0.0f,
+                         81.8f,
                          seq.ranges[k]};
     benchmark::DoNotOptimize(f.update(v));
   }
@@ -150,20 +156,23 @@ void BM_ReferenceMclUpdate(benchmark::State& state) {
     ref.origin_y = m.origin_y();
     ref.distance.resize(static_cast<std::size_t>(ref.width) * ref.height);
     for (int r = 0; r < ref.height; ++r) {
-      for (int col = 0; col < ref.width; ++col) ref.distance[static_cast<std::size_t>(r) * ref.width + col] = m.distance_at(col, r);
+      for (int col = 0; col < ref.width; ++col)
+        ref.distance[static_cast<std::size_t>(r) * ref.width + col] = m.distance_at(col, r);
     }
   }
   std::mt19937_64 rng(3);
   std::normal_distribution<double> g(0.0, 1.0);
   for (int i = 0; i < n; ++i) {
-    ref.particles.push_back({d.start.x + 0.1 * g(rng), d.start.y + 0.1 * g(rng), d.start.theta + 0.03 * g(rng), 1.0});
+    ref.particles.push_back(
+        {d.start.x + 0.1 * g(rng), d.start.y + 0.1 * g(rng), d.start.theta + 0.03 * g(rng), 1.0});
   }
   std::size_t k = 0;
   for (auto _ : state) {
     const std::size_t prev = k;
     k = (k + 1) % seq.ranges.size();
     const pf::OdometryDelta delta = pf::decompose_odometry(seq.odom[prev], seq.odom[k]);
-    ref.update(delta.rot1, delta.trans, delta.rot2, seq.ranges[k], seq.angle_min, seq.angle_inc, beams);
+    ref.update(delta.rot1, delta.trans, delta.rot2, seq.ranges[k], seq.angle_min, seq.angle_inc,
+               beams);
     benchmark::DoNotOptimize(ref.particles.data());
   }
 }
@@ -185,8 +194,8 @@ void mrpt_update(benchmark::State& state, sextant::trajectory_eval::MrptMotionMo
   pf::ParticleFilterConfig c;
   c.max_particles = n;
   c.max_beams = beams;
-  sextant::trajectory_eval::MrptLocalizer f(
-      sextant::trajectory_eval::mrpt_config_from(c, model), view(d));
+  sextant::trajectory_eval::MrptLocalizer f(sextant::trajectory_eval::mrpt_config_from(c, model),
+                                            view(d));
   f.init_gaussian(d.start, Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal());
   // As for our filter, the cycle restarts without motion (the wrap-around jump would be a motion
   // of metres, whose Thrun-model covariance MRPT's getBestMovementEstimation() rejects).
@@ -217,7 +226,9 @@ void mrpt_update(benchmark::State& state, sextant::trajectory_eval::MrptMotionMo
 }
 // Thrun's model draws each particle's increment from the action's 300 samples by a linear scan
 // (CPosePDFParticles::drawSingleSample); the Gaussian model samples directly.
-void BM_MrptUpdate(benchmark::State& state) { mrpt_update(state, sextant::trajectory_eval::MrptMotionModel::kThrun); }
+void BM_MrptUpdate(benchmark::State& state) {
+  mrpt_update(state, sextant::trajectory_eval::MrptMotionModel::kThrun);
+}
 void BM_MrptGaussianUpdate(benchmark::State& state) {
   mrpt_update(state, sextant::trajectory_eval::MrptMotionModel::kGaussian);
 }
@@ -241,8 +252,13 @@ void mrpt_args(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_MrptUpdate)->Apply(mrpt_args);
 BENCHMARK(BM_MrptGaussianUpdate)->Apply(mrpt_args);
 #endif
-BENCHMARK(BM_RefinedUpdate)->Args({5000, 30})->Args({5000, 360})->Args({20000, 180})
-    ->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_RefinedUpdate)
+    ->Args({5000, 30})
+    ->Args({5000, 360})
+    ->Args({20000, 180})
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // Collects CPU time per iteration by configuration and prints the comparison at the end.
 class RatioReporter : public benchmark::ConsoleReporter {
@@ -253,7 +269,9 @@ class RatioReporter : public benchmark::ConsoleReporter {
       const std::string name = r.benchmark_name();
       const auto slash = name.find('/');
       std::pair<int, int> args{0, 0};
-      if (slash == std::string::npos || std::sscanf(name.c_str() + slash + 1, "%d/%d", &args.first, &args.second) != 2) continue;
+      if (slash == std::string::npos ||
+          std::sscanf(name.c_str() + slash + 1, "%d/%d", &args.first, &args.second) != 2)
+        continue;
       const double ms = r.GetAdjustedCPUTime();  // in the benchmark's unit (ms)
       if (name.rfind("BM_ParticleFilterUpdate", 0) == 0) ours_[args] = ms;
       if (name.rfind("BM_ReferenceMclUpdate", 0) == 0) ref_[args] = ms;
@@ -266,11 +284,15 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void Finalize() override {
     ConsoleReporter::Finalize();
     const double period_ms = data().scan_period * 1e3;
-    std::printf("\nIntel scan period (mean FLASER ipc interval): %.1f ms; target: 20000 particles x 180 beams < %.1f ms\n",
-                period_ms, 0.1 * period_ms);
-    // MRPT columns: Thrun's motion model, then the Gaussian one; the ratio is the faster of the two.
-    std::printf("%-22s %12s %10s %12s %12s %10s %14s %10s\n", "particles/beams", "ours [ms]", "of period",
-                "MRPT Th [ms]", "MRPT G [ms]", "mrpt/ours", "reference [ms]", "ref/ours");
+    std::printf(
+        "\nIntel scan period (mean FLASER ipc interval): %.1f ms; target: 20000 particles x 180 "
+        "beams < %.1f ms\n",
+        period_ms, 0.1 * period_ms);
+    // MRPT columns: Thrun's motion model, then the Gaussian one; the ratio is the faster of the
+    // two.
+    std::printf("%-22s %12s %10s %12s %12s %10s %14s %10s\n", "particles/beams", "ours [ms]",
+                "of period", "MRPT Th [ms]", "MRPT G [ms]", "mrpt/ours", "reference [ms]",
+                "ref/ours");
     auto get = [](const std::map<std::pair<int, int>, double>& m, std::pair<int, int> k) {
       const auto it = m.find(k);
       return it == m.end() ? 0.0 : it->second;
@@ -278,14 +300,16 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (const auto& [args, ms] : ours_) {
       const double th = get(mrpt_, args), g = get(mrpt_gauss_, args), ref = get(ref_, args);
       const double fastest = th > 0.0 && g > 0.0 ? std::min(th, g) : std::max(th, g);
-      std::printf("%10d x %-9d %12.3f %9.2f%% %12.3f %12.3f %10.1f %14.3f %10.1f\n", args.first, args.second, ms,
-                  100.0 * ms / period_ms, th, g, fastest / ms, ref, ref / ms);
+      std::printf("%10d x %-9d %12.3f %9.2f%% %12.3f %12.3f %10.1f %14.3f %10.1f\n", args.first,
+                  args.second, ms, 100.0 * ms / period_ms, th, g, fastest / ms, ref, ref / ms);
     }
-    std::printf("(MRPT 0: not run for that configuration, or built without -DSEXTANT_WITH_MRPT=ON)\n");
+    std::printf(
+        "(MRPT 0: not run for that configuration, or built without -DSEXTANT_WITH_MRPT=ON)\n");
     // The core's defaults publish a refined pose (BM_RefinedUpdate): the cost a user pays.
     if (!refined_.empty()) std::printf("with the default refined pose:\n");
     for (const auto& [args, ms] : refined_)
-      std::printf("%10d x %-9d %12.3f %9.2f%%\n", args.first, args.second, ms, 100.0 * ms / period_ms);
+      std::printf("%10d x %-9d %12.3f %9.2f%%\n", args.first, args.second, ms,
+                  100.0 * ms / period_ms);
   }
 
  private:

@@ -24,23 +24,29 @@ struct ReferenceMcl {
   std::vector<RefParticle> particles;
   std::mt19937_64 rng{1};
 
-  void update(double rot1, double trans, double rot2, const std::vector<float>& ranges, double angle_min,
-              double angle_inc, int max_beams) {
+  void update(double rot1, double trans, double rot2, const std::vector<float>& ranges,
+              double angle_min, double angle_inc, int max_beams) {
     std::normal_distribution<double> n(0.0, 1.0);
     std::vector<RefParticle> moved;
     for (const RefParticle& p : particles) {
       const double r1 = rot1 - std::sqrt(a1 * rot1 * rot1 + a2 * trans * trans) * n(rng);
-      const double t = trans - std::sqrt(a3 * trans * trans + a4 * (rot1 * rot1 + rot2 * rot2)) * n(rng);
+      const double t =
+          trans - std::sqrt(a3 * trans * trans + a4 * (rot1 * rot1 + rot2 * rot2)) * n(rng);
       const double r2 = rot2 - std::sqrt(a1 * rot2 * rot2 + a2 * trans * trans) * n(rng);
-      moved.push_back({p.x + t * std::cos(p.theta + r1), p.y + t * std::sin(p.theta + r1), p.theta + r1 + r2, p.w});
+      moved.push_back({p.x + t * std::cos(p.theta + r1), p.y + t * std::sin(p.theta + r1),
+                       p.theta + r1 + r2, p.w});
     }
     std::vector<int> beams;
     std::vector<int> valid;
     for (int i = 0; i < static_cast<int>(ranges.size()); ++i) {
-      if (std::isfinite(ranges[static_cast<std::size_t>(i)]) && ranges[static_cast<std::size_t>(i)] < 81.8f) valid.push_back(i);
+      if (std::isfinite(ranges[static_cast<std::size_t>(i)]) &&
+          ranges[static_cast<std::size_t>(i)] < 81.8f)
+        valid.push_back(i);
     }
     const double stride = std::max(1.0, static_cast<double>(valid.size()) / max_beams);
-    for (double k = 0; k < static_cast<double>(valid.size()) && static_cast<int>(beams.size()) < max_beams; k += stride) {
+    for (double k = 0;
+         k < static_cast<double>(valid.size()) && static_cast<int>(beams.size()) < max_beams;
+         k += stride) {
       beams.push_back(valid[static_cast<std::size_t>(k)]);
     }
     std::vector<double> logw;
@@ -56,7 +62,9 @@ struct ReferenceMcl {
         if (c >= 0 && row >= 0 && c < width && row < height) {
           d = std::min<double>(max_distance, distance[static_cast<std::size_t>(row) * width + c]);
         }
-        const double pz = z_hit * std::exp(-0.5 * d * d / (sigma * sigma)) / (std::sqrt(2.0 * M_PI) * sigma) + z_rand / z_range;
+        const double pz =
+            z_hit * std::exp(-0.5 * d * d / (sigma * sigma)) / (std::sqrt(2.0 * M_PI) * sigma) +
+            z_rand / z_range;
         lw += std::log(pz);
       }
       logw.push_back(lw);

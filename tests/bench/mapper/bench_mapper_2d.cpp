@@ -6,8 +6,8 @@
 #include <octomap/octomap.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -24,7 +24,8 @@ namespace {
 
 const mt::RadishScans& intel() {
   static const mt::RadishScans data = [] {
-    const std::string path = std::string(SEXTANT_SHARED_DATA_DIR) + "/radish/intel-corrected.log.gz";
+    const std::string path =
+        std::string(SEXTANT_SHARED_DATA_DIR) + "/radish/intel-corrected.log.gz";
     if (!std::filesystem::exists(path)) return mt::RadishScans{{}, "missing " + path};
     return mt::load_radish(path);
   }();
@@ -64,9 +65,12 @@ void BM_OccupancyGrid_Intel(benchmark::State& state) {
     }
     benchmark::ClobberMemory();
   }
-  state.counters["cell_visits/s"] = benchmark::Counter(static_cast<double>(traversed), benchmark::Counter::kIsRate);
-  state.counters["distinct_updates/s"] = benchmark::Counter(static_cast<double>(updated), benchmark::Counter::kIsRate);
-  state.counters["visits/log"] = static_cast<double>(traversed) / static_cast<double>(state.iterations());
+  state.counters["cell_visits/s"] =
+      benchmark::Counter(static_cast<double>(traversed), benchmark::Counter::kIsRate);
+  state.counters["distinct_updates/s"] =
+      benchmark::Counter(static_cast<double>(updated), benchmark::Counter::kIsRate);
+  state.counters["visits/log"] =
+      static_cast<double>(traversed) / static_cast<double>(state.iterations());
 }
 
 void BM_PlainFloatGrid_Intel(benchmark::State& state) {
@@ -78,13 +82,15 @@ void BM_PlainFloatGrid_Intel(benchmark::State& state) {
     grid.clear();
     state.ResumeTiming();
     for (const auto& s : intel().scans) {
-      updates += grid.insert(s.laser_pose.x, s.laser_pose.y, s.laser_pose.theta, s.ranges.data(),
-                             static_cast<int>(s.ranges.size()), static_cast<float>(s.angle_min),
-                             static_cast<float>(s.angle_increment), static_cast<float>(s.max_range), 30.0);
+      updates +=
+          grid.insert(s.laser_pose.x, s.laser_pose.y, s.laser_pose.theta, s.ranges.data(),
+                      static_cast<int>(s.ranges.size()), static_cast<float>(s.angle_min),
+                      static_cast<float>(s.angle_increment), static_cast<float>(s.max_range), 30.0);
     }
     benchmark::ClobberMemory();
   }
-  state.counters["cell_updates/s"] = benchmark::Counter(static_cast<double>(updates), benchmark::Counter::kIsRate);
+  state.counters["cell_updates/s"] =
+      benchmark::Counter(static_cast<double>(updates), benchmark::Counter::kIsRate);
 }
 
 void BM_OctoMap_Intel(benchmark::State& state) {
@@ -107,7 +113,9 @@ void BM_OctoMap_Intel(benchmark::State& state) {
 }
 
 double wall_ms() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration<double, std::milli>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 double median(std::vector<double> v) {
@@ -118,9 +126,9 @@ double median(std::vector<double> v) {
 
 // The ratio the issue asks for, measured so that this VM's drift (the same binary runs up to
 // 1.5x slower minutes later) cancels: rounds of [our grid on 2 threads, whole log, 5
-// times; the same grid on 1 thread (the default), 5 times; OctoMap, whole log, once], back to back, wall-clock
-// time (the 2-thread grid's time is its two threads' elapsed time). Each round's ratio is OctoMap
-// over the median of our 5 passes around it; the summary is the median over the rounds.
+// times; the same grid on 1 thread (the default), 5 times; OctoMap, whole log, once], back to back,
+// wall-clock time (the 2-thread grid's time is its two threads' elapsed time). Each round's ratio
+// is OctoMap over the median of our 5 passes around it; the summary is the median over the rounds.
 // OctoMap's clouds are converted before timing, as BM_OctoMap_Intel pauses its timer for the
 // conversion.
 void BM_InterleavedRatio_Intel(benchmark::State& state) {
@@ -129,7 +137,8 @@ void BM_InterleavedRatio_Intel(benchmark::State& state) {
   constexpr int kOursPerRound = 5;
   std::vector<octomap::Pointcloud> clouds(intel().scans.size());
   std::vector<octomap::point3d> origins(intel().scans.size());
-  for (std::size_t i = 0; i < clouds.size(); ++i) mt::to_octomap_cloud(intel().scans[i], clouds[i], origins[i]);
+  for (std::size_t i = 0; i < clouds.size(); ++i)
+    mt::to_octomap_cloud(intel().scans[i], clouds[i], origins[i]);
   og::GridConfig two_threads = intel_config();
   two_threads.threads = 2;
   og::GridConfig one_thread = intel_config();
@@ -155,21 +164,24 @@ void BM_InterleavedRatio_Intel(benchmark::State& state) {
         const double t0 = wall_ms();
         octomap::OcTree tree(0.05);
         mt::set_octomap_server_model(tree);
-        for (std::size_t i = 0; i < clouds.size(); ++i) tree.insertPointCloud(clouds[i], origins[i], 30.0);
+        for (std::size_t i = 0; i < clouds.size(); ++i)
+          tree.insertPointCloud(clouds[i], origins[i], 30.0);
         octo = wall_ms() - t0;
       }
       for (int g = 0; g < 2; ++g) ratios[g].push_back(octo / m[g]);
-      std::printf("INTERLEAVED round %d: ours on 2 threads median of %d = %.2f ms, 1 thread %.2f ms, "
-                  "OctoMap %.1f ms -> %.1fx (1 thread, default, %.1fx)\n",
-                  round + 1, kOursPerRound, m[0], m[1], octo, octo / m[0], octo / m[1]);
+      std::printf(
+          "INTERLEAVED round %d: ours on 2 threads median of %d = %.2f ms, 1 thread %.2f ms, "
+          "OctoMap %.1f ms -> %.1fx (1 thread, default, %.1fx)\n",
+          round + 1, kOursPerRound, m[0], m[1], octo, octo / m[0], octo / m[1]);
     }
   }
   const char* label[2] = {"grid on 2 threads", "grid on 1 thread (default)"};
   for (int g = 0; g < 2; ++g) {
     const auto [lo, hi] = std::minmax_element(ratios[g].begin(), ratios[g].end());
-    std::printf("SUMMARY (interleaved, wall) intel 910 scans 5cm 30m, %s vs OctoMap insertPointCloud: "
-                "median ratio over %zu rounds %.1fx (min %.1fx, max %.1fx)\n",
-                label[g], ratios[g].size(), median(ratios[g]), *lo, *hi);
+    std::printf(
+        "SUMMARY (interleaved, wall) intel 910 scans 5cm 30m, %s vs OctoMap insertPointCloud: "
+        "median ratio over %zu rounds %.1fx (min %.1fx, max %.1fx)\n",
+        label[g], ratios[g].size(), median(ratios[g]), *lo, *hi);
   }
   state.counters["median_ratio"] = median(ratios[0]);
   state.counters["median_ratio_1thread"] = median(ratios[1]);
@@ -215,14 +227,16 @@ class RatioReporter : public benchmark::ConsoleReporter {
  private:
   void print(const std::map<std::string, double>& ms, const char* clock) const {
     auto get = [&](const char* prefix) -> double {
-      for (const auto& [name, t] : ms) if (name.rfind(prefix, 0) == 0) return t;
+      for (const auto& [name, t] : ms)
+        if (name.rfind(prefix, 0) == 0) return t;
       return 0.0;
     };
     const double plain = get("BM_PlainFloatGrid_Intel");
     const double octo = get("BM_OctoMap_Intel");
     const char* names[7][2] = {
         {"BM_OccupancyGrid_Intel/dda:2/once:1/threads:2", "bresenham4, once per scan, 2 threads"},
-        {"BM_OccupancyGrid_Intel/dda:2/once:1/threads:1", "bresenham4, once per scan, 1 thread (DEFAULT)"},
+        {"BM_OccupancyGrid_Intel/dda:2/once:1/threads:1",
+         "bresenham4, once per scan, 1 thread (DEFAULT)"},
         {"BM_OccupancyGrid_Intel/dda:2/once:0/threads:2", "bresenham4, every visit, 2 threads"},
         {"BM_OccupancyGrid_Intel/dda:2/once:0/threads:1", "bresenham4, every visit, 1 thread"},
         {"BM_OccupancyGrid_Intel/dda:0/once:1/threads:1", "bresenham, once per scan"},
@@ -230,15 +244,19 @@ class RatioReporter : public benchmark::ConsoleReporter {
         {"BM_OccupancyGrid_Intel/dda:1/once:1/threads:1", "exact dda, once per scan"}};
     for (const auto& n : names) {
       // The main thread's CPU time leaves out the helper thread's work.
-      if (std::string(clock) == "cpu" && std::string(n[0]).find("threads:2") != std::string::npos) continue;
+      if (std::string(clock) == "cpu" && std::string(n[0]).find("threads:2") != std::string::npos)
+        continue;
       const double ours = get(n[0]);
       double visits = 0.0;
-      for (const auto& [name, v] : visits_) if (name.rfind(n[0], 0) == 0) visits = v;
+      for (const auto& [name, v] : visits_)
+        if (name.rfind(n[0], 0) == 0) visits = v;
       if (ours > 0.0 && octo > 0.0)
-        std::printf("SUMMARY (%s) intel 910 scans 5cm 30m, %s: %.2f ms (whole log), %.0f M cell visits/s;"
-                    " OctoMap %.1f ms -> OctoMap/ours = %.1fx; plain float grid %.2f ms -> plain/ours = %.2fx\n",
-                    clock, n[1], ours, visits / (ours * 1e3), octo, octo / ours, plain,
-                    plain > 0.0 ? plain / ours : 0.0);
+        std::printf(
+            "SUMMARY (%s) intel 910 scans 5cm 30m, %s: %.2f ms (whole log), %.0f M cell visits/s;"
+            " OctoMap %.1f ms -> OctoMap/ours = %.1fx; plain float grid %.2f ms -> plain/ours = "
+            "%.2fx\n",
+            clock, n[1], ours, visits / (ours * 1e3), octo, octo / ours, plain,
+            plain > 0.0 ? plain / ours : 0.0);
     }
   }
   std::map<std::string, double> ms_, cpu_ms_, visits_;

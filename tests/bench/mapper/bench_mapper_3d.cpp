@@ -2,8 +2,8 @@
 // corridor) vs graph2tree on the same scan graph and settings, plus OctoMap's insertPointCloud
 // in-process. Prints time ratios and the agreement of our trees with graph2tree's.
 // Settings: resolution 0.1 m, max range 20 m, octomap_server sensor model (graph2tree -res 0.1
-// -m 20 -clamping 0.12 0.97 -sensor 0.4 0.7). Data: ../shared/data/octomap/geb079.bt (OctoMap, BSD).
-// Environment: SEXTANT_BENCH_SWEEPS (default 10) sweeps.
+// -m 20 -clamping 0.12 0.97 -sensor 0.4 0.7). Data: ../shared/data/octomap/geb079.bt (OctoMap,
+// BSD). Environment: SEXTANT_BENCH_SWEEPS (default 10) sweeps.
 #include <benchmark/benchmark.h>
 #include <octomap/octomap.h>
 
@@ -36,7 +36,7 @@ struct Data {
   std::string dir, graph, g2t_bt;
   std::vector<std::vector<Eigen::Vector3f>> points;  // as read back from the graph
   std::vector<om::Pose3> poses;
-  std::vector<octomap::Pointcloud> world_clouds;     // transformed like graph2tree does
+  std::vector<octomap::Pointcloud> world_clouds;  // transformed like graph2tree does
   std::vector<octomap::point3d> origins;
   std::size_t npoints = 0;
 };
@@ -45,15 +45,22 @@ const Data& data() {
   static const Data d = [] {
     Data out;
     const std::string world_path = std::string(SEXTANT_SHARED_DATA_DIR) + "/octomap/geb079.bt";
-    if (!std::filesystem::exists(world_path)) { out.error = "missing " + world_path; return out; }
+    if (!std::filesystem::exists(world_path)) {
+      out.error = "missing " + world_path;
+      return out;
+    }
     octomap::OcTree world(0.1);
-    if (!world.readBinary(world_path)) { out.error = "cannot read " + world_path; return out; }
+    if (!world.readBinary(world_path)) {
+      out.error = "cannot read " + world_path;
+      return out;
+    }
     const char* env = std::getenv("SEXTANT_BENCH_SWEEPS");
     const int sweeps = env ? std::max(1, std::atoi(env)) : 10;
     sim::LidarConfig lc;  // VLP-16-like: 16 rings x 900 beams, +-15 deg
     lc.max_range = 30.0;
     sim::Lidar3dSimulator lidar(world, lc);
-    const auto poses = sim::poses_along_path({{-5.0, -0.75, 1.0}, {27.0, -0.75, 1.0}}, sweeps, 0, 100000);
+    const auto poses =
+        sim::poses_along_path({{-5.0, -0.75, 1.0}, {27.0, -0.75, 1.0}}, sweeps, 0, 100000);
     std::vector<std::vector<Eigen::Vector3f>> scans(poses.size());
     for (std::size_t k = 0; k < poses.size(); ++k) (void)lidar.scan(poses[k], scans[k]);
     out.dir = (std::filesystem::temp_directory_path() / "sextant-mapper-bench").string();
@@ -63,7 +70,10 @@ const Data& data() {
     out.error = sim::write_scan_graph(out.graph, poses, scans);
     if (!out.error.empty()) return out;
     octomap::ScanGraph graph;
-    if (!graph.readBinary(out.graph)) { out.error = "cannot read back " + out.graph; return out; }
+    if (!graph.readBinary(out.graph)) {
+      out.error = "cannot read back " + out.graph;
+      return out;
+    }
     for (auto it = graph.begin(); it != graph.end(); ++it) {
       std::vector<Eigen::Vector3f> pts;
       for (size_t i = 0; i < (*it)->scan->size(); ++i) {
@@ -75,7 +85,8 @@ const Data& data() {
       const octomath::Pose6D frame = (*it)->pose;
       om::Pose3 p3;
       p3.position = Eigen::Vector3d(frame.x(), frame.y(), frame.z());
-      p3.orientation = Eigen::Quaterniond(frame.rot().u(), frame.rot().x(), frame.rot().y(), frame.rot().z());
+      p3.orientation =
+          Eigen::Quaterniond(frame.rot().u(), frame.rot().x(), frame.rot().y(), frame.rot().z());
       out.poses.push_back(p3);
       octomap::Pointcloud pc(*(*it)->scan);
       const octomap::point3d so = frame.inv().transform(frame.trans());
@@ -99,13 +110,19 @@ std::map<std::string, double>& seconds() {
 }
 
 void BM_Graph2tree(benchmark::State& state) {
-  if (!data().error.empty()) { state.SkipWithError(data().error.c_str()); return; }
+  if (!data().error.empty()) {
+    state.SkipWithError(data().error.c_str());
+    return;
+  }
   for (auto _ : state) {
     const std::string log = data().dir + "/g2t.log";
     std::ostringstream cmd;
     cmd << "graph2tree -i " << data().graph << " -o " << data().g2t_bt << " -res " << kRes << " -m "
         << kMaxRange << " -clamping 0.12 0.97 -sensor 0.4 0.7 > " << log << " 2>&1";
-    if (std::system(cmd.str().c_str()) != 0) { state.SkipWithError("graph2tree failed"); return; }
+    if (std::system(cmd.str().c_str()) != 0) {
+      state.SkipWithError("graph2tree failed");
+      return;
+    }
     std::ifstream in(log);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     std::smatch m;
@@ -117,17 +134,23 @@ void BM_Graph2tree(benchmark::State& state) {
     state.SetIterationTime(t);
     seconds()["graph2tree"] = t;
   }
-  std::unique_ptr<octomap::AbstractOcTree> full(octomap::AbstractOcTree::read(data().g2t_bt + ".ot"));
+  std::unique_ptr<octomap::AbstractOcTree> full(
+      octomap::AbstractOcTree::read(data().g2t_bt + ".ot"));
   g2t_tree().reset(dynamic_cast<octomap::OcTree*>(full.release()));
   state.counters["points"] = static_cast<double>(data().npoints);
 }
 
 void BM_OctoMapInsertPointCloud(benchmark::State& state) {
-  if (!data().error.empty()) { state.SkipWithError(data().error.c_str()); return; }
+  if (!data().error.empty()) {
+    state.SkipWithError(data().error.c_str());
+    return;
+  }
   for (auto _ : state) {
     octomap::OcTree tree(kRes);
-    tree.setProbHit(0.7); tree.setProbMiss(0.4);
-    tree.setClampingThresMin(0.12); tree.setClampingThresMax(0.97);
+    tree.setProbHit(0.7);
+    tree.setProbMiss(0.4);
+    tree.setClampingThresMin(0.12);
+    tree.setClampingThresMax(0.97);
     const auto t0 = std::chrono::steady_clock::now();
     for (std::size_t k = 0; k < data().world_clouds.size(); ++k)
       tree.insertPointCloud(data().world_clouds[k], data().origins[k], kMaxRange);
@@ -138,7 +161,10 @@ void BM_OctoMapInsertPointCloud(benchmark::State& state) {
 }
 
 void run_ours(benchmark::State& state, om::InsertMode mode, const char* name) {
-  if (!data().error.empty()) { state.SkipWithError(data().error.c_str()); return; }
+  if (!data().error.empty()) {
+    state.SkipWithError(data().error.c_str());
+    return;
+  }
   om::OctreeConfig c;
   c.resolution = kRes;
   c.max_range = kMaxRange;
@@ -148,7 +174,8 @@ void run_ours(benchmark::State& state, om::InsertMode mode, const char* name) {
   for (auto _ : state) {
     m = std::make_unique<om::OctreeMapper>(c);
     const auto t0 = std::chrono::steady_clock::now();
-    for (std::size_t k = 0; k < data().points.size(); ++k) (void)m->insert_cloud(data().points[k], data().poses[k]);
+    for (std::size_t k = 0; k < data().points.size(); ++k)
+      (void)m->insert_cloud(data().points[k], data().poses[k]);
     m->finalize();
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     state.SetIterationTime(t);
@@ -159,13 +186,14 @@ void run_ours(benchmark::State& state, om::InsertMode mode, const char* name) {
     state.counters["identical_to_g2t"] = cmp.identical() ? 1.0 : 0.0;
     state.counters["agreement"] = cmp.agreement();
     state.counters["known_voxels"] = static_cast<double>(cmp.known_either());
-    std::printf("%s vs graph2tree: identical %s, agreement %.5f of %llu known voxels (only ours %llu, only"
-                " graph2tree %llu, state flips %llu, log-odds mismatches %llu)\n",
-                name, cmp.identical() ? "yes" : "no", cmp.agreement(),
-                static_cast<unsigned long long>(cmp.known_either()), static_cast<unsigned long long>(cmp.only_a),
-                static_cast<unsigned long long>(cmp.only_b),
-                static_cast<unsigned long long>(cmp.a_free_b_occupied + cmp.a_occupied_b_free),
-                static_cast<unsigned long long>(cmp.log_odds_mismatch));
+    std::printf(
+        "%s vs graph2tree: identical %s, agreement %.5f of %llu known voxels (only ours %llu, only"
+        " graph2tree %llu, state flips %llu, log-odds mismatches %llu)\n",
+        name, cmp.identical() ? "yes" : "no", cmp.agreement(),
+        static_cast<unsigned long long>(cmp.known_either()),
+        static_cast<unsigned long long>(cmp.only_a), static_cast<unsigned long long>(cmp.only_b),
+        static_cast<unsigned long long>(cmp.a_free_b_occupied + cmp.a_occupied_b_free),
+        static_cast<unsigned long long>(cmp.log_odds_mismatch));
   }
 }
 
@@ -173,7 +201,10 @@ void BM_OursExact(benchmark::State& state) { run_ours(state, om::InsertMode::kEx
 void BM_OursFast(benchmark::State& state) { run_ours(state, om::InsertMode::kFast, "fast"); }
 
 BENCHMARK(BM_Graph2tree)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_OctoMapInsertPointCloud)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OctoMapInsertPointCloud)
+    ->UseManualTime()
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OursExact)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OursFast)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
 
@@ -184,12 +215,17 @@ int main(int argc, char** argv) {
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   const auto& s = seconds();
-  auto get = [&](const char* k) { auto it = s.find(k); return it == s.end() ? 0.0 : it->second; };
+  auto get = [&](const char* k) {
+    auto it = s.find(k);
+    return it == s.end() ? 0.0 : it->second;
+  };
   const double g = get("graph2tree"), o = get("octomap"), e = get("exact"), f = get("fast");
   if (g > 0.0 && e > 0.0 && f > 0.0)
-    std::printf("SUMMARY geb079 sim %zu sweeps, %zu points, res %.2f m, max range %.0f m: graph2tree %.3f s,"
-                " OctoMap in-process %.3f s, ours exact %.3f s (graph2tree/exact = %.2fx), ours fast %.3f s"
-                " (graph2tree/fast = %.2fx)\n",
-                data().points.size(), data().npoints, kRes, kMaxRange, g, o, e, g / e, f, g / f);
+    std::printf(
+        "SUMMARY geb079 sim %zu sweeps, %zu points, res %.2f m, max range %.0f m: graph2tree %.3f "
+        "s,"
+        " OctoMap in-process %.3f s, ours exact %.3f s (graph2tree/exact = %.2fx), ours fast %.3f s"
+        " (graph2tree/fast = %.2fx)\n",
+        data().points.size(), data().npoints, kRes, kMaxRange, g, o, e, g / e, f, g / f);
   return 0;
 }

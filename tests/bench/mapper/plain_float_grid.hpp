@@ -46,7 +46,9 @@ class PlainFloatGrid {
     }
     return updates;
   }
-  [[nodiscard]] float at(int c, int r) const { return cells_[static_cast<std::size_t>(r) * w_ + c]; }
+  [[nodiscard]] float at(int c, int r) const {
+    return cells_[static_cast<std::size_t>(r) * w_ + c];
+  }
 
  private:
   int w_, h_;

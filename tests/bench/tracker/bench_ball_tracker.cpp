@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "sextant/kalman/ball_tracker.hpp"
-#include "w2_ball_csv_config.hpp"
 #include "thread_cpu_time.hpp"
+#include "w2_ball_csv_config.hpp"
 
 namespace sk = sextant::kalman;
 

@@ -8,7 +8,6 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
-#include "thread_cpu_time.hpp"
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +20,7 @@
 
 #include "sextant/ball_detector/ball_detector.hpp"
 #include "sextant/ball_detector/color_training.hpp"
+#include "thread_cpu_time.hpp"
 
 namespace sb = sextant::ball_detector;
 using Samples = Eigen::Matrix<double, 3, Eigen::Dynamic>;
@@ -57,7 +57,8 @@ struct Fixture {
           bgv.insert(bgv.end(), {double(p[2]), double(p[1]), double(p[0])});
         }
     }
-    const Samples bg = Eigen::Map<Samples>(bgv.data(), 3, static_cast<Eigen::Index>(bgv.size() / 3));
+    const Samples bg =
+        Eigen::Map<Samples>(bgv.data(), 3, static_cast<Eigen::Index>(bgv.size() / 3));
     sextant::gmm::EmConfig em;
     em.max_samples = static_cast<std::size_t>(std::max(px.cols(), bg.cols()));
     const auto t = sb::train_two_class_model(px, bg, sb::ColorSpace::kRgb, em, 3, 0.95);
@@ -69,7 +70,8 @@ struct Fixture {
     ok = ocv && ocv_bg;
   }
   // OpenCV EM holding exactly `mix`: trainE with maxCount = 1 runs one E step and no M step.
-  static cv::Ptr<cv::ml::EM> opencv_em(const Samples& px, const sextant::gmm::GaussianMixture<3>& mix) {
+  static cv::Ptr<cv::ml::EM> opencv_em(const Samples& px,
+                                       const sextant::gmm::GaussianMixture<3>& mix) {
     cv::Mat samples;
     const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> xt = px.transpose();
     cv::eigen2cv(xt, samples);
@@ -90,7 +92,8 @@ struct Fixture {
     return e;
   }
   [[nodiscard]] sb::ImageView view() const {
-    return {frame.data, frame.cols, frame.rows, static_cast<int>(frame.step[0]), sb::PixelOrder::kBgr};
+    return {frame.data, frame.cols, frame.rows, static_cast<int>(frame.step[0]),
+            sb::PixelOrder::kBgr};
   }
 };
 
@@ -109,7 +112,8 @@ int predict2_mask(const Fixture& fx, std::vector<std::uint8_t>& mask) {
       sample.at<double>(0) = row[x][2];
       sample.at<double>(1) = row[x][1];
       sample.at<double>(2) = row[x][0];
-      const double score = fx.ocv->predict2(sample, cv::noArray())[0] - fx.ocv_bg->predict2(sample, cv::noArray())[0];
+      const double score = fx.ocv->predict2(sample, cv::noArray())[0] -
+                           fx.ocv_bg->predict2(sample, cv::noArray())[0];
       const std::uint8_t on = score >= fx.model.threshold ? 1 : 0;
       mask[static_cast<std::size_t>(y) * fx.frame.cols + x] = on;
       fg += on;
@@ -124,7 +128,8 @@ void BM_DetectLut(benchmark::State& state) {
   sb::BallDetector det(sb::BallDetectorConfig{}, fx.model);
   std::array<sb::Detection, 4> out;
   for (auto _ : state) benchmark::DoNotOptimize(det.detect(fx.view(), out));
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DetectLut)->Unit(benchmark::kMillisecond);
 
@@ -134,7 +139,8 @@ void BM_DetectDirectGmm(benchmark::State& state) {
   sb::BallDetector det(sb::BallDetectorConfig{}, fx.model);
   std::array<sb::Detection, 4> out;
   for (auto _ : state) benchmark::DoNotOptimize(det.detect_direct(fx.view(), out));
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_DetectDirectGmm)->Unit(benchmark::kMillisecond);
 
@@ -151,7 +157,8 @@ void BM_DetectRatio(benchmark::State& state) {
     auto t0 = tracker_bench::thread_cpu_seconds();
     for (int i = 0; i < kLutFrames; ++i) fg_lut = det.detect(fx.view(), out).foreground_pixels;
     auto t1 = tracker_bench::thread_cpu_seconds();
-    for (int i = 0; i < kDirectFrames; ++i) fg_direct = det.detect_direct(fx.view(), out).foreground_pixels;
+    for (int i = 0; i < kDirectFrames; ++i)
+      fg_direct = det.detect_direct(fx.view(), out).foreground_pixels;
     auto t2 = tracker_bench::thread_cpu_seconds();
     fg_p2 = predict2_mask(fx, mask);
     auto t3 = tracker_bench::thread_cpu_seconds();

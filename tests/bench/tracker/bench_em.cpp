@@ -6,10 +6,9 @@
 // summary line because Google Benchmark shows tiny counters with SI prefixes (f = 1e-15).
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
-#include "thread_cpu_time.hpp"
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <opencv2/core/eigen.hpp>
@@ -19,6 +18,7 @@
 #include <vector>
 
 #include "sextant/gmm/em_trainer.hpp"
+#include "thread_cpu_time.hpp"
 
 namespace sm = sextant::gmm;
 using Samples = Eigen::Matrix<double, 3, Eigen::Dynamic>;
@@ -138,10 +138,11 @@ void run_ratio(benchmark::State& state, const char* label, const Samples& x, int
   state.counters["max_rel_weight_diff"] = rel_w;
   state.counters["max_rel_mean_diff"] = rel_mu;
   state.counters["max_rel_cov_diff"] = rel_cov;
-  std::printf("%s: %lld samples, %d iterations: sextant %.4f ms/iter, opencv %.4f ms/iter, "
-              "speedup %.1fx; max relative diff: weights %.3e, means %.3e, covariances %.3e (all %.3e)\n",
-              label, static_cast<long long>(x.cols()), iterations, 1e3 * ours / per,
-              1e3 * theirs / per, theirs / ours, rel_w, rel_mu, rel_cov, max_rel);
+  std::printf(
+      "%s: %lld samples, %d iterations: sextant %.4f ms/iter, opencv %.4f ms/iter, "
+      "speedup %.1fx; max relative diff: weights %.3e, means %.3e, covariances %.3e (all %.3e)\n",
+      label, static_cast<long long>(x.cols()), iterations, 1e3 * ours / per, 1e3 * theirs / per,
+      theirs / ours, rel_w, rel_mu, rel_cov, max_rel);
 }
 
 void BM_EmRatioCourse(benchmark::State& state) {

@@ -7,7 +7,6 @@
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
-#include "thread_cpu_time.hpp"
 #include <opencv2/core/eigen.hpp>
 #include <opencv2/video/tracking.hpp>
 #include <random>
@@ -16,6 +15,7 @@
 #include "sextant/kalman/chi_square.hpp"
 #include "sextant/kalman/constant_velocity.hpp"
 #include "sextant/kalman/kalman_filter.hpp"
+#include "thread_cpu_time.hpp"
 
 namespace sk = sextant::kalman;
 
@@ -151,7 +151,8 @@ void BM_KalmanRatio(benchmark::State& state) {
     theirs += (t3 - t2);
     for (std::size_t i = 0; i < z.size(); ++i) {
       max_diff = std::max(max_diff, (xs[i] - xo[i]).norm() / (1.0 + xo[i].norm()));
-      max_diff_structured = std::max(max_diff_structured, (xst[i] - xo[i]).norm() / (1.0 + xo[i].norm()));
+      max_diff_structured =
+          std::max(max_diff_structured, (xst[i] - xo[i]).norm() / (1.0 + xo[i].norm()));
     }
     steps += static_cast<std::int64_t>(z.size());
   }
@@ -162,7 +163,8 @@ void BM_KalmanRatio(benchmark::State& state) {
   state.counters["structured_ns_per_step"] = 1e9 * structured / static_cast<double>(steps);
   state.counters["speedup_structured"] = theirs / structured;
   state.counters["max_rel_state_diff_structured"] = max_diff_structured;
-  if (max_diff > 1e-9 || max_diff_structured > 1e-9) state.SkipWithError("states differ from cv::KalmanFilter by more than 1e-9");
+  if (max_diff > 1e-9 || max_diff_structured > 1e-9)
+    state.SkipWithError("states differ from cv::KalmanFilter by more than 1e-9");
 }
 BENCHMARK(BM_KalmanRatio)->Unit(benchmark::kMillisecond);
 

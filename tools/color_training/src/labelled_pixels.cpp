@@ -21,7 +21,9 @@ std::string load(const std::string& path, cv::Mat& bgr) {
   return "";
 }
 
-void push(std::vector<double>& v, const cv::Vec3b& p) { v.insert(v.end(), {double(p[2]), double(p[1]), double(p[0])}); }
+void push(std::vector<double>& v, const cv::Vec3b& p) {
+  v.insert(v.end(), {double(p[2]), double(p[1]), double(p[0])});
+}
 
 }  // namespace
 
@@ -29,8 +31,8 @@ std::string read_regions(const std::string& path, std::vector<RegionLabel>& out,
                          const std::string& image_root) {
   std::ifstream in(path);
   if (!in) return path + ": cannot open";
-  const std::filesystem::path base =
-      image_root.empty() ? std::filesystem::path(path).parent_path() : std::filesystem::path(image_root);
+  const std::filesystem::path base = image_root.empty() ? std::filesystem::path(path).parent_path()
+                                                        : std::filesystem::path(image_root);
   std::string line;
   int n = 0;
   while (std::getline(in, line)) {
@@ -39,7 +41,8 @@ std::string read_regions(const std::string& path, std::vector<RegionLabel>& out,
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     std::vector<std::string> f;
     std::istringstream ss(line);
-    for (std::string s; std::getline(ss, s, ',');) f.push_back(s.substr(0, s.find_last_not_of(" \r") + 1));
+    for (std::string s; std::getline(ss, s, ',');)
+      f.push_back(s.substr(0, s.find_last_not_of(" \r") + 1));
     const std::string where = path + ":" + std::to_string(n) + ": ";
     if (f.size() < 2) return where + "expected image,circle|rect,...";
     RegionLabel l;
@@ -92,8 +95,8 @@ std::string collect_region_pixels(const std::vector<RegionLabel>& labels, double
   return "";
 }
 
-std::string collect_mask_pixels(const std::string& image, const std::string& mask, int stride, std::vector<double>& pos,
-                                std::vector<double>& neg) {
+std::string collect_mask_pixels(const std::string& image, const std::string& mask, int stride,
+                                std::vector<double>& pos, std::vector<double>& neg) {
   cv::Mat bgr;
   if (auto e = load(image, bgr); !e.empty()) return e;
   const cv::Mat m = cv::imread(mask, cv::IMREAD_GRAYSCALE);
@@ -111,7 +114,8 @@ std::string collect_mask_pixels(const std::string& image, const std::string& mas
   return "";
 }
 
-std::string collect_frame_pixels(const std::vector<std::string>& images, int stride, std::vector<double>& out) {
+std::string collect_frame_pixels(const std::vector<std::string>& images, int stride,
+                                 std::vector<double>& out) {
   for (const auto& image : images) {
     cv::Mat bgr;
     if (auto e = load(image, bgr); !e.empty()) return e;
@@ -123,7 +127,8 @@ std::string collect_frame_pixels(const std::vector<std::string>& images, int str
 
 Pixels to_matrix(const std::vector<double>& v) {
   Pixels m(3, static_cast<Eigen::Index>(v.size() / 3));
-  for (Eigen::Index i = 0; i < m.cols(); ++i) m.col(i) = Eigen::Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+  for (Eigen::Index i = 0; i < m.cols(); ++i)
+    m.col(i) = Eigen::Vector3d(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
   return m;
 }
 

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "sextant/ball_detector/color_training.hpp"
-#include "sextant/io/color_model_file.hpp"
 #include "sextant/color_training/labelled_pixels.hpp"
+#include "sextant/io/color_model_file.hpp"
 
 namespace sb = sextant::ball_detector;
 namespace ct = sextant::color_training;
@@ -80,14 +80,22 @@ Options parse(int argc, char** argv) {
     if (a == "--help" || a == "-h") {
       std::fputs(kHelp, stdout);
       std::exit(0);
-    } else if (a == "--out") o.out = val();
-    else if (a == "--pixels") o.pixels = val();
-    else if (a == "--regions") o.regions = val();
-    else if (a == "--data-dir") o.data_dir = val();
-    else if (a == "--mask") o.masks.push_back(val());
-    else if (a == "--background-frames") o.bg_dir = val();
-    else if (a == "--one-class") o.one_class = true;
-    else if (a == "--color-space") o.space = val();
+    } else if (a == "--out")
+      o.out = val();
+    else if (a == "--pixels")
+      o.pixels = val();
+    else if (a == "--regions")
+      o.regions = val();
+    else if (a == "--data-dir")
+      o.data_dir = val();
+    else if (a == "--mask")
+      o.masks.push_back(val());
+    else if (a == "--background-frames")
+      o.bg_dir = val();
+    else if (a == "--one-class")
+      o.one_class = true;
+    else if (a == "--color-space")
+      o.space = val();
     else if (a == "--components") {
       const std::string v = val();
       o.components = v == "auto" ? 0 : static_cast<int>(number(a, v.c_str()));
@@ -98,16 +106,21 @@ Options parse(int argc, char** argv) {
     } else if (a == "--recall") {
       o.recall = number(a, val());
       if (!(o.recall > 0 && o.recall <= 1)) usage_error("--recall must be in (0, 1]");
-    } else if (a == "--margin") o.margin = number(a, val());
+    } else if (a == "--margin")
+      o.margin = number(a, val());
     else if (a == "--bg-stride") {
       o.bg_stride = static_cast<int>(number(a, val()));
       if (o.bg_stride < 1) usage_error("--bg-stride must be >= 1");
-    } else if (a == "--seed") o.seed = static_cast<unsigned long long>(number(a, val()));
-    else usage_error("unknown option " + a);
+    } else if (a == "--seed")
+      o.seed = static_cast<unsigned long long>(number(a, val()));
+    else
+      usage_error("unknown option " + a);
   }
   if (o.out.empty()) usage_error("--out is required");
-  if (o.pixels.empty() && o.regions.empty() && o.masks.empty()) usage_error("give --pixels, --regions or --mask");
-  if (o.space != "auto" && !sb::parse_color_space(o.space)) usage_error("--color-space must be auto, rgb, ycrcb or hsv");
+  if (o.pixels.empty() && o.regions.empty() && o.masks.empty())
+    usage_error("give --pixels, --regions or --mask");
+  if (o.space != "auto" && !sb::parse_color_space(o.space))
+    usage_error("--color-space must be auto, rgb, ycrcb or hsv");
   return o;
 }
 
@@ -140,12 +153,14 @@ struct Accuracy {
 double accept_rate(const sb::ColorModel& m, const ct::Pixels& x) {
   if (x.cols() == 0) return 0.0;
   long n = 0;
-  for (Eigen::Index i = 0; i < x.cols(); ++i) n += m.log_likelihood_rgb(x(0, i), x(1, i), x(2, i)) >= m.threshold;
+  for (Eigen::Index i = 0; i < x.cols(); ++i)
+    n += m.log_likelihood_rgb(x(0, i), x(1, i), x(2, i)) >= m.threshold;
   return static_cast<double>(n) / static_cast<double>(x.cols());
 }
 
-sb::ColorModel train(const Options& o, const ct::Pixels& pos, const ct::Pixels& neg, sb::ColorSpace s, int k,
-                     sextant::gmm::FitResult<3>* fit, sextant::gmm::FitResult<3>* bg_fit) {
+sb::ColorModel train(const Options& o, const ct::Pixels& pos, const ct::Pixels& neg,
+                     sb::ColorSpace s, int k, sextant::gmm::FitResult<3>* fit,
+                     sextant::gmm::FitResult<3>* bg_fit) {
   const auto cfg = em_config(o, std::max<std::size_t>(pos.cols(), neg.cols()), k);
   if (o.one_class || neg.cols() == 0) {
     auto t = sb::train_color_model(pos, s, cfg, o.recall);
@@ -160,7 +175,8 @@ sb::ColorModel train(const Options& o, const ct::Pixels& pos, const ct::Pixels& 
   return t.model;
 }
 
-Accuracy cross_validate(const Options& o, const ct::Pixels& pos, const ct::Pixels& neg, sb::ColorSpace s, int k) {
+Accuracy cross_validate(const Options& o, const ct::Pixels& pos, const ct::Pixels& neg,
+                        sb::ColorSpace s, int k) {
   Accuracy acc;
   for (int p = 0; p < 2; ++p) {
     const sb::ColorModel m = train(o, fold(pos, p), fold(neg, p), s, k, nullptr, nullptr);
@@ -173,9 +189,9 @@ Accuracy cross_validate(const Options& o, const ct::Pixels& pos, const ct::Pixel
 void print_mixture(const char* what, const sextant::gmm::GaussianMixture<3>& m) {
   for (int i = 0; i < m.components(); ++i) {
     const auto& c = m.component(i);
-    std::printf("  %s %d: weight %.4f mean (%.2f, %.2f, %.2f) sd (%.2f, %.2f, %.2f)\n", what, i, m.weight(i), c.mean()(0),
-                c.mean()(1), c.mean()(2), std::sqrt(c.covariance()(0, 0)), std::sqrt(c.covariance()(1, 1)),
-                std::sqrt(c.covariance()(2, 2)));
+    std::printf("  %s %d: weight %.4f mean (%.2f, %.2f, %.2f) sd (%.2f, %.2f, %.2f)\n", what, i,
+                m.weight(i), c.mean()(0), c.mean()(1), c.mean()(2), std::sqrt(c.covariance()(0, 0)),
+                std::sqrt(c.covariance()(1, 1)), std::sqrt(c.covariance()(2, 2)));
   }
 }
 
@@ -187,17 +203,21 @@ int main(int argc, char** argv) {
   if (!o.pixels.empty()) {
     ct::Pixels p;
     if (auto e = sextant::io::read_pixel_csv(o.pixels, p); !e.empty()) fail(e);
-    for (Eigen::Index i = 0; i < p.cols(); ++i) pos_v.insert(pos_v.end(), {p(0, i), p(1, i), p(2, i)});
+    for (Eigen::Index i = 0; i < p.cols(); ++i)
+      pos_v.insert(pos_v.end(), {p(0, i), p(1, i), p(2, i)});
   }
   if (!o.regions.empty()) {
     std::vector<ct::RegionLabel> labels;
     if (auto e = ct::read_regions(o.regions, labels, o.data_dir); !e.empty()) fail(e);
-    if (auto e = ct::collect_region_pixels(labels, o.margin, o.bg_stride, pos_v, neg_v); !e.empty()) fail(e);
+    if (auto e = ct::collect_region_pixels(labels, o.margin, o.bg_stride, pos_v, neg_v); !e.empty())
+      fail(e);
   }
   for (const auto& m : o.masks) {
     const auto colon = m.find(':');
     if (colon == std::string::npos) usage_error("--mask wants IMAGE:MASK, got " + m);
-    if (auto e = ct::collect_mask_pixels(m.substr(0, colon), m.substr(colon + 1), o.bg_stride, pos_v, neg_v); !e.empty())
+    if (auto e = ct::collect_mask_pixels(m.substr(0, colon), m.substr(colon + 1), o.bg_stride,
+                                         pos_v, neg_v);
+        !e.empty())
       fail(e);
   }
   if (!o.bg_dir.empty()) {
@@ -209,34 +229,44 @@ int main(int argc, char** argv) {
     std::sort(frames.begin(), frames.end());
     if (auto e = ct::collect_frame_pixels(frames, o.bg_stride, neg_v); !e.empty()) fail(e);
   }
-  const ct::Pixels pos = ct::to_matrix(pos_v), neg = o.one_class ? ct::Pixels(3, 0) : ct::to_matrix(neg_v);
-  if (pos.cols() < 20) fail("only " + std::to_string(pos.cols()) + " ball pixels; need at least 20");
-  if (!o.one_class && neg.cols() == 0) fail("no background pixels: give --background-frames, --regions or --mask, or --one-class");
-  std::printf("ball pixels %ld, background pixels %ld\n", static_cast<long>(pos.cols()), static_cast<long>(neg.cols()));
+  const ct::Pixels pos = ct::to_matrix(pos_v),
+                   neg = o.one_class ? ct::Pixels(3, 0) : ct::to_matrix(neg_v);
+  if (pos.cols() < 20)
+    fail("only " + std::to_string(pos.cols()) + " ball pixels; need at least 20");
+  if (!o.one_class && neg.cols() == 0)
+    fail("no background pixels: give --background-frames, --regions or --mask, or --one-class");
+  std::printf("ball pixels %ld, background pixels %ld\n", static_cast<long>(pos.cols()),
+              static_cast<long>(neg.cols()));
 
   int k = o.components;
-  const sb::ColorSpace spaces[3] = {sb::ColorSpace::kRgb, sb::ColorSpace::kYCrCb, sb::ColorSpace::kHsv};
-  sb::ColorSpace chosen = o.space == "auto" ? sb::ColorSpace::kRgb : *sb::parse_color_space(o.space);
+  const sb::ColorSpace spaces[3] = {sb::ColorSpace::kRgb, sb::ColorSpace::kYCrCb,
+                                    sb::ColorSpace::kHsv};
+  sb::ColorSpace chosen =
+      o.space == "auto" ? sb::ColorSpace::kRgb : *sb::parse_color_space(o.space);
   if (o.space == "auto") {
     double best = -1;
-    std::printf("colour space selection (2-fold cross-validation, K=%d, recall target %.3f):\n", k ? k : 3, o.recall);
+    std::printf("colour space selection (2-fold cross-validation, K=%d, recall target %.3f):\n",
+                k ? k : 3, o.recall);
     for (auto s : spaces) {
       const Accuracy a = cross_validate(o, pos, neg, s, k ? k : 3);
-      std::printf("  %-5s held-out ball recall %.4f, background accepted %.5f, balanced accuracy %.4f\n",
-                  std::string(sb::color_space_name(s)).c_str(), a.recall, a.false_accept, a.balanced());
+      std::printf(
+          "  %-5s held-out ball recall %.4f, background accepted %.5f, balanced accuracy %.4f\n",
+          std::string(sb::color_space_name(s)).c_str(), a.recall, a.false_accept, a.balanced());
       if (a.balanced() > best) {
         best = a.balanced();
         chosen = s;
       }
     }
-    std::printf("  chosen: %s (highest balanced accuracy)\n", std::string(sb::color_space_name(chosen)).c_str());
+    std::printf("  chosen: %s (highest balanced accuracy)\n",
+                std::string(sb::color_space_name(chosen)).c_str());
   }
   if (k == 0) {
     auto cfg = em_config(o, pos.cols(), 3);
     sextant::gmm::EmTrainer<3> em(cfg);
     const auto x = sb::convert_samples(pos, chosen);
     double best = INFINITY;
-    std::printf("BIC over K (ball pixels, %s):\n", std::string(sb::color_space_name(chosen)).c_str());
+    std::printf("BIC over K (ball pixels, %s):\n",
+                std::string(sb::color_space_name(chosen)).c_str());
     for (int kk = 1; kk <= 6; ++kk) {
       const auto f = em.fit(x, kk);
       if (!f.ok()) continue;
@@ -250,17 +280,21 @@ int main(int argc, char** argv) {
   }
   sextant::gmm::FitResult<3> fit, bg_fit;
   const sb::ColorModel model = train(o, pos, neg, chosen, k, &fit, &bg_fit);
-  std::printf("model: color_space %s, K=%d, threshold %.4f (%s)\n", std::string(sb::color_space_name(chosen)).c_str(), k,
-              model.threshold, model.has_background ? "log-likelihood ratio" : "log-likelihood");
-  std::printf("  ball EM: log-likelihood %.3f (mean %.4f), BIC %.2f, %d iterations, %s\n", fit.log_likelihood,
-              fit.mean_log_likelihood, fit.bic, fit.iterations, fit.converged ? "converged" : "max iterations");
+  std::printf("model: color_space %s, K=%d, threshold %.4f (%s)\n",
+              std::string(sb::color_space_name(chosen)).c_str(), k, model.threshold,
+              model.has_background ? "log-likelihood ratio" : "log-likelihood");
+  std::printf("  ball EM: log-likelihood %.3f (mean %.4f), BIC %.2f, %d iterations, %s\n",
+              fit.log_likelihood, fit.mean_log_likelihood, fit.bic, fit.iterations,
+              fit.converged ? "converged" : "max iterations");
   print_mixture("ball", model.mixture);
   if (model.has_background) {
-    std::printf("  background EM: K=%d log-likelihood %.3f (mean %.4f), BIC %.2f\n", model.background.components(),
-                bg_fit.log_likelihood, bg_fit.mean_log_likelihood, bg_fit.bic);
+    std::printf("  background EM: K=%d log-likelihood %.3f (mean %.4f), BIC %.2f\n",
+                model.background.components(), bg_fit.log_likelihood, bg_fit.mean_log_likelihood,
+                bg_fit.bic);
     print_mixture("background", model.background);
   }
-  std::printf("  training ball recall %.4f, background accepted %.5f\n", accept_rate(model, pos), accept_rate(model, neg));
+  std::printf("  training ball recall %.4f, background accepted %.5f\n", accept_rate(model, pos),
+              accept_rate(model, neg));
   if (auto e = sextant::io::write_color_model(o.out, model); !e.empty()) fail(e);
   std::printf("wrote %s\n", o.out.c_str());
   return 0;

@@ -17,7 +17,8 @@ std::string_view key_of(const LaserScanRecord& s) {
 }  // namespace
 
 std::vector<ScanMatch> match_scans_by_ranges(const std::vector<LaserScanRecord>& raw,
-                                             const std::vector<LaserScanRecord>& corrected, std::size_t* unmatched) {
+                                             const std::vector<LaserScanRecord>& corrected,
+                                             std::size_t* unmatched) {
   std::unordered_map<std::string_view, std::vector<std::size_t>> by_ranges;
   by_ranges.reserve(raw.size());
   for (std::size_t i = 0; i < raw.size(); ++i) by_ranges[key_of(raw[i])].push_back(i);

@@ -28,7 +28,8 @@ StampRepairStats repair_dropped_leading_zeros(std::span<std::int64_t> utime) {
   for (const std::int64_t t : utime) st.below_100ms += (t % kMicro) < 100'000 ? 1 : 0;
   st.backwards_before = count_backwards(utime);
   st.backwards_after = st.backwards_before;
-  if (static_cast<std::int64_t>(utime.size()) < kSignatureMinStamps || st.below_100ms != 0) return st;
+  if (static_cast<std::int64_t>(utime.size()) < kSignatureMinStamps || st.below_100ms != 0)
+    return st;
   st.applied = true;
   const std::size_t n = utime.size();
   auto certain = [&](std::size_t k) { return utime[k] % 10 != 0; };
@@ -60,7 +61,8 @@ StampRepairStats repair_dropped_leading_zeros(std::span<std::int64_t> utime) {
     count.assign(len, 0);
     for (std::size_t i = 0; i < len; ++i) {
       const std::int64_t t = utime[begin + i], sec = t / kMicro, u = t % kMicro;
-      for (std::int64_t d = 1; d <= 100'000 && u % d == 0 && u / d > 0 && count[i] < kMaxCandidates; d *= 10) {
+      for (std::int64_t d = 1; d <= 100'000 && u % d == 0 && u / d > 0 && count[i] < kMaxCandidates;
+           d *= 10) {
         cand[i][static_cast<std::size_t>(count[i]++)] = sec * kMicro + u / d;
       }
       if (count[i] == 0) cand[i][static_cast<std::size_t>(count[i]++)] = t;
@@ -77,7 +79,8 @@ StampRepairStats repair_dropped_leading_zeros(std::span<std::int64_t> utime) {
         }
         std::int64_t best = -1;
         for (int p = 0; p < count[i - 1]; ++p) {
-          const std::int64_t v = cost[i - 1][static_cast<std::size_t>(p)] + violation(cand[i - 1][static_cast<std::size_t>(p)], c);
+          const std::int64_t v = cost[i - 1][static_cast<std::size_t>(p)] +
+                                 violation(cand[i - 1][static_cast<std::size_t>(p)], c);
           if (best < 0 || v < best) {
             best = v;
             from[i][static_cast<std::size_t>(j)] = p;
@@ -88,7 +91,8 @@ StampRepairStats repair_dropped_leading_zeros(std::span<std::int64_t> utime) {
     }
     int j = 0;
     for (int q = 1; q < count[len - 1]; ++q) {
-      if (cost[len - 1][static_cast<std::size_t>(q)] < cost[len - 1][static_cast<std::size_t>(j)]) j = q;
+      if (cost[len - 1][static_cast<std::size_t>(q)] < cost[len - 1][static_cast<std::size_t>(j)])
+        j = q;
     }
     for (std::size_t i = len; i-- > 0;) {
       const std::int64_t c = cand[i][static_cast<std::size_t>(j)];

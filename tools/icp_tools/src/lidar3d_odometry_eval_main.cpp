@@ -3,6 +3,8 @@
 // odometry (core/lidar_odometry) on them with the constant-velocity prediction, and reports
 // the drift against the simulated ground truth: end-point error per 100 m of path and the
 // mean relative translation / rotation error over fixed-length segments (KITTI metric).
+#include <octomap/OcTree.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,8 +15,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <octomap/OcTree.h>
 
 #include "segment_errors.hpp"
 #include "sextant/lidar3d_simulator/lidar3d_simulator.hpp"
@@ -147,13 +147,15 @@ int main(int argc, char** argv) {
     } else if (a == "--method" && i + 1 < argc) {
       const std::string m = argv[++i];
       if (m != "point" && m != "plane") return bad("--method must be point or plane");
-      cfg.method = m == "point" ? sextant::icp::IcpMethod::kPointToPoint : sextant::icp::IcpMethod::kPointToPlane;
+      cfg.method = m == "point" ? sextant::icp::IcpMethod::kPointToPoint
+                                : sextant::icp::IcpMethod::kPointToPlane;
     } else if (a == "--segments" && i + 1 < argc) {
       lengths.clear();
       std::stringstream ss(argv[++i]);
       std::string tok;
       while (std::getline(ss, tok, ',')) {
-        if (!number(tok.c_str(), v) || v <= 0) return bad("--segments: '" + tok + "' is not a positive number");
+        if (!number(tok.c_str(), v) || v <= 0)
+          return bad("--segments: '" + tok + "' is not a positive number");
         lengths.push_back(v);
       }
     } else {
@@ -171,7 +173,8 @@ int main(int argc, char** argv) {
   if (!world.readBinary(world_path)) return bad(world_path + ": not a binary OcTree (.bt)");
 
   double length = 0.0;
-  for (std::size_t i = 1; i < waypoints.size(); ++i) length += (waypoints[i] - waypoints[i - 1]).norm();
+  for (std::size_t i = 1; i < waypoints.size(); ++i)
+    length += (waypoints[i] - waypoints[i - 1]).norm();
   const int n_poses = std::max(2, static_cast<int>(std::lround(length / spacing)) + 1);
   const auto path = sim::poses_along_path(waypoints, n_poses, 0, 100000);
   sim::Lidar3dSimulator lidar(world, lidar_cfg);
@@ -193,25 +196,29 @@ int main(int argc, char** argv) {
     estimate.push_back(origin * r.pose);
     if (k > 0) path_length += (truth[k].translation() - truth[k - 1].translation()).norm();
     if ((k + 1) % 50 == 0 || k + 1 == path.size())
-      std::fprintf(stderr, "\r  sweep %zu / %zu (%zu points, map %zu)", k + 1, path.size(), pts.size(), r.map_points);
+      std::fprintf(stderr, "\r  sweep %zu / %zu (%zu points, map %zu)", k + 1, path.size(),
+                   pts.size(), r.map_points);
   }
   std::fprintf(stderr, "\n");
   const auto& c = odom.counters();
-  std::printf("sweeps %zu registered %zu fallbacks %zu degenerate %zu map_refused %zu, path %.1f m\n", c.scans,
-              c.registered, c.fallbacks, c.degenerate, c.map_points_refused, path_length);
+  std::printf(
+      "sweeps %zu registered %zu fallbacks %zu degenerate %zu map_refused %zu, path %.1f m\n",
+      c.scans, c.registered, c.fallbacks, c.degenerate, c.map_points_refused, path_length);
   std::printf("cpu per sweep %.1f ms (odometry only, not the ray-casting)\n",
               1e3 * cpu_s / static_cast<double>(path.size()));
   const Eigen::Isometry3d end = truth.back().inverse() * estimate.back();
   const double end_rot = Eigen::AngleAxisd(end.linear()).angle();
-  std::printf("end point: %.3f m, %.3f deg after %.1f m -> %.3f m / 100 m (%.2f%%), %.3f deg / 100 m\n",
-              end.translation().norm(), end_rot * 180.0 / M_PI, path_length,
-              100.0 * end.translation().norm() / path_length, 100.0 * end.translation().norm() / path_length,
-              100.0 * end_rot * 180.0 / M_PI / path_length);
+  std::printf(
+      "end point: %.3f m, %.3f deg after %.1f m -> %.3f m / 100 m (%.2f%%), %.3f deg / 100 m\n",
+      end.translation().norm(), end_rot * 180.0 / M_PI, path_length,
+      100.0 * end.translation().norm() / path_length,
+      100.0 * end.translation().norm() / path_length, 100.0 * end_rot * 180.0 / M_PI / path_length);
   for (double L : lengths) {
     const auto e = sextant::icp_tools::segment_errors(truth, estimate, L);
-    std::printf("segment %5.1f m (%zu segments): mean %.4f m (%.3f%%), %.3f deg (%.3f deg / 100 m)\n", L,
-                e.segments, e.mean_translation, 100.0 * e.mean_translation / L, e.mean_heading * 180.0 / M_PI,
-                100.0 * e.mean_heading * 180.0 / M_PI / L);
+    std::printf(
+        "segment %5.1f m (%zu segments): mean %.4f m (%.3f%%), %.3f deg (%.3f deg / 100 m)\n", L,
+        e.segments, e.mean_translation, 100.0 * e.mean_translation / L,
+        e.mean_heading * 180.0 / M_PI, 100.0 * e.mean_heading * 180.0 / M_PI / L);
   }
   return 0;
 }

@@ -10,14 +10,13 @@
 //   laser-frame points the eval's own odometry is given for that scan (no-return beams dropped).
 // Pose table (`--trajectory` writes it, `--peer-trajectory` reads it), text, one line per scan:
 //   raw_index x y theta        [m, m, rad]; '#' lines and blank lines are skipped.
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <cstdint>
 #include <ostream>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
 
 namespace sextant::icp_tools {
 

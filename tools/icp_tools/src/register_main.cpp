@@ -69,17 +69,25 @@ int main(int argc, char** argv) {
       return 0;
     } else if (a == "--method" && i + 1 < argc) {
       const std::string m = argv[++i];
-      if (m == "point") cfg.method = sextant::icp::IcpMethod::kPointToPoint;
-      else if (m == "plane") cfg.method = sextant::icp::IcpMethod::kPointToPlane;
-      else return bad("--method must be point or plane, got '" + m + "'");
+      if (m == "point")
+        cfg.method = sextant::icp::IcpMethod::kPointToPoint;
+      else if (m == "plane")
+        cfg.method = sextant::icp::IcpMethod::kPointToPlane;
+      else
+        return bad("--method must be point or plane, got '" + m + "'");
     } else if (a == "--kernel" && i + 1 < argc) {
       const std::string k = argv[++i];
       using sextant::icp::RobustKernel;
-      if (k == "none") cfg.kernel = RobustKernel::kNone;
-      else if (k == "huber") cfg.kernel = RobustKernel::kHuber;
-      else if (k == "cauchy") cfg.kernel = RobustKernel::kCauchy;
-      else if (k == "gm") cfg.kernel = RobustKernel::kGemanMcClure;
-      else return bad("--kernel must be none, huber, cauchy or gm, got '" + k + "'");
+      if (k == "none")
+        cfg.kernel = RobustKernel::kNone;
+      else if (k == "huber")
+        cfg.kernel = RobustKernel::kHuber;
+      else if (k == "cauchy")
+        cfg.kernel = RobustKernel::kCauchy;
+      else if (k == "gm")
+        cfg.kernel = RobustKernel::kGemanMcClure;
+      else
+        return bad("--kernel must be none, huber, cauchy or gm, got '" + k + "'");
     } else if (a == "--max-corr") {
       if (!value(cfg.max_correspondence_distance)) return bad("--max-corr needs a number");
     } else if (a == "--iterations") {
@@ -117,8 +125,10 @@ int main(int argc, char** argv) {
   }
   if (files.size() != 2) return bad("need exactly two clouds: <target> <source>");
   sextant::pointcloud_io::PointCloud target, source;
-  if (auto e = sextant::pointcloud_io::read_point_cloud(files[0], target); !e.empty()) return bad(e);
-  if (auto e = sextant::pointcloud_io::read_point_cloud(files[1], source); !e.empty()) return bad(e);
+  if (auto e = sextant::pointcloud_io::read_point_cloud(files[0], target); !e.empty())
+    return bad(e);
+  if (auto e = sextant::pointcloud_io::read_point_cloud(files[1], source); !e.empty())
+    return bad(e);
   Eigen::Isometry3d init = Eigen::Isometry3d::Identity(), ref = Eigen::Isometry3d::Identity();
   if (!init_file.empty()) {
     if (auto e = sextant::icp_tools::read_transform(init_file, init); !e.empty()) return bad(e);
@@ -142,21 +152,27 @@ int main(int argc, char** argv) {
   std::printf("status %s\n", std::string(sextant::icp::to_string(r.status)).c_str());
   std::printf("target_T_source\n");
   const Eigen::Matrix4d m = r.transform.matrix();
-  for (int i = 0; i < 4; ++i) std::printf("  % .7f % .7f % .7f % .7f\n", m(i, 0), m(i, 1), m(i, 2), m(i, 3));
-  std::printf("points target %zu -> %zu, source %zu -> %zu (invalid %zu, cropped %zu)\n", r.target.input,
-              r.target.used, r.source.input, r.source.used, r.source.invalid + r.target.invalid,
-              r.source.cropped + r.target.cropped);
-  std::printf("fit iterations %d converged %d inlier_ratio %.4f rmse %.6f m correspondences %zu degenerate %d (constraint %.3f)\n",
-              r.iterations, r.converged ? 1 : 0, r.inlier_ratio, r.rmse, r.correspondences, r.degenerate ? 1 : 0,
-              r.translation_constraint);
-  std::printf("sigma translation [m] %.2e %.2e %.2e rotation [rad] %.2e %.2e %.2e\n", std::sqrt(r.covariance(0, 0)),
-              std::sqrt(r.covariance(1, 1)), std::sqrt(r.covariance(2, 2)), std::sqrt(r.covariance(3, 3)),
+  for (int i = 0; i < 4; ++i)
+    std::printf("  % .7f % .7f % .7f % .7f\n", m(i, 0), m(i, 1), m(i, 2), m(i, 3));
+  std::printf("points target %zu -> %zu, source %zu -> %zu (invalid %zu, cropped %zu)\n",
+              r.target.input, r.target.used, r.source.input, r.source.used,
+              r.source.invalid + r.target.invalid, r.source.cropped + r.target.cropped);
+  std::printf(
+      "fit iterations %d converged %d inlier_ratio %.4f rmse %.6f m correspondences %zu degenerate "
+      "%d (constraint %.3f)\n",
+      r.iterations, r.converged ? 1 : 0, r.inlier_ratio, r.rmse, r.correspondences,
+      r.degenerate ? 1 : 0, r.translation_constraint);
+  std::printf("sigma translation [m] %.2e %.2e %.2e rotation [rad] %.2e %.2e %.2e\n",
+              std::sqrt(r.covariance(0, 0)), std::sqrt(r.covariance(1, 1)),
+              std::sqrt(r.covariance(2, 2)), std::sqrt(r.covariance(3, 3)),
               std::sqrt(r.covariance(4, 4)), std::sqrt(r.covariance(5, 5)));
-  std::printf("time %.3f ms per registration (target preprocessing + align, mean of %d)\n", total_ms / repeat, repeat);
+  std::printf("time %.3f ms per registration (target preprocessing + align, mean of %d)\n",
+              total_ms / repeat, repeat);
   if (!ref_file.empty()) {
     const auto e = sextant::icp_tools::pose_error(ref, r.transform);
-    std::printf("error vs %s: translation %.4f m rotation %.4f deg max|entry diff| %.2e\n", ref_file.c_str(),
-                e.translation, e.rotation * 180.0 / M_PI, (ref.matrix() - r.transform.matrix()).cwiseAbs().maxCoeff());
+    std::printf("error vs %s: translation %.4f m rotation %.4f deg max|entry diff| %.2e\n",
+                ref_file.c_str(), e.translation, e.rotation * 180.0 / M_PI,
+                (ref.matrix() - r.transform.matrix()).cwiseAbs().maxCoeff());
   }
   return r.status == sextant::icp::RegistrationStatus::kOk ? 0 : 2;
 }

@@ -8,14 +8,17 @@ namespace sextant::icp_tools {
 
 namespace {
 
-double angle_of(const Eigen::Isometry2d& e) { return std::abs(std::atan2(e.linear()(1, 0), e.linear()(0, 0))); }
+double angle_of(const Eigen::Isometry2d& e) {
+  return std::abs(std::atan2(e.linear()(1, 0), e.linear()(0, 0)));
+}
 double angle_of(const Eigen::Isometry3d& e) {
   // theta = acos((trace R - 1) / 2), clamped against rounding.
   return std::acos(std::clamp((e.linear().trace() - 1.0) / 2.0, -1.0, 1.0));
 }
 
 template <typename Iso>
-SegmentErrors segment_errors_impl(std::span<const Iso> reference, std::span<const Iso> estimate, double length) {
+SegmentErrors segment_errors_impl(std::span<const Iso> reference, std::span<const Iso> estimate,
+                                  double length) {
   SegmentErrors out;
   const std::size_t n = std::min(reference.size(), estimate.size());
   if (n < 2) return out;

@@ -3,10 +3,9 @@
 // metric, in 2D): for every start i, j is the first later pose whose reference path length
 // from i reaches `length`; the error is E = (G_i^-1 G_j)^-1 (P_i^-1 P_j) for reference G and
 // estimate P. Reported: mean |t(E)| [m], mean |theta(E)| [rad] over all such segments.
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <span>
-
-#include <Eigen/Geometry>
 
 namespace sextant::icp_tools {
 
@@ -18,9 +17,11 @@ struct SegmentErrors {
 };
 
 [[nodiscard]] SegmentErrors segment_errors(std::span<const Eigen::Isometry2d> reference,
-                                           std::span<const Eigen::Isometry2d> estimate, double length);
+                                           std::span<const Eigen::Isometry2d> estimate,
+                                           double length);
 // 3D: the same metric; "heading" is the rotation angle of E (axis-angle norm) [rad].
 [[nodiscard]] SegmentErrors segment_errors(std::span<const Eigen::Isometry3d> reference,
-                                           std::span<const Eigen::Isometry3d> estimate, double length);
+                                           std::span<const Eigen::Isometry3d> estimate,
+                                           double length);
 
 }  // namespace sextant::icp_tools

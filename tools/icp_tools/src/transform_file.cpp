@@ -11,10 +11,12 @@ std::string read_transform(const std::string& path, Eigen::Isometry3d& out) {
   if (!in) return path + ": cannot open";
   Eigen::Matrix4d m;
   for (int i = 0; i < 16; ++i) {
-    if (!(in >> m(i / 4, i % 4))) return path + ": value " + std::to_string(i + 1) + " of 16 missing or not a number";
+    if (!(in >> m(i / 4, i % 4)))
+      return path + ": value " + std::to_string(i + 1) + " of 16 missing or not a number";
   }
   const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
-  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 || r.determinant() <= 0.0)
+  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 ||
+      r.determinant() <= 0.0)
     return path + ": the rotation block is not a rotation";
   out = Eigen::Isometry3d::Identity();
   // Re-orthonormalise the printed (rounded) rotation.

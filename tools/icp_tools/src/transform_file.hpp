@@ -1,9 +1,8 @@
 #pragma once
 // Reads a 4x4 homogeneous transform written as 16 whitespace-separated numbers (row-major),
 // e.g. ../shared/data/pointclouds/velodyne_pair/T_target_source.txt.
-#include <string>
-
 #include <Eigen/Geometry>
+#include <string>
 
 namespace sextant::icp_tools {
 

@@ -26,10 +26,12 @@ Lidar3dSimulator::Lidar3dSimulator(const octomap::OcTree& world, const LidarConf
     const double el = config.rings == 1
                           ? 0.5 * (config.vfov_min_deg + config.vfov_max_deg) * deg
                           : (config.vfov_min_deg +
-                             (config.vfov_max_deg - config.vfov_min_deg) * r / (config.rings - 1)) * deg;
+                             (config.vfov_max_deg - config.vfov_min_deg) * r / (config.rings - 1)) *
+                                deg;
     for (int b = 0; b < config.beams_per_ring; ++b) {
       const double az = 2.0 * std::numbers::pi * b / config.beams_per_ring;
-      directions_.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      directions_.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                               std::sin(el));
     }
   }
 }
@@ -62,7 +64,8 @@ std::vector<SimPose> poses_along_path(const std::vector<Eigen::Vector3d>& wp, in
   std::vector<SimPose> out;
   if (wp.empty() || count <= 0) return out;
   std::vector<double> cum(1, 0.0);
-  for (std::size_t i = 1; i < wp.size(); ++i) cum.push_back(cum.back() + (wp[i] - wp[i - 1]).norm());
+  for (std::size_t i = 1; i < wp.size(); ++i)
+    cum.push_back(cum.back() + (wp[i] - wp[i - 1]).norm());
   const double total = cum.back();
   for (int k = 0; k < count; ++k) {
     const double s = count == 1 ? 0.0 : total * k / (count - 1);
@@ -77,7 +80,8 @@ std::vector<SimPose> poses_along_path(const std::vector<Eigen::Vector3d>& wp, in
       const double a = len > 0.0 ? (s - cum[seg]) / len : 0.0;
       p.position = wp[seg] + a * (wp[seg + 1] - wp[seg]);
       const Eigen::Vector3d d = wp[seg + 1] - wp[seg];
-      p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Eigen::Vector3d::UnitZ()));
+      p.orientation =
+          Eigen::Quaterniond(Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Eigen::Vector3d::UnitZ()));
     }
     out.push_back(p);
   }
@@ -94,10 +98,12 @@ std::string write_scan_graph(const std::string& path, const std::vector<SimPose>
     for (const Eigen::Vector3f& p : scans[i]) pc->push_back(p.x(), p.y(), p.z());
     const Eigen::Vector3d& t = poses[i].position;
     const Eigen::Quaterniond q = poses[i].orientation.normalized();
-    graph.addNode(pc, octomap::pose6d(octomap::point3d(static_cast<float>(t.x()), static_cast<float>(t.y()),
-                                                       static_cast<float>(t.z())),
-                                      octomath::Quaternion(static_cast<float>(q.w()), static_cast<float>(q.x()),
-                                                           static_cast<float>(q.y()), static_cast<float>(q.z()))));
+    graph.addNode(pc,
+                  octomap::pose6d(
+                      octomap::point3d(static_cast<float>(t.x()), static_cast<float>(t.y()),
+                                       static_cast<float>(t.z())),
+                      octomath::Quaternion(static_cast<float>(q.w()), static_cast<float>(q.x()),
+                                           static_cast<float>(q.y()), static_cast<float>(q.z()))));
   }
   if (!graph.writeBinary(path)) return "cannot write " + path;
   return "";

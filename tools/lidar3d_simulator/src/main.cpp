@@ -25,8 +25,10 @@ namespace {
 constexpr const char* kDefaultPath = "-5.0,-0.75,1.0;27.0,-0.75,1.0";
 
 void usage(std::FILE* f) {
-  std::fprintf(f,
-      "Usage: sextant-lidar3d-sim --world FILE.bt [--graph OUT.graph] [--lcm OUT.lcmlog] [options]\n"
+  std::fprintf(
+      f,
+      "Usage: sextant-lidar3d-sim --world FILE.bt [--graph OUT.graph] [--lcm OUT.lcmlog] "
+      "[options]\n"
       "Ray-casts a spinning 3D lidar inside an OctoMap world along a path.\n"
       "  --world FILE        OctoMap .bt/.ot world (e.g. ../shared/data/octomap/geb079.bt)\n"
       "  --graph FILE        write OctoMap scan graph (graph2tree -i FILE)\n"
@@ -101,42 +103,82 @@ int main(int argc, char** argv) {
       }
       return d;
     };
-    if (a == "--help" || a == "-h") { usage(stdout); return 0; }
-    else if (a == "--world") world_path = value("--world");
-    else if (a == "--graph") graph_path = value("--graph");
-    else if (a == "--lcm") lcm_path = value("--lcm");
-    else if (a == "--path") path_text = value("--path");
-    else if (a == "--poses") poses = static_cast<int>(number("--poses"));
-    else if (a == "--rate") rate = number("--rate");
-    else if (a == "--rings") cfg.rings = static_cast<int>(number("--rings"));
-    else if (a == "--beams") cfg.beams_per_ring = static_cast<int>(number("--beams"));
-    else if (a == "--vfov-min") cfg.vfov_min_deg = number("--vfov-min");
-    else if (a == "--vfov-max") cfg.vfov_max_deg = number("--vfov-max");
-    else if (a == "--max-range") cfg.max_range = number("--max-range");
-    else if (a == "--noise") cfg.range_noise_sigma = number("--noise");
-    else if (a == "--seed") cfg.seed = static_cast<std::uint64_t>(number("--seed"));
-    else if (a == "--info") info = true;
-    else { std::fprintf(stderr, "error: unknown option '%s' (see --help)\n", a.c_str()); return 2; }
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      return 0;
+    } else if (a == "--world")
+      world_path = value("--world");
+    else if (a == "--graph")
+      graph_path = value("--graph");
+    else if (a == "--lcm")
+      lcm_path = value("--lcm");
+    else if (a == "--path")
+      path_text = value("--path");
+    else if (a == "--poses")
+      poses = static_cast<int>(number("--poses"));
+    else if (a == "--rate")
+      rate = number("--rate");
+    else if (a == "--rings")
+      cfg.rings = static_cast<int>(number("--rings"));
+    else if (a == "--beams")
+      cfg.beams_per_ring = static_cast<int>(number("--beams"));
+    else if (a == "--vfov-min")
+      cfg.vfov_min_deg = number("--vfov-min");
+    else if (a == "--vfov-max")
+      cfg.vfov_max_deg = number("--vfov-max");
+    else if (a == "--max-range")
+      cfg.max_range = number("--max-range");
+    else if (a == "--noise")
+      cfg.range_noise_sigma = number("--noise");
+    else if (a == "--seed")
+      cfg.seed = static_cast<std::uint64_t>(number("--seed"));
+    else if (a == "--info")
+      info = true;
+    else {
+      std::fprintf(stderr, "error: unknown option '%s' (see --help)\n", a.c_str());
+      return 2;
+    }
   }
-  if (world_path.empty()) { std::fprintf(stderr, "error: --world is required (see --help)\n"); return 2; }
+  if (world_path.empty()) {
+    std::fprintf(stderr, "error: --world is required (see --help)\n");
+    return 2;
+  }
   if (!info && graph_path.empty() && lcm_path.empty()) {
     std::fprintf(stderr, "error: give --graph and/or --lcm (see --help)\n");
     return 2;
   }
-  if (const std::string e = cfg.validate(); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 2; }
-  if (poses < 1 || !(rate > 0.0)) { std::fprintf(stderr, "error: --poses must be >= 1 and --rate > 0\n"); return 2; }
+  if (const std::string e = cfg.validate(); !e.empty()) {
+    std::fprintf(stderr, "error: %s\n", e.c_str());
+    return 2;
+  }
+  if (poses < 1 || !(rate > 0.0)) {
+    std::fprintf(stderr, "error: --poses must be >= 1 and --rate > 0\n");
+    return 2;
+  }
   std::vector<Eigen::Vector3d> waypoints;
   std::string err;
-  if (!parse_path(path_text, waypoints, err)) { std::fprintf(stderr, "error: %s\n", err.c_str()); return 2; }
-  if (!std::filesystem::exists(world_path)) { std::fprintf(stderr, "error: %s: no such file\n", world_path.c_str()); return 1; }
+  if (!parse_path(path_text, waypoints, err)) {
+    std::fprintf(stderr, "error: %s\n", err.c_str());
+    return 2;
+  }
+  if (!std::filesystem::exists(world_path)) {
+    std::fprintf(stderr, "error: %s: no such file\n", world_path.c_str());
+    return 1;
+  }
   std::unique_ptr<octomap::OcTree> world;
   if (world_path.size() > 3 && world_path.substr(world_path.size() - 3) == ".bt") {
     world = std::make_unique<octomap::OcTree>(0.1);
-    if (!world->readBinary(world_path)) { std::fprintf(stderr, "error: %s: not a binary OcTree\n", world_path.c_str()); return 1; }
+    if (!world->readBinary(world_path)) {
+      std::fprintf(stderr, "error: %s: not a binary OcTree\n", world_path.c_str());
+      return 1;
+    }
   } else {
     std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(world_path));
     world.reset(dynamic_cast<octomap::OcTree*>(t.get()));
-    if (!world) { std::fprintf(stderr, "error: %s: not an OcTree (.ot)\n", world_path.c_str()); return 1; }
+    if (!world) {
+      std::fprintf(stderr, "error: %s: not an OcTree (.ot)\n", world_path.c_str());
+      return 1;
+    }
     (void)t.release();
   }
   if (info) {
@@ -160,7 +202,10 @@ int main(int argc, char** argv) {
   lcm_eventlog_t* log = nullptr;
   if (!lcm_path.empty()) {
     log = lcm_eventlog_create(lcm_path.c_str(), "w");
-    if (log == nullptr) { std::fprintf(stderr, "error: cannot write %s\n", lcm_path.c_str()); return 1; }
+    if (log == nullptr) {
+      std::fprintf(stderr, "error: cannot write %s\n", lcm_path.c_str());
+      return 1;
+    }
   }
   std::size_t total = 0;
   std::vector<std::uint8_t> buf;
@@ -175,22 +220,29 @@ int main(int argc, char** argv) {
       pose.child_frame = "lidar";
       for (int j = 0; j < 3; ++j) pose.position[j] = path[k].position[j];
       const Eigen::Quaterniond q = path[k].orientation.normalized();
-      pose.orientation[0] = q.w(); pose.orientation[1] = q.x();
-      pose.orientation[2] = q.y(); pose.orientation[3] = q.z();
+      pose.orientation[0] = q.w();
+      pose.orientation[1] = q.x();
+      pose.orientation[2] = q.y();
+      pose.orientation[3] = q.z();
       buf.resize(static_cast<std::size_t>(pose.getEncodedSize()));
       (void)pose.encode(buf.data(), 0, static_cast<int>(buf.size()));
-      bool ok = write_event(log, pose.utime, "GROUND_TRUTH_3D", buf.data(), static_cast<int>(buf.size()));
+      bool ok =
+          write_event(log, pose.utime, "GROUND_TRUTH_3D", buf.data(), static_cast<int>(buf.size()));
       sextant::point_cloud_t pc{};
       pc.utime = path[k].utime;
       pc.frame = "lidar";
       pc.npoints = static_cast<std::int32_t>(n);
       pc.points.resize(n);
-      for (std::size_t i = 0; i < n; ++i) pc.points[i] = {scans[k][i].x(), scans[k][i].y(), scans[k][i].z()};
+      for (std::size_t i = 0; i < n; ++i)
+        pc.points[i] = {scans[k][i].x(), scans[k][i].y(), scans[k][i].z()};
       pc.nintensities = 0;
       buf.resize(static_cast<std::size_t>(pc.getEncodedSize()));
       (void)pc.encode(buf.data(), 0, static_cast<int>(buf.size()));
       ok = ok && write_event(log, pc.utime, "POINTS", buf.data(), static_cast<int>(buf.size()));
-      if (!ok) { std::fprintf(stderr, "\nerror: writing %s failed\n", lcm_path.c_str()); return 1; }
+      if (!ok) {
+        std::fprintf(stderr, "\nerror: writing %s failed\n", lcm_path.c_str());
+        return 1;
+      }
     }
   }
   std::fprintf(stderr, "\n");

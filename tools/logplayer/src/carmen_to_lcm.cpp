@@ -64,7 +64,8 @@ void to_odometry(const ds::LaserScanRecord& in, sextant::odometry2d_t& out) {
   std::fill(std::begin(out.cov), std::end(out.cov), 0.0);
 }
 
-void convert_record(const ds::CarmenRecord& rec, const CarmenConversion& conv, std::vector<Event>& out) {
+void convert_record(const ds::CarmenRecord& rec, const CarmenConversion& conv,
+                    std::vector<Event>& out) {
   const bool scan_odometry = conv.odometry_source != OdometrySource::kOdomRecords;
   if (rec.type == ds::RecordType::kLaser) {
     sextant::laser_scan_t scan;
@@ -78,14 +79,16 @@ void convert_record(const ds::CarmenRecord& rec, const CarmenConversion& conv, s
       encode_event(odo, odo.utime, conv.channels.odometry, out.back());
     }
     out.emplace_back();
-    encode_event(scan, scan.utime, rear ? conv.channels.rear_scan : conv.channels.front_scan, out.back());
+    encode_event(scan, scan.utime, rear ? conv.channels.rear_scan : conv.channels.front_scan,
+                 out.back());
     if (conv.publish_pose && !rear) {
       sextant::pose2d_t pose;
       to_pose(rec.laser, conv.pose_frame, pose);
       out.emplace_back();
       encode_event(pose, pose.utime, conv.channels.pose, out.back());
     }
-  } else if (rec.type == ds::RecordType::kOdometry && conv.odometry_source != OdometrySource::kScans) {
+  } else if (rec.type == ds::RecordType::kOdometry &&
+             conv.odometry_source != OdometrySource::kScans) {
     sextant::odometry2d_t odo;
     to_odometry(rec.odometry, odo);
     out.emplace_back();

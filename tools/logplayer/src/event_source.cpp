@@ -157,9 +157,9 @@ class ImageFolderSource final : public BufferedSource {
   std::string notice() const override {
     if (folder_.extrapolated_frames == 0) return "";
     const std::size_t n = folder_.frames.size();
-    return "stamped the last " + std::to_string(folder_.extrapolated_frames) + " of " + std::to_string(n) +
-           " frames past the end of " + folder_.timestamp_file + " at its median interval of " +
-           std::to_string(folder_.frame_interval_us) + " us";
+    return "stamped the last " + std::to_string(folder_.extrapolated_frames) + " of " +
+           std::to_string(n) + " frames past the end of " + folder_.timestamp_file +
+           " at its median interval of " + std::to_string(folder_.frame_interval_us) + " us";
   }
   bool fill() override {
     while (index_ < folder_.frames.size()) {

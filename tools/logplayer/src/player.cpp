@@ -1,11 +1,11 @@
 #include "sextant/logplayer/player.hpp"
 
-#include <lcm/lcm-cpp.hpp>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <memory>
 #include <string>
@@ -32,12 +32,15 @@ class Sink {
       if (!log_->good()) error_ = o.write_path + ": cannot create the LCM log";
     } else {
       lcm_ = std::make_unique<lcm::LCM>(o.lcm_url);
-      if (!lcm_->good()) error_ = "cannot open LCM provider '" + (o.lcm_url.empty() ? std::string("default") : o.lcm_url) + "'";
+      if (!lcm_->good())
+        error_ = "cannot open LCM provider '" +
+                 (o.lcm_url.empty() ? std::string("default") : o.lcm_url) + "'";
     }
   }
   [[nodiscard]] const std::string& error() const { return error_; }
   bool put(const std::string& channel, const Event& ev) {
-    if (lcm_) return lcm_->publish(channel, ev.data.data(), static_cast<unsigned>(ev.data.size())) == 0;
+    if (lcm_)
+      return lcm_->publish(channel, ev.data.data(), static_cast<unsigned>(ev.data.size())) == 0;
     lcm::LogEvent le;
     le.eventnum = 0;  // assigned by the writer
     le.timestamp = ev.utime;
@@ -77,7 +80,8 @@ int run_player(const PlayerOptions& o, const std::atomic<bool>& stop, std::ostre
   const bool paced = o.write_path.empty();
   if (paced && o.realtime) {
     std::string why;
-    if (!request_realtime_priority(why)) log << o.program << ": " << why << "; running at normal priority\n";
+    if (!request_realtime_priority(why))
+      log << o.program << ": " << why << "; running at normal priority\n";
   }
   TerminalKeys keys(STDIN_FILENO, paced && o.keyboard);
   const bool tty_progress = isatty(STDERR_FILENO) == 1;
@@ -98,12 +102,31 @@ int run_player(const PlayerOptions& o, const std::atomic<bool>& stop, std::ostre
 
   auto handle_key = [&](int key) {
     switch (key) {
-      case ' ': case 'p': paused = !paused; clock.unanchor(); break;
-      case 's': case '.': if (!paused) { paused = true; } else { step = true; } clock.unanchor(); break;
-      case '+': clock.set_speed(std::max(clock.speed(), 1.0 / 1024) * 2.0); break;
-      case '-': if (clock.speed() > 0.0) clock.set_speed(clock.speed() / 2.0); break;
-      case 'q': quit = true; break;
-      default: break;
+      case ' ':
+      case 'p':
+        paused = !paused;
+        clock.unanchor();
+        break;
+      case 's':
+      case '.':
+        if (!paused) {
+          paused = true;
+        } else {
+          step = true;
+        }
+        clock.unanchor();
+        break;
+      case '+':
+        clock.set_speed(std::max(clock.speed(), 1.0 / 1024) * 2.0);
+        break;
+      case '-':
+        if (clock.speed() > 0.0) clock.set_speed(clock.speed() / 2.0);
+        break;
+      case 'q':
+        quit = true;
+        break;
+      default:
+        break;
     }
   };
   auto progress = [&](bool final_line) {
@@ -231,21 +254,26 @@ int run_player(const PlayerOptions& o, const std::atomic<bool>& stop, std::ostre
     progress(true);
     const double wall = static_cast<double>(monotonic_now_ns() - t_begin) * 1e-9;
     char buf[300];
-    std::snprintf(buf, sizeof(buf), "%s %zu messages in %.3f s (%.0f msg/s); out-of-order %zu; skipped lines %zu",
+    std::snprintf(buf, sizeof(buf),
+                  "%s %zu messages in %.3f s (%.0f msg/s); out-of-order %zu; skipped lines %zu",
                   o.write_path.empty() ? "published" : "wrote", published, wall,
                   wall > 0 ? static_cast<double>(published) / wall : 0.0, out_of_order, skipped);
     log << buf << "\n";
     if (!notice.empty()) log << "  " << notice << "\n";
     if (stamps_repaired > 0) {
       log << "  repaired " << stamps_repaired
-          << " CARMEN stamps that had lost their leading microsecond zeros (--stamp-repair off keeps them)\n";
+          << " CARMEN stamps that had lost their leading microsecond zeros (--stamp-repair off "
+             "keeps them)\n";
     }
     for (const auto& [name, n] : per_channel) log << "  " << name << ": " << n << "\n";
     if (!lateness.empty()) {
       std::vector<std::int64_t> abs_late(lateness.size());
-      std::transform(lateness.begin(), lateness.end(), abs_late.begin(), [](std::int64_t v) { return v < 0 ? -v : v; });
-      std::snprintf(buf, sizeof(buf), "publish lateness vs schedule: median %.1f us, p99 %.1f us, max %.1f us",
-                    percentile(abs_late, 0.5) / 1e3, percentile(abs_late, 0.99) / 1e3, percentile(abs_late, 1.0) / 1e3);
+      std::transform(lateness.begin(), lateness.end(), abs_late.begin(),
+                     [](std::int64_t v) { return v < 0 ? -v : v; });
+      std::snprintf(buf, sizeof(buf),
+                    "publish lateness vs schedule: median %.1f us, p99 %.1f us, max %.1f us",
+                    percentile(abs_late, 0.5) / 1e3, percentile(abs_late, 0.99) / 1e3,
+                    percentile(abs_late, 1.0) / 1e3);
       log << buf << "\n";
     }
   }

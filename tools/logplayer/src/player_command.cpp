@@ -34,7 +34,8 @@ int player_command(int argc, char** argv, bool converter) {
   sigaction(SIGTERM, &sa, nullptr);
   const int rc = run_player(options, stop_requested, std::cerr);
   if (converter && rc == 0 && stop_requested.load()) {
-    std::cerr << name << ": interrupted; " << options.write_path << " holds only the messages so far\n";
+    std::cerr << name << ": interrupted; " << options.write_path
+              << " holds only the messages so far\n";
   }
   return rc;
 }

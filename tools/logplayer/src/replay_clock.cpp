@@ -25,7 +25,8 @@ bool request_realtime_priority(std::string& why) noexcept {
   return false;
 }
 
-bool sleep_until(std::int64_t deadline_ns, std::int64_t spin_ns, const std::atomic<bool>& stop) noexcept {
+bool sleep_until(std::int64_t deadline_ns, std::int64_t spin_ns,
+                 const std::atomic<bool>& stop) noexcept {
   const std::int64_t wake = deadline_ns - spin_ns;
   while (monotonic_now_ns() < wake) {
     if (stop.load(std::memory_order_relaxed)) return false;

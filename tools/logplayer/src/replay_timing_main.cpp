@@ -2,7 +2,6 @@
 // its schedule  t0 + (utime - utime0) / speed, where (t0, utime0) are the first message's
 // receive time and utime. utime is read from the payload: every sextant type starts with
 // int64_t utime right after the 8-byte fingerprint (big-endian, LCM encoding).
-#include <lcm/lcm-cpp.hpp>
 #include <signal.h>
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <lcm/lcm-cpp.hpp>
 #include <map>
 #include <string>
 #include <vector>
@@ -80,17 +80,22 @@ int main(int argc, char** argv) {
       }
     };
     if (a == "--help" || a == "-h") {
-      std::cout << "usage: sextant-replay-timing [--lcm-url URL] [--channel REGEX] [--speed X] [--count N]\n"
-                   "                             [--idle S] [--max-seconds S] [--realtime]\n"
-                   "  Measures receive time minus schedule t0 + (utime - utime0)/speed for every message\n"
-                   "  (utime = the int64 after the fingerprint), then prints median/p99/max |error| and the\n"
-                   "  message rate. Stops after N messages, S s without messages (default 3, after the\n"
-                   "  first), --max-seconds, or SIGINT. --speed 0: only counts and rate.\n"
-                   "  --realtime: SCHED_FIFO so the probe's own wake-ups do not add delay.\n";
+      std::cout
+          << "usage: sextant-replay-timing [--lcm-url URL] [--channel REGEX] [--speed X] [--count "
+             "N]\n"
+             "                             [--idle S] [--max-seconds S] [--realtime]\n"
+             "  Measures receive time minus schedule t0 + (utime - utime0)/speed for every "
+             "message\n"
+             "  (utime = the int64 after the fingerprint), then prints median/p99/max |error| and "
+             "the\n"
+             "  message rate. Stops after N messages, S s without messages (default 3, after the\n"
+             "  first), --max-seconds, or SIGINT. --speed 0: only counts and rate.\n"
+             "  --realtime: SCHED_FIFO so the probe's own wake-ups do not add delay.\n";
       return 0;
     } else if (a == "--realtime") {
       std::string why;
-      if (!sextant::logplayer::request_realtime_priority(why)) std::cerr << "sextant-replay-timing: " << why << "\n";
+      if (!sextant::logplayer::request_realtime_priority(why))
+        std::cerr << "sextant-replay-timing: " << why << "\n";
     } else if (a == "--lcm-url") {
       url = need();
     } else if (a == "--channel") {
@@ -145,7 +150,8 @@ int main(int argc, char** argv) {
   std::printf("\n");
   if (s.size() < 2) return s.empty() ? 1 : 0;
   const double span = static_cast<double>(s.back().recv_ns - s.front().recv_ns) * 1e-9;
-  std::printf("receive span %.3f s, rate %.0f msg/s\n", span, static_cast<double>(s.size() - 1) / span);
+  std::printf("receive span %.3f s, rate %.0f msg/s\n", span,
+              static_cast<double>(s.size() - 1) / span);
   if (speed > 0) {
     std::vector<double> err_first, raw;
     err_first.reserve(s.size());
@@ -159,11 +165,14 @@ int main(int argc, char** argv) {
     // Second view: against the median offset, which removes the first message's own latency.
     const double offset = pct(raw, 0.5);
     std::vector<double> err_median(raw.size());
-    std::transform(raw.begin(), raw.end(), err_median.begin(), [&](double e) { return std::abs(e - offset); });
-    std::printf("|error| vs first message: median %.3f ms, p99 %.3f ms, max %.3f ms\n", pct(err_first, 0.5) / 1e6,
-                pct(err_first, 0.99) / 1e6, pct(err_first, 1.0) / 1e6);
-    std::printf("|error| vs median offset: median %.3f ms, p99 %.3f ms, max %.3f ms (offset %.3f ms)\n",
-                pct(err_median, 0.5) / 1e6, pct(err_median, 0.99) / 1e6, pct(err_median, 1.0) / 1e6, offset / 1e6);
+    std::transform(raw.begin(), raw.end(), err_median.begin(),
+                   [&](double e) { return std::abs(e - offset); });
+    std::printf("|error| vs first message: median %.3f ms, p99 %.3f ms, max %.3f ms\n",
+                pct(err_first, 0.5) / 1e6, pct(err_first, 0.99) / 1e6, pct(err_first, 1.0) / 1e6);
+    std::printf(
+        "|error| vs median offset: median %.3f ms, p99 %.3f ms, max %.3f ms (offset %.3f ms)\n",
+        pct(err_median, 0.5) / 1e6, pct(err_median, 0.99) / 1e6, pct(err_median, 1.0) / 1e6,
+        offset / 1e6);
   }
   return 0;
 }

@@ -24,7 +24,8 @@ int TerminalKeys::wait_key(std::int64_t timeout_ns) const noexcept {
   if (!active_) return -1;
   if (timeout_ns < 0) timeout_ns = 0;
   pollfd p{fd_, POLLIN, 0};
-  timespec ts{static_cast<time_t>(timeout_ns / 1'000'000'000), static_cast<long>(timeout_ns % 1'000'000'000)};
+  timespec ts{static_cast<time_t>(timeout_ns / 1'000'000'000),
+              static_cast<long>(timeout_ns % 1'000'000'000)};
   if (ppoll(&p, 1, &ts, nullptr) <= 0 || (p.revents & POLLIN) == 0) return -1;
   unsigned char c = 0;
   return read(fd_, &c, 1) == 1 ? c : -1;

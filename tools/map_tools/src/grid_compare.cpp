@@ -11,7 +11,8 @@ State state_of(std::int8_t v, int thr) { return v < 0 ? kUnknown : (v >= thr ? k
 std::string compare_grids(const map_io::GridMap& a, const map_io::GridMap& b, GridComparison& c,
                           int thr) {
   c = GridComparison{};
-  if (a.origin_yaw != 0.0 || b.origin_yaw != 0.0) return "rotated grids (origin yaw != 0) are not supported";
+  if (a.origin_yaw != 0.0 || b.origin_yaw != 0.0)
+    return "rotated grids (origin yaw != 0) are not supported";
   // Cells of B matched from A are marked, so B's remaining known cells count as only_b.
   std::vector<std::uint8_t> seen(b.cells.size(), 0);
   for (int row = 0; row < a.height; ++row) {
@@ -27,10 +28,14 @@ std::string compare_grids(const map_io::GridMap& a, const map_io::GridMap& b, Gr
         seen[b.index(cb, rb)] = 1;
       }
       if (sa == kUnknown && sb == kUnknown) continue;
-      if (sa == kUnknown) ++c.only_b;
-      else if (sb == kUnknown) ++c.only_a;
-      else if (sa == kFree) (sb == kFree ? c.both_free : c.a_free_b_occupied)++;
-      else (sb == kOcc ? c.both_occupied : c.a_occupied_b_free)++;
+      if (sa == kUnknown)
+        ++c.only_b;
+      else if (sb == kUnknown)
+        ++c.only_a;
+      else if (sa == kFree)
+        (sb == kFree ? c.both_free : c.a_free_b_occupied)++;
+      else
+        (sb == kOcc ? c.both_occupied : c.a_occupied_b_free)++;
     }
   }
   // B's known cells never reached from A's cell centres (B finer, or outside A).

@@ -42,39 +42,66 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= argc) { std::fprintf(stderr, "error: %s needs a value\n", a.c_str()); std::exit(2); }
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "error: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
       return argv[++i];
     };
-    if (a == "--help" || a == "-h") { usage(stdout); return 0; }
-    else if (a == "--map") map_path = value();
-    else if (a == "--out") out_path = value();
-    else if (a == "--trajectory") traj_path = value();
-    else if (a == "--full") margin = -1.0;
+    if (a == "--help" || a == "-h") {
+      usage(stdout);
+      return 0;
+    } else if (a == "--map")
+      map_path = value();
+    else if (a == "--out")
+      out_path = value();
+    else if (a == "--trajectory")
+      traj_path = value();
+    else if (a == "--full")
+      margin = -1.0;
     else if (a == "--no-annotations")
       annotations = false;
     else if (a == "--margin") {
       const std::string v = value();
       char* end = nullptr;
       margin = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !(margin >= 0.0 && margin <= 1e4)) { std::fprintf(stderr, "error: --margin: want metres in [0, 1e4], got '%s'\n", v.c_str()); return 2; }
-    }
-    else if (a == "--scale") {
+      if (end == v.c_str() || *end != '\0' || !(margin >= 0.0 && margin <= 1e4)) {
+        std::fprintf(stderr, "error: --margin: want metres in [0, 1e4], got '%s'\n", v.c_str());
+        return 2;
+      }
+    } else if (a == "--scale") {
       const std::string v = value();
       char* end = nullptr;
       scale = static_cast<int>(std::strtol(v.c_str(), &end, 10));
-      if (end == v.c_str() || *end != '\0' || scale < 1 || scale > 16) { std::fprintf(stderr, "error: --scale: want 1..16, got '%s'\n", v.c_str()); return 2; }
-    } else { std::fprintf(stderr, "error: unknown option '%s' (see --help)\n", a.c_str()); return 2; }
+      if (end == v.c_str() || *end != '\0' || scale < 1 || scale > 16) {
+        std::fprintf(stderr, "error: --scale: want 1..16, got '%s'\n", v.c_str());
+        return 2;
+      }
+    } else {
+      std::fprintf(stderr, "error: unknown option '%s' (see --help)\n", a.c_str());
+      return 2;
+    }
   }
-  if (map_path.empty() || out_path.empty()) { std::fprintf(stderr, "error: --map and --out are required (see --help)\n"); return 2; }
+  if (map_path.empty() || out_path.empty()) {
+    std::fprintf(stderr, "error: --map and --out are required (see --help)\n");
+    return 2;
+  }
   sextant::map_io::GridMap map;
-  if (const std::string e = sextant::map_io::read_ros_map(map_path, map); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }
+  if (const std::string e = sextant::map_io::read_ros_map(map_path, map); !e.empty()) {
+    std::fprintf(stderr, "error: %s\n", e.c_str());
+    return 1;
+  }
   std::vector<sextant::map_tools::TumPose> traj;
   if (!traj_path.empty()) {
-    if (const std::string e = sextant::map_tools::read_tum(traj_path, traj); !e.empty()) { std::fprintf(stderr, "error: %s\n", e.c_str()); return 1; }
+    if (const std::string e = sextant::map_tools::read_tum(traj_path, traj); !e.empty()) {
+      std::fprintf(stderr, "error: %s\n", e.c_str());
+      return 1;
+    }
   }
   // Crop box in cells: the known cells and the trajectory, plus the margin.
   sextant::map_io::CellBox box{0, 0, map.width - 1, map.height - 1};
-  if (margin >= 0.0) box = sextant::map_io::known_cells_box(map, sextant::map_tools::planar_positions(traj), margin);
+  if (margin >= 0.0)
+    box = sextant::map_io::known_cells_box(map, sextant::map_tools::planar_positions(traj), margin);
   const int c0 = box.c0, c1 = box.c1, r0 = box.r0, r1 = box.r1;  // columns, rows (row 0 = lowest y)
   cv::Mat img = sextant::map_picture::map_bgr(sextant::map_io::crop_map(map, box), scale);
   // World -> pixel: column from x, row from the top of the crop (image row 0 = highest y).
@@ -88,7 +115,9 @@ int main(int argc, char** argv) {
     std::vector<cv::Point> pts;
     for (const auto& p : traj) {
       pts.push_back(to_px(p.x, p.y));
-      if (pts.back().x < 0 || pts.back().y < 0 || pts.back().x >= img.cols || pts.back().y >= img.rows) ++outside;
+      if (pts.back().x < 0 || pts.back().y < 0 || pts.back().x >= img.cols ||
+          pts.back().y >= img.rows)
+        ++outside;
     }
     cv::polylines(img, pts, false, cv::Scalar(0, 0, 255), std::max(1, scale), cv::LINE_AA);
     cv::circle(img, pts.front(), 3 * std::max(1, scale), cv::Scalar(0, 160, 0), cv::FILLED);
@@ -106,7 +135,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", e.c_str());
     return 1;
   }
-  std::printf("%s: %d x %d px (map cells %d..%d x %d..%d of %d x %d), %zu trajectory poses (%zu outside the map)\n",
-              out_path.c_str(), img.cols, img.rows, c0, c1, r0, r1, map.width, map.height, traj.size(), outside);
+  std::printf(
+      "%s: %d x %d px (map cells %d..%d x %d..%d of %d x %d), %zu trajectory poses (%zu outside "
+      "the map)\n",
+      out_path.c_str(), img.cols, img.rows, c0, c1, r0, r1, map.width, map.height, traj.size(),
+      outside);
   return 0;
 }

@@ -21,10 +21,14 @@ OctreeComparison compare_octrees(const octomap::OcTree& a_in, const octomap::OcT
       continue;
     }
     const bool ob = b.isNodeOccupied(nb);
-    if (oa && ob) ++c.both_occupied;
-    else if (!oa && !ob) ++c.both_free;
-    else if (oa) ++c.a_occupied_b_free;
-    else ++c.a_free_b_occupied;
+    if (oa && ob)
+      ++c.both_occupied;
+    else if (!oa && !ob)
+      ++c.both_free;
+    else if (oa)
+      ++c.a_occupied_b_free;
+    else
+      ++c.a_free_b_occupied;
     const float d = std::abs(it->getLogOdds() - nb->getLogOdds());
     if (d > tol) ++c.log_odds_mismatch;
     if (d > c.max_log_odds_difference) c.max_log_odds_difference = d;

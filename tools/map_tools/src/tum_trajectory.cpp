@@ -34,8 +34,8 @@ std::string write_tum(const std::filesystem::path& path, const std::vector<TumPo
   out << "# t x y z qx qy qz qw\n";
   char buf[256];
   for (const TumPose& p : poses) {
-    std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", p.t, p.x, p.y, p.z, p.qx,
-                  p.qy, p.qz, p.qw);
+    std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", p.t, p.x, p.y, p.z,
+                  p.qx, p.qy, p.qz, p.qw);
     out << buf;
   }
   return out ? "" : path.string() + ": write failed";

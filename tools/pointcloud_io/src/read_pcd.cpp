@@ -28,17 +28,25 @@ double decode(const unsigned char* p, const Field& f) {
   if (f.type == 'F') return f.size == 8 ? get(double{}) : get(float{});
   if (f.type == 'I') {
     switch (f.size) {
-      case 1: return get(std::int8_t{});
-      case 2: return get(std::int16_t{});
-      case 4: return get(std::int32_t{});
-      default: return get(std::int64_t{});
+      case 1:
+        return get(std::int8_t{});
+      case 2:
+        return get(std::int16_t{});
+      case 4:
+        return get(std::int32_t{});
+      default:
+        return get(std::int64_t{});
     }
   }
   switch (f.size) {
-    case 1: return get(std::uint8_t{});
-    case 2: return get(std::uint16_t{});
-    case 4: return get(std::uint32_t{});
-    default: return get(std::uint64_t{});
+    case 1:
+      return get(std::uint8_t{});
+    case 2:
+      return get(std::uint16_t{});
+    case 4:
+      return get(std::uint32_t{});
+    default:
+      return get(std::uint64_t{});
   }
 }
 
@@ -73,16 +81,21 @@ std::string read_pcd(const std::string& path, PointCloud& out) {
       fields.assign(v.size(), Field{});
       for (std::size_t i = 0; i < v.size(); ++i) fields[i].name = v[i];
     } else if (key == "SIZE" || key == "TYPE" || key == "COUNT") {
-      if (v.size() != fields.size()) return fail(key + " has " + std::to_string(v.size()) + " entries for " + std::to_string(fields.size()) + " FIELDS");
+      if (v.size() != fields.size())
+        return fail(key + " has " + std::to_string(v.size()) + " entries for " +
+                    std::to_string(fields.size()) + " FIELDS");
       for (std::size_t i = 0; i < v.size(); ++i) {
         if (key == "TYPE") {
-          if (v[i].size() != 1 || std::string("FIU").find(v[i][0]) == std::string::npos) return fail("TYPE '" + v[i] + "' is not F, I or U");
+          if (v[i].size() != 1 || std::string("FIU").find(v[i][0]) == std::string::npos)
+            return fail("TYPE '" + v[i] + "' is not F, I or U");
           fields[i].type = v[i][0];
         } else {
           std::size_t n = 0;
-          if (!parse_size(v[i], n) || n == 0) return fail(key + " entry '" + v[i] + "' is not a positive integer");
+          if (!parse_size(v[i], n) || n == 0)
+            return fail(key + " entry '" + v[i] + "' is not a positive integer");
           if (key == "SIZE") {
-            if (n != 1 && n != 2 && n != 4 && n != 8) return fail("SIZE " + v[i] + " is not 1, 2, 4 or 8");
+            if (n != 1 && n != 2 && n != 4 && n != 8)
+              return fail("SIZE " + v[i] + " is not 1, 2, 4 or 8");
             fields[i].size = n;
           } else {
             fields[i].count = n;
@@ -90,7 +103,8 @@ std::string read_pcd(const std::string& path, PointCloud& out) {
         }
       }
     } else if (key == "POINTS") {
-      if (v.size() != 1 || !parse_size(v[0], points)) return fail("POINTS needs one non-negative integer");
+      if (v.size() != 1 || !parse_size(v[0], points))
+        return fail("POINTS needs one non-negative integer");
       have_points = true;
     } else if (key == "DATA") {
       if (v.size() != 1) return fail("DATA needs one of ascii, binary");
@@ -101,7 +115,8 @@ std::string read_pcd(const std::string& path, PointCloud& out) {
   }
   if (data.empty()) return fail("no DATA line");
   if (!have_points) return fail("no POINTS line before DATA");
-  if (data != "ascii" && data != "binary") return fail("DATA " + data + " is not supported (ascii, binary)");
+  if (data != "ascii" && data != "binary")
+    return fail("DATA " + data + " is not supported (ascii, binary)");
   std::size_t record = 0, columns = 0;
   int ix = -1, iy = -1, iz = -1, inx = -1, iny = -1, inz = -1, ii = -1;
   for (std::size_t i = 0; i < fields.size(); ++i) {
@@ -137,8 +152,12 @@ std::string read_pcd(const std::string& path, PointCloud& out) {
     std::vector<unsigned char> buf(record);
     for (std::size_t p = 0; p < points; ++p) {
       if (!in.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(record)))
-        return fail("binary data ends after " + std::to_string(p) + " of " + std::to_string(points) + " points");
-      auto val = [&](int f) { return decode(buf.data() + fields[static_cast<std::size_t>(f)].offset, fields[static_cast<std::size_t>(f)]); };
+        return fail("binary data ends after " + std::to_string(p) + " of " +
+                    std::to_string(points) + " points");
+      auto val = [&](int f) {
+        return decode(buf.data() + fields[static_cast<std::size_t>(f)].offset,
+                      fields[static_cast<std::size_t>(f)]);
+      };
       out.points.emplace_back(val(ix), val(iy), val(iz));
       if (normals) out.normals.emplace_back(val(inx), val(iny), val(inz));
       if (ii >= 0) out.intensities.push_back(static_cast<float>(val(ii)));
@@ -149,12 +168,14 @@ std::string read_pcd(const std::string& path, PointCloud& out) {
   for (std::size_t p = 0; p < points; ++p) {
     if (!std::getline(in, line)) {
       ++line_no;
-      return fail("data ends after " + std::to_string(p) + " of " + std::to_string(points) + " points");
+      return fail("data ends after " + std::to_string(p) + " of " + std::to_string(points) +
+                  " points");
     }
     ++line_no;
     strip_cr(line);
     std::string err;
-    if (!parse_doubles(line, row, err)) return fail(err + " (expected " + std::to_string(columns) + " values)");
+    if (!parse_doubles(line, row, err))
+      return fail(err + " (expected " + std::to_string(columns) + " values)");
     auto val = [&](int f) { return row[fields[static_cast<std::size_t>(f)].column]; };
     out.points.emplace_back(val(ix), val(iy), val(iz));
     if (normals) out.normals.emplace_back(val(inx), val(iny), val(inz));

@@ -46,7 +46,8 @@ std::string read_ply(const std::string& path, PointCloud& out) {
       Element e;
       std::string count;
       ls >> e.name >> count;
-      if (!parse_size(count, e.count)) return fail("element count '" + count + "' is not a non-negative integer");
+      if (!parse_size(count, e.count))
+        return fail("element count '" + count + "' is not a non-negative integer");
       elements.push_back(e);
     } else if (key == "property") {
       if (elements.empty()) return fail("property before any element");
@@ -96,10 +97,13 @@ std::string read_ply(const std::string& path, PointCloud& out) {
     out.points.reserve(reservable(path, e.count));
     for (std::size_t p = 0; p < e.count; ++p) {
       ++line_no;
-      if (!std::getline(in, line)) return fail("file ends after " + std::to_string(p) + " of " + std::to_string(e.count) + " vertices");
+      if (!std::getline(in, line))
+        return fail("file ends after " + std::to_string(p) + " of " + std::to_string(e.count) +
+                    " vertices");
       strip_cr(line);
       std::string err;
-      if (!parse_doubles(line, row, err)) return fail(err + " (expected " + std::to_string(row.size()) + " vertex values)");
+      if (!parse_doubles(line, row, err))
+        return fail(err + " (expected " + std::to_string(row.size()) + " vertex values)");
       auto val = [&](int k) { return row[static_cast<std::size_t>(k)]; };
       out.points.emplace_back(val(ix), val(iy), val(iz));
       if (normals) out.normals.emplace_back(val(inx), val(iny), val(inz));

@@ -27,7 +27,8 @@ std::string read_vtk(const std::string& path, PointCloud& out) {
     strip_cr(line);
     return true;
   };
-  if (!next() || line.rfind("# vtk DataFile", 0) != 0) return fail("not a legacy VTK file (no '# vtk DataFile' line)");
+  if (!next() || line.rfind("# vtk DataFile", 0) != 0)
+    return fail("not a legacy VTK file (no '# vtk DataFile' line)");
   if (!next()) return fail("missing title line");
   if (!next()) return fail("missing ASCII/BINARY line");
   if (line != "ASCII") return fail("'" + line + "' is not supported (ASCII only)");
@@ -39,12 +40,15 @@ std::string read_vtk(const std::string& path, PointCloud& out) {
     std::string count;
     ls >> count;
     std::size_t n = 0;
-    if (!parse_size(count, n)) return fail("POINTS count '" + count + "' is not a non-negative integer");
+    if (!parse_size(count, n))
+      return fail("POINTS count '" + count + "' is not a non-negative integer");
     out.points.reserve(reservable(path, n));
     double xyz[3];
     std::size_t k = 0;
     while (out.points.size() < n) {
-      if (!next()) return fail("file ends after " + std::to_string(out.points.size()) + " of " + std::to_string(n) + " points");
+      if (!next())
+        return fail("file ends after " + std::to_string(out.points.size()) + " of " +
+                    std::to_string(n) + " points");
       const char* p = line.c_str();
       while (true) {
         while (*p == ' ' || *p == '\t') ++p;

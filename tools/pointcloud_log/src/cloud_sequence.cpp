@@ -32,7 +32,8 @@ std::string list_cloud_files(const std::string& folder, std::vector<std::string>
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
     if (!it->is_regular_file(ec)) continue;
     std::string ext = it->path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".pcd" || ext == ".ply" || ext == ".vtk") paths.push_back(it->path().string());
   }
   if (ec) return at(folder, 0, "cannot list: " + ec.message());
@@ -86,18 +87,22 @@ std::string read_timestamps(const std::string& file, const std::vector<std::stri
     if (t.empty()) continue;
     if (t.size() > 2) return at(file, line_no, "want SECONDS or FILENAME SECONDS");
     std::int64_t us = 0;
-    if (!seconds_to_utime(t.back(), us)) return at(file, line_no, "'" + t.back() + "' is not a time in seconds");
+    if (!seconds_to_utime(t.back(), us))
+      return at(file, line_no, "'" + t.back() + "' is not a time in seconds");
     std::size_t k = 0;
     if (t.size() == 1) {
       k = ordered++;
-      if (k >= paths.size()) return at(file, line_no, "more times than clouds (" + std::to_string(paths.size()) + ")");
+      if (k >= paths.size())
+        return at(file, line_no, "more times than clouds (" + std::to_string(paths.size()) + ")");
     } else {
       const auto it = index.find(t[0]);
-      if (it == index.end()) return at(file, line_no, "no cloud file named '" + t[0] + "' in the folder");
+      if (it == index.end())
+        return at(file, line_no, "no cloud file named '" + t[0] + "' in the folder");
       k = it->second;
       ++named;
     }
-    if (seen[k]) return at(file, line_no, "second time for " + fs::path(paths[k]).filename().string());
+    if (seen[k])
+      return at(file, line_no, "second time for " + fs::path(paths[k]).filename().string());
     seen[k] = true;
     utimes[k] = us;
   }
@@ -106,12 +111,14 @@ std::string read_timestamps(const std::string& file, const std::vector<std::stri
     if (!seen[k]) return at(file, 0, "no time for " + fs::path(paths[k]).filename().string());
   for (std::size_t k = 1; k < paths.size(); ++k)
     if (utimes[k] <= utimes[k - 1])
-      return at(file, 0, "times do not increase from " + fs::path(paths[k - 1]).filename().string() + " to " +
-                             fs::path(paths[k]).filename().string());
+      return at(file, 0,
+                "times do not increase from " + fs::path(paths[k - 1]).filename().string() +
+                    " to " + fs::path(paths[k]).filename().string());
   return "";
 }
 
-std::string read_tum_poses(const std::string& file, std::size_t expected, std::vector<Pose3>& poses) {
+std::string read_tum_poses(const std::string& file, std::size_t expected,
+                           std::vector<Pose3>& poses) {
   std::ifstream in(file);
   if (!in) return at(file, 0, "cannot open");
   poses.clear();
@@ -125,7 +132,8 @@ std::string read_tum_poses(const std::string& file, std::size_t expected, std::v
     for (int i = 0; i < 8; ++i) {
       char* end = nullptr;
       v[i] = std::strtod(t[static_cast<std::size_t>(i)].c_str(), &end);
-      if (*end != '\0' || !std::isfinite(v[i])) return at(file, line_no, "field " + std::to_string(i + 1) + " is not a finite number");
+      if (*end != '\0' || !std::isfinite(v[i]))
+        return at(file, line_no, "field " + std::to_string(i + 1) + " is not a finite number");
     }
     Pose3 p;
     p.position = Eigen::Vector3d(v[1], v[2], v[3]);
@@ -135,7 +143,8 @@ std::string read_tum_poses(const std::string& file, std::size_t expected, std::v
     poses.push_back(p);
   }
   if (poses.size() != expected)
-    return at(file, 0, std::to_string(poses.size()) + " poses for " + std::to_string(expected) + " clouds");
+    return at(file, 0,
+              std::to_string(poses.size()) + " poses for " + std::to_string(expected) + " clouds");
   return "";
 }
 

@@ -53,7 +53,8 @@ int input_error(const std::string& what) {
   return 1;
 }
 
-bool write_event(lcm_eventlog_t* log, std::int64_t utime, const std::string& channel, const std::vector<std::uint8_t>& buf) {
+bool write_event(lcm_eventlog_t* log, std::int64_t utime, const std::string& channel,
+                 const std::vector<std::uint8_t>& buf) {
   lcm_eventlog_event_t ev{};
   ev.timestamp = utime;
   ev.channellen = static_cast<std::int32_t>(channel.size());
@@ -74,8 +75,8 @@ void encode(const Msg& m, std::vector<std::uint8_t>& buf) {
 int main(int argc, char** argv) {
   double rate = 10.0;
   std::int64_t start_utime = 1'700'000'000'000'000;
-  std::string timestamps, poses_file, channel = "POINTS", truth_channel = "GROUND_TRUTH_3D", frame = "lidar",
-                                      truth_frame = "map";
+  std::string timestamps, poses_file, channel = "POINTS", truth_channel = "GROUND_TRUTH_3D",
+                                      frame = "lidar", truth_frame = "map";
   bool quiet = false;
   std::vector<std::string> args;
   for (int i = 1; i < argc; ++i) {
@@ -93,12 +94,14 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       if (!value(v)) return usage_error("--rate needs a value");
       rate = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || !(rate > 0.0) || !std::isfinite(rate)) return usage_error("--rate: '" + v + "' is not a positive number");
+      if (*end != '\0' || !(rate > 0.0) || !std::isfinite(rate))
+        return usage_error("--rate: '" + v + "' is not a positive number");
     } else if (a == "--start-utime") {
       if (!value(v)) return usage_error("--start-utime needs a value");
       char* end = nullptr;
       start_utime = std::strtoll(v.c_str(), &end, 10);
-      if (*end != '\0' || v.empty()) return usage_error("--start-utime: '" + v + "' is not an integer");
+      if (*end != '\0' || v.empty())
+        return usage_error("--start-utime: '" + v + "' is not an integer");
     } else if (a == "--timestamps") {
       if (!value(timestamps)) return usage_error("--timestamps needs a file");
     } else if (a == "--poses") {
@@ -106,7 +109,8 @@ int main(int argc, char** argv) {
     } else if (a == "--channel") {
       if (!value(channel) || channel.empty()) return usage_error("--channel needs a name");
     } else if (a == "--truth-channel") {
-      if (!value(truth_channel) || truth_channel.empty()) return usage_error("--truth-channel needs a name");
+      if (!value(truth_channel) || truth_channel.empty())
+        return usage_error("--truth-channel needs a name");
     } else if (a == "--frame") {
       if (!value(frame)) return usage_error("--frame needs a name");
     } else if (a == "--truth-frame") {
@@ -129,11 +133,13 @@ int main(int argc, char** argv) {
     if (auto e = pl::read_timestamps(timestamps, files, utimes); !e.empty()) return input_error(e);
   } else {
     for (std::size_t k = 0; k < files.size(); ++k)
-      utimes[k] = start_utime + static_cast<std::int64_t>(std::llround(static_cast<double>(k) * 1e6 / rate));
+      utimes[k] = start_utime +
+                  static_cast<std::int64_t>(std::llround(static_cast<double>(k) * 1e6 / rate));
   }
   std::vector<pl::Pose3> truth;
   if (!poses_file.empty()) {
-    if (auto e = pl::read_tum_poses(poses_file, files.size(), truth); !e.empty()) return input_error(e);
+    if (auto e = pl::read_tum_poses(poses_file, files.size(), truth); !e.empty())
+      return input_error(e);
   }
 
   const std::string out = args[1], partial = args[1] + ".partial";
@@ -151,7 +157,8 @@ int main(int argc, char** argv) {
   std::vector<std::uint8_t> buf;
   std::size_t total = 0;
   for (std::size_t k = 0; k < files.size(); ++k) {
-    if (auto e = sextant::pointcloud_io::read_point_cloud(files[k], cloud); !e.empty()) return fail(e);
+    if (auto e = sextant::pointcloud_io::read_point_cloud(files[k], cloud); !e.empty())
+      return fail(e);
     if (cloud.points.size() > static_cast<std::size_t>(INT32_MAX / 3))
       return fail(files[k] + ":0: too many points for point_cloud_t");
     msg.utime = utimes[k];
@@ -159,11 +166,13 @@ int main(int argc, char** argv) {
     msg.points.resize(cloud.points.size());
     for (std::size_t i = 0; i < cloud.points.size(); ++i) {
       const auto& p = cloud.points[i];
-      msg.points[i] = {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+      msg.points[i] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                       static_cast<float>(p.z())};
     }
     const bool with_i = cloud.intensities.size() == cloud.points.size() && !cloud.points.empty();
     msg.nintensities = with_i ? msg.npoints : 0;
-    msg.intensities.assign(with_i ? cloud.intensities.begin() : cloud.intensities.end(), cloud.intensities.end());
+    msg.intensities.assign(with_i ? cloud.intensities.begin() : cloud.intensities.end(),
+                           cloud.intensities.end());
     if (!truth.empty()) {
       sextant::pose3d_t pose{};
       pose.utime = utimes[k];
@@ -175,19 +184,23 @@ int main(int argc, char** argv) {
       pose.orientation[2] = truth[k].orientation.y();
       pose.orientation[3] = truth[k].orientation.z();
       encode(pose, buf);
-      if (!write_event(log, pose.utime, truth_channel, buf)) return fail(partial + ": write failed");
+      if (!write_event(log, pose.utime, truth_channel, buf))
+        return fail(partial + ": write failed");
     }
     encode(msg, buf);
     if (!write_event(log, msg.utime, channel, buf)) return fail(partial + ": write failed");
     total += cloud.points.size();
-    if (!quiet) std::fprintf(stderr, "\rcloud %zu/%zu: %s (%zu points)", k + 1, files.size(), files[k].c_str(), cloud.points.size());
+    if (!quiet)
+      std::fprintf(stderr, "\rcloud %zu/%zu: %s (%zu points)", k + 1, files.size(),
+                   files[k].c_str(), cloud.points.size());
   }
   if (!quiet) std::fprintf(stderr, "\n");
   lcm_eventlog_destroy(log);
   std::error_code ec;
   std::filesystem::rename(partial, out, ec);
   if (ec) return input_error(out + ": cannot rename from " + partial + ": " + ec.message());
-  std::printf("%zu clouds, %zu points -> %s (%s%s%s)\n", files.size(), total, out.c_str(), channel.c_str(),
-              truth.empty() ? "" : ", ", truth.empty() ? "" : truth_channel.c_str());
+  std::printf("%zu clouds, %zu points -> %s (%s%s%s)\n", files.size(), total, out.c_str(),
+              channel.c_str(), truth.empty() ? "" : ", ",
+              truth.empty() ? "" : truth_channel.c_str());
   return 0;
 }

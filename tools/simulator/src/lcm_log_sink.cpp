@@ -23,7 +23,8 @@ LcmLogSink::~LcmLogSink() {
   }
 }
 
-std::string LcmLogSink::write(std::int64_t utime, const std::string& channel, const std::vector<std::uint8_t>& payload) {
+std::string LcmLogSink::write(std::int64_t utime, const std::string& channel,
+                              const std::vector<std::uint8_t>& payload) {
   if (!log_) return open_error_.empty() ? path_ + ": log already closed" : open_error_;
   scratch_.assign(payload.begin(), payload.end());  // LogEvent wants a mutable pointer
   lcm::LogEvent ev;
@@ -39,7 +40,8 @@ std::string LcmLogSink::write(std::int64_t utime, const std::string& channel, co
 std::string LcmLogSink::finish() {
   if (!log_) return open_error_.empty() ? path_ + ": log already closed" : open_error_;
   FILE* f = log_->getFilePtr();
-  if (std::fflush(f) != 0 || ::fsync(fileno(f)) != 0) return path_ + ": flush failed: " + std::strerror(errno);
+  if (std::fflush(f) != 0 || ::fsync(fileno(f)) != 0)
+    return path_ + ": flush failed: " + std::strerror(errno);
   log_.reset();
   if (std::rename(tmp_path_.c_str(), path_.c_str()) != 0)
     return path_ + ": rename from " + tmp_path_ + " failed: " + std::strerror(errno);

@@ -21,16 +21,21 @@ double LidarConfig::angle_increment() const noexcept {
 std::string LidarConfig::validate() const {
   if (beams < 1 || beams > 100000) return "field 'beams' must be in 1..100000";
   if (!(fov > 0.0 && fov <= 2.0 * M_PI + 1e-9)) return "field 'fov' must be in (0, 2 pi]";
-  if (!(std::isfinite(range_min) && range_min >= 0.0)) return "field 'range_min' must be finite and >= 0";
-  if (!(std::isfinite(range_max) && range_max > range_min)) return "field 'range_max' must be finite and > range_min";
+  if (!(std::isfinite(range_min) && range_min >= 0.0))
+    return "field 'range_min' must be finite and >= 0";
+  if (!(std::isfinite(range_max) && range_max > range_min))
+    return "field 'range_max' must be finite and > range_min";
   if (!(std::isfinite(sigma) && sigma >= 0.0)) return "field 'sigma' must be finite and >= 0";
-  if (!(dropout_prob >= 0.0 && dropout_prob <= 1.0)) return "field 'dropout_prob' must be in [0, 1]";
-  if (!(garbage_prob >= 0.0 && garbage_prob <= 1.0)) return "field 'garbage_prob' must be in [0, 1]";
+  if (!(dropout_prob >= 0.0 && dropout_prob <= 1.0))
+    return "field 'dropout_prob' must be in [0, 1]";
+  if (!(garbage_prob >= 0.0 && garbage_prob <= 1.0))
+    return "field 'garbage_prob' must be in [0, 1]";
   if (!mount.allFinite()) return "field 'mount' must be finite";
   return "";
 }
 
-LidarModel::LidarModel(const LidarConfig& config, const grid_raycast::RaycastConfig& raycast, std::uint64_t seed)
+LidarModel::LidarModel(const LidarConfig& config, const grid_raycast::RaycastConfig& raycast,
+                       std::uint64_t seed)
     : config_(config), caster_(raycast), rng_(seed, kLidarStream) {}
 
 Eigen::Vector3d LidarModel::sensor_pose(const Eigen::Vector3d& b) const noexcept {
@@ -39,7 +44,8 @@ Eigen::Vector3d LidarModel::sensor_pose(const Eigen::Vector3d& b) const noexcept
   return {b.x() + c * m.x() - s * m.y(), b.y() + s * m.x() + c * m.y(), b.z() + m.z()};
 }
 
-void LidarModel::scan(const grid_raycast::GridView& map, const Eigen::Vector3d& base, std::span<float> ranges) noexcept {
+void LidarModel::scan(const grid_raycast::GridView& map, const Eigen::Vector3d& base,
+                      std::span<float> ranges) noexcept {
   const Eigen::Vector3d sp = sensor_pose(base);
   const double a0 = config_.angle_min(), da = config_.angle_increment();
   const float rmax = static_cast<float>(config_.range_max);
@@ -51,11 +57,12 @@ void LidarModel::scan(const grid_raycast::GridView& map, const Eigen::Vector3d& 
     if (u_garbage < config_.garbage_prob) {
       ++counters_.garbage;
       const std::uint64_t kind = rng_.below(5);
-      constexpr float kValues[4] = {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                                    -1.0f, 1e9f};
-      ranges[i] = kind < 4 ? kValues[kind]
-                           : static_cast<float>(config_.range_min +
-                                                rng_.uniform() * (config_.range_max - config_.range_min));
+      constexpr float kValues[4] = {std::numeric_limits<float>::quiet_NaN(),
+                                    std::numeric_limits<float>::infinity(), -1.0f, 1e9f};
+      ranges[i] =
+          kind < 4 ? kValues[kind]
+                   : static_cast<float>(config_.range_min +
+                                        rng_.uniform() * (config_.range_max - config_.range_min));
       continue;
     }
     if (u_dropout < config_.dropout_prob) {
@@ -63,8 +70,8 @@ void LidarModel::scan(const grid_raycast::GridView& map, const Eigen::Vector3d& 
       ranges[i] = rmax;
       continue;
     }
-    const grid_raycast::RayHit h =
-        caster_.cast(map, sp.x(), sp.y(), sp.z() + a0 + static_cast<double>(i) * da, config_.range_max);
+    const grid_raycast::RayHit h = caster_.cast(
+        map, sp.x(), sp.y(), sp.z() + a0 + static_cast<double>(i) * da, config_.range_max);
     if (!h.hit) {
       ranges[i] = rmax;
       continue;

@@ -26,7 +26,8 @@ int fail(int code, const std::string& msg) {
 int main(int argc, char** argv) {
   using namespace sextant;
   sim::SimCli cli;
-  if (std::string e = sim::parse_sim_cli(argc, argv, cli); !e.empty()) return fail(2, e + " (see --help)");
+  if (std::string e = sim::parse_sim_cli(argc, argv, cli); !e.empty())
+    return fail(2, e + " (see --help)");
   if (cli.help) {
     std::fputs(sim::sim_cli_help().c_str(), stdout);
     return 0;
@@ -56,9 +57,12 @@ int main(int argc, char** argv) {
   sim::ProgressFn progress;
   if (!cli.quiet) {
     progress = [tty](double f, const sim::SimStats& s) {
-      std::fprintf(stderr, "%ssextant-sim: %3.0f%%  %.1f s simulated, %.1f m driven, %lld scans, %lld odometry%s",
-                   tty ? "\r" : "", 100.0 * f, s.sim_seconds, s.distance, static_cast<long long>(s.scan_messages),
-                   static_cast<long long>(s.odom_messages), tty ? "" : "\n");
+      std::fprintf(
+          stderr,
+          "%ssextant-sim: %3.0f%%  %.1f s simulated, %.1f m driven, %lld scans, %lld odometry%s",
+          tty ? "\r" : "", 100.0 * f, s.sim_seconds, s.distance,
+          static_cast<long long>(s.scan_messages), static_cast<long long>(s.odom_messages),
+          tty ? "" : "\n");
       std::fflush(stderr);
     };
   }
@@ -73,17 +77,23 @@ int main(int argc, char** argv) {
     if (std::string e = sim::write_tum(cli.truth_tum, truth); !e.empty()) return fail(1, e);
 
   if (stats.poses_in_obstacles > 0)
-    std::fprintf(stderr, "sextant-sim: warning: %lld ground-truth poses lie inside occupied cells (check the waypoints)\n",
+    std::fprintf(stderr,
+                 "sextant-sim: warning: %lld ground-truth poses lie inside occupied cells (check "
+                 "the waypoints)\n",
                  static_cast<long long>(stats.poses_in_obstacles));
   if (!cli.quiet) {
     const Eigen::Vector3d& t = stats.final_truth;
     std::fprintf(stderr,
-                 "sextant-sim: wrote %s: %.1f s, %.1f m, %d laps; %lld scans, %lld odometry, %lld ground truth, "
-                 "%lld corrupted; final truth (%.3f, %.3f, %.3f), odometry (%.3f, %.3f, %.3f) in its own frame\n",
+                 "sextant-sim: wrote %s: %.1f s, %.1f m, %d laps; %lld scans, %lld odometry, %lld "
+                 "ground truth, "
+                 "%lld corrupted; final truth (%.3f, %.3f, %.3f), odometry (%.3f, %.3f, %.3f) in "
+                 "its own frame\n",
                  cli.out.c_str(), stats.sim_seconds, stats.distance, stats.laps,
-                 static_cast<long long>(stats.scan_messages), static_cast<long long>(stats.odom_messages),
-                 static_cast<long long>(stats.truth_messages), static_cast<long long>(stats.corrupted_messages), t.x(),
-                 t.y(), t.z(), stats.final_odom.x(), stats.final_odom.y(), stats.final_odom.z());
+                 static_cast<long long>(stats.scan_messages),
+                 static_cast<long long>(stats.odom_messages),
+                 static_cast<long long>(stats.truth_messages),
+                 static_cast<long long>(stats.corrupted_messages), t.x(), t.y(), t.z(),
+                 stats.final_odom.x(), stats.final_odom.y(), stats.final_odom.z());
   }
   return 0;
 }

@@ -9,7 +9,8 @@ namespace sextant::sim {
 std::string OdometryNoise::validate() const {
   const double a[4] = {alpha1, alpha2, alpha3, alpha4};
   for (int i = 0; i < 4; ++i)
-    if (!(std::isfinite(a[i]) && a[i] >= 0.0)) return "field 'alpha" + std::to_string(i + 1) + "' must be finite and >= 0";
+    if (!(std::isfinite(a[i]) && a[i] >= 0.0))
+      return "field 'alpha" + std::to_string(i + 1) + "' must be finite and >= 0";
   return "";
 }
 
@@ -24,10 +25,12 @@ RtrMotion decompose_motion(const Eigen::Vector3d& a, const Eigen::Vector3d& b) n
 
 Eigen::Vector3d rtr_variances(const OdometryNoise& n, const RtrMotion& m) noexcept {
   const double r1 = m.rot1 * m.rot1, t = m.trans * m.trans, r2 = m.rot2 * m.rot2;
-  return {n.alpha1 * r1 + n.alpha2 * t, n.alpha3 * t + n.alpha4 * r1 + n.alpha4 * r2, n.alpha1 * r2 + n.alpha2 * t};
+  return {n.alpha1 * r1 + n.alpha2 * t, n.alpha3 * t + n.alpha4 * r1 + n.alpha4 * r2,
+          n.alpha1 * r2 + n.alpha2 * t};
 }
 
-RtrMotion sample_noisy_motion(const OdometryNoise& noise, const RtrMotion& truth, RandomStream& rng) noexcept {
+RtrMotion sample_noisy_motion(const OdometryNoise& noise, const RtrMotion& truth,
+                              RandomStream& rng) noexcept {
   const Eigen::Vector3d var = rtr_variances(noise, truth);
   RtrMotion out;
   out.rot1 = truth.rot1 - rng.normal(std::sqrt(var[0]));

@@ -9,11 +9,13 @@ namespace sextant::sim {
 
 namespace {
 bool next_number(std::string_view& s, double& v) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == ',' || s.front() == '\r'))
+  while (!s.empty() &&
+         (s.front() == ' ' || s.front() == '\t' || s.front() == ',' || s.front() == '\r'))
     s.remove_prefix(1);
   if (s.empty()) return false;
   std::size_t len = 0;
-  while (len < s.size() && s[len] != ' ' && s[len] != '\t' && s[len] != ',' && s[len] != '\r') ++len;
+  while (len < s.size() && s[len] != ' ' && s[len] != '\t' && s[len] != ',' && s[len] != '\r')
+    ++len;
   std::string_view tok = s.substr(0, len);
   if (!tok.empty() && tok.front() == '+') tok.remove_prefix(1);
   auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
@@ -28,7 +30,8 @@ bool only_space(std::string_view s) {
 }
 }  // namespace
 
-std::string parse_waypoints(std::string_view text, std::string_view name, std::vector<Eigen::Vector2d>& out) {
+std::string parse_waypoints(std::string_view text, std::string_view name,
+                            std::vector<Eigen::Vector2d>& out) {
   std::vector<Eigen::Vector2d> pts;
   int line_no = 0;
   std::size_t start = 0;
@@ -38,16 +41,18 @@ std::string parse_waypoints(std::string_view text, std::string_view name, std::v
     std::string_view line = text.substr(start, end - start);
     start = end + 1;
     ++line_no;
-    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos)
+      line = line.substr(0, hash);
     if (only_space(line)) continue;
     double x = 0, y = 0;
     std::string_view rest = line;
     if (!next_number(rest, x) || !next_number(rest, y) || !only_space(rest))
-      return std::string(name) + ":" + std::to_string(line_no) + ": expected 'x y' in metres, got '" +
-             std::string(line) + "'";
+      return std::string(name) + ":" + std::to_string(line_no) +
+             ": expected 'x y' in metres, got '" + std::string(line) + "'";
     pts.emplace_back(x, y);
   }
-  if (pts.size() < 2) return std::string(name) + ": needs at least 2 waypoints, found " + std::to_string(pts.size());
+  if (pts.size() < 2)
+    return std::string(name) + ": needs at least 2 waypoints, found " + std::to_string(pts.size());
   out = std::move(pts);
   return "";
 }

@@ -7,7 +7,8 @@
 namespace sextant::track_render {
 namespace {
 
-void residuals(PlaneFit& f, const std::vector<Eigen::Vector2d>& uv, const std::vector<Eigen::Vector2d>& xy) {
+void residuals(PlaneFit& f, const std::vector<Eigen::Vector2d>& uv,
+               const std::vector<Eigen::Vector2d>& xy) {
   double s = 0;
   f.max = 0;
   for (std::size_t i = 0; i < uv.size(); ++i) {
@@ -43,7 +44,8 @@ Eigen::Matrix3d similarity_inverse(const Eigen::Matrix3d& t) {
 
 }  // namespace
 
-PlaneFit fit_affine(const std::vector<Eigen::Vector2d>& uv, const std::vector<Eigen::Vector2d>& xy) {
+PlaneFit fit_affine(const std::vector<Eigen::Vector2d>& uv,
+                    const std::vector<Eigen::Vector2d>& xy) {
   PlaneFit f;
   const int n = static_cast<int>(uv.size());
   if (n < 3 || uv.size() != xy.size()) return f;
@@ -63,7 +65,8 @@ PlaneFit fit_affine(const std::vector<Eigen::Vector2d>& uv, const std::vector<Ei
   return f;
 }
 
-PlaneFit fit_homography(const std::vector<Eigen::Vector2d>& uv, const std::vector<Eigen::Vector2d>& xy) {
+PlaneFit fit_homography(const std::vector<Eigen::Vector2d>& uv,
+                        const std::vector<Eigen::Vector2d>& xy) {
   PlaneFit f;
   const int n = static_cast<int>(uv.size());
   if (n < 4 || uv.size() != xy.size()) return f;
@@ -83,7 +86,8 @@ PlaneFit fit_homography(const std::vector<Eigen::Vector2d>& uv, const std::vecto
     }
   }
   cv::Mat h;
-  cv::SVD::solveZ(a, h);  // unit vector minimising |A h|: the right singular vector of the smallest value
+  cv::SVD::solveZ(
+      a, h);  // unit vector minimising |A h|: the right singular vector of the smallest value
   Eigen::Matrix3d hn;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) hn(r, c) = h.at<double>(3 * r + c);

@@ -17,7 +17,9 @@ struct PlaneFit {
   bool ok = false;
 };
 
-[[nodiscard]] PlaneFit fit_affine(const std::vector<Eigen::Vector2d>& uv, const std::vector<Eigen::Vector2d>& xy);
-[[nodiscard]] PlaneFit fit_homography(const std::vector<Eigen::Vector2d>& uv, const std::vector<Eigen::Vector2d>& xy);
+[[nodiscard]] PlaneFit fit_affine(const std::vector<Eigen::Vector2d>& uv,
+                                  const std::vector<Eigen::Vector2d>& xy);
+[[nodiscard]] PlaneFit fit_homography(const std::vector<Eigen::Vector2d>& uv,
+                                      const std::vector<Eigen::Vector2d>& xy);
 
 }  // namespace sextant::track_render

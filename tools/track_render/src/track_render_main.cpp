@@ -37,7 +37,8 @@ const std::array<sextant::map_picture::LegendEntry, 4> kOverlayLegend = {
     sextant::map_picture::LegendEntry{"95 % ellipse", cv::Scalar(0, 255, 255), true},
     sextant::map_picture::LegendEntry{"predicted", cv::Scalar(255, 0, 255), true}};
 
-const char* kHelp = R"(usage: sextant-track-render --model MODEL.txt --frames DIR --out DIR [options]
+const char* kHelp =
+    R"(usage: sextant-track-render --model MODEL.txt --frames DIR --out DIR [options]
        sextant-track-render --log TRACKER_OUT.lcm --frames DIR --out DIR [options]
 
 Detects the ball in every DIR/*.png (sorted by name) with the colour model, tracks it with the
@@ -77,7 +78,8 @@ Prints one line per frame and a summary (frames with a detection). Exit 1 on bad
 double number(const std::string& opt, const char* v) {
   char* end = nullptr;
   const double d = std::strtod(v, &end);
-  if (end == v || *end != '\0' || !std::isfinite(d)) fail(opt + ": not a number: " + v + " (see --help)", 2);
+  if (end == v || *end != '\0' || !std::isfinite(d))
+    fail(opt + ": not a number: " + v + " (see --help)", 2);
   return d;
 }
 
@@ -96,7 +98,8 @@ std::vector<Row> read_ball_csv(const std::string& path) {
     ++n;
     if (line.empty()) continue;
     Row r{};
-    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &r.t, &r.x, &r.y) != 3 || !std::isfinite(r.t + r.x + r.y))
+    if (std::sscanf(line.c_str(), "%lf,%lf,%lf", &r.t, &r.x, &r.y) != 3 ||
+        !std::isfinite(r.t + r.x + r.y))
       fail(path + ":" + std::to_string(n) + ": expected t,x,y");
     rows.push_back(r);
   }
@@ -130,17 +133,22 @@ struct FrameDraw {
 
 const char* track_status_name(std::int8_t s) {
   switch (s) {
-    case sextant::track_state_t::STATUS_TENTATIVE: return "tentative";
-    case sextant::track_state_t::STATUS_CONFIRMED: return "confirmed";
-    case sextant::track_state_t::STATUS_COASTING: return "coasting";
-    case sextant::track_state_t::STATUS_LOST: return "lost";
-    default: return "none";
+    case sextant::track_state_t::STATUS_TENTATIVE:
+      return "tentative";
+    case sextant::track_state_t::STATUS_CONFIRMED:
+      return "confirmed";
+    case sextant::track_state_t::STATUS_COASTING:
+      return "coasting";
+    case sextant::track_state_t::STATUS_LOST:
+      return "lost";
+    default:
+      return "none";
   }
 }
 
 // The daemon's detections and tracks, one per frame in log order.
-std::vector<FrameDraw> read_tracker_log(const std::string& path, const std::string& det_ch, const std::string& trk_ch,
-                                        std::size_t frames) {
+std::vector<FrameDraw> read_tracker_log(const std::string& path, const std::string& det_ch,
+                                        const std::string& trk_ch, std::size_t frames) {
   lcm::LogFile log(path, "r");
   if (!log.good()) fail(path + ": cannot open LCM log");
   std::vector<FrameDraw> dets, tracks;
@@ -148,7 +156,8 @@ std::vector<FrameDraw> read_tracker_log(const std::string& path, const std::stri
   while (const lcm::LogEvent* e = log.readNextEvent()) {
     if (e->channel == det_ch) {
       sextant::ball_detections_t m;
-      if (m.decode(e->data, 0, e->datalen) != e->datalen) fail(path + ": undecodable " + det_ch + " event " + std::to_string(e->eventnum));
+      if (m.decode(e->data, 0, e->datalen) != e->datalen)
+        fail(path + ": undecodable " + det_ch + " event " + std::to_string(e->eventnum));
       FrameDraw f;
       f.count = std::min<int>(m.ndetections, static_cast<int>(f.dets.size()));
       for (int k = 0; k < f.count; ++k) {
@@ -162,10 +171,12 @@ std::vector<FrameDraw> read_tracker_log(const std::string& path, const std::stri
       dets.push_back(f);
     } else if (e->channel == trk_ch) {
       sextant::track_state_t m;
-      if (m.decode(e->data, 0, e->datalen) != e->datalen) fail(path + ": undecodable " + trk_ch + " event " + std::to_string(e->eventnum));
+      if (m.decode(e->data, 0, e->datalen) != e->datalen)
+        fail(path + ": undecodable " + trk_ch + " event " + std::to_string(e->eventnum));
       FrameDraw f;
       f.status = track_status_name(m.status);
-      f.have_track = m.status != sextant::track_state_t::STATUS_NONE && m.status != sextant::track_state_t::STATUS_LOST;
+      f.have_track = m.status != sextant::track_state_t::STATUS_NONE &&
+                     m.status != sextant::track_state_t::STATUS_LOST;
       f.x = {m.state[0], m.state[1]};
       f.p << m.cov[0], m.cov[1], m.cov[4], m.cov[5];
       f.ahead = {m.predicted[0], m.predicted[1]};
@@ -178,8 +189,9 @@ std::vector<FrameDraw> read_tracker_log(const std::string& path, const std::stri
     }
   }
   if (dets.size() != frames || tracks.size() != frames)
-    fail(path + ": " + std::to_string(dets.size()) + " " + det_ch + " and " + std::to_string(tracks.size()) + " " + trk_ch +
-         " messages for " + std::to_string(frames) + " frames (want one each per frame)");
+    fail(path + ": " + std::to_string(dets.size()) + " " + det_ch + " and " +
+         std::to_string(tracks.size()) + " " + trk_ch + " messages for " + std::to_string(frames) +
+         " frames (want one each per frame)");
   for (std::size_t i = 0; i < frames; ++i) {
     tracks[i].count = dets[i].count;
     tracks[i].dets = dets[i].dets;
@@ -203,22 +215,38 @@ int main(int argc, char** argv) {
     if (a == "--help" || a == "-h") {
       std::fputs(kHelp, stdout);
       return 0;
-    } else if (a == "--model") model_path = val();
-    else if (a == "--log") log_path = val();
-    else if (a == "--detections-channel") det_channel = val();
-    else if (a == "--track-channel") track_channel = val();
-    else if (a == "--frames") frames_dir = val();
-    else if (a == "--out") out_dir = val();
-    else if (a == "--ball-csv") ball_csv = val();
-    else if (a == "--strip") strip = val();
-    else if (a == "--scale") scale = number(a, val());
-    else if (a == "--fps") fps = number(a, val());
-    else if (a == "--q") q = number(a, val());
-    else if (a == "--sigma") sigma = number(a, val());
-    else if (a == "--lookahead") lookahead = number(a, val());
-    else if (a == "--min-area") min_area = static_cast<int>(number(a, val()));
-    else if (a == "--lut-bits") lut_bits = static_cast<int>(number(a, val()));
-    else fail("unknown option " + a + " (see --help)", 2);
+    } else if (a == "--model")
+      model_path = val();
+    else if (a == "--log")
+      log_path = val();
+    else if (a == "--detections-channel")
+      det_channel = val();
+    else if (a == "--track-channel")
+      track_channel = val();
+    else if (a == "--frames")
+      frames_dir = val();
+    else if (a == "--out")
+      out_dir = val();
+    else if (a == "--ball-csv")
+      ball_csv = val();
+    else if (a == "--strip")
+      strip = val();
+    else if (a == "--scale")
+      scale = number(a, val());
+    else if (a == "--fps")
+      fps = number(a, val());
+    else if (a == "--q")
+      q = number(a, val());
+    else if (a == "--sigma")
+      sigma = number(a, val());
+    else if (a == "--lookahead")
+      lookahead = number(a, val());
+    else if (a == "--min-area")
+      min_area = static_cast<int>(number(a, val()));
+    else if (a == "--lut-bits")
+      lut_bits = static_cast<int>(number(a, val()));
+    else
+      fail("unknown option " + a + " (see --help)", 2);
   }
   if ((model_path.empty() && log_path.empty()) || frames_dir.empty() || out_dir.empty())
     fail("--model (or --log), --frames and --out are required (see --help)", 2);
@@ -252,7 +280,8 @@ int main(int argc, char** argv) {
   dcfg.lut_bits = lut_bits;
   if (auto e = dcfg.validate(); !e.empty()) fail("detector config: " + e, 2);
   std::vector<FrameDraw> logged;
-  if (!log_path.empty()) logged = read_tracker_log(log_path, det_channel, track_channel, frames.size());
+  if (!log_path.empty())
+    logged = read_tracker_log(log_path, det_channel, track_channel, frames.size());
   std::optional<sb::BallDetector> det;
   if (log_path.empty()) det.emplace(dcfg, model);
   sk::BallTrackerConfig tcfg;
@@ -272,17 +301,22 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < frames.size(); ++i) {
     const cv::Mat bgr = cv::imread(frames[i].string(), cv::IMREAD_COLOR);
     if (bgr.empty()) fail(frames[i].string() + ": cannot read image");
-    if (bgr.cols > dcfg.max_width || bgr.rows > dcfg.max_height) fail(frames[i].string() + ": larger than the first frame");
+    if (bgr.cols > dcfg.max_width || bgr.rows > dcfg.max_height)
+      fail(frames[i].string() + ": larger than the first frame");
     FrameDraw f;
     if (det) {
       std::span<sb::Detection> out_dets(f.dets.data(), 4);
-      const auto r = det->detect({bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]), sb::PixelOrder::kBgr}, out_dets);
-      if (r.status != sb::DetectStatus::kOk) fail(frames[i].string() + ": " + sb::detect_status_name(r.status));
+      const auto r = det->detect(
+          {bgr.data, bgr.cols, bgr.rows, static_cast<int>(bgr.step[0]), sb::PixelOrder::kBgr},
+          out_dets);
+      if (r.status != sb::DetectStatus::kOk)
+        fail(frames[i].string() + ": " + sb::detect_status_name(r.status));
       f.count = r.count;
       std::array<Eigen::Vector2d, 4> z;
       for (int k = 0; k < r.count; ++k) z[k] = Eigen::Vector2d(f.dets[k].u, f.dets[k].v);
       const double t = rows_per_frame ? rows[i].t - rows[0].t : static_cast<double>(i) / fps;
-      const auto step = tracker.step(std::llround(t * 1e6), std::span<const Eigen::Vector2d>(z.data(), r.count));
+      const auto step =
+          tracker.step(std::llround(t * 1e6), std::span<const Eigen::Vector2d>(z.data(), r.count));
       if (tracker.status() != sk::TrackStatus::kNone) {
         f.status = tracker.status() == sk::TrackStatus::kConfirmed  ? "confirmed"
                    : tracker.status() == sk::TrackStatus::kCoasting ? "coasting"
@@ -324,41 +358,51 @@ int main(int argc, char** argv) {
     }
     if (f.have_track) {
       draw_ellipse(out, f.x, f.p, scale);
-      cv::circle(out, cv::Point2d(f.x(0) * scale, f.x(1) * scale), 2, cv::Scalar(0, 0, 255), cv::FILLED, cv::LINE_AA);
-      cv::line(out, cv::Point2d(f.x(0) * scale, f.x(1) * scale), cv::Point2d(f.ahead(0) * scale, f.ahead(1) * scale),
-               cv::Scalar(255, 0, 255), 1, cv::LINE_AA);
+      cv::circle(out, cv::Point2d(f.x(0) * scale, f.x(1) * scale), 2, cv::Scalar(0, 0, 255),
+                 cv::FILLED, cv::LINE_AA);
+      cv::line(out, cv::Point2d(f.x(0) * scale, f.x(1) * scale),
+               cv::Point2d(f.ahead(0) * scale, f.ahead(1) * scale), cv::Scalar(255, 0, 255), 1,
+               cv::LINE_AA);
     }
     char label[128];
-    std::snprintf(label, sizeof label, "%s det=%d track=%s", frames[i].stem().string().c_str(), f.count, f.status);
+    std::snprintf(label, sizeof label, "%s det=%d track=%s", frames[i].stem().string().c_str(),
+                  f.count, f.status);
     cv::putText(out, label, {4, 14}, cv::FONT_HERSHEY_PLAIN, 1.0, cv::Scalar(255, 255, 255), 1);
     sextant::map_picture::draw_legend(out, kOverlayLegend);  // camera pixels: no metric scale bar
     const std::string out_path = (fs::path(out_dir) / frames[i].filename()).string();
     if (!cv::imwrite(out_path, out)) fail(out_path + ": cannot write");
     std::printf("%s detections=%d", frames[i].filename().string().c_str(), f.count);
     if (f.count > 0)
-      std::printf(" u=%.2f v=%.2f r=%.2f area=%.0f score=%.2f", f.dets[0].u, f.dets[0].v, f.dets[0].radius, f.dets[0].area,
-                  f.dets[0].score);
+      std::printf(" u=%.2f v=%.2f r=%.2f area=%.0f score=%.2f", f.dets[0].u, f.dets[0].v,
+                  f.dets[0].radius, f.dets[0].area, f.dets[0].score);
     std::printf(" track=%s", f.status);
     if (f.have_track) std::printf(" x=%.2f y=%.2f nis=%.3f", f.x(0), f.x(1), f.nis);
     std::printf("\n");
     if (!strip.empty()) outputs.push_back(out);
   }
-  std::printf("summary: %d of %zu frames with a detection (%.1f%%); mean NIS of accepted updates %.3f over %d\n", detected,
-              frames.size(), 100.0 * detected / static_cast<double>(frames.size()), nis_n ? nis_sum / nis_n : 0.0, nis_n);
+  std::printf(
+      "summary: %d of %zu frames with a detection (%.1f%%); mean NIS of accepted updates %.3f over "
+      "%d\n",
+      detected, frames.size(), 100.0 * detected / static_cast<double>(frames.size()),
+      nis_n ? nis_sum / nis_n : 0.0, nis_n);
   if (rows_per_frame) {
     const auto a = sextant::track_render::fit_affine(uv, xy);
     const auto h = sextant::track_render::fit_homography(uv, xy);
-    std::printf("pixel centroid -> ball.csv (x, y) over %zu frames: affine RMS %.4f m (max %.4f); homography RMS %.4f m (max %.4f)\n",
-                uv.size(), a.rms, a.max, h.rms, h.max);
+    std::printf(
+        "pixel centroid -> ball.csv (x, y) over %zu frames: affine RMS %.4f m (max %.4f); "
+        "homography RMS %.4f m (max %.4f)\n",
+        uv.size(), a.rms, a.max, h.rms, h.max);
   } else if (!rows.empty()) {
-    std::printf("ball.csv has %zu rows for %zu frames: no per-frame correspondence, no plane fit\n", rows.size(), frames.size());
+    std::printf("ball.csv has %zu rows for %zu frames: no per-frame correspondence, no plane fit\n",
+                rows.size(), frames.size());
   }
   if (!strip.empty() && !outputs.empty()) {
     const std::size_t n = std::min<std::size_t>(12, outputs.size());
     std::vector<cv::Mat> tiles;
     for (std::size_t k = 0; k < n; ++k) {
       cv::Mat t;
-      cv::resize(outputs[k * (outputs.size() - 1) / std::max<std::size_t>(1, n - 1)], t, {}, 0.5, 0.5, cv::INTER_AREA);
+      cv::resize(outputs[k * (outputs.size() - 1) / std::max<std::size_t>(1, n - 1)], t, {}, 0.5,
+                 0.5, cv::INTER_AREA);
       tiles.push_back(t);
     }
     while (tiles.size() % 4) tiles.push_back(cv::Mat::zeros(tiles[0].size(), tiles[0].type()));

@@ -39,7 +39,8 @@ void usage(FILE* out) {
       "  --mode track|global|kidnap|all   what to evaluate (default track)\n"
       "  --peer ours|mrpt|mrpt-thrun-as-shipped|mrpt-thrun-mrpt-noise|mrpt-gaussian\n"
       "                                   track: run this filter (default ours); mrpt* =\n"
-      "                                   mrpt::slam::CMonteCarloLocalization2D with the same map,\n"
+      "                                   mrpt::slam::CMonteCarloLocalization2D with the same "
+      "map,\n"
       "                                   particles (fixed count), beams, likelihood field and\n"
       "                                   update rule (mrpt_localization.hpp; needs a build with\n"
       "                                   -DSEXTANT_WITH_MRPT=ON)\n"
@@ -386,15 +387,18 @@ int parse_args(int argc, char** argv, Args& a) {
   if (a.peer != "ours" && a.peer != "mrpt" && a.peer != "mrpt-thrun-as-shipped" &&
       a.peer != "mrpt-thrun-mrpt-noise" && a.peer != "mrpt-gaussian") {
     std::fprintf(stderr,
-                 "error: --peer: expected ours|mrpt|mrpt-thrun-as-shipped|mrpt-thrun-mrpt-noise|mrpt-gaussian, "
+                 "error: --peer: expected "
+                 "ours|mrpt|mrpt-thrun-as-shipped|mrpt-thrun-mrpt-noise|mrpt-gaussian, "
                  "got '%s'\n",
                  a.peer.c_str());
     return 2;
   }
   if (a.peer != "ours") {
 #ifndef SEXTANT_WITH_MRPT
-    std::fprintf(stderr, "error: --peer %s: this build has no MRPT peer (configure with -DSEXTANT_WITH_MRPT=ON)\n",
-                 a.peer.c_str());
+    std::fprintf(
+        stderr,
+        "error: --peer %s: this build has no MRPT peer (configure with -DSEXTANT_WITH_MRPT=ON)\n",
+        a.peer.c_str());
     return 2;
 #endif
     if (a.mode != "track") {
@@ -402,7 +406,8 @@ int parse_args(int argc, char** argv, Args& a) {
       return 2;
     }
     if (a.odometry != "flaser" || a.scan_latency != 0.0 || a.model != "lf") {
-      std::fprintf(stderr, "error: --peer %s: only --odometry flaser, --scan-latency 0, --model lf\n",
+      std::fprintf(stderr,
+                   "error: --peer %s: only --odometry flaser, --scan-latency 0, --model lf\n",
                    a.peer.c_str());
       return 2;
     }
@@ -539,15 +544,17 @@ int run_track(const Args& a, const te::RadishRun& run, const sextant::map_io::Gr
 #ifdef SEXTANT_WITH_MRPT
     // Fixed particle count: MRPT's set keeps max_particles (no KLD), so ours is compared at
     // --min-particles = --particles.
-    const te::MrptMotionModel model = a.peer == "mrpt-gaussian"         ? te::MrptMotionModel::kGaussian
-                                      : a.peer == "mrpt"                  ? te::MrptMotionModel::kThrun
-                                      : a.peer == "mrpt-thrun-mrpt-noise" ? te::MrptMotionModel::kThrunMrptNoise
-                                                                          : te::MrptMotionModel::kThrunAsShipped;
+    const te::MrptMotionModel model = a.peer == "mrpt-gaussian" ? te::MrptMotionModel::kGaussian
+                                      : a.peer == "mrpt"        ? te::MrptMotionModel::kThrun
+                                      : a.peer == "mrpt-thrun-mrpt-noise"
+                                          ? te::MrptMotionModel::kThrunMrptNoise
+                                          : te::MrptMotionModel::kThrunAsShipped;
     steps = te::run_offline_mrpt(run, view, o, model);
     for (const auto& s : steps) stats.updates += s.updated ? 1 : 0;
-    std::printf("peer %s: mrpt::slam::CMonteCarloLocalization2D, %d particles; localized, modes, scan "
-                "fit and the input counters below are our filter's outputs, not reported by the peer\n",
-                a.peer.c_str(), o.filter.max_particles);
+    std::printf(
+        "peer %s: mrpt::slam::CMonteCarloLocalization2D, %d particles; localized, modes, scan "
+        "fit and the input counters below are our filter's outputs, not reported by the peer\n",
+        a.peer.c_str(), o.filter.max_particles);
 #endif
   }
   te::Trajectory est, ref, odo, all_est;

@@ -8,8 +8,8 @@
 
 namespace sextant::trajectory_eval {
 
-std::string build_map_from_scans(const std::vector<datasets::LaserScanRecord>& scans, const MapBuildOptions& o,
-                                 map_io::GridMap& map) {
+std::string build_map_from_scans(const std::vector<datasets::LaserScanRecord>& scans,
+                                 const MapBuildOptions& o, map_io::GridMap& map) {
   if (scans.empty()) return "no scans to build a map from";
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   for (const auto& s : scans) {

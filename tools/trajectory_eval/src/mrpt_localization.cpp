@@ -1,8 +1,5 @@
 #include "sextant/trajectory_eval/mrpt_localization.hpp"
 
-#include <Eigen/Cholesky>
-#include <cmath>
-#include <ctime>
 #include <mrpt/bayes/CParticleFilter.h>
 #include <mrpt/maps/COccupancyGridMap2D.h>
 #include <mrpt/maps/CPointsMap.h>
@@ -15,6 +12,10 @@
 #include <mrpt/poses/CPosePDFParticles.h>
 #include <mrpt/random.h>
 #include <mrpt/slam/CMonteCarloLocalization2D.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <ctime>
 #include <stdexcept>
 #include <string>
 
@@ -32,9 +33,10 @@ double thread_cpu_seconds() {
 
 // The scan as MRPT's observation, with our beam selection (ParticleFilter::select_beams: the
 // valid beams, every (valid / take)-th); nullptr if no beam is valid.
-mrpt::obs::CObservation2DRangeScan::Ptr make_scan(const MrptLocalizerConfig& cfg, std::span<const float> ranges,
-                                                 double angle_min, double angle_increment, double range_min,
-                                                 double range_max) {
+mrpt::obs::CObservation2DRangeScan::Ptr make_scan(const MrptLocalizerConfig& cfg,
+                                                  std::span<const float> ranges, double angle_min,
+                                                  double angle_increment, double range_min,
+                                                  double range_max) {
   const std::size_t n = ranges.size();
   auto valid = [&](float r) {
     return std::isfinite(r) && r >= range_min && r < range_max && r < cfg.measurement.z_range;
@@ -51,8 +53,8 @@ mrpt::obs::CObservation2DRangeScan::Ptr make_scan(const MrptLocalizerConfig& cfg
   scan->rightToLeft = angle_increment > 0.0;
   scan->maxRange = static_cast<float>(range_max);
   const double mid = angle_min + 0.5 * static_cast<double>(n - 1) * angle_increment;
-  scan->sensorPose =
-      mrpt::poses::CPose3D(cfg.laser_pose.x, cfg.laser_pose.y, 0.0, cfg.laser_pose.theta + mid, 0.0, 0.0);
+  scan->sensorPose = mrpt::poses::CPose3D(cfg.laser_pose.x, cfg.laser_pose.y, 0.0,
+                                          cfg.laser_pose.theta + mid, 0.0, 0.0);
   const int take = std::min(nvalid, cfg.max_beams);
   const double stride = static_cast<double>(nvalid) / take;
   int seen = 0, out = 0;
@@ -111,7 +113,8 @@ MrptLocalizer::MrptLocalizer(const MrptLocalizerConfig& config, const pf::GridVi
   if (!map.valid()) throw std::invalid_argument("MrptLocalizer: empty or invalid map");
   if (config.particles < 1) throw std::invalid_argument("MrptLocalizer: particles must be >= 1");
   if (config.max_beams < 1) throw std::invalid_argument("MrptLocalizer: max_beams must be >= 1");
-  if (config.thrun_samples < 1) throw std::invalid_argument("MrptLocalizer: thrun_samples must be >= 1");
+  if (config.thrun_samples < 1)
+    throw std::invalid_argument("MrptLocalizer: thrun_samples must be >= 1");
   if (const std::string e = config.measurement.validate(); !e.empty()) {
     throw std::invalid_argument("MrptLocalizer: " + e);
   }
@@ -124,8 +127,8 @@ MrptLocalizer::MrptLocalizer(const MrptLocalizerConfig& config, const pf::GridVi
   // MRPT rounds the bounds to whole cells: a grid at (0, 0) keeps our cell (col, row) at MRPT's
   // (col, row) exactly; poses are shifted by the origin on the way in and out.
   const float res = static_cast<float>(map.resolution);
-  m.grid = std::make_shared<mrpt::maps::COccupancyGridMap2D>(0.0f, res * static_cast<float>(map.width), 0.0f,
-                                                             res * static_cast<float>(map.height), res);
+  m.grid = std::make_shared<mrpt::maps::COccupancyGridMap2D>(
+      0.0f, res * static_cast<float>(map.width), 0.0f, res * static_cast<float>(map.height), res);
   if (m.grid->getSizeX() != static_cast<unsigned>(map.width) ||
       m.grid->getSizeY() != static_cast<unsigned>(map.height)) {
     throw std::invalid_argument("MrptLocalizer: COccupancyGridMap2D did not keep the grid's size");
@@ -135,7 +138,8 @@ MrptLocalizer::MrptLocalizer(const MrptLocalizerConfig& config, const pf::GridVi
       const int v = map.cells[static_cast<std::size_t>(r) * static_cast<std::size_t>(map.width) +
                               static_cast<std::size_t>(c)];
       // MRPT cell values are p(free): below 0.5 is an obstacle for the likelihood field.
-      const float p_free = v < 0 ? 0.5f : (v >= config.measurement.occupied_threshold ? 0.0f : 1.0f);
+      const float p_free =
+          v < 0 ? 0.5f : (v >= config.measurement.occupied_threshold ? 0.0f : 1.0f);
       m.grid->setCell(c, r, p_free);
     }
   }
@@ -173,7 +177,8 @@ MrptLocalizer::MrptLocalizer(const MrptLocalizerConfig& config, const pf::GridVi
     mo.gaussianModel.a4 = std::sqrt(config.motion.alpha1);
     mo.gaussianModel.minStdXY = config.motion.min_translation_std;
     mo.gaussianModel.minStdPHI = config.motion.min_rotation_std;
-  } else if (config.motion_model == MrptMotionModel::kThrunMrptNoise) {  // TOptions_ThrunModel's own noise
+  } else if (config.motion_model ==
+             MrptMotionModel::kThrunMrptNoise) {  // TOptions_ThrunModel's own noise
     mo.modelSelection = mrpt::obs::CActionRobotMovement2D::mmThrun;
     mo.thrunModel.nParticlesCount = static_cast<std::uint32_t>(config.thrun_samples);
   } else {
@@ -196,9 +201,10 @@ void MrptLocalizer::init_gaussian(const pf::Pose2& mean, const Eigen::Matrix3d& 
   const Eigen::LLT<Eigen::Matrix3d> llt(covariance);
   // A singular covariance (e.g. zero: every particle at the mean) has no Cholesky factor: its
   // diagonal's square roots then.
-  const Eigen::Matrix3d l = llt.info() == Eigen::Success
-                                ? Eigen::Matrix3d(llt.matrixL())
-                                : Eigen::Matrix3d(covariance.diagonal().cwiseMax(0.0).cwiseSqrt().asDiagonal());
+  const Eigen::Matrix3d l =
+      llt.info() == Eigen::Success
+          ? Eigen::Matrix3d(llt.matrixL())
+          : Eigen::Matrix3d(covariance.diagonal().cwiseMax(0.0).cwiseSqrt().asDiagonal());
   auto& rng = mrpt::random::getRandomGenerator();
   m.pdf.m_particles.resize(static_cast<std::size_t>(m.cfg.particles));
   const double logw = -std::log(static_cast<double>(m.cfg.particles));
@@ -218,10 +224,12 @@ void MrptLocalizer::update(const pf::Pose2& inc, std::span<const float> ranges, 
   Impl& m = *impl_;
   mrpt::obs::CActionRobotMovement2D act;
   act.computeFromOdometry(mrpt::poses::CPose2D(inc.x, inc.y, inc.theta), m.motion);
-  if (m.cfg.motion_model == MrptMotionModel::kThrun || m.cfg.motion_model == MrptMotionModel::kThrunMrptNoise) {
+  if (m.cfg.motion_model == MrptMotionModel::kThrun ||
+      m.cfg.motion_model == MrptMotionModel::kThrunMrptNoise) {
     // drawSingleSample() picks the sample where the running sum of exp(log_w) passes a uniform
     // draw in [0, 1): with log_w = 0 that is always the first one.
-    if (auto* set = dynamic_cast<mrpt::poses::CPosePDFParticles*>(act.poseChange.get()); set != nullptr) {
+    if (auto* set = dynamic_cast<mrpt::poses::CPosePDFParticles*>(act.poseChange.get());
+        set != nullptr) {
       const double logw = -std::log(static_cast<double>(set->m_particles.size()));
       for (auto& p : set->m_particles) p.log_w = logw;
     }
@@ -231,10 +239,12 @@ void MrptLocalizer::update(const pf::Pose2& inc, std::span<const float> ranges, 
 
   mrpt::obs::CSensoryFrame frame;
   m.scored_points = 0;
-  if (auto scan = make_scan(m.cfg, ranges, angle_min, angle_increment, range_min, range_max)) frame.insert(scan);
+  if (auto scan = make_scan(m.cfg, ranges, angle_min, angle_increment, range_min, range_max))
+    frame.insert(scan);
   m.filter.executeOn(m.pdf, &actions, frame.size() > 0 ? &frame : nullptr);
   if (frame.size() > 0) {
-    const auto* scan = dynamic_cast<const mrpt::obs::CObservation2DRangeScan*>(frame.getObservationByIndex(0).get());
+    const auto* scan = dynamic_cast<const mrpt::obs::CObservation2DRangeScan*>(
+        frame.getObservationByIndex(0).get());
     if (scan != nullptr) {
       if (const auto* pts = scan->getAuxPointsMap<mrpt::maps::CPointsMap>(); pts != nullptr) {
         m.scored_points = static_cast<int>(pts->size());
@@ -259,20 +269,24 @@ std::vector<pf::Pose2> MrptLocalizer::particles() const {
   return out;
 }
 
-double MrptLocalizer::log_likelihood(const pf::Pose2& pose, std::span<const float> ranges, double angle_min,
-                                     double angle_increment, double range_min, double range_max) const {
+double MrptLocalizer::log_likelihood(const pf::Pose2& pose, std::span<const float> ranges,
+                                     double angle_min, double angle_increment, double range_min,
+                                     double range_max) const {
   const auto scan = make_scan(impl_->cfg, ranges, angle_min, angle_increment, range_min, range_max);
   if (!scan) return 0.0;
   const mrpt::poses::CPose2D p(pose.x - impl_->origin_x, pose.y - impl_->origin_y, pose.theta);
   return impl_->grid->computeObservationLikelihood(*scan, mrpt::poses::CPose3D(p));
 }
 
-int MrptLocalizer::particle_count() const { return static_cast<int>(impl_->pdf.m_particles.size()); }
+int MrptLocalizer::particle_count() const {
+  return static_cast<int>(impl_->pdf.m_particles.size());
+}
 
 std::vector<OfflineStep> run_offline_mrpt(const RadishRun& run, const pf::GridView& map,
                                           const OfflineOptions& o, MrptMotionModel model) {
   if (!o.flaser_odometry) throw std::invalid_argument("run_offline_mrpt: FLASER odometry only");
-  if (o.global_init || o.cut_at_update) throw std::invalid_argument("run_offline_mrpt: tracking only");
+  if (o.global_init || o.cut_at_update)
+    throw std::invalid_argument("run_offline_mrpt: tracking only");
   pf::ParticleFilterConfig cfg = o.filter;
   cfg.laser_pose = {run.laser_offset_x, 0.0, 0.0};
   MrptLocalizer f(mrpt_config_from(cfg, model), map);
@@ -296,11 +310,13 @@ std::vector<OfflineStep> run_offline_mrpt(const RadishRun& run, const pf::GridVi
     // The rule of ParticleFilter::update(): moved update_min_d / update_min_a since the last
     // update, or update_max_interval passed (the first scan always updates).
     const bool stale = updates == 0 || (cfg.update_max_interval > 0.0 &&
-                                        static_cast<double>(ev.utime - last_update) >= 1e6 * cfg.update_max_interval);
+                                        static_cast<double>(ev.utime - last_update) >=
+                                            1e6 * cfg.update_max_interval);
     OfflineStep st;
     st.scan = ev.index;
     st.utime = ev.utime;
-    if (stale || std::hypot(rel.x, rel.y) >= cfg.update_min_d || std::abs(rel.theta) >= cfg.update_min_a) {
+    if (stale || std::hypot(rel.x, rel.y) >= cfg.update_min_d ||
+        std::abs(rel.theta) >= cfg.update_min_a) {
       const double t0 = thread_cpu_seconds();
       f.update(rel, s.ranges, s.angle_min, s.angle_increment, 0.0, s.max_range);
       mean = f.mean();

@@ -52,8 +52,9 @@ OdometryRepairStats repair_reverse_odometry(datasets::CarmenLog& log) {
   for (std::size_t k = 0; k < od.size(); ++k) od[k].pose = from_pose(fixed[k]);
   // FLASER: residual from the last ODOM record at or before the scan's time.
   for (auto& s : log.front_scans) {
-    const auto it = std::upper_bound(od.begin(), od.end(), s.stamp.utime,
-                                     [](std::int64_t t, const datasets::OdometryRecord& r) { return t < r.stamp.utime; });
+    const auto it = std::upper_bound(
+        od.begin(), od.end(), s.stamp.utime,
+        [](std::int64_t t, const datasets::OdometryRecord& r) { return t < r.stamp.utime; });
     if (it == od.begin()) continue;  // before the first ODOM: nothing to anchor on
     const auto k = static_cast<std::size_t>(it - od.begin()) - 1;
     Pose2 d = particle_filter::between(raw[k], to_pose(s.robot_pose));

@@ -18,17 +18,19 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 void usage(FILE* out) {
-  std::fprintf(out,
-               "usage:\n"
-               "  sextant-traj-eval reference --raw LOG.clf[.bz2] --corrected LOG-corrected.log.gz --out REF.tum\n"
-               "                              [--odometry-out ODOM.tum]\n"
-               "      Reference base poses of the raw scans matched to corrected scans by identical ranges\n"
-               "      (timestamps = raw ipc times); optionally the raw odometry at the same scans, aligned\n"
-               "      to the first reference pose.\n"
-               "  sextant-traj-eval score --estimate EST.tum --reference REF.tum [--max-dt S] [--delta N]\n"
-               "                          [--png OUT.png --map MAP.yaml]\n"
-               "      ATE and RPE (translation, heading) of EST against REF, poses associated by nearest\n"
-               "      time within --max-dt seconds (default 0.02), RPE over --delta pairs (default 1).\n");
+  std::fprintf(
+      out,
+      "usage:\n"
+      "  sextant-traj-eval reference --raw LOG.clf[.bz2] --corrected LOG-corrected.log.gz --out "
+      "REF.tum\n"
+      "                              [--odometry-out ODOM.tum]\n"
+      "      Reference base poses of the raw scans matched to corrected scans by identical ranges\n"
+      "      (timestamps = raw ipc times); optionally the raw odometry at the same scans, aligned\n"
+      "      to the first reference pose.\n"
+      "  sextant-traj-eval score --estimate EST.tum --reference REF.tum [--max-dt S] [--delta N]\n"
+      "                          [--png OUT.png --map MAP.yaml]\n"
+      "      ATE and RPE (translation, heading) of EST against REF, poses associated by nearest\n"
+      "      time within --max-dt seconds (default 0.02), RPE over --delta pairs (default 1).\n");
 }
 
 int fail(const std::string& e) {
@@ -40,14 +42,27 @@ int reference_mode(int argc, char** argv) {
   std::string raw, corrected, out, odo_out;
   for (int i = 2; i < argc; ++i) {
     const std::string k = argv[i];
-    if (k == "--help") { usage(stdout); return 0; }
-    if (i + 1 >= argc) { std::fprintf(stderr, "error: %s needs a value\n", k.c_str()); return 2; }
+    if (k == "--help") {
+      usage(stdout);
+      return 0;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "error: %s needs a value\n", k.c_str());
+      return 2;
+    }
     const std::string v = argv[++i];
-    if (k == "--raw") raw = v;
-    else if (k == "--corrected") corrected = v;
-    else if (k == "--out") out = v;
-    else if (k == "--odometry-out") odo_out = v;
-    else { std::fprintf(stderr, "error: unknown option %s (see --help)\n", k.c_str()); return 2; }
+    if (k == "--raw")
+      raw = v;
+    else if (k == "--corrected")
+      corrected = v;
+    else if (k == "--out")
+      out = v;
+    else if (k == "--odometry-out")
+      odo_out = v;
+    else {
+      std::fprintf(stderr, "error: unknown option %s (see --help)\n", k.c_str());
+      return 2;
+    }
   }
   if (raw.empty() || corrected.empty() || out.empty()) {
     std::fprintf(stderr, "error: reference needs --raw, --corrected and --out (see --help)\n");
@@ -67,15 +82,17 @@ int reference_mode(int argc, char** argv) {
       odom0 = o;
     }
     ref.push_back({s.stamp.utime, r.x, r.y, r.theta});
-    const te::Pose2 a = sextant::particle_filter::compose(*ref0, sextant::particle_filter::between(*odom0, o));
+    const te::Pose2 a =
+        sextant::particle_filter::compose(*ref0, sextant::particle_filter::between(*odom0, o));
     odo.push_back({s.stamp.utime, a.x, a.y, a.theta});
   }
   if (std::string e = te::write_tum(out, ref); !e.empty()) return fail(e);
   if (!odo_out.empty()) {
     if (std::string e = te::write_tum(odo_out, odo); !e.empty()) return fail(e);
   }
-  std::printf("%zu reference poses (of %zu corrected scans, %zu raw scans) written to %s\n", ref.size(),
-              run.corrected.front_scans.size(), run.raw.front_scans.size(), out.c_str());
+  std::printf("%zu reference poses (of %zu corrected scans, %zu raw scans) written to %s\n",
+              ref.size(), run.corrected.front_scans.size(), run.raw.front_scans.size(),
+              out.c_str());
   return 0;
 }
 
@@ -85,21 +102,40 @@ int score_mode(int argc, char** argv) {
   long delta = 1;
   for (int i = 2; i < argc; ++i) {
     const std::string k = argv[i];
-    if (k == "--help") { usage(stdout); return 0; }
-    if (i + 1 >= argc) { std::fprintf(stderr, "error: %s needs a value\n", k.c_str()); return 2; }
+    if (k == "--help") {
+      usage(stdout);
+      return 0;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "error: %s needs a value\n", k.c_str());
+      return 2;
+    }
     const char* v = argv[++i];
     char* end = nullptr;
-    if (k == "--estimate") est_path = v;
-    else if (k == "--reference") ref_path = v;
-    else if (k == "--png") png = v;
-    else if (k == "--map") map_path = v;
+    if (k == "--estimate")
+      est_path = v;
+    else if (k == "--reference")
+      ref_path = v;
+    else if (k == "--png")
+      png = v;
+    else if (k == "--map")
+      map_path = v;
     else if (k == "--max-dt") {
       max_dt = std::strtod(v, &end);
-      if (end == v || *end != '\0' || !(max_dt >= 0.0)) { std::fprintf(stderr, "error: --max-dt: bad value '%s'\n", v); return 2; }
+      if (end == v || *end != '\0' || !(max_dt >= 0.0)) {
+        std::fprintf(stderr, "error: --max-dt: bad value '%s'\n", v);
+        return 2;
+      }
     } else if (k == "--delta") {
       delta = std::strtol(v, &end, 10);
-      if (end == v || *end != '\0' || delta < 1) { std::fprintf(stderr, "error: --delta: bad value '%s'\n", v); return 2; }
-    } else { std::fprintf(stderr, "error: unknown option %s (see --help)\n", k.c_str()); return 2; }
+      if (end == v || *end != '\0' || delta < 1) {
+        std::fprintf(stderr, "error: --delta: bad value '%s'\n", v);
+        return 2;
+      }
+    } else {
+      std::fprintf(stderr, "error: unknown option %s (see --help)\n", k.c_str());
+      return 2;
+    }
   }
   if (est_path.empty() || ref_path.empty()) {
     std::fprintf(stderr, "error: score needs --estimate and --reference (see --help)\n");
@@ -117,8 +153,8 @@ int score_mode(int argc, char** argv) {
   const te::TrajectoryErrors m = te::compare_trajectories(e2, r2, static_cast<std::size_t>(delta));
   std::printf("associated %zu of %zu reference poses\n", r2.size(), ref.size());
   auto line = [](const char* name, const te::ErrorStats& s, double scale, const char* unit) {
-    std::printf("%-16s rmse %.4f  mean %.4f  median %.4f  max %.4f %s  (n=%zu)\n", name, s.rmse * scale, s.mean * scale,
-                s.median * scale, s.max * scale, unit, s.count);
+    std::printf("%-16s rmse %.4f  mean %.4f  median %.4f  max %.4f %s  (n=%zu)\n", name,
+                s.rmse * scale, s.mean * scale, s.median * scale, s.max * scale, unit, s.count);
   };
   line("ATE translation", m.ate_translation, 1.0, "m");
   line("ATE heading", m.ate_heading, 180.0 / kPi, "deg");
@@ -146,6 +182,7 @@ int main(int argc, char** argv) {
   }
   if (cmd == "reference") return reference_mode(argc, argv);
   if (cmd == "score") return score_mode(argc, argv);
-  std::fprintf(stderr, "error: unknown command '%s' (expected reference or score; see --help)\n", cmd.c_str());
+  std::fprintf(stderr, "error: unknown command '%s' (expected reference or score; see --help)\n",
+               cmd.c_str());
   return 2;
 }

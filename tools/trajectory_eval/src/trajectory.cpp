@@ -13,9 +13,10 @@ std::string write_tum(const std::string& path, const Trajectory& t) {
   f << "# timestamp tx ty tz qx qy qz qw\n";
   char line[256];
   for (const StampedPose& p : t) {
-    const double s = static_cast<double>(p.utime / 1000000) + static_cast<double>(p.utime % 1000000) * 1e-6;
-    std::snprintf(line, sizeof line, "%.6f %.6f %.6f 0 0 0 %.9f %.9f\n", s, p.x, p.y, std::sin(0.5 * p.theta),
-                  std::cos(0.5 * p.theta));
+    const double s =
+        static_cast<double>(p.utime / 1000000) + static_cast<double>(p.utime % 1000000) * 1e-6;
+    std::snprintf(line, sizeof line, "%.6f %.6f %.6f 0 0 0 %.9f %.9f\n", s, p.x, p.y,
+                  std::sin(0.5 * p.theta), std::cos(0.5 * p.theta));
     f << line;
   }
   f.close();
@@ -35,9 +36,11 @@ std::string read_tum(const std::string& path, Trajectory& out) {
     std::istringstream in(line);
     double t, x, y, z, qx, qy, qz, qw;
     if (!(in >> t >> x >> y >> z >> qx >> qy >> qz >> qw)) {
-      return path + ":" + std::to_string(n) + ": expected 8 numbers 'timestamp tx ty tz qx qy qz qw'";
+      return path + ":" + std::to_string(n) +
+             ": expected 8 numbers 'timestamp tx ty tz qx qy qz qw'";
     }
-    if (!std::isfinite(t) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(qz) || !std::isfinite(qw)) {
+    if (!std::isfinite(t) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(qz) ||
+        !std::isfinite(qw)) {
       return path + ":" + std::to_string(n) + ": non-finite value";
     }
     const double norm = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);

@@ -36,7 +36,8 @@ ErrorStats error_stats(std::vector<double> v) {
   return s;
 }
 
-TrajectoryErrors compare_trajectories(const Trajectory& est, const Trajectory& ref, std::size_t delta) {
+TrajectoryErrors compare_trajectories(const Trajectory& est, const Trajectory& ref,
+                                      std::size_t delta) {
   TrajectoryErrors r;
   const std::size_t n = std::min(est.size(), ref.size());
   std::vector<double> at, ah, rt, rh;
@@ -60,19 +61,22 @@ TrajectoryErrors compare_trajectories(const Trajectory& est, const Trajectory& r
   return r;
 }
 
-void associate_by_time(const Trajectory& est, const Trajectory& ref, std::int64_t max_dt_us, Trajectory& est_out,
-                       Trajectory& ref_out) {
+void associate_by_time(const Trajectory& est, const Trajectory& ref, std::int64_t max_dt_us,
+                       Trajectory& est_out, Trajectory& ref_out) {
   est_out.clear();
   ref_out.clear();
   if (est.empty()) return;
   Trajectory sorted = est;
-  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.utime < b.utime; });
+  std::sort(sorted.begin(), sorted.end(),
+            [](const auto& a, const auto& b) { return a.utime < b.utime; });
   for (const StampedPose& r : ref) {
     auto it = std::lower_bound(sorted.begin(), sorted.end(), r.utime,
                                [](const StampedPose& p, std::int64_t t) { return p.utime < t; });
     const StampedPose* best = nullptr;
     if (it != sorted.end()) best = &*it;
-    if (it != sorted.begin() && (best == nullptr || r.utime - (it - 1)->utime < best->utime - r.utime)) best = &*(it - 1);
+    if (it != sorted.begin() &&
+        (best == nullptr || r.utime - (it - 1)->utime < best->utime - r.utime))
+      best = &*(it - 1);
     if (best != nullptr && std::llabs(best->utime - r.utime) <= max_dt_us) {
       est_out.push_back(*best);
       ref_out.push_back(r);

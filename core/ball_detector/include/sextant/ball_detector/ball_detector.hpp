@@ -45,7 +45,8 @@ struct BallDetectorConfig {
 
   [[nodiscard]] std::string validate() const {
     if (max_width < 1 || max_height < 1) return "max_width and max_height must be >= 1";
-    if (static_cast<long long>(max_width) * max_height > (1LL << 30)) return "max_width * max_height too large";
+    if (static_cast<long long>(max_width) * max_height > (1LL << 30))
+      return "max_width * max_height too large";
     if (lut_bits < 1 || lut_bits > 8) return "lut_bits must be in [1, 8]";
     if (open_radius < 0 || open_radius > 16) return "open_radius must be in [0, 16]";
     if (close_radius < 0 || close_radius > 16) return "close_radius must be in [0, 16]";
@@ -59,11 +60,16 @@ enum class DetectStatus { kOk, kNullData, kEmptyImage, kTooLarge, kBadStride };
 
 [[nodiscard]] constexpr const char* detect_status_name(DetectStatus s) noexcept {
   switch (s) {
-    case DetectStatus::kOk: return "ok";
-    case DetectStatus::kNullData: return "null image data";
-    case DetectStatus::kEmptyImage: return "empty image";
-    case DetectStatus::kTooLarge: return "image larger than max_width x max_height";
-    case DetectStatus::kBadStride: return "row_stride < 3 * width";
+    case DetectStatus::kOk:
+      return "ok";
+    case DetectStatus::kNullData:
+      return "null image data";
+    case DetectStatus::kEmptyImage:
+      return "empty image";
+    case DetectStatus::kTooLarge:
+      return "image larger than max_width x max_height";
+    case DetectStatus::kBadStride:
+      return "row_stride < 3 * width";
   }
   return "?";
 }

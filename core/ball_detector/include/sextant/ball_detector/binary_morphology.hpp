@@ -7,7 +7,9 @@
 
 namespace sextant::ball_detector {
 
-void erode_square(std::uint8_t* mask, std::uint8_t* scratch, int width, int height, int radius) noexcept;
-void dilate_square(std::uint8_t* mask, std::uint8_t* scratch, int width, int height, int radius) noexcept;
+void erode_square(std::uint8_t* mask, std::uint8_t* scratch, int width, int height,
+                  int radius) noexcept;
+void dilate_square(std::uint8_t* mask, std::uint8_t* scratch, int width, int height,
+                   int radius) noexcept;
 
 }  // namespace sextant::ball_detector

@@ -19,7 +19,8 @@ class BlobExtractor {
   // score(x, y) -> double: per-pixel log-likelihood summed into Detection::score (as a mean).
   // Returns the number of detections written to out. blobs_seen() counts every component found.
   template <typename ScoreFn>
-  int extract(std::uint8_t* mask, int w, int h, int min_area, std::span<Detection> out, ScoreFn&& score) noexcept {
+  int extract(std::uint8_t* mask, int w, int h, int min_area, std::span<Detection> out,
+              ScoreFn&& score) noexcept {
     int count = 0;
     blobs_ = 0;
     for (int y0 = 0; y0 < h; ++y0) {
@@ -75,7 +76,8 @@ class BlobExtractor {
         while (pos < used && out[pos].area >= d.area) ++pos;
         if (pos == cap) continue;
         const std::size_t end = used < cap ? used : cap - 1;  // last element kept after the shift
-        std::move_backward(out.begin() + static_cast<std::ptrdiff_t>(pos), out.begin() + static_cast<std::ptrdiff_t>(end),
+        std::move_backward(out.begin() + static_cast<std::ptrdiff_t>(pos),
+                           out.begin() + static_cast<std::ptrdiff_t>(end),
                            out.begin() + static_cast<std::ptrdiff_t>(end + 1));
         out[pos] = d;
         if (used < cap) ++count;

@@ -24,12 +24,13 @@ class ColorLut {
     return (static_cast<std::size_t>(r >> shift_) << (2 * bits_)) |
            (static_cast<std::size_t>(g >> shift_) << bits_) | static_cast<std::size_t>(b >> shift_);
   }
-  [[nodiscard]] float log_likelihood(std::uint8_t r, std::uint8_t g, std::uint8_t b) const noexcept {
+  [[nodiscard]] float log_likelihood(std::uint8_t r, std::uint8_t g,
+                                     std::uint8_t b) const noexcept {
     return table_[index(r, g, b)];
   }
   [[nodiscard]] float at_bin(int ri, int gi, int bi) const noexcept {
-    return table_[(static_cast<std::size_t>(ri) << (2 * bits_)) | (static_cast<std::size_t>(gi) << bits_) |
-                  static_cast<std::size_t>(bi)];
+    return table_[(static_cast<std::size_t>(ri) << (2 * bits_)) |
+                  (static_cast<std::size_t>(gi) << bits_) | static_cast<std::size_t>(bi)];
   }
   [[nodiscard]] const float* data() const noexcept { return table_.data(); }
 

@@ -27,7 +27,8 @@ enum class ColorSpace { kRgb, kYCrCb, kHsv };
 }
 
 // r, g, b in [0, 255] (continuous, so bin centres may be fractional).
-[[nodiscard]] inline Eigen::Vector3d convert_rgb(ColorSpace s, double r, double g, double b) noexcept {
+[[nodiscard]] inline Eigen::Vector3d convert_rgb(ColorSpace s, double r, double g,
+                                                 double b) noexcept {
   switch (s) {
     case ColorSpace::kRgb:
       return {r, g, b};

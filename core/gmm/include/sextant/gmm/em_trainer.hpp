@@ -1,6 +1,7 @@
 #pragma once
 // Expectation-maximisation for a D-dimensional Gaussian mixture (Bishop 2006, section 9.2.2).
-//   E step:  log r_nk = log w_k + log N(x_n; mu_k, Sigma_k) - lse_j(log w_j + log N(x_n; mu_j, Sigma_j))
+//   E step:  log r_nk = log w_k + log N(x_n; mu_k, Sigma_k) - lse_j(log w_j + log N(x_n; mu_j,
+//   Sigma_j))
 //            (eq. 9.23 in the log domain; log N through the inverse Cholesky factor L_k^-1)
 //   M step:  N_k = sum_n r_nk,  w_k = N_k / N,  mu_k = (1/N_k) sum_n r_nk x_n,
 //            Sigma_k = (1/N_k) sum_n r_nk (x_n - mu_k)(x_n - mu_k)^T + lambda I   (eqs. 9.24-9.26;
@@ -121,7 +122,8 @@ class EmTrainer {
 
   // Sets the current parameters; false if a covariance is not SPD or k is out of range.
   template <typename Weights, typename Means, typename Covs>
-  [[nodiscard]] bool set_parameters(int k, const Weights& w, const Means& mu, const Covs& cov) noexcept {
+  [[nodiscard]] bool set_parameters(int k, const Weights& w, const Means& mu,
+                                    const Covs& cov) noexcept {
     if (k < 1 || k > cfg_.max_components) return false;
     k_ = k;
     for (int i = 0; i < k; ++i) {
@@ -247,7 +249,8 @@ class EmTrainer {
     for (Eigen::Index s = 0; s < n; ++s) gmean += x.col(s);
     gmean /= static_cast<double>(n);
     Matrix gcov = Matrix::Zero();
-    for (Eigen::Index s = 0; s < n; ++s) gcov.noalias() += (x.col(s) - gmean) * (x.col(s) - gmean).transpose();
+    for (Eigen::Index s = 0; s < n; ++s)
+      gcov.noalias() += (x.col(s) - gmean) * (x.col(s) - gmean).transpose();
     gcov /= static_cast<double>(n);
     if (cfg_.covariance == CovarianceType::kDiagonal) gcov = Matrix(gcov.diagonal().asDiagonal());
     gcov.diagonal().array() += cfg_.regularization;
@@ -271,7 +274,8 @@ class EmTrainer {
         }
       }
       c[j] = x.col(chosen);
-      for (Eigen::Index s = 0; s < n; ++s) dist_[s] = std::min(dist_[s], (x.col(s) - c[j]).squaredNorm());
+      for (Eigen::Index s = 0; s < n; ++s)
+        dist_[s] = std::min(dist_[s], (x.col(s) - c[j]).squaredNorm());
     }
     // Lloyd iterations; the assignment is kept in dist_ (as a component index).
     std::array<double, kMaxComponents> cnt{};
@@ -310,7 +314,8 @@ class EmTrainer {
       mu_[j] = c[j];
       if (cnt[j] > D) {
         cov_[j] = cov[j] / cnt[j];
-        if (cfg_.covariance == CovarianceType::kDiagonal) cov_[j] = Matrix(cov_[j].diagonal().asDiagonal());
+        if (cfg_.covariance == CovarianceType::kDiagonal)
+          cov_[j] = Matrix(cov_[j].diagonal().asDiagonal());
         cov_[j].diagonal().array() += cfg_.regularization;
       } else {
         cov_[j] = gcov;

@@ -51,13 +51,14 @@ class GridRaycaster {
   // One ray from (x, y) [m] at world angle `angle` [rad], up to max_range [m] (> 0).
   // A ray that starts inside an occupied cell hits at range 0. A ray that starts outside the
   // grid is clipped to it first. Never throws; bad input returns valid == false and counts.
-  [[nodiscard]] RayHit cast(const GridView& grid, double x, double y, double angle, double max_range) noexcept;
+  [[nodiscard]] RayHit cast(const GridView& grid, double x, double y, double angle,
+                            double max_range) noexcept;
 
   // A planar scan from sensor pose (x, y, theta) [m, m, rad] in the world frame: beam i points
   // at theta + angle_min + i * angle_increment. Writes ranges.size() ranges [m]; a beam that
   // hits nothing reads max_range; an invalid beam reads NaN. Returns the number of hits.
-  int cast_scan(const GridView& grid, const Eigen::Vector3d& sensor_pose, double angle_min, double angle_increment,
-                double max_range, std::span<float> ranges) noexcept;
+  int cast_scan(const GridView& grid, const Eigen::Vector3d& sensor_pose, double angle_min,
+                double angle_increment, double max_range, std::span<float> ranges) noexcept;
 
   // Casts rejected as invalid since construction.
   [[nodiscard]] std::uint64_t invalid_casts() const noexcept { return invalid_casts_; }

@@ -7,11 +7,10 @@
 // 2D needs no SVD: R(theta) maximises tr(R^T S) = cos(theta) (S00 + S11) + sin(theta) (S10 - S01),
 // so theta = atan2(S10 - S01, S00 + S11) exactly, always a proper rotation.
 // 3D: fixed-size SVD, no allocation.
+#include <Eigen/SVD>
 #include <cmath>
 #include <cstddef>
 #include <span>
-
-#include <Eigen/SVD>
 
 #include "sextant/icp/rigid_types.hpp"
 
@@ -45,11 +44,13 @@ class ClosedFormAlignment {
     const Mat<D> s = sum_qp_ - weight_ * mq * mp.transpose();
     Mat<D> r;
     if constexpr (D == 2) {
-      r = Eigen::Rotation2D<double>(std::atan2(s(1, 0) - s(0, 1), s(0, 0) + s(1, 1))).toRotationMatrix();
+      r = Eigen::Rotation2D<double>(std::atan2(s(1, 0) - s(0, 1), s(0, 0) + s(1, 1)))
+              .toRotationMatrix();
     } else {
       const Eigen::JacobiSVD<Mat<D>> svd(s, Eigen::ComputeFullU | Eigen::ComputeFullV);
       Mat<D> diag = Mat<D>::Identity();
-      if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0) diag(D - 1, D - 1) = -1.0;
+      if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0)
+        diag(D - 1, D - 1) = -1.0;
       r = svd.matrixU() * diag * svd.matrixV().transpose();
     }
     out = Isometry<D>::Identity();

@@ -26,7 +26,7 @@
 namespace sextant::icp {
 
 struct Neighbor {
-  std::int32_t index = -1;                                  // into the built span; -1 = none
+  std::int32_t index = -1;                                     // into the built span; -1 = none
   double distance2 = std::numeric_limits<double>::infinity();  // squared distance [m^2]
 };
 
@@ -102,9 +102,9 @@ class KdTree {
  private:
   struct Node {
     double split = 0.0;
-    std::int32_t dim = -1;        // -1 = leaf
-    std::uint32_t first = 0;      // leaf: begin into sorted_; inner: left child
-    std::uint32_t second = 0;     // leaf: end into sorted_;   inner: right child
+    std::int32_t dim = -1;     // -1 = leaf
+    std::uint32_t first = 0;   // leaf: begin into sorted_; inner: left child
+    std::uint32_t second = 0;  // leaf: end into sorted_;   inner: right child
   };
   // Sorted result set bounded by a radius: worst() is the current search radius.
   struct KnnSet {
@@ -146,8 +146,9 @@ class KdTree {
     int dim = 0;
     (hi - lo).maxCoeff(&dim);
     const std::uint32_t mid = begin + (end - begin) / 2;
-    std::nth_element(index_.begin() + begin, index_.begin() + mid, index_.begin() + end,
-                     [&](std::uint32_t a, std::uint32_t b) { return points_[a][dim] < points_[b][dim]; });
+    std::nth_element(
+        index_.begin() + begin, index_.begin() + mid, index_.begin() + end,
+        [&](std::uint32_t a, std::uint32_t b) { return points_[a][dim] < points_[b][dim]; });
     // Left holds coordinates <= split, right (from mid) holds coordinates >= split.
     nodes_[id].dim = dim;
     nodes_[id].split = points_[index_[mid]][dim];

@@ -86,13 +86,13 @@ class Registration {
   IcpConfig config_;
   VoxelFilter<D> voxel_;
   KdTree<D> tree_;
-  std::vector<Vec<D>> raw_;      // scratch: valid points before voxelisation
-  std::vector<Vec<D>> target_;   // preprocessed target (first n_target_)
-  std::vector<Vec<D>> normals_;  // unit normals of target_
+  std::vector<Vec<D>> raw_;                 // scratch: valid points before voxelisation
+  std::vector<Vec<D>> target_;              // preprocessed target (first n_target_)
+  std::vector<Vec<D>> normals_;             // unit normals of target_
   std::vector<std::uint8_t> normal_state_;  // 0 not fitted yet, 1 valid, 2 degenerate
-  std::vector<Vec<D>> source_;   // preprocessed source of the current align()
-  std::vector<MatchCache> cache_;  // per source point, see correspondence()
-  std::vector<std::int32_t> candidates_;  // cached_candidates per source point
+  std::vector<Vec<D>> source_;              // preprocessed source of the current align()
+  std::vector<MatchCache> cache_;           // per source point, see correspondence()
+  std::vector<std::int32_t> candidates_;    // cached_candidates per source point
   std::size_t n_target_ = 0;
   std::size_t n_source_ = 0;
   bool have_normals_ = false;

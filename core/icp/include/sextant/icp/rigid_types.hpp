@@ -6,11 +6,10 @@
 // Increments are parameterised as [translation; rotation]: 2D (tx, ty, theta), 3D (tx, ty, tz,
 // wx, wy, wz) with w a rotation vector (axis * angle), applied on the left:
 //   p'' = R(w) * p' + v       (p' = current estimate applied to the source point).
-#include <algorithm>
-#include <cmath>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 
 namespace sextant::icp {
 
@@ -81,7 +80,8 @@ template <int D>
 [[nodiscard]] Isometry<D> orthonormalized(const Isometry<D>& t) {
   Isometry<D> out = t;
   if constexpr (D == 2) {
-    out.linear() = Eigen::Rotation2D<double>(std::atan2(t.linear()(1, 0), t.linear()(0, 0))).toRotationMatrix();
+    out.linear() = Eigen::Rotation2D<double>(std::atan2(t.linear()(1, 0), t.linear()(0, 0)))
+                       .toRotationMatrix();
   } else {
     out.linear() = Eigen::Quaterniond(Mat<3>(t.linear())).normalized().toRotationMatrix();
   }

@@ -49,11 +49,13 @@ class VoxelFilter {
     constexpr int kBits = 64 / D;
     bool packable = true;
     for (int d = 0; d < D && !in.empty(); ++d)
-      packable = packable && static_cast<std::uint64_t>(hi[d] - lo[d]) < (std::uint64_t{1} << (kBits - 1));
+      packable =
+          packable && static_cast<std::uint64_t>(hi[d] - lo[d]) < (std::uint64_t{1} << (kBits - 1));
     for (std::size_t i = 0; i < in.size(); ++i) {
       std::uint64_t packed = 0;
       if (packable) {
-        for (int d = 0; d < D; ++d) packed = (packed << kBits) | static_cast<std::uint64_t>(keys_[i][d] - lo[d]);
+        for (int d = 0; d < D; ++d)
+          packed = (packed << kBits) | static_cast<std::uint64_t>(keys_[i][d] - lo[d]);
       }
       order_[i] = Entry{packed, static_cast<std::uint32_t>(i)};
     }

@@ -96,10 +96,10 @@ class KalmanFilter {
     const GainMatrix k = p_.template leftCols<M>() * s_inv;
     x_.noalias() += k * res.innovation;
     StateMatrix a = p_;
-    a.noalias() -= k * p_.template topRows<M>();             // (I - K H) P
+    a.noalias() -= k * p_.template topRows<M>();  // (I - K H) P
     p_ = a;
     p_.noalias() -= a.template leftCols<M>() * k.transpose();  // ... (I - K H)^T
-    p_.noalias() += k * (r * k.transpose());                  // + K R K^T
+    p_.noalias() += k * (r * k.transpose());                   // + K R K^T
     res.status = UpdateStatus::kAccepted;
     return res;
   }

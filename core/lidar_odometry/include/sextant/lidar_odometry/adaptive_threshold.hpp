@@ -17,10 +17,12 @@ class AdaptiveThreshold {
       : initial_(initial_threshold), min_motion_(min_motion), max_range_(max_range) {}
 
   template <int D>
-  void update(const sextant::icp::Isometry<D>& predicted_motion, const sextant::icp::Isometry<D>& model_deviation) {
+  void update(const sextant::icp::Isometry<D>& predicted_motion,
+              const sextant::icp::Isometry<D>& model_deviation) {
     if (predicted_motion.translation().norm() < min_motion_) return;
     const double theta = sextant::icp::rotation_angle<D>(model_deviation.linear());
-    const double delta = 2.0 * max_range_ * std::sin(theta / 2.0) + model_deviation.translation().norm();
+    const double delta =
+        2.0 * max_range_ * std::sin(theta / 2.0) + model_deviation.translation().norm();
     sum_sq_ += delta * delta;
     ++samples_;
   }

@@ -36,7 +36,8 @@ class VoxelMap {
   }
 
   void clear() {
-    for (std::size_t i = 0; i < free_.size(); ++i) free_[i] = static_cast<std::uint32_t>(free_.size() - 1 - i);
+    for (std::size_t i = 0; i < free_.size(); ++i)
+      free_[i] = static_cast<std::uint32_t>(free_.size() - 1 - i);
     n_free_ = free_.size();
     n_live_ = 0;
     std::fill(index_.begin(), index_.end(), kEmpty);
@@ -91,7 +92,8 @@ class VoxelMap {
     std::size_t n = 0;
     for (std::size_t i = 0; i < n_live_; ++i) {
       const std::uint32_t b = live_[i];
-      for (std::size_t j = 0; j < counts_[b] && n < out.size(); ++j) out[n++] = points_[b * per_voxel_ + j];
+      for (std::size_t j = 0; j < counts_[b] && n < out.size(); ++j)
+        out[n++] = points_[b * per_voxel_ + j];
     }
     return n;
   }

@@ -16,9 +16,9 @@ namespace sextant::occupancy_grid {
 
 // Parameters of one traced line, precomputed once per ray.
 struct LineSteps {
-  int n = 0;            // cells visited (= max(|dx|, |dy|))
-  int major_step = 0;   // index delta of one major-axis step
-  int minor_step = 0;   // index delta of one minor-axis step
+  int n = 0;                  // cells visited (= max(|dx|, |dy|))
+  int major_step = 0;         // index delta of one major-axis step
+  int minor_step = 0;         // index delta of one minor-axis step
   std::int64_t d_minor2 = 0;  // 2 |d_minor|
   std::int64_t d_major2 = 0;  // 2 n
   std::int64_t err0 = 0;      // initial decision variable: 2 |d_minor| - n  (before step 0 -> 1)
@@ -60,7 +60,8 @@ inline void bresenham_visit(int x0, int y0, int x1, int y1, Visit&& visit) {
   const int sx = dx >= 0 ? 1 : -1;
   const int sy = dy >= 0 ? 1 : -1;
   const int n = x_major ? std::abs(dx) : std::abs(dy);
-  const std::int64_t d_minor2 = 2 * static_cast<std::int64_t>(x_major ? std::abs(dy) : std::abs(dx));
+  const std::int64_t d_minor2 =
+      2 * static_cast<std::int64_t>(x_major ? std::abs(dy) : std::abs(dx));
   const std::int64_t d_major2 = 2 * static_cast<std::int64_t>(n);
   std::int64_t err = d_minor2 - n;
   int x = x0;
@@ -68,11 +69,17 @@ inline void bresenham_visit(int x0, int y0, int x1, int y1, Visit&& visit) {
   for (int k = 0; k < n; ++k) {
     visit(x, y);
     if (err >= 0) {
-      if (x_major) y += sy; else x += sx;
+      if (x_major)
+        y += sy;
+      else
+        x += sx;
       err -= d_major2;
     }
     err += d_minor2;
-    if (x_major) x += sx; else y += sy;
+    if (x_major)
+      x += sx;
+    else
+      y += sy;
   }
 }
 
@@ -97,18 +104,19 @@ inline constexpr std::int64_t kSubCell = 65536;
 }
 
 struct LineSteps4 {
-  int nx = 0, ny = 0;        // x and y steps to take (cells visited = nx + ny)
-  int x_step = 0;            // index delta of an x step (+-1)
-  std::int64_t y_step = 0;   // index delta of a y step (+-stride)
-  std::int64_t add_x = 0;    // S |DY|, added to d by an x step
-  std::int64_t sub_y = 0;    // S |DX|, subtracted by a y step
-  std::int64_t d0 = 0;       // fx |DY| - fy |DX|
+  int nx = 0, ny = 0;       // x and y steps to take (cells visited = nx + ny)
+  int x_step = 0;           // index delta of an x step (+-1)
+  std::int64_t y_step = 0;  // index delta of a y step (+-stride)
+  std::int64_t add_x = 0;   // S |DY|, added to d by an x step
+  std::int64_t sub_y = 0;   // S |DX|, subtracted by a y step
+  std::int64_t d0 = 0;      // fx |DY| - fy |DX|
 };
 
 // make_line_steps4 (below) from fixed-point end points (kSubCell units, as it rounds them), for
 // callers that trace many segments from one start.
-[[nodiscard]] inline LineSteps4 make_line_steps4_fixed(std::int64_t U0, std::int64_t V0, std::int64_t U1,
-                                                       std::int64_t V1, int c0, int r0, int c1, int r1,
+[[nodiscard]] inline LineSteps4 make_line_steps4_fixed(std::int64_t U0, std::int64_t V0,
+                                                       std::int64_t U1, std::int64_t V1, int c0,
+                                                       int r0, int c1, int r1,
                                                        std::int64_t stride) noexcept {
   LineSteps4 s;
   s.nx = std::abs(c1 - c0);
@@ -131,14 +139,17 @@ struct LineSteps4 {
 }
 
 // A point [cells] in the fixed point of make_line_steps4.
-[[nodiscard]] inline std::int64_t to_subcell(double a) noexcept { return floor_to_int64(a * kSubCell); }
+[[nodiscard]] inline std::int64_t to_subcell(double a) noexcept {
+  return floor_to_int64(a * kSubCell);
+}
 
 // (u0, v0), (u1, v1): end points [cells]; (c0, r0), (c1, r1): their cells (floor). Limits:
 // |u|, |v| < 2^22 cells, so |U| < 2^38 and every product stays below 2^56.
 [[nodiscard]] inline LineSteps4 make_line_steps4(double u0, double v0, double u1, double v1, int c0,
-                                                 int r0, int c1, int r1, std::int64_t stride) noexcept {
-  return make_line_steps4_fixed(to_subcell(u0), to_subcell(v0), to_subcell(u1), to_subcell(v1), c0, r0,
-                                c1, r1, stride);
+                                                 int r0, int c1, int r1,
+                                                 std::int64_t stride) noexcept {
+  return make_line_steps4_fixed(to_subcell(u0), to_subcell(v0), to_subcell(u1), to_subcell(v1), c0,
+                                r0, c1, r1, stride);
 }
 
 // Where a walk stands when it enters the m-th row from its start (m >= 1 y steps taken),
@@ -174,7 +185,8 @@ struct Line4State {
     if (k * s.add_x < need) ++k;  // ceil
   }
   const int kx = static_cast<int>(std::min<__int128>(k, s.nx));
-  const __int128 d = s.d0 + static_cast<__int128>(kx) * s.add_x - static_cast<__int128>(m) * s.sub_y;
+  const __int128 d =
+      s.d0 + static_cast<__int128>(kx) * s.add_x - static_cast<__int128>(m) * s.sub_y;
   return {kx + m, kx, static_cast<std::int64_t>(d)};
 }
 
@@ -209,8 +221,9 @@ struct Line4Rows {
 // included): k, the x steps that row takes, and t for line4_next_row. False where the recurrence
 // does not apply: t = add_x, at the first y step after a start on a border (fx = S, fy |DX| = 0),
 // where the walk must go step by step. Requires add_x > 0 (ny >= 1).
-[[nodiscard]] inline bool line4_row_entry(const LineSteps4& s, const Line4Rows& rows, const Line4State& in,
-                                          std::int64_t& k, std::int64_t& t) noexcept {
+[[nodiscard]] inline bool line4_row_entry(const LineSteps4& s, const Line4Rows& rows,
+                                          const Line4State& in, std::int64_t& k,
+                                          std::int64_t& t) noexcept {
   if (in.visit == 0) {
     k = line4_start_row_x_steps(s);
     t = s.d0 + k * s.add_x;

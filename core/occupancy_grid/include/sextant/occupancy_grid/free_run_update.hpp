@@ -29,8 +29,9 @@ struct MissUpdate {
 };
 
 // Cells [a, a + len) one by one; returns the cells updated (stamp not yet the scan's).
-[[nodiscard]] inline std::uint32_t free_run_scalar(std::int16_t* cells, std::uint8_t* stamps, std::ptrdiff_t a,
-                                                   std::ptrdiff_t len, const MissUpdate& u) noexcept {
+[[nodiscard]] inline std::uint32_t free_run_scalar(std::int16_t* cells, std::uint8_t* stamps,
+                                                   std::ptrdiff_t a, std::ptrdiff_t len,
+                                                   const MissUpdate& u) noexcept {
   std::uint32_t fresh = 0;
   for (std::ptrdiff_t i = a; i < a + len; ++i) {
     if (stamps[i] == u.scan) continue;
@@ -48,10 +49,12 @@ struct MissUpdate {
 // SSE2 where the window stays inside [lo, hi), the cells the caller may write, cell by cell
 // otherwise. Returns the cells updated.
 template <bool kRight>
-[[nodiscard]] inline std::uint64_t free_rows(std::int16_t* __restrict cells, std::uint8_t* __restrict stamps,
-                                             std::ptrdiff_t p, std::int64_t k, std::int64_t t, std::int64_t count,
-                                             std::ptrdiff_t ys, const Line4Rows& rows, std::ptrdiff_t lo,
-                                             std::ptrdiff_t hi, const MissUpdate& u) noexcept {
+[[nodiscard]] inline std::uint64_t free_rows(std::int16_t* __restrict cells,
+                                             std::uint8_t* __restrict stamps, std::ptrdiff_t p,
+                                             std::int64_t k, std::int64_t t, std::int64_t count,
+                                             std::ptrdiff_t ys, const Line4Rows& rows,
+                                             std::ptrdiff_t lo, std::ptrdiff_t hi,
+                                             const MissUpdate& u) noexcept {
   const std::int64_t q = rows.q, rem = rows.rem, add_x = rows.add_x;
   std::uint64_t fresh_scalar = 0;
 #if defined(__SSE2__)
@@ -69,8 +72,10 @@ template <bool kRight>
   // Windows [w, w + 8) with w - lo <= span (unsigned) lie inside [lo, hi); none if hi - lo < 8
   // (then lo = hi: every w < hi fails).
   std::size_t span = 0;
-  if (hi - lo >= 8) span = static_cast<std::size_t>(hi - 8 - lo);
-  else lo = hi;
+  if (hi - lo >= 8)
+    span = static_cast<std::size_t>(hi - 8 - lo);
+  else
+    lo = hi;
   // Cells [w, w + n), 1 <= n <= 8, through the window [w, w + 8). Stamps never exceed the
   // scan's within a stamp cycle (occupancy_grid.cpp resets every stamp set when it wraps), so
   // the run's lanes take max(stamp, scan) and the others max(stamp, 0); unchanged stamps mark
@@ -87,7 +92,8 @@ template <bool kRight>
     const __m128i moved = _mm_max_epi16(_mm_adds_epi16(_mm_or_si128(c, observed), inc), bound);
     const __m128i keep16 = _mm_unpacklo_epi8(keep, keep);
     _mm_storeu_si128(cp, _mm_or_si128(_mm_and_si128(keep16, c), _mm_andnot_si128(keep16, moved)));
-    fresh_sum = _mm_add_epi64(fresh_sum, _mm_sad_epu8(_mm_andnot_si128(keep, one), _mm_setzero_si128()));
+    fresh_sum =
+        _mm_add_epi64(fresh_sum, _mm_sad_epu8(_mm_andnot_si128(keep, one), _mm_setzero_si128()));
   };
   const auto run = [&](std::ptrdiff_t a, std::int64_t len) {  // cells [a, a + len)
     if (len <= 8 && static_cast<std::size_t>(a - lo) <= span) {
@@ -96,8 +102,10 @@ template <bool kRight>
     }
     for (std::ptrdiff_t w = a; w < a + len; w += 8) {  // a long run, or one near lo or hi
       const std::int64_t n = a + len - w < 8 ? a + len - w : 8;
-      if (static_cast<std::size_t>(w - lo) <= span) window(w, n);
-      else fresh_scalar += free_run_scalar(cells, stamps, w, n, u);
+      if (static_cast<std::size_t>(w - lo) <= span)
+        window(w, n);
+      else
+        fresh_scalar += free_run_scalar(cells, stamps, w, n, u);
     }
   };
 #else

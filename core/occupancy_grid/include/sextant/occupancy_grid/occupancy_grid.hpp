@@ -73,11 +73,11 @@ struct ScanView {
 
 // What one insert_scan() did.
 struct InsertStats {
-  bool rejected = false;            // whole scan skipped (bad pose, too many beams, bad angles)
-  std::uint32_t beams_hit = 0;      // beams with an endpoint marked occupied
-  std::uint32_t beams_max_range = 0;  // beams traced free up to max_range with no endpoint
-  std::uint32_t beams_invalid = 0;  // NaN / Inf / negative / below-min readings skipped
-  std::uint32_t beams_clipped = 0;  // beams that left the map (cells outside skipped)
+  bool rejected = false;                // whole scan skipped (bad pose, too many beams, bad angles)
+  std::uint32_t beams_hit = 0;          // beams with an endpoint marked occupied
+  std::uint32_t beams_max_range = 0;    // beams traced free up to max_range with no endpoint
+  std::uint32_t beams_invalid = 0;      // NaN / Inf / negative / below-min readings skipped
+  std::uint32_t beams_clipped = 0;      // beams that left the map (cells outside skipped)
   std::uint32_t endpoints_outside = 0;  // of the hits, endpoints outside the map (not marked)
   std::uint64_t cells_traversed = 0;    // cells visited along rays inside the map (incl. endpoints)
   std::uint64_t cells_updated = 0;      // distinct cells updated (each at most once per scan)
@@ -179,7 +179,8 @@ class OccupancyGrid {
   // return the cells updated.
   std::uint64_t walk4_once(std::size_t start, const LineSteps4& s) noexcept;
   std::uint64_t walk4_rows(std::ptrdiff_t p, std::int64_t k, std::int64_t t, std::int64_t count,
-                           const LineSteps4& s, const Line4Rows& rows, std::ptrdiff_t lo, std::ptrdiff_t hi) noexcept;
+                           const LineSteps4& s, const Line4Rows& rows, std::ptrdiff_t lo,
+                           std::ptrdiff_t hi) noexcept;
   template <bool kOnce>
   std::uint64_t walk_dda(std::size_t start, double u0, double v0, double u1, double v1, int c0,
                          int r0, int c1, int r1) noexcept;
@@ -223,15 +224,15 @@ class OccupancyGrid {
     // Cut balancing: walk cost per row, then per column of a cut row, as offsets from the sensor
     // cell (difference arrays of 2 (max_range / resolution + 4) entries).
     std::vector<double> row_load, col_load;
-    std::uint64_t visits = 0;  // sum of cells
+    std::uint64_t visits = 0;                                      // sum of cells
     int box_cmin = 0, box_cmax = -1, box_rmin = 0, box_rmax = -1;  // end cells of traced beams
-    std::size_t stride = 1;    // every stride-th beam sets the loads
-    Cut cut[5] = {};           // worker w: cells from cut[w] up to (excluding) cut[w + 1]
+    std::size_t stride = 1;  // every stride-th beam sets the loads
+    Cut cut[5] = {};         // worker w: cells from cut[w] up to (excluding) cut[w + 1]
   };
   struct alignas(64) WorkerShare {
-    InsertStats stats;  // beam counts from pass 1; end cells marked; cells updated
-    double work = 0.0;         // estimated cost of the runs walked in its range (walk_cost)
-    double seconds = 0.0;      // time for its range (hits and walks)
+    InsertStats stats;     // beam counts from pass 1; end cells marked; cells updated
+    double work = 0.0;     // estimated cost of the runs walked in its range (walk_cost)
+    double seconds = 0.0;  // time for its range (hits and walks)
   };
   static void scan_job(void* grid, int worker, int workers);
   void scan_worker(int worker) noexcept;
@@ -240,7 +241,7 @@ class OccupancyGrid {
   Cut cut_in_row(BeamBuffers& b, int row, double want) const noexcept;
 
   GridConfig config_;
-  std::vector<std::int16_t> cells_;  // (log-odds << 2) | observed << 1 (bit 0 unused, 0)
+  std::vector<std::int16_t> cells_;       // (log-odds << 2) | observed << 1 (bit 0 unused, 0)
   std::vector<std::int8_t> percent_lut_;  // export: raw log-odds - lo_min_ -> percent
   // Once-per-scan mode: per cell, the stamp (1..255) of the last scan that updated it.
   std::vector<std::uint8_t> stamps_;
@@ -269,7 +270,7 @@ class OccupancyGrid {
   std::int16_t lo_min_ = 0;
   std::int16_t lo_max_ = 0;
   std::int16_t occ_thres_raw_ = 0;
-  bool once_ = true;  // config.update_once_per_scan
+  bool once_ = true;                  // config.update_once_per_scan
   std::unique_ptr<WorkerPool> pool_;  // null: one thread
   std::vector<WorkerShare> shares_;
   std::vector<double> speed_;  // per worker: smoothed walk_cost per second, sets job_.split

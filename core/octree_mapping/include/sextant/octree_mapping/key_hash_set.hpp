@@ -2,12 +2,15 @@
 // Open-addressing hash set of packed OcTreeKeys (x | y << 16 | z << 32), linear probing.
 // Keeps the inserted keys in insertion order for deterministic iteration; clear() is
 // O(inserted keys), not O(capacity). Grows (rehash, allocation) only past 50% load.
+// OcTreeKey.h alone lacks its own includes, so octomap_types.h goes first.
+// clang-format off
+#include <octomap/octomap_types.h>
+#include <octomap/OcTreeKey.h>
+// clang-format on
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
-
-#include <octomap/octomap_types.h>  // OcTreeKey.h alone lacks its own includes
-#include <octomap/OcTreeKey.h>
 
 namespace sextant::octree_mapping {
 

@@ -34,7 +34,7 @@ struct OctreeConfig {
   // Threads computing ray keys (a fixed pool started at construction; 2 = this machine's cores).
   int threads = 2;
   // Capacity hints sized at construction (buffers grow only if a cloud exceeds them).
-  std::size_t max_points = 131072;           // points per cloud
+  std::size_t max_points = 131072;                 // points per cloud
   std::size_t expected_keys_per_cloud = 1u << 18;  // distinct free keys per cloud
 
   // "" when valid, else a message naming the first bad field.

@@ -30,8 +30,8 @@ namespace sextant::octree_mapping {
 
 // Pose of the sensor in the map frame.
 struct Pose3 {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();                   // [m]
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();      // unit quaternion
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // [m]
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // unit quaternion
 };
 
 struct CloudStats {
@@ -75,7 +75,7 @@ class OctreeMapper {
   std::vector<octomap::point3d> world_points_;  // transformed (and voxel-filtered) endpoints
   KeyHashSet endpoint_voxels_;                  // kFast voxel filter
   octomap::point3d origin_;
-  bool dirty_ = false;                          // kFast: inner nodes stale
+  bool dirty_ = false;  // kFast: inner nodes stale
 };
 
 }  // namespace sextant::octree_mapping

@@ -25,7 +25,9 @@ class BinTable {
   // Index of `key` or -1.
   [[nodiscard]] std::int32_t find(std::uint64_t key) const noexcept;
   [[nodiscard]] std::size_t size() const noexcept { return used_; }
-  [[nodiscard]] std::uint64_t key(std::size_t index) const noexcept { return keys_by_index_[index]; }
+  [[nodiscard]] std::uint64_t key(std::size_t index) const noexcept {
+    return keys_by_index_[index];
+  }
   void clear() noexcept;
 
   // Packs integer bin coordinates (each must fit in 21 bits signed) into a key.
@@ -33,13 +35,14 @@ class BinTable {
     constexpr std::int64_t kOffset = 1 << 20;
     constexpr std::uint64_t kMask = (1u << 21) - 1u;
     return ((static_cast<std::uint64_t>(a + kOffset) & kMask) << 42) |
-           ((static_cast<std::uint64_t>(b + kOffset) & kMask) << 21) | (static_cast<std::uint64_t>(c + kOffset) & kMask);
+           ((static_cast<std::uint64_t>(b + kOffset) & kMask) << 21) |
+           (static_cast<std::uint64_t>(c + kOffset) & kMask);
   }
 
  private:
   std::size_t capacity_;
   std::size_t mask_;
-  std::vector<std::uint64_t> slot_keys_;   // kEmpty when unused
+  std::vector<std::uint64_t> slot_keys_;  // kEmpty when unused
   std::vector<std::int32_t> slot_index_;
   std::vector<std::uint64_t> keys_by_index_;
   std::vector<std::uint32_t> used_slots_;

@@ -16,7 +16,7 @@ void distance_transform_1d(const float* f, int n, float* d, int* v, float* z) no
 
 // 2D: returns out[i] = squared distance [cells^2] from cell i to the centre of the nearest cell
 // with obstacle[i] != 0 (+inf when the grid has no obstacle); row-major width*height.
-[[nodiscard]] std::vector<float> squared_distance_transform_2d(std::span<const std::uint8_t> obstacle,
-                                                               int width, int height);
+[[nodiscard]] std::vector<float> squared_distance_transform_2d(
+    std::span<const std::uint8_t> obstacle, int width, int height);
 
 }  // namespace sextant::particle_filter

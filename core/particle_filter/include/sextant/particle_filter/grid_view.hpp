@@ -12,11 +12,11 @@
 namespace sextant::particle_filter {
 
 struct GridView {
-  int width = 0;             // [cells] columns
-  int height = 0;            // [cells] rows
-  double resolution = 0.05;  // [m] cell side
-  double origin_x = 0.0;     // [m] world x of the lower-left corner of cell (0, 0)
-  double origin_y = 0.0;     // [m]
+  int width = 0;                       // [cells] columns
+  int height = 0;                      // [cells] rows
+  double resolution = 0.05;            // [m] cell side
+  double origin_x = 0.0;               // [m] world x of the lower-left corner of cell (0, 0)
+  double origin_y = 0.0;               // [m]
   const std::int8_t* cells = nullptr;  // width*height values, row-major
 
   [[nodiscard]] bool valid() const noexcept {

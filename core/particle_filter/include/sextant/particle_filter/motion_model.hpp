@@ -58,8 +58,10 @@ struct OdometryDeltaVariance {
 
 // Draws one perturbed increment; `normal` must be a standard normal distribution.
 template <class Rng>
-[[nodiscard]] OdometryDelta sample_odometry_delta(const OdometryDelta& d, const OdometryDeltaVariance& var,
-                                                  std::normal_distribution<double>& normal, Rng& rng) {
+[[nodiscard]] OdometryDelta sample_odometry_delta(const OdometryDelta& d,
+                                                  const OdometryDeltaVariance& var,
+                                                  std::normal_distribution<double>& normal,
+                                                  Rng& rng) {
   OdometryDelta s;
   s.rot1 = d.rot1 - std::sqrt(var.rot1) * normal(rng);
   s.trans = d.trans - std::sqrt(var.trans) * normal(rng);

@@ -23,13 +23,16 @@ class OdometryBuffer {
   // Pose at `utime`: linear interpolation between the bracketing entries (heading along the
   // shorter arc); the newest pose when utime is after it by at most max_hold_us; nullopt when
   // utime is before the oldest entry or too far after the newest.
-  [[nodiscard]] std::optional<Pose2> at(std::int64_t utime, std::int64_t max_hold_us) const noexcept;
+  [[nodiscard]] std::optional<Pose2> at(std::int64_t utime,
+                                        std::int64_t max_hold_us) const noexcept;
 
  private:
-  [[nodiscard]] std::size_t slot(std::size_t i) const noexcept { return (head_ + i) % utimes_.size(); }
+  [[nodiscard]] std::size_t slot(std::size_t i) const noexcept {
+    return (head_ + i) % utimes_.size();
+  }
   std::vector<std::int64_t> utimes_;
   std::vector<Pose2> poses_;
-  std::size_t head_ = 0;   // oldest
+  std::size_t head_ = 0;  // oldest
   std::size_t count_ = 0;
 };
 

@@ -17,7 +17,7 @@ struct Pose2 {
 // Wraps an angle to (-pi, pi].
 [[nodiscard]] inline double wrap_angle(double a) noexcept {
   constexpr double kPi = 3.14159265358979323846;
-  if (a > -kPi && a <= kPi) return a;  // the common case, without the libm call
+  if (a > -kPi && a <= kPi) return a;      // the common case, without the libm call
   if (a > -3.0 * kPi && a <= 3.0 * kPi) {  // one turn off (sums of two wrapped angles)
     a += a > 0.0 ? -2.0 * kPi : 2.0 * kPi;
     if (a > -kPi && a <= kPi) return a;

@@ -8,11 +8,11 @@
 namespace sextant::particle_filter {
 
 struct ScanView {
-  std::int64_t utime = 0;       // [us] scan time (odometry is interpolated to it)
-  float angle_min = 0.0f;       // [rad]
-  float angle_increment = 0.0f; // [rad] signed
-  float range_min = 0.0f;       // [m]
-  float range_max = 0.0f;       // [m]
+  std::int64_t utime = 0;         // [us] scan time (odometry is interpolated to it)
+  float angle_min = 0.0f;         // [rad]
+  float angle_increment = 0.0f;   // [rad] signed
+  float range_min = 0.0f;         // [m]
+  float range_max = 0.0f;         // [m]
   std::span<const float> ranges;  // [m], not owned; read during the call only
 };
 

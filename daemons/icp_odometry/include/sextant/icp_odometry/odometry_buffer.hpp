@@ -22,11 +22,11 @@ struct StampedPose2 {
 };
 
 enum class OdometryLookup : std::uint8_t {
-  kOk,       // interpolated or extrapolated
-  kEmpty,    // no sample yet
-  kTooOld,   // before the oldest sample kept
-  kTooNew,   // newer than the newest sample by more than max_extrapolation, or no sample kept
-             // at least min_baseline before the newest one (one sample only, a burst)
+  kOk,      // interpolated or extrapolated
+  kEmpty,   // no sample yet
+  kTooOld,  // before the oldest sample kept
+  kTooNew,  // newer than the newest sample by more than max_extrapolation, or no sample kept
+            // at least min_baseline before the newest one (one sample only, a burst)
 };
 
 class OdometryBuffer {
@@ -42,14 +42,17 @@ class OdometryBuffer {
     head_ = 0;
     size_ = 0;
   }
-  [[nodiscard]] OdometryLookup at(std::int64_t utime, std::int64_t max_extrapolation, StampedPose2& out) const;
+  [[nodiscard]] OdometryLookup at(std::int64_t utime, std::int64_t max_extrapolation,
+                                  StampedPose2& out) const;
 
   [[nodiscard]] std::size_t size() const noexcept { return size_; }
   [[nodiscard]] bool empty() const noexcept { return size_ == 0; }
   [[nodiscard]] std::int64_t newest_utime() const noexcept;
 
  private:
-  [[nodiscard]] const StampedPose2& get(std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }
+  [[nodiscard]] const StampedPose2& get(std::size_t i) const {
+    return ring_[(head_ + i) % ring_.size()];
+  }
   std::vector<StampedPose2> ring_;
   std::size_t head_ = 0;  // oldest
   std::size_t size_ = 0;

@@ -20,14 +20,15 @@ namespace sextant::icp_odometry {
 //   registered -> ICP; first scan (core not yet initialised) -> NONE;
 //   anything else (fallback, empty scan, map restarted) -> WHEEL_ODOMETRY when the core was given
 //   an odometry guess, else CONSTANT_VELOCITY.
-[[nodiscard]] std::int8_t motion_source(sextant::lidar_odometry::OdometryStatus status, bool first_scan,
-                                        bool odometry_guess);
+[[nodiscard]] std::int8_t motion_source(sextant::lidar_odometry::OdometryStatus status,
+                                        bool first_scan, bool odometry_guess);
 
 // Fills every numeric field of out (utime, reference_utime, dimension, motion, cov, source,
 // degenerate, iterations, points, inlier_ratio, rmse); frame is left to the caller.
 template <int D>
-void fill_registration(const sextant::lidar_odometry::OdometryResult<D>& r, std::int8_t source, std::int64_t utime,
-                       std::int64_t reference_utime, sextant::scan_registration_t& out);
+void fill_registration(const sextant::lidar_odometry::OdometryResult<D>& r, std::int8_t source,
+                       std::int64_t utime, std::int64_t reference_utime,
+                       sextant::scan_registration_t& out);
 
 // 2D pose: x, y, theta in (-pi, pi]; covariance left as is.
 void fill_pose2d(const Eigen::Isometry2d& t, std::int64_t utime, sextant::pose2d_t& out);
@@ -61,13 +62,15 @@ class PoseCovariance2 {
 // The integrated pose as odometry: x, y, theta of frame_T_base (exactly fill_pose2d's), cov
 // (row-major), v / omega = the base's forward motion / turn from previous_T_base over dt_s
 // (0 when dt_s <= 0: the first scan). Strings are left to the caller.
-void fill_odometry2d(const Eigen::Isometry2d& frame_T_base, const Eigen::Isometry2d& previous_T_base,
-                     double dt_s, const Eigen::Matrix3d& cov, std::int64_t utime,
-                     sextant::odometry2d_t& out);
+void fill_odometry2d(const Eigen::Isometry2d& frame_T_base,
+                     const Eigen::Isometry2d& previous_T_base, double dt_s,
+                     const Eigen::Matrix3d& cov, std::int64_t utime, sextant::odometry2d_t& out);
 
-extern template void fill_registration<2>(const sextant::lidar_odometry::OdometryResult<2>&, std::int8_t, std::int64_t,
-                                          std::int64_t, sextant::scan_registration_t&);
-extern template void fill_registration<3>(const sextant::lidar_odometry::OdometryResult<3>&, std::int8_t, std::int64_t,
-                                          std::int64_t, sextant::scan_registration_t&);
+extern template void fill_registration<2>(const sextant::lidar_odometry::OdometryResult<2>&,
+                                          std::int8_t, std::int64_t, std::int64_t,
+                                          sextant::scan_registration_t&);
+extern template void fill_registration<3>(const sextant::lidar_odometry::OdometryResult<3>&,
+                                          std::int8_t, std::int64_t, std::int64_t,
+                                          sextant::scan_registration_t&);
 
 }  // namespace sextant::icp_odometry

@@ -8,12 +8,11 @@
 // point_cloud_t: every finite point is used, non-finite ones are counted as invalid.
 // More usable points than the buffer holds: a uniform stride keeps at most out.size() of them
 // (the rest are counted as decimated), so the buffer never grows.
+#include <Eigen/Core>
 #include <cstddef>
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/point_cloud_t.hpp>
 #include <span>
-
-#include <Eigen/Core>
 
 namespace sextant::icp_odometry {
 
@@ -30,7 +29,9 @@ struct ConversionCounts {
 [[nodiscard]] bool laser_scan_header_ok(const sextant::laser_scan_t& scan);
 
 // Requires laser_scan_header_ok(scan).
-[[nodiscard]] ConversionCounts laser_scan_to_points(const sextant::laser_scan_t& scan, std::span<Eigen::Vector2d> out);
-[[nodiscard]] ConversionCounts point_cloud_to_points(const sextant::point_cloud_t& cloud, std::span<Eigen::Vector3d> out);
+[[nodiscard]] ConversionCounts laser_scan_to_points(const sextant::laser_scan_t& scan,
+                                                    std::span<Eigen::Vector2d> out);
+[[nodiscard]] ConversionCounts point_cloud_to_points(const sextant::point_cloud_t& cloud,
+                                                     std::span<Eigen::Vector3d> out);
 
 }  // namespace sextant::icp_odometry

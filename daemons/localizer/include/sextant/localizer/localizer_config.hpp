@@ -3,11 +3,10 @@
 // the particle filter's config (sextant::particle_filter::ParticleFilterConfig, whose defaults
 // are the core's: see core/particle_filter/README.md for how each was measured on Intel).
 // One parameter table (add_localizer_params) drives --help, the config file and the CLI.
+#include <Eigen/Core>
 #include <cstdint>
 #include <numbers>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "sextant/localizer/odometry_gate.hpp"
 #include "sextant/particle_filter/particle_filter.hpp"
@@ -21,7 +20,7 @@ struct LocalizerConfig {
   std::string odom_in = "ODOMETRY";
   std::string scan_in = "LIDAR_FRONT";
   std::string initial_pose_in = "INITIAL_POSE";
-  std::string map_in = "MAP_GRID";         // used when `map` is ""
+  std::string map_in = "MAP_GRID";  // used when `map` is ""
   std::string pose_out = "POSE_ESTIMATE";
   std::string particles_out = "PARTICLES";
   // map -> odom correction published with each estimate (amcl's tf): pose of odom_frame in
@@ -30,13 +29,14 @@ struct LocalizerConfig {
   // Any pose2d_t here (its fields are ignored) re-initialises the filter globally, uniform over
   // the free cells (amcl's global_localization service).
   std::string global_localization_in = "GLOBAL_LOCALIZATION";
-  std::string map_frame = "map";           // frame of published poses; INITIAL_POSE must be in it (or "")
-  std::string base_frame = "base_link";    // child_frame of published poses
-  std::string odom_frame = "odom";         // child_frame of map_to_odom_out
+  std::string map_frame = "map";  // frame of published poses; INITIAL_POSE must be in it (or "")
+  std::string base_frame = "base_link";  // child_frame of published poses
+  std::string odom_frame = "odom";       // child_frame of map_to_odom_out
 
-  std::string map;                         // ROS map_server YAML; "" = assemble from map_in tiles
-  std::int64_t map_max_cells = std::int64_t{1} << 24;  // 4096^2 cells = 205 m square at 5 cm; buffers sized from it
-  int map_max_tiles = 4096;                // >= 256 tiles of 256^2 (the mapper's tile size) for the cell limit
+  std::string map;  // ROS map_server YAML; "" = assemble from map_in tiles
+  std::int64_t map_max_cells = std::int64_t{1}
+                               << 24;  // 4096^2 cells = 205 m square at 5 cm; buffers sized from it
+  int map_max_tiles = 4096;  // >= 256 tiles of 256^2 (the mapper's tile size) for the cell limit
 
   // Initialisation at start (and on each new map while not localized): "pose" around
   // (init_x, init_y, init_theta) with the sigmas, or "global" (uniform over free cells).
@@ -64,12 +64,13 @@ struct LocalizerConfig {
   int scan_wait_max_scans = 64;  // scan buffers reserved at start (64 x 1100 beams: 0.28 MB)
   double scan_wait_max_s = 1.0;
 
-  double particles_period = 1.0;   // [s] particle-set publication (for display; amcl publishes per update)
+  double particles_period =
+      1.0;  // [s] particle-set publication (for display; amcl publishes per update)
   int particles_max_published = 500;  // subsampled to this many (a 5000-particle set is 80 kB)
 
   // Filter (int64 seed on the command line; the core takes uint64).
   std::int64_t seed = 1;
-  std::string model = "lf";        // lf = likelihood field (the core's default), mc = map correlation
+  std::string model = "lf";  // lf = likelihood field (the core's default), mc = map correlation
   particle_filter::ParticleFilterConfig filter;
   // Odometry plausibility limits (odometry_gate.hpp); implausible samples are dropped and counted.
   OdometryGateConfig gate;

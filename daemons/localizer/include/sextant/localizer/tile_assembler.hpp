@@ -16,10 +16,9 @@
 // origin (the filter assumes yaw 0) is rejected with a message naming the field.
 #include <cstdint>
 #include <memory>
+#include <sextant/occupancy_grid_t.hpp>
 #include <string_view>
 #include <vector>
-
-#include <sextant/occupancy_grid_t.hpp>
 
 #include "sextant/particle_filter/grid_view.hpp"
 
@@ -33,7 +32,7 @@ enum class TileResult : std::uint8_t {
 };
 
 struct TileAssemblerCounters {
-  std::uint64_t tiles = 0;               // tiles offered
+  std::uint64_t tiles = 0;  // tiles offered
   std::uint64_t tiles_rejected = 0;
   std::uint64_t versions_completed = 0;
   std::uint64_t versions_abandoned = 0;  // replaced by a newer version before completion
@@ -69,7 +68,8 @@ class TileAssembler {
     [[nodiscard]] bool operator==(const VersionId&) const = default;
   };
   TileResult reject(const char* fmt, ...) noexcept __attribute__((format(printf, 2, 3)));
-  [[nodiscard]] bool inflate_tile(const sextant::occupancy_grid_t& tile, std::size_t cells) noexcept;
+  [[nodiscard]] bool inflate_tile(const sextant::occupancy_grid_t& tile,
+                                  std::size_t cells) noexcept;
 
   std::int64_t max_cells_;
   int max_tiles_;

@@ -12,7 +12,8 @@
 namespace sextant::mapper {
 
 // Exports `grid` to `scratch` (resized on first use) and writes the snapshot. "" or error.
-[[nodiscard]] std::string save_grid_snapshot(const std::string& dir, const occupancy_grid::OccupancyGrid& grid,
+[[nodiscard]] std::string save_grid_snapshot(const std::string& dir,
+                                             const occupancy_grid::OccupancyGrid& grid,
                                              std::vector<std::int8_t>& scratch);
 // The geometry of `grid` as a GridMap without cells.
 [[nodiscard]] map_io::GridMap grid_header(const occupancy_grid::OccupancyGrid& grid);

@@ -4,9 +4,8 @@
 // Buffers are sized once for the grid; zlib's own state is its allocation (outside handlers).
 #include <cstdint>
 #include <functional>
-#include <vector>
-
 #include <sextant/occupancy_grid_t.hpp>
+#include <vector>
 
 namespace sextant::mapper {
 

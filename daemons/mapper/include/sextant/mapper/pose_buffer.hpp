@@ -9,7 +9,7 @@
 namespace sextant::mapper {
 
 struct StampedPose2 {
-  std::int64_t utime = 0;  // [us]
+  std::int64_t utime = 0;                // [us]
   double x = 0.0, y = 0.0, theta = 0.0;  // [m, m, rad]
 };
 
@@ -22,7 +22,8 @@ class PoseBuffer {
   // bracketing poses; outside the buffered span, the end pose if it is at most `max_gap_us`
   // away (kTooOld / kTooNew otherwise). Also kTooOld / kTooNew when the bracketing poses are
   // more than 2 * max_gap_us apart (a gap in the pose stream).
-  [[nodiscard]] PoseLookup at(std::int64_t utime, std::int64_t max_gap_us, StampedPose2& out) const noexcept;
+  [[nodiscard]] PoseLookup at(std::int64_t utime, std::int64_t max_gap_us,
+                              StampedPose2& out) const noexcept;
   [[nodiscard]] std::size_t size() const noexcept { return ring_.size(); }
   [[nodiscard]] bool empty() const noexcept { return ring_.empty(); }
   void clear() noexcept { ring_.clear(); }

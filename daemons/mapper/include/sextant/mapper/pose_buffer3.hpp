@@ -12,9 +12,9 @@
 namespace sextant::mapper {
 
 struct StampedPose3 {
-  std::int64_t utime = 0;                                            // [us]
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();                // [m] in the map frame
-  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();   // child -> map, unit
+  std::int64_t utime = 0;                                           // [us]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // [m] in the map frame
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // child -> map, unit
 };
 
 class PoseBuffer3 {
@@ -25,7 +25,8 @@ class PoseBuffer3 {
   // Pose at `utime`: an exact stamp returns that pose unchanged; between two poses, linear
   // interpolation of the position and slerp of the orientation (Shoemake 1985) at
   // s = (t - t_a) / (t_b - t_a); outside the span, the end pose if within `max_gap_us`.
-  [[nodiscard]] PoseLookup at(std::int64_t utime, std::int64_t max_gap_us, StampedPose3& out) const noexcept;
+  [[nodiscard]] PoseLookup at(std::int64_t utime, std::int64_t max_gap_us,
+                              StampedPose3& out) const noexcept;
   [[nodiscard]] bool empty() const noexcept { return ring_.empty(); }
   void clear() noexcept { ring_.clear(); }
   [[nodiscard]] std::size_t size() const noexcept { return ring_.size(); }

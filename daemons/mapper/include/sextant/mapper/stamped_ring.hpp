@@ -53,7 +53,10 @@ class StampedRing {
     std::size_t lo = 0, hi = size_ - 1;  // binary search: ring indices are time-ordered
     while (hi - lo > 1) {
       const std::size_t mid = (lo + hi) / 2;
-      if (get(mid).utime <= t) lo = mid; else hi = mid;
+      if (get(mid).utime <= t)
+        lo = mid;
+      else
+        hi = mid;
     }
     const Pose& a = get(lo);
     const Pose& b = get(hi);

@@ -118,12 +118,12 @@ struct Event {
 // Counters of one channel, cumulative since start (mirrors sextant::channel_stats_t).
 struct ChannelCounters {
   std::string channel;
-  bool subscribed = false;        // true for inputs, false for outputs
-  std::int64_t messages = 0;      // inputs: payloads received (incl. dropped); outputs: published
-  std::int64_t dropped = 0;       // inputs: not processed; outputs: publish failures
-  std::int64_t decode_errors = 0; // inputs: of `dropped`, those that failed to decode
-  std::int64_t bytes = 0;         // payload bytes received / published
-  std::int64_t time_jumps = 0;    // inputs: stamps beyond time_jump_window held back (TimeGuard)
+  bool subscribed = false;         // true for inputs, false for outputs
+  std::int64_t messages = 0;       // inputs: payloads received (incl. dropped); outputs: published
+  std::int64_t dropped = 0;        // inputs: not processed; outputs: publish failures
+  std::int64_t decode_errors = 0;  // inputs: of `dropped`, those that failed to decode
+  std::int64_t bytes = 0;          // payload bytes received / published
+  std::int64_t time_jumps = 0;     // inputs: stamps beyond time_jump_window held back (TimeGuard)
   // Inputs, live mode only (queue_admission.cpp): payloads discarded because this
   // subscription's queue was full, and payloads missing before LCM, from gaps in a periodic
   // leading utime.
@@ -242,7 +242,7 @@ class TypedSubscription final : public SubscriptionBase {
     }
   }
 
-  Msg msg_{};  // value-initialised: no indeterminate scalars before the first decode
+  Msg msg_{};             // value-initialised: no indeterminate scalars before the first decode
   DecodePool<Msg> pool_;  // keeps nested-array elements across decodes (array_sizes.hpp)
   F handler_;
 };
@@ -381,9 +381,7 @@ class Daemon {
   [[nodiscard]] std::int64_t now_utime() const noexcept;
   // Counters in creation order (the status channel is created by configure()); the status
   // message lists inputs first, then outputs.
-  [[nodiscard]] const std::vector<ChannelCounters>& channels() const noexcept {
-    return counters_;
-  }
+  [[nodiscard]] const std::vector<ChannelCounters>& channels() const noexcept { return counters_; }
   [[nodiscard]] std::int64_t processed() const noexcept { return processed_; }
   // Heap allocations made while a handler ran (decode + handler), after the warm-up, by any
   // thread of the process: the dispatching thread and the helper threads a core runs for it

@@ -10,10 +10,9 @@
 //                counts it honestly.
 //   MONO8 and anything else: rejected (kBadEncoding).
 // For compressed encodings width/height in the message must match the file's (0 = unknown).
-#include <sextant/image_t.hpp>
-
 #include <cstdint>
 #include <opencv2/core/mat.hpp>
+#include <sextant/image_t.hpp>
 #include <vector>
 
 #include "sextant/ball_detector/ball_detector.hpp"
@@ -25,17 +24,23 @@ enum class FrameStatus { kOk, kBadEncoding, kBadSize, kTooLarge, kDecodeFailed }
 
 [[nodiscard]] constexpr const char* frame_status_name(FrameStatus s) noexcept {
   switch (s) {
-    case FrameStatus::kOk: return "ok";
-    case FrameStatus::kBadEncoding: return "unsupported encoding (want RGB8, BGR8, PNG or JPEG)";
-    case FrameStatus::kBadSize: return "inconsistent size (size != row_stride * height, or header mismatch)";
-    case FrameStatus::kTooLarge: return "image larger than max_width x max_height";
-    case FrameStatus::kDecodeFailed: return "compressed image failed to decode";
+    case FrameStatus::kOk:
+      return "ok";
+    case FrameStatus::kBadEncoding:
+      return "unsupported encoding (want RGB8, BGR8, PNG or JPEG)";
+    case FrameStatus::kBadSize:
+      return "inconsistent size (size != row_stride * height, or header mismatch)";
+    case FrameStatus::kTooLarge:
+      return "image larger than max_width x max_height";
+    case FrameStatus::kDecodeFailed:
+      return "compressed image failed to decode";
   }
   return "?";
 }
 
 // Width and height [px] from a JPEG's first SOFn marker; false if none is found in `size` bytes.
-[[nodiscard]] bool jpeg_size(const std::uint8_t* data, std::size_t size, int& width, int& height) noexcept;
+[[nodiscard]] bool jpeg_size(const std::uint8_t* data, std::size_t size, int& width,
+                             int& height) noexcept;
 
 class FrameInput {
  public:
@@ -43,7 +48,8 @@ class FrameInput {
 
   // On kOk `view` points into `msg` (raw) or into this object's buffers (valid until the next
   // call). Never throws.
-  [[nodiscard]] FrameStatus convert(const sextant::image_t& msg, ball_detector::ImageView& view) noexcept;
+  [[nodiscard]] FrameStatus convert(const sextant::image_t& msg,
+                                    ball_detector::ImageView& view) noexcept;
 
   // Last decoder status for PNG (for error messages).
   [[nodiscard]] PngStatus last_png_status() const noexcept { return png_status_; }

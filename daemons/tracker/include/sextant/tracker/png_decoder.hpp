@@ -20,19 +20,24 @@ namespace sextant::tracker {
 
 enum class PngStatus {
   kOk,
-  kNotPng,          // signature missing or data shorter than a header
-  kCorrupt,         // bad chunk length/CRC, missing IHDR/IDAT/IEND, zlib error, wrong data size
-  kUnsupported,     // bit depth != 8, palette, interlaced, unknown filter method
-  kTooLarge,        // width or height above the decoder's maximum
+  kNotPng,       // signature missing or data shorter than a header
+  kCorrupt,      // bad chunk length/CRC, missing IHDR/IDAT/IEND, zlib error, wrong data size
+  kUnsupported,  // bit depth != 8, palette, interlaced, unknown filter method
+  kTooLarge,     // width or height above the decoder's maximum
 };
 
 [[nodiscard]] constexpr const char* png_status_name(PngStatus s) noexcept {
   switch (s) {
-    case PngStatus::kOk: return "ok";
-    case PngStatus::kNotPng: return "not a PNG";
-    case PngStatus::kCorrupt: return "corrupt PNG";
-    case PngStatus::kUnsupported: return "unsupported PNG (want 8-bit grey/RGB/RGBA, non-interlaced)";
-    case PngStatus::kTooLarge: return "PNG larger than max_width x max_height";
+    case PngStatus::kOk:
+      return "ok";
+    case PngStatus::kNotPng:
+      return "not a PNG";
+    case PngStatus::kCorrupt:
+      return "corrupt PNG";
+    case PngStatus::kUnsupported:
+      return "unsupported PNG (want 8-bit grey/RGB/RGBA, non-interlaced)";
+    case PngStatus::kTooLarge:
+      return "PNG larger than max_width x max_height";
   }
   return "?";
 }
@@ -52,7 +57,8 @@ class PngDecoder {
 
  private:
   struct Zlib;
-  [[nodiscard]] PngStatus unfilter_to_rgb(int width, int height, int channels, std::uint8_t* rgb) noexcept;
+  [[nodiscard]] PngStatus unfilter_to_rgb(int width, int height, int channels,
+                                          std::uint8_t* rgb) noexcept;
 
   int max_width_;
   int max_height_;

@@ -20,12 +20,16 @@
 namespace sextant::io {
 
 // Returns "" on success, else "<path>:<line>: <what>". Only a regular file of at most 1 MiB is
-// read: a FIFO, /dev/zero or another device is refused without reading ("<path>: not a regular file").
-[[nodiscard]] std::string read_color_model(const std::string& path, ball_detector::ColorModel& model);
+// read: a FIFO, /dev/zero or another device is refused without reading ("<path>: not a regular
+// file").
+[[nodiscard]] std::string read_color_model(const std::string& path,
+                                           ball_detector::ColorModel& model);
 // Returns "" on success, else an error naming the path.
-[[nodiscard]] std::string write_color_model(const std::string& path, const ball_detector::ColorModel& model);
+[[nodiscard]] std::string write_color_model(const std::string& path,
+                                            const ball_detector::ColorModel& model);
 
 // "r,g,b" CSV with a header line (course w1 ball_pixels_rgb.csv). Values 0..255.
-[[nodiscard]] std::string read_pixel_csv(const std::string& path, Eigen::Matrix<double, 3, Eigen::Dynamic>& rgb);
+[[nodiscard]] std::string read_pixel_csv(const std::string& path,
+                                         Eigen::Matrix<double, 3, Eigen::Dynamic>& rgb);
 
 }  // namespace sextant::io

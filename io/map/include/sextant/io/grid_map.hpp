@@ -24,19 +24,20 @@ inline constexpr std::int8_t kOccupied = 100;
 inline constexpr std::int64_t kMaxCells = std::int64_t{1} << 28;
 
 struct GridMap {
-  double resolution = 0.05;  // [m] cell side; 0.05 is map_server's usual value
-  double origin_x = 0.0;     // [m] lower-left corner of cell (0,0) in the map frame
-  double origin_y = 0.0;     // [m]
-  double origin_yaw = 0.0;   // [rad] grid rotation in the map frame (map_server: usually 0)
-  int width = 0;             // [cells] columns
-  int height = 0;            // [cells] rows
+  double resolution = 0.05;        // [m] cell side; 0.05 is map_server's usual value
+  double origin_x = 0.0;           // [m] lower-left corner of cell (0,0) in the map frame
+  double origin_y = 0.0;           // [m]
+  double origin_yaw = 0.0;         // [rad] grid rotation in the map frame (map_server: usually 0)
+  int width = 0;                   // [cells] columns
+  int height = 0;                  // [cells] rows
   std::vector<std::int8_t> cells;  // width*height, row-major, row 0 = lowest y
 
   // Allocates width*height cells set to `fill`.
   void resize(int new_width, int new_height, std::int8_t fill = kUnknown);
 
   [[nodiscard]] std::size_t index(int col, int row) const noexcept {
-    return static_cast<std::size_t>(row) * static_cast<std::size_t>(width) + static_cast<std::size_t>(col);
+    return static_cast<std::size_t>(row) * static_cast<std::size_t>(width) +
+           static_cast<std::size_t>(col);
   }
   [[nodiscard]] bool contains(int col, int row) const noexcept {
     return col >= 0 && row >= 0 && col < width && row < height;

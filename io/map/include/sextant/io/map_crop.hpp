@@ -24,7 +24,8 @@ struct MapPoint {
 // returns far outside the building would otherwise set it), grown to hold `keep` (non-finite
 // points ignored) and then by `margin` metres on every side, clipped to the map. The whole map
 // when nothing is known and `keep` is empty. The map must be valid (GridMap::validate()).
-[[nodiscard]] CellBox known_cells_box(const GridMap& map, std::span<const MapPoint> keep, double margin);
+[[nodiscard]] CellBox known_cells_box(const GridMap& map, std::span<const MapPoint> keep,
+                                      double margin);
 
 // The cells of `box` (clipped to the map) as a map of their own: same resolution and yaw,
 // origin moved to the box's lower-left corner.

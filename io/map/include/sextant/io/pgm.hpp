@@ -10,8 +10,8 @@
 namespace sextant::map_io {
 
 struct GrayImage {
-  int width = 0;   // [px]
-  int height = 0;  // [px]
+  int width = 0;                     // [px]
+  int height = 0;                    // [px]
   std::vector<std::uint8_t> pixels;  // width*height, row-major, row 0 = top
 };
 

@@ -37,12 +37,12 @@ inline constexpr double kMaxOriginYaw = 100.0;  // [rad]
 enum class PixelMode { kTrinary, kScale, kRaw };
 
 struct RosMapMetadata {
-  std::string image;               // as written in the YAML
-  double resolution = 0.0;         // [m]
-  double origin[3] = {0, 0, 0};    // [m, m, rad]
+  std::string image;             // as written in the YAML
+  double resolution = 0.0;       // [m]
+  double origin[3] = {0, 0, 0};  // [m, m, rad]
   bool negate = false;
-  double occupied_thresh = 0.65;   // map_saver default
-  double free_thresh = 0.196;      // map_saver default (205 grey reads as unknown)
+  double occupied_thresh = 0.65;  // map_saver default
+  double free_thresh = 0.196;     // map_saver default (205 grey reads as unknown)
   PixelMode mode = PixelMode::kTrinary;
 };
 
@@ -51,7 +51,8 @@ struct RosMapMetadata {
 
 // Parses YAML text; `name` prefixes errors ("map.yaml:3: field 'resolution': ...",
 // "map.yaml: field 'origin' missing").
-[[nodiscard]] std::string parse_ros_map_yaml(std::string_view text, std::string_view name, RosMapMetadata& out);
+[[nodiscard]] std::string parse_ros_map_yaml(std::string_view text, std::string_view name,
+                                             RosMapMetadata& out);
 
 // Reads a map_server YAML and its image into `map` (and `meta` when given).
 // Returns "" on success, else an error naming the file and the field or line.

@@ -27,21 +27,21 @@ struct Pose2 {
 
 // The three trailing fields every CARMEN message line carries.
 struct CarmenStamp {
-  double ipc_timestamp = 0.0;   // [s] sender clock, Unix epoch (intel, fr079) or log-relative
+  double ipc_timestamp = 0.0;  // [s] sender clock, Unix epoch (intel, fr079) or log-relative
   // ipc_timestamp in integer microseconds, converted from the decimal TEXT (not the double):
   // integer seconds * 1e6 + the first 6 fraction digits, rounded half away from zero on the
   // 7th digit. So "976052857.337284" -> 976052857337284 exactly. Exponent notation (seen in
   // intel-corrected: "1.08499e-42") goes through the double: llround(ipc_timestamp * 1e6).
   std::int64_t utime = 0;
-  std::string hostname;         // e.g. "nohost"
+  std::string hostname;           // e.g. "nohost"
   double logger_timestamp = 0.0;  // [s] receive time at the logger, relative to log start
 };
 
 // FLASER / RLASER: fixed geometry implied by n (beams evenly over 180 deg starting at -90 deg;
 // see beam geometry below). ROBOTLASER1: geometry read from the line.
 enum class LaserSource {
-  kFront,       // FLASER
-  kRear,        // RLASER
+  kFront,           // FLASER
+  kRear,            // RLASER
   kRobotLaser,      // ROBOTLASER1: the front laser with its geometry and robot state
   kRobotLaserRear,  // ROBOTLASER2: the rear laser, same layout
 };
@@ -52,7 +52,7 @@ inline constexpr double kCarmenNoReturnRange = 81.8;  // [m]
 
 struct LaserScanRecord {
   LaserSource source = LaserSource::kFront;
-  int laser_type = 0;          // ROBOTLASER `type` (CARMEN laser model, 0 = SICK LMS); 0 for FLASER/RLASER
+  int laser_type = 0;  // ROBOTLASER `type` (CARMEN laser model, 0 = SICK LMS); 0 for FLASER/RLASER
   // Beam i points at angle_min + i * angle_increment [rad] in the laser frame (x forward,
   // y left). FLASER/RLASER: angle_min = -pi/2, angle_increment = pi/n for even n (180 -> 1 deg,
   // -90..+89 deg; 360 -> 0.5 deg) and pi/(n-1) for odd n (181, 361: both ends included).
@@ -62,10 +62,10 @@ struct LaserScanRecord {
   // [m] ROBOTLASER1 field; FLASER: kCarmenNoReturnRange; either replaced by the log's own
   // no-return code when one is detected or given (carmen_reader.hpp, NoReturnDetector).
   double max_range = kCarmenNoReturnRange;
-  double accuracy = 0.0;         // [m] ROBOTLASER1 field; 0 for FLASER/RLASER
-  int remission_mode = 0;        // ROBOTLASER1 field; 0 for FLASER/RLASER
-  std::vector<float> ranges;     // [m] as written (float of the decimal text)
-  std::vector<float> remissions; // ROBOTLASER1 only; empty otherwise
+  double accuracy = 0.0;          // [m] ROBOTLASER1 field; 0 for FLASER/RLASER
+  int remission_mode = 0;         // ROBOTLASER1 field; 0 for FLASER/RLASER
+  std::vector<float> ranges;      // [m] as written (float of the decimal text)
+  std::vector<float> remissions;  // ROBOTLASER1 only; empty otherwise
   Pose2 laser_pose;  // FLASER "x y theta" / ROBOTLASER1 "laser_*": pose of the laser in the world
                      // frame (robot pose composed with PARAM robot_frontlaser_offset)
   Pose2 robot_pose;  // FLASER "odom_*" / ROBOTLASER1 "robot_*": pose of the robot base
@@ -76,16 +76,16 @@ struct LaserScanRecord {
 };
 
 struct OdometryRecord {
-  Pose2 pose;         // robot base in the odometry frame
-  double tv = 0.0;    // [m/s] translational velocity
-  double rv = 0.0;    // [rad/s] rotational velocity
-  double accel = 0.0; // [m/s^2]
+  Pose2 pose;          // robot base in the odometry frame
+  double tv = 0.0;     // [m/s] translational velocity
+  double rv = 0.0;     // [rad/s] rotational velocity
+  double accel = 0.0;  // [m/s^2]
   CarmenStamp stamp;
 };
 
 struct ParamRecord {
-  std::string name;   // e.g. "robot_frontlaser_offset"
-  std::string value;  // the raw value token, e.g. "-0.04", "on"
+  std::string name;        // e.g. "robot_frontlaser_offset"
+  std::string value;       // the raw value token, e.g. "-0.04", "on"
   bool has_stamp = false;  // intel's PARAM lines carry only "nohost 0" (no ipc_timestamp)
   CarmenStamp stamp;
 };

@@ -1,5 +1,6 @@
 #pragma once
-// An image folder with a timestamp file, as in ../shared/data/course/w2/{training5,training6,testing}:
+// An image folder with a timestamp file, as in
+// ../shared/data/course/w2/{training5,training6,testing}:
 //   <dir>/frames/NNN.png      frames, played in file-name order
 //   <dir>/times.csv           or ball.csv: a header line, then one row per frame whose first
 //                             column is t [s, Unix epoch, decimal]

@@ -36,23 +36,25 @@ class LineSource {
 
   [[nodiscard]] bool ok() const noexcept { return error_.empty(); }
   [[nodiscard]] const ReadError& error() const noexcept { return error_; }
-  [[nodiscard]] std::size_t line_number() const noexcept { return line_number_; }  // of the last line
+  [[nodiscard]] std::size_t line_number() const noexcept {
+    return line_number_;
+  }  // of the last line
   [[nodiscard]] Compression compression() const noexcept { return compression_; }
   [[nodiscard]] const std::string& path() const noexcept { return path_; }
 
   class Decoder;  // implementation detail: the plain / gzip / bzip2 byte stream
 
  private:
-  bool fill();    // reads more bytes into buffer_; false at end or on error
+  bool fill();           // reads more bytes into buffer_; false at end or on error
   bool line_too_long();  // sets the error for the line being read; returns false
 
   std::string path_;
   ReadError error_;
   Compression compression_ = Compression::kNone;
   std::unique_ptr<Decoder> decoder_;
-  std::string buffer_;      // decoded bytes not yet consumed
-  std::size_t begin_ = 0;   // start of unconsumed bytes in buffer_
-  std::string line_;        // holds a line that straddles refills
+  std::string buffer_;     // decoded bytes not yet consumed
+  std::size_t begin_ = 0;  // start of unconsumed bytes in buffer_
+  std::string line_;       // holds a line that straddles refills
   std::size_t line_number_ = 0;
   bool eof_ = false;
 };

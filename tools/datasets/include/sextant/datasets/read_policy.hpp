@@ -33,11 +33,11 @@ struct ReadError {
 
 struct ReadStats {
   static constexpr std::size_t kMaxKeptErrors = 10;
-  std::size_t lines = 0;           // physical lines read so far
-  std::size_t records = 0;         // records delivered by next()
-  std::size_t comment_lines = 0;   // '#' lines and blank lines
-  std::size_t unknown_lines = 0;   // well-formed lines of message types not decoded
-  std::size_t skipped_lines = 0;   // malformed lines skipped (kLenient only)
+  std::size_t lines = 0;                // physical lines read so far
+  std::size_t records = 0;              // records delivered by next()
+  std::size_t comment_lines = 0;        // '#' lines and blank lines
+  std::size_t unknown_lines = 0;        // well-formed lines of message types not decoded
+  std::size_t skipped_lines = 0;        // malformed lines skipped (kLenient only)
   std::vector<ReadError> first_errors;  // the first kMaxKeptErrors skipped-line errors
 };
 

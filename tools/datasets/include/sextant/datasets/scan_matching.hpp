@@ -18,8 +18,8 @@ struct ScanMatch {
 // Ties (repeated identical scans) resolve to the first raw scan at or after the previous match,
 // so the matching is monotonic in file order when possible. Corrected scans without a raw
 // twin are left out; `unmatched` (if given) receives their count.
-[[nodiscard]] std::vector<ScanMatch> match_scans_by_ranges(const std::vector<LaserScanRecord>& raw,
-                                                           const std::vector<LaserScanRecord>& corrected,
-                                                           std::size_t* unmatched = nullptr);
+[[nodiscard]] std::vector<ScanMatch> match_scans_by_ranges(
+    const std::vector<LaserScanRecord>& raw, const std::vector<LaserScanRecord>& corrected,
+    std::size_t* unmatched = nullptr);
 
 }  // namespace sextant::datasets

@@ -28,11 +28,11 @@
 namespace sextant::datasets {
 
 struct StampRepairStats {
-  std::size_t stamps = 0;           // stamps looked at
-  std::size_t below_100ms = 0;      // stamps with a fraction < 0.1 s (0 = the signature)
-  bool applied = false;             // the signature was found and the rule applied
-  std::size_t repaired = 0;         // stamps changed
-  std::size_t backwards_before = 0; // stamps earlier than their predecessor in file order
+  std::size_t stamps = 0;            // stamps looked at
+  std::size_t below_100ms = 0;       // stamps with a fraction < 0.1 s (0 = the signature)
+  bool applied = false;              // the signature was found and the rule applied
+  std::size_t repaired = 0;          // stamps changed
+  std::size_t backwards_before = 0;  // stamps earlier than their predecessor in file order
   std::size_t backwards_after = 0;
 };
 

@@ -17,18 +17,18 @@
 namespace sextant::lidar3d_simulator {
 
 struct LidarConfig {
-  int rings = 16;              // Velodyne VLP-16: 16 rings
-  int beams_per_ring = 900;    // VLP-16 at 10 Hz: 0.4 deg azimuth steps
-  double vfov_min_deg = -15.0; // VLP-16 vertical field of view -15..+15 deg
+  int rings = 16;               // Velodyne VLP-16: 16 rings
+  int beams_per_ring = 900;     // VLP-16 at 10 Hz: 0.4 deg azimuth steps
+  double vfov_min_deg = -15.0;  // VLP-16 vertical field of view -15..+15 deg
   double vfov_max_deg = 15.0;
-  double max_range = 30.0;     // [m] rays hitting nothing within this give no point
+  double max_range = 30.0;         // [m] rays hitting nothing within this give no point
   double range_noise_sigma = 0.0;  // [m] std dev of additive range noise (0 = exact surfaces)
-  std::uint64_t seed = 1;      // noise generator seed
+  std::uint64_t seed = 1;          // noise generator seed
   [[nodiscard]] std::string validate() const;
 };
 
 struct SimPose {
-  std::int64_t utime = 0;      // [us]
+  std::int64_t utime = 0;  // [us]
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
 };

@@ -2,7 +2,8 @@
 // CARMEN records -> Sextant LCM messages (the player's and converter's conversion rules).
 //
 //   FLASER / ROBOTLASER1 -> sextant::laser_scan_t on `front_scan` (frame "laser_front")
-//                           + sextant::pose2d_t of the laser (FLASER x y theta / ROBOTLASER laser_*)
+//                           + sextant::pose2d_t of the laser (FLASER x y theta / ROBOTLASER
+//                           laser_*)
 //                             on `pose` (frame `pose_frame`, child "laser_front")
 //   RLASER / ROBOTLASER2 -> laser_scan_t on `rear_scan` (frame "laser_rear"); no pose message
 //   ODOM                 -> sextant::odometry2d_t on `odometry` (frame "odom", child "base_link",
@@ -21,12 +22,11 @@
 // max_range field, unless the log's own no-return code was detected or given (event_source.hpp);
 // intensities = ROBOTLASER remissions when there is one per beam, else none.
 #include <cstdint>
-#include <string>
-#include <vector>
-
 #include <sextant/laser_scan_t.hpp>
 #include <sextant/odometry2d_t.hpp>
 #include <sextant/pose2d_t.hpp>
+#include <string>
+#include <vector>
 
 #include "sextant/datasets/carmen_records.hpp"
 #include "sextant/logplayer/event.hpp"
@@ -45,8 +45,8 @@ enum class OdometrySource : std::uint8_t { kOdomRecords, kScans, kBoth };
 
 struct CarmenConversion {
   ChannelNames channels;
-  std::string pose_frame = "odom";   // raw logs: the odometry frame; use "map" for *-corrected logs
-  bool publish_pose = true;          // the recorded pose on channels.pose
+  std::string pose_frame = "odom";  // raw logs: the odometry frame; use "map" for *-corrected logs
+  bool publish_pose = true;         // the recorded pose on channels.pose
   // What goes out on channels.odometry:
   //   kOdomRecords: the ODOM records (default; the logs' own odometry stream);
   //   kScans: each front scan's robot pose (FLASER odom_*, ROBOTLASER robot_* with tv/rv) at the
@@ -65,7 +65,8 @@ void to_pose(const datasets::LaserScanRecord& in, const std::string& frame, sext
 void to_odometry(const datasets::OdometryRecord& in, sextant::odometry2d_t& out);
 
 // Appends the encoded messages of `rec` to `out` (0, 1 or 2 events).
-void convert_record(const datasets::CarmenRecord& rec, const CarmenConversion& conv, std::vector<Event>& out);
+void convert_record(const datasets::CarmenRecord& rec, const CarmenConversion& conv,
+                    std::vector<Event>& out);
 
 // Encodes any lcm-gen message into an Event.
 template <typename Msg>

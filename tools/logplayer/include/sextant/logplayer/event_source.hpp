@@ -17,7 +17,7 @@ enum class InputKind { kCarmen, kLcmLog, kImageFolder };
 struct SourceOptions {
   datasets::ReadPolicy policy = datasets::ReadPolicy::kStrict;
   CarmenConversion carmen;
-  bool image_raw_rgb = false;   // decode PNG/JPEG to RGB8 (OpenCV) instead of passing bytes through
+  bool image_raw_rgb = false;  // decode PNG/JPEG to RGB8 (OpenCV) instead of passing bytes through
   std::string camera_frame = "camera";
   // Events are released in utime order through a window this long of log time. CARMEN logs
   // interleave processes: intel's ipc times go back by up to 0.9 s in file order, so 2 s covers
@@ -56,7 +56,8 @@ class EventSource {
 [[nodiscard]] InputKind detect_input(const std::string& path);
 
 // Opens `path`. Returns nullptr and sets `error` ("file[:line]: what") when it cannot be read.
-[[nodiscard]] std::unique_ptr<EventSource> open_event_source(const std::string& path, const SourceOptions& options,
+[[nodiscard]] std::unique_ptr<EventSource> open_event_source(const std::string& path,
+                                                             const SourceOptions& options,
                                                              std::string& error);
 
 }  // namespace sextant::logplayer

@@ -25,11 +25,15 @@ class ReplayClock {
   [[nodiscard]] bool anchored() const noexcept { return anchored_; }
   void unanchor() noexcept { anchored_ = false; }
   [[nodiscard]] double speed() const noexcept { return speed_; }
-  void set_speed(double s) noexcept { speed_ = s; anchored_ = false; }
+  void set_speed(double s) noexcept {
+    speed_ = s;
+    anchored_ = false;
+  }
   // Wall deadline of `utime`; with speed 0 (as fast as possible) it is always "now or earlier".
   [[nodiscard]] std::int64_t deadline_ns(std::int64_t utime) const noexcept {
     if (speed_ <= 0.0) return anchor_ns_;
-    return anchor_ns_ + static_cast<std::int64_t>(static_cast<double>(utime - anchor_utime_) * 1000.0 / speed_);
+    return anchor_ns_ +
+           static_cast<std::int64_t>(static_cast<double>(utime - anchor_utime_) * 1000.0 / speed_);
   }
 
  private:
@@ -41,11 +45,12 @@ class ReplayClock {
 
 // Sleeps until deadline_ns (monotonic): absolute clock_nanosleep to deadline - spin_ns, then spins.
 // Returns early (false) when `stop` becomes true (a signal interrupts the sleep with EINTR).
-// Asks for SCHED_FIFO (priority min + 10) for the calling thread, so a loaded machine's time-sharing
-// scheduler does not delay wake-ups by milliseconds. Needs CAP_SYS_NICE; returns false and the
-// reason otherwise (the caller keeps running at normal priority).
+// Asks for SCHED_FIFO (priority min + 10) for the calling thread, so a loaded machine's
+// time-sharing scheduler does not delay wake-ups by milliseconds. Needs CAP_SYS_NICE; returns false
+// and the reason otherwise (the caller keeps running at normal priority).
 [[nodiscard]] bool request_realtime_priority(std::string& why) noexcept;
 
-[[nodiscard]] bool sleep_until(std::int64_t deadline_ns, std::int64_t spin_ns, const std::atomic<bool>& stop) noexcept;
+[[nodiscard]] bool sleep_until(std::int64_t deadline_ns, std::int64_t spin_ns,
+                               const std::atomic<bool>& stop) noexcept;
 
 }  // namespace sextant::logplayer

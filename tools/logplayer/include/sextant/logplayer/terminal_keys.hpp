@@ -2,9 +2,9 @@
 // Single keys from a terminal on stdin: raw mode (no line buffering, no echo) while alive,
 // the saved termios restored by the destructor. The player stops on SIGINT/SIGTERM through a
 // flag and unwinds normally, so the terminal is restored on those signals too.
-#include <cstdint>
-
 #include <termios.h>
+
+#include <cstdint>
 
 namespace sextant::logplayer {
 

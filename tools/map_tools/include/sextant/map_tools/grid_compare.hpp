@@ -4,9 +4,8 @@
 // resolution may differ; yaw must be 0 in both). State: unknown (-1), free (< threshold),
 // occupied (>= threshold); threshold 50 by default (p = 0.5, as OctoMap / the mapper).
 #include <cstdint>
-#include <string>
-
 #include <sextant/io/grid_map.hpp>
+#include <string>
 
 namespace sextant::map_tools {
 

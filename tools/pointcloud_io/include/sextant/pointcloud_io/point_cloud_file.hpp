@@ -5,18 +5,18 @@
 //
 // Every reader returns "" on success, else an error of the form "<file>:<line>: <what>"
 // (line 0 when the problem is not tied to one line). On error the cloud is left empty.
+#include <Eigen/Core>
 #include <cstddef>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace sextant::pointcloud_io {
 
 struct PointCloud {
   std::vector<Eigen::Vector3d> points;
-  std::vector<Eigen::Vector3d> normals;  // empty unless the file has normal_x/y/z (PCD) or nx/ny/nz (PLY)
-  std::vector<float> intensities;        // empty unless the file has an intensity field
+  std::vector<Eigen::Vector3d>
+      normals;                     // empty unless the file has normal_x/y/z (PCD) or nx/ny/nz (PLY)
+  std::vector<float> intensities;  // empty unless the file has an intensity field
 };
 
 [[nodiscard]] std::string read_pcd(const std::string& path, PointCloud& out);

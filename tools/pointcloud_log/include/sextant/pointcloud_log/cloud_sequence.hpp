@@ -9,26 +9,28 @@
 // Ground truth (optional): a TUM trajectory file "t x y z qx qy qz qw" with one line per cloud in
 // the sorted order (its t is not used: each pose takes its cloud's time).
 // Every function returns "" on success, else "<file>:<line>: <what>" (line 0 = whole file).
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 namespace sextant::pointcloud_log {
 
-[[nodiscard]] std::string list_cloud_files(const std::string& folder, std::vector<std::string>& paths);
+[[nodiscard]] std::string list_cloud_files(const std::string& folder,
+                                           std::vector<std::string>& paths);
 
 // Integer-exact decimal seconds -> microseconds (half away from zero on the 7th digit).
 [[nodiscard]] bool seconds_to_utime(const std::string& text, std::int64_t& utime);
 
-[[nodiscard]] std::string read_timestamps(const std::string& file, const std::vector<std::string>& paths,
+[[nodiscard]] std::string read_timestamps(const std::string& file,
+                                          const std::vector<std::string>& paths,
                                           std::vector<std::int64_t>& utimes);
 
 struct Pose3 {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();       // [m]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // [m]
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // unit
 };
-[[nodiscard]] std::string read_tum_poses(const std::string& file, std::size_t expected, std::vector<Pose3>& poses);
+[[nodiscard]] std::string read_tum_poses(const std::string& file, std::size_t expected,
+                                         std::vector<Pose3>& poses);
 
 }  // namespace sextant::pointcloud_log

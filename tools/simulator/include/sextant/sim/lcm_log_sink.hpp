@@ -17,7 +17,8 @@ class LcmLogSink final : public EventSink {
 
   // "" when the temporary log is open, else an error naming the file.
   [[nodiscard]] const std::string& open_error() const noexcept { return open_error_; }
-  std::string write(std::int64_t utime, const std::string& channel, const std::vector<std::uint8_t>& payload) override;
+  std::string write(std::int64_t utime, const std::string& channel,
+                    const std::vector<std::uint8_t>& payload) override;
   // Flushes, fsyncs, closes and renames. "" or an error naming the file.
   [[nodiscard]] std::string finish();
 

@@ -19,10 +19,13 @@ namespace sextant::sim {
 class RandomStream {
  public:
   // stream_id separates independent noise sources drawn from one user seed.
-  RandomStream(std::uint64_t seed, std::uint64_t stream_id) : engine_(splitmix64(seed ^ splitmix64(stream_id))) {}
+  RandomStream(std::uint64_t seed, std::uint64_t stream_id)
+      : engine_(splitmix64(seed ^ splitmix64(stream_id))) {}
 
   // Uniform in [0, 1), 53 random bits.
-  [[nodiscard]] double uniform() noexcept { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  [[nodiscard]] double uniform() noexcept {
+    return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+  }
 
   // Zero-mean normal with standard deviation sigma (Box-Muller; the second variate is kept).
   [[nodiscard]] double normal(double sigma) noexcept {
@@ -40,7 +43,9 @@ class RandomStream {
   }
 
   // Uniform integer in [0, n), n > 0.
-  [[nodiscard]] std::uint64_t below(std::uint64_t n) noexcept { return static_cast<std::uint64_t>(uniform() * static_cast<double>(n)) % n; }
+  [[nodiscard]] std::uint64_t below(std::uint64_t n) noexcept {
+    return static_cast<std::uint64_t>(uniform() * static_cast<double>(n)) % n;
+  }
 
  private:
   std::mt19937_64 engine_;

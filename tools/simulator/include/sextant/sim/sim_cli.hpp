@@ -8,13 +8,13 @@ namespace sextant::sim {
 
 struct SimCli {
   SimConfig config;
-  std::string out;              // LCM log to write (required)
-  std::string map_yaml;         // ROS map_server YAML; "" = built-in floor plan
-  std::string waypoints_file;   // "" = built-in loop (built-in map only)
-  std::string write_map;        // write the ground-truth map here as YAML + PGM
-  std::string write_map_png;    // and/or as a PNG picture
-  std::string truth_tum;        // ground-truth trajectory in TUM format
-  double resolution = 0.05;     // [m] of the built-in floor plan
+  std::string out;             // LCM log to write (required)
+  std::string map_yaml;        // ROS map_server YAML; "" = built-in floor plan
+  std::string waypoints_file;  // "" = built-in loop (built-in map only)
+  std::string write_map;       // write the ground-truth map here as YAML + PGM
+  std::string write_map_png;   // and/or as a PNG picture
+  std::string truth_tum;       // ground-truth trajectory in TUM format
+  double resolution = 0.05;    // [m] of the built-in floor plan
   bool quiet = false;
   bool help = false;
 };

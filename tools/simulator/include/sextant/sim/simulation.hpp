@@ -11,8 +11,8 @@
 //   imu_channel (sextant::imu_rates_t, frame imu_frame, level in base_frame): gyro yaw rate in
 //     gyro[2] at gyro.rate, when gyro.enabled.
 // Event k of a stream is at start_utime + round(k * 1e6 / rate) us; at equal times the order is
-// truth, odometry, scan, ticks, IMU. The robot is integrated in sub-steps of at most 5 ms between events.
-// Same config and seed -> the same events, byte for byte.
+// truth, odometry, scan, ticks, IMU. The robot is integrated in sub-steps of at most 5 ms between
+// events. Same config and seed -> the same events, byte for byte.
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
@@ -30,13 +30,14 @@ namespace sextant::sim {
 
 struct SimConfig {
   std::uint64_t seed = 1;
-  std::int64_t start_utime = 1'700'000'000'000'000;  // [us] 2023-11-14 22:13:20 UTC: a plausible Unix time
+  std::int64_t start_utime =
+      1'700'000'000'000'000;  // [us] 2023-11-14 22:13:20 UTC: a plausible Unix time
   // Stopping: the first reached of these (0 = not used); at least one must be set.
-  double duration = 0.0;  // [s]
-  int laps = 1;           // complete waypoint loops
-  double distance = 0.0;  // [m] driven
-  double odom_rate = 50.0;  // [Hz] typical wheel odometry
-  double scan_rate = 10.0;  // [Hz] typical 2D lidar
+  double duration = 0.0;      // [s]
+  int laps = 1;               // complete waypoint loops
+  double distance = 0.0;      // [m] driven
+  double odom_rate = 50.0;    // [Hz] typical wheel odometry
+  double scan_rate = 10.0;    // [Hz] typical 2D lidar
   double start_still = 0.0;   // [s] the robot stands still this long before it drives
   double corrupt_prob = 0.0;  // probability that an odometry or scan payload is garbled on the wire
   DriverConfig driver;
@@ -64,11 +65,12 @@ struct SimConfig {
 class EventSink {
  public:
   virtual ~EventSink() = default;
-  virtual std::string write(std::int64_t utime, const std::string& channel, const std::vector<std::uint8_t>& payload) = 0;
+  virtual std::string write(std::int64_t utime, const std::string& channel,
+                            const std::vector<std::uint8_t>& payload) = 0;
 };
 
 struct TruthSample {
-  std::int64_t utime = 0;  // [us]
+  std::int64_t utime = 0;         // [us]
   Eigen::Vector3d pose{0, 0, 0};  // base_link in map: x, y [m], theta [rad]
 };
 
@@ -88,8 +90,9 @@ using ProgressFn = std::function<void(double fraction, const SimStats& so_far)>;
 // Runs the whole simulation. `truth` (optional) receives every ground-truth sample.
 // Returns "" or an error naming the field or the problem (e.g. the start pose in a wall).
 [[nodiscard]] std::string run_simulation(const SimConfig& config, const map_io::GridMap& map,
-                                         const std::vector<Eigen::Vector2d>& waypoints, EventSink& sink,
-                                         SimStats& stats, std::vector<TruthSample>* truth = nullptr,
+                                         const std::vector<Eigen::Vector2d>& waypoints,
+                                         EventSink& sink, SimStats& stats,
+                                         std::vector<TruthSample>* truth = nullptr,
                                          const ProgressFn& progress = {});
 
 }  // namespace sextant::sim

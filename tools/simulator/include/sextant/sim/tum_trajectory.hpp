@@ -12,6 +12,7 @@ namespace sextant::sim {
 
 [[nodiscard]] std::string format_tum(const std::vector<TruthSample>& samples);
 // format_tum + atomic write; "" or an error naming the file.
-[[nodiscard]] std::string write_tum(const std::filesystem::path& path, const std::vector<TruthSample>& samples);
+[[nodiscard]] std::string write_tum(const std::filesystem::path& path,
+                                    const std::vector<TruthSample>& samples);
 
 }  // namespace sextant::sim

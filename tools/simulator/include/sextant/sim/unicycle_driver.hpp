@@ -10,10 +10,10 @@
 namespace sextant::sim {
 
 struct DriverConfig {
-  double speed = 0.5;           // [m/s] cruise speed (indoor service robot pace)
-  double max_turn_rate = 1.0;   // [rad/s]
-  double k_heading = 2.0;       // [1/s] proportional heading gain
-  double tolerance = 0.1;       // [m] waypoint reached radius
+  double speed = 0.5;          // [m/s] cruise speed (indoor service robot pace)
+  double max_turn_rate = 1.0;  // [rad/s]
+  double k_heading = 2.0;      // [1/s] proportional heading gain
+  double tolerance = 0.1;      // [m] waypoint reached radius
 };
 
 class UnicycleDriver {
@@ -24,10 +24,12 @@ class UnicycleDriver {
   // Advances by dt [s] (>= 0) with the control computed at the start of the interval.
   void step(double dt);
 
-  [[nodiscard]] const Eigen::Vector3d& pose() const noexcept { return pose_; }  // x, y [m], theta [rad] in (-pi, pi]
-  [[nodiscard]] double v() const noexcept { return v_; }          // [m/s] command of the last step
-  [[nodiscard]] double omega() const noexcept { return omega_; }  // [rad/s]
-  [[nodiscard]] int laps() const noexcept { return laps_; }       // completed laps
+  [[nodiscard]] const Eigen::Vector3d& pose() const noexcept {
+    return pose_;
+  }                                                       // x, y [m], theta [rad] in (-pi, pi]
+  [[nodiscard]] double v() const noexcept { return v_; }  // [m/s] command of the last step
+  [[nodiscard]] double omega() const noexcept { return omega_; }        // [rad/s]
+  [[nodiscard]] int laps() const noexcept { return laps_; }             // completed laps
   [[nodiscard]] double distance() const noexcept { return distance_; }  // [m] driven
 
  private:

@@ -13,6 +13,7 @@ namespace sextant::sim {
 // Returns "" on success, else "<name>:<line>: <problem>" (or "<name>: <problem>").
 [[nodiscard]] std::string parse_waypoints(std::string_view text, std::string_view name,
                                           std::vector<Eigen::Vector2d>& out);
-[[nodiscard]] std::string read_waypoints(const std::filesystem::path& path, std::vector<Eigen::Vector2d>& out);
+[[nodiscard]] std::string read_waypoints(const std::filesystem::path& path,
+                                         std::vector<Eigen::Vector2d>& out);
 
 }  // namespace sextant::sim

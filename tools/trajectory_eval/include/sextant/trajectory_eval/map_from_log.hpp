@@ -10,9 +10,9 @@
 namespace sextant::trajectory_eval {
 
 struct MapBuildOptions {
-  double resolution = 0.05;   // [m] the mapper's default (5 cm Intel/FR-079 maps)
-  double max_range = 30.0;    // [m] beams used up to this range (the mapper's default)
-  double margin = 1.0;        // [m] around the extent of the scan endpoints
+  double resolution = 0.05;  // [m] the mapper's default (5 cm Intel/FR-079 maps)
+  double max_range = 30.0;   // [m] beams used up to this range (the mapper's default)
+  double margin = 1.0;       // [m] around the extent of the scan endpoints
   // [m] no-return readings (>= the scan's max range, 81.8 m in CARMEN logs) mark free space up
   // to this (occupancy_grid GridConfig::no_return_free_range); 0 ignores them. 0 by default, as
   // the main job's mapper runs (--no_return_free_range 0): the SICK of fr079 returns "no return"
@@ -36,6 +36,7 @@ struct MapBuildOptions {
 
 // "" on success; `map` receives -1 unknown / 0..100 cells.
 [[nodiscard]] std::string build_map_from_scans(const std::vector<datasets::LaserScanRecord>& scans,
-                                               const MapBuildOptions& options, map_io::GridMap& map);
+                                               const MapBuildOptions& options,
+                                               map_io::GridMap& map);
 
 }  // namespace sextant::trajectory_eval

@@ -60,10 +60,10 @@ struct MrptLocalizerConfig {
   particle_filter::MeasurementModelConfig measurement;
   particle_filter::OdometryMotionNoise motion;
   MrptMotionModel motion_model = MrptMotionModel::kThrun;
-  int thrun_samples = 300;      // TOptions_ThrunModel::nParticlesCount (MRPT's default)
-  double ess_fraction = 0.5;    // TParticleFilterOptions::BETA
+  int thrun_samples = 300;            // TOptions_ThrunModel::nParticlesCount (MRPT's default)
+  double ess_fraction = 0.5;          // TParticleFilterOptions::BETA
   particle_filter::Pose2 laser_pose;  // laser in the base frame
-  std::uint64_t seed = 1;       // mrpt::random::getRandomGenerator().randomize()
+  std::uint64_t seed = 1;             // mrpt::random::getRandomGenerator().randomize()
 };
 
 // The peer configuration for a ParticleFilterConfig (particles = max_particles).
@@ -93,8 +93,9 @@ class MrptLocalizer {
   [[nodiscard]] std::vector<particle_filter::Pose2> particles() const;  // in our map frame
   // COccupancyGridMap2D::computeObservationLikelihood() of this scan (our beam selection) at
   // `pose` of the robot: the sum of the log-likelihoods of the scored points.
-  [[nodiscard]] double log_likelihood(const particle_filter::Pose2& pose, std::span<const float> ranges,
-                                      double angle_min, double angle_increment, double range_min,
+  [[nodiscard]] double log_likelihood(const particle_filter::Pose2& pose,
+                                      std::span<const float> ranges, double angle_min,
+                                      double angle_increment, double range_min,
                                       double range_max) const;
 
  private:
