@@ -112,7 +112,7 @@ TEST(LocalizerMotionModel, FloorsAddToTable56Variances) {
   EXPECT_NEAR(var.trans, v_trans, 1e-15);
   EXPECT_NEAR(var.rot2, v_rot2, 1e-15);
   expect_sampled_moments(12, {v_rot1, v_trans, v_rot2}, [&](auto& normal, auto& rng) {
-    // Moments of the sampled increment itself (the translation can now come out negative, which
+    // Moments of the sampled increment itself (the translation can come out negative, which
     // the pose round trip of SampleMomentsMatchTable56 would misread).
     const pf::OdometryDelta r = pf::sample_odometry_delta(d, var, normal, rng);
     return std::array<double, 3>{r.rot1 - d.rot1, r.trans - d.trans, r.rot2 - d.rot2};

@@ -107,7 +107,7 @@ TEST(LocalizerRadishReference, IntelMatchesEveryCorrectedScan) {
   }
   EXPECT_EQ(checked, 910u);
   // Stamp repair (stamp_repair.hpp): the signature is there and the ODOM records, interpolated
-  // at the scan times, now agree with the odometry the logger embedded in each FLASER line
+  // at the scan times, agree with the odometry the logger embedded in each FLASER line
   // (as logged, without the repair: 298 of 13,630 scans disagree by > 2 deg, p99 6.7 deg).
   EXPECT_TRUE(run.stamps.applied);
   EXPECT_EQ(run.stamps.below_100ms, 0u);
@@ -194,11 +194,11 @@ double endpoints_explained(const std::vector<sextant::datasets::LaserScanRecord>
   return total == 0 ? 0.0 : static_cast<double>(near) / static_cast<double>(total);
 }
 
-// The FR-079 hall (246-268 s into the corrected log), where the tracker used to lose the pose.
-// The map of those very scans must explain them; with no-return readings traced free for 30 m
-// (the SICK also reports "no return" on glass and dark surfaces) the hall's furniture and walls
-// were erased: 14.9 % of the endpoints within 0.1 m of an obstacle there, against 93.9 % with
-// the default, which ignores no-return readings as the main job's mapper run does (miss
+// The FR-079 hall (246-268 s into the corrected log), where a map with no-return beams traced free
+// loses the track. The map of those very scans must explain them; with no-return readings traced
+// free for 30 m (the SICK also reports "no return" on glass and dark surfaces) the hall's furniture
+// and walls were erased: 14.9 % of the endpoints within 0.1 m of an obstacle there, against 93.9 %
+// with the default, which ignores no-return readings as the main job's mapper run does (miss
 // probability 0.4). With the eval map's miss probability 0.46 each miss
 // erases less: 61.1 % traced, 97.9 % ignored.
 TEST(LocalizerMapFromLog, Fr079HallScansAreExplainedByTheirMap) {

@@ -1,4 +1,4 @@
-// One-step-ahead prediction on the course's w2 ball.csv measurements (real data), the issue-3
+// One-step-ahead prediction on the course's w2 ball.csv measurements (real data), the tracker
 // criterion: with w2_ball_csv_config() (a two-mode IMM whose ten parameters are the maximum
 // innovation-likelihood fit pooled over training5 + training6, each file's mean log-likelihood
 // weighted equally), the one-step RMSE beats holding the last measurement and a finite-difference

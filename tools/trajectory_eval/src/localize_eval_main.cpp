@@ -819,7 +819,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "%zu reference poses fit their own scan with < %.0f %% of the hits within %.2f m "
                  "of the map: not judged "
-                 "in global/kidnap (dense reference now checked at %zu scans)\n",
+                 "in global/kidnap (dense reference checked at %zu scans)\n",
                  dropped, 100.0 * te::kMinReferenceSelfFit, te::kSelfFitDistance,
                  static_cast<std::size_t>(std::count(run.dense_reference_checked.begin(),
                                                      run.dense_reference_checked.end(), true)));

@@ -25,9 +25,8 @@ struct LidarOdometryConfig {
   double voxel_size = 0.1;
   // Registration source voxel = source_voxel_ratio * voxel_size, map points at map_voxel_ratio *
   // voxel_size. KISS-ICP uses 1.5 and 0.5 for 3D sweeps; a planar scan has few points, and a
-  // 0.5 source (0.05 m) measured better on both Radish logs (1 m segments, ratio to the wheel
-  // error: Intel 0.339 -> 0.305, FR-079 0.449 -> 0.342; tools/icp_tools/README.md). 3D users
-  // (icp-odometry --mode 3d, sextant-lidar3d-odometry-eval) set 1.5.
+  // 0.5 source (0.05 m) measured better on Intel and FR-079 (1 m segments, ratio to the wheel
+  // error). 3D users (icp-odometry --mode 3d, sextant-lidar3d-odometry-eval) set 1.5.
   double source_voxel_ratio = 0.5;
   double map_voxel_ratio = 0.5;
   // Points stored per map voxel. KISS-ICP uses 20 for 3D sweeps; 5 is as accurate on planar

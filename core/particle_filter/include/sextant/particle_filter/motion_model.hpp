@@ -26,7 +26,8 @@ struct OdometryMotionNoise {
   // no noise at all, yet FR-079's robot turns by 6-16 deg within 0.2-1 s while its odometry
   // reads < 1 deg (scans confirm the turn; 63 such scan pairs). 0, 0 = the textbook model.
   // Defaults with ParticleFilterConfig::update_max_interval 0.5 s (core README):
-  // heading RMSE FR-079 1.79 -> 1.46 deg, Intel 0.79 -> 0.76 deg, 3 seeds each.
+  // heading RMSE with / without the floors: FR-079 1.46 / 1.79 deg, Intel 0.76 / 0.79 deg, 3
+  // seeds each.
   double min_rotation_std = 0.02;     // [rad] (1.15 deg) added to rot2
   double min_translation_std = 0.01;  // [m] added to trans
 };

@@ -64,12 +64,14 @@ struct ParticleFilterConfig {
   // Augmented MCL (table 8.3), on by default together with the sensor reset below.
   // recovery_ratio 0.01 keeps uniform injection practically off (the sensor reset does the work):
   // with 0.7 injection made the sharp (sigma_hit 0.07) Intel track jump to look-alike places.
-  // Kidnap and global figures per log, and which logs chose each value: README "Defaults".
+  // Kidnap and global figures per log, and which logs chose each value: README "Defaults chosen
+  // leave-one-out".
   double alpha_slow =
       0.001;  // long-term rate; PR section 8.3.5 suggests e.g. 0.001 (alpha_slow << alpha_fast)
   // Short-term rate. 0.3 chosen on Intel and FR-079 from {0.1, 0.2, 0.3} by kidnap recoveries
   // within 50 updates (40/40 against 37/40 at 0.1): w_fast falls below sensor_reset_ratio *
-  // w_slow 2-3 updates after a kidnap instead of 8 (README "Defaults").
+  // w_slow 2-3 updates after a kidnap, against 8 at 0.1 (README "Defaults chosen
+  // leave-one-out").
   double alpha_fast = 0.3;
   // Injection probability max(0, 1 - w_fast / (recovery_ratio * w_slow)); 1.0 is table 8.3.
   RecoverySignal recovery_signal = RecoverySignal::kInlierFraction;
@@ -82,9 +84,8 @@ struct ParticleFilterConfig {
   double kld_bin_xy = 0.5;    // [m] amcl's pf histogram bin
   double kld_bin_theta = 0.17453292519943295;  // [rad] 10 deg, amcl's bin
   ModeFinderConfig mode;  // clusters of the cloud: the estimate is the heaviest one's mean
-  // Motion that triggers an update. amcl uses 0.2 m / pi/6; on Intel 0.05 m / 0.05 rad cut the
-  // tracking RMSE from 8.9 to 5.9 cm (on Intel and FR-079), at ~5x the
-  // update rate (still < 2 ms per update).
+  // Motion that triggers an update. amcl uses 0.2 m / pi/6; on Intel 0.05 m / 0.05 rad gave a
+  // tracking RMSE of 5.9 cm against 8.9 cm (chosen on Intel and FR-079), at ~5x the update rate.
   double update_min_d = 0.05;  // [m]
   double update_min_a = 0.05;  // [rad]
   // [s] update anyway once this long has passed since the last update, even without odometry
@@ -109,7 +110,7 @@ struct ParticleFilterConfig {
   // (a scan-to-map check before committing; 0 = off).
   // 0.9: the largest of 0.5, 0.6, ..., 0.9 with fewer than 1 % of the tracking updates below it
   // on Intel and FR-079 (1st percentiles 0.950 / 0.947); a kidnapped filter is at 0.16-0.87
-  // (README "Defaults").
+  // (README "Defaults chosen leave-one-out").
   double localized_min_inlier_fraction = 0.9;
   // Scan-driven global initialisation (a sensor reset, Lenser & Veloso 2000, in its simplest
   // form): the first update after init_global() draws global_candidates_per_particle * N uniform
@@ -130,9 +131,9 @@ struct ParticleFilterConfig {
   // Tempered measurement while not concentrated: log w += exponent * log p(z | x) when the last
   // estimate was not `concentrated` (Estimate::concentrated), 1 otherwise. Beams are not
   // independent, so the product of 30 sharp beam likelihoods is overconfident; in global
-  // localization that collapses the set on the first look-alike place. FR-079 global starts: 26 ->
-  // 30 of 50 with 0.3 at 25 candidates per particle, no change at the default 100 (FR-079),
-  // so 1 = untempered (the textbook) stays the default.
+  // localization that collapses the set on the first look-alike place. FR-079 global starts: 30 of
+  // 50 with 0.3 against 26 untempered at 25 candidates per particle, no change at the default 100
+  // (FR-079), so 1 = untempered (the textbook) stays the default.
   double unlocalized_likelihood_exponent = 1.0;
   // Beam skipping (ROS amcl's do_beamskip): while localized, a beam whose endpoint lies within
   // beam_skip_distance of an obstacle for fewer than beam_skip_threshold of the particles
@@ -156,9 +157,9 @@ struct ParticleFilterConfig {
   // pose_at(); the recovery signal is taken at the unrefined mean. Why the mean needs it beyond
   // the turns: 30 beams (max_beams) pick the right cluster but leave its mean ~1 deg off; the fit
   // with all beams of the scan is closer. Measured (on Intel and FR-079;
-  // seeds 1/2/3): FR-079 heading RMSE 1.46 -> 0.98 deg, ATE 6.7 -> 5.8 cm; Intel 5.0 -> 3.3 cm,
-  // 0.76 -> 0.55 deg; eval update CPU 1.5 -> 1.8-2.4 ms. 360 = every beam of the logs' scans (90:
-  // FR-079 1.07 deg). 0 = off (the cluster mean).
+  // seeds 1/2/3): with / without: FR-079 heading RMSE 0.98 / 1.46 deg, ATE 5.8 / 6.7 cm; Intel 3.3
+  // / 5.0 cm, 0.55 / 0.76 deg; eval update CPU 1.8-2.4 / 1.5 ms. 360 = every beam of the logs'
+  // scans (90: FR-079 1.07 deg). 0 = off (the cluster mean).
   int refine_beams = 360;
   double refine_step_xy = 0.02;     // [m] first step (< half a 5 cm cell)
   double refine_step_theta = 0.01;  // [rad] first step (0.57 deg)

@@ -19,7 +19,7 @@ struct MapBuildOptions {
   // on glass and dark surfaces too, and those beams, traced free for 30 m, erased the hall's
   // furniture and walls. Endpoints of fr079's corrected scans in its hall (246-268 s) within
   // 0.1 m of an obstacle: 14.9 % with 30 m, 93.9 % with 0 (tests/localizer_eval). Filter track
-  // RMSE: fr079 57.9 -> 6.75 cm, Intel 5.16 -> 5.15 cm (core/particle_filter/README.md).
+  // RMSE with 0 / 30 m: fr079 6.75 / 57.9 cm, Intel 5.15 / 5.16 cm.
   double no_return_free_range = 0.0;
   // Inverse sensor model miss probability (occupancy_grid GridConfig::prob_miss; the mapper's
   // own default is octomap_server's 0.4). Every beam lowers the cells it passes, so with 0.4 the
