@@ -6,7 +6,7 @@
 // BM_EmRatioCourse: over iterations 30..100 the smallest course component shrinks from weight
 // 0.24 to 0.12, so the late, slow phase of EM is compared too. Measured agreement (every T
 // = 1..100): at most 6.7e-13 relative (covariances, T = 74, while the components
-// reorganise), 6.1e-14 at T = 100; the tolerance 1e-5 is the issue's.
+// reorganise), 6.1e-14 at T = 100; the tolerance is 1e-5.
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>

@@ -8,8 +8,8 @@
 // both files with each file's mean log-likelihood weighted equally (each recording one vote;
 // training6 has 89 scored steps, training5 21). tests/tracker_kalman/test_ball_csv.cpp re-checks
 // that this point is a local optimum of that objective and that it meets the tracker criteria (beat
-// holding and finite differences) on both files; test_ball_csv_heldout.cpp reports the cross-file
-// fits. What the data says:
+// holding and finite differences, mean NIS inside its 95 % interval) on both files;
+// test_ball_csv_heldout.cpp reports the cross-file fits. What the data says:
 //   - x is the camera's depth axis: its noise grows ~ with range squared (sigma_x = 0.00058 +
 //     0.0092 rho^2 m: 0.6 mm at the robot, 2.8 cm at 1.7 m); the lateral y noise stays ~1 mm.
 //   - Between manoeuvres the ball rolls at constant velocity (the quiet-mode PSD fit goes to 0).

@@ -114,7 +114,7 @@ namespace {
 // (GCC function multi-versioning, picked at load time by the CPU): AVX2 (8 floats and a
 // hardware gather per instruction) and the x86-64 baseline (SSE2). No FMA in either, so both
 // give bit-identical sums. Measured 10 ms (SSE2) / 7.4 ms (AVX2) for 20,000 particles x 180
-// beams, against 18 ms for a per-particle loop with a bounds branch (README "Speed").
+// beams, against 18 ms for a per-particle loop with a bounds branch (bench_localizer).
 #if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__)) && !defined(__clang__)
 #define SEXTANT_LF_CLONES __attribute__((target_clones("avx2", "default")))
 #else

@@ -124,7 +124,7 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// The ratio the issue asks for, measured so that this VM's drift (the same binary runs up to
+// The speed ratio to OctoMap, measured so that this VM's drift (the same binary runs up to
 // 1.5x slower minutes later) cancels: rounds of [our grid on 2 threads, whole log, 5
 // times; the same grid on 1 thread (the default), 5 times; OctoMap, whole log, once], back to back,
 // wall-clock time (the 2-thread grid's time is its two threads' elapsed time). Each round's ratio

@@ -4,8 +4,8 @@
 //   homography:  [x y 1]^T ~ H [u v 1]^T                  (8 parameters, normalised DLT,
 //                Hartley & Zisserman 2003, algorithm 4.2)
 // Residuals are Euclidean distances in the plane units. The decompositions are OpenCV's
-// precompiled SVD (cv::solve / cv::SVD::solveZ), not Eigen templates: ColPivHouseholderQR and
-// JacobiSVD on dynamic matrices take ~2 min to compile under ASan.
+// precompiled SVD (cv::solve / cv::SVD::solveZ), not Eigen templates: instantiating
+// ColPivHouseholderQR and JacobiSVD on dynamic matrices here costs ~2 min of compiling under ASan.
 #include <Eigen/Core>
 #include <vector>
 
