@@ -15,7 +15,7 @@ function(sextant_io_library name)
 endfunction()
 
 sextant_add_components(
-  lcm_log map color_model)
+  lcm_log map color_model params)
 
 # The layering rule: an io target must not see LCM (it reads and writes files only).
 foreach(t IN LISTS SEXTANT_IO_TARGETS)

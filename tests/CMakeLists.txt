@@ -50,5 +50,5 @@ sextant_add_components(
   icp_core icp_daemon icp_lidar_odometry icp_pointcloud_io icp_real_data install io_lcm_log launch
   layers localizer_core localizer_daemon localizer_eval logplayer map_io map_picture mapper_daemon
   mapper_daemon3d mapper_grid mapper_lidar3d mapper_octomap mapper_octree mapper_tools monitor
-  odometry_calibration odometry_daemon pointcloud_log runtime simulator test_main tracker_daemon
+  odometry_calibration odometry_daemon params pointcloud_log runtime simulator test_main tracker_daemon
   tracker_detector tracker_gaussian tracker_gmm tracker_kalman tracker_tools wheel_odometry)

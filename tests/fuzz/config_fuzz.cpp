@@ -8,7 +8,7 @@
 #include <string_view>
 
 #include "fuzz_support.hpp"
-#include "sextant/runtime/params.hpp"
+#include "sextant/io/params.hpp"
 
 namespace {
 
@@ -21,7 +21,7 @@ struct Config {
   std::string channel = "LIDAR_FRONT";
 };
 
-void bind(sextant::runtime::ParamTable& t, Config& c) {
+void bind(sextant::io::ParamTable& t, Config& c) {
   t.add("resolution", "[m] a double", &c.resolution, 0.01, 1.0);
   t.add("beams", "an int", &c.beams, 1, 100000);
   t.add("stamp", "[us] an int64", &c.stamp, INT64_MIN, INT64_MAX);
@@ -45,7 +45,7 @@ bool valid_channel(std::string_view s) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   Config c;
-  sextant::runtime::ParamTable table;
+  sextant::io::ParamTable table;
   bind(table, c);
   const std::string err = table.load_text(text, "fuzz.conf");
   if (!err.empty()) {
@@ -58,7 +58,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   const std::string printed = table.config_text();
   Config d;
-  sextant::runtime::ParamTable again;
+  sextant::io::ParamTable again;
   bind(again, d);
   const std::string rerr = again.load_text(printed, "printed.conf");
   SEXTANT_FUZZ_CHECK(rerr.empty(), "the printed config does not load: " + rerr);

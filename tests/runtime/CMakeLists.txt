@@ -18,7 +18,6 @@ add_executable(runtime_make_scan_log make_scan_log_main.cpp)
 target_link_libraries(runtime_make_scan_log PRIVATE sextant::daemon_runtime)
 sextant_target_warnings(runtime_make_scan_log)
 
-sextant_test(test_runtime_params SOURCES test_runtime_params.cpp DEPS sextant::daemon_runtime TIMEOUT 60)
 sextant_test(test_runtime_wire_guard SOURCES test_runtime_wire_guard.cpp DEPS sextant::daemon_runtime TIMEOUT 60)
 foreach(t daemon lockstep process service_notify time_jumps)
   sextant_test(test_runtime_${t} SOURCES test_runtime_${t}.cpp DEPS sextant_runtime_echo TIMEOUT 120)

@@ -36,7 +36,7 @@ class EchoDaemon {
 
  private:
   EchoConfig cfg_;
-  ParamTable params_;
+  io::ParamTable params_;
   Daemon daemon_;
   // Value-initialised: lcm-gen leaves scalar members uninitialised, and an unset field would
   // make the output depend on stack/heap garbage.

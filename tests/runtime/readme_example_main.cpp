@@ -19,7 +19,7 @@ struct Config {
 
 int main(int argc, char** argv) {
   Config cfg;  // declare before the table: it binds pointers
-  sextant::runtime::ParamTable params;
+  sextant::io::ParamTable params;
   params.add_channel("scan_in", "input laser scans (sextant::laser_scan_t)", &cfg.scan_in);
   params.add_channel("scan_out", "scaled scans", &cfg.scan_out);
   params.add("scale", "factor applied to every range", &cfg.scale, 0.0, 100.0);

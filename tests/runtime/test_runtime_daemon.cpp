@@ -439,7 +439,7 @@ class Helper {
 // in the status detail); the same handler with a job that allocates nothing counts 0.
 TEST(RuntimeDaemon, AllocationsOfHelperThreadsCountAsTheHandlers) {
   for (const int per_message : {0, 3}) {
-    rt::ParamTable params;
+    sextant::io::ParamTable params;
     rt::Daemon d("helper", params);
     std::vector<const char*> argv = {"helper", "--lcm_url=memq://", "--alloc_warmup=2",
                                      "--status_period=3600"};
@@ -568,4 +568,28 @@ TEST(RuntimeDaemon, SignalBetweenConfigureAndRunIsAnOrderlyStop) {
   EXPECT_EQ(d.run(), 0);
   EXPECT_EQ(hooks, 1);
   EXPECT_EQ(counters(d, "SEXTANT_STATUS").messages, 1);  // the final status
+}
+
+// A daemon's table holds the runtime's own parameters beside the caller's, and --help lists
+// every entry with its flag, config key, doc and default.
+TEST(RuntimeDaemon, HelpListsEveryParameterIncludingBuiltIns) {
+  double ratio = 0.5;
+  std::string channel = "LASER_SCAN";
+  sextant::io::ParamTable t;
+  t.add("ratio", "a ratio", &ratio, 0.0, 1.0);
+  t.add_channel("channel", "input channel", &channel);
+  rt::Daemon daemon("helpdaemon", t);
+  const std::string help = t.help();
+  ASSERT_GE(t.entries().size(), 10u);
+  for (const sextant::io::ParamEntry& e : t.entries()) {
+    EXPECT_NE(help.find(sextant::io::flag_name(e.name) + "=<"), std::string::npos) << e.name;
+    EXPECT_NE(help.find("(config file: " + e.name + ")"), std::string::npos) << e.name;
+    EXPECT_NE(help.find(e.doc), std::string::npos) << e.name;
+    EXPECT_NE(help.find("default: " + e.default_text), std::string::npos) << e.name;
+  }
+  for (const char* builtin : {"lcm_url", "status_channel", "status_period", "replay_in",
+                              "replay_out", "replay_passthrough", "alloc_warmup", "queue_capacity"})
+    EXPECT_NE(t.find(builtin), nullptr) << builtin;
+  EXPECT_NE(help.find("range [0, 1]"), std::string::npos);
+  EXPECT_NE(help.find("range [0.01, 3600]"), std::string::npos);  // status_period
 }

@@ -9,7 +9,7 @@
 
 #include "echo_daemon.hpp"
 #include "runtime_test_support.hpp"
-#include "sextant/runtime/params.hpp"
+#include "sextant/io/params.hpp"
 
 namespace rt = sextant::runtime;
 using namespace rt::testing;
@@ -28,7 +28,7 @@ TEST(RuntimeProcess, HelpListsEveryParameterAndExitsZero) {
                            "replay_passthrough", "alloc_warmup", "queue_capacity", "scan_in",
                            "scan_out", "checkpoint_channel", "scale", "save_period", "max_beams",
                            "shutdown_marker", "throw_on_empty"})
-    EXPECT_NE(r.out.find(rt::flag_name(name) + "=<"), std::string::npos) << name;
+    EXPECT_NE(r.out.find(sextant::io::flag_name(name) + "=<"), std::string::npos) << name;
   EXPECT_NE(r.out.find("factor applied to finite ranges\n      default: 2, range [0, 100]"),
             std::string::npos)
       << r.out;
@@ -304,7 +304,7 @@ TEST(RuntimeProcess, ReadmeExampleDaemonRuns) {
   auto r = run_child(RUNTIME_README_EXAMPLE, {"--help"}, "readme_help");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name : {"scan_in", "scan_out", "scale", "max_beams", "lcm_url"})
-    EXPECT_NE(r.out.find(rt::flag_name(name) + "=<"), std::string::npos) << name;
+    EXPECT_NE(r.out.find(sextant::io::flag_name(name) + "=<"), std::string::npos) << name;
   const std::string in = output_path("readme_in.lcm"), out = output_path("readme_out.lcm");
   std::vector<LoggedEvent> events;
   for (int i = 0; i < 20; ++i) {

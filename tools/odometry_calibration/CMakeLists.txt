@@ -12,5 +12,5 @@ add_library(sextant::odometry_calibration ALIAS sextant_odometry_calibration)
 
 add_executable(sextant-odometry-calibrate src/calibrate_main.cpp)
 target_link_libraries(sextant-odometry-calibrate
-  PRIVATE sextant::odometry_calibration sextant::daemon_runtime)
+  PRIVATE sextant::odometry_calibration sextant::io_params)
 sextant_target_warnings(sextant-odometry-calibrate)

@@ -132,7 +132,7 @@ Eigen::Isometry2d iso2(double x, double y, double theta) {
 
 int main(int argc, char** argv) {
   Config cfg;
-  rt::ParamTable p;
+  sextant::io::ParamTable p;
   p.add("mode", "2d (laser_scan_t on scan_in) or 3d (point_cloud_t on cloud_in)", &cfg.mode);
   p.add_channel("scan_in", "2D laser scans (sextant::laser_scan_t)", &cfg.scan_in);
   p.add_channel("cloud_in", "3D point clouds (sextant::point_cloud_t)", &cfg.cloud_in);

@@ -37,7 +37,7 @@ Eigen::Matrix3d LocalizerConfig::init_covariance() const {
       .asDiagonal();
 }
 
-void add_localizer_params(runtime::ParamTable& p, LocalizerConfig& c) {
+void add_localizer_params(io::ParamTable& p, LocalizerConfig& c) {
   particle_filter::ParticleFilterConfig& f = c.filter;
   p.add_channel("odom_in", "odometry (sextant::odometry2d_t, base_link in odom)", &c.odom_in);
   p.add_channel("scan_in", "laser scans (sextant::laser_scan_t)", &c.scan_in);

@@ -83,7 +83,7 @@ double thread_cpu_seconds() noexcept {
 
 int main(int argc, char** argv) {
   lz::LocalizerConfig cfg;
-  rt::ParamTable params;
+  sextant::io::ParamTable params;
   lz::add_localizer_params(params, cfg);
   rt::Daemon daemon("localizer", params);
   daemon.set_description(

@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
   Config cfg;
   cfg.grid.no_return_free_range = cfg.grid.max_range;
   int max_points = static_cast<int>(cfg.octree.max_points);
-  rt::ParamTable p;
+  sextant::io::ParamTable p;
   p.add_channel("scan_in", "laser scans (sextant::laser_scan_t)", &cfg.scan_in);
   p.add_channel("pose_in", "poses (sextant::pose2d_t) of the sensor, or of the robot with sensor_*",
                 &cfg.pose_in);

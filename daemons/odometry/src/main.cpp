@@ -7,7 +7,7 @@
 
 int main(int argc, char** argv) {
   sextant::odometry::OdometryConfig cfg;
-  sextant::runtime::ParamTable params;
+  sextant::io::ParamTable params;
   sextant::odometry::add_odometry_params(params, cfg);
   sextant::runtime::Daemon daemon("odometry", params);
   daemon.set_description(

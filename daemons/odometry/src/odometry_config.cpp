@@ -15,7 +15,7 @@ std::string OdometryConfig::validate() const {
   return err;
 }
 
-void add_odometry_params(runtime::ParamTable& p, OdometryConfig& c) {
+void add_odometry_params(io::ParamTable& p, OdometryConfig& c) {
   wheel_odometry::WheelOdometryConfig& k = c.core;
   constexpr double kBig = 1e9;  // the core's validate() holds the real bounds
   p.add_channel("ticks-in", "wheel encoder counts (sextant::wheel_ticks_t)", &c.ticks_in);

@@ -82,7 +82,7 @@ std::int64_t steady_us() noexcept {
   return duration_cast<microseconds>(steady_clock::now().time_since_epoch()).count();
 }
 
-Daemon::Daemon(std::string name, ParamTable& params)
+Daemon::Daemon(std::string name, io::ParamTable& params)
     : name_(std::move(name)), params_(params), impl_(std::make_unique<Impl>(*this)) {
   params_.add("lcm_url",
               "LCM URL; \"\" = LCM default ($LCM_DEFAULT_URL, else "
@@ -132,7 +132,7 @@ std::optional<int> Daemon::configure(int argc, const char* const* argv,
     std::fprintf(stderr, "%s: configure() called twice\n", name_.c_str());
     return 2;
   }
-  const CommandLine cl = parse_command_line(params_, argc, argv);
+  const io::CommandLine cl = io::parse_command_line(params_, argc, argv);
   if (cl.help) {
     std::printf(
         "Usage: %s [--config FILE] [--some-parameter=value | --some-parameter value ...]\n\n",

@@ -60,7 +60,7 @@ const char* status_name(std::int8_t s) {
 
 int main(int argc, char** argv) {
   sextant::tracker::TrackerConfig cfg;
-  rt::ParamTable p;
+  sextant::io::ParamTable p;
   p.add("camera_in", "camera images (sextant::image_t: RGB8, BGR8, PNG, JPEG); \"\" = off",
         &cfg.camera_in);
   p.add("detections_in", "external ball detections (sextant::ball_detections_t); \"\" = off",

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "sextant/io/params.hpp"
 #include "sextant/odometry_calibration/breezyslam_log.hpp"
 #include "sextant/odometry_calibration/calibration_inputs.hpp"
 #include "sextant/odometry_calibration/wheel_calibration.hpp"
-#include "sextant/runtime/params.hpp"
 
 namespace oc = sextant::odometry_calibration;
 
@@ -32,7 +32,7 @@ int fail(int code, const std::string& msg) {
 
 int main(int argc, char** argv) {
   Config cfg;
-  sextant::runtime::ParamTable p;
+  sextant::io::ParamTable p;
   p.add("lcm-log", "LCM event log with wheel_ticks_t and a reference pose2d_t of the base",
         &cfg.lcm_log);
   p.add("breezyslam", "BreezySLAM log (ticks + URG-04LX scans); reference = scan matching",
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
         &cfg.icp.wheel_radius, 1e-4, 10.0);
   p.add("nominal-track-width", "track width for the ICP's initial guess [m] (--breezyslam)",
         &cfg.icp.track_width, 1e-3, 100.0);
-  const auto cl = sextant::runtime::parse_command_line(p, argc, argv);
+  const auto cl = sextant::io::parse_command_line(p, argc, argv);
   if (cl.help) {
     std::printf(
         "Usage: sextant-odometry-calibrate (--lcm-log FILE | --breezyslam FILE) [--key=value "

@@ -8,9 +8,9 @@
 #include <numbers>
 #include <string>
 
+#include "sextant/io/params.hpp"
 #include "sextant/localizer/odometry_gate.hpp"
 #include "sextant/particle_filter/particle_filter.hpp"
-#include "sextant/runtime/params.hpp"
 
 namespace sextant::localizer {
 
@@ -84,6 +84,6 @@ struct LocalizerConfig {
 };
 
 // Binds every field of `cfg` (which must outlive `params`).
-void add_localizer_params(runtime::ParamTable& params, LocalizerConfig& cfg);
+void add_localizer_params(io::ParamTable& params, LocalizerConfig& cfg);
 
 }  // namespace sextant::localizer

@@ -5,7 +5,7 @@
 // config file and the command line; parameter names are the fields' names in kebab-case.
 #include <string>
 
-#include "sextant/runtime/params.hpp"
+#include "sextant/io/params.hpp"
 #include "sextant/wheel_odometry/wheel_odometry_config.hpp"
 
 namespace sextant::odometry {
@@ -26,6 +26,6 @@ struct OdometryConfig {
 };
 
 // Binds every field of `cfg` (which must outlive `params`).
-void add_odometry_params(runtime::ParamTable& params, OdometryConfig& cfg);
+void add_odometry_params(io::ParamTable& params, OdometryConfig& cfg);
 
 }  // namespace sextant::odometry

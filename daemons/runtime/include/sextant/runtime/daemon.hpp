@@ -6,7 +6,7 @@
 //
 // Life cycle (see README.md for a complete example):
 //   MyConfig cfg;                                  // plain struct, in-class defaults
-//   sextant::runtime::ParamTable params;          // bind cfg's fields
+//   sextant::io::ParamTable params;          // bind cfg's fields
 //   params.add("gate", "chi2 gate", &cfg.gate, 0.0, 100.0);
 //   sextant::runtime::Daemon daemon("tracker", params);   // adds the built-in parameters
 //   if (auto rc = daemon.configure(argc, argv, [&] { return cfg.core.validate(); })) return *rc;
@@ -59,8 +59,8 @@
 #include <utility>
 #include <vector>
 
+#include "sextant/io/params.hpp"
 #include "sextant/runtime/array_sizes.hpp"
-#include "sextant/runtime/params.hpp"
 #include "sextant/runtime/time_guard.hpp"
 #include "sextant/runtime/wire_guard.hpp"
 
@@ -269,7 +269,7 @@ class Daemon {
  public:
   // `name` goes into daemon_status_t::name and messages. Adds the RuntimeConfig entries to
   // `params` (which must outlive the daemon).
-  Daemon(std::string name, ParamTable& params);
+  Daemon(std::string name, io::ParamTable& params);
   ~Daemon();
   Daemon(const Daemon&) = delete;
   Daemon& operator=(const Daemon&) = delete;
@@ -409,7 +409,7 @@ class Daemon {
 
   std::string name_;
   std::string description_;
-  ParamTable& params_;
+  io::ParamTable& params_;
   RuntimeConfig rt_;
   std::atomic<bool> stop_{false};
   std::int8_t state_ = sextant::daemon_status_t::STATE_STARTING;

@@ -1,5 +1,5 @@
-// ParamTable and command-line parsing: precedence, every error message names its source and
-// field, inclusive ranges, --help completeness, config-file round trip.
+// ParamTable and command-line parsing (io/params): precedence, every error message names its source
+// and field, inclusive ranges, --help completeness, config-file round trip.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
-#include <sextant/runtime/daemon.hpp>
-#include <sextant/runtime/params.hpp>
+#include <sextant/io/params.hpp>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
-namespace rt = sextant::runtime;
+namespace pio = sextant::io;
 
 namespace {
 
@@ -26,7 +26,7 @@ struct Cfg {
   std::string channel = "LASER_SCAN";
 };
 
-void bind(rt::ParamTable& t, Cfg& c) {
+void bind(pio::ParamTable& t, Cfg& c) {
   t.add("ratio", "a ratio", &c.ratio, 0.0, 1.0);
   t.add("beams", "beam count", &c.beams, 1, 10000);
   t.add("seed", "random seed", &c.seed, 0, INT64_MAX);
@@ -42,18 +42,18 @@ std::string write_file(const std::string& name, const std::string& text) {
   return path;
 }
 
-rt::CommandLine parse(rt::ParamTable& t, std::vector<std::string> args) {
+pio::CommandLine parse(pio::ParamTable& t, std::vector<std::string> args) {
   args.insert(args.begin(), "prog");
   std::vector<const char*> argv;
   for (const auto& a : args) argv.push_back(a.c_str());
-  return rt::parse_command_line(t, static_cast<int>(argv.size()), argv.data());
+  return pio::parse_command_line(t, static_cast<int>(argv.size()), argv.data());
 }
 
 }  // namespace
 
-TEST(RuntimeParams, DefaultsComeFromTheStruct) {
+TEST(Params, DefaultsComeFromTheStruct) {
   Cfg c;
-  rt::ParamTable t;
+  pio::ParamTable t;
   bind(t, c);
   EXPECT_EQ(t.find("ratio")->default_text, "0.5");
   EXPECT_EQ(t.find("beams")->default_text, "180");
@@ -63,9 +63,9 @@ TEST(RuntimeParams, DefaultsComeFromTheStruct) {
             "ratio=0.5 beams=180 seed=42 verbose=false frame=laser channel=LASER_SCAN");
 }
 
-TEST(RuntimeParams, FileThenCommandLineInOrder) {
+TEST(Params, FileThenCommandLineInOrder) {
   Cfg c;
-  rt::ParamTable t;
+  pio::ParamTable t;
   bind(t, c);
   const std::string path = write_file("precedence.conf",
                                       "# comment line\n"
@@ -84,9 +84,9 @@ TEST(RuntimeParams, FileThenCommandLineInOrder) {
   EXPECT_EQ(c.frame, "laser # front");  // '#' inside quotes is not a comment
 }
 
-TEST(RuntimeParams, BareBoolFlagAndSeparateValues) {
+TEST(Params, BareBoolFlagAndSeparateValues) {
   Cfg c;
-  rt::ParamTable t;
+  pio::ParamTable t;
   bind(t, c);
   ASSERT_EQ(parse(t, {"--verbose", "--ratio", "+1", "--frame", "-x-"}).error, "");
   EXPECT_TRUE(c.verbose);
@@ -96,7 +96,7 @@ TEST(RuntimeParams, BareBoolFlagAndSeparateValues) {
   EXPECT_FALSE(c.verbose);
 }
 
-TEST(RuntimeParams, FileErrorsNameFileLineAndField) {
+TEST(Params, FileErrorsNameFileLineAndField) {
   struct Case {
     std::string text;
     std::string expected_suffix;  // after "<path>:"
@@ -123,7 +123,7 @@ TEST(RuntimeParams, FileErrorsNameFileLineAndField) {
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     Cfg c;
-    rt::ParamTable t;
+    pio::ParamTable t;
     bind(t, c);
     const std::string path = write_file("err" + std::to_string(i) + ".conf", cases[i].text);
     EXPECT_EQ(t.load_file(path), path + ":" + cases[i].expected_suffix) << cases[i].text;
@@ -131,14 +131,14 @@ TEST(RuntimeParams, FileErrorsNameFileLineAndField) {
     EXPECT_EQ(parse(t, {"--config=" + path}).error, path + ":" + cases[i].expected_suffix);
   }
   Cfg c;
-  rt::ParamTable t;
+  pio::ParamTable t;
   bind(t, c);
   EXPECT_EQ(t.load_file("/nonexistent/x.conf"), "/nonexistent/x.conf: cannot open config file");
 }
 
-TEST(RuntimeParams, ConfigFileIsARegularFileOfBoundedSize) {
+TEST(Params, ConfigFileIsARegularFileOfBoundedSize) {
   Cfg c;
-  rt::ParamTable t;
+  pio::ParamTable t;
   bind(t, c);
   // Devices, directories and FIFOs are refused before anything is read.
   EXPECT_EQ(t.load_file("/dev/zero"), "/dev/zero: config file is not a regular file");
@@ -148,7 +148,7 @@ TEST(RuntimeParams, ConfigFileIsARegularFileOfBoundedSize) {
   EXPECT_EQ(t.load_file(dir), dir + ": config file is not a regular file");
   EXPECT_EQ(parse(t, {"--config", dir}).error, dir + ": config file is not a regular file");
   // The size bound: exactly kMaxConfigFileBytes of comments is read, one byte more is not.
-  const std::uint64_t max = rt::ParamTable::kMaxConfigFileBytes;
+  const std::uint64_t max = pio::ParamTable::kMaxConfigFileBytes;
   std::string text = "ratio = 0.25\n#";
   text.append(max - text.size() - 1, 'x');
   text.push_back('\n');
@@ -159,9 +159,9 @@ TEST(RuntimeParams, ConfigFileIsARegularFileOfBoundedSize) {
   EXPECT_EQ(t.load_file(big), big + ": config file larger than " + std::to_string(max) + " bytes");
 }
 
-TEST(RuntimeParams, CommandLineErrorsNameTheField) {
+TEST(Params, CommandLineErrorsNameTheField) {
   Cfg c;
-  rt::ParamTable t;
+  pio::ParamTable t;
   bind(t, c);
   EXPECT_EQ(parse(t, {"--nope=1"}).error, "command line: unknown option '--nope' (see --help)");
   EXPECT_EQ(parse(t, {"--nope", "1"}).error, "command line: unknown option '--nope' (see --help)");
@@ -182,15 +182,15 @@ TEST(RuntimeParams, CommandLineErrorsNameTheField) {
   EXPECT_TRUE(parse(t, {"--nope=1", "--help"}).help);
 }
 
-TEST(RuntimeParams, FlagsAreKebabCaseAndConfigKeysSnakeCase) {
+TEST(Params, FlagsAreKebabCaseAndConfigKeysSnakeCase) {
   struct {
     double max_range = 10.0;
     std::string scan_in = "LIDAR_FRONT";
   } c;
-  rt::ParamTable t;
+  pio::ParamTable t;
   t.add("max_range", "longest range [m]", &c.max_range, 0.1, 100.0);
   t.add_channel("scan-in", "scan channel", &c.scan_in);  // a kebab-case name is stored snake_case
-  EXPECT_EQ(rt::flag_name("max_range"), "--max-range");
+  EXPECT_EQ(pio::flag_name("max_range"), "--max-range");
   ASSERT_NE(t.find("scan_in"), nullptr);
   EXPECT_EQ(t.find("scan_in"), t.find("scan-in"));
   EXPECT_EQ(parse(t, {"--max-range=20", "--scan-in", "A"}).error, "");
@@ -210,9 +210,9 @@ TEST(RuntimeParams, FlagsAreKebabCaseAndConfigKeysSnakeCase) {
   EXPECT_THROW(t.add("max-range", "again", &c.max_range, 0.1, 100.0), std::invalid_argument);
 }
 
-TEST(RuntimeParams, QuotedValuesKnowFiveEscapesAndRejectOthers) {
+TEST(Params, QuotedValuesKnowFiveEscapesAndRejectOthers) {
   Cfg c;
-  rt::ParamTable t;
+  pio::ParamTable t;
   bind(t, c);
   EXPECT_EQ(t.load_text("frame = \"a\\tb\\nc\\rd\\\"e\\\\f\"\n", "x.conf"), "");
   EXPECT_EQ(c.frame, "a\tb\nc\rd\"e\\f");
@@ -233,9 +233,9 @@ TEST(RuntimeParams, QuotedValuesKnowFiveEscapesAndRejectOthers) {
             "y.conf:1: parameter 'max-range' = 0 is outside [0.1, 100]");
 }
 
-TEST(RuntimeParams, RangesAreInclusive) {
+TEST(Params, RangesAreInclusive) {
   Cfg c;
-  rt::ParamTable t;
+  pio::ParamTable t;
   bind(t, c);
   EXPECT_EQ(t.set("ratio", "0", "x"), "");
   EXPECT_EQ(t.set("ratio", "1", "x"), "");
@@ -254,9 +254,9 @@ TEST(RuntimeParams, RangesAreInclusive) {
             "x: parameter 'seed' = -1 is outside [0, 9223372036854775807]");
 }
 
-TEST(RuntimeParams, TableMisuseThrows) {
+TEST(Params, TableMisuseThrows) {
   Cfg c;
-  rt::ParamTable t;
+  pio::ParamTable t;
   bind(t, c);
   EXPECT_THROW(t.add("ratio", "again", &c.ratio, 0.0, 1.0), std::invalid_argument);
   double out_of_range = 3.0;
@@ -266,33 +266,13 @@ TEST(RuntimeParams, TableMisuseThrows) {
   EXPECT_THROW(t.add_channel("ch", "x", &bad_channel), std::invalid_argument);
 }
 
-TEST(RuntimeParams, HelpListsEveryParameterIncludingBuiltIns) {
-  Cfg c;
-  rt::ParamTable t;
-  bind(t, c);
-  rt::Daemon daemon("helpdaemon", t);
-  const std::string help = t.help();
-  ASSERT_GE(t.entries().size(), 13u);
-  for (const rt::ParamEntry& e : t.entries()) {
-    EXPECT_NE(help.find(rt::flag_name(e.name) + "=<"), std::string::npos) << e.name;
-    EXPECT_NE(help.find("(config file: " + e.name + ")"), std::string::npos) << e.name;
-    EXPECT_NE(help.find(e.doc), std::string::npos) << e.name;
-    EXPECT_NE(help.find("default: " + e.default_text), std::string::npos) << e.name;
-  }
-  for (const char* builtin : {"lcm_url", "status_channel", "status_period", "replay_in",
-                              "replay_out", "replay_passthrough", "alloc_warmup", "queue_capacity"})
-    EXPECT_NE(t.find(builtin), nullptr) << builtin;
-  EXPECT_NE(help.find("range [0, 1]"), std::string::npos);
-  EXPECT_NE(help.find("range [0.01, 3600]"), std::string::npos);  // status_period
-}
-
-TEST(RuntimeParams, ConfigTextRoundTripsRandomValues) {
+TEST(Params, ConfigTextRoundTripsRandomValues) {
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const std::string alphabet = "ab #\"\\=x\n\r\tn";  // line breaks and tabs are escaped in quotes
   for (int trial = 0; trial < 200; ++trial) {
     Cfg a;
-    rt::ParamTable ta;
+    pio::ParamTable ta;
     bind(ta, a);
     a.ratio = unit(rng);
     a.beams = 1 + static_cast<int>(rng() % 10000);
@@ -302,7 +282,7 @@ TEST(RuntimeParams, ConfigTextRoundTripsRandomValues) {
     for (std::size_t k = rng() % 6; k > 0; --k) a.frame += alphabet[rng() % alphabet.size()];
     Cfg b;
     b.frame = "other";
-    rt::ParamTable tb;
+    pio::ParamTable tb;
     bind(tb, b);
     ASSERT_EQ(tb.load_text(ta.config_text(), "roundtrip"), "") << ta.config_text();
     EXPECT_EQ(b.ratio, a.ratio);  // shortest round-trip formatting is exact
@@ -312,4 +292,125 @@ TEST(RuntimeParams, ConfigTextRoundTripsRandomValues) {
     EXPECT_EQ(b.frame, a.frame) << ta.config_text();
     EXPECT_EQ(tb.effective_line(), ta.effective_line());
   }
+}
+
+namespace {
+enum class Method { kPoint, kPlane };
+struct ToolCfg {
+  std::string target, source, out = "out.txt";
+  Method method = Method::kPoint;
+  std::size_t points = 1000;
+  double alphas[4] = {0.1, 0.2, 0.3, 0.4};
+  std::string status_out;  // optional channel: off
+};
+void bind(pio::ParamTable& t, ToolCfg& c) {
+  t.add_positional("target", "target cloud", &c.target);
+  t.add_positional("source", "source cloud", &c.source);
+  t.add_positional("out", "output file", &c.out, false);
+  t.add_choice("method", "point or plane", &c.method,
+               {{"point", Method::kPoint}, {"plane", Method::kPlane}});
+  t.add("points", "point budget", &c.points, std::size_t{1}, std::size_t{1} << 40);
+  t.add_list("alphas", "noise", c.alphas, 4, 0.0, 1.0);
+  t.add_optional_channel("status_out", "status channel or \"\"", &c.status_out);
+}
+}  // namespace
+
+TEST(Params, PositionalArgumentsFillInOrderAndRequiredOnesMustBeGiven) {
+  ToolCfg c;
+  pio::ParamTable t;
+  bind(t, c);
+  EXPECT_EQ(t.positional_usage(), "<target> <source> [<out>]");
+  auto cl = parse(t, {"a.pcd", "--points", "7", "b.pcd"});
+  ASSERT_EQ(cl.error, "");
+  EXPECT_EQ(c.target, "a.pcd");
+  EXPECT_EQ(c.source, "b.pcd");
+  EXPECT_EQ(c.out, "out.txt");  // optional, not given: its default
+  EXPECT_EQ(c.points, 7u);
+  // The flag spelling sets a positional too; a fourth bare argument has no place.
+  ToolCfg d;
+  pio::ParamTable td;
+  bind(td, d);
+  EXPECT_EQ(parse(td, {"--target=x", "y"}).error, "command line: missing <source> (see --help)");
+  EXPECT_EQ(d.target, "y");  // the first bare argument fills the first positional
+  ToolCfg e;
+  pio::ParamTable te;
+  bind(te, e);
+  EXPECT_EQ(parse(te, {"a", "b", "c", "d"}).error,
+            "command line: unexpected argument 'd' (parameters are --key=value; every positional "
+            "argument is already given)");
+  ToolCfg f;
+  pio::ParamTable tf;
+  bind(tf, f);
+  EXPECT_EQ(parse(tf, {"--points=3"}).error, "command line: missing <target> (see --help)");
+  EXPECT_TRUE(parse(tf, {"--help"}).help);  // --help never fails for a missing positional
+  const std::string help = tf.help();
+  EXPECT_NE(help.find("<target>, --target=<string>"), std::string::npos) << help;
+  EXPECT_NE(help.find("(required)"), std::string::npos) << help;
+}
+
+TEST(Params, ChoicesListsSizesAndOptionalChannelsAreChecked) {
+  ToolCfg c;
+  pio::ParamTable t;
+  bind(t, c);
+  EXPECT_EQ(t.find("method")->default_text, "point");
+  EXPECT_EQ(t.find("alphas")->default_text, "0.1,0.2,0.3,0.4");
+  EXPECT_EQ(t.find("status_out")->default_text, "\"\"");
+  ASSERT_EQ(parse(t, {"a", "b", "--method", "plane", "--alphas=0,+0.5, 1,0.25",
+                      "--status-out=SEXTANT_STATUS", "--points=1099511627776"})
+                .error,
+            "");
+  EXPECT_EQ(c.method, Method::kPlane);
+  EXPECT_EQ(c.alphas[0], 0.0);
+  EXPECT_EQ(c.alphas[1], 0.5);
+  EXPECT_EQ(c.alphas[2], 1.0);
+  EXPECT_EQ(c.alphas[3], 0.25);
+  EXPECT_EQ(c.status_out, "SEXTANT_STATUS");
+  EXPECT_EQ(c.points, std::size_t{1} << 40);
+  EXPECT_EQ(t.value_text("method"), "plane");
+  EXPECT_EQ(t.value_text("alphas"), "0,0.5,1,0.25");
+  // Errors name the flag as typed and what it accepts; a bad list changes no value.
+  const std::pair<std::vector<std::string>, std::string> bad[] = {
+      {{"--method=line"}, "command line: --method: value 'line' is not one of point|plane"},
+      {{"--alphas=0.1,0.2,0.3"},
+       "command line: --alphas: value '0.1,0.2,0.3' has 3 numbers, expected 4"},
+      {{"--alphas=0.1,0.2,0.3,2"}, "command line: --alphas = 0.1,0.2,0.3,2: 2 is outside [0, 1]"},
+      {{"--alphas=0.1,,0.3,0.4"},
+       "command line: --alphas: value '0.1,,0.3,0.4' is not 4 comma-separated finite numbers"},
+      {{"--alphas=0.1,nan,0.3,0.4"},
+       "command line: --alphas: value '0.1,nan,0.3,0.4' is not 4 comma-separated finite numbers"},
+      {{"--points=0"}, "command line: --points = 0 is outside [1, 1099511627776]"},
+      {{"--points=-1"}, "command line: --points = -1 is outside [1, 1099511627776]"},
+      {{"--status-out=has space"},
+       "command line: --status-out: value 'has space' is not a channel name (\"\" for off, or "
+       "letters, digits, '_', '-', '/', ':')"},
+  };
+  for (const auto& [args, want] : bad) {
+    std::vector<std::string> full = {"a", "b"};
+    full.insert(full.end(), args.begin(), args.end());
+    EXPECT_EQ(parse(t, full).error, want) << args[0];
+  }
+  EXPECT_EQ(t.value_text("alphas"), "0,0.5,1,0.25");
+  ASSERT_EQ(parse(t, {"a", "b", "--status-out="}).error, "");  // "" turns it off
+  EXPECT_EQ(c.status_out, "");
+  // The config file takes the same forms and round-trips through config_text().
+  ToolCfg d;
+  pio::ParamTable td;
+  bind(td, d);
+  ASSERT_EQ(td.load_text(t.config_text(), "roundtrip"), "") << t.config_text();
+  EXPECT_EQ(td.effective_line(), t.effective_line());
+  EXPECT_EQ(d.method, Method::kPlane);
+}
+
+TEST(Params, NewTypesRefuseBadDefinitions) {
+  pio::ParamTable t;
+  Method m = static_cast<Method>(7);  // none of the listed values
+  EXPECT_THROW(t.add_choice("m", "x", &m, {{"point", Method::kPoint}}), std::invalid_argument);
+  double v[2] = {0.5, 2.0};
+  EXPECT_THROW(t.add_list("v", "x", v, 2, 0.0, 1.0), std::invalid_argument);  // 2 outside
+  EXPECT_THROW(t.add_list("w", "x", v, 0, 0.0, 1.0), std::invalid_argument);
+  std::size_t n = 5;
+  EXPECT_THROW(t.add("n", "x", &n, std::size_t{1}, SIZE_MAX), std::invalid_argument);
+  std::string ch = "bad channel";
+  EXPECT_THROW(t.add_optional_channel("c", "x", &ch), std::invalid_argument);
+  EXPECT_TRUE(t.entries().empty());
 }

@@ -1,4 +1,4 @@
-#include "sextant/runtime/params.hpp"
+#include "sextant/io/params.hpp"
 
 #include <sys/stat.h>
 
@@ -6,13 +6,14 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
 
-namespace sextant::runtime {
+namespace sextant::io {
 namespace {
 
 std::string_view trim(std::string_view s) {
@@ -70,6 +71,7 @@ const char* type_name(ParamType t) {
     case ParamType::kInt:
       return "integer";
     case ParamType::kInt64:
+    case ParamType::kSize:
       return "integer";
     case ParamType::kBool:
       return "bool";
@@ -77,8 +79,42 @@ const char* type_name(ParamType t) {
       return "string";
     case ParamType::kChannel:
       return "channel";
+    case ParamType::kOptionalChannel:
+      return "channel or \"\"";
+    case ParamType::kChoice:
+      return "word";
+    case ParamType::kDoubleList:
+      return "numbers";
   }
   return "?";
+}
+
+bool is_integer(ParamType t) {
+  return t == ParamType::kInt || t == ParamType::kInt64 || t == ParamType::kSize;
+}
+bool has_range(ParamType t) {
+  return t == ParamType::kDouble || is_integer(t) || t == ParamType::kDoubleList;
+}
+
+// "a|b|c"
+std::string choice_list(const ParamEntry& e) {
+  std::string out;
+  for (const std::string& c : e.choices) {
+    if (!out.empty()) out += '|';
+    out += c;
+  }
+  return out;
+}
+
+// "<type>" in --help: the words of a choice, "n,n,n" for a list.
+std::string value_form(const ParamEntry& e) {
+  if (e.type == ParamType::kChoice) return choice_list(e);
+  if (e.type == ParamType::kDoubleList) {
+    std::string out;
+    for (std::size_t i = 0; i < e.count; ++i) out += i == 0 ? "n" : ",n";
+    return out;
+  }
+  return type_name(e.type);
 }
 
 bool valid_channel(std::string_view s) {
@@ -99,7 +135,7 @@ std::optional<bool> parse_bool(std::string_view v) {
 
 std::string range_text(const ParamEntry& e) {
   // Built with append(): GCC 12 raises a false -Wrestrict on chains of "literal" + string.
-  const bool real = e.type == ParamType::kDouble;
+  const bool real = e.type == ParamType::kDouble || e.type == ParamType::kDoubleList;
   std::string out = "[";
   out.append(real ? format_double(e.min) : format_int(e.imin));
   out.append(", ");
@@ -142,6 +178,13 @@ ParamTable& ParamTable::add_entry(ParamEntry entry) {
   if (e.type == ParamType::kChannel) {
     if (!valid_channel(*static_cast<const std::string*>(e.field)))
       err = "default: parameter '" + e.name + "': '" + e.default_text + "' is not a channel name";
+  } else if (e.type == ParamType::kOptionalChannel) {
+    const auto& v = *static_cast<const std::string*>(e.field);
+    if (!v.empty() && !valid_channel(v))
+      err = "default: parameter '" + e.name + "': '" + e.default_text + "' is not a channel name";
+  } else if (e.type == ParamType::kChoice) {
+    if (e.choices.empty() || e.get_choice() < 0)
+      err = "default: parameter '" + e.name + "': the field holds none of " + choice_list(e);
   } else if (e.type != ParamType::kString) {
     err = set(e.name, e.default_text, "default");
   }
@@ -183,6 +226,15 @@ ParamTable& ParamTable::add(std::string name, std::string doc, std::int64_t* fie
   e.imax = max;
   return add_entry(std::move(e));
 }
+ParamTable& ParamTable::add(std::string name, std::string doc, std::size_t* field, std::size_t min,
+                            std::size_t max) {
+  if (max > static_cast<std::size_t>(INT64_MAX))
+    throw std::invalid_argument("parameter '" + name + "': max above INT64_MAX");
+  ParamEntry e = make_entry(std::move(name), std::move(doc), ParamType::kSize, field);
+  e.imin = static_cast<std::int64_t>(min);
+  e.imax = static_cast<std::int64_t>(max);
+  return add_entry(std::move(e));
+}
 ParamTable& ParamTable::add(std::string name, std::string doc, bool* field) {
   return add_entry(make_entry(std::move(name), std::move(doc), ParamType::kBool, field));
 }
@@ -191,6 +243,26 @@ ParamTable& ParamTable::add(std::string name, std::string doc, std::string* fiel
 }
 ParamTable& ParamTable::add_channel(std::string name, std::string doc, std::string* field) {
   return add_entry(make_entry(std::move(name), std::move(doc), ParamType::kChannel, field));
+}
+ParamTable& ParamTable::add_optional_channel(std::string name, std::string doc,
+                                             std::string* field) {
+  return add_entry(make_entry(std::move(name), std::move(doc), ParamType::kOptionalChannel, field));
+}
+ParamTable& ParamTable::add_list(std::string name, std::string doc, double* field,
+                                 std::size_t count, double min, double max) {
+  if (count == 0) throw std::invalid_argument("parameter '" + name + "': a list of 0 numbers");
+  ParamEntry e = make_entry(std::move(name), std::move(doc), ParamType::kDoubleList, field);
+  e.count = count;
+  e.min = min;
+  e.max = max;
+  return add_entry(std::move(e));
+}
+ParamTable& ParamTable::add_positional(std::string name, std::string doc, std::string* field,
+                                       bool required) {
+  ParamEntry e = make_entry(std::move(name), std::move(doc), ParamType::kString, field);
+  e.positional = true;
+  e.required = required;
+  return add_entry(std::move(e));
 }
 
 const ParamEntry* ParamTable::find(std::string_view name) const {
@@ -213,8 +285,7 @@ std::string ParamTable::set(std::string_view name, std::string_view value, std::
       prefix(where) + (shown.empty() ? "parameter '" + e->name + "'" : std::string(shown));
   const std::string vtext(value);
   // from_chars rejects a leading '+', which people do write ("+0.5").
-  const bool numeric =
-      e->type == ParamType::kDouble || e->type == ParamType::kInt || e->type == ParamType::kInt64;
+  const bool numeric = e->type == ParamType::kDouble || is_integer(e->type);
   if (numeric && value.size() > 1 && value.front() == '+' && value[1] != '-')
     value.remove_prefix(1);
   switch (e->type) {
@@ -228,6 +299,41 @@ std::string ParamTable::set(std::string_view name, std::string_view value, std::
       *static_cast<double*>(e->field) = v;
       return {};
     }
+    case ParamType::kDoubleList: {
+      // All numbers are checked before any is stored: a bad list leaves the field as it was.
+      std::vector<double> got;
+      std::string_view rest = value;
+      while (true) {
+        const auto comma = rest.find(',');
+        std::string_view item = trim(rest.substr(0, comma));
+        if (item.size() > 1 && item.front() == '+' && item[1] != '-') item.remove_prefix(1);
+        double v = 0.0;
+        const auto r = std::from_chars(item.data(), item.data() + item.size(), v);
+        if (item.empty() || r.ec != std::errc() || r.ptr != item.data() + item.size() ||
+            !std::isfinite(v))
+          return head + ": value '" + vtext + "' is not " + std::to_string(e->count) +
+                 " comma-separated finite numbers";
+        if (v < e->min || v > e->max)
+          return head + " = " + vtext + ": " + std::string(item) + " is outside " + range_text(*e);
+        got.push_back(v);
+        if (comma == std::string_view::npos) break;
+        rest = rest.substr(comma + 1);
+      }
+      if (got.size() != e->count)
+        return head + ": value '" + vtext + "' has " + std::to_string(got.size()) +
+               " numbers, expected " + std::to_string(e->count);
+      std::copy(got.begin(), got.end(), static_cast<double*>(e->field));
+      return {};
+    }
+    case ParamType::kChoice: {
+      for (std::size_t i = 0; i < e->choices.size(); ++i)
+        if (e->choices[i] == value) {
+          e->set_choice(static_cast<int>(i));
+          return {};
+        }
+      return head + ": value '" + vtext + "' is not one of " + choice_list(*e);
+    }
+    case ParamType::kSize:
     case ParamType::kInt:
     case ParamType::kInt64: {
       std::int64_t v = 0;
@@ -239,6 +345,8 @@ std::string ParamTable::set(std::string_view name, std::string_view value, std::
         return head + " = " + vtext + " is outside " + range_text(*e);
       if (e->type == ParamType::kInt)
         *static_cast<int*>(e->field) = static_cast<int>(v);
+      else if (e->type == ParamType::kSize)
+        *static_cast<std::size_t*>(e->field) = static_cast<std::size_t>(v);
       else
         *static_cast<std::int64_t*>(e->field) = v;
       return {};
@@ -261,9 +369,11 @@ std::string ParamTable::set(std::string_view name, std::string_view value, std::
       *static_cast<std::string*>(e->field) = vtext;
       return {};
     case ParamType::kChannel:
-      if (!valid_channel(value))
-        return head + ": value '" + vtext +
-               "' is not a channel name (non-empty; letters, digits, '_', '-', '/', ':')";
+    case ParamType::kOptionalChannel:
+      if (!(e->type == ParamType::kOptionalChannel && value.empty()) && !valid_channel(value))
+        return head + ": value '" + vtext + "' is not a channel name (" +
+               (e->type == ParamType::kOptionalChannel ? "\"\" for off, or " : "non-empty; ") +
+               "letters, digits, '_', '-', '/', ':')";
       *static_cast<std::string*>(e->field) = vtext;
       return {};
   }
@@ -280,11 +390,27 @@ std::string ParamTable::value_text(std::string_view name) const {
       return format_int(*static_cast<const int*>(e->field));
     case ParamType::kInt64:
       return format_int(*static_cast<const std::int64_t*>(e->field));
+    case ParamType::kSize:
+      return format_int(*static_cast<const std::size_t*>(e->field));
     case ParamType::kBool:
       return *static_cast<const bool*>(e->field) ? "true" : "false";
     case ParamType::kString:
     case ParamType::kChannel:
+    case ParamType::kOptionalChannel:
       return format_string(*static_cast<const std::string*>(e->field));
+    case ParamType::kChoice: {
+      const int i = e->get_choice();
+      return i < 0 ? std::string("?") : e->choices[static_cast<std::size_t>(i)];
+    }
+    case ParamType::kDoubleList: {
+      std::string out;
+      const auto* v = static_cast<const double*>(e->field);
+      for (std::size_t i = 0; i < e->count; ++i) {
+        if (i > 0) out += ',';
+        out += format_double(v[i]);
+      }
+      return out;
+    }
   }
   return {};
 }
@@ -377,11 +503,23 @@ std::string ParamTable::load_file(const std::string& path) {
 std::string ParamTable::help() const {
   std::string out;
   for (const ParamEntry& e : entries_) {
-    out += "  " + flag_name(e.name) + "=<" + type_name(e.type) + ">   (config file: " + e.name +
-           ")\n      " + e.doc + "\n      default: " + e.default_text;
-    if (e.type == ParamType::kDouble || e.type == ParamType::kInt || e.type == ParamType::kInt64)
-      out += ", range " + range_text(e);
+    out += "  ";
+    if (e.positional) out += "<" + e.name + ">, ";
+    out += flag_name(e.name) + "=<" + value_form(e) + ">   (config file: " + e.name + ")\n      " +
+           e.doc + "\n      default: " + e.default_text;
+    if (has_range(e.type)) out += ", range " + range_text(e);
+    if (e.positional && e.required) out += " (required)";
     out += "\n";
+  }
+  return out;
+}
+
+std::string ParamTable::positional_usage() const {
+  std::string out;
+  for (const ParamEntry& e : entries_) {
+    if (!e.positional) continue;
+    if (!out.empty()) out += ' ';
+    out += e.required ? "<" + e.name + ">" : "[<" + e.name + ">]";
   }
   return out;
 }
@@ -389,9 +527,8 @@ std::string ParamTable::help() const {
 std::string ParamTable::config_text() const {
   std::string out;
   for (const ParamEntry& e : entries_) {
-    out += "# " + e.doc + " (" + type_name(e.type) + ", default " + e.default_text;
-    if (e.type == ParamType::kDouble || e.type == ParamType::kInt || e.type == ParamType::kInt64)
-      out += ", range " + range_text(e);
+    out += "# " + e.doc + " (" + value_form(e) + ", default " + e.default_text;
+    if (has_range(e.type)) out += ", range " + range_text(e);
     out += ")\n" + e.name + " = " + value_text(e.name) + "\n";
   }
   return out;
@@ -432,6 +569,10 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
     if (!cl.error.empty()) return cl;
   }
   // Pass 2: overrides, in order (a later one wins).
+  std::vector<const ParamEntry*> positionals;
+  for (const ParamEntry& e : table.entries())
+    if (e.positional) positionals.push_back(&e);
+  std::size_t next_positional = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--print-config" || a == "--help" || a == "-h" || a.substr(0, 9) == "--config=")
@@ -441,8 +582,16 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
       continue;
     }
     if (a.size() < 3 || a.substr(0, 2) != "--") {
-      cl.error =
-          where + ": unexpected argument '" + std::string(a) + "' (parameters are --key=value)";
+      // A bare argument fills the next positional entry (a lone "-", stdin, is one too).
+      if (next_positional < positionals.size()) {
+        const ParamEntry* p = positionals[next_positional++];
+        cl.error = table.set(p->name, a, where, "<" + p->name + ">");
+        if (!cl.error.empty()) return cl;
+        continue;
+      }
+      cl.error = where + ": unexpected argument '" + std::string(a) +
+                 "' (parameters are --key=value" +
+                 (positionals.empty() ? ")" : "; every positional argument is already given)");
       return cl;
     }
     std::string_view typed = a.substr(2);
@@ -480,7 +629,37 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
     cl.error = table.set(key, value, where, shown);
     if (!cl.error.empty()) return cl;
   }
+  for (const ParamEntry* p : positionals)
+    if (p->required && static_cast<const std::string*>(p->field)->empty()) {
+      cl.error = where + ": missing <" + p->name + "> (see --help)";
+      return cl;
+    }
   return cl;
 }
 
-}  // namespace sextant::runtime
+void parse_command_line_or_exit(ParamTable& table, int argc, const char* const* argv,
+                                std::string_view program, std::string_view about) {
+  const CommandLine cl = parse_command_line(table, argc, argv);
+  if (cl.help) {
+    std::string out = "usage: " + std::string(program) + " [options]";
+    if (const std::string pos = table.positional_usage(); !pos.empty()) out += " " + pos;
+    out += "\n\n" + std::string(about) +
+           "\n\noptions (--key=value or --key value; --config FILE, "
+           "--print-config, --help):\n" +
+           table.help();
+    std::fwrite(out.data(), 1, out.size(), stdout);
+    std::exit(0);
+  }
+  if (!cl.error.empty()) {
+    std::fprintf(stderr, "%.*s: %s\n", static_cast<int>(program.size()), program.data(),
+                 cl.error.c_str());
+    std::exit(2);
+  }
+  if (cl.print_config) {
+    const std::string text = table.config_text();
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::exit(0);
+  }
+}
+
+}  // namespace sextant::io
