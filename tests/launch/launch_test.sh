@@ -198,7 +198,7 @@ errors)
   printf '[mapper]\nargs = --scan_in "A B\n' > quote.conf
   expect_error 2 "sextant-launch: quote.conf:2: args: unterminated quote" quote.conf
   expect_error 2 "sextant-launch: nofile.conf: cannot open the stack file" nofile.conf
-  expect_error 2 "sextant-launch: unknown option '--bogus' (see --help)" --bogus unknown.conf
+  expect_error 2 "sextant-launch: command line: unknown option '--bogus' (see --help)" --bogus unknown.conf
   # A daemon that exits at start (a parameter its table does not have): given up after three
   # tries, naming the stack file and its section's line; the rest of the stack is stopped.
   printf 'lcm-url = memq://\n[localizer]\n\n[mapper]\nconfig = mapper.conf\nargs = --no_such_parameter 1\n' > start.conf
@@ -224,7 +224,7 @@ errors)
     fail "example: mapper args"
   [ "$(wc -l < "$log")" -eq 4 ] || fail "example: expected the URL and three commands"
   timeout 10 "$launch" --help > "$log" 2>&1 || fail "--help exit code"
-  grep -q "^usage: sextant-launch \[options\] STACK.conf" "$log" || fail "--help text"
+  grep -q "^usage: sextant-launch \[options\] <stack>" "$log" || fail "--help text"
   ;;
 orphans)
   printf 'lcm-url = memq://\n[mapper]\n[localizer]\n' > stack.conf

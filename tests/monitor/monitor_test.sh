@@ -149,8 +149,10 @@ once)
   grep -qF "sextant-monitor: --lcm-url 'bogus://x': cannot create LCM" monitor.bad || fail "bad URL message"
   timeout 10 "$monitor" --help > monitor.help 2>&1 || fail "--help exit code"
   grep -q "^usage: sextant-monitor \[options\]" monitor.help || fail "--help text"
-  grep -qE -- "--stale-after S +seconds without a report before a daemon is stale \(default 2.5\)" \
-    monitor.help || fail "--help: --stale-after default"
+  grep -qE -- "^  --stale-after=<number> +\(config file: stale_after\)" monitor.help ||
+    fail "--help: --stale-after"
+  grep -A2 -- "--stale-after=<number>" monitor.help | grep -qF "default: 2.5, range [0.01, 86400]" ||
+    fail "--help: --stale-after default"
   stop_stack
   ;;
 tmux)

@@ -6,5 +6,5 @@ sextant_target_warnings(sextant_launch_lib)
 add_library(sextant::launch ALIAS sextant_launch_lib)
 
 add_executable(sextant-launch src/launch_main.cpp)
-target_link_libraries(sextant-launch PRIVATE sextant::launch)
+target_link_libraries(sextant-launch PRIVATE sextant::launch sextant::io_params)
 sextant_target_warnings(sextant-launch)

@@ -7,5 +7,5 @@ sextant_target_warnings(sextant_monitor_lib)
 add_library(sextant::monitor ALIAS sextant_monitor_lib)
 
 add_executable(sextant-monitor src/monitor_main.cpp)
-target_link_libraries(sextant-monitor PRIVATE sextant::monitor PkgConfig::LCM)
+target_link_libraries(sextant-monitor PRIVATE sextant::monitor sextant::io_params PkgConfig::LCM)
 sextant_target_warnings(sextant-monitor)

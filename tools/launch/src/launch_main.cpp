@@ -28,6 +28,7 @@
 #include <string_view>
 #include <vector>
 
+#include "sextant/io/params.hpp"
 #include "sextant/launch/stack_file.hpp"
 
 namespace {
@@ -45,123 +46,41 @@ struct Options {
   bool check = false;
 };
 
-std::string format_number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
+// The one parameter table: parsing, --help, --print-config and --config FILE.
+void add_params(sextant::io::ParamTable& p, Options& o) {
+  p.add_positional("stack", "the stack file (which daemons, their configs and args, the LCM URL)",
+                   &o.stack);
+  p.add("bin_dir", "look for sextant-<daemon> in this folder first", &o.bin_dir);
+  p.add("lcm_url", "LCM URL of every daemon (overrides the stack file's lcm-url)", &o.lcm_url);
+  p.add("backoff_initial", "first restart delay [s]; doubles per consecutive quick crash",
+        &o.backoff_initial, 0.0, 3600.0);
+  p.add("backoff_max", "longest restart delay [s]", &o.backoff_max, 0.0, 86400.0);
+  p.add("start_grace", "a crash within this many seconds of its start is a start failure [s]",
+        &o.start_grace, 0.0, 3600.0);
+  p.add("max_start_failures", "start failures in a row before giving up", &o.max_start_failures, 1,
+        1000000);
+  p.add("stop_timeout", "seconds between the forwarded signal and SIGKILL [s]", &o.stop_timeout,
+        0.0, 3600.0);
+  p.add("check", "read the stack file, resolve the executables, print the commands, exit",
+        &o.check);
 }
 
-// One row per option: the option table drives parsing and --help (defaults read from the fields).
-struct Flag {
-  const char* name;
-  const char* arg;  // "" for a switch
-  const char* doc;
-  std::string* text = nullptr;
-  double* number = nullptr;
-  int* integer = nullptr;
-  bool* on = nullptr;
-  double min = 0.0;
-};
-
-std::vector<Flag> flags(Options& o) {
-  return {
-      {"--bin-dir", "DIR", "look for sextant-<daemon> in DIR first", &o.bin_dir},
-      {"--lcm-url", "URL", "LCM URL of every daemon (overrides the stack file's lcm-url)",
-       &o.lcm_url},
-      {"--backoff-initial", "S", "first restart delay, seconds", nullptr, &o.backoff_initial},
-      {"--backoff-max", "S", "longest restart delay, seconds", nullptr, &o.backoff_max},
-      {"--start-grace", "S", "a crash within S seconds of its start is a start failure", nullptr,
-       &o.start_grace},
-      {"--max-start-failures", "N", "start failures in a row before giving up", nullptr, nullptr,
-       &o.max_start_failures, nullptr, 1.0},
-      {"--stop-timeout", "S", "seconds between the forwarded signal and SIGKILL", nullptr,
-       &o.stop_timeout},
-      {"--check", "", "read the stack file, resolve the executables, print the commands, exit",
-       nullptr, nullptr, nullptr, &o.check},
-  };
-}
-
-std::string usage() {
-  Options defaults;
-  std::string u =
-      "usage: sextant-launch [options] STACK.conf\n"
-      "  Starts the daemons listed in STACK.conf (each with --config FILE and its args, all on\n"
-      "  the stack's LCM URL via $LCM_DEFAULT_URL), restarts one that crashes (non-zero exit or\n"
-      "  signal) after --backoff-initial, doubling per crash within --start-grace (a daemon that\n"
-      "  exits 0 is not restarted), gives up on one that fails within the start grace\n"
-      "  --max-start-failures times in a row and then stops the stack, forwards SIGINT/SIGTERM\n"
-      "  to every daemon and exits when all have stopped. One line per start, exit and restart\n"
-      "  on stderr.\noptions:\n";
-  for (const auto& f : flags(defaults)) {
-    std::string head = std::string("  ") + f.name + (*f.arg ? " " : "") + f.arg;
-    head.resize(std::max<std::size_t>(head.size() + 1, 27), ' ');
-    std::string def;
-    if (f.number) def = " (default " + format_number(*f.number) + ")";
-    if (f.integer) def = " (default " + std::to_string(*f.integer) + ")";
-    u += head + f.doc + def + "\n";
-  }
-  u += "  --help                   this text\n"
-       "Exit status: 0 every daemon stopped with status 0 (or by the forwarded signal); 1 a\n"
-       "  daemon was given up, killed at the stop timeout or exited non-zero while stopping;\n"
-       "  2 bad command line or stack file (the message names file:line).\n";
-  return u;
-}
+constexpr const char* kAbout =
+    "Starts the daemons listed in the stack file (each with --config FILE and its args, all on\n"
+    "the stack's LCM URL via $LCM_DEFAULT_URL), restarts one that crashes (non-zero exit or\n"
+    "signal) after --backoff-initial, doubling per crash within --start-grace (a daemon that\n"
+    "exits 0 is not restarted), gives up on one that fails within the start grace\n"
+    "--max-start-failures times in a row and then stops the stack, forwards SIGINT/SIGTERM\n"
+    "to every daemon and exits when all have stopped. One line per start, exit and restart\n"
+    "on stderr.\n"
+    "Exit status: 0 every daemon stopped with status 0 (or by the forwarded signal); 1 a\n"
+    "daemon was given up, killed at the stop timeout or exited non-zero while stopping;\n"
+    "2 bad command line or stack file (the message names file:line).";
 
 double now_s() {
   timespec t{};
   clock_gettime(CLOCK_MONOTONIC, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-bool parse_number(std::string_view sv, double& v, double min) {
-  auto [p, ec] = std::from_chars(sv.data(), sv.data() + sv.size(), v);
-  return ec == std::errc() && p == sv.data() + sv.size() && std::isfinite(v) && v >= min;
-}
-
-// "" on success, else the message. Options take their value as the next word or after '='.
-std::string parse_options(int argc, char** argv, Options& o) {
-  const auto table = flags(o);
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::fputs(usage().c_str(), stdout);
-      std::exit(0);
-    }
-    if (a.size() < 2 || a[0] != '-') {
-      if (!o.stack.empty()) return "one stack file expected, got '" + o.stack + "' and '" + a + "'";
-      o.stack = a;
-      continue;
-    }
-    std::optional<std::string> value;
-    if (const auto eq = a.find('='); eq != std::string::npos) {
-      value = a.substr(eq + 1);
-      a.resize(eq);
-    }
-    const auto f =
-        std::find_if(table.begin(), table.end(), [&](const Flag& t) { return a == t.name; });
-    if (f == table.end()) return "unknown option '" + a + "' (see --help)";
-    if (f->on) {
-      if (value) return a + ": takes no value";
-      *f->on = true;
-      continue;
-    }
-    if (!value) {
-      if (i + 1 >= argc) return a + ": missing value";
-      value = argv[++i];
-    }
-    if (f->text) {
-      *f->text = *value;
-      continue;
-    }
-    double v = 0.0;
-    if (!parse_number(*value, v, f->min) || (f->integer && (v != std::floor(v) || v > 1e6)))
-      return a + ": expects " + (f->integer ? "an integer" : "a number") +
-             " >= " + format_number(f->min) + ", got '" + *value + "'";
-    if (f->number) *f->number = v;
-    if (f->integer) *f->integer = static_cast<int>(v);
-  }
-  if (o.stack.empty()) return "missing STACK.conf (see --help)";
-  return "";
 }
 
 enum class State { kRunning, kWaiting, kDone, kGivenUp };
@@ -389,10 +308,9 @@ class Launcher {
 
 int main(int argc, char** argv) {
   Options opt;
-  if (const auto err = parse_options(argc, argv, opt); !err.empty()) {
-    std::fprintf(stderr, "sextant-launch: %s\n", err.c_str());
-    return 2;
-  }
+  sextant::io::ParamTable params;
+  add_params(params, opt);
+  sextant::io::parse_command_line_or_exit(params, argc, argv, "sextant-launch", kAbout);
   StackFile stack;
   if (const auto err = read_stack_file(opt.stack, stack)) {
     std::fprintf(stderr, "sextant-launch: %s\n", err->c_str());

@@ -19,6 +19,7 @@
 #include <string>
 #include <string_view>
 
+#include "sextant/io/params.hpp"
 #include "sextant/monitor/status_board.hpp"
 
 namespace {
@@ -51,62 +52,29 @@ double cpu_seconds_of(int pid) {
   return static_cast<double>(ut + st) / static_cast<double>(::sysconf(_SC_CLK_TCK));
 }
 
-std::string format_number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
+// The one parameter table: parsing, --help, --print-config and --config FILE.
+void add_params(sextant::io::ParamTable& p, Options& o) {
+  // A plain string, not a channel entry: LCM matches it as a regular expression ("SEXTANT_.*").
+  p.add("channel", "status channel (LCM matches it as a regular expression)", &o.channel);
+  p.add("lcm_url", "LCM provider (\"\" = $LCM_DEFAULT_URL, else LCM's udpm default)", &o.lcm_url);
+  p.add("once", "listen for --window seconds, print once, exit", &o.once);
+  p.add("json", "JSON instead of the table (without --once: one object per line every --period)",
+        &o.json);
+  p.add("report", "with --once: one block per daemon (every channel, latency, CPU)", &o.report);
+  p.add("window", "listening time of --once [s]", &o.window, 0.01, 86400.0);
+  p.add("period", "redraw period [s]", &o.period, 0.01, 86400.0);
+  p.add("stale_after", "seconds without a report before a daemon is stale [s]", &o.stale_after,
+        0.01, 86400.0);
 }
 
-// One row per option: the table drives parsing and --help (defaults read from the fields).
-struct Flag {
-  const char* name;
-  const char* arg;  // "" for a switch
-  const char* doc;
-  std::string* text = nullptr;
-  double* seconds = nullptr;  // > 0
-  bool* on = nullptr;
-};
-
-std::vector<Flag> flags(Options& o) {
-  return {
-      {"--channel", "NAME", "status channel (LCM matches it as a regular expression)", &o.channel},
-      {"--lcm-url", "URL", "LCM provider (\"\" = $LCM_DEFAULT_URL, else LCM's udpm default)",
-       &o.lcm_url},
-      {"--once", "", "listen for --window seconds, print once, exit", nullptr, nullptr, &o.once},
-      {"--json", "",
-       "JSON instead of the table (without --once: one object per line every --period)", nullptr,
-       nullptr, &o.json},
-      {"--report", "", "with --once: one block per daemon (every channel, latency, CPU)", nullptr,
-       nullptr, &o.report},
-      {"--window", "S", "listening time of --once, seconds", nullptr, &o.window},
-      {"--period", "S", "redraw period, seconds", nullptr, &o.period},
-      {"--stale-after", "S", "seconds without a report before a daemon is stale", nullptr,
-       &o.stale_after},
-  };
-}
-
-std::string usage() {
-  Options defaults;
-  std::string u =
-      "usage: sextant-monitor [options]\n"
-      "  Shows the daemon_status_t reports on the status channel: one row per daemon with its\n"
-      "  state, uptime, latency p50/p99 (handler, ms), input drops, steady-state allocations,\n"
-      "  restarts seen (new pid or uptime going back), last error and input rates (msg/s from\n"
-      "  two consecutive reports). A daemon with no report for --stale-after seconds is 'stale'.\n"
-      "  On a terminal the table is redrawn in place (q or Ctrl-C quits).\noptions:\n";
-  for (const auto& f : flags(defaults)) {
-    std::string head = std::string("  ") + f.name + (*f.arg ? " " : "") + f.arg;
-    head.resize(std::max<std::size_t>(head.size() + 1, 20), ' ');
-    std::string def;
-    if (f.text && !f.text->empty()) def = " (default " + *f.text + ")";
-    if (f.seconds) def = " (default " + format_number(*f.seconds) + ")";
-    u += head + f.doc + def + "\n";
-  }
-  u += "  --help            this text\n"
-       "Exit status: 0 (--once: at least one daemon reported), 1 --once heard no daemon,\n"
-       "  2 bad command line or LCM URL.\n";
-  return u;
-}
+constexpr const char* kAbout =
+    "Shows the daemon_status_t reports on the status channel: one row per daemon with its\n"
+    "state, uptime, latency p50/p99 (handler, ms), input drops, steady-state allocations,\n"
+    "restarts seen (new pid or uptime going back), last error and input rates (msg/s from\n"
+    "two consecutive reports). A daemon with no report for --stale-after seconds is 'stale'.\n"
+    "On a terminal the table is redrawn in place (q or Ctrl-C quits).\n"
+    "Exit status: 0 (--once: at least one daemon reported), 1 --once heard no daemon,\n"
+    "2 bad command line or LCM URL.";
 
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
@@ -115,46 +83,6 @@ double now_s() {
   timespec t{};
   clock_gettime(CLOCK_MONOTONIC, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-// "" on success, else the message. Options take their value as the next word or after '='.
-std::string parse_options(int argc, char** argv, Options& o) {
-  const auto table = flags(o);
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::fputs(usage().c_str(), stdout);
-      std::exit(0);
-    }
-    std::optional<std::string> value;
-    if (const auto eq = a.find('='); eq != std::string::npos && a.rfind("--", 0) == 0) {
-      value = a.substr(eq + 1);
-      a.resize(eq);
-    }
-    const auto f =
-        std::find_if(table.begin(), table.end(), [&](const Flag& t) { return a == t.name; });
-    if (f == table.end()) return "unknown argument '" + a + "' (see --help)";
-    if (f->on) {
-      if (value) return a + ": takes no value";
-      *f->on = true;
-      continue;
-    }
-    if (!value) {
-      if (i + 1 >= argc) return a + ": missing value";
-      value = argv[++i];
-    }
-    if (f->text) {
-      *f->text = *value;
-      continue;
-    }
-    double d = 0.0;
-    auto [p, ec] = std::from_chars(value->data(), value->data() + value->size(), d);
-    if (ec != std::errc() || p != value->data() + value->size() || !std::isfinite(d) || d <= 0.0)
-      return a + ": expects a number of seconds > 0, got '" + *value + "'";
-    *f->seconds = d;
-  }
-  if (o.channel.empty()) return "--channel: empty name";
-  return "";
 }
 
 // Raw keys and the alternate screen while a terminal view runs; restored by the destructor.
@@ -217,8 +145,11 @@ void on_status(const lcm_recv_buf_t* rbuf, const char* /*channel*/, void* board)
 
 int main(int argc, char** argv) {
   Options opt;
-  if (const auto err = parse_options(argc, argv, opt); !err.empty()) {
-    std::fprintf(stderr, "sextant-monitor: %s\n", err.c_str());
+  sextant::io::ParamTable params;
+  add_params(params, opt);
+  sextant::io::parse_command_line_or_exit(params, argc, argv, "sextant-monitor", kAbout);
+  if (opt.channel.empty()) {
+    std::fprintf(stderr, "sextant-monitor: command line: --channel: empty name\n");
     return 2;
   }
   lcm::LCM lcm(opt.lcm_url);
