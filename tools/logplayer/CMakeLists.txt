@@ -23,7 +23,7 @@ target_link_libraries(sextant-log-convert PRIVATE sextant::logplayer)
 sextant_target_warnings(sextant-log-convert)
 
 add_executable(sextant-replay-timing src/replay_timing_main.cpp)
-target_link_libraries(sextant-replay-timing PRIVATE sextant::logplayer)
+target_link_libraries(sextant-replay-timing PRIVATE sextant::logplayer sextant::io_params)
 sextant_target_warnings(sextant-replay-timing)
 
 add_executable(sextant-lcmlog-diff src/lcmlog_diff_main.cpp)

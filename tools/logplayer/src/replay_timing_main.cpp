@@ -8,6 +8,7 @@
 #include <atomic>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <lcm/lcm-cpp.hpp>
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "sextant/io/params.hpp"
 #include "sextant/logplayer/replay_clock.hpp"
 
 namespace {
@@ -52,66 +54,32 @@ double pct(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
 }
 
-bool number(const char* s, double& v) {
-  std::string_view t(s);
-  auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-  return ec == std::errc() && p == t.data() + t.size() && std::isfinite(v) && v >= 0;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string url, channel = ".*";
-  double speed = 1.0, idle_s = 3.0, max_s = 0.0, count = 0;
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    auto need = [&]() -> const char* {
-      if (i + 1 >= argc) {
-        std::cerr << "sextant-replay-timing: " << a << ": missing value\n";
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    auto num = [&](double& v) {
-      const char* s = need();
-      if (!number(s, v)) {
-        std::cerr << "sextant-replay-timing: " << a << ": '" << s << "' is not a number >= 0\n";
-        std::exit(2);
-      }
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout
-          << "usage: sextant-replay-timing [--lcm-url URL] [--channel REGEX] [--speed X] [--count "
-             "N]\n"
-             "                             [--idle S] [--max-seconds S] [--realtime]\n"
-             "  Measures receive time minus schedule t0 + (utime - utime0)/speed for every "
-             "message\n"
-             "  (utime = the int64 after the fingerprint), then prints median/p99/max |error| and "
-             "the\n"
-             "  message rate. Stops after N messages, S s without messages (default 3, after the\n"
-             "  first), --max-seconds, or SIGINT. --speed 0: only counts and rate.\n"
-             "  --realtime: SCHED_FIFO so the probe's own wake-ups do not add delay.\n";
-      return 0;
-    } else if (a == "--realtime") {
-      std::string why;
-      if (!sextant::logplayer::request_realtime_priority(why))
-        std::cerr << "sextant-replay-timing: " << why << "\n";
-    } else if (a == "--lcm-url") {
-      url = need();
-    } else if (a == "--channel") {
-      channel = need();
-    } else if (a == "--speed") {
-      num(speed);
-    } else if (a == "--idle") {
-      num(idle_s);
-    } else if (a == "--max-seconds") {
-      num(max_s);
-    } else if (a == "--count") {
-      num(count);
-    } else {
-      std::cerr << "sextant-replay-timing: unknown option '" << a << "' (see --help)\n";
-      return 2;
-    }
+  double speed = 1.0, idle_s = 3.0, max_s = 0.0;
+  std::int64_t count = 0;
+  bool realtime = false;
+  sextant::io::ParamTable params;
+  params.add("lcm_url", "LCM provider (\"\" = $LCM_DEFAULT_URL, else LCM's udpm default)", &url);
+  params.add("channel", "channels to measure (LCM matches it as a regular expression)", &channel);
+  params.add("speed", "the player's --speed; 0: only counts and rate", &speed, 0.0, 1e6);
+  params.add("count", "stop after this many messages (0 = no limit)", &count, 0, INT64_MAX);
+  params.add("idle", "stop after this many seconds without a message, once one came [s]", &idle_s,
+             0.0, 86400.0);
+  params.add("max_seconds", "stop after this long (0 = no limit) [s]", &max_s, 0.0, 1e7);
+  params.add("realtime", "SCHED_FIFO, so the probe's own wake-ups do not add delay", &realtime);
+  sextant::io::parse_command_line_or_exit(
+      params, argc, argv, "sextant-replay-timing",
+      "Measures receive time minus schedule t0 + (utime - utime0)/speed for every message\n"
+      "(utime = the int64 after the fingerprint), then prints median/p99/max |error| and the\n"
+      "message rate. Stops after --count messages, --idle seconds without messages (after the\n"
+      "first), --max-seconds, or SIGINT.");
+  if (realtime) {
+    std::string why;
+    if (!sextant::logplayer::request_realtime_priority(why))
+      std::cerr << "sextant-replay-timing: " << why << "\n";
   }
   struct sigaction sa {};
   sa.sa_handler = on_signal;
@@ -140,7 +108,7 @@ int main(int argc, char** argv) {
       seen = total;
       last = now;
     }
-    if (count > 0 && static_cast<double>(total) >= count) break;
+    if (count > 0 && static_cast<std::int64_t>(total) >= count) break;
     if (seen > 0 && static_cast<double>(now - last) * 1e-9 > idle_s) break;
     if (max_s > 0 && static_cast<double>(now - start) * 1e-9 > max_s) break;
   }
