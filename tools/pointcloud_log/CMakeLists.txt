@@ -6,5 +6,5 @@ sextant_target_warnings(sextant_pointcloud_log)
 add_library(sextant::pointcloud_log ALIAS sextant_pointcloud_log)
 
 add_executable(sextant-pointcloud-log src/main.cpp)
-target_link_libraries(sextant-pointcloud-log PRIVATE sextant::pointcloud_log sextant::pointcloud_io sextant::lcmtypes PkgConfig::LCM)
+target_link_libraries(sextant-pointcloud-log PRIVATE sextant::pointcloud_log sextant::io_params sextant::pointcloud_io sextant::lcmtypes PkgConfig::LCM)
 sextant_target_warnings(sextant-pointcloud-log)

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "sextant/io/params.hpp"
 #include "sextant/pointcloud_io/point_cloud_file.hpp"
 #include "sextant/pointcloud_log/cloud_sequence.hpp"
 
@@ -21,28 +22,42 @@ namespace pl = sextant::pointcloud_log;
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: sextant-pointcloud-log [options] FOLDER OUT.lcmlog
+constexpr const char* kAbout =
+    "Writes every .pcd (ascii/binary), .ply (ascii) and .vtk (legacy ascii) file of <folder>,\n"
+    "sorted by file name, as one sextant::point_cloud_t each into a standard LCM event log\n"
+    "<out> (written to <out>.partial and renamed when complete). For simulated 3D sweeps use\n"
+    "sextant-lidar3d-sim --lcm: it writes this kind of log itself.\n"
+    "Exit status: 0 ok, 1 unreadable/bad input file or failed write (message names the file and\n"
+    "line), 2 bad command line.";
 
-Writes every .pcd (ascii/binary), .ply (ascii) and .vtk (legacy ascii) file of FOLDER, sorted by
-file name, as one sextant::point_cloud_t each into a standard LCM event log.
-(For simulated 3D sweeps use sextant-lidar3d-sim --lcm: it writes this kind of log itself.)
+struct Options {
+  std::string folder, out;
+  double rate = 10.0;                                // [Hz]
+  std::int64_t start_utime = 1'700'000'000'000'000;  // [us] as sextant-sim
+  std::string timestamps, poses, channel = "POINTS", truth_channel = "GROUND_TRUTH_3D",
+                                 frame = "lidar", truth_frame = "map";
+  bool quiet = false;
+};
 
-options (defaults in brackets):
-  --rate HZ            cloud k at start + k / HZ seconds [10]
-  --start-utime US     time of the first cloud [us] [1700000000000000, as sextant-sim]
-  --timestamps FILE    times instead of --rate: one line per cloud, "SECONDS" in file-name
-                       order or "FILENAME SECONDS"; must increase in file-name order
-  --poses FILE         ground truth: TUM lines "t x y z qx qy qz qw", one per cloud in file-name
-                       order (t unused), written as sextant::pose3d_t at the cloud's time
-  --channel NAME       point-cloud channel [POINTS]
-  --truth-channel NAME ground-truth channel [GROUND_TRUTH_3D]
-  --frame NAME         point_cloud_t.frame and the truth's child_frame [lidar]
-  --truth-frame NAME   the truth's frame [map]
-  --quiet              no progress on stderr
-  --help
-Exit status: 0 ok, 1 unreadable/bad input file or failed write (message names the file and
-line), 2 bad command line. The log is written to OUT.lcmlog.partial and renamed when complete.
-)";
+void add_params(sextant::io::ParamTable& p, Options& o) {
+  p.add_positional("folder", "folder of point-cloud files", &o.folder);
+  p.add_positional("out", "the LCM log to write", &o.out);
+  p.add("rate", "cloud k at --start-utime + k / rate seconds [Hz]", &o.rate, 1e-6, 1e6);
+  p.add("start_utime", "time of the first cloud [us]", &o.start_utime, INT64_MIN, INT64_MAX);
+  p.add("timestamps",
+        "times instead of --rate: one line per cloud, \"SECONDS\" in file-name order or "
+        "\"FILENAME SECONDS\"; must increase in file-name order",
+        &o.timestamps);
+  p.add("poses",
+        "ground truth: TUM lines \"t x y z qx qy qz qw\", one per cloud in file-name order (t "
+        "unused), written as sextant::pose3d_t at the cloud's time",
+        &o.poses);
+  p.add_channel("channel", "point-cloud channel", &o.channel);
+  p.add_channel("truth_channel", "ground-truth channel", &o.truth_channel);
+  p.add("frame", "point_cloud_t.frame and the truth's child_frame", &o.frame);
+  p.add("truth_frame", "the truth's frame", &o.truth_frame);
+  p.add("quiet", "no progress on stderr", &o.quiet);
+}
 
 int usage_error(const std::string& what) {
   std::fprintf(stderr, "sextant-pointcloud-log: %s (see --help)\n", what.c_str());
@@ -73,57 +88,17 @@ void encode(const Msg& m, std::vector<std::uint8_t>& buf) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  double rate = 10.0;
-  std::int64_t start_utime = 1'700'000'000'000'000;
-  std::string timestamps, poses_file, channel = "POINTS", truth_channel = "GROUND_TRUTH_3D",
-                                      frame = "lidar", truth_frame = "map";
-  bool quiet = false;
-  std::vector<std::string> args;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string& out) {
-      if (i + 1 >= argc) return false;
-      out = argv[++i];
-      return true;
-    };
-    std::string v;
-    if (a == "--help" || a == "-h") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    } else if (a == "--rate") {
-      char* end = nullptr;
-      if (!value(v)) return usage_error("--rate needs a value");
-      rate = std::strtod(v.c_str(), &end);
-      if (*end != '\0' || !(rate > 0.0) || !std::isfinite(rate))
-        return usage_error("--rate: '" + v + "' is not a positive number");
-    } else if (a == "--start-utime") {
-      if (!value(v)) return usage_error("--start-utime needs a value");
-      char* end = nullptr;
-      start_utime = std::strtoll(v.c_str(), &end, 10);
-      if (*end != '\0' || v.empty())
-        return usage_error("--start-utime: '" + v + "' is not an integer");
-    } else if (a == "--timestamps") {
-      if (!value(timestamps)) return usage_error("--timestamps needs a file");
-    } else if (a == "--poses") {
-      if (!value(poses_file)) return usage_error("--poses needs a file");
-    } else if (a == "--channel") {
-      if (!value(channel) || channel.empty()) return usage_error("--channel needs a name");
-    } else if (a == "--truth-channel") {
-      if (!value(truth_channel) || truth_channel.empty())
-        return usage_error("--truth-channel needs a name");
-    } else if (a == "--frame") {
-      if (!value(frame)) return usage_error("--frame needs a name");
-    } else if (a == "--truth-frame") {
-      if (!value(truth_frame)) return usage_error("--truth-frame needs a name");
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else if (!a.empty() && a[0] == '-') {
-      return usage_error("unknown option or missing value: " + a);
-    } else {
-      args.push_back(a);
-    }
-  }
-  if (args.size() != 2) return usage_error("need FOLDER and OUT.lcmlog");
+  Options opt;
+  sextant::io::ParamTable params;
+  add_params(params, opt);
+  sextant::io::parse_command_line_or_exit(params, argc, argv, "sextant-pointcloud-log", kAbout);
+  const double rate = opt.rate;
+  const std::int64_t start_utime = opt.start_utime;
+  const std::string &timestamps = opt.timestamps, &poses_file = opt.poses, &channel = opt.channel,
+                    &truth_channel = opt.truth_channel, &frame = opt.frame,
+                    &truth_frame = opt.truth_frame;
+  const bool quiet = opt.quiet;
+  const std::vector<std::string> args = {opt.folder, opt.out};
   if (channel == truth_channel) return usage_error("--channel and --truth-channel must differ");
 
   std::vector<std::string> files;
