@@ -3,6 +3,7 @@
 // truth sextant::pose3d_t (GROUND_TRUTH_3D), replayable by lcm-logplayer / sextant-logplayer
 // and by the daemons' lockstep mode. sextant-lidar3d-sim writes such a log itself (--lcm).
 #include <lcm/eventlog.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -98,6 +99,7 @@ int main(int argc, char** argv) {
                     &truth_channel = opt.truth_channel, &frame = opt.frame,
                     &truth_frame = opt.truth_frame;
   const bool quiet = opt.quiet;
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
   const std::vector<std::string> args = {opt.folder, opt.out};
   if (channel == truth_channel) return usage_error("--channel and --truth-channel must differ");
 
@@ -165,11 +167,13 @@ int main(int argc, char** argv) {
     encode(msg, buf);
     if (!write_event(log, msg.utime, channel, buf)) return fail(partial + ": write failed");
     total += cloud.points.size();
+    // Redrawn in place on a terminal; one line per cloud when stderr is a file or a pipe.
     if (!quiet)
-      std::fprintf(stderr, "\rcloud %zu/%zu: %s (%zu points)", k + 1, files.size(),
-                   files[k].c_str(), cloud.points.size());
+      std::fprintf(stderr,
+                   tty ? "\rcloud %zu/%zu: %s (%zu points)" : "cloud %zu/%zu: %s (%zu points)\n",
+                   k + 1, files.size(), files[k].c_str(), cloud.points.size());
   }
-  if (!quiet) std::fprintf(stderr, "\n");
+  if (!quiet && tty) std::fprintf(stderr, "\n");
   lcm_eventlog_destroy(log);
   std::error_code ec;
   std::filesystem::rename(partial, out, ec);
