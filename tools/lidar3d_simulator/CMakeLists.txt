@@ -6,5 +6,5 @@ sextant_target_warnings(sextant_lidar3d_simulator)
 add_library(sextant::lidar3d_simulator ALIAS sextant_lidar3d_simulator)
 
 add_executable(sextant-lidar3d-sim src/main.cpp)
-target_link_libraries(sextant-lidar3d-sim PRIVATE sextant::lidar3d_simulator sextant::lcmtypes PkgConfig::LCM)
+target_link_libraries(sextant-lidar3d-sim PRIVATE sextant::lidar3d_simulator sextant::io_params sextant::lcmtypes PkgConfig::LCM)
 sextant_target_warnings(sextant-lidar3d-sim)

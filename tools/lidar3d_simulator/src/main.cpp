@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "sextant/io/params.hpp"
 #include "sextant/lidar3d_simulator/lidar3d_simulator.hpp"
 
 namespace sim = sextant::lidar3d_simulator;
@@ -24,28 +25,37 @@ namespace {
 // The main corridor of Freiburg building 079 at 1.0 m height (every voxel on it free in geb079.bt).
 constexpr const char* kDefaultPath = "-5.0,-0.75,1.0;27.0,-0.75,1.0";
 
-void usage(std::FILE* f) {
-  std::fprintf(
-      f,
-      "Usage: sextant-lidar3d-sim --world FILE.bt [--graph OUT.graph] [--lcm OUT.lcmlog] "
-      "[options]\n"
-      "Ray-casts a spinning 3D lidar inside an OctoMap world along a path.\n"
-      "  --world FILE        OctoMap .bt/.ot world (e.g. ../shared/data/octomap/geb079.bt)\n"
-      "  --graph FILE        write OctoMap scan graph (graph2tree -i FILE)\n"
-      "  --lcm FILE          write LCM log: POINTS (point_cloud_t), GROUND_TRUTH_3D (pose3d_t)\n"
-      "  --path X,Y,Z;...    waypoints [m] in the world frame (default \"%s\")\n"
-      "  --poses N           sweeps along the path (default 20)\n"
-      "  --rate HZ           sweep rate for timestamps (default 10)\n"
-      "  --rings N           rings (default 16)\n"
-      "  --beams N           beams per ring (default 900)\n"
-      "  --vfov-min DEG      lowest ring elevation (default -15)\n"
-      "  --vfov-max DEG      highest ring elevation (default 15)\n"
-      "  --max-range M       max range (default 30)\n"
-      "  --noise M           range noise std dev (default 0)\n"
-      "  --seed N            noise seed (default 1)\n"
-      "  --info              print the world's bounds and exit\n"
-      "  --help              this text\n",
-      kDefaultPath);
+constexpr const char* kAbout =
+    "Ray-casts a spinning 3D lidar inside an OctoMap world along a path and writes the sweeps\n"
+    "as an LCM event log (--lcm: POINTS point_cloud_t, GROUND_TRUTH_3D pose3d_t) and/or\n"
+    "OctoMap's scan graph (--graph, read by graph2tree -i FILE). --world is required, and one\n"
+    "of --graph, --lcm or --info.\n"
+    "Exit status: 0 ok, 1 unreadable world or failed write, 2 bad command line.";
+
+struct Options {
+  std::string world, graph, lcm, path = kDefaultPath;
+  int poses = 20;
+  double rate = 10.0;  // [Hz]
+  bool info = false;
+  sim::LidarConfig lidar;
+};
+
+void add_params(sextant::io::ParamTable& p, Options& o) {
+  p.add("world", "OctoMap .bt/.ot world (e.g. ../shared/data/octomap/geb079.bt)", &o.world);
+  p.add("graph", "write OctoMap's scan graph here", &o.graph);
+  p.add("lcm", "write the LCM log here", &o.lcm);
+  p.add("path", "waypoints X,Y,Z;X,Y,Z;... [m] in the world frame", &o.path);
+  p.add("poses", "sweeps along the path", &o.poses, 1, 1000000);
+  p.add("rate", "sweep rate for the timestamps [Hz]", &o.rate, 1e-6, 1e6);
+  // Ranges are LidarConfig::validate()'s, which runs after parsing as well.
+  p.add("rings", "rings", &o.lidar.rings, 1, 1024);
+  p.add("beams", "beams per ring", &o.lidar.beams_per_ring, 1, 100000);
+  p.add("vfov_min", "lowest ring elevation [deg]", &o.lidar.vfov_min_deg, -90.0, 90.0);
+  p.add("vfov_max", "highest ring elevation [deg]", &o.lidar.vfov_max_deg, -90.0, 90.0);
+  p.add("max_range", "max range [m]", &o.lidar.max_range, 1e-3, 1e6);
+  p.add("noise", "range noise std dev [m]", &o.lidar.range_noise_sigma, 0.0, 1e3);
+  p.add("seed", "noise seed", &o.lidar.seed, std::uint64_t{0}, std::uint64_t{INT64_MAX});
+  p.add("info", "print the world's bounds and exit", &o.info);
 }
 
 bool parse_path(const std::string& text, std::vector<Eigen::Vector3d>& out, std::string& err) {
@@ -79,66 +89,16 @@ bool write_event(lcm_eventlog_t* log, std::int64_t utime, const char* channel, c
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string world_path, graph_path, lcm_path, path_text = kDefaultPath;
-  int poses = 20;
-  double rate = 10.0;
-  bool info = false;
-  sim::LidarConfig cfg;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> const char* {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "error: %s needs a value\n", name);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    auto number = [&](const char* name) -> double {
-      const char* v = value(name);
-      char* end = nullptr;
-      const double d = std::strtod(v, &end);
-      if (end == v || *end != '\0') {
-        std::fprintf(stderr, "error: %s: not a number '%s'\n", name, v);
-        std::exit(2);
-      }
-      return d;
-    };
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--world")
-      world_path = value("--world");
-    else if (a == "--graph")
-      graph_path = value("--graph");
-    else if (a == "--lcm")
-      lcm_path = value("--lcm");
-    else if (a == "--path")
-      path_text = value("--path");
-    else if (a == "--poses")
-      poses = static_cast<int>(number("--poses"));
-    else if (a == "--rate")
-      rate = number("--rate");
-    else if (a == "--rings")
-      cfg.rings = static_cast<int>(number("--rings"));
-    else if (a == "--beams")
-      cfg.beams_per_ring = static_cast<int>(number("--beams"));
-    else if (a == "--vfov-min")
-      cfg.vfov_min_deg = number("--vfov-min");
-    else if (a == "--vfov-max")
-      cfg.vfov_max_deg = number("--vfov-max");
-    else if (a == "--max-range")
-      cfg.max_range = number("--max-range");
-    else if (a == "--noise")
-      cfg.range_noise_sigma = number("--noise");
-    else if (a == "--seed")
-      cfg.seed = static_cast<std::uint64_t>(number("--seed"));
-    else if (a == "--info")
-      info = true;
-    else {
-      std::fprintf(stderr, "error: unknown option '%s' (see --help)\n", a.c_str());
-      return 2;
-    }
-  }
+  Options opt;
+  sextant::io::ParamTable params;
+  add_params(params, opt);
+  sextant::io::parse_command_line_or_exit(params, argc, argv, "sextant-lidar3d-sim", kAbout);
+  const std::string &world_path = opt.world, &graph_path = opt.graph, &lcm_path = opt.lcm,
+                    &path_text = opt.path;
+  const int poses = opt.poses;
+  const double rate = opt.rate;
+  const bool info = opt.info;
+  const sim::LidarConfig& cfg = opt.lidar;
   if (world_path.empty()) {
     std::fprintf(stderr, "error: --world is required (see --help)\n");
     return 2;
