@@ -343,6 +343,9 @@ TEST(Params, PositionalArgumentsFillInOrderAndRequiredOnesMustBeGiven) {
   bind(tf, f);
   EXPECT_EQ(parse(tf, {"--points=3"}).error, "command line: missing <target> (see --help)");
   EXPECT_TRUE(parse(tf, {"--help"}).help);  // --help never fails for a missing positional
+  const auto pc = parse(tf, {"--print-config"});  // nor does --print-config
+  EXPECT_TRUE(pc.print_config);
+  EXPECT_EQ(pc.error, "");
   const std::string help = tf.help();
   EXPECT_NE(help.find("<target>, --target=<string>"), std::string::npos) << help;
   EXPECT_NE(help.find("(required)"), std::string::npos) << help;

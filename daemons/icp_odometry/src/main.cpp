@@ -72,9 +72,6 @@ struct Config {
   int max_iterations = 100;  // the core's default
 
   std::string validate() const {
-    if (mode != "2d" && mode != "3d") return "mode: want 2d or 3d";
-    if (method != "auto" && method != "point" && method != "plane")
-      return "method: want auto, point or plane";
     if (mode == "2d" && use_odometry && odom_in == scan_in)
       return "odom_in: must differ from scan_in";
     if (motion_out == pose_out || motion_out == pose3d_out)
@@ -133,7 +130,8 @@ Eigen::Isometry2d iso2(double x, double y, double theta) {
 int main(int argc, char** argv) {
   Config cfg;
   sextant::io::ParamTable p;
-  p.add("mode", "2d (laser_scan_t on scan_in) or 3d (point_cloud_t on cloud_in)", &cfg.mode);
+  p.add_choice("mode", "2d (laser_scan_t on scan_in) or 3d (point_cloud_t on cloud_in)", &cfg.mode,
+               {{"2d", "2d"}, {"3d", "3d"}});
   p.add_channel("scan_in", "2D laser scans (sextant::laser_scan_t)", &cfg.scan_in);
   p.add_channel("cloud_in", "3D point clouds (sextant::point_cloud_t)", &cfg.cloud_in);
   p.add_channel("odom_in", "2D wheel odometry (sextant::odometry2d_t) for the initial guess",
@@ -190,10 +188,11 @@ int main(int argc, char** argv) {
   p.add("min_threshold", "floor of the adaptive gate [m]", &cfg.core.min_threshold, 1e-4, 1e3);
   p.add("min_motion", "motion below which the gate does not adapt [m]", &cfg.core.min_motion, 0.0,
         100.0);
-  p.add("method",
-        "ICP residual: point (point-to-point), plane (point-to-line/plane) or auto (2d plane, 3d "
-        "point)",
-        &cfg.method);
+  p.add_choice(
+      "method",
+      "ICP residual: point (point-to-point), plane (point-to-line/plane) or auto (2d plane, 3d "
+      "point)",
+      &cfg.method, {{"auto", "auto"}, {"point", "point"}, {"plane", "plane"}});
   p.add("max_iterations", "ICP iteration cap", &cfg.max_iterations, 1, 10000);
   p.add("convergence_epsilon", "ICP stops when a step moves less [m, rad]",
         &cfg.core.convergence_epsilon, 0.0, 1.0);

@@ -3,8 +3,6 @@
 namespace sextant::localizer {
 
 std::string LocalizerConfig::validate() const {
-  if (init != "pose" && init != "global") return "init: want pose or global, got '" + init + "'";
-  if (model != "lf" && model != "mc") return "model: want lf or mc, got '" + model + "'";
   if (odom_in == scan_in) return "scan_in: must differ from odom_in";
   if (pose_out == particles_out) return "particles_out: must differ from pose_out";
   if (init_sigma_xy <= 0.0 || init_sigma_theta <= 0.0)
@@ -62,8 +60,9 @@ void add_localizer_params(io::ParamTable& p, LocalizerConfig& c) {
   p.add("map_max_cells", "largest map accepted [cells]; buffers are sized from it",
         &c.map_max_cells, 1, std::int64_t{1} << 28);
   p.add("map_max_tiles", "largest tile count of a map version", &c.map_max_tiles, 1, 1 << 20);
-  p.add("init", "start: pose (init_x/y/theta, init_sigma_*) or global (uniform over free cells)",
-        &c.init);
+  p.add_choice("init",
+               "start: pose (init_x/y/theta, init_sigma_*) or global (uniform over free cells)",
+               &c.init, {{"pose", "pose"}, {"global", "global"}});
   p.add("init_x", "initial pose x [m]", &c.init_x, -1e6, 1e6);
   p.add("init_y", "initial pose y [m]", &c.init_y, -1e6, 1e6);
   p.add("init_theta", "initial heading [rad]", &c.init_theta, -10.0, 10.0);
@@ -76,7 +75,8 @@ void add_localizer_params(io::ParamTable& p, LocalizerConfig& c) {
   p.add("particles_max_published", "particles per particle_set_t (subsampled)",
         &c.particles_max_published, 1, 1 << 20);
   p.add("seed", "random seed of the filter", &c.seed, 0, INT64_MAX);
-  p.add("model", "measurement model: lf (likelihood field) or mc (map correlation)", &c.model);
+  p.add_choice("model", "measurement model: lf (likelihood field) or mc (map correlation)",
+               &c.model, {{"lf", "lf"}, {"mc", "mc"}});
   p.add("max_particles", "particle capacity (KLD upper bound)", &f.max_particles, 1, 1 << 22);
   p.add("min_particles", "KLD lower bound", &f.min_particles, 1, 1 << 22);
   p.add("kld_sampling", "adapt the particle count by KLD-sampling", &f.kld_sampling);

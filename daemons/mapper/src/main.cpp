@@ -53,31 +53,26 @@ struct Config {
   std::string scan_in = "LIDAR_FRONT";    // log player's front laser channel
   std::string pose_in = "POSE_RECORDED";  // log player's recorded (laser) pose channel
   std::string grid_out = "MAP_GRID";
-  std::string traversal = "bresenham4";  // GridConfig's default; or "bresenham" / "dda"
-  double max_pose_gap = 0.25;            // [s] scan-to-pose time tolerance (CARMEN scans ~5 Hz)
-  int pending_scans = 16;                // scans waiting for a newer pose
-  double publish_period = 10.0;          // [s] grid tiles (a 2000^2 map is ~0.1 s of CPU)
-  int tile_side = 256;                   // 256^2 = MAX_TILE_CELLS
-  std::string snapshot_dir;              // "" = no snapshots
-  double snapshot_period = 30.0;         // [s]
-  bool resume = true;                    // skip inputs already in the restored snapshot
+  double max_pose_gap = 0.25;     // [s] scan-to-pose time tolerance (CARMEN scans ~5 Hz)
+  int pending_scans = 16;         // scans waiting for a newer pose
+  double publish_period = 10.0;   // [s] grid tiles (a 2000^2 map is ~0.1 s of CPU)
+  int tile_side = 256;            // 256^2 = MAX_TILE_CELLS
+  std::string snapshot_dir;       // "" = no snapshots
+  double snapshot_period = 30.0;  // [s]
+  bool resume = true;             // skip inputs already in the restored snapshot
   og::GridConfig grid;
   // 3D path.
   std::string points_in = "POINTS";           // sextant-lidar3d-sim's cloud channel
   std::string pose3d_in = "GROUND_TRUTH_3D";  // sextant-lidar3d-sim's sensor pose channel
   std::string octomap_out = "MAP_OCTOMAP";
-  std::string octree_mode = "exact";  // or "fast" (core/octree_mapping InsertMode)
-  double max_pose3d_gap = 0.25;       // [s] as max_pose_gap (the simulator sweeps at 10 Hz)
-  int pending_clouds = 4;             // clouds waiting for a newer pose
-  double octomap_period = 30.0;       // [s] low rate: a building-size .bt is a few MB
-  int octomap_max_bytes = 16 << 20;   // larger trees are not sent (counted); snapshots still are
+  double max_pose3d_gap = 0.25;      // [s] as max_pose_gap (the simulator sweeps at 10 Hz)
+  int pending_clouds = 4;            // clouds waiting for a newer pose
+  double octomap_period = 30.0;      // [s] low rate: a building-size .bt is a few MB
+  int octomap_max_bytes = 16 << 20;  // larger trees are not sent (counted); snapshots still are
   om::OctreeConfig octree;
   std::string validate() const {
     if (scan_in == pose_in) return "pose_in: must differ from scan_in";
     if (points_in == pose3d_in) return "pose3d_in: must differ from points_in";
-    if (traversal != "bresenham" && traversal != "bresenham4" && traversal != "dda")
-      return "traversal: want bresenham, bresenham4 or dda";
-    if (octree_mode != "exact" && octree_mode != "fast") return "octree_mode: want exact or fast";
     if (tile_side * tile_side > sextant::occupancy_grid_t::MAX_TILE_CELLS)
       return "tile_side: tile exceeds MAX_TILE_CELLS";
     if (std::string e = octree.validate(); !e.empty()) return "octree_" + e;
@@ -109,7 +104,6 @@ struct Counters {
 int main(int argc, char** argv) {
   Config cfg;
   cfg.grid.no_return_free_range = cfg.grid.max_range;
-  int max_points = static_cast<int>(cfg.octree.max_points);
   sextant::io::ParamTable p;
   p.add_channel("scan_in", "laser scans (sextant::laser_scan_t)", &cfg.scan_in);
   p.add_channel("pose_in", "poses (sextant::pose2d_t) of the sensor, or of the robot with sensor_*",
@@ -134,10 +128,13 @@ int main(int argc, char** argv) {
   p.add("sensor_y", "sensor offset, left [m]", &cfg.grid.sensor_y, -100.0, 100.0);
   p.add("sensor_yaw", "sensor offset, yaw [rad]", &cfg.grid.sensor_yaw, -10.0, 10.0);
   p.add("max_beams", "largest scan accepted [beams]", &cfg.grid.max_beams, 1, 1 << 16);
-  p.add("traversal",
-        "ray tracing: bresenham4 (4-connected, integer; OctoMap-consistent), bresenham "
-        "(8-connected) or dda (exact)",
-        &cfg.traversal);
+  p.add_choice("traversal",
+               "ray tracing: bresenham4 (4-connected, integer; OctoMap-consistent), bresenham "
+               "(8-connected) or dda (exact)",
+               &cfg.grid.traversal,
+               {{"bresenham4", og::RayTraversal::kBresenham4},
+                {"bresenham", og::RayTraversal::kBresenham},
+                {"dda", og::RayTraversal::kExactDda}});
   p.add("grid_threads", "threads inserting one scan (bresenham4 only; 1 = this thread alone)",
         &cfg.grid.threads, 1, 4);
   p.add("max_pose_gap", "scans farther than this from a pose are rejected [s]", &cfg.max_pose_gap,
@@ -152,7 +149,8 @@ int main(int argc, char** argv) {
   p.add_channel("points_in", "point clouds (sextant::point_cloud_t, sensor frame)", &cfg.points_in);
   p.add_channel("pose3d_in", "3D sensor poses (sextant::pose3d_t, sensor -> map)", &cfg.pose3d_in);
   p.add_channel("octomap_out", "3D map (sextant::octomap_t, .bt payload)", &cfg.octomap_out);
-  p.add("octree_mode", "3D insertion: exact (= insertPointCloud) or fast", &cfg.octree_mode);
+  p.add_choice("octree_mode", "3D insertion: exact (= insertPointCloud) or fast", &cfg.octree.mode,
+               {{"exact", om::InsertMode::kExact}, {"fast", om::InsertMode::kFast}});
   p.add("octree_resolution", "3D leaf size [m]", &cfg.octree.resolution, 0.001, 10.0);
   p.add("octree_max_range", "3D max range, -1 = unlimited [m]", &cfg.octree.max_range, -1.0,
         1000.0);
@@ -161,7 +159,8 @@ int main(int argc, char** argv) {
   p.add("octree_clamp_min", "3D clamping, low probability", &cfg.octree.clamp_min, 0.0, 1.0);
   p.add("octree_clamp_max", "3D clamping, high probability", &cfg.octree.clamp_max, 0.0, 1.0);
   p.add("octree_threads", "threads computing 3D ray keys", &cfg.octree.threads, 1, 64);
-  p.add("max_points", "largest cloud accepted [points]", &max_points, 1, 1 << 24);
+  p.add("max_points", "largest cloud accepted [points]", &cfg.octree.max_points, std::size_t{1},
+        std::size_t{1} << 24);
   p.add("max_pose3d_gap", "clouds farther than this from a 3D pose are rejected [s]",
         &cfg.max_pose3d_gap, 0.0, 60.0);
   p.add("pending_clouds", "clouds buffered while waiting for a newer 3D pose", &cfg.pending_clouds,
@@ -173,11 +172,6 @@ int main(int argc, char** argv) {
   rt::Daemon daemon("mapper", p);
   daemon.set_description("2D occupancy grid mapping from laser scans with known poses");
   if (auto rc = daemon.configure(argc, argv, [&] { return cfg.validate(); })) return *rc;
-  cfg.grid.traversal = cfg.traversal == "dda"          ? og::RayTraversal::kExactDda
-                       : cfg.traversal == "bresenham4" ? og::RayTraversal::kBresenham4
-                                                       : og::RayTraversal::kBresenham;
-  cfg.octree.mode = cfg.octree_mode == "fast" ? om::InsertMode::kFast : om::InsertMode::kExact;
-  cfg.octree.max_points = static_cast<std::size_t>(max_points);
   if (!cfg.snapshot_dir.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(cfg.snapshot_dir, ec);
@@ -405,7 +399,7 @@ int main(int argc, char** argv) {
   daemon.subscribe<sextant::point_cloud_t>(
       cfg.points_in, [&](const sextant::point_cloud_t& m) -> rt::Outcome {
         ++n.clouds;
-        if (m.npoints > max_points || m.npoints == 0) {
+        if (m.npoints <= 0 || static_cast<std::size_t>(m.npoints) > cfg.octree.max_points) {
           ++n.bad_cloud;
           return rt::Outcome::kDropped;
         }

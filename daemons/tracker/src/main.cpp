@@ -61,10 +61,12 @@ const char* status_name(std::int8_t s) {
 int main(int argc, char** argv) {
   sextant::tracker::TrackerConfig cfg;
   sextant::io::ParamTable p;
-  p.add("camera_in", "camera images (sextant::image_t: RGB8, BGR8, PNG, JPEG); \"\" = off",
-        &cfg.camera_in);
-  p.add("detections_in", "external ball detections (sextant::ball_detections_t); \"\" = off",
-        &cfg.detections_in);
+  p.add_optional_channel("camera_in",
+                         "camera images (sextant::image_t: RGB8, BGR8, PNG, JPEG); \"\" = off",
+                         &cfg.camera_in);
+  p.add_optional_channel("detections_in",
+                         "external ball detections (sextant::ball_detections_t); \"\" = off",
+                         &cfg.detections_in);
   p.add_channel("detections_out", "detections found in camera images (sextant::ball_detections_t)",
                 &cfg.detections_out);
   p.add_channel("track_out", "track state (sextant::track_state_t), one per accepted frame",

@@ -629,8 +629,9 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
     cl.error = table.set(key, value, where, shown);
     if (!cl.error.empty()) return cl;
   }
+  // --print-config shows the table without the inputs of a run.
   for (const ParamEntry* p : positionals)
-    if (p->required && static_cast<const std::string*>(p->field)->empty()) {
+    if (!cl.print_config && p->required && static_cast<const std::string*>(p->field)->empty()) {
       cl.error = where + ": missing <" + p->name + "> (see --help)";
       return cl;
     }

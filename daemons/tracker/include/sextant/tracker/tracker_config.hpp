@@ -1,23 +1,14 @@
 #pragma once
 // The tracker daemon's configuration: channels, the colour model file, the detector's and the
 // tracker's configs with the daemon's pixel-space defaults (the cores' own defaults are generic
-// or metric). main.cpp's parameter table exposes these fields; tests build the same config.
+// or metric). main.cpp's parameter table exposes these fields (and checks the channel names); tests
+// build the same config.
 #include <string>
 
 #include "sextant/ball_detector/ball_detector.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
 
 namespace sextant::tracker {
-
-// The runtime's channel rule: characters that match themselves in an LCM channel regex.
-[[nodiscard]] inline bool channel_ok(const std::string& s) {
-  for (char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-                    c == '_' || c == '-' || c == '/' || c == ':';
-    if (!ok) return false;
-  }
-  return true;
-}
 
 struct TrackerConfig {
   std::string camera_in = "CAMERA";  // log player's image-folder channel; "" = off
@@ -60,8 +51,6 @@ struct TrackerConfig {
   [[nodiscard]] std::string validate() const {
     if (camera_in.empty() && detections_in.empty())
       return "camera_in: camera_in and detections_in are both off";
-    if (!channel_ok(camera_in)) return "camera_in: not a channel name";
-    if (!channel_ok(detections_in)) return "detections_in: not a channel name";
     if (!detections_in.empty() && detections_in == detections_out)
       return "detections_in: must differ from detections_out (it would read its own output)";
     if (detections_out == track_out) return "track_out: must differ from detections_out";
