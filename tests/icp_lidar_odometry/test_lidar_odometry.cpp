@@ -475,5 +475,20 @@ TEST(IcpSegmentErrors, Analytic3DScaleAndRotationBias) {
   EXPECT_NEAR(zero.mean_heading, 0.0, 1e-7);
 }
 
+TEST(IcpSegmentErrors, ParseSegmentLengths) {
+  std::vector<double> l;
+  EXPECT_EQ(icp_tools::parse_segment_lengths("1,10", l), "");
+  EXPECT_EQ(l, (std::vector<double>{1.0, 10.0}));
+  EXPECT_EQ(icp_tools::parse_segment_lengths("2.5", l), "");
+  EXPECT_EQ(l, (std::vector<double>{2.5}));
+  EXPECT_EQ(icp_tools::parse_segment_lengths("1,x", l), "'x' is not a positive number");
+  EXPECT_EQ(icp_tools::parse_segment_lengths("1,,10", l), "'' is not a positive number");
+  EXPECT_EQ(icp_tools::parse_segment_lengths("10,", l), "'' is not a positive number");
+  EXPECT_EQ(icp_tools::parse_segment_lengths("0", l), "'0' is not a positive number");
+  EXPECT_EQ(icp_tools::parse_segment_lengths("-1", l), "'-1' is not a positive number");
+  EXPECT_EQ(icp_tools::parse_segment_lengths("inf", l), "'inf' is not a positive number");
+  EXPECT_EQ(icp_tools::parse_segment_lengths("", l), "'' is not a positive number");
+}
+
 }  // namespace
 }  // namespace sextant::lidar_odometry

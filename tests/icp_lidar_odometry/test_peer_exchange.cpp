@@ -206,5 +206,26 @@ TEST(PeerExchange, OwnTrajectoryAsPeerScoresLikeTheOdometryAndScansMatchTheLog) 
   EXPECT_NE(out.find(bad + ":1: theta missing"), std::string::npos) << out;
 }
 
+// The eval's command line (no data needed): --help lists the options from its parameter table;
+// a bad value or a missing log exits 2 naming the flag or argument before any file is read.
+TEST(PeerExchange, EvalCommandLine) {
+  ASSERT_TRUE(std::filesystem::exists(kEval))
+      << "missing " << kEval << " (a dependency of this test)";
+  std::string out;
+  EXPECT_EQ(run("--help", out), 0) << out;
+  EXPECT_NE(out.find("usage: sextant-lidar-odometry-eval [options] <raw_log> <corrected_log>"),
+            std::string::npos)
+      << out;
+  for (const char* flag : {"--peer-trajectory=", "--scans-out=", "--fusion=", "--segments="})
+    EXPECT_NE(out.find(flag), std::string::npos) << flag;
+  EXPECT_EQ(run("--segments 1,x a.clf b.log", out), 2 << 8) << out;
+  EXPECT_NE(out.find("--segments: 'x' is not a positive number"), std::string::npos) << out;
+  EXPECT_EQ(run("--prediction wheels a.clf b.log", out), 2 << 8) << out;
+  EXPECT_NE(out.find("--prediction: value 'wheels' is not one of odom|constvel"), std::string::npos)
+      << out;
+  EXPECT_EQ(run("a.clf", out), 2 << 8) << out;
+  EXPECT_NE(out.find("missing <corrected_log>"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace sextant::icp_tools

@@ -7,14 +7,16 @@ target_link_libraries(sextant_icp_tools_common PUBLIC Eigen3::Eigen)
 sextant_target_warnings(sextant_icp_tools_common)
 
 add_executable(sextant-register src/register_main.cpp)
-target_link_libraries(sextant-register PRIVATE sextant::icp sextant::pointcloud_io sextant_icp_tools_common)
+target_link_libraries(sextant-register PRIVATE
+  sextant::icp sextant::pointcloud_io sextant::io_params sextant_icp_tools_common)
 sextant_target_warnings(sextant-register)
 
 add_executable(sextant-lidar-odometry-eval src/lidar_odometry_eval_main.cpp)
-target_link_libraries(sextant-lidar-odometry-eval PRIVATE sextant::lidar_odometry sextant::datasets sextant_icp_tools_common)
+target_link_libraries(sextant-lidar-odometry-eval PRIVATE
+  sextant::lidar_odometry sextant::datasets sextant::io_params sextant_icp_tools_common)
 sextant_target_warnings(sextant-lidar-odometry-eval)
 
 add_executable(sextant-lidar3d-odometry-eval src/lidar3d_odometry_eval_main.cpp)
 target_link_libraries(sextant-lidar3d-odometry-eval PRIVATE
-  sextant::lidar_odometry sextant::lidar3d_simulator sextant_icp_tools_common)
+  sextant::lidar_odometry sextant::lidar3d_simulator sextant::io_params sextant_icp_tools_common)
 sextant_target_warnings(sextant-lidar3d-odometry-eval)

@@ -7,61 +7,76 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "segment_errors.hpp"
+#include "sextant/io/params.hpp"
 #include "sextant/lidar3d_simulator/lidar3d_simulator.hpp"
 #include "sextant/lidar_odometry/lidar_odometry.hpp"
 
 namespace {
 
-// Along the main corridor of geb079.bt (the simulator's default path): 32 m in free space.
-// No U-turns: poses_along_path turns the yaw in one step at a waypoint, and a 180 deg jump
-// between sweeps is beyond any constant-velocity prediction.
-constexpr const char* kDefaultPath = "-5.0,-0.75,1.0;27.0,-0.75,1.0";
+constexpr const char* kProgram = "sextant-lidar3d-odometry-eval";
 
-constexpr const char* kHelp = R"(usage: sextant-lidar3d-odometry-eval --world FILE.bt [options]
+constexpr const char* kAbout =
+    R"(Ray-casts 3D lidar sweeps in the OctoMap world --world (.bt, required) along a path (sensor
+yaw along the direction of travel), runs 3D scan-to-map lidar odometry on them (constant-velocity
+prediction, no odometry input) and prints the drift against the ground-truth poses: the end-point
+error per 100 m of path, and the mean relative error over segments of the given lengths, in % of
+the segment length and deg per 100 m (the KITTI odometry metric).
+Exit status: 0 ok, 1 bad input (the world file), 2 a command-line error.)";
 
-Ray-casts 3D lidar sweeps in the OctoMap world along a path (sensor yaw along the direction
-of travel), runs 3D scan-to-map lidar odometry on them (constant-velocity prediction, no
-odometry input) and prints the drift against the ground-truth poses: the end-point error per
-100 m of path, and the mean relative error over segments of the given lengths, in %% of the
-segment length and deg per 100 m (the KITTI odometry metric).
+namespace lo = sextant::lidar_odometry;
+namespace sim = sextant::lidar3d_simulator;
 
-options (defaults in brackets):
-  --world FILE          OctoMap .bt world, e.g. ../shared/data/octomap/geb079.bt (required)
-  --path X,Y,Z;...      waypoints [m] [%s]
-  --spacing M           distance between sweeps along the path [m] [0.1: 1 m/s at 10 Hz]
-  --rings N             [16]    --beams N   beams per ring [900]   (VLP-16 like)
-  --lidar-range M       simulated max range [m] [30]
-  --noise M             simulated range noise std dev [m] [0.02: VLP-16 datasheet accuracy 3 cm]
-  --seed N              noise seed [1]
-  --voxel V             odometry map voxel [m] [0.25]
-  --points-per-voxel N  [5]
-  --max-voxels N        [150000]
-  --map-radius R        [30]
-  --method point|plane  ICP residual [point]
-  --segments L1,...     segment lengths [m] [10,30]
-  --help
-Exit status: 0 ok, 1 bad input.
-)";
+// The odometry for VLP-16-like sweeps in a building.
+lo::LidarOdometryConfig sweep_odometry() {
+  lo::LidarOdometryConfig c;
+  c.max_scan_points = 32768;  // 16 x 900 rays
+  c.voxel_size = 0.25;
+  c.max_voxels = 150000;
+  c.max_range = 30.0;
+  c.source_voxel_ratio = 1.5;  // KISS-ICP's value for sweeps (the core's 2D default is 0.5)
+  c.local_map_radius = 30.0;
+  return c;
+}
+
+sim::LidarConfig vlp16_lidar() {
+  sim::LidarConfig c;
+  c.range_noise_sigma = 0.02;  // VLP-16 datasheet accuracy: 3 cm
+  return c;
+}
+
+struct Options {
+  std::string world;
+  // Along the main corridor of geb079.bt (the simulator's default path): 32 m in free space.
+  // No U-turns: poses_along_path turns the yaw in one step at a waypoint, and a 180 deg jump
+  // between sweeps is beyond any constant-velocity prediction.
+  std::string path = "-5.0,-0.75,1.0;27.0,-0.75,1.0";
+  double spacing = 0.1;  // 1 m/s at 10 Hz
+  sim::LidarConfig lidar = vlp16_lidar();
+  std::int64_t seed = static_cast<std::int64_t>(sim::LidarConfig{}.seed);
+  lo::LidarOdometryConfig odometry = sweep_odometry();
+  std::string segments = "10,30";
+};
 
 int bad(const std::string& what) {
-  std::fprintf(stderr, "sextant-lidar3d-odometry-eval: %s (see --help)\n", what.c_str());
+  std::fprintf(stderr, "%s: %s (see --help)\n", kProgram, what.c_str());
   return 1;
 }
 
-bool number(const char* s, double& out) {
-  char* end = nullptr;
-  out = std::strtod(s, &end);
-  return end != s && *end == '\0';
+int usage_error(const std::string& what) {
+  std::fprintf(stderr, "%s: command line: %s (see --help)\n", kProgram, what.c_str());
+  return 2;
 }
 
 bool parse_path(const std::string& text, std::vector<Eigen::Vector3d>& out, std::string& err) {
@@ -89,93 +104,55 @@ Eigen::Isometry3d to_iso(const sextant::lidar3d_simulator::SimPose& p) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  namespace lo = sextant::lidar_odometry;
-  namespace sim = sextant::lidar3d_simulator;
-  lo::LidarOdometryConfig cfg;
-  cfg.max_scan_points = 32768;  // 16 x 900 rays
-  cfg.voxel_size = 0.25;
-  cfg.max_voxels = 150000;
-  cfg.max_range = 30.0;
-  cfg.source_voxel_ratio = 1.5;  // KISS-ICP's value for sweeps (the core's 2D default is 0.5)
-  cfg.local_map_radius = 30.0;
-  sim::LidarConfig lidar_cfg;
-  lidar_cfg.range_noise_sigma = 0.02;
-  std::string world_path, path_text = kDefaultPath;
-  double spacing = 0.1;
-  std::vector<double> lengths = {10.0, 30.0};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    double v = 0.0;
-    auto val = [&]() { return i + 1 < argc && number(argv[++i], v); };
-    if (a == "--help" || a == "-h") {
-      std::printf(kHelp, kDefaultPath);
-      return 0;
-    } else if (a == "--world" && i + 1 < argc) {
-      world_path = argv[++i];
-    } else if (a == "--path" && i + 1 < argc) {
-      path_text = argv[++i];
-    } else if (a == "--spacing") {
-      if (!val() || !(v > 0)) return bad("--spacing needs a number > 0");
-      spacing = v;
-    } else if (a == "--rings") {
-      if (!val()) return bad("--rings needs a number");
-      lidar_cfg.rings = static_cast<int>(v);
-    } else if (a == "--beams") {
-      if (!val()) return bad("--beams needs a number");
-      lidar_cfg.beams_per_ring = static_cast<int>(v);
-    } else if (a == "--lidar-range") {
-      if (!val()) return bad("--lidar-range needs a number");
-      lidar_cfg.max_range = v;
-    } else if (a == "--noise") {
-      if (!val()) return bad("--noise needs a number");
-      lidar_cfg.range_noise_sigma = v;
-    } else if (a == "--seed") {
-      if (!val() || v < 0) return bad("--seed needs a number >= 0");
-      lidar_cfg.seed = static_cast<std::uint64_t>(v);
-    } else if (a == "--voxel") {
-      if (!val()) return bad("--voxel needs a number");
-      cfg.voxel_size = v;
-    } else if (a == "--points-per-voxel") {
-      if (!val() || v < 1) return bad("--points-per-voxel needs a number >= 1");
-      cfg.max_points_per_voxel = static_cast<std::size_t>(v);
-    } else if (a == "--max-voxels") {
-      if (!val() || v < 1) return bad("--max-voxels needs a number >= 1");
-      cfg.max_voxels = static_cast<std::size_t>(v);
-    } else if (a == "--map-radius") {
-      if (!val()) return bad("--map-radius needs a number");
-      cfg.local_map_radius = v;
-    } else if (a == "--method" && i + 1 < argc) {
-      const std::string m = argv[++i];
-      if (m != "point" && m != "plane") return bad("--method must be point or plane");
-      cfg.method = m == "point" ? sextant::icp::IcpMethod::kPointToPoint
-                                : sextant::icp::IcpMethod::kPointToPlane;
-    } else if (a == "--segments" && i + 1 < argc) {
-      lengths.clear();
-      std::stringstream ss(argv[++i]);
-      std::string tok;
-      while (std::getline(ss, tok, ',')) {
-        if (!number(tok.c_str(), v) || v <= 0)
-          return bad("--segments: '" + tok + "' is not a positive number");
-        lengths.push_back(v);
-      }
-    } else {
-      return bad("unknown option or missing value: " + a);
-    }
-  }
-  if (world_path.empty()) return bad("--world is required");
-  if (auto e = cfg.validate(); !e.empty()) return bad("config: " + e);
-  if (auto e = lidar_cfg.validate(); !e.empty()) return bad("lidar: " + e);
+  using sextant::icp::IcpMethod;
+  Options o;
+  sextant::io::ParamTable table;
+  table.add("world", "OctoMap .bt world, e.g. ../shared/data/octomap/geb079.bt (required)",
+            &o.world);
+  table.add("path", "waypoints X,Y,Z;X,Y,Z;... [m]", &o.path);
+  table.add("spacing", "distance between sweeps along the path [m]", &o.spacing, 1e-3, 1e3);
+  table.add("rings", "simulated lidar rings", &o.lidar.rings, 1, 1024);
+  table.add("beams", "simulated beams per ring", &o.lidar.beams_per_ring, 1, 100000);
+  table.add("lidar_range", "simulated max range [m]", &o.lidar.max_range, 1e-3, 1e4);
+  table.add("noise", "simulated range noise std dev [m]", &o.lidar.range_noise_sigma, 0.0, 100.0);
+  table.add("seed", "noise seed", &o.seed, std::int64_t{0},
+            std::numeric_limits<std::int64_t>::max());
+  table.add("voxel", "odometry map voxel [m]", &o.odometry.voxel_size, 1e-3, 100.0);
+  table.add("points_per_voxel", "points stored per map voxel", &o.odometry.max_points_per_voxel,
+            std::size_t{1}, std::size_t{1000});
+  table.add("max_voxels", "map capacity in voxels", &o.odometry.max_voxels, std::size_t{1},
+            std::size_t{1} << 26);
+  table.add("map_radius", "local map radius [m]", &o.odometry.local_map_radius, 0.01, 1e5);
+  table.add_choice(
+      "method",
+      "ICP residual: point (point-to-point), plane (point-to-plane) or auto (the core's "
+      "default for 3D)",
+      &o.odometry.method,
+      {{"auto", std::nullopt},
+       {"point", IcpMethod::kPointToPoint},
+       {"plane", IcpMethod::kPointToPlane}});
+  table.add("segments", "segment lengths L1,L2,... [m]", &o.segments);
+  sextant::io::parse_command_line_or_exit(table, argc, argv, kProgram, kAbout);
+  if (o.world.empty()) return usage_error("--world is required");
+  std::vector<double> lengths;
+  if (auto e = sextant::icp_tools::parse_segment_lengths(o.segments, lengths); !e.empty())
+    return usage_error("--segments: " + e);
+  const lo::LidarOdometryConfig& cfg = o.odometry;
+  sim::LidarConfig lidar_cfg = o.lidar;
+  lidar_cfg.seed = static_cast<std::uint64_t>(o.seed);
+  if (auto e = cfg.validate(); !e.empty()) return usage_error(e);
+  if (auto e = lidar_cfg.validate(); !e.empty()) return usage_error("lidar: " + e);
   std::vector<Eigen::Vector3d> waypoints;
   std::string err;
-  if (!parse_path(path_text, waypoints, err)) return bad(err);
-  if (!std::filesystem::exists(world_path)) return bad(world_path + ": no such file");
+  if (!parse_path(o.path, waypoints, err)) return usage_error(err);
+  if (!std::filesystem::exists(o.world)) return bad(o.world + ": no such file");
   octomap::OcTree world(0.1);
-  if (!world.readBinary(world_path)) return bad(world_path + ": not a binary OcTree (.bt)");
+  if (!world.readBinary(o.world)) return bad(o.world + ": not a binary OcTree (.bt)");
 
   double length = 0.0;
   for (std::size_t i = 1; i < waypoints.size(); ++i)
     length += (waypoints[i] - waypoints[i - 1]).norm();
-  const int n_poses = std::max(2, static_cast<int>(std::lround(length / spacing)) + 1);
+  const int n_poses = std::max(2, static_cast<int>(std::lround(length / o.spacing)) + 1);
   const auto path = sim::poses_along_path(waypoints, n_poses, 0, 100000);
   sim::Lidar3dSimulator lidar(world, lidar_cfg);
   lo::LidarOdometry<3> odom(cfg);

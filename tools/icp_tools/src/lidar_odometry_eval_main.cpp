@@ -5,10 +5,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iomanip>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,60 +18,37 @@
 #include "segment_errors.hpp"
 #include "sextant/datasets/carmen_reader.hpp"
 #include "sextant/datasets/scan_matching.hpp"
+#include "sextant/io/params.hpp"
 #include "sextant/lidar_odometry/lidar_odometry.hpp"
 
 namespace {
 
-constexpr const char* kHelp =
-    R"(usage: sextant-lidar-odometry-eval [options] <raw.clf[.bz2|.gz]> <corrected.log[.gz]>
+constexpr const char* kProgram = "sextant-lidar-odometry-eval";
 
-Runs 2D scan-to-map lidar odometry on every front laser scan of the raw log (laser frame),
-matches raw scans to the corrected log's scans by identical ranges, and prints the mean
-relative translation / heading error over 1 m and 10 m segments of the corrected trajectory,
-for the lidar odometry and for the raw odometry (the raw log's laser poses).
+constexpr const char* kAbout =
+    R"(Runs 2D scan-to-map lidar odometry on every front laser scan of the raw CARMEN log
+<raw_log> (.clf, .clf.bz2, .clf.gz; laser frame), matches raw scans to the scans of the corrected
+log <corrected_log> (.log, .log.gz) by identical ranges, and prints the mean relative translation
+/ heading error over fixed-length segments of the corrected trajectory (--segments), for the
+lidar odometry and for the raw odometry (the raw log's laser poses), the NEES of the published
+covariance over the reference steps and the CPU time per scan.
+Exit status: 0 ok, 1 bad input (a log, trajectory or output file), 2 a command-line error.)";
 
-options (defaults in brackets):
-  --prediction odom|constvel   initial guess per scan: raw odometry delta or constant velocity [odom]
-  --voxel V                    map voxel size [m] [0.1]
-  --max-range R                beams beyond R are dropped [m] [15]
-  --points-per-voxel N         [5]
-  --source-voxel-ratio R       registration source voxel = R * voxel [0.5]
-  --map-voxel-ratio R          map points voxelised at R * voxel [0.5]
-  --min-threshold T            floor of the adaptive correspondence gate [m] [0.2]
-  --min-motion M               adaptive threshold sampled only above this motion [m] [0.02]
-  --map-radius R               local map radius [m] [15]
-  --max-voxels N               local map capacity in voxels [100000]
-  --initial-threshold T        correspondence gate before adaptation [m] [2]
-  --method point|plane         ICP residual; plane = point-to-line, the core's 2D default [plane]
-  --max-correction M           reject registrations moving the pose more than M [m] from the
-                               prediction (<= 0: off) [1]
-  --max-correction-angle A     same for the rotation [rad] [0.5]
-  --fusion on|off              fuse each registration with the odometry prediction by information
-                               (weak directions follow the odometry) [on]
-  --odom-trans-noise A         wheel model: translation sigma per metre travelled [m/m] [0.1]
-  --odom-rot-noise A           wheel model: heading sigma per radian turned [rad/rad] [0.1]
-  --odom-rot-per-metre A       wheel model: heading sigma per metre travelled [rad/m] [0.05]
-  --odom-trans-floor S         wheel model: translation sigma floor per step [m] [0.005]
-  --odom-rot-floor S           wheel model: heading sigma floor per step [rad] [0.005]
-  --scan-cov-scale K           registration covariance multiplied by K before fusion [1]
-  --cov-scale K                published covariance calibration (scan and wheel model alike) [64]
-  --scan-order file|time       process scans in file order or sorted by their ipc_timestamp, as a
-                               time-ordered LCM log delivers them (the corrected log's poses are
-                               matched by ranges either way) [file]
-  --segments L1,L2,...         segment lengths [m] [1,10]
-  --laser-offset X             score lidar and wheel poses composed with a forward offset X [m],
-                               i.e. as the pose of a frame X ahead of the laser (lever-arm check) [0]
-  --limit N                    only the first N scans [all]
-  --trajectory FILE            write "raw_index x y theta" of every estimated pose
-  --scans-out FILE             write the points given to the odometry, per scan, with the raw
-                               index, stamp and raw laser pose (binary, peer_exchange.hpp), for a
-                               peer odometry to run on exactly the same input
-  --peer-trajectory FILE       also score FILE ("raw_index x y theta" for every raw scan, as
-                               --trajectory writes) with the same reference poses and segments:
-                               one "peer segment" line per length, ratios to the wheel and lidar
-  --help
-Exit status: 0 ok, 1 bad input.
-)";
+namespace lo = sextant::lidar_odometry;
+
+struct Options {
+  std::string raw_log;
+  std::string corrected_log;
+  lo::LidarOdometryConfig odometry;
+  bool use_odometry = true;  // initial guess: the raw odometry's delta, else constant velocity
+  bool time_order = false;   // process scans sorted by ipc_timestamp, else in file order
+  std::string segments = "1,10";
+  double laser_offset = 0.0;
+  std::size_t limit = 0;  // 0: all scans
+  std::string trajectory;
+  std::string scans_out;
+  std::string peer_trajectory;
+};
 
 Eigen::Isometry2d to_iso(const sextant::datasets::Pose2& p) {
   Eigen::Isometry2d t = Eigen::Isometry2d::Identity();
@@ -81,157 +58,123 @@ Eigen::Isometry2d to_iso(const sextant::datasets::Pose2& p) {
 }
 
 int bad(const std::string& what) {
-  std::fprintf(stderr, "sextant-lidar-odometry-eval: %s (see --help)\n", what.c_str());
+  std::fprintf(stderr, "%s: %s (see --help)\n", kProgram, what.c_str());
   return 1;
 }
 
-bool number(const char* s, double& out) {
-  char* end = nullptr;
-  out = std::strtod(s, &end);
-  return end != s && *end == '\0';
+int usage_error(const std::string& what) {
+  std::fprintf(stderr, "%s: command line: %s (see --help)\n", kProgram, what.c_str());
+  return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  namespace lo = sextant::lidar_odometry;
   namespace ds = sextant::datasets;
-  lo::LidarOdometryConfig cfg;
-  bool use_odom = true;
-  std::vector<double> lengths = {1.0, 10.0};
-  std::size_t limit = 0;
-  double laser_offset = 0.0;
-  std::string trajectory_file, scans_file, peer_file;
-  bool time_order = false;
-  std::vector<std::string> files;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    double v = 0.0;
-    auto val = [&]() { return i + 1 < argc && number(argv[++i], v); };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    } else if (a == "--prediction" && i + 1 < argc) {
-      const std::string p = argv[++i];
-      if (p != "odom" && p != "constvel") return bad("--prediction must be odom or constvel");
-      use_odom = p == "odom";
-    } else if (a == "--method" && i + 1 < argc) {
-      const std::string m = argv[++i];
-      if (m != "point" && m != "plane") return bad("--method must be point or plane");
-      cfg.method = m == "point" ? sextant::icp::IcpMethod::kPointToPoint
-                                : sextant::icp::IcpMethod::kPointToPlane;
-    } else if (a == "--voxel") {
-      if (!val()) return bad("--voxel needs a number");
-      cfg.voxel_size = v;
-    } else if (a == "--max-range") {
-      if (!val()) return bad("--max-range needs a number");
-      cfg.max_range = v;
-    } else if (a == "--points-per-voxel") {
-      if (!val() || v < 1) return bad("--points-per-voxel needs a number >= 1");
-      cfg.max_points_per_voxel = static_cast<std::size_t>(v);
-    } else if (a == "--source-voxel-ratio") {
-      if (!val()) return bad("--source-voxel-ratio needs a number");
-      cfg.source_voxel_ratio = v;
-    } else if (a == "--map-voxel-ratio") {
-      if (!val()) return bad("--map-voxel-ratio needs a number");
-      cfg.map_voxel_ratio = v;
-    } else if (a == "--min-threshold") {
-      if (!val()) return bad("--min-threshold needs a number");
-      cfg.min_threshold = v;
-    } else if (a == "--min-motion") {
-      if (!val()) return bad("--min-motion needs a number");
-      cfg.min_motion = v;
-    } else if (a == "--map-radius") {
-      if (!val()) return bad("--map-radius needs a number");
-      cfg.local_map_radius = v;
-    } else if (a == "--max-voxels") {
-      if (!val() || v < 1) return bad("--max-voxels needs a number >= 1");
-      cfg.max_voxels = static_cast<std::size_t>(v);
-    } else if (a == "--initial-threshold") {
-      if (!val()) return bad("--initial-threshold needs a number");
-      cfg.initial_threshold = v;
-    } else if (a == "--max-correction") {
-      if (!val()) return bad("--max-correction needs a number");
-      cfg.max_correction = v;
-    } else if (a == "--max-correction-angle") {
-      if (!val()) return bad("--max-correction-angle needs a number");
-      cfg.max_correction_angle = v;
-    } else if (a == "--fusion" && i + 1 < argc) {
-      const std::string f = argv[++i];
-      if (f != "on" && f != "off") return bad("--fusion must be on or off");
-      cfg.fuse_odometry = f == "on";
-    } else if (a == "--odom-trans-noise") {
-      if (!val()) return bad("--odom-trans-noise needs a number");
-      cfg.odometry_translation_noise = v;
-    } else if (a == "--odom-rot-noise") {
-      if (!val()) return bad("--odom-rot-noise needs a number");
-      cfg.odometry_rotation_noise = v;
-    } else if (a == "--odom-rot-per-metre") {
-      if (!val()) return bad("--odom-rot-per-metre needs a number");
-      cfg.odometry_rotation_per_metre = v;
-    } else if (a == "--odom-trans-floor") {
-      if (!val()) return bad("--odom-trans-floor needs a number");
-      cfg.odometry_translation_floor = v;
-    } else if (a == "--odom-rot-floor") {
-      if (!val()) return bad("--odom-rot-floor needs a number");
-      cfg.odometry_rotation_floor = v;
-    } else if (a == "--scan-cov-scale") {
-      if (!val()) return bad("--scan-cov-scale needs a number");
-      cfg.scan_covariance_scale = v;
-    } else if (a == "--cov-scale") {
-      if (!val()) return bad("--cov-scale needs a number");
-      cfg.covariance_scale = v;
-    } else if (a == "--scan-order" && i + 1 < argc) {
-      const std::string o = argv[++i];
-      if (o != "file" && o != "time") return bad("--scan-order must be file or time");
-      time_order = o == "time";
-    } else if (a == "--laser-offset") {
-      if (!val()) return bad("--laser-offset needs a number");
-      laser_offset = v;
-    } else if (a == "--limit") {
-      if (!val() || v < 1) return bad("--limit needs a number >= 1");
-      limit = static_cast<std::size_t>(v);
-    } else if (a == "--segments" && i + 1 < argc) {
-      lengths.clear();
-      std::string s = argv[++i];
-      std::size_t pos = 0;
-      while (pos <= s.size()) {
-        const std::size_t c = s.find(',', pos);
-        const std::string tok = s.substr(pos, c == std::string::npos ? std::string::npos : c - pos);
-        if (!number(tok.c_str(), v) || v <= 0)
-          return bad("--segments: '" + tok + "' is not a positive number");
-        lengths.push_back(v);
-        if (c == std::string::npos) break;
-        pos = c + 1;
-      }
-    } else if (a == "--trajectory" && i + 1 < argc) {
-      trajectory_file = argv[++i];
-    } else if (a == "--scans-out" && i + 1 < argc) {
-      scans_file = argv[++i];
-    } else if (a == "--peer-trajectory" && i + 1 < argc) {
-      peer_file = argv[++i];
-    } else if (!a.empty() && a[0] == '-') {
-      return bad("unknown option or missing value: " + a);
-    } else {
-      files.push_back(a);
-    }
-  }
-  if (files.size() != 2) return bad("need <raw log> <corrected log>");
-  if (auto e = cfg.validate(); !e.empty()) return bad("config: " + e);
+  using sextant::icp::IcpMethod;
+  Options o;
+  lo::LidarOdometryConfig& core = o.odometry;
+  sextant::io::ParamTable table;
+  table.add_positional("raw_log", "raw CARMEN log: front laser scans with their odometry poses",
+                       &o.raw_log);
+  table.add_positional("corrected_log", "the same log with SLAM-corrected poses (the reference)",
+                       &o.corrected_log);
+  table.add_choice("prediction", "initial guess per scan: raw odometry delta or constant velocity",
+                   &o.use_odometry, {{"odom", true}, {"constvel", false}});
+  table.add("voxel", "map voxel size [m]", &core.voxel_size, 1e-3, 100.0);
+  table.add("max_range", "beams beyond this are dropped [m]", &core.max_range, 1e-3, 1e4);
+  table.add("points_per_voxel", "points stored per map voxel", &core.max_points_per_voxel,
+            std::size_t{1}, std::size_t{1000});
+  table.add("source_voxel_ratio", "registration source voxel = this * voxel",
+            &core.source_voxel_ratio, 1e-3, 1e3);
+  table.add("map_voxel_ratio", "map points voxelised at this * voxel", &core.map_voxel_ratio, 1e-3,
+            1e3);
+  table.add("min_threshold", "floor of the adaptive correspondence gate [m]", &core.min_threshold,
+            1e-4, 1e3);
+  table.add("min_motion", "adaptive threshold sampled only above this motion [m]", &core.min_motion,
+            0.0, 100.0);
+  table.add("map_radius", "local map radius [m]", &core.local_map_radius, 0.01, 1e5);
+  table.add("max_voxels", "local map capacity in voxels", &core.max_voxels, std::size_t{1},
+            std::size_t{1} << 26);
+  table.add("initial_threshold", "correspondence gate before adaptation [m]",
+            &core.initial_threshold, 1e-4, 1e3);
+  table.add_choice(
+      "method",
+      "ICP residual: point (point-to-point), plane (point-to-line) or auto (the core's "
+      "default for 2D)",
+      &core.method,
+      {{"auto", std::nullopt},
+       {"point", IcpMethod::kPointToPoint},
+       {"plane", IcpMethod::kPointToPlane}});
+  table.add(
+      "max_correction",
+      "reject registrations moving the pose more than this from the prediction (<= 0: off) [m]",
+      &core.max_correction, -1e4, 1e4);
+  table.add("max_correction_angle", "same for the rotation (<= 0: off) [rad]",
+            &core.max_correction_angle, -10.0, 10.0);
+  table.add("fusion",
+            "fuse each registration with the odometry prediction by information (weak directions "
+            "follow the odometry)",
+            &core.fuse_odometry);
+  table.add("odom_trans_noise", "wheel model: translation sigma per metre travelled [m/m]",
+            &core.odometry_translation_noise, 0.0, 10.0);
+  table.add("odom_rot_noise", "wheel model: heading sigma per radian turned [rad/rad]",
+            &core.odometry_rotation_noise, 0.0, 10.0);
+  table.add("odom_rot_per_metre", "wheel model: heading sigma per metre travelled [rad/m]",
+            &core.odometry_rotation_per_metre, 0.0, 10.0);
+  table.add("odom_trans_floor", "wheel model: translation sigma floor per step [m]",
+            &core.odometry_translation_floor, 1e-6, 10.0);
+  table.add("odom_rot_floor", "wheel model: heading sigma floor per step [rad]",
+            &core.odometry_rotation_floor, 1e-6, 10.0);
+  table.add("scan_cov_scale", "registration covariance multiplied by this before fusion",
+            &core.scan_covariance_scale, 1e-6, 1e6);
+  table.add("cov_scale", "published covariance calibration (scan and wheel model alike)",
+            &core.covariance_scale, 1e-6, 1e6);
+  table.add_choice(
+      "scan_order",
+      "process scans in file order or sorted by their ipc_timestamp, as a time-ordered "
+      "LCM log delivers them (the corrected log's poses are matched by ranges either way)",
+      &o.time_order, {{"file", false}, {"time", true}});
+  table.add("segments", "segment lengths L1,L2,... [m]", &o.segments);
+  table.add("laser_offset",
+            "score lidar and wheel poses composed with this forward offset, i.e. as the pose of a "
+            "frame this far ahead of the laser (lever-arm check) [m]",
+            &o.laser_offset, -100.0, 100.0);
+  table.add("limit", "only the first this many scans (0: all)", &o.limit, std::size_t{0},
+            std::size_t{1000000000});
+  table.add("trajectory", "write \"raw_index x y theta\" of every estimated pose to this file",
+            &o.trajectory);
+  table.add(
+      "scans_out",
+      "write the points given to the odometry, per scan, with the raw index, stamp and raw "
+      "laser pose (binary, peer_exchange.hpp), for a peer odometry to run on exactly the same "
+      "input",
+      &o.scans_out);
+  table.add("peer_trajectory",
+            "also score this file (\"raw_index x y theta\" for every raw scan, as --trajectory "
+            "writes) with the same reference poses and segments: one \"peer segment\" line per "
+            "length, ratios to the wheel and lidar",
+            &o.peer_trajectory);
+  sextant::io::parse_command_line_or_exit(table, argc, argv, kProgram, kAbout);
+  std::vector<double> lengths;
+  if (auto e = sextant::icp_tools::parse_segment_lengths(o.segments, lengths); !e.empty())
+    return usage_error("--segments: " + e);
+  const lo::LidarOdometryConfig& cfg = o.odometry;
+  if (auto e = cfg.validate(); !e.empty()) return usage_error(e);
 
   ds::CarmenLog raw, corr;
-  std::fprintf(stderr, "reading %s ...\n", files[0].c_str());
-  if (auto e = ds::read_carmen_log(files[0], raw); !e.empty()) return bad(e);
-  std::fprintf(stderr, "reading %s ...\n", files[1].c_str());
-  if (auto e = ds::read_carmen_log(files[1], corr); !e.empty()) return bad(e);
+  std::fprintf(stderr, "reading %s ...\n", o.raw_log.c_str());
+  if (auto e = ds::read_carmen_log(o.raw_log, raw); !e.empty()) return bad(e);
+  std::fprintf(stderr, "reading %s ...\n", o.corrected_log.c_str());
+  if (auto e = ds::read_carmen_log(o.corrected_log, corr); !e.empty()) return bad(e);
   const std::size_t n_scans =
-      limit > 0 ? std::min(limit, raw.front_scans.size()) : raw.front_scans.size();
-  if (n_scans < 2) return bad(files[0] + ": fewer than 2 front laser scans");
+      o.limit > 0 ? std::min(o.limit, raw.front_scans.size()) : raw.front_scans.size();
+  if (n_scans < 2) return bad(o.raw_log + ": fewer than 2 front laser scans");
   // Processing order: file order, or by timestamp (stable), which is what a converter that sorts
   // by utime hands a daemon (intel.clf's FLASER stamps go back by up to 0.9 s in file order).
   std::vector<std::size_t> order(n_scans);
   for (std::size_t k = 0; k < n_scans; ++k) order[k] = k;
-  if (time_order) {
+  if (o.time_order) {
     std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
       return raw.front_scans[a].stamp.utime < raw.front_scans[b].stamp.utime;
     });
@@ -240,14 +183,14 @@ int main(int argc, char** argv) {
   for (std::size_t k = 1; k < n_scans; ++k) out_of_order += order[k] != order[k - 1] + 1 ? 1 : 0;
   // The peer's poses are read before the run so a bad file fails in seconds, not after it.
   std::vector<Eigen::Isometry2d> peer;
-  if (!peer_file.empty()) {
-    if (auto e = sextant::icp_tools::read_pose_table(peer_file, n_scans, peer); !e.empty())
+  if (!o.peer_trajectory.empty()) {
+    if (auto e = sextant::icp_tools::read_pose_table(o.peer_trajectory, n_scans, peer); !e.empty())
       return bad(e);
   }
   std::ofstream scans_out;
-  if (!scans_file.empty()) {
-    scans_out.open(scans_file, std::ios::binary);
-    if (!scans_out) return bad(scans_file + ": cannot write");
+  if (!o.scans_out.empty()) {
+    scans_out.open(o.scans_out, std::ios::binary);
+    if (!scans_out) return bad(o.scans_out + ": cannot write");
     sextant::icp_tools::write_scan_file_header(scans_out);
   }
 
@@ -279,7 +222,7 @@ int main(int argc, char** argv) {
     if (j > 0)
       delta = to_iso(raw.front_scans[order[j - 1]].laser_pose).inverse() * to_iso(s.laser_pose);
     const std::clock_t c0 = std::clock();
-    last = odom.step(pts, use_odom && j > 0 ? &delta : nullptr);
+    last = odom.step(pts, o.use_odometry && j > 0 ? &delta : nullptr);
     cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     if (scans_out.is_open())
       sextant::icp_tools::write_scan_record(scans_out, k, s.stamp.ipc_timestamp,
@@ -296,14 +239,14 @@ int main(int argc, char** argv) {
   }
   if (scans_out.is_open()) {
     scans_out.close();
-    if (!scans_out) return bad(scans_file + ": write failed");
+    if (!scans_out) return bad(o.scans_out + ": write failed");
   }
   const auto& c = odom.counters();
   std::printf(
       "scans %zu (order %s, %zu out of file order) registered %zu fallbacks %zu (rejected jumps "
       "%zu) empty %zu "
       "degenerate %zu map_refused %zu final_gate %.3f m fusion %s\n",
-      c.scans, time_order ? "time" : "file", out_of_order, c.registered, c.fallbacks,
+      c.scans, o.time_order ? "time" : "file", out_of_order, c.registered, c.fallbacks,
       c.rejected_jumps, c.empty_scans, c.degenerate, c.map_points_refused, last.threshold,
       cfg.fuse_odometry ? "on" : "off");
   std::printf("largest accepted correction from the prediction: %.3f m, %.2f deg\n",
@@ -326,7 +269,7 @@ int main(int argc, char** argv) {
     prev_raw = m.raw_index;
     ref.push_back(to_iso(corr.front_scans[m.corrected_index].laser_pose));
     Eigen::Isometry2d off = Eigen::Isometry2d::Identity();
-    off.translation().x() = laser_offset;
+    off.translation().x() = o.laser_offset;
     est.push_back(estimate[m.raw_index] * off);
     wheel.push_back(to_iso(raw.front_scans[m.raw_index].laser_pose) * off);
     if (!peer.empty()) peer_est.push_back(peer[m.raw_index] * off);
@@ -376,9 +319,9 @@ int main(int argc, char** argv) {
         nees.steps, nees.mean, nees.interval_low, nees.interval_high,
         nees.consistent() ? "inside" : "outside", nees.median, 100.0 * nees.below_95);
   }
-  if (!trajectory_file.empty()) {
-    std::ofstream out(trajectory_file);
-    if (!out) return bad(trajectory_file + ": cannot write");
+  if (!o.trajectory.empty()) {
+    std::ofstream out(o.trajectory);
+    if (!out) return bad(o.trajectory + ": cannot write");
     out << std::setprecision(12);  // 1e-9 m at 1 km: a re-read table scores as the run does
     for (std::size_t k = 0; k < n_scans; ++k) {
       const auto& t = estimate[k];

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 namespace sextant::icp_tools {
@@ -60,6 +61,23 @@ SegmentErrors segment_errors(std::span<const Eigen::Isometry2d> reference,
 SegmentErrors segment_errors(std::span<const Eigen::Isometry3d> reference,
                              std::span<const Eigen::Isometry3d> estimate, double length) {
   return segment_errors_impl<Eigen::Isometry3d>(reference, estimate, length);
+}
+
+std::string parse_segment_lengths(const std::string& text, std::vector<double>& lengths) {
+  lengths.clear();
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', pos);
+    const std::string item =
+        text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(v) || !(v > 0.0))
+      return "'" + item + "' is not a positive number";
+    lengths.push_back(v);
+    if (comma == std::string::npos) return "";
+    pos = comma + 1;
+  }
 }
 
 }  // namespace sextant::icp_tools

@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <span>
+#include <string>
+#include <vector>
 
 namespace sextant::icp_tools {
 
@@ -23,5 +25,10 @@ struct SegmentErrors {
 [[nodiscard]] SegmentErrors segment_errors(std::span<const Eigen::Isometry3d> reference,
                                            std::span<const Eigen::Isometry3d> estimate,
                                            double length);
+
+// Segment lengths written "L1,L2,..." (the tools' --segments), each a finite number > 0 [m].
+// Returns "" and fills `lengths`, or an error naming the bad item (`lengths` then unspecified).
+[[nodiscard]] std::string parse_segment_lengths(const std::string& text,
+                                                std::vector<double>& lengths);
 
 }  // namespace sextant::icp_tools
