@@ -342,7 +342,7 @@ TEST(Params, PositionalArgumentsFillInOrderAndRequiredOnesMustBeGiven) {
   pio::ParamTable tf;
   bind(tf, f);
   EXPECT_EQ(parse(tf, {"--points=3"}).error, "command line: missing <target> (see --help)");
-  EXPECT_TRUE(parse(tf, {"--help"}).help);  // --help never fails for a missing positional
+  EXPECT_TRUE(parse(tf, {"--help"}).help);        // --help never fails for a missing positional
   const auto pc = parse(tf, {"--print-config"});  // nor does --print-config
   EXPECT_TRUE(pc.print_config);
   EXPECT_EQ(pc.error, "");

@@ -4,6 +4,7 @@
 // the drift against the simulated ground truth: end-point error per 100 m of path and the
 // mean relative translation / rotation error over fixed-length segments (KITTI metric).
 #include <octomap/OcTree.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -162,6 +163,7 @@ int main(int argc, char** argv) {
   std::vector<Eigen::Isometry3d> truth, estimate;
   const Eigen::Isometry3d origin = to_iso(path.front());
   double cpu_s = 0.0, path_length = 0.0;
+  const bool tty = ::isatty(STDERR_FILENO) == 1;
   for (std::size_t k = 0; k < path.size(); ++k) {
     (void)lidar.scan(path[k], raw);
     pts.clear();
@@ -172,11 +174,14 @@ int main(int argc, char** argv) {
     truth.push_back(to_iso(path[k]));
     estimate.push_back(origin * r.pose);
     if (k > 0) path_length += (truth[k].translation() - truth[k - 1].translation()).norm();
+    // Redrawn in place on a terminal; one line per report when stderr is a file or a pipe.
     if ((k + 1) % 50 == 0 || k + 1 == path.size())
-      std::fprintf(stderr, "\r  sweep %zu / %zu (%zu points, map %zu)", k + 1, path.size(),
-                   pts.size(), r.map_points);
+      std::fprintf(stderr,
+                   tty ? "\r  sweep %zu / %zu (%zu points, map %zu)"
+                       : "  sweep %zu / %zu (%zu points, map %zu)\n",
+                   k + 1, path.size(), pts.size(), r.map_points);
   }
-  std::fprintf(stderr, "\n");
+  if (tty) std::fprintf(stderr, "\n");
   const auto& c = odom.counters();
   std::printf(
       "sweeps %zu registered %zu fallbacks %zu degenerate %zu map_refused %zu, path %.1f m\n",

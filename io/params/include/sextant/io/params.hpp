@@ -152,8 +152,8 @@ struct CommandLine {
 
 // Applies `--config FILE` first, then every `--key=value` / `--key value` override and every
 // bare (positional) argument in order. Stops at the first error; a required positional that
-// is still empty at the end is an error too (unless --print-config was given). --help and --print-config are only recorded; the
-// caller acts on them.
+// is still empty at the end is an error too (unless --print-config was given). --help and
+// --print-config are only recorded; the caller acts on them.
 [[nodiscard]] CommandLine parse_command_line(ParamTable& table, int argc, const char* const* argv);
 
 // The front end of a tool: parse_command_line, then on --help print
