@@ -8,5 +8,5 @@ sextant_target_warnings(sextant_color_training)
 add_library(sextant::color_training ALIAS sextant_color_training)
 
 add_executable(sextant-train-color src/train_color_main.cpp)
-target_link_libraries(sextant-train-color PRIVATE sextant::color_training)
+target_link_libraries(sextant-train-color PRIVATE sextant::io_params sextant::color_training)
 sextant_target_warnings(sextant-train-color)

@@ -6,13 +6,13 @@ sextant_target_warnings(sextant_map_tools)
 add_library(sextant::map_tools ALIAS sextant_map_tools)
 
 add_executable(sextant-map-from-carmen src/map_from_carmen_main.cpp)
-target_link_libraries(sextant-map-from-carmen PRIVATE sextant::map_picture sextant::map_tools sextant::occupancy_grid sextant::datasets sextant::io_map)
+target_link_libraries(sextant-map-from-carmen PRIVATE sextant::io_params sextant::map_picture sextant::map_tools sextant::occupancy_grid sextant::datasets sextant::io_map)
 sextant_target_warnings(sextant-map-from-carmen)
 
 add_executable(sextant-map-render src/map_render_main.cpp)
-target_link_libraries(sextant-map-render PRIVATE sextant::map_tools sextant::io_map sextant::map_picture opencv_core opencv_imgproc opencv_imgcodecs)
+target_link_libraries(sextant-map-render PRIVATE sextant::io_params sextant::map_tools sextant::io_map sextant::map_picture opencv_core opencv_imgproc opencv_imgcodecs)
 sextant_target_warnings(sextant-map-render)
 
 add_executable(sextant-map-compare src/map_compare_main.cpp)
-target_link_libraries(sextant-map-compare PRIVATE sextant::map_tools sextant::io_map)
+target_link_libraries(sextant-map-compare PRIVATE sextant::io_params sextant::map_tools sextant::io_map)
 sextant_target_warnings(sextant-map-compare)

@@ -1,126 +1,117 @@
 // sextant-train-color: learns a ball colour model (GMM by EM, optional background GMM) from
 // labelled pixels and writes the model file the tracker tools read.
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sextant/ball_detector/color_training.hpp"
 #include "sextant/color_training/labelled_pixels.hpp"
 #include "sextant/io/color_model_file.hpp"
+#include "sextant/io/params.hpp"
 
 namespace sb = sextant::ball_detector;
 namespace ct = sextant::color_training;
 
 namespace {
 
-const char* kHelp = R"(usage: sextant-train-color [options] --out MODEL.txt
-
-Learns a ball colour model: a Gaussian mixture (EM, k-means++ start, restarts) over ball pixels
+const char* kAbout =
+    R"(Learns a ball colour model: a Gaussian mixture (EM, k-means++ start, restarts) over ball pixels
 and, unless --one-class, a background mixture; a pixel is ball when its log-likelihood ratio
 (or log-likelihood, one-class) reaches the threshold that keeps --recall of the ball pixels.
+Writes the model file (--out) the tracker daemon and sextant-track-render read, and prints the
+colour-space selection, the fitted mixtures and the training recall.
 
-Ball pixels (at least one source):
-  --pixels FILE.csv        labelled pixels "r,g,b" with a header (course w1/ball_pixels_rgb.csv)
-  --regions FILE.csv       shapes per image: "image,circle,cx,cy,r" or "image,rect,x0,y0,w,h"
-                           (pixels outside every shape by --margin are background samples)
-  --data-dir DIR           folder the regions file's relative image paths start from
-                           (default: the regions file's folder)
-  --mask IMAGE:MASK.png    mask image, non-zero = ball (repeatable; the rest is background)
-Background pixels:
-  --background-frames DIR  every --bg-stride-th pixel of each *.png in DIR (with --pixels; the
-                           ball is a small fraction of a frame, so frames approximate background)
-  --one-class              fit no background model
-Model:
-  --color-space S          auto (default) | rgb | ycrcb | hsv; auto picks the best 2-fold
-                           cross-validated balanced accuracy
-  --components K           ball components, 1..8 or "auto" (BIC over 1..6); default 3
-  --bg-components K        background components; default 3
-  --recall R               fraction of ball pixels kept by the threshold; default 0.95
-  --margin PX              background samples start this far outside a region; default 2
-  --bg-stride N            background subsampling; default 3
-  --seed N                 EM seed; default 1
-  --help
-Exit status: 0 ok, 1 bad input or training failure, 2 usage error.
-)";
+Ball pixels: at least one of --pixels, --regions, --mask (--mask may be repeated). Background
+pixels: those outside the regions or masks, or --background-frames (with --pixels; the ball is a
+small fraction of a frame, so frames approximate background).
+Exit status: 0 ok, 1 bad input or training failure, 2 usage error.)";
 
 struct Options {
   std::string out, pixels, regions, data_dir, bg_dir, space = "auto";
-  std::vector<std::string> masks;
+  std::string mask;                // one --mask from a config file
+  std::vector<std::string> masks;  // every --mask of the command line
   bool one_class = false;
-  int components = 3;  // 0 = auto
+  std::string components = "3";  // "auto": BIC over 1..6
   int bg_components = 3;
   double recall = 0.95, margin = 2.0;
   int bg_stride = 3;
-  unsigned long long seed = 1;
+  std::int64_t seed = 1;
 };
 
 [[noreturn]] void usage_error(const std::string& msg) {
-  std::fprintf(stderr, "sextant-train-color: %s (see --help)\n", msg.c_str());
+  std::fprintf(stderr, "sextant-train-color: command line: %s (see --help)\n", msg.c_str());
   std::exit(2);
-}
-
-double number(const std::string& opt, const char* v) {
-  char* end = nullptr;
-  const double d = std::strtod(v, &end);
-  if (end == v || *end != '\0') usage_error(opt + ": not a number: " + v);
-  return d;
 }
 
 Options parse(int argc, char** argv) {
   Options o;
+  // --mask may be repeated, and a table entry holds one value: every --mask is taken out of the
+  // command line here, the table parses the rest.
+  std::vector<const char*> args{argv[0]};
   for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto val = [&]() -> const char* {
-      if (i + 1 >= argc) usage_error(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kHelp, stdout);
-      std::exit(0);
-    } else if (a == "--out")
-      o.out = val();
-    else if (a == "--pixels")
-      o.pixels = val();
-    else if (a == "--regions")
-      o.regions = val();
-    else if (a == "--data-dir")
-      o.data_dir = val();
-    else if (a == "--mask")
-      o.masks.push_back(val());
-    else if (a == "--background-frames")
-      o.bg_dir = val();
-    else if (a == "--one-class")
-      o.one_class = true;
-    else if (a == "--color-space")
-      o.space = val();
-    else if (a == "--components") {
-      const std::string v = val();
-      o.components = v == "auto" ? 0 : static_cast<int>(number(a, v.c_str()));
-      if (o.components < 0 || o.components > 8) usage_error("--components must be 1..8 or auto");
-    } else if (a == "--bg-components") {
-      o.bg_components = static_cast<int>(number(a, val()));
-      if (o.bg_components < 1 || o.bg_components > 8) usage_error("--bg-components must be 1..8");
-    } else if (a == "--recall") {
-      o.recall = number(a, val());
-      if (!(o.recall > 0 && o.recall <= 1)) usage_error("--recall must be in (0, 1]");
-    } else if (a == "--margin")
-      o.margin = number(a, val());
-    else if (a == "--bg-stride") {
-      o.bg_stride = static_cast<int>(number(a, val()));
-      if (o.bg_stride < 1) usage_error("--bg-stride must be >= 1");
-    } else if (a == "--seed")
-      o.seed = static_cast<unsigned long long>(number(a, val()));
-    else
-      usage_error("unknown option " + a);
+    const std::string_view a = argv[i];
+    if (a == "--mask") {
+      if (i + 1 >= argc) usage_error("--mask needs a value");
+      o.masks.emplace_back(argv[++i]);
+    } else if (a.substr(0, 7) == "--mask=") {
+      o.masks.emplace_back(a.substr(7));
+    } else {
+      args.push_back(argv[i]);
+    }
   }
+  sextant::io::ParamTable p;
+  p.add("out", "model file to write (required)", &o.out);
+  p.add("pixels", "labelled ball pixels \"r,g,b\" with a header (course w1/ball_pixels_rgb.csv)",
+        &o.pixels);
+  p.add("regions",
+        "shapes per image: \"image,circle,cx,cy,r\" or \"image,rect,x0,y0,w,h\" (pixels outside "
+        "every shape by --margin are background samples)",
+        &o.regions);
+  p.add("data_dir",
+        "folder the regions file's relative image paths start from; empty: the regions file's "
+        "folder",
+        &o.data_dir);
+  p.add(
+      "mask",
+      "IMAGE:MASK.png, mask non-zero = ball, the rest background (repeatable on the command line)",
+      &o.mask);
+  p.add("background_frames",
+        "every --bg-stride-th pixel of each *.png in this folder is background", &o.bg_dir);
+  p.add("one_class", "fit no background model", &o.one_class);
+  p.add_choice<std::string>("color_space",
+                            "colour space; auto picks the best 2-fold cross-validated balanced "
+                            "accuracy",
+                            &o.space,
+                            {{"auto", "auto"}, {"rgb", "rgb"}, {"ycrcb", "ycrcb"}, {"hsv", "hsv"}});
+  p.add_choice<std::string>("components", "ball components; auto: BIC over 1..6", &o.components,
+                            {{"auto", "auto"},
+                             {"1", "1"},
+                             {"2", "2"},
+                             {"3", "3"},
+                             {"4", "4"},
+                             {"5", "5"},
+                             {"6", "6"},
+                             {"7", "7"},
+                             {"8", "8"}});
+  p.add("bg_components", "background components", &o.bg_components, 1, 8);
+  p.add("recall", "fraction of ball pixels kept by the threshold", &o.recall, 1e-6, 1.0);
+  p.add("margin", "background samples start this far outside a region [px]", &o.margin, 0.0, 1e4);
+  p.add("bg_stride", "background subsampling (every N-th pixel)", &o.bg_stride, 1, 1 << 20);
+  p.add("seed", "EM seed", &o.seed, std::int64_t{0}, std::numeric_limits<std::int64_t>::max());
+  sextant::io::parse_command_line_or_exit(p, static_cast<int>(args.size()), args.data(),
+                                          "sextant-train-color", kAbout);
+  if (!o.mask.empty()) o.masks.insert(o.masks.begin(), o.mask);
   if (o.out.empty()) usage_error("--out is required");
   if (o.pixels.empty() && o.regions.empty() && o.masks.empty())
     usage_error("give --pixels, --regions or --mask");
-  if (o.space != "auto" && !sb::parse_color_space(o.space))
-    usage_error("--color-space must be auto, rgb, ycrcb or hsv");
+  for (const auto& m : o.masks)
+    if (m.find(':') == std::string::npos) usage_error("--mask wants IMAGE:MASK, got " + m);
   return o;
 }
 
@@ -134,7 +125,7 @@ sextant::gmm::EmConfig em_config(const Options& o, std::size_t n, int k) {
   c.max_samples = std::max<std::size_t>(n, 2);
   c.max_components = 8;
   c.components = k;
-  c.seed = o.seed;
+  c.seed = static_cast<std::uint64_t>(o.seed);
   return c;
 }
 
@@ -213,8 +204,7 @@ int main(int argc, char** argv) {
       fail(e);
   }
   for (const auto& m : o.masks) {
-    const auto colon = m.find(':');
-    if (colon == std::string::npos) usage_error("--mask wants IMAGE:MASK, got " + m);
+    const auto colon = m.find(':');  // present: checked by parse()
     if (auto e = ct::collect_mask_pixels(m.substr(0, colon), m.substr(colon + 1), o.bg_stride,
                                          pos_v, neg_v);
         !e.empty())
@@ -238,7 +228,7 @@ int main(int argc, char** argv) {
   std::printf("ball pixels %ld, background pixels %ld\n", static_cast<long>(pos.cols()),
               static_cast<long>(neg.cols()));
 
-  int k = o.components;
+  int k = o.components == "auto" ? 0 : std::stoi(o.components);
   const sb::ColorSpace spaces[3] = {sb::ColorSpace::kRgb, sb::ColorSpace::kYCrCb,
                                     sb::ColorSpace::kHsv};
   sb::ColorSpace chosen =

@@ -3,24 +3,29 @@
 #include <octomap/OcTree.h>
 
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <sextant/io/ros_map.hpp>
 #include <string>
 
+#include "sextant/io/params.hpp"
 #include "sextant/map_tools/grid_compare.hpp"
 #include "sextant/map_tools/octree_compare.hpp"
 
 namespace {
-void usage(std::FILE* f) {
-  std::fprintf(
-      f,
-      "Usage: sextant-map-compare A B [--min-agreement F]\n"
-      "  A, B        both ROS map YAML files, or both OctoMap .bt/.ot files\n"
-      "  --min-agreement F   exit 1 if the agreement (of cells known in either map) is below F\n"
-      "Prints counts of both free / both occupied / disagreeing / known in one map only, and the\n"
-      "agreement. Grid cells are occupied at >= 50%%; tree voxels by each tree's threshold.\n");
-}
+
+struct Options {
+  std::string map_a, map_b;
+  double min_agreement = 0.0;  // agreement is in [0, 1]: 0 never fails
+};
+
+const char* kAbout =
+    "Free/occupied/unknown agreement of two maps: both ROS map YAML files (cell by cell at the\n"
+    "same world positions), or both OctoMap .bt/.ot files (leaf by leaf). Prints counts of both\n"
+    "free / both occupied / disagreeing / known in one map only, and the agreement (of the cells\n"
+    "known in either map). Grid cells are occupied at >= 50%; tree voxels by each tree's\n"
+    "threshold. Exit status: 0 ok, 1 unreadable map or agreement below --min-agreement, 2 usage\n"
+    "error (a grid given with a tree too).";
+
 bool ends_with(const std::string& s, const char* e) {
   const std::string suf(e);
   return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
@@ -46,41 +51,14 @@ std::unique_ptr<octomap::OcTree> read_tree(const std::string& path, std::string&
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string a, b;
-  double min_agreement = -1.0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    if (s == "--help" || s == "-h") {
-      usage(stdout);
-      return 0;
-    }
-    if (s == "--min-agreement") {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "error: --min-agreement needs a value\n");
-        return 2;
-      }
-      char* end = nullptr;
-      min_agreement = std::strtod(argv[++i], &end);
-      if (*end != '\0' || !(min_agreement >= 0.0 && min_agreement <= 1.0)) {
-        std::fprintf(stderr, "error: --min-agreement: want 0..1\n");
-        return 2;
-      }
-    } else if (!s.empty() && s[0] == '-') {
-      std::fprintf(stderr, "error: unknown option '%s' (see --help)\n", s.c_str());
-      return 2;
-    } else if (a.empty())
-      a = s;
-    else if (b.empty())
-      b = s;
-    else {
-      std::fprintf(stderr, "error: more than two maps given\n");
-      return 2;
-    }
-  }
-  if (b.empty()) {
-    std::fprintf(stderr, "error: give two maps (see --help)\n");
-    return 2;
-  }
+  Options o;
+  sextant::io::ParamTable p;
+  p.add_positional("map_a", "first map (ROS map YAML, or OctoMap .bt/.ot)", &o.map_a);
+  p.add_positional("map_b", "second map, of the same kind", &o.map_b);
+  p.add("min_agreement", "exit 1 if the agreement is below this", &o.min_agreement, 0.0, 1.0);
+  sextant::io::parse_command_line_or_exit(p, argc, argv, "sextant-map-compare", kAbout);
+  const std::string& a = o.map_a;
+  const std::string& b = o.map_b;
   const bool trees = ends_with(a, ".bt") || ends_with(a, ".ot");
   if (trees != (ends_with(b, ".bt") || ends_with(b, ".ot"))) {
     std::fprintf(stderr, "error: cannot compare a grid with a tree\n");
@@ -142,8 +120,8 @@ int main(int argc, char** argv) {
       "known in either %llu: both free %llu, both occupied %llu, free/occupied disagree %llu,"
       " only A %llu, only B %llu; agreement %.5f\n",
       known, both_free, both_occ, flips, only_a, only_b, agreement);
-  if (min_agreement >= 0.0 && agreement < min_agreement) {
-    std::fprintf(stderr, "agreement %.5f below --min-agreement %.5f\n", agreement, min_agreement);
+  if (agreement < o.min_agreement) {
+    std::fprintf(stderr, "agreement %.5f below --min-agreement %.5f\n", agreement, o.min_agreement);
     return 1;
   }
   return 0;

@@ -7,7 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <sextant/datasets/carmen_reader.hpp>
@@ -18,6 +17,7 @@
 #include <system_error>
 #include <vector>
 
+#include "sextant/io/params.hpp"
 #include "sextant/map_tools/tum_trajectory.hpp"
 #include "sextant/occupancy_grid/occupancy_grid.hpp"
 
@@ -25,99 +25,72 @@ namespace og = sextant::occupancy_grid;
 namespace ds = sextant::datasets;
 
 namespace {
-void usage(std::FILE* f) {
-  std::fprintf(
-      f,
-      "Usage: sextant-map-from-carmen --log LOG --out MAP.yaml [options]\n"
-      "Maps a CARMEN log whose laser poses are known (SLAM-corrected logs) into an occupancy "
-      "grid.\n"
-      "Writes MAP.yaml + MAP.pgm (ROS map_server, trinary), MAP.png and MAP.tum (laser poses).\n"
-      "  --log FILE          CARMEN .log/.clf, plain/.gz/.bz2 (FLASER / ROBOTLASER1)\n"
-      "  --out FILE.yaml     output map YAML\n"
-      "  --resolution M      cell size (default 0.05)\n"
-      "  --max-range M       beams longer than this: free up to it, no endpoint (default 30)\n"
-      "  --traversal T       bresenham4 (default, 4-connected integer), bresenham (8-connected)\n"
-      "                      or dda (exact); bresenham4 and dda are OctoMap-consistent rays\n"
-      "  --no-return-free M  no-return readings mark free up to M; 0 ignores them\n"
-      "                      (default: the max range)\n"
-      "  --no-return-range M readings >= M are no return (default: detected per log and printed:\n"
-      "                      readings >= 81.8 m, else a peak of readings at the top of the range,\n"
-      "                      else PARAM laser_front_laser_max_range / robot_front_laser_max)\n"
-      "  --prob-miss P       miss probability of the inverse sensor model, in (0, 0.5)\n"
-      "                      (default 0.4, octomap_server's; 0.46 keeps walls where the scans saw\n"
-      "                      them, for maps meant for localization: "
-      "core/particle_filter/README.md)\n"
-      "  --help\n");
-}
+
+struct Options {
+  std::string log, out;
+  og::GridConfig grid;           // resolution, max_range, prob_miss, traversal from the table
+  double no_return_free = -1.0;  // [m]; < 0: the max range
+  double no_return_range = 0.0;  // [m]; 0: detected per log
+};
+
+const char* kAbout =
+    "Maps a CARMEN log whose laser poses are known (SLAM-corrected logs; .log/.clf, plain, .gz or\n"
+    ".bz2, FLASER / ROBOTLASER1 lines) into an occupancy grid. Writes MAP.yaml + MAP.pgm (ROS\n"
+    "map_server, trinary; MAP = --out without .yaml), MAP.png (cropped to the mapped area and\n"
+    "the trajectory + 1 m) and MAP.tum (the laser poses). The no-return code used is printed: the\n"
+    "--no-return-range given, else readings >= 81.8 m, else a peak of readings at the top of the\n"
+    "range, else PARAM laser_front_laser_max_range / robot_front_laser_max. --prob-miss 0.46 "
+    "keeps\n"
+    "walls where the scans saw them, for maps meant for localization\n"
+    "(core/particle_filter/README.md). Exit status: 0 ok, 1 bad input or output, 2 usage error.";
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string log_path, out_yaml, traversal = "bresenham4";
-  og::GridConfig cfg;
-  bool no_return_set = false;
-  std::optional<double> no_return_range;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "error: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    auto number = [&]() -> double {
-      const std::string v = value();
-      char* end = nullptr;
-      const double d = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0') {
-        std::fprintf(stderr, "error: %s: not a number '%s'\n", a.c_str(), v.c_str());
-        std::exit(2);
-      }
-      return d;
-    };
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--log")
-      log_path = value();
-    else if (a == "--out")
-      out_yaml = value();
-    else if (a == "--resolution")
-      cfg.resolution = number();
-    else if (a == "--max-range")
-      cfg.max_range = number();
-    else if (a == "--traversal")
-      traversal = value();
-    else if (a == "--no-return-free") {
-      cfg.no_return_free_range = number();
-      no_return_set = true;
-    } else if (a == "--no-return-range") {
-      no_return_range = number();
-      if (!(*no_return_range > 0.0) || !std::isfinite(*no_return_range)) {
-        std::fprintf(stderr, "error: --no-return-range: must be a finite number > 0\n");
-        return 2;
-      }
-    } else if (a == "--prob-miss")
-      cfg.prob_miss = number();  // range checked by cfg.validate() below
-    else {
-      std::fprintf(stderr, "error: unknown option '%s' (see --help)\n", a.c_str());
+  Options o;
+  sextant::io::ParamTable p;
+  p.add("log", "CARMEN log (required)", &o.log);
+  p.add("out", "output map YAML (required); its folder is made", &o.out);
+  p.add("resolution", "cell side [m]", &o.grid.resolution, 0.001, 10.0);
+  p.add("max_range", "beams longer than this: free up to it, no endpoint [m]", &o.grid.max_range,
+        0.01, 1000.0);
+  p.add_choice("traversal",
+               "ray tracing: bresenham4 (4-connected, integer), bresenham (8-connected) or dda "
+               "(exact); bresenham4 and dda are OctoMap-consistent rays",
+               &o.grid.traversal,
+               {{"bresenham4", og::RayTraversal::kBresenham4},
+                {"bresenham", og::RayTraversal::kBresenham},
+                {"dda", og::RayTraversal::kExactDda}});
+  p.add("no_return_free",
+        "no-return readings mark free up to this [m]; 0 ignores them; < 0: up "
+        "to --max-range",
+        &o.no_return_free, -1.0, 1000.0);
+  p.add("no_return_range", "readings >= this are no return [m]; 0: detected per log (see above)",
+        &o.no_return_range, 0.0, 1e6);
+  p.add("prob_miss", "miss probability of the inverse sensor model, in (0, 0.5)", &o.grid.prob_miss,
+        0.0, 0.5);
+  sextant::io::parse_command_line_or_exit(p, argc, argv, "sextant-map-from-carmen", kAbout);
+  if (o.log.empty() || o.out.empty()) {
+    std::fprintf(stderr,
+                 "sextant-map-from-carmen: command line: --log and --out are required (see "
+                 "--help)\n");
+    return 2;
+  }
+  og::GridConfig& cfg = o.grid;
+  cfg.no_return_free_range = o.no_return_free < 0.0 ? cfg.max_range : o.no_return_free;
+  {
+    // The extent comes from the log; the rest of the configuration is checked before reading it.
+    og::GridConfig check = cfg;
+    check.width = check.height = check.max_beams = 1;
+    if (const std::string e = check.validate(); !e.empty()) {
+      std::fprintf(stderr, "sextant-map-from-carmen: command line: %s\n", e.c_str());
       return 2;
     }
   }
-  if (log_path.empty() || out_yaml.empty()) {
-    std::fprintf(stderr, "error: --log and --out are required (see --help)\n");
-    return 2;
-  }
-  if (!no_return_set) cfg.no_return_free_range = cfg.max_range;
-  if (traversal == "dda")
-    cfg.traversal = og::RayTraversal::kExactDda;
-  else if (traversal == "bresenham4")
-    cfg.traversal = og::RayTraversal::kBresenham4;
-  else if (traversal != "bresenham") {
-    std::fprintf(stderr, "error: --traversal: want bresenham, bresenham4 or dda, got '%s'\n",
-                 traversal.c_str());
-    return 2;
-  }
+  const std::string& log_path = o.log;
+  const std::string& out_yaml = o.out;
+  std::optional<double> no_return_range;
+  if (o.no_return_range > 0.0) no_return_range = o.no_return_range;
 
   // The output folder is made (or refused) before the work, not after it.
   const std::filesystem::path yaml(out_yaml);

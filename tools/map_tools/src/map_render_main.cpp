@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -14,78 +13,51 @@
 #include <string>
 #include <vector>
 
+#include "sextant/io/params.hpp"
 #include "sextant/map_tools/tum_trajectory.hpp"
 
 namespace {
-void usage(std::FILE* f) {
-  std::fprintf(
-      f,
-      "Usage: sextant-map-render --map MAP.yaml --out OUT.png [--trajectory TRAJ.tum] [--scale N]\n"
-      "                          [--margin M | --full] [--no-annotations]\n"
-      "  --map FILE.yaml     ROS map_server map\n"
-      "  --out FILE.png      output picture (north up: +y is up)\n"
-      "  --trajectory FILE   TUM trajectory 't x y z qx qy qz qw' in the map frame\n"
-      "  --scale N           integer upscaling (default 1)\n"
-      "  --margin M          crop to the known cells (less the outermost 0.1 %% per side) and the\n"
-      "                      trajectory, plus M metres (default 1)\n"
-      "  --full              the whole map canvas, no crop\n"
-      "  --no-annotations    no legend (top right) and no scale bar in metres (bottom left)\n"
-      "  --help\n");
-}
+
+struct Options {
+  std::string map, out, trajectory;
+  int scale = 1;
+  double margin = 1.0;  // [m]
+  bool full = false;
+  bool no_annotations = false;
+};
+
+const char* kAbout =
+    "Renders a ROS map_server map (YAML + image) to a PNG, north up (+y is up), optionally with a\n"
+    "TUM trajectory ('t x y z qx qy qz qw' in the map frame) drawn on it: red polyline, green\n"
+    "start, blue end. The picture is cropped to the known cells (less the outermost 0.1 % per\n"
+    "side) and the trajectory, plus --margin; a legend sits top right and a scale bar in metres\n"
+    "bottom left. Prints the picture's size, the map cells shown and how many poses fell outside.\n"
+    "Exit status: 0 ok, 1 bad input or output, 2 usage error.";
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string map_path, out_path, traj_path;
-  int scale = 1;
-  double margin = 1.0;  // [m]; < 0 = no crop
-  bool annotations = true;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "error: %s needs a value\n", a.c_str());
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else if (a == "--map")
-      map_path = value();
-    else if (a == "--out")
-      out_path = value();
-    else if (a == "--trajectory")
-      traj_path = value();
-    else if (a == "--full")
-      margin = -1.0;
-    else if (a == "--no-annotations")
-      annotations = false;
-    else if (a == "--margin") {
-      const std::string v = value();
-      char* end = nullptr;
-      margin = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0' || !(margin >= 0.0 && margin <= 1e4)) {
-        std::fprintf(stderr, "error: --margin: want metres in [0, 1e4], got '%s'\n", v.c_str());
-        return 2;
-      }
-    } else if (a == "--scale") {
-      const std::string v = value();
-      char* end = nullptr;
-      scale = static_cast<int>(std::strtol(v.c_str(), &end, 10));
-      if (end == v.c_str() || *end != '\0' || scale < 1 || scale > 16) {
-        std::fprintf(stderr, "error: --scale: want 1..16, got '%s'\n", v.c_str());
-        return 2;
-      }
-    } else {
-      std::fprintf(stderr, "error: unknown option '%s' (see --help)\n", a.c_str());
-      return 2;
-    }
-  }
-  if (map_path.empty() || out_path.empty()) {
-    std::fprintf(stderr, "error: --map and --out are required (see --help)\n");
+  Options o;
+  sextant::io::ParamTable p;
+  p.add("map", "ROS map_server map YAML (required)", &o.map);
+  p.add("out", "output picture, PNG (required)", &o.out);
+  p.add("trajectory", "TUM trajectory to draw; empty: none", &o.trajectory);
+  p.add("scale", "integer upscaling", &o.scale, 1, 16);
+  p.add("margin", "crop margin around the known cells and the trajectory [m]", &o.margin, 0.0, 1e4);
+  p.add("full", "the whole map canvas, no crop (--margin is unused)", &o.full);
+  p.add("no_annotations", "no legend and no scale bar", &o.no_annotations);
+  sextant::io::parse_command_line_or_exit(p, argc, argv, "sextant-map-render", kAbout);
+  if (o.map.empty() || o.out.empty()) {
+    std::fprintf(stderr,
+                 "sextant-map-render: command line: --map and --out are required (see --help)\n");
     return 2;
   }
+  const std::string& map_path = o.map;
+  const std::string& out_path = o.out;
+  const std::string& traj_path = o.trajectory;
+  const int scale = o.scale;
+  const double margin = o.full ? -1.0 : o.margin;  // < 0 = no crop
+  const bool annotations = !o.no_annotations;
   sextant::map_io::GridMap map;
   if (const std::string e = sextant::map_io::read_ros_map(map_path, map); !e.empty()) {
     std::fprintf(stderr, "error: %s\n", e.c_str());

@@ -21,6 +21,7 @@
 #include "plane_fit.hpp"
 #include "sextant/ball_detector/ball_detector.hpp"
 #include "sextant/io/color_model_file.hpp"
+#include "sextant/io/params.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
 #include "sextant/map_picture/map_picture.hpp"
 
@@ -37,50 +38,31 @@ const std::array<sextant::map_picture::LegendEntry, 4> kOverlayLegend = {
     sextant::map_picture::LegendEntry{"95 % ellipse", cv::Scalar(0, 255, 255), true},
     sextant::map_picture::LegendEntry{"predicted", cv::Scalar(255, 0, 255), true}};
 
-const char* kHelp =
-    R"(usage: sextant-track-render --model MODEL.txt --frames DIR --out DIR [options]
-       sextant-track-render --log TRACKER_OUT.lcm --frames DIR --out DIR [options]
+// Command line; the tracker values are used when the cores run here (no --log).
+struct Options {
+  std::string model, log, frames, out, ball_csv, strip;
+  std::string detections_channel = "BALL_DETECTIONS", track_channel = "BALL_TRACK";
+  double scale = 4, fps = 30, q = 20000, sigma = 2.0, lookahead = 0.1;
+  int min_area = 8, lut_bits = 6;
+};
 
-Detects the ball in every DIR/*.png (sorted by name) with the colour model, tracks it with the
-constant-velocity Kalman filter (pixel units) -- or, with --log, takes the detections
-(BALL_DETECTIONS) and track (BALL_TRACK) the tracker daemon published for those frames (the
-k-th message of each channel belongs to the k-th frame; counts must match; a LOST track message
-followed by a new track's at the same utime counts once, as the new track) -- and writes
-DIR_OUT/<frame>.png with
+const char* kAbout =
+    R"(Detects the ball in every --frames DIR/*.png (sorted by name) with the colour model, tracks it
+with the constant-velocity Kalman filter (pixel units) -- or, with --log, takes the detections
+(--detections-channel) and track (--track-channel) the tracker daemon published for those frames
+(the k-th message of each channel belongs to the k-th frame; counts must match; a LOST track
+message followed by a new track's at the same utime counts once, as the new track; the detector
+and tracker options are then unused) -- and writes --out DIR/<frame>.png with
   green circle + cross: the detection (equivalent radius, centroid)
   red dot:              the filtered track position
   yellow ellipse:       the 95% position covariance ellipse of the track (chi2(2) = 5.99)
   magenta line:         the predicted position --lookahead seconds ahead
-Options:
-  --log FILE         tracker daemon output log (lockstep --replay_out or lcm-logger); then the
-                     tracker options below are ignored (the log's values are drawn)
-  --detections-channel C, --track-channel C   channels in --log (default BALL_DETECTIONS, BALL_TRACK)
-  --scale N          output magnification (default 4)
-  --fps F            frame rate when no times are given (default 30)
-  --ball-csv FILE    course ball.csv (t, x, y): frame times, and when it has one row per frame a
-                     fitted affine and homography from pixel centroids to (x, y) with residuals
-  --min-area PX      smallest blob (default 8)
-  --lut-bits B       LUT bits per channel (default 6)
-  --q Q              tracker acceleration PSD [px^2/s^3] (default 20000)
-  --sigma S          tracker measurement sigma [px] (default 2; with q = 20000 the mean NIS on
-                     w2/training6 is 1.6 and 90 of 90 updates pass the gate)
-  --lookahead S      prediction look-ahead [s] (default 0.1)
-  --strip FILE.png   also write a grid of up to 12 evenly spaced output frames
-  --help
-Prints one line per frame and a summary (frames with a detection). Exit 1 on bad input.
-)";
+Give --model or --log, and --frames and --out. Prints one line per frame and a summary (frames
+with a detection). Exit status: 0 ok, 1 bad input, 2 usage error.)";
 
 [[noreturn]] void fail(const std::string& m, int code = 1) {
   std::fprintf(stderr, "sextant-track-render: %s\n", m.c_str());
   std::exit(code);
-}
-
-double number(const std::string& opt, const char* v) {
-  char* end = nullptr;
-  const double d = std::strtod(v, &end);
-  if (end == v || *end != '\0' || !std::isfinite(d))
-    fail(opt + ": not a number: " + v + " (see --help)", 2);
-  return d;
 }
 
 struct Row {
@@ -202,56 +184,38 @@ std::vector<FrameDraw> read_tracker_log(const std::string& path, const std::stri
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string model_path, frames_dir, out_dir, ball_csv, strip, log_path;
-  std::string det_channel = "BALL_DETECTIONS", track_channel = "BALL_TRACK";
-  double scale = 4, fps = 30, q = 20000, sigma = 2.0, lookahead = 0.1;
-  int min_area = 8, lut_bits = 6;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto val = [&]() -> const char* {
-      if (i + 1 >= argc) fail(a + " needs a value (see --help)", 2);
-      return argv[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::fputs(kHelp, stdout);
-      return 0;
-    } else if (a == "--model")
-      model_path = val();
-    else if (a == "--log")
-      log_path = val();
-    else if (a == "--detections-channel")
-      det_channel = val();
-    else if (a == "--track-channel")
-      track_channel = val();
-    else if (a == "--frames")
-      frames_dir = val();
-    else if (a == "--out")
-      out_dir = val();
-    else if (a == "--ball-csv")
-      ball_csv = val();
-    else if (a == "--strip")
-      strip = val();
-    else if (a == "--scale")
-      scale = number(a, val());
-    else if (a == "--fps")
-      fps = number(a, val());
-    else if (a == "--q")
-      q = number(a, val());
-    else if (a == "--sigma")
-      sigma = number(a, val());
-    else if (a == "--lookahead")
-      lookahead = number(a, val());
-    else if (a == "--min-area")
-      min_area = static_cast<int>(number(a, val()));
-    else if (a == "--lut-bits")
-      lut_bits = static_cast<int>(number(a, val()));
-    else
-      fail("unknown option " + a + " (see --help)", 2);
-  }
-  if ((model_path.empty() && log_path.empty()) || frames_dir.empty() || out_dir.empty())
-    fail("--model (or --log), --frames and --out are required (see --help)", 2);
-  if (!(scale >= 1 && scale <= 16)) fail("--scale must be in [1, 16]", 2);
-  if (!(fps > 0)) fail("--fps must be > 0", 2);
+  Options o;
+  sextant::io::ParamTable p;
+  p.add("model", "colour model file (sextant-train-color)", &o.model);
+  p.add("log",
+        "tracker daemon output log (lockstep --replay-out or lcm-logger); then the log's "
+        "detections and track are drawn",
+        &o.log);
+  p.add_channel("detections_channel", "ball_detections_t channel in --log", &o.detections_channel);
+  p.add_channel("track_channel", "track_state_t channel in --log", &o.track_channel);
+  p.add("frames", "folder of *.png frames (required)", &o.frames);
+  p.add("out", "output folder (required; made if missing)", &o.out);
+  p.add("ball_csv",
+        "course ball.csv (t, x, y): frame times, and when it has one row per frame a "
+        "fitted affine and homography from pixel centroids to (x, y) with residuals",
+        &o.ball_csv);
+  p.add("strip", "also write a grid of up to 12 evenly spaced output frames to this PNG", &o.strip);
+  p.add("scale", "output magnification", &o.scale, 1.0, 16.0);
+  p.add("fps", "frame rate when --ball-csv gives no per-frame times [1/s]", &o.fps, 1e-6, 1e6);
+  p.add("min_area", "smallest blob [px]", &o.min_area, 1, 1 << 24);
+  p.add("lut_bits", "colour LUT bits per channel", &o.lut_bits, 1, 8);
+  p.add("q", "tracker acceleration PSD [px^2/s^3]", &o.q, 1e-12, 1e12);
+  p.add("sigma",
+        "tracker measurement sigma [px] (at the defaults of --q and --sigma the mean NIS "
+        "on w2/training6 is 1.6 and 90 of 90 updates pass the gate)",
+        &o.sigma, 1e-6, 1e6);
+  p.add("lookahead", "prediction look-ahead [s]", &o.lookahead, 0.0, 60.0);
+  sextant::io::parse_command_line_or_exit(p, argc, argv, "sextant-track-render", kAbout);
+  if ((o.model.empty() && o.log.empty()) || o.frames.empty() || o.out.empty())
+    fail("command line: --model (or --log), --frames and --out are required (see --help)", 2);
+  const std::string &model_path = o.model, &frames_dir = o.frames, &out_dir = o.out,
+                    &ball_csv = o.ball_csv, &strip = o.strip, &log_path = o.log;
+  const double scale = o.scale, fps = o.fps, lookahead = o.lookahead;
 
   sb::ColorModel model;
   if (log_path.empty()) {
@@ -276,17 +240,17 @@ int main(int argc, char** argv) {
   sb::BallDetectorConfig dcfg;
   dcfg.max_width = first.cols;
   dcfg.max_height = first.rows;
-  dcfg.min_area = min_area;
-  dcfg.lut_bits = lut_bits;
+  dcfg.min_area = o.min_area;
+  dcfg.lut_bits = o.lut_bits;
   if (auto e = dcfg.validate(); !e.empty()) fail("detector config: " + e, 2);
   std::vector<FrameDraw> logged;
   if (!log_path.empty())
-    logged = read_tracker_log(log_path, det_channel, track_channel, frames.size());
+    logged = read_tracker_log(log_path, o.detections_channel, o.track_channel, frames.size());
   std::optional<sb::BallDetector> det;
   if (log_path.empty()) det.emplace(dcfg, model);
   sk::BallTrackerConfig tcfg;
-  tcfg.process_noise = q;
-  tcfg.measurement_sigma = sigma;
+  tcfg.process_noise = o.q;
+  tcfg.measurement_sigma = o.sigma;
   tcfg.measurement_sigma_range_coeff = 0.0;
   tcfg.initial_velocity_sigma = 100.0;
   tcfg.max_position_sigma = 30.0;
