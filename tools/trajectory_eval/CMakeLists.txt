@@ -17,7 +17,7 @@ sextant_target_warnings(sextant_trajectory_eval)
 add_library(sextant::trajectory_eval ALIAS sextant_trajectory_eval)
 
 add_executable(sextant-localize-eval src/localize_eval_main.cpp)
-target_link_libraries(sextant-localize-eval PRIVATE sextant::trajectory_eval)
+target_link_libraries(sextant-localize-eval PRIVATE sextant::trajectory_eval sextant::io_params)
 sextant_target_warnings(sextant-localize-eval)
 
 # The MRPT peer of the filter (mrpt_localization.hpp, `--peer mrpt`), only with
@@ -33,10 +33,10 @@ if(SEXTANT_WITH_MRPT)
 endif()
 
 add_executable(sextant-traj-eval src/traj_eval_main.cpp)
-target_link_libraries(sextant-traj-eval PRIVATE sextant::trajectory_eval)
+target_link_libraries(sextant-traj-eval PRIVATE sextant::trajectory_eval sextant::io_params)
 sextant_target_warnings(sextant-traj-eval)
 
 # POSE_ESTIMATE (or any pose2d_t channel) of an LCM log -> TUM trajectory file.
 add_executable(sextant-localizer-tum src/poses_to_tum_main.cpp)
-target_link_libraries(sextant-localizer-tum PRIVATE sextant::lcmtypes sextant::io_lcm_log)
+target_link_libraries(sextant-localizer-tum PRIVATE sextant::lcmtypes sextant::io_lcm_log sextant::io_params)
 sextant_target_warnings(sextant-localizer-tum)

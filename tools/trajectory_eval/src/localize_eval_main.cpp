@@ -2,13 +2,16 @@
 // from the corrected log and scores it (tracking, global localization, kidnapping).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
+#include <limits>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "sextant/io/params.hpp"
 #include "sextant/io/ros_map.hpp"
 #include "sextant/trajectory_eval/localization_trials.hpp"
 #include "sextant/trajectory_eval/map_from_log.hpp"
@@ -27,115 +30,31 @@ namespace pf = sextant::particle_filter;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr const char* kProgram = "sextant-localize-eval";
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kIntMax = std::numeric_limits<int>::max();
+// --particles 0 and --trials 0 stand for these, per mode.
+constexpr int kTrackParticles = 5000;
+constexpr int kTrialParticles = 20000;  // global and kidnap
+constexpr int kGlobalTrials = 50;
+constexpr int kKidnapTrials = 20;
 
-void usage(FILE* out) {
-  std::fprintf(
-      out,
-      "usage: sextant-localize-eval --raw LOG.clf[.bz2] --corrected LOG-corrected.log.gz "
-      "[options]\n"
-      "Runs particle-filter localization offline on a Radish raw log (odometry + scans) on a map\n"
-      "built from the corrected log (or --map), and reports errors against the reference poses\n"
-      "(corrected-log scans matched to raw scans by identical ranges).\n"
-      "  --mode track|global|kidnap|all   what to evaluate (default track)\n"
-      "  --peer ours|mrpt|mrpt-thrun-as-shipped|mrpt-thrun-mrpt-noise|mrpt-gaussian\n"
-      "                                   track: run this filter (default ours); mrpt* =\n"
-      "                                   mrpt::slam::CMonteCarloLocalization2D with the same "
-      "map,\n"
-      "                                   particles (fixed count), beams, likelihood field and\n"
-      "                                   update rule (mrpt_localization.hpp; needs a build with\n"
-      "                                   -DSEXTANT_WITH_MRPT=ON)\n"
-      "  --map FILE.yaml                  use this ROS map instead of building one\n"
-      "  --save-map FILE.yaml             write the built map\n"
-      "  --map-resolution M               cell size of the built map [m] (default 0.05)\n"
-      "  --map-no-return M                built map: no-return readings mark free space up to M "
-      "[m],\n"
-      "                                   0 ignores them (default: MapBuildOptions')\n"
-      "  --map-prob-miss P                built map: miss probability of the inverse sensor "
-      "model,\n"
-      "                                   in (0, 0.5) (default: MapBuildOptions', 0.46; the "
-      "mapper's\n"
-      "                                   own default is octomap_server's 0.4)\n"
-      "  --particles N                    max particles (default 5000; global/kidnap: 20000 unless "
-      "set)\n"
-      "  --min-particles N                KLD lower bound (default: the core's, 3000)\n"
-      "  --beams N                        beams per update (default: the core's, 30)\n"
-      "  --model lf|mc                    likelihood field (default) or map correlation\n"
-      "  --sigma S                        likelihood-field sigma_hit [m] (default 0.07)\n"
-      "  --z-rand R                       likelihood-field z_rand (z_hit = 1 - R; default: the "
-      "core's)\n"
-      "  --max-distance M                 likelihood-field distance clamp [m] (default: the "
-      "core's)\n"
-      "  --beam-skip D                    amcl beam skipping distance [m] (0 = off; default: the "
-      "core's)\n"
-      "  --refine-beams N                 refine the published estimate with N beams (0 = off; "
-      "default: the core's)\n"
-      "  --refine-shift XY,TH             refinement bound from the cluster mean [m],[rad] "
-      "(default: the core's)\n"
-      "  --refine-prior on|off|XY,TH      refinement prior: cluster covariance + these std floors "
-      "[m],[rad]\n"
-      "                                   (default: the core's)\n"
-      "  --alphas a1,a2,a3,a4             odometry noise (default 0.1,0.1,0.1,0.1)\n"
-      "  --update-min-d M                 translation between updates [m] (default 0.05)\n"
-      "  --update-min-a A                 rotation between updates [rad] (default 0.05)\n"
-      "  --update-max-interval S          update after S seconds even without motion (default: the "
-      "core's)\n"
-      "  --noise-floor R,T                motion noise floors: rotation std [rad], translation std "
-      "[m]\n"
-      "                                   per update (default: the core's)\n"
-      "  --recovery as,af,ratio           augmented-MCL alpha_slow, alpha_fast, recovery_ratio "
-      "(default: the\n"
-      "                                   core's, 0.001,0.1,0.01; 0,0.1,0.01 = off)\n"
-      "  --recovery-signal inlier|likelihood  what w_slow/w_fast average (default inlier)\n"
-      "  --ess F                          resample when ESS < F * N (default 0.5)\n"
-      "  --odometry odom|flaser           ODOM records interpolated to scan time, or the\n"
-      "                                   FLASER odom_* fields (default: the pose the logger "
-      "stamped)\n"
-      "  --scan-latency S                 scans were taken S seconds before their stamps: the "
-      "filter sees\n"
-      "                                   stamp - S, the error is taken at that time (default 0)\n"
-      "  --odometry-repair on|off         mirror odometry increments that contradict the logged\n"
-      "                                   velocity sign (FR-079 logs reversing as forward; default "
-      "on)\n"
-      "  --stamp-repair on|off            restore timestamps whose microseconds lost their leading "
-      "zeros\n"
-      "                                   (intel.clf; detected by its signature, see "
-      "stamp_repair.hpp; default on)\n"
-      "  --candidates K                   global init: best N of K*N uniform poses (default: the "
-      "core's)\n"
-      "  --temper E                       likelihood exponent while not localized (default: the "
-      "core's)\n"
-      "  --sensor-reset R                 re-run the global search if w_fast < R w_slow (default: "
-      "the core's)\n"
-      "  --min-obstacle-distance M        uniform poses this far from obstacles [m] (default: the "
-      "core's)\n"
-      "  --mode-theta-bins N              heading bins of the mode clustering (1 = x, y only; "
-      "default: the core's)\n"
-      "  --localized-second R             localized only if the second mode's weight <= R x the "
-      "first's\n"
-      "                                   (default: the core's)\n"
-      "  --localized-inliers F            localized only if >= F of the scan's beams fit the map "
-      "at the pose\n"
-      "                                   (0 = off; default: the core's)\n"
-      "  --judge-reference checked|dense  global/kidnap scores: judge only updates where the dense "
-      "reference\n"
-      "                                   agrees with the corrected poses either side (default "
-      "checked), or all\n"
-      "  --trace K                        global/kidnap: print every update of trial K on stderr\n"
-      "  --trials N                       global: start times (default 50); kidnap: trials "
-      "(default 20)\n"
-      "  --seed S                         base seed (default 1)\n"
-      "  --tum PREFIX                     track: write PREFIX-estimate.tum and "
-      "PREFIX-reference.tum\n"
-      "  --png FILE                       track: map + reference (green) + estimate (red)\n"
-      "  --help\n");
-}
+constexpr const char* kAbout =
+    "Runs particle-filter localization offline on a Radish raw log (odometry + scans) on a map\n"
+    "built from the corrected log (or --map), and reports errors against the reference poses\n"
+    "(corrected-log scans matched to raw scans by identical ranges). --raw and --corrected are\n"
+    "required. The filter's options default to the core's ParticleFilterConfig. Results go to\n"
+    "stdout, progress and per-trial lines to stderr. Exit status: 0 done, 1 an input or output\n"
+    "failed, 2 bad command line.";
 
 // Defaults are the core's (ParticleFilterConfig), except the odometry source.
 const pf::ParticleFilterConfig kDefaults{};
 struct Args {
-  std::string raw, corrected, map, save_map, mode = "track", tum, png, model = "lf",
-                                             odometry = "flaser";
-  std::string signal = "inlier", repair = "on", stamp_repair = "on", peer = "ours";
+  std::string raw, corrected, map, save_map, mode = "track", tum, png, odometry = "flaser";
+  std::string peer = "ours";
+  pf::MeasurementModelKind model = kDefaults.measurement.kind;
+  pf::RecoverySignal signal = kDefaults.recovery_signal;
+  bool repair = true, stamp_repair = true;
   int particles = 0, min_particles = kDefaults.min_particles, beams = kDefaults.max_beams,
       trials = 0;
   double sigma = kDefaults.measurement.sigma_hit, update_min_d = kDefaults.update_min_d,
@@ -160,281 +79,204 @@ struct Args {
   bool checked_reference = true;
   double localized_second = kDefaults.localized_max_second_mode_ratio;
   double localized_inliers = kDefaults.localized_min_inlier_fraction;
-  double map_resolution = 0.05;
-  double map_no_return = -1.0;  // < 0: MapBuildOptions' default
+  double map_resolution = te::MapBuildOptions{}.resolution;
+  double map_no_return = te::MapBuildOptions{}.no_return_free_range;
   double map_prob_miss = te::MapBuildOptions{}.prob_miss;
   double scan_latency = 0.0;  // [s]
   double noise_floor[2] = {kDefaults.motion.min_rotation_std, kDefaults.motion.min_translation_std};
   double update_max_interval = kDefaults.update_max_interval;
-  std::uint64_t seed = 1;
+  std::int64_t seed = static_cast<std::int64_t>(kDefaults.seed);
 };
 
-bool parse_number(const char* s, double& out) {
-  char* end = nullptr;
-  out = std::strtod(s, &end);
-  return end != s && *end == '\0' && std::isfinite(out);
+void add_params(sextant::io::ParamTable& p, Args& a) {
+  const std::string particles_zero = "0 = " + std::to_string(kTrackParticles) + " in track, " +
+                                     std::to_string(kTrialParticles) + " in global/kidnap";
+  const std::string trials_zero = "0 = " + std::to_string(kGlobalTrials) + " in global, " +
+                                  std::to_string(kKidnapTrials) + " in kidnap";
+  p.add("raw", "Radish raw log, LOG.clf or LOG.clf.bz2 (required)", &a.raw);
+  p.add("corrected", "its corrected log, LOG-corrected.log.gz (required)", &a.corrected);
+  p.add_choice("mode", "what to evaluate", &a.mode,
+               {{"track", "track"}, {"global", "global"}, {"kidnap", "kidnap"}, {"all", "all"}});
+  p.add_choice("peer",
+               "track: run this filter (ours) or a peer; mrpt* = "
+               "mrpt::slam::CMonteCarloLocalization2D with the same map, particles (fixed count), "
+               "beams, likelihood field and update rule (mrpt_localization.hpp; needs a build with "
+               "-DSEXTANT_WITH_MRPT=ON)",
+               &a.peer,
+               {{"ours", "ours"},
+                {"mrpt", "mrpt"},
+                {"mrpt-thrun-as-shipped", "mrpt-thrun-as-shipped"},
+                {"mrpt-thrun-mrpt-noise", "mrpt-thrun-mrpt-noise"},
+                {"mrpt-gaussian", "mrpt-gaussian"}});
+  p.add("map", "use this ROS map (FILE.yaml) instead of building one; \"\" = build", &a.map);
+  p.add("save_map", "write the built map (FILE.yaml); \"\" = don't", &a.save_map);
+  p.add("map_resolution", "cell size of the built map [m], > 0", &a.map_resolution, 0.0, kInf);
+  p.add("map_no_return",
+        "built map: no-return readings mark free space up to this [m]; 0 ignores them",
+        &a.map_no_return, 0.0, kInf);
+  p.add("map_prob_miss", "built map: miss probability of the inverse sensor model, in (0, 0.5)",
+        &a.map_prob_miss, 0.0, 0.5);
+  p.add("particles", "max particles; " + particles_zero, &a.particles, 0, 10'000'000);
+  p.add("min_particles", "KLD lower bound (at most --particles)", &a.min_particles, 1, 10'000'000);
+  p.add("beams", "beams per update", &a.beams, 1, kIntMax);
+  p.add_choice("model", "likelihood field (lf) or map correlation (mc)", &a.model,
+               {{"lf", pf::MeasurementModelKind::kLikelihoodField},
+                {"mc", pf::MeasurementModelKind::kMapCorrelation}});
+  p.add("sigma", "likelihood-field sigma_hit [m]", &a.sigma, 1e-3, kInf);
+  p.add("z_rand", "likelihood-field z_rand (z_hit = 1 - z_rand), in (0, 1)", &a.z_rand, 0.0, 1.0);
+  p.add("max_distance", "likelihood-field distance clamp [m], > 0", &a.max_distance, 0.0, kInf);
+  p.add("beam_skip", "amcl beam skipping distance [m]; 0 = off", &a.beam_skip, 0.0, kInf);
+  p.add("refine_beams", "refine the published estimate with this many beams; 0 = off",
+        &a.refine_beams, 0, kIntMax);
+  p.add_list("refine_shift", "refinement bound from the cluster mean: XY [m], TH [rad]",
+             a.refine_shift, 2, 0.0, kInf);
+  p.add("refine_prior",
+        "refinement prior: the cluster covariance with the --refine-prior-std floors; "
+        "--refine-prior XY,TH also sets the floors and turns it on",
+        &a.refine_prior);
+  p.add_list("refine_prior_std", "std floors of the refinement prior: XY [m], TH [rad], > 0",
+             a.refine_prior_std, 2, 0.0, kInf);
+  p.add_list("alphas", "odometry noise a1,a2,a3,a4", a.alphas, 4, 0.0, kInf);
+  p.add("update_min_d", "translation between updates [m]", &a.update_min_d, 0.0, kInf);
+  p.add("update_min_a", "rotation between updates [rad]", &a.update_min_a, 0.0, kInf);
+  p.add("update_max_interval", "update after this long even without motion [s]; 0 = off",
+        &a.update_max_interval, 0.0, kInf);
+  p.add_list("noise_floor",
+             "motion noise floors per update: rotation std [rad], translation std [m]; 0,0 = off",
+             a.noise_floor, 2, 0.0, kInf);
+  p.add_list("recovery",
+             "augmented MCL alpha_slow, alpha_fast, recovery_ratio (alpha_slow 0 = no "
+             "random-particle injection)",
+             a.recovery, 3, 0.0, 1.0);
+  p.add_choice("recovery_signal", "what w_slow/w_fast average", &a.signal,
+               {{"inlier", pf::RecoverySignal::kInlierFraction},
+                {"likelihood", pf::RecoverySignal::kAverageLikelihood}});
+  p.add("ess", "resample when ESS < this * N", &a.ess, 0.0, 1.0);
+  p.add_choice("odometry",
+               "ODOM records interpolated to scan time (odom), or the FLASER odom_* fields, the "
+               "pose the logger stamped (flaser)",
+               &a.odometry, {{"odom", "odom"}, {"flaser", "flaser"}});
+  p.add("scan_latency",
+        "scans were taken this long before their stamps [s]: the filter sees each scan at its "
+        "stamp minus this, and the error is taken there",
+        &a.scan_latency, -1.0, 1.0);
+  p.add("odometry_repair",
+        "mirror odometry increments that contradict the logged velocity sign (FR-079 logs "
+        "reversing as forward)",
+        &a.repair);
+  p.add("stamp_repair",
+        "restore timestamps whose microseconds lost their leading zeros (intel.clf; detected by "
+        "its signature, see stamp_repair.hpp)",
+        &a.stamp_repair);
+  p.add("candidates", "global init: the best N of this many times N uniform poses (N particles)",
+        &a.candidates, 1, 1000);
+  p.add("temper", "likelihood exponent while not localized, in (0, 1]", &a.temper, 0.0, 1.0);
+  p.add("sensor_reset", "re-run the global search if w_fast < this * w_slow; in [0, 1), 0 = off",
+        &a.sensor_reset, 0.0, 1.0);
+  p.add("min_obstacle_distance", "uniform poses this far from obstacles [m]",
+        &a.min_obstacle_distance, 0.0, kInf);
+  p.add("mode_theta_bins", "heading bins of the mode clustering; 1 = x, y only", &a.mode_theta_bins,
+        1, 3600);
+  p.add("localized_second", "localized only if the second mode's weight <= this * the first's",
+        &a.localized_second, 0.0, 1.0);
+  p.add("localized_inliers",
+        "localized only if at least this fraction of the scan's beams fit the map at the pose; "
+        "0 = off",
+        &a.localized_inliers, 0.0, 1.0);
+  p.add_choice("judge_reference",
+               "global/kidnap scores: judge only updates where the dense reference agrees with "
+               "the corrected poses either side (checked), or all (dense)",
+               &a.checked_reference, {{"checked", true}, {"dense", false}});
+  p.add("trace", "global/kidnap: print every update of this trial (1-based) on stderr; 0 = none",
+        &a.trace, 0, kIntMax);
+  p.add("trials", "global: start times; kidnap: trials; " + trials_zero, &a.trials, 0, kIntMax);
+  p.add("seed", "base seed", &a.seed, 0, std::numeric_limits<std::int64_t>::max());
+  p.add("tum", "track: write PREFIX-estimate.tum and PREFIX-reference.tum; \"\" = don't", &a.tum);
+  p.add("png", "track: map + reference (green) + estimate (red) to this file; \"\" = don't",
+        &a.png);
 }
 
-int parse_args(int argc, char** argv, Args& a) {
+[[noreturn]] void command_line_error(const std::string& what) {
+  std::fprintf(stderr, "%s: command line: %s\n", kProgram, what.c_str());
+  std::exit(2);
+}
+
+bool is_bool_word(std::string_view v) {
+  for (const char* w : {"true", "false", "1", "0", "yes", "no", "on", "off"})
+    if (v == w) return true;
+  return false;
+}
+
+// --refine-prior takes a bool (on|off) or XY,TH: the prior on, with these std floors. The table
+// holds them as refine_prior and refine_prior_std, so "--refine-prior XY,TH" (or "=XY,TH") is
+// rewritten in place to "--refine-prior-std=XY,TH --refine-prior=on": a later argument still
+// wins, and a config file is still applied first.
+std::vector<std::string> expand_refine_prior(int argc, char** argv, sextant::io::ParamTable& p) {
+  std::vector<std::string> out(argv, argv + std::min(argc, 1));
   for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k == "--help" || k == "-h") {
-      usage(stdout);
-      std::exit(0);
+    const std::string_view a = argv[i];
+    if (a == "--help" || a == "-h") return {argv, argv + argc};  // --help never fails
+  }
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    std::string flag = a, value;
+    bool has_value = false;
+    if (const auto eq = a.find('='); eq != std::string::npos) {
+      flag = a.substr(0, eq);
+      value = a.substr(eq + 1);
+      has_value = true;
     }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "error: %s needs a value (see --help)\n", k.c_str());
-      return 2;
+    const bool refine_prior = flag == "--refine-prior" || flag == "--refine_prior";
+    if (refine_prior && !has_value && i + 1 < argc &&
+        std::string_view(argv[i + 1]).substr(0, 2) != "--" && !is_bool_word(argv[i + 1])) {
+      value = argv[++i];
+      has_value = true;
+    } else if (!refine_prior || !has_value || is_bool_word(value)) {
+      out.push_back(a);
+      continue;
     }
-    const char* v = argv[++i];
-    double d = 0.0;
-    auto num = [&](const char* name) {
-      if (!parse_number(v, d)) {
-        std::fprintf(stderr, "error: %s: '%s' is not a number\n", name, v);
-        return false;
-      }
-      return true;
-    };
-    if (k == "--raw")
-      a.raw = v;
-    else if (k == "--corrected")
-      a.corrected = v;
-    else if (k == "--map")
-      a.map = v;
-    else if (k == "--save-map")
-      a.save_map = v;
-    else if (k == "--mode")
-      a.mode = v;
-    else if (k == "--peer")
-      a.peer = v;
-    else if (k == "--tum")
-      a.tum = v;
-    else if (k == "--png")
-      a.png = v;
-    else if (k == "--model")
-      a.model = v;
-    else if (k == "--odometry")
-      a.odometry = v;
-    else if (k == "--recovery-signal")
-      a.signal = v;
-    else if (k == "--odometry-repair")
-      a.repair = v;
-    else if (k == "--stamp-repair")
-      a.stamp_repair = v;
-    else if (k == "--particles") {
-      if (!num("--particles") || d < 1) return 2;
-      a.particles = static_cast<int>(d);
-    } else if (k == "--min-particles") {
-      if (!num("--min-particles") || d < 1) return 2;
-      a.min_particles = static_cast<int>(d);
-    } else if (k == "--beams") {
-      if (!num("--beams") || d < 1) return 2;
-      a.beams = static_cast<int>(d);
-    } else if (k == "--trials") {
-      if (!num("--trials") || d < 1) return 2;
-      a.trials = static_cast<int>(d);
-    } else if (k == "--seed") {
-      if (!num("--seed") || d < 0) return 2;
-      a.seed = static_cast<std::uint64_t>(d);
-    } else if (k == "--sigma") {
-      if (!num("--sigma")) return 2;
-      a.sigma = d;
-    } else if (k == "--update-min-d") {
-      if (!num("--update-min-d")) return 2;
-      a.update_min_d = d;
-    } else if (k == "--update-min-a") {
-      if (!num("--update-min-a")) return 2;
-      a.update_min_a = d;
-    } else if (k == "--noise-floor") {
-      if (std::sscanf(v, "%lf,%lf", &a.noise_floor[0], &a.noise_floor[1]) != 2) {
-        std::fprintf(stderr, "error: --noise-floor: expected rot_std,trans_std, got '%s'\n", v);
-        return 2;
-      }
-    } else if (k == "--update-max-interval") {
-      if (!num("--update-max-interval")) return 2;
-      a.update_max_interval = d;
-    } else if (k == "--scan-latency") {
-      if (!num("--scan-latency")) return 2;
-      if (std::abs(d) > 1.0) {
-        std::fprintf(stderr, "error: --scan-latency: must be in [-1, 1] s, got %s\n", v);
-        return 2;
-      }
-      a.scan_latency = d;
-    } else if (k == "--map-no-return") {
-      if (!num("--map-no-return")) return 2;
-      if (d < 0.0) {
-        std::fprintf(stderr, "error: --map-no-return: must be >= 0, got %s\n", v);
-        return 2;
-      }
-      a.map_no_return = d;
-    } else if (k == "--map-prob-miss") {
-      if (!num("--map-prob-miss")) return 2;
-      if (!(d > 0.0 && d < 0.5)) {
-        std::fprintf(stderr, "error: --map-prob-miss: must be in (0, 0.5), got %s\n", v);
-        return 2;
-      }
-      a.map_prob_miss = d;
-    } else if (k == "--map-resolution") {
-      if (!num("--map-resolution") || !(d > 0.0)) return 2;
-      a.map_resolution = d;
-    } else if (k == "--z-rand") {
-      if (!num("--z-rand")) return 2;
-      if (!(d > 0.0 && d < 1.0)) {
-        std::fprintf(stderr, "error: --z-rand: must be in (0, 1), got %s\n", v);
-        return 2;
-      }
-      a.z_rand = d;
-    } else if (k == "--max-distance") {
-      if (!num("--max-distance")) return 2;
-      if (!(d > 0.0)) {
-        std::fprintf(stderr, "error: --max-distance: must be > 0, got %s\n", v);
-        return 2;
-      }
-      a.max_distance = d;
-    } else if (k == "--beam-skip") {
-      if (!num("--beam-skip")) return 2;
-      if (d < 0.0) {
-        std::fprintf(stderr, "error: --beam-skip: must be >= 0, got %s\n", v);
-        return 2;
-      }
-      a.beam_skip = d;
-    } else if (k == "--refine-beams") {
-      if (!num("--refine-beams")) return 2;
-      if (d < 0.0) {
-        std::fprintf(stderr, "error: --refine-beams: must be >= 0, got %s\n", v);
-        return 2;
-      }
-      a.refine_beams = static_cast<int>(d);
-    } else if (k == "--refine-shift") {
-      if (std::sscanf(v, "%lf,%lf", &a.refine_shift[0], &a.refine_shift[1]) != 2) {
-        std::fprintf(stderr, "error: --refine-shift: expected xy,theta, got '%s'\n", v);
-        return 2;
-      }
-    } else if (k == "--refine-prior") {
-      if (std::strcmp(v, "on") == 0)
-        a.refine_prior = true;
-      else if (std::strcmp(v, "off") == 0)
-        a.refine_prior = false;
-      else if (std::sscanf(v, "%lf,%lf", &a.refine_prior_std[0], &a.refine_prior_std[1]) == 2)
-        a.refine_prior = true;
-      else {
-        std::fprintf(stderr,
-                     "error: --refine-prior: expected on, off or xy_std,theta_std, got '%s'\n", v);
-        return 2;
-      }
-    } else if (k == "--ess") {
-      if (!num("--ess")) return 2;
-      a.ess = d;
-    } else if (k == "--candidates") {
-      if (!num("--candidates") || d < 1) return 2;
-      a.candidates = static_cast<int>(d);
-    } else if (k == "--temper") {
-      if (!num("--temper")) return 2;
-      a.temper = d;
-    } else if (k == "--sensor-reset") {
-      if (!num("--sensor-reset")) return 2;
-      a.sensor_reset = d;
-    } else if (k == "--judge-reference") {
-      if (std::strcmp(v, "checked") == 0)
-        a.checked_reference = true;
-      else if (std::strcmp(v, "dense") == 0)
-        a.checked_reference = false;
-      else {
-        std::fprintf(stderr, "error: --judge-reference: expected checked or dense, got '%s'\n", v);
-        return 2;
-      }
-    } else if (k == "--trace") {
-      if (!num("--trace")) return 2;
-      a.trace = static_cast<int>(d);
-    } else if (k == "--mode-theta-bins") {
-      if (!num("--mode-theta-bins") || d < 1) return 2;
-      a.mode_theta_bins = static_cast<int>(d);
-    } else if (k == "--localized-second") {
-      if (!num("--localized-second")) return 2;
-      a.localized_second = d;
-    } else if (k == "--localized-inliers") {
-      if (!num("--localized-inliers")) return 2;
-      a.localized_inliers = d;
-    } else if (k == "--min-obstacle-distance") {
-      if (!num("--min-obstacle-distance")) return 2;
-      a.min_obstacle_distance = d;
-    } else if (k == "--recovery") {
-      if (std::sscanf(v, "%lf,%lf,%lf", &a.recovery[0], &a.recovery[1], &a.recovery[2]) != 3) {
-        std::fprintf(stderr, "error: --recovery: expected alpha_slow,alpha_fast,ratio, got '%s'\n",
-                     v);
-        return 2;
-      }
-    } else if (k == "--alphas") {
-      if (std::sscanf(v, "%lf,%lf,%lf,%lf", &a.alphas[0], &a.alphas[1], &a.alphas[2],
-                      &a.alphas[3]) != 4) {
-        std::fprintf(stderr, "error: --alphas: expected a1,a2,a3,a4, got '%s'\n", v);
-        return 2;
-      }
-    } else {
-      std::fprintf(stderr, "error: unknown option %s (see --help)\n", k.c_str());
-      return 2;
+    if (std::string err = p.set("refine_prior_std", value, "command line", flag); !err.empty()) {
+      std::fprintf(stderr, "%s: %s (%s takes on, off or XY,TH)\n", kProgram, err.c_str(),
+                   flag.c_str());
+      std::exit(2);
     }
+    out.push_back("--refine-prior-std=" + value);
+    out.push_back("--refine-prior=on");
   }
-  if (a.raw.empty() || a.corrected.empty()) {
-    std::fprintf(stderr, "error: --raw and --corrected are required (see --help)\n");
-    return 2;
-  }
-  if (a.mode != "track" && a.mode != "global" && a.mode != "kidnap" && a.mode != "all") {
-    std::fprintf(stderr, "error: --mode: expected track|global|kidnap|all, got '%s'\n",
-                 a.mode.c_str());
-    return 2;
-  }
-  if (a.peer != "ours" && a.peer != "mrpt" && a.peer != "mrpt-thrun-as-shipped" &&
-      a.peer != "mrpt-thrun-mrpt-noise" && a.peer != "mrpt-gaussian") {
-    std::fprintf(stderr,
-                 "error: --peer: expected "
-                 "ours|mrpt|mrpt-thrun-as-shipped|mrpt-thrun-mrpt-noise|mrpt-gaussian, "
-                 "got '%s'\n",
-                 a.peer.c_str());
-    return 2;
-  }
+  return out;
+}
+
+void parse_args(int argc, char** argv, Args& a) {
+  sextant::io::ParamTable p;
+  add_params(p, a);
+  const std::vector<std::string> args = expand_refine_prior(argc, argv, p);
+  std::vector<const char*> argv2;
+  for (const std::string& s : args) argv2.push_back(s.c_str());
+  sextant::io::parse_command_line_or_exit(p, static_cast<int>(argv2.size()), argv2.data(), kProgram,
+                                          kAbout);
+  if (a.raw.empty() || a.corrected.empty())
+    command_line_error("--raw and --corrected are required (see --help)");
+  // Open bounds the table's inclusive ranges cannot state.
+  if (!(a.map_resolution > 0.0))
+    command_line_error("--map-resolution = " + p.value_text("map_resolution") + " must be > 0");
+  if (!(a.map_prob_miss > 0.0 && a.map_prob_miss < 0.5))
+    command_line_error("--map-prob-miss = " + p.value_text("map_prob_miss") +
+                       " is outside (0, 0.5)");
+  if (!(a.z_rand > 0.0 && a.z_rand < 1.0))
+    command_line_error("--z-rand = " + p.value_text("z_rand") + " is outside (0, 1)");
+  if (!(a.max_distance > 0.0))
+    command_line_error("--max-distance = " + p.value_text("max_distance") + " must be > 0");
   if (a.peer != "ours") {
 #ifndef SEXTANT_WITH_MRPT
-    std::fprintf(
-        stderr,
-        "error: --peer %s: this build has no MRPT peer (configure with -DSEXTANT_WITH_MRPT=ON)\n",
-        a.peer.c_str());
-    return 2;
+    command_line_error("--peer " + a.peer +
+                       ": this build has no MRPT peer (configure with -DSEXTANT_WITH_MRPT=ON)");
 #endif
-    if (a.mode != "track") {
-      std::fprintf(stderr, "error: --peer %s: only --mode track\n", a.peer.c_str());
-      return 2;
-    }
-    if (a.odometry != "flaser" || a.scan_latency != 0.0 || a.model != "lf") {
-      std::fprintf(stderr,
-                   "error: --peer %s: only --odometry flaser, --scan-latency 0, --model lf\n",
-                   a.peer.c_str());
-      return 2;
-    }
+    if (a.mode != "track") command_line_error("--peer " + a.peer + ": only --mode track");
+    if (a.odometry != "flaser" || a.scan_latency != 0.0 ||
+        a.model != pf::MeasurementModelKind::kLikelihoodField)
+      command_line_error("--peer " + a.peer +
+                         ": only --odometry flaser, --scan-latency 0, --model lf");
   }
-  if (a.model != "lf" && a.model != "mc") {
-    std::fprintf(stderr, "error: --model: expected lf|mc, got '%s'\n", a.model.c_str());
-    return 2;
-  }
-  if (a.signal != "inlier" && a.signal != "likelihood") {
-    std::fprintf(stderr, "error: --recovery-signal: expected inlier|likelihood, got '%s'\n",
-                 a.signal.c_str());
-    return 2;
-  }
-  if (a.repair != "on" && a.repair != "off") {
-    std::fprintf(stderr, "error: --odometry-repair: expected on|off, got '%s'\n", a.repair.c_str());
-    return 2;
-  }
-  if (a.stamp_repair != "on" && a.stamp_repair != "off") {
-    std::fprintf(stderr, "error: --stamp-repair: expected on|off, got '%s'\n",
-                 a.stamp_repair.c_str());
-    return 2;
-  }
-  if (a.odometry != "odom" && a.odometry != "flaser") {
-    std::fprintf(stderr, "error: --odometry: expected odom|flaser, got '%s'\n", a.odometry.c_str());
-    return 2;
-  }
-  return 0;
 }
 
 te::OfflineOptions base_options(const Args& a, int default_particles) {
@@ -443,8 +285,7 @@ te::OfflineOptions base_options(const Args& a, int default_particles) {
   c.max_particles = a.particles > 0 ? a.particles : default_particles;
   c.min_particles = std::min(a.min_particles, c.max_particles);
   c.max_beams = a.beams;
-  c.measurement.kind = a.model == "mc" ? pf::MeasurementModelKind::kMapCorrelation
-                                       : pf::MeasurementModelKind::kLikelihoodField;
+  c.measurement.kind = a.model;
   c.measurement.sigma_hit = a.sigma;
   c.measurement.z_rand = a.z_rand;
   c.measurement.z_hit = 1.0 - a.z_rand;
@@ -462,12 +303,11 @@ te::OfflineOptions base_options(const Args& a, int default_particles) {
   c.update_max_interval = a.update_max_interval;
   c.motion.min_rotation_std = a.noise_floor[0];
   c.motion.min_translation_std = a.noise_floor[1];
-  c.seed = a.seed;
+  c.seed = static_cast<std::uint64_t>(a.seed);
   c.alpha_slow = a.recovery[0];
   c.alpha_fast = a.recovery[1];
   c.recovery_ratio = a.recovery[2];
-  c.recovery_signal = a.signal == "likelihood" ? pf::RecoverySignal::kAverageLikelihood
-                                               : pf::RecoverySignal::kInlierFraction;
+  c.recovery_signal = a.signal;
   c.resample_ess_fraction = a.ess;
   c.global_candidates_per_particle = a.candidates;
   c.unlocalized_likelihood_exponent = a.temper;
@@ -531,7 +371,7 @@ void trace_steps(const std::vector<te::OfflineStep>& steps, const te::RadishRun&
 
 int run_track(const Args& a, const te::RadishRun& run, const sextant::map_io::GridMap& map,
               const pf::GridView& view) {
-  te::OfflineOptions o = base_options(a, 5000);
+  te::OfflineOptions o = base_options(a, kTrackParticles);
   std::size_t first = 0;
   while (!run.reference[first]) ++first;
   o.start_scan = first;
@@ -597,7 +437,8 @@ int run_track(const Args& a, const te::RadishRun& run, const sextant::map_io::Gr
   std::printf(
       "track: %zu reference poses, %zu scans, %llu updates, particles max %d, beams %d, model %s\n",
       est.size(), steps.size(), static_cast<unsigned long long>(stats.updates),
-      o.filter.max_particles, o.filter.max_beams, a.model.c_str());
+      o.filter.max_particles, o.filter.max_beams,
+      a.model == pf::MeasurementModelKind::kMapCorrelation ? "mc" : "lf");
   std::printf(
       "  filter   ATE trans RMSE %.4f m  mean %.4f  max %.4f | heading RMSE %.3f deg max %.3f deg "
       "| RPE trans RMSE %.4f m heading %.3f deg\n",
@@ -685,13 +526,14 @@ void print_distribution(const char* what, const std::vector<int>& v, int limit) 
 }
 
 int run_global(const Args& a, const te::RadishRun& run, const pf::GridView& view) {
-  const int trials = a.trials > 0 ? a.trials : 50;
+  const int trials = a.trials > 0 ? a.trials : kGlobalTrials;
+  const auto seed = static_cast<std::uint64_t>(a.seed);
   std::vector<int> settled;
   std::vector<FalseLocalized> wrong;
   const std::size_t horizon = te::kGlobalTrialUpdates;
-  for (std::size_t k = 0; const std::size_t start : te::global_start_scans(run, trials, a.seed)) {
+  for (std::size_t k = 0; const std::size_t start : te::global_start_scans(run, trials, seed)) {
     const te::OfflineOptions o =
-        te::global_trial(base_options(a, 20000), start, a.seed * 1000 + k++);
+        te::global_trial(base_options(a, kTrialParticles), start, seed * 1000 + k++);
     const auto steps = te::run_offline(run, view, o);
     if (a.trace == static_cast<int>(k)) trace_steps(steps, run);
     settled.push_back(settled_after(steps, run, false, a.checked_reference));
@@ -711,7 +553,7 @@ int run_global(const Args& a, const te::RadishRun& run, const pf::GridView& view
                  steps.empty() ? 0 : static_cast<int>(steps.back().localized));
   }
   std::printf("global: %d seeded start times, particles max %d, beams %d, horizon %zu updates\n",
-              trials, a.particles > 0 ? a.particles : 20000, a.beams, horizon);
+              trials, a.particles > 0 ? a.particles : kTrialParticles, a.beams, horizon);
   print_distribution("converged (<0.3 m, <10 deg, and stays)", settled, 30);
   print_distribution("converged by the last of the updates", settled, static_cast<int>(horizon));
   print_false_localized(wrong);
@@ -719,12 +561,13 @@ int run_global(const Args& a, const te::RadishRun& run, const pf::GridView& view
 }
 
 int run_kidnap(const Args& a, const te::RadishRun& run, const pf::GridView& view) {
-  const int trials = a.trials > 0 ? a.trials : 20;
+  const int trials = a.trials > 0 ? a.trials : kKidnapTrials;
+  const auto seed = static_cast<std::uint64_t>(a.seed);
   std::vector<int> settled;
   std::vector<FalseLocalized> wrong;
-  for (std::size_t k = 0; const std::size_t start : te::kidnap_start_scans(run, trials, a.seed)) {
+  for (std::size_t k = 0; const std::size_t start : te::kidnap_start_scans(run, trials, seed)) {
     const te::OfflineOptions o =
-        te::kidnap_trial(base_options(a, 20000), run, start, a.seed * 2000 + k++);
+        te::kidnap_trial(base_options(a, kTrialParticles), run, start, seed * 2000 + k++);
     const auto steps = te::run_offline(run, view, o);
     if (a.trace == static_cast<int>(k)) trace_steps(steps, run);
     settled.push_back(settled_after(steps, run, true, a.checked_reference));
@@ -751,11 +594,14 @@ int run_kidnap(const Args& a, const te::RadishRun& run, const pf::GridView& view
 
 int main(int argc, char** argv) {
   Args a;
-  if (int rc = parse_args(argc, argv, a); rc != 0) return rc;
+  parse_args(argc, argv, a);
+  // The filter's own checks (ParticleFilterConfig::validate) before the logs are read. Track's
+  // options stand for every mode: global and kidnap differ only in the default particle count.
+  if (std::string err = base_options(a, kTrackParticles).filter.validate(); !err.empty())
+    command_line_error("filter config: " + err);
   std::fprintf(stderr, "loading %s and %s ...\n", a.raw.c_str(), a.corrected.c_str());
   te::RadishRun run;
-  if (std::string err =
-          te::load_radish_run(a.raw, a.corrected, run, a.repair == "on", a.stamp_repair == "on");
+  if (std::string err = te::load_radish_run(a.raw, a.corrected, run, a.repair, a.stamp_repair);
       !err.empty()) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
@@ -773,11 +619,11 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "odometry repair %s: %zu ODOM and %zu FLASER increments mirrored (tv < 0 but moving "
                "forward)\n",
-               a.repair.c_str(), run.repair.odom_mirrored, run.repair.scans_mirrored);
+               a.repair ? "on" : "off", run.repair.odom_mirrored, run.repair.scans_mirrored);
   std::fprintf(stderr,
                "stamp repair %s: %zu stamps, %zu below 0.1 s -> %s; %zu repaired; backwards in "
                "file order %zu -> %zu\n",
-               a.stamp_repair.c_str(), run.stamps.stamps, run.stamps.below_100ms,
+               a.stamp_repair ? "on" : "off", run.stamps.stamps, run.stamps.below_100ms,
                run.stamps.applied ? "leading zeros were dropped" : "signature absent, unchanged",
                run.stamps.repaired, run.stamps.backwards_before, run.stamps.backwards_after);
   sextant::map_io::GridMap map;
@@ -789,7 +635,7 @@ int main(int argc, char** argv) {
   } else {
     te::MapBuildOptions mo;
     mo.resolution = a.map_resolution;
-    if (a.map_no_return >= 0.0) mo.no_return_free_range = a.map_no_return;
+    mo.no_return_free_range = a.map_no_return;
     mo.prob_miss = a.map_prob_miss;
     if (std::string err = te::build_map_from_scans(run.corrected.front_scans, mo, map);
         !err.empty()) {

@@ -3,55 +3,42 @@
 // sextant-traj-eval score and evo read. For scoring the localizer's POSE_ESTIMATE output.
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <sextant/pose2d_t.hpp>
 #include <string>
 
 #include "sextant/io/lcm_log_reader.hpp"
+#include "sextant/io/params.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+constexpr const char* kAbout =
+    "Writes the pose2d_t messages of one channel of the LCM event log <in> as TUM lines\n"
+    "'t x y z qx qy qz qw' (t = utime in seconds) to <out>. Exit status: 0 done, 1 bad input\n"
+    "(undecodable message, truncated or corrupt log event: reported with its byte offset) or\n"
+    "unwritable output, 2 bad command line.";
+
+struct Args {
   std::string channel = "POSE_ESTIMATE";
   std::string in, out;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::printf(
-          "usage: sextant-localizer-tum [--channel NAME] IN.lcm OUT.tum\n"
-          "Writes the pose2d_t messages of NAME (default POSE_ESTIMATE) as TUM lines\n"
-          "'t x y z qx qy qz qw' (t = utime in seconds). Exit 0 ok, 1 bad input (undecodable\n"
-          "message, truncated or corrupt log event: reported with its byte offset), 2 bad "
-          "usage.\n");
-      return 0;
-    }
-    if (a == "--channel" && i + 1 < argc) {
-      channel = argv[++i];
-      continue;
-    }
-    if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "sextant-localizer-tum: unknown option '%s'\n", a.c_str());
-      return 2;
-    }
-    if (in.empty())
-      in = a;
-    else if (out.empty())
-      out = a;
-    else {
-      std::fprintf(stderr, "sextant-localizer-tum: too many arguments\n");
-      return 2;
-    }
-  }
-  if (in.empty() || out.empty()) {
-    std::fprintf(stderr, "usage: sextant-localizer-tum [--channel NAME] IN.lcm OUT.tum\n");
-    return 2;
-  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  sextant::io::ParamTable params;
+  params.add("channel", "the pose2d_t channel to write (matched exactly)", &a.channel);
+  params.add_positional("in", "LCM event log to read", &a.in);
+  params.add_positional("out", "TUM file to write", &a.out);
+  sextant::io::parse_command_line_or_exit(params, argc, argv, "sextant-localizer-tum", kAbout);
   sextant::io::LcmLogReader log;
-  if (const std::string err = log.open(in); !err.empty()) {
+  if (const std::string err = log.open(a.in); !err.empty()) {
     std::fprintf(stderr, "sextant-localizer-tum: %s\n", err.c_str());
     return 1;
   }
-  std::FILE* f = std::fopen(out.c_str(), "w");
+  std::FILE* f = std::fopen(a.out.c_str(), "w");
   if (f == nullptr) {
-    std::fprintf(stderr, "sextant-localizer-tum: %s: cannot write\n", out.c_str());
+    std::fprintf(stderr, "sextant-localizer-tum: %s: cannot write\n", a.out.c_str());
     return 1;
   }
   long written = 0, bad = 0, corrupt = 0;
@@ -64,7 +51,7 @@ int main(int argc, char** argv) {
       ++corrupt;
       continue;
     }
-    if (ev.channel == channel) {
+    if (ev.channel == a.channel) {
       const int size = static_cast<int>(ev.data.size());
       if (p.decode(ev.data.data(), 0, size) == size) {
         std::fprintf(f, "%.6f %.9g %.9g 0 0 0 %.9g %.9g\n", static_cast<double>(p.utime) * 1e-6,
@@ -79,6 +66,6 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "sextant-localizer-tum: %ld poses of %s written to %s (%ld undecodable, %ld corrupt "
                "log events)\n",
-               written, channel.c_str(), out.c_str(), bad, corrupt);
+               written, a.channel.c_str(), a.out.c_str(), bad, corrupt);
   return ok && bad == 0 && corrupt == 0 ? 0 : 1;
 }
