@@ -38,7 +38,7 @@ sextant_fuzz_target(ros_map DEPS sextant::io_map)
 sextant_fuzz_target(octomap DEPS sextant::mapper_daemon_lib sextant::octomap)
 sextant_fuzz_target(color_model DEPS sextant::io_color_model)
 sextant_fuzz_target(point_cloud DEPS sextant::pointcloud_io)
-sextant_fuzz_target(config DEPS sextant::daemon_runtime)
+sextant_fuzz_target(config DEPS sextant::io_params)
 
 # `cmake --build B --target fuzz_all` builds every target (what tools/fuzz/run does).
 get_property(_sextant_fuzz_exes GLOBAL PROPERTY SEXTANT_FUZZ_TARGETS)

@@ -326,12 +326,22 @@ TEST(Params, PositionalArgumentsFillInOrderAndRequiredOnesMustBeGiven) {
   EXPECT_EQ(c.source, "b.pcd");
   EXPECT_EQ(c.out, "out.txt");  // optional, not given: its default
   EXPECT_EQ(c.points, 7u);
-  // The flag spelling sets a positional too; a fourth bare argument has no place.
+  // The flag spelling sets a positional too, and bare arguments then fill the others.
   ToolCfg d;
   pio::ParamTable td;
   bind(td, d);
-  EXPECT_EQ(parse(td, {"--target=x", "y"}).error, "command line: missing <source> (see --help)");
-  EXPECT_EQ(d.target, "y");  // the first bare argument fills the first positional
+  EXPECT_EQ(parse(td, {"y", "--target=x"}).error, "");
+  EXPECT_EQ(d.target, "x");
+  EXPECT_EQ(d.source, "y");
+  // "-x" is a mistyped option; "-" and numbers are values; after "--" everything is a value.
+  ToolCfg g;
+  pio::ParamTable tg;
+  bind(tg, g);
+  EXPECT_EQ(parse(tg, {"-v", "a", "b"}).error, "command line: unknown option '-v' (see --help)");
+  ASSERT_EQ(parse(tg, {"-", "-5", "--", "--odd-name"}).error, "");
+  EXPECT_EQ(g.target, "-");
+  EXPECT_EQ(g.source, "-5");
+  EXPECT_EQ(g.out, "--odd-name");
   ToolCfg e;
   pio::ParamTable te;
   bind(te, e);
@@ -415,5 +425,12 @@ TEST(Params, NewTypesRefuseBadDefinitions) {
   EXPECT_THROW(t.add("n", "x", &n, std::size_t{1}, SIZE_MAX), std::invalid_argument);
   std::string ch = "bad channel";
   EXPECT_THROW(t.add_optional_channel("c", "x", &ch), std::invalid_argument);
+  Method p = Method::kPoint;
+  EXPECT_THROW(t.add_choice("p", "x", &p, {{"point", Method::kPoint}, {"point", Method::kPlane}}),
+               std::invalid_argument);  // a word twice
+  EXPECT_THROW(t.add_choice("q", "x", &p, {{"a b", Method::kPoint}}), std::invalid_argument);
+  double d = 0.5;
+  EXPECT_THROW(t.add("d", "x", &d, 1.0, 0.0), std::invalid_argument);  // min > max
+  EXPECT_THROW(t.add("m", "x", &n, std::size_t{9}, std::size_t{3}), std::invalid_argument);
   EXPECT_TRUE(t.entries().empty());
 }

@@ -3,6 +3,9 @@
 namespace sextant::localizer {
 
 std::string LocalizerConfig::validate() const {
+  // The parameter table refuses other words; callers that fill the struct themselves get here.
+  if (init != "pose" && init != "global") return "init: want pose or global, got '" + init + "'";
+  if (model != "lf" && model != "mc") return "model: want lf or mc, got '" + model + "'";
   if (odom_in == scan_in) return "scan_in: must differ from odom_in";
   if (pose_out == particles_out) return "particles_out: must differ from pose_out";
   if (init_sigma_xy <= 0.0 || init_sigma_theta <= 0.0)

@@ -127,6 +127,12 @@ bool valid_channel(std::string_view s) {
   return true;
 }
 
+bool is_number(std::string_view v) {
+  double d = 0.0;
+  const auto r = std::from_chars(v.data(), v.data() + v.size(), d);
+  return r.ec == std::errc() && r.ptr == v.data() + v.size();
+}
+
 std::optional<bool> parse_bool(std::string_view v) {
   if (v == "true" || v == "1" || v == "yes" || v == "on") return true;
   if (v == "false" || v == "0" || v == "no" || v == "off") return false;
@@ -161,6 +167,8 @@ std::string prefix(std::string_view where) {
 }  // namespace
 
 ParamTable& ParamTable::add_entry(ParamEntry entry) {
+  if (entry.min > entry.max || entry.imin > entry.imax)
+    throw std::invalid_argument("parameter '" + entry.name + "': min above max");
   // Names are stored snake_case; find() reads '-' as '_', so "ticks-in" and "ticks_in" are one
   // parameter in config files and on the command line.
   std::replace(entry.name.begin(), entry.name.end(), '-', '_');
@@ -183,7 +191,15 @@ ParamTable& ParamTable::add_entry(ParamEntry entry) {
     if (!v.empty() && !valid_channel(v))
       err = "default: parameter '" + e.name + "': '" + e.default_text + "' is not a channel name";
   } else if (e.type == ParamType::kChoice) {
-    if (e.choices.empty() || e.get_choice() < 0)
+    for (std::size_t i = 0; i < e.choices.size() && err.empty(); ++i) {
+      const std::string& w = e.choices[i];
+      if (w.empty() || needs_quotes(w) || w.find_first_of("=|") != std::string::npos ||
+          std::find(e.choices.begin(), e.choices.begin() + static_cast<std::ptrdiff_t>(i), w) !=
+              e.choices.begin() + static_cast<std::ptrdiff_t>(i))
+        err =
+            "parameter '" + e.name + "': choice word '" + w + "' is empty, repeated or not a word";
+    }
+    if (err.empty() && (e.choices.empty() || e.get_choice() < 0))
       err = "default: parameter '" + e.name + "': the field holds none of " + choice_list(e);
   } else if (e.type != ParamType::kString) {
     err = set(e.name, e.default_text, "default");
@@ -228,8 +244,9 @@ ParamTable& ParamTable::add(std::string name, std::string doc, std::int64_t* fie
 }
 ParamTable& ParamTable::add(std::string name, std::string doc, std::size_t* field, std::size_t min,
                             std::size_t max) {
-  if (max > static_cast<std::size_t>(INT64_MAX))
-    throw std::invalid_argument("parameter '" + name + "': max above INT64_MAX");
+  if (max > static_cast<std::size_t>(INT64_MAX) || min > max)
+    throw std::invalid_argument("parameter '" + name +
+                                "': bounds not in [0, INT64_MAX] or min > max");
   ParamEntry e = make_entry(std::move(name), std::move(doc), ParamType::kSize, field);
   e.imin = static_cast<std::int64_t>(min);
   e.imax = static_cast<std::int64_t>(max);
@@ -549,6 +566,7 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
   // Pass 1: --config, --help, --print-config (the file must be applied before overrides).
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
+    if (a == "--") break;  // the rest are positional arguments
     if (a == "--help" || a == "-h") {
       cl.help = true;
     } else if (a == "--print-config") {
@@ -572,17 +590,40 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
   std::vector<const ParamEntry*> positionals;
   for (const ParamEntry& e : table.entries())
     if (e.positional) positionals.push_back(&e);
-  std::size_t next_positional = 0;
+  // A positional the command line sets by its flag (--target=x) is not filled by a bare one.
+  std::vector<bool> by_flag(positionals.size(), false);
   for (int i = 1; i < argc; ++i) {
     const std::string_view a = argv[i];
-    if (a == "--print-config" || a == "--help" || a == "-h" || a.substr(0, 9) == "--config=")
+    if (a == "--") break;
+    if (a.size() < 3 || a.substr(0, 2) != "--") continue;
+    const std::string_view key = a.substr(
+        2, a.find('=') == std::string_view::npos ? std::string_view::npos : a.find('=') - 2);
+    for (std::size_t k = 0; k < positionals.size(); ++k)
+      if (table.find(key) == positionals[k]) by_flag[k] = true;
+  }
+  std::size_t next_positional = 0;
+  bool options_ended = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (!options_ended && a == "--") {
+      options_ended = true;
       continue;
-    if (a == "--config") {
+    }
+    if (!options_ended &&
+        (a == "--print-config" || a == "--help" || a == "-h" || a.substr(0, 9) == "--config="))
+      continue;
+    if (!options_ended && a == "--config") {
       ++i;
       continue;
     }
-    if (a.size() < 3 || a.substr(0, 2) != "--") {
-      // A bare argument fills the next positional entry (a lone "-", stdin, is one too).
+    if (options_ended || a.size() < 3 || a.substr(0, 2) != "--") {
+      // "-x" is a mistyped option, not a value; "-" (stdin) and "-5" are values.
+      if (!options_ended && a.size() > 1 && a[0] == '-' && !is_number(a)) {
+        cl.error = where + ": unknown option '" + std::string(a) + "' (see --help)";
+        return cl;
+      }
+      // A bare argument fills the next positional entry not set by its flag.
+      while (next_positional < positionals.size() && by_flag[next_positional]) ++next_positional;
       if (next_positional < positionals.size()) {
         const ParamEntry* p = positionals[next_positional++];
         cl.error = table.set(p->name, a, where, "<" + p->name + ">");

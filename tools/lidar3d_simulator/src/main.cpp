@@ -37,6 +37,7 @@ struct Options {
   int poses = 20;
   double rate = 10.0;  // [Hz]
   bool info = false;
+  std::int64_t seed = 1;  // copied into lidar.seed (the table has no uint64_t type)
   sim::LidarConfig lidar;
 };
 
@@ -47,14 +48,14 @@ void add_params(sextant::io::ParamTable& p, Options& o) {
   p.add("path", "waypoints X,Y,Z;X,Y,Z;... [m] in the world frame", &o.path);
   p.add("poses", "sweeps along the path", &o.poses, 1, 1000000);
   p.add("rate", "sweep rate for the timestamps [Hz]", &o.rate, 1e-6, 1e6);
-  // Ranges are LidarConfig::validate()'s, which runs after parsing as well.
+  // LidarConfig::validate() runs after parsing too (it also checks vfov_max >= vfov_min).
   p.add("rings", "rings", &o.lidar.rings, 1, 1024);
   p.add("beams", "beams per ring", &o.lidar.beams_per_ring, 1, 100000);
   p.add("vfov_min", "lowest ring elevation [deg]", &o.lidar.vfov_min_deg, -90.0, 90.0);
   p.add("vfov_max", "highest ring elevation [deg]", &o.lidar.vfov_max_deg, -90.0, 90.0);
   p.add("max_range", "max range [m]", &o.lidar.max_range, 1e-3, 1e6);
   p.add("noise", "range noise std dev [m]", &o.lidar.range_noise_sigma, 0.0, 1e3);
-  p.add("seed", "noise seed", &o.lidar.seed, std::uint64_t{0}, std::uint64_t{INT64_MAX});
+  p.add("seed", "noise seed", &o.seed, 0, INT64_MAX);
   p.add("info", "print the world's bounds and exit", &o.info);
 }
 
@@ -98,6 +99,7 @@ int main(int argc, char** argv) {
   const int poses = opt.poses;
   const double rate = opt.rate;
   const bool info = opt.info;
+  opt.lidar.seed = static_cast<std::uint64_t>(opt.seed);
   const sim::LidarConfig& cfg = opt.lidar;
   if (world_path.empty()) {
     std::fprintf(stderr, "error: --world is required (see --help)\n");

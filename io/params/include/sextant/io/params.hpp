@@ -152,12 +152,15 @@ struct CommandLine {
 
 // Applies `--config FILE` first, then every `--key=value` / `--key value` override and every
 // bare (positional) argument in order. Stops at the first error; a required positional that
-// is still empty at the end is an error too (unless --print-config was given). --help and
+// is still empty at the end is an error too (unless --print-config was given). Bare arguments
+// fill the positional entries that the command line does not set by their flag; "-x" is an
+// unknown option (a lone "-" and numbers are values); after "--" every argument is bare. A bool
+// flag takes the next word as its value when it reads as a bool ("--quiet 0"). --help and
 // --print-config are only recorded; the caller acts on them.
 [[nodiscard]] CommandLine parse_command_line(ParamTable& table, int argc, const char* const* argv);
 
 // The front end of a tool: parse_command_line, then on --help print
-// "usage: PROGRAM [options] <positionals>\n\n" + `about` + "\n\noptions:\n" + help() on stdout and
+// "usage: PROGRAM [options] <positionals>", `about` and "options (...):" + help() on stdout and
 // exit 0; on --print-config print config_text() and exit 0; on an error print
 // "PROGRAM: <error>" on stderr and exit 2. Returns only when the command line was applied.
 void parse_command_line_or_exit(ParamTable& table, int argc, const char* const* argv,
