@@ -18,8 +18,8 @@ constexpr const char* kProgram = "sextant-register";
 constexpr const char* kAbout =
     R"(Registers <source> onto <target> by ICP and prints target_T_source (4x4, row-major) and the
 fit. Clouds: .pcd (ascii/binary), .ply (ascii), .vtk (legacy ascii).
-Exit status: 0 registered, 1 bad input (a cloud or transform file), 2 registration failed
-(status printed) or a command-line error.)";
+Exit status: 0 registered, 1 bad input (a cloud or transform file), 2 a command-line error,
+3 registration failed (status printed).)";
 
 struct Options {
   std::string target;
@@ -129,5 +129,5 @@ int main(int argc, char** argv) {
                 o.reference_file.c_str(), e.translation, e.rotation * 180.0 / M_PI,
                 (ref.matrix() - r.transform.matrix()).cwiseAbs().maxCoeff());
   }
-  return r.status == sextant::icp::RegistrationStatus::kOk ? 0 : 2;
+  return r.status == sextant::icp::RegistrationStatus::kOk ? 0 : 3;
 }
