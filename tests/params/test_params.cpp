@@ -434,3 +434,40 @@ TEST(Params, NewTypesRefuseBadDefinitions) {
   EXPECT_THROW(t.add("m", "x", &n, std::size_t{9}, std::size_t{3}), std::invalid_argument);
   EXPECT_TRUE(t.entries().empty());
 }
+
+TEST(Params, RepeatedValuesAppendAndAPositionalListTakesTheRest) {
+  struct Cfg2 {
+    std::string out;
+    std::vector<std::string> logs, ignore;
+  } c;
+  pio::ParamTable t;
+  t.add_positional("out", "output", &c.out);
+  t.add_positional_list("logs", "input logs", &c.logs, 1);
+  t.add_repeated("ignore", "channel to ignore", &c.ignore);
+  EXPECT_EQ(t.positional_usage(), "<out> <logs>...");
+  ASSERT_EQ(parse(t, {"o.txt", "a.log", "--ignore", "X", "b.log", "--ignore=Y Z", "c.log"}).error,
+            "");
+  EXPECT_EQ(c.out, "o.txt");
+  EXPECT_EQ(c.logs, (std::vector<std::string>{"a.log", "b.log", "c.log"}));
+  EXPECT_EQ(c.ignore, (std::vector<std::string>{"X", "Y Z"}));
+  EXPECT_EQ(t.value_text("ignore"), "X,\"Y Z\"");
+  // The config file holds one line per element and reads back to the same list.
+  struct Cfg2 d;
+  pio::ParamTable td;
+  td.add_positional("out", "output", &d.out);
+  td.add_positional_list("logs", "input logs", &d.logs, 1);
+  td.add_repeated("ignore", "channel to ignore", &d.ignore);
+  ASSERT_EQ(td.load_text(t.config_text(), "roundtrip"), "") << t.config_text();
+  EXPECT_EQ(d.ignore, c.ignore);
+  EXPECT_EQ(d.logs, c.logs);
+  // Too few list elements, and a list that does not start empty.
+  struct Cfg2 e;
+  pio::ParamTable te;
+  te.add_positional("out", "output", &e.out);
+  te.add_positional_list("logs", "input logs", &e.logs, 1);
+  EXPECT_EQ(parse(te, {"o.txt"}).error, "command line: missing <logs> (at least 1) (see --help)");
+  std::vector<std::string> not_empty = {"x"};
+  EXPECT_THROW(te.add_repeated("r", "x", &not_empty), std::invalid_argument);
+  std::vector<std::string> second;
+  EXPECT_THROW(te.add_positional_list("more", "x", &second, 0), std::invalid_argument);
+}

@@ -27,5 +27,5 @@ target_link_libraries(sextant-replay-timing PRIVATE sextant::logplayer sextant::
 sextant_target_warnings(sextant-replay-timing)
 
 add_executable(sextant-lcmlog-diff src/lcmlog_diff_main.cpp)
-target_link_libraries(sextant-lcmlog-diff PRIVATE sextant::io_lcm_log)
+target_link_libraries(sextant-lcmlog-diff PRIVATE sextant::io_lcm_log sextant::io_params)
 sextant_target_warnings(sextant-lcmlog-diff)

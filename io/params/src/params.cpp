@@ -85,6 +85,8 @@ const char* type_name(ParamType t) {
       return "word";
     case ParamType::kDoubleList:
       return "numbers";
+    case ParamType::kStringList:
+      return "string, repeatable";
   }
   return "?";
 }
@@ -201,7 +203,7 @@ ParamTable& ParamTable::add_entry(ParamEntry entry) {
     }
     if (err.empty() && (e.choices.empty() || e.get_choice() < 0))
       err = "default: parameter '" + e.name + "': the field holds none of " + choice_list(e);
-  } else if (e.type != ParamType::kString) {
+  } else if (e.type != ParamType::kString && e.type != ParamType::kStringList) {
     err = set(e.name, e.default_text, "default");
   }
   if (!err.empty()) {
@@ -272,6 +274,24 @@ ParamTable& ParamTable::add_list(std::string name, std::string doc, double* fiel
   e.count = count;
   e.min = min;
   e.max = max;
+  return add_entry(std::move(e));
+}
+ParamTable& ParamTable::add_repeated(std::string name, std::string doc,
+                                     std::vector<std::string>* field) {
+  if (!field->empty()) throw std::invalid_argument("parameter '" + name + "': must start empty");
+  return add_entry(make_entry(std::move(name), std::move(doc), ParamType::kStringList, field));
+}
+ParamTable& ParamTable::add_positional_list(std::string name, std::string doc,
+                                            std::vector<std::string>* field,
+                                            std::size_t min_count) {
+  for (const ParamEntry& e : entries_)
+    if (e.positional && e.type == ParamType::kStringList)
+      throw std::invalid_argument("parameter '" + name + "': a second positional list");
+  ParamEntry e = make_entry(std::move(name), std::move(doc), ParamType::kStringList, field);
+  if (!field->empty()) throw std::invalid_argument("parameter '" + e.name + "': must start empty");
+  e.positional = true;
+  e.required = min_count > 0;
+  e.count = min_count;
   return add_entry(std::move(e));
 }
 ParamTable& ParamTable::add_positional(std::string name, std::string doc, std::string* field,
@@ -376,6 +396,7 @@ std::string ParamTable::set(std::string_view name, std::string_view value, std::
       return {};
     }
     case ParamType::kString:
+    case ParamType::kStringList:
       // Control bytes other than tab and line breaks have no text form in a config file (a NUL
       // would also cut --print-config's output).
       for (const char c : vtext)
@@ -383,7 +404,10 @@ std::string ParamTable::set(std::string_view name, std::string_view value, std::
             c == '\x7f')
           return head + ": value holds a control character (byte " +
                  std::to_string(static_cast<unsigned char>(c)) + ")";
-      *static_cast<std::string*>(e->field) = vtext;
+      if (e->type == ParamType::kStringList)
+        static_cast<std::vector<std::string>*>(e->field)->push_back(vtext);
+      else
+        *static_cast<std::string*>(e->field) = vtext;
       return {};
     case ParamType::kChannel:
     case ParamType::kOptionalChannel:
@@ -418,6 +442,15 @@ std::string ParamTable::value_text(std::string_view name) const {
     case ParamType::kChoice: {
       const int i = e->get_choice();
       return i < 0 ? std::string("?") : e->choices[static_cast<std::size_t>(i)];
+    }
+    case ParamType::kStringList: {
+      // One line: the elements, comma-separated (config_text writes one line per element).
+      std::string out;
+      for (const std::string& v : *static_cast<const std::vector<std::string>*>(e->field)) {
+        if (!out.empty()) out += ',';
+        out += format_string(v);
+      }
+      return out.empty() ? std::string("(none)") : out;
     }
     case ParamType::kDoubleList: {
       std::string out;
@@ -536,7 +569,9 @@ std::string ParamTable::positional_usage() const {
   for (const ParamEntry& e : entries_) {
     if (!e.positional) continue;
     if (!out.empty()) out += ' ';
-    out += e.required ? "<" + e.name + ">" : "[<" + e.name + ">]";
+    const std::string one = "<" + e.name + ">" +
+                            (e.type == ParamType::kStringList ? std::string("...") : std::string());
+    out += e.required ? one : "[" + one + "]";
   }
   return out;
 }
@@ -546,7 +581,14 @@ std::string ParamTable::config_text() const {
   for (const ParamEntry& e : entries_) {
     out += "# " + e.doc + " (" + value_form(e) + ", default " + e.default_text;
     if (has_range(e.type)) out += ", range " + range_text(e);
-    out += ")\n" + e.name + " = " + value_text(e.name) + "\n";
+    out += ")\n";
+    if (e.type == ParamType::kStringList) {
+      const auto& list = *static_cast<const std::vector<std::string>*>(e.field);
+      if (list.empty()) out += "# " + e.name + " = (none given)\n";
+      for (const std::string& v : list) out += e.name + " = " + format_string(v) + "\n";
+    } else {
+      out += e.name + " = " + value_text(e.name) + "\n";
+    }
   }
   return out;
 }
@@ -587,9 +629,12 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
     if (!cl.error.empty()) return cl;
   }
   // Pass 2: overrides, in order (a later one wins).
+  // Single positionals in the order added, then the positional list (if any).
   std::vector<const ParamEntry*> positionals;
   for (const ParamEntry& e : table.entries())
-    if (e.positional) positionals.push_back(&e);
+    if (e.positional && e.type != ParamType::kStringList) positionals.push_back(&e);
+  for (const ParamEntry& e : table.entries())
+    if (e.positional && e.type == ParamType::kStringList) positionals.push_back(&e);
   // A positional the command line sets by its flag (--target=x) is not filled by a bare one.
   std::vector<bool> by_flag(positionals.size(), false);
   for (int i = 1; i < argc; ++i) {
@@ -599,7 +644,8 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
     const std::string_view key = a.substr(
         2, a.find('=') == std::string_view::npos ? std::string_view::npos : a.find('=') - 2);
     for (std::size_t k = 0; k < positionals.size(); ++k)
-      if (table.find(key) == positionals[k]) by_flag[k] = true;
+      if (table.find(key) == positionals[k] && positionals[k]->type != ParamType::kStringList)
+        by_flag[k] = true;
   }
   std::size_t next_positional = 0;
   bool options_ended = false;
@@ -622,10 +668,12 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
         cl.error = where + ": unknown option '" + std::string(a) + "' (see --help)";
         return cl;
       }
-      // A bare argument fills the next positional entry not set by its flag.
+      // A bare argument fills the next single positional entry not set by its flag, then the
+      // positional list (which takes every argument left).
       while (next_positional < positionals.size() && by_flag[next_positional]) ++next_positional;
       if (next_positional < positionals.size()) {
-        const ParamEntry* p = positionals[next_positional++];
+        const ParamEntry* p = positionals[next_positional];
+        if (p->type != ParamType::kStringList) ++next_positional;
         cl.error = table.set(p->name, a, where, "<" + p->name + ">");
         if (!cl.error.empty()) return cl;
         continue;
@@ -671,11 +719,20 @@ CommandLine parse_command_line(ParamTable& table, int argc, const char* const* a
     if (!cl.error.empty()) return cl;
   }
   // --print-config shows the table without the inputs of a run.
-  for (const ParamEntry* p : positionals)
-    if (!cl.print_config && p->required && static_cast<const std::string*>(p->field)->empty()) {
-      cl.error = where + ": missing <" + p->name + "> (see --help)";
+  for (const ParamEntry* p : positionals) {
+    if (cl.print_config || !p->required) continue;
+    const bool missing =
+        p->type == ParamType::kStringList
+            ? static_cast<const std::vector<std::string>*>(p->field)->size() < p->count
+            : static_cast<const std::string*>(p->field)->empty();
+    if (missing) {
+      cl.error = where + ": missing <" + p->name + ">" +
+                 (p->type == ParamType::kStringList ? " (at least " + std::to_string(p->count) + ")"
+                                                    : std::string()) +
+                 " (see --help)";
       return cl;
     }
+  }
   return cl;
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "sextant/io/lcm_log_reader.hpp"
+#include "sextant/io/params.hpp"
 #include "sextant/lcm_headers.inc"  // every message type, SEXTANT_LCM_TYPES(X)
 
 namespace {
@@ -167,20 +168,20 @@ std::int64_t fingerprint_of(const std::vector<std::uint8_t>& d) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
-    std::cout
-        << "usage: sextant-lcmlog-dump LOG.lcmlog...\n"
-           "Prints every event as one JSON line: event number, timestamp [us], channel, the\n"
-           "Sextant type found by the payload's fingerprint and every field of the decoded\n"
-           "message in .lcm order (byte arrays as size and CRC-32). Exit 1 when an event did\n"
-           "not decode, 2 on a bad command line or an unreadable log.\n";
-    return argc < 2 ? 2 : 0;
-  }
+  std::vector<std::string> logs;
+  sextant::io::ParamTable params;
+  params.add_positional_list("logs", "LCM event logs, dumped in order", &logs, 1);
+  sextant::io::parse_command_line_or_exit(
+      params, argc, argv, "sextant-lcmlog-dump",
+      "Prints every event as one JSON line: event number, timestamp [us], channel, the\n"
+      "Sextant type found by the payload's fingerprint and every field of the decoded\n"
+      "message in .lcm order (byte arrays as size and CRC-32). Exit 1 when an event did\n"
+      "not decode, 2 on a bad command line or an unreadable log.");
   bool all_decoded = true;
   std::string line;
-  for (int a = 1; a < argc; ++a) {
+  for (const std::string& path : logs) {
     sextant::io::LcmLogReader log;
-    if (const std::string err = log.open(argv[a]); !err.empty()) {
+    if (const std::string err = log.open(path); !err.empty()) {
       std::cerr << "sextant-lcmlog-dump: " << err << "\n";
       return 2;
     }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sextant/io/lcm_log_reader.hpp"
+#include "sextant/io/params.hpp"
 
 namespace {
 
@@ -42,29 +43,16 @@ bool load(const std::string& path, const std::set<std::string>& ignore, std::vec
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> files;
-  std::set<std::string> ignore;
-  for (int i = 1; i < argc; ++i) {
-    std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << "usage: sextant-lcmlog-diff [--ignore CHANNEL]... A.lcmlog B.lcmlog\n"
-                   "  Compares channel and payload of every event, in order (timestamps ignored).\n"
-                   "  Exit 0 identical, 1 different, 2 usage or unreadable/corrupt file.\n";
-      return 0;
-    }
-    if (a == "--ignore" && i + 1 < argc) {
-      ignore.insert(argv[++i]);
-    } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "sextant-lcmlog-diff: unknown option '" << a << "'\n";
-      return 2;
-    } else {
-      files.push_back(a);
-    }
-  }
-  if (files.size() != 2) {
-    std::cerr << "sextant-lcmlog-diff: expected two LCM logs (see --help)\n";
-    return 2;
-  }
+  std::vector<std::string> files(2), ignored;
+  sextant::io::ParamTable params;
+  params.add_positional("a", "the first LCM log", &files[0]);
+  params.add_positional("b", "the second LCM log", &files[1]);
+  params.add_repeated("ignore", "a channel left out of the comparison (repeatable)", &ignored);
+  sextant::io::parse_command_line_or_exit(
+      params, argc, argv, "sextant-lcmlog-diff",
+      "Compares channel and payload of every event, in order (timestamps ignored).\n"
+      "Exit 0 identical, 1 different, 2 bad command line or unreadable/corrupt file.");
+  const std::set<std::string> ignore(ignored.begin(), ignored.end());
   std::vector<Msg> a, b;
   if (!load(files[0], ignore, a) || !load(files[1], ignore, b)) return 2;
   std::map<std::string, std::pair<std::size_t, std::size_t>> counts;

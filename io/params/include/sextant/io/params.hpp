@@ -46,6 +46,7 @@ enum class ParamType {
   kOptionalChannel,  // an LCM channel name or "" (the input or output is off)
   kChoice,           // one word of a fixed list, bound to an enum (or any copyable) field
   kDoubleList,       // a fixed number of comma-separated numbers ("0.1,0.1,0.1,0.1")
+  kStringList,       // std::vector<std::string>: every occurrence appends one value
 };
 
 // One entry of the table. Ranges are inclusive; for bool/string/channel/choice they are unused.
@@ -53,12 +54,14 @@ struct ParamEntry {
   std::string name;
   std::string doc;
   ParamType type = ParamType::kDouble;
-  void* field = nullptr;  // double / int / int64_t / size_t / bool / std::string / double[count]
+  // double / int / int64_t / size_t / bool / std::string / double[count] /
+  // std::vector<std::string>
+  void* field = nullptr;
   double min = 0.0;       // inclusive lower bound (kDouble, each value of kDoubleList)
   double max = 0.0;       // inclusive upper bound (kDouble, each value of kDoubleList)
   std::int64_t imin = 0;  // inclusive lower bound (kInt, kInt64, kSize)
   std::int64_t imax = 0;  // inclusive upper bound (kInt, kInt64, kSize)
-  std::size_t count = 0;  // kDoubleList: how many numbers
+  std::size_t count = 0;  // kDoubleList: how many numbers; positional kStringList: at least
   // kChoice: the accepted words; get_choice() is the index of the field's value (-1 if it holds
   // none of them), set_choice(i) stores the value of word i.
   std::vector<std::string> choices;
@@ -103,6 +106,13 @@ class ParamTable {
   // is still empty after the command line. --help shows it as <name>.
   ParamTable& add_positional(std::string name, std::string doc, std::string* field,
                              bool required = true);
+  // A value that may be given more than once (--ignore A --ignore B; in a config file one
+  // `ignore = A` line each): every occurrence appends one element. The field must start empty.
+  ParamTable& add_repeated(std::string name, std::string doc, std::vector<std::string>* field);
+  // The bare arguments left after the single positional entries ("LOG..."), at least
+  // `min_count` of them; at most one such entry, added after the single positionals.
+  ParamTable& add_positional_list(std::string name, std::string doc,
+                                  std::vector<std::string>* field, std::size_t min_count);
 
   // Sets one parameter from its text form. `where` names the source for the error message
   // ("file.conf:3" or "command line"). Returns "" on success, else the full error message.
