@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fuzz_support.hpp"
 #include "sextant/io/params.hpp"
@@ -24,6 +25,7 @@ struct Config {
   std::string status_out;  // optional channel
   enum class Mode { kFast, kExact } mode = Mode::kExact;
   double alphas[3] = {0.1, 0.2, 0.3};
+  std::vector<std::string> ignore;  // repeatable
 };
 
 void bind(sextant::io::ParamTable& t, Config& c) {
@@ -38,6 +40,7 @@ void bind(sextant::io::ParamTable& t, Config& c) {
   t.add_choice("mode", "a choice", &c.mode,
                {{"fast", Config::Mode::kFast}, {"exact", Config::Mode::kExact}});
   t.add_list("alphas", "a list of 3", c.alphas, 3, 0.0, 1.0);
+  t.add_repeated("ignore", "a repeatable string", &c.ignore);
 }
 
 bool valid_channel(std::string_view s) {
@@ -79,7 +82,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       d.resolution == c.resolution && d.beams == c.beams && d.stamp == c.stamp &&
           d.enabled == c.enabled && d.frame == c.frame && d.channel == c.channel &&
           d.capacity == c.capacity && d.status_out == c.status_out && d.mode == c.mode &&
-          d.alphas[0] == c.alphas[0] && d.alphas[1] == c.alphas[1] && d.alphas[2] == c.alphas[2],
+          d.alphas[0] == c.alphas[0] && d.alphas[1] == c.alphas[1] && d.alphas[2] == c.alphas[2] &&
+          d.ignore == c.ignore,
       "the printed config loads to other values (frame '" + c.frame + "' -> '" + d.frame + "')");
   return 0;
 }
