@@ -470,4 +470,7 @@ TEST(Params, RepeatedValuesAppendAndAPositionalListTakesTheRest) {
   EXPECT_THROW(te.add_repeated("r", "x", &not_empty), std::invalid_argument);
   std::vector<std::string> second;
   EXPECT_THROW(te.add_positional_list("more", "x", &second, 0), std::invalid_argument);
+  std::string late;
+  EXPECT_THROW(te.add_positional("late", "x", &late), std::invalid_argument);
+  EXPECT_NE(te.help().find("(at least 1)"), std::string::npos) << te.help();
 }

@@ -296,6 +296,10 @@ ParamTable& ParamTable::add_positional_list(std::string name, std::string doc,
 }
 ParamTable& ParamTable::add_positional(std::string name, std::string doc, std::string* field,
                                        bool required) {
+  // Bare arguments fill the single positionals before the list: --help lists them that way.
+  for (const ParamEntry& e : entries_)
+    if (e.positional && e.type == ParamType::kStringList)
+      throw std::invalid_argument("parameter '" + name + "': added after the positional list");
   ParamEntry e = make_entry(std::move(name), std::move(doc), ParamType::kString, field);
   e.positional = true;
   e.required = required;
@@ -558,7 +562,9 @@ std::string ParamTable::help() const {
     out += flag_name(e.name) + "=<" + value_form(e) + ">   (config file: " + e.name + ")\n      " +
            e.doc + "\n      default: " + e.default_text;
     if (has_range(e.type)) out += ", range " + range_text(e);
-    if (e.positional && e.required) out += " (required)";
+    if (e.positional && e.required)
+      out += e.type == ParamType::kStringList ? " (at least " + std::to_string(e.count) + ")"
+                                              : std::string(" (required)");
     out += "\n";
   }
   return out;

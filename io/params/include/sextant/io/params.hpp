@@ -107,10 +107,12 @@ class ParamTable {
   ParamTable& add_positional(std::string name, std::string doc, std::string* field,
                              bool required = true);
   // A value that may be given more than once (--ignore A --ignore B; in a config file one
-  // `ignore = A` line each): every occurrence appends one element. The field must start empty.
+  // `ignore = A` line each): every occurrence appends one element, so the config file's and
+  // the command line's add up. The field must start empty.
   ParamTable& add_repeated(std::string name, std::string doc, std::vector<std::string>* field);
   // The bare arguments left after the single positional entries ("LOG..."), at least
-  // `min_count` of them; at most one such entry, added after the single positionals.
+  // `min_count` of them; at most one such entry, added after the single positionals (adding a
+  // single positional after it is std::invalid_argument).
   ParamTable& add_positional_list(std::string name, std::string doc,
                                   std::vector<std::string>* field, std::size_t min_count);
 
@@ -133,13 +135,15 @@ class ParamTable {
   [[nodiscard]] std::string help() const;
   // "<a> <b> [<c>]": the positional entries, for a usage line.
   [[nodiscard]] std::string positional_usage() const;
-  // The current values as a config file (`# doc` comment + `key = value` per entry) that
-  // load_file() reads back to the same values.
+  // The current values as a config file (`# doc` comment + `key = value` per entry; one line
+  // per element of a repeated entry, a comment when it is empty) that load_file() reads back
+  // to the same values.
   [[nodiscard]] std::string config_text() const;
   // "key=value key=value ..." on one line (strings quoted when empty or containing spaces).
   [[nodiscard]] std::string effective_line() const;
 
-  // Current value of an entry in config-file form; "" if the name is unknown.
+  // Current value of an entry in config-file form ("" if the name is unknown); a repeated
+  // entry's elements joined by commas, for display only.
   [[nodiscard]] std::string value_text(std::string_view name) const;
   [[nodiscard]] const ParamEntry* find(std::string_view name) const;
   [[nodiscard]] const std::vector<ParamEntry>& entries() const { return entries_; }
