@@ -7,6 +7,7 @@
 #include <sextant/point_cloud_t.hpp>
 #include <sextant/pose3d_t.hpp>
 
+#include "../common/live_netns_script.hpp"
 #include "icp_daemon_test_support.hpp"
 
 using namespace icp_daemon_test;
@@ -73,30 +74,14 @@ TEST(IcpDaemonProcess, LiveThroughTheLogPlayerInAPrivateNetworkNamespace) {
                     script = out_path("live.sh"), err = out_path("daemon.stderr");
   ASSERT_EQ(run_daemon(in, lock), 0) << read_file(lock + ".txt");
   for (const auto& f : {rec, rc_file}) std::filesystem::remove(f);
-  std::ofstream(script)
-      << "set -u\n"
-         "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || "
-         "exit 90\n"
-         // Large receive buffers: the machine may be loaded (UDP has no flow control).
-         "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'\n"
-         "lcm-logger -q -f '"
-      << rec
-      << "' & L=$!\n"
-         "'"
-      << kDaemon << "' --status_period=0.2 --queue_capacity=100000 2>'" << err
-      << "' & D=$!\n"
-         "for i in $(seq 200); do [ -s '"
-      << rec
-      << "' ] && break; sleep 0.05; done\n"
-         "'"
-      << kPlayer << "' --speed 2 --quiet --no-keyboard '" << in
-      << "' || exit 91\n"
-         "sleep 0.5\n"
-         "kill -TERM $D; wait $D; echo $? > '"
-      << rc_file
-      << "'\n"
-         "sleep 0.3; kill -INT $L; wait $L\n"
-         "exit 0\n";
+  sextant::testing::LiveNetnsRun run_spec;
+  // Large receive buffers: the machine may be loaded (UDP has no flow control).
+  run_spec.lcm_url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+  run_spec.recording = rec;
+  run_spec.daemon = "'" + kDaemon + "' --status_period=0.2 --queue_capacity=100000 2>'" + err + "'";
+  run_spec.player = "'" + kPlayer + "' --speed 2 --quiet --no-keyboard '" + in + "'";
+  run_spec.rc_file = rc_file;
+  std::ofstream(script) << sextant::testing::live_netns_script(run_spec);
   ASSERT_EQ(run("unshare -n sh '" + script + "' > " + script + ".out 2>&1"), 0)
       << read_file(script + ".out") << read_file(err);
   EXPECT_EQ(read_file(rc_file), "0\n") << read_file(err);

@@ -3,6 +3,7 @@
 // leaves the host. Skipped where unshare is not permitted.
 #include <gtest/gtest.h>
 
+#include "../common/live_netns_script.hpp"
 #include "localizer_test_support.hpp"
 
 using namespace loctest;
@@ -19,31 +20,17 @@ TEST(LocalizerLive, LogPlayerToLocalizerToLoggerInAPrivateNetworkNamespace) {
   ASSERT_TRUE(make_sim(sim, map, 12.0)) << read_file(sim + ".txt");
   const auto in = read_log(sim);
   for (const auto& f : {rec, rc_file}) std::filesystem::remove(f);
-  std::ofstream(script)
-      << "set -u\n"
-         "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || "
-         "exit 90\n"
-         "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'\n"
-         "lcm-logger -q -f '"
-      << rec
-      << "' & L=$!\n"
-         "'"
-      << kLocalizer << "' --map '" << map << "' --status_period 0.2 --queue_capacity 100000 "
-      << kFilterArgs << init_args(in) << " 2>'" << err
-      << "' & D=$!\n"
-         // Play once the logger has recorded the daemon's first status: both are up.
-         "for i in $(seq 400); do [ -s '"
-      << rec
-      << "' ] && break; sleep 0.05; done\n"
-         "'"
-      << kPlayer << "' --speed 2 --no-keyboard --quiet '" << sim
-      << "'\n"
-         "sleep 1\n"
-         "kill -TERM $D; wait $D; echo $? > '"
-      << rc_file
-      << "'\n"
-         "sleep 0.3; kill -INT $L; wait $L\n"
-         "exit 0\n";
+  sextant::testing::LiveNetnsRun run_spec;
+  run_spec.lcm_url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+  run_spec.recording = rec;
+  run_spec.daemon = "'" + kLocalizer + "' --map '" + map +
+                    "' --status_period 0.2 --queue_capacity 100000 " + kFilterArgs + init_args(in) +
+                    " 2>'" + err + "'";
+  run_spec.player = "'" + kPlayer + "' --speed 2 --no-keyboard --quiet '" + sim + "'";
+  run_spec.rc_file = rc_file;
+  run_spec.start_polls = 400;
+  run_spec.settle_s = 1.0;
+  std::ofstream(script) << sextant::testing::live_netns_script(run_spec);
   ASSERT_EQ(std::system(("unshare -n sh '" + script + "'").c_str()), 0) << read_file(err);
   EXPECT_EQ(read_file(rc_file), "0\n") << read_file(err);
   const auto recorded = read_log(rec);

@@ -18,7 +18,20 @@ namespace pf = sextant::particle_filter;
 
 namespace {
 constexpr double kSimSeconds = 60.0;
+
+// What the daemon publishes on POSE_ESTIMATE after an update at `utime`: the filter's pose
+// there and the estimate's covariance.
+sextant::pose2d_t published_pose(const pf::ParticleFilter& f, std::int64_t utime) {
+  sextant::pose2d_t p{};
+  const pf::Pose2 q = f.pose_at(utime);
+  p.utime = utime;
+  p.x = q.x;
+  p.y = q.y;
+  p.theta = q.theta;
+  for (int k = 0; k < 9; ++k) p.cov[k] = f.estimate().covariance(k / 3, k % 3);
+  return p;
 }
+}  // namespace
 
 TEST(LocalizerLockstep, TwoRunsAreByteIdenticalAndTrackGroundTruth) {
   if (!std::filesystem::exists(kLocalizer) || !std::filesystem::exists(kSim))
@@ -183,14 +196,7 @@ TEST(LocalizerLockstep, OutputEqualsTheCoreDrivenDirectly) {
       const pf::ScanView v{s.utime,     s.angle_min, s.angle_increment,
                            s.range_min, s.range_max, s.ranges};
       if (f.update(v) == pf::UpdateResult::kRejected) continue;
-      sextant::pose2d_t p{};
-      const pf::Pose2 q = f.pose_at(s.utime);
-      p.utime = s.utime;
-      p.x = q.x;
-      p.y = q.y;
-      p.theta = q.theta;
-      for (int k = 0; k < 9; ++k) p.cov[k] = f.estimate().covariance(k / 3, k % 3);
-      expected.push_back(p);
+      expected.push_back(published_pose(f, s.utime));
     }
   }
   std::vector<sextant::pose2d_t> got;
@@ -333,16 +339,8 @@ TEST(LocalizerLockstep, RunsOnIcpOdometry) {
       const sextant::laser_scan_t& s = waiting.front();
       const pf::ScanView v{s.utime,     s.angle_min, s.angle_increment,
                            s.range_min, s.range_max, s.ranges};
-      if (f.update(v) != pf::UpdateResult::kRejected) {
-        sextant::pose2d_t p{};
-        const pf::Pose2 q = f.pose_at(s.utime);
-        p.utime = s.utime;
-        p.x = q.x;
-        p.y = q.y;
-        p.theta = q.theta;
-        for (int k = 0; k < 9; ++k) p.cov[k] = f.estimate().covariance(k / 3, k % 3);
-        expected.push_back(p);
-      }
+      if (f.update(v) != pf::UpdateResult::kRejected)
+        expected.push_back(published_pose(f, s.utime));
       waiting.pop_front();
     };
     for (const Event& e : log) {

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <sextant/daemon_status_t.hpp>
 
+#include "../common/live_netns_script.hpp"
 #include "echo_daemon.hpp"
 #include "runtime_test_support.hpp"
 #include "sextant/io/params.hpp"
@@ -132,33 +133,15 @@ TEST(RuntimeProcess, LiveUdpmBetweenProcessesInAPrivateNetworkNamespace) {
   }
   write_log(in, events);
   for (const auto& f : {rec, marker, rc_file}) std::filesystem::remove(f);
-  std::ofstream(script)
-      << "set -u\n"
-         "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || "
-         "exit 90\n"
-         // All three on LCM's default URL (the daemon's lcm_url = "" path);
-         // Debian's lcm-logger 1.3.1 rejects its documented -l option.
-         "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0'\n"
-         "lcm-logger -q -f '"
-      << rec
-      << "' & L=$!\n"
-         "'"
-      << echo_daemon_path() << "' --status_period=0.1 --shutdown_marker='" << marker << "' 2>'"
-      << err
-      << "' & D=$!\n"
-         // Start playing once the logger has recorded the daemon's status: both are up.
-         "for i in $(seq 200); do [ -s '"
-      << rec
-      << "' ] && break; sleep 0.05; done\n"
-         "lcm-logplayer '"
-      << in
-      << "'\n"
-         "sleep 0.5\n"
-         "kill -TERM $D; wait $D; echo $? > '"
-      << rc_file
-      << "'\n"
-         "sleep 0.3; kill -INT $L; wait $L\n"
-         "exit 0\n";
+  sextant::testing::LiveNetnsRun run_spec;
+  // All three on LCM's default URL (the daemon's lcm_url = "" path); Debian's lcm-logger 1.3.1
+  // rejects its documented -l option.
+  run_spec.recording = rec;
+  run_spec.daemon = "'" + echo_daemon_path() + "' --status_period=0.1 --shutdown_marker='" +
+                    marker + "' 2>'" + err + "'";
+  run_spec.player = "lcm-logplayer '" + in + "'";
+  run_spec.rc_file = rc_file;
+  std::ofstream(script) << sextant::testing::live_netns_script(run_spec);
   ASSERT_EQ(std::system(("unshare -n sh '" + script + "'").c_str()), 0) << read_bytes(err);
   EXPECT_EQ(read_bytes(rc_file), "0\n") << read_bytes(err);
   EXPECT_EQ(read_bytes(marker), "echoed=50\n") << read_bytes(err);

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/live_netns_script.hpp"
 #include "sextant/ball_detector/ball_detector.hpp"
 #include "sextant/io/color_model_file.hpp"
 #include "sextant/kalman/ball_tracker.hpp"
@@ -466,27 +467,14 @@ TEST(TrackerDaemon, LiveFromTheLogPlayerInAPrivateNetworkNamespace) {
                         dir + "/ref.txt"),
             0);
   const std::string rec = dir + "/live.lcm", script = dir + "/live.sh", rc_file = dir + "/rc";
-  std::ofstream(script)
-      << "set -u\n"
-         "ip link set lo up && ip link set lo multicast on && ip route add 224.0.0.0/4 dev lo || "
-         "exit 90\n"
-         "export LCM_DEFAULT_URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'\n"
-         "lcm-logger -q -f '"
-      << rec << "' & L=$!\n"
-      << "'" << kTracker << "'" << kArgs << " --status_period 0.1 --model '" << model << "' 2>'"
-      << dir
-      << "/tracker.txt' & D=$!\n"
-         // Start once the logger has recorded the tracker's status: both are up.
-         "for i in $(seq 200); do [ -s '"
-      << rec << "' ] && break; sleep 0.05; done\n"
-      << "'" << kPlayer << "' --quiet --no-keyboard --speed 2 '" << kData
-      << "' || exit 91\n"
-         "sleep 0.5\n"
-         "kill -TERM $D; wait $D; echo $? > '"
-      << rc_file
-      << "'\n"
-         "sleep 0.3; kill -INT $L; wait $L\n"
-         "exit 0\n";
+  sextant::testing::LiveNetnsRun run_spec;
+  run_spec.lcm_url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304";
+  run_spec.recording = rec;
+  run_spec.daemon = "'" + kTracker + "'" + kArgs + " --status_period 0.1 --model '" + model +
+                    "' 2>'" + dir + "/tracker.txt'";
+  run_spec.player = "'" + kPlayer + "' --quiet --no-keyboard --speed 2 '" + kData + "'";
+  run_spec.rc_file = rc_file;
+  std::ofstream(script) << sextant::testing::live_netns_script(run_spec);
   ASSERT_EQ(std::system(("unshare -n sh '" + script + "'").c_str()), 0)
       << read_text(dir + "/tracker.txt");
   EXPECT_EQ(read_text(rc_file), "0\n") << read_text(dir + "/tracker.txt");
